@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(hexapod VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+include(CTest)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(HexapodHelpers)
+
+# Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
+# dds (Fast DDS + generated types) -> services and tools. hexapod_add_subdirectory
+# skips folders that do not exist yet so parts can land independently.
+foreach(dir
+    common/kinematics common/design common/control common/trajectory common/plant
+    common/config common/telemetry idl common/dds
+    services/encoder_io services/state_estimator services/controller services/actuator_io
+    services/trajectory_planner services/hexapod_sim services/recorder
+    tools tests)
+  hexapod_add_subdirectory(${dir})
+endforeach()

@@ -1,0 +1,84 @@
+#pragma once
+// Forward kinematics of the sensor hexapod: pose from six sensor lengths.
+// Owner: kinematics. See DESIGN.md points 1-4 and docs/kinematics.md.
+#include "hexapod/kinematics/geometry.hpp"
+#include "hexapod/kinematics/inverse.hpp"
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace hexapod {
+
+/// The region a global (reference-free) solve searches and accepts poses in: the home pose
+/// plus a box of translations (+- m, base axes) and a bound on the rotation angle from home.
+struct WorkspaceBox {
+  Pose home;
+  Eigen::Vector3d translation_half_range = Eigen::Vector3d::Constant(0.2);  ///< m
+  double max_rotation = 0.2;                                                ///< rad
+  bool contains(const Pose& p) const;
+};
+
+struct FkSolution {
+  Pose pose;              ///< canonical (w >= 0)
+  double residual = 0;    ///< max_n |L_n(pose) - measured_n|, m
+};
+
+struct FkResult {
+  std::vector<FkSolution> solutions;  ///< every candidate found (empty: none)
+  int selected = -1;                  ///< index into solutions; -1 if none could be chosen
+  double condition = 0;               ///< cond(length Jacobian) at the selected pose
+  std::string error;                  ///< why nothing was selected (empty when selected >= 0)
+  bool ok() const { return selected >= 0; }
+  const Pose& pose() const { return solutions.at(static_cast<std::size_t>(selected)).pose; }
+};
+
+/// The paper's closed form (seed 000 sections 3.2-3.3, done by quaternion branches, DESIGN.md
+/// point 2) for SensorLayout::Similar. Q is built and factored once here.
+class SimilarForwardKinematics {
+ public:
+  /// Throws GeometryError: not a Similar geometry, mu <= 0 or ~1, joints on one conic
+  /// (message gives cond(Q)), coincident joints.
+  explicit SimilarForwardKinematics(const SensorGeometry& geometry);
+  double qCondition() const { return q_condition_; }
+  /// All real candidate poses (each polished by Gauss-Newton), the one nearest `near`
+  /// selected; without `near`, the start-up rule (docs/kinematics.md).
+  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt) const;
+
+ private:
+  SensorGeometry geometry_;
+  double q_condition_ = 0;
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Numeric forward kinematics for any layout (SensorLayout::General and Similar alike).
+class GeneralForwardKinematics {
+ public:
+  GeneralForwardKinematics(const LegSet& legs, const WorkspaceBox& workspace);
+  /// Gauss-Newton / Levenberg-Marquardt from `reference` (the previous estimate).
+  FkResult track(const Vector6d& lengths, const Pose& reference) const;
+  /// Start-up without a prior: many starts across the workspace, accepted only if the
+  /// converged poses inside it agree on one; else error "ambiguous ..." / "no solution ...".
+  FkResult solveGlobal(const Vector6d& lengths) const;
+
+ private:
+  LegSet legs_;
+  WorkspaceBox workspace_;
+};
+
+/// What services use: dispatches on the layout. With `near`, tracks from it; without, does
+/// the start-up solve.
+class ForwardKinematics {
+ public:
+  ForwardKinematics(const SensorGeometry& geometry, const WorkspaceBox& workspace);
+  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt) const;
+  const SensorGeometry& geometry() const { return geometry_; }
+
+ private:
+  SensorGeometry geometry_;
+  std::optional<SimilarForwardKinematics> similar_;
+  GeneralForwardKinematics general_;
+};
+
+}  // namespace hexapod

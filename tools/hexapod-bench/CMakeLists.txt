@@ -1,0 +1,20 @@
+# One executable, one source file per subcommand. A subcommand is compiled in when its source
+# exists; its libraries are listed next to it.
+add_executable(hexapod-bench main.cpp)
+target_include_directories(hexapod-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(hexapod_bench_subcommand file define)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+    target_sources(hexapod-bench PRIVATE ${file})
+    target_compile_definitions(hexapod-bench PRIVATE ${define})
+    target_link_libraries(hexapod-bench PRIVATE ${ARGN})
+  endif()
+endfunction()
+
+hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::config)
+hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::config)
+hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
+hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
+hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::dds hexapod::config)

@@ -1,0 +1,58 @@
+// hexapod-bench: benchmarks (not timed tests). Usage: hexapod-bench <subcommand> [options].
+#include "bench.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <map>
+
+namespace {
+
+using Fn = int (*)(const hexapod::bench::Args&);
+
+const std::map<std::string, Fn>& subcommands() {
+  static const std::map<std::string, Fn> table = {
+#ifdef HEXAPOD_BENCH_FK
+      {"fk", &hexapod::bench::fk},
+#endif
+#ifdef HEXAPOD_BENCH_CLOSED_LOOP
+      {"closed-loop", &hexapod::bench::closedLoop},
+#endif
+#ifdef HEXAPOD_BENCH_REALTIME
+      {"realtime", &hexapod::bench::realtime},
+#endif
+#ifdef HEXAPOD_BENCH_TRAJECTORY
+      {"trajectory", &hexapod::bench::trajectory},
+#endif
+#ifdef HEXAPOD_BENCH_RECORDER
+      {"recorder", &hexapod::bench::recorder},
+#endif
+  };
+  return table;
+}
+
+void usage() {
+  std::fprintf(stderr, "usage: hexapod-bench <subcommand> [options]\nsubcommands:");
+  for (const auto& [name, fn] : subcommands()) std::fprintf(stderr, " %s", name.c_str());
+  std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage();
+    return 2;
+  }
+  const auto it = subcommands().find(argv[1]);
+  if (it == subcommands().end()) {
+    std::fprintf(stderr, "hexapod-bench: unknown subcommand '%s'\n", argv[1]);
+    usage();
+    return 2;
+  }
+  try {
+    return it->second(hexapod::bench::Args(argv + 2, argv + argc));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexapod-bench %s: %s\n", argv[1], e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,11 @@
+# Control laws: PID with anti-windup, the decoupled virtual-actuator law, the conventional
+# baseline, lifecycle and safe state. Eigen + kinematics only.
+add_library(hexapod_control
+  src/pid.cpp
+  src/safety.cpp
+  src/decoupled.cpp
+  src/conventional.cpp
+)
+add_library(hexapod::control ALIAS hexapod_control)
+target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hexapod_control PUBLIC hexapod::kinematics)

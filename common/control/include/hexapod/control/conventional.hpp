@@ -1,0 +1,73 @@
+#pragma once
+// The conventional baseline: a PID per actuator on the actuator length read at the motor
+// (through the series compliance) against the inverse-kinematics length of the desired pose,
+// giving actuator forces directly, plus the same gravity feed-forward (at the desired pose:
+// a conventional system has no pose measurement). Same lifecycle and safe state as the
+// decoupled law.
+#include "hexapod/control/pid.hpp"
+#include "hexapod/control/safety.hpp"
+#include "hexapod/kinematics/geometry.hpp"
+#include "hexapod/kinematics/pose.hpp"
+#include "hexapod/kinematics/statics.hpp"
+
+namespace hexapod::control {
+
+struct ConventionalParams {
+  LegSet actuators;
+  Payload payload;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);  ///< m/s^2, base frame
+  bool gravity_feed_forward = true;
+  Pid6Params pid;                                   ///< error m -> actuator force N
+  Vector6d force_limit = Vector6d::Constant(3e4);   ///< N
+  double sensor_timeout = 5e-3;       ///< s
+  double setpoint_timeout = 20e-3;    ///< s
+  double max_following_error = 2e-3;  ///< m
+  double nominal_dt = 1e-3;           ///< s
+};
+
+void validate(const ConventionalParams& p);
+
+struct ConventionalInput {
+  double now = 0;                                 ///< s
+  double sample_time = 0;                         ///< s, timestamp of motor_lengths
+  Vector6d motor_lengths = Vector6d::Zero();      ///< m, actuator lengths from the motor encoders
+  bool encoders_ok = false;
+  double setpoint_time = 0;                       ///< s
+  Pose desired_pose;
+  Vector6d desired_rates = Vector6d::Zero();      ///< m/s, optional (J_a * twist)
+};
+
+class ConventionalController {
+ public:
+  explicit ConventionalController(const ConventionalParams& params);
+  bool enable() noexcept;
+  void disable() noexcept;
+  void enterSafeState(FaultCode reason) noexcept;
+  bool clearFault() noexcept;
+  const ActuatorCommand& update(const ConventionalInput& in) noexcept;
+
+  ControllerState state() const noexcept { return life_.state(); }
+  FaultCode fault() const noexcept { return life_.fault(); }
+  const ActuatorCommand& command() const noexcept { return command_; }
+  const Vector6d& lengthError() const noexcept { return error_; }
+  const Vector6d& feedForward() const noexcept { return feed_forward_; }
+  const ConventionalParams& params() const noexcept { return params_; }
+
+ private:
+  FaultCode check(const ConventionalInput& in) const noexcept;
+  bool feedForwardAt(const Pose& pose, Vector6d& out) const noexcept;
+
+  ConventionalParams params_;
+  Lifecycle life_;
+  Pid6 pid_;
+  ActuatorCommand command_;
+  Vector6d feed_forward_ = Vector6d::Zero();
+  Vector6d hold_ = Vector6d::Zero();
+  Vector6d error_ = Vector6d::Zero();
+  Vector6d desired_ = Vector6d::Zero();
+  double last_sample_time_ = 0;
+  bool have_sample_ = false;
+  bool freeze_integrator_ = false;
+};
+
+}  // namespace hexapod::control

@@ -1,0 +1,95 @@
+#pragma once
+// The decoupled-sensor law of seed paper 000 (section 3.1, 3.4): a PID per virtual actuator
+// on the sensor-length error gives virtual forces along the six sensors; the wrench
+// equivalence turns them into real actuator forces at the current pose; a gravity feed-forward
+// (the forces that hold the payload at that pose) is added; force limits last. Actuator
+// lengths are never needed.
+#include "hexapod/control/pid.hpp"
+#include "hexapod/control/safety.hpp"
+#include "hexapod/kinematics/geometry.hpp"
+#include "hexapod/kinematics/pose.hpp"
+#include "hexapod/kinematics/statics.hpp"
+
+namespace hexapod::control {
+
+/// Fixed for the life of the controller (the "model").
+struct DecoupledParams {
+  LegSet sensors;    ///< the six linear sensors = virtual actuators
+  LegSet actuators;  ///< the six force actuators
+  Payload payload;   ///< for the gravity feed-forward (moving mass incl. platform)
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);  ///< m/s^2, base frame
+  bool gravity_feed_forward = true;
+  Pid6Params pid;                                   ///< error m -> virtual force N
+  Vector6d force_limit = Vector6d::Constant(3e4);   ///< N, |actuator force| per channel
+  double sensor_timeout = 5e-3;        ///< s, fault when now - sensor_time exceeds it
+  double setpoint_timeout = 20e-3;     ///< s, fault when now - setpoint_time exceeds it
+  double max_following_error = 2e-3;   ///< m, fault when any |desired - measured| exceeds it
+  double max_condition = 1e3;          ///< fault when cond(actuator Jacobian) exceeds it
+  double nominal_dt = 1e-3;            ///< s, dt of the first cycle after enable
+};
+
+/// Throws std::invalid_argument naming the field.
+void validate(const DecoupledParams& p);
+
+/// One cycle's inputs. Times are seconds on one clock (the controller's).
+struct DecoupledInput {
+  double now = 0;                                   ///< s, when update() runs
+  double sensor_time = 0;                           ///< s, timestamp of the sensor sample
+  Vector6d measured_lengths = Vector6d::Zero();     ///< m, sensor lengths of that sample
+  bool sensors_ok = false;                          ///< every channel's status good
+  Pose pose;                                        ///< FK estimate from the same sample
+  bool pose_valid = false;                          ///< the estimator trusts `pose`
+  double setpoint_time = 0;                         ///< s, timestamp of the setpoint
+  Vector6d desired_lengths = Vector6d::Zero();      ///< m, sensor lengths of the setpoint
+  Vector6d desired_rates = Vector6d::Zero();        ///< m/s, optional feed-forward (J_s * twist)
+};
+
+class DecoupledController {
+ public:
+  explicit DecoupledController(const DecoupledParams& params);  ///< validates, may throw
+
+  /// Disabled -> Enabled, resets the PID. False (rejected) in Fault.
+  bool enable() noexcept;
+  /// -> Disabled (brakes), from Enabled. No effect in Fault.
+  void disable() noexcept;
+  /// The safe state: brakes on (mode Brake, no motion), integrators reset. Idempotent: a
+  /// second call keeps the first reason. update() calls it itself on stale / invalid input
+  /// and on an ill-conditioned wrench mapping.
+  void enterSafeState(FaultCode reason) noexcept;
+  /// Fault -> Disabled. False when not in Fault.
+  bool clearFault() noexcept;
+
+  /// One control cycle. Allocates nothing, throws nothing. In Disabled / Fault it returns a
+  /// Brake command (forces = gravity hold of the last valid pose, or zero).
+  const ActuatorCommand& update(const DecoupledInput& in) noexcept;
+
+  ControllerState state() const noexcept { return life_.state(); }
+  FaultCode fault() const noexcept { return life_.fault(); }
+  const ActuatorCommand& command() const noexcept { return command_; }
+  const Vector6d& virtualForces() const noexcept { return virtual_forces_; }  ///< N
+  const Vector6d& feedForward() const noexcept { return feed_forward_; }      ///< N
+  const Vector6d& lengthError() const noexcept { return error_; }             ///< m
+  std::uint8_t forceLimitedMask() const noexcept { return limited_; }  ///< bit n: clamped
+  const Pid6& pid() const noexcept { return pid_; }
+  const DecoupledParams& params() const noexcept { return params_; }
+
+ private:
+  FaultCode check(const DecoupledInput& in) const noexcept;
+  bool feedForwardAt(const Pose& pose, Vector6d& out) const noexcept;
+  void holdCommand() noexcept;
+
+  DecoupledParams params_;
+  Lifecycle life_;
+  Pid6 pid_;
+  ActuatorCommand command_;
+  Vector6d virtual_forces_ = Vector6d::Zero();
+  Vector6d feed_forward_ = Vector6d::Zero();
+  Vector6d hold_ = Vector6d::Zero();
+  Vector6d error_ = Vector6d::Zero();
+  double last_sensor_time_ = 0;
+  bool have_sample_ = false;
+  bool freeze_integrator_ = false;
+  std::uint8_t limited_ = 0;
+};
+
+}  // namespace hexapod::control

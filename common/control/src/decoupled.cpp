@@ -1,0 +1,145 @@
+#include "hexapod/control/decoupled.hpp"
+
+#include "checks.hpp"
+#include "hexapod/kinematics/wrench.hpp"
+
+namespace hexapod::control {
+
+void validate(const DecoupledParams& p) {
+  detail::requireLegs(p.sensors, "DecoupledParams.sensors");
+  detail::requireLegs(p.actuators, "DecoupledParams.actuators");
+  if (!(p.payload.mass >= 0) || !p.payload.com_platform.allFinite())
+    throw std::invalid_argument("DecoupledParams.payload: mass (kg) >= 0 and finite COM needed");
+  if (!p.gravity.allFinite()) throw std::invalid_argument("DecoupledParams.gravity not finite");
+  validate(p.pid);
+  if (!p.force_limit.allFinite() || (p.force_limit.array() <= 0).any())
+    throw std::invalid_argument("DecoupledParams.force_limit (N) must be finite and > 0");
+  detail::requirePositive(p.sensor_timeout, "DecoupledParams.sensor_timeout (s)");
+  detail::requirePositive(p.setpoint_timeout, "DecoupledParams.setpoint_timeout (s)");
+  detail::requirePositive(p.max_following_error, "DecoupledParams.max_following_error (m)");
+  detail::requirePositive(p.nominal_dt, "DecoupledParams.nominal_dt (s)");
+  if (!(p.max_condition >= 1))
+    throw std::invalid_argument("DecoupledParams.max_condition must be >= 1");
+}
+
+DecoupledController::DecoupledController(const DecoupledParams& params)
+    : params_(params), pid_(params.pid) {
+  validate(params_);
+}
+
+bool DecoupledController::enable() noexcept {
+  if (life_.state() == ControllerState::Enabled) return true;
+  if (!life_.enable()) return false;
+  pid_.reset();
+  have_sample_ = false;
+  freeze_integrator_ = false;
+  return true;
+}
+
+void DecoupledController::disable() noexcept {
+  life_.disable();
+  pid_.reset();
+  holdCommand();
+}
+
+void DecoupledController::enterSafeState(FaultCode reason) noexcept {
+  life_.enterFault(reason);  // keeps the first reason
+  pid_.reset();
+  virtual_forces_.setZero();
+  holdCommand();
+}
+
+bool DecoupledController::clearFault() noexcept { return life_.clearFault(); }
+
+void DecoupledController::holdCommand() noexcept {
+  command_.mode = ActuatorMode::Brake;
+  command_.force = hold_;
+}
+
+bool DecoupledController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {
+  if (!params_.gravity_feed_forward) {
+    out.setZero();
+    return true;
+  }
+  try {
+    const Vector6d f = legForcesHoldingPayload(params_.actuators, pose, params_.payload,
+                                               params_.gravity);
+    if (!f.allFinite()) return false;
+    out = f;
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+FaultCode DecoupledController::check(const DecoupledInput& in) const noexcept {
+  if (!std::isfinite(in.now) || !std::isfinite(in.sensor_time) ||
+      !std::isfinite(in.setpoint_time) || !in.desired_lengths.allFinite() ||
+      !in.desired_rates.allFinite())
+    return FaultCode::NonFiniteInput;
+  if (in.now - in.sensor_time > params_.sensor_timeout) return FaultCode::StaleSensors;
+  if (in.now - in.setpoint_time > params_.setpoint_timeout) return FaultCode::StaleSetpoint;
+  if (!in.sensors_ok) return FaultCode::SensorStatus;
+  if (!in.measured_lengths.allFinite()) return FaultCode::NonFiniteInput;
+  if (!in.pose_valid) return FaultCode::InvalidPose;
+  if (!detail::finitePose(in.pose)) return FaultCode::NonFiniteInput;
+  if (((in.desired_lengths - in.measured_lengths).array().abs() > params_.max_following_error)
+          .any())
+    return FaultCode::FollowingError;
+  return FaultCode::None;
+}
+
+const ActuatorCommand& DecoupledController::update(const DecoupledInput& in) noexcept {
+  const FaultCode f = check(in);
+  if (life_.state() != ControllerState::Enabled) {
+    // Keep the hold forces current so that enabling is bumpless and Brake shares the load.
+    if (f == FaultCode::None || f == FaultCode::FollowingError) {
+      Vector6d ff;
+      if (feedForwardAt(in.pose, ff)) hold_ = ff;
+    }
+    holdCommand();
+    return command_;
+  }
+  if (f != FaultCode::None) {
+    enterSafeState(f);
+    return command_;
+  }
+  if (have_sample_ && !(in.sensor_time > last_sensor_time_)) return command_;  // no new sample
+
+  const double dt = have_sample_ ? in.sensor_time - last_sensor_time_ : params_.nominal_dt;
+  last_sensor_time_ = in.sensor_time;
+  have_sample_ = true;
+  error_ = in.desired_lengths - in.measured_lengths;
+
+  if (!pid_.update(in.desired_lengths, in.measured_lengths, in.desired_rates, dt,
+                   freeze_integrator_)) {
+    enterSafeState(FaultCode::NonFiniteInput);
+    return command_;
+  }
+  virtual_forces_ = pid_.output();
+  Vector6d feedback;
+  if (!actuatorForcesFromVirtual(params_.actuators, params_.sensors, in.pose, virtual_forces_,
+                                 feedback, params_.max_condition)) {
+    enterSafeState(FaultCode::IllConditioned);
+    return command_;
+  }
+  Vector6d ff;
+  if (!feedForwardAt(in.pose, ff)) {
+    enterSafeState(FaultCode::IllConditioned);
+    return command_;
+  }
+  Vector6d force = feedback + ff;
+  if (!force.allFinite()) {
+    enterSafeState(FaultCode::NonFiniteOutput);
+    return command_;
+  }
+  limited_ = detail::clampForces(force, params_.force_limit);
+  freeze_integrator_ = limited_ != 0;
+  feed_forward_ = ff;
+  hold_ = ff;
+  command_.force = force;
+  command_.mode = ActuatorMode::Force;
+  return command_;
+}
+
+}  // namespace hexapod::control

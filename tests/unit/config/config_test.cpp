@@ -1,0 +1,185 @@
+// Geometry files and the text-format loader: the bundled files load; broken ones give
+// "<file>:<line>:<col>: <field>: <what>" errors pointing at the right line.
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/config/geometry.pb.h"
+#include "hexapod/kinematics/inverse.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+using namespace hexapod;
+
+namespace {
+
+const std::string kRoot = HEXAPOD_SOURCE_DIR;
+std::string fixture(const std::string& name) { return kRoot + "/tests/unit/config/fixtures/" + name; }
+
+// 1-based line of the first line containing `marker`.
+int lineOf(const std::string& path, const std::string& marker) {
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find(marker) != std::string::npos) return n;
+  }
+  FAIL("marker '" << marker << "' not in " << path);
+  return 0;
+}
+
+ConfigError loadError(const std::string& path) {
+  try {
+    loadGeometry(path);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  FAIL("no ConfigError for " << path);
+  return ConfigError("", "");
+}
+
+}  // namespace
+
+TEST_CASE("example geometry loads with the documented numbers", "[config]") {
+  const HexapodGeometry g = loadGeometry(kRoot + "/deploy/geometry/example.pbtxt");
+  CHECK(g.name == "example");
+  CHECK(g.sensors.layout == SensorLayout::General);
+  CHECK(g.home.position.isApprox(Eigen::Vector3d(0, 0, 1.0)));
+  CHECK(g.payload.mass == 5000);
+  CHECK(g.payload.com_platform.isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  CHECK(g.payload.inertia_com(2, 2) == 2500);
+  CHECK(g.pivot.isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  CHECK(g.limits.actuators.leg_diameter == Approx(0.12));
+  CHECK(g.actuator_axial_stiffness == 2e8);
+  CHECK(g.sensor_noise == 5e-9);
+  const Vector6d la = legLengths(g.actuators, g.home);
+  const Vector6d ls = legLengths(g.sensors.legs, g.home);
+  for (int n = 0; n < 6; ++n) {
+    CHECK(la(n) == Approx(1.17447).epsilon(1e-4));
+    CHECK(ls(n) == Approx(1.37022).epsilon(1e-4));
+    // Default mounting axes are the home leg directions.
+    CHECK(g.actuator_axes.base[n].isApprox(legDirections(g.actuators, g.home).col(n)));
+  }
+  CHECK(conditionNumber(lengthJacobian(g.actuators, g.home)) == Approx(2.4).margin(0.1));
+}
+
+TEST_CASE("paper_similar geometry loads as a similar layout", "[config]") {
+  const HexapodGeometry g = loadGeometry(kRoot + "/deploy/geometry/paper_similar.pbtxt");
+  CHECK(g.sensors.layout == SensorLayout::Similar);
+  CHECK(g.sensors.mu == 0.7);
+  for (int n = 0; n < 6; ++n) {
+    CHECK(g.sensors.legs.platform[n].isApprox(0.7 * g.sensors.legs.base[n]));
+    CHECK(g.sensors.legs.base[n].z() == 0);
+  }
+}
+
+TEST_CASE("semantic errors name file, line and field", "[config]") {
+  struct Case {
+    const char* file;
+    const char* field;
+    const char* text;  // part of the reason
+  };
+  const Case cases[] = {
+      {"bad_mass.pbtxt", "payload.mass_kg", "must be > 0"},
+      {"bad_stroke.pbtxt", "limits.actuators.max_length_m", "min_length_m"},
+      {"nan_joint.pbtxt", "sensors.general.base_joints[1].y", "finite"},
+      {"home_outside_stroke.pbtxt", "limits.actuators.min_length_m", "below min_length_m"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.file);
+    const std::string path = fixture(c.file);
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.file() == path);
+    CHECK(e.field() == c.field);
+    CHECK(e.line() == lineOf(path, "<- broken"));
+    CHECK(e.column() > 0);
+    CHECK(e.reason().find(c.text) != std::string::npos);
+    const std::string prefix = path + ":" + std::to_string(e.line()) + ":" +
+                               std::to_string(e.column()) + ": " + c.field + ": ";
+    CHECK(std::string(e.what()).rfind(prefix, 0) == 0);
+  }
+}
+
+TEST_CASE("syntax errors and unknown fields name file, line and field", "[config]") {
+  {
+    const std::string path = fixture("unknown_field.pbtxt");
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.line() == lineOf(path, "<- broken"));
+    CHECK(e.field() == "payload.mass_kgs");
+    CHECK(e.reason().find("mass_kgs") != std::string::npos);
+  }
+  {
+    const std::string path = fixture("syntax_error.pbtxt");
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.line() == lineOf(path, "<- broken"));
+    CHECK(e.field() == "limits.actuators.max_length_m");
+  }
+}
+
+TEST_CASE("missing content names the field and the enclosing message", "[config]") {
+  {
+    const std::string path = fixture("five_joints.pbtxt");
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.field() == "actuators.platform_joints");
+    CHECK(e.reason().find("exactly 6") != std::string::npos);
+    CHECK(e.line() == lineOf(path, "platform_joints {"));  // the first of them
+  }
+  {
+    const std::string path = fixture("missing_payload.pbtxt");
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.field() == "payload");
+    CHECK(e.reason().find("missing") != std::string::npos);
+  }
+  {
+    const std::string path = fixture("coincident_joints.pbtxt");
+    const ConfigError e = loadError(path);
+    INFO(e.what());
+    CHECK(e.field() == "actuators");
+    CHECK(e.line() == lineOf(path, "actuators {"));
+    CHECK(e.reason().find("coincide") != std::string::npos);
+  }
+}
+
+TEST_CASE("a missing file is a clear error", "[config]") {
+  const ConfigError e = loadError("/nonexistent/geometry.pbtxt");
+  CHECK(std::string(e.what()).find("/nonexistent/geometry.pbtxt") != std::string::npos);
+  CHECK(std::string(e.what()).find("cannot open") != std::string::npos);
+}
+
+TEST_CASE("generic loader: paths with indices and lists", "[config]") {
+  const std::string text =
+      "# comment\n"
+      "actuators {\n"
+      "  base_joints: [ { x: 1 }, { x: 2 },\n"
+      "    { x: 3 y: oops } ]\n"
+      "}\n";
+  config::HexapodGeometry msg;
+  try {
+    parseTextProto(text, "inline.pbtxt", msg);
+    FAIL("no error");
+  } catch (const ConfigError& e) {
+    INFO(e.what());
+    CHECK(e.line() == 4);
+    CHECK(e.field() == "actuators.base_joints[2].y");
+  }
+  const std::string good =
+      "actuators {\n"
+      "  base_joints { x: 1 }\n"
+      "  base_joints {\n"
+      "    x: 2\n"
+      "  }\n"
+      "}\n"
+      "payload { mass_kg: 3 }\n";
+  auto where = parseTextProto(good, "good.pbtxt", msg);
+  CHECK(where.locate("actuators.base_joints[1].x").line == 4);
+  CHECK(where.locate("actuators.base_joints[1]").line == 3);
+  CHECK(where.locate("payload.mass_kg").line == 7);
+  CHECK(where.locate("payload.mass_kg").column == 11);
+  CHECK(where.locate("payload.com_m.x").line == 7);  // not written: the enclosing message
+  CHECK(where.locate("limits.actuators").line == 0);  // nothing on the path written
+  CHECK_THROWS_AS(where.locate("payload.nope"), std::invalid_argument);
+}

@@ -1,0 +1,20 @@
+# hexapod::telemetry: the recording file format (Protobuf records framed with a CRC-32), segment
+# writer with rotation and index, reader with resynchronisation, IDL-driven CDR decoder.
+# Protobuf only: no DDS here (the DDS side is services/recorder and tools/hexapod-log-src).
+add_library(hexapod_telemetry
+  proto/recording.proto
+  src/framing.cpp
+  src/reader.cpp
+  src/writer.cpp
+  src/gaps.cpp
+  src/idl.cpp
+  src/cdr.cpp)
+add_library(hexapod::telemetry ALIAS hexapod_telemetry)
+protobuf_generate(TARGET hexapod_telemetry LANGUAGE cpp APPEND_PATH
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(hexapod_telemetry PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_BINARY_DIR}/proto
+  ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hexapod_telemetry PUBLIC protobuf::libprotobuf)
+set_target_properties(hexapod_telemetry PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,4 @@
+hexapod_add_test(NAME telemetry_unit_tests
+  SOURCES test_file_format.cpp test_gaps.cpp test_decoder.cpp
+  LIBS hexapod::telemetry fastcdr
+  LABELS unit)

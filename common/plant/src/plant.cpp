@@ -1,0 +1,288 @@
+#include "hexapod/plant/plant.hpp"
+
+#include "hexapod/kinematics/inverse.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace hexapod::plant {
+
+namespace {
+
+// State layout.
+constexpr int kC = 0, kQ = 3, kV = 7, kW = 10, kXm = 13, kVm = 19, kFm = 25;
+
+void requirePositive(double v, const char* name) {
+  if (!(v > 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("PlantParams.") + name + " must be finite and > 0");
+}
+void requireNonNegative(double v, const char* name) {
+  if (!(v >= 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("PlantParams.") + name + " must be finite and >= 0");
+}
+
+double quantise(double v, double q) { return q > 0 ? std::round(v / q) * q : v; }
+
+// The convention of statics.hpp gravityAtElevation (docs/architecture.md): base Z is the
+// optical axis, the elevation axis is parallel to base X.
+Eigen::Vector3d gravityAt(double elevation, double g0) {
+  return Eigen::Vector3d(0.0, -g0 * std::cos(elevation), -g0 * std::sin(elevation));
+}
+
+}  // namespace
+
+void validate(const PlantParams& p) {
+  for (int n = 0; n < 6; ++n)
+    if (!p.actuators.base[n].allFinite() || !p.actuators.platform[n].allFinite() ||
+        !p.sensors.base[n].allFinite() || !p.sensors.platform[n].allFinite())
+      throw std::invalid_argument("PlantParams: joint of leg " + std::to_string(n + 1) +
+                                  " not finite");
+  requirePositive(p.payload.mass, "payload.mass (kg)");
+  if (!p.payload.com_platform.allFinite() || !p.payload.inertia_com.allFinite())
+    throw std::invalid_argument("PlantParams.payload: COM / inertia not finite");
+  const Eigen::LLT<Eigen::Matrix3d> llt(p.payload.inertia_com);
+  if (llt.info() != Eigen::Success)
+    throw std::invalid_argument("PlantParams.payload.inertia_com (kg m^2) must be positive definite");
+  if (!std::isfinite(p.elevation)) throw std::invalid_argument("PlantParams.elevation not finite");
+  requirePositive(p.g0, "g0 (m/s^2)");
+  const ActuatorParams& a = p.actuator;
+  requirePositive(a.stiffness, "actuator.stiffness (N/m)");
+  requireNonNegative(a.damping, "actuator.damping (N s/m)");
+  requirePositive(a.reflected_mass, "actuator.reflected_mass (kg)");
+  requireNonNegative(a.viscous_friction, "actuator.viscous_friction (N s/m)");
+  requireNonNegative(a.coulomb_friction, "actuator.coulomb_friction (N)");
+  requirePositive(a.coulomb_velocity, "actuator.coulomb_velocity (m/s)");
+  requirePositive(a.force_limit, "actuator.force_limit (N)");
+  requirePositive(a.servo_time_constant, "actuator.servo_time_constant (s)");
+  requireNonNegative(a.encoder_resolution, "actuator.encoder_resolution (m)");
+  requireNonNegative(p.sensor.resolution, "sensor.resolution (m)");
+  requireNonNegative(p.sensor.noise_sigma, "sensor.noise_sigma (m)");
+  requireNonNegative(p.sensor.systematic_half_range, "sensor.systematic_half_range (m)");
+  requirePositive(p.substep, "substep (s)");
+  // Explicit RK4 on the stiffest mode (motor mass on the spring) needs h * omega < ~2.8.
+  const double omega = std::sqrt(a.stiffness / a.reflected_mass);
+  if (p.substep * omega > 1.0)
+    throw std::invalid_argument("PlantParams.substep (s) too long for the actuator mode: "
+                                "substep * sqrt(stiffness / reflected_mass) = " +
+                                std::to_string(p.substep * omega) + " > 1");
+  if (!p.initial_pose.position.allFinite() || !p.initial_pose.rotation.coeffs().allFinite())
+    throw std::invalid_argument("PlantParams.initial_pose not finite");
+}
+
+Plant::Plant(const PlantParams& params)
+    : params_(params), gravity_(gravityAt(params.elevation, params.g0)), rng_(params.sensor.seed) {
+  validate(params_);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n < 6; ++n) systematic_(n) = params_.sensor.systematic_half_range * u(rng_);
+  reset(params_.initial_pose);
+}
+
+Pose Plant::poseOf(const State& x) const {
+  Pose p;
+  p.rotation = Eigen::Quaterniond(x(kQ), x(kQ + 1), x(kQ + 2), x(kQ + 3)).normalized();
+  p.position = x.segment<3>(kC) - p.rotation * params_.payload.com_platform;
+  return p;
+}
+
+Vector6d Plant::holdingForces(const Pose& pose) const {
+  const Payload& m = params_.payload;
+  Vector6d w;  // gravity wrench [force; moment about the platform origin]
+  w.head<3>() = m.mass * gravity_;
+  w.tail<3>() = (pose.rotation * m.com_platform).cross(m.mass * gravity_);
+  const Matrix6d J = lengthJacobian(params_.actuators, pose);
+  return J.transpose().partialPivLu().solve(-w);
+}
+
+void Plant::reset(const Pose& pose) {
+  const Pose p = pose.canonical();
+  x_.setZero();
+  x_.segment<3>(kC) = p.toBase(params_.payload.com_platform);
+  x_.segment<4>(kQ) << p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z();
+  const Vector6d f = holdingForces(p);
+  const Vector6d L = legLengths(params_.actuators, p);
+  x_.segment<6>(kXm) = L + f / params_.actuator.stiffness;
+  x_.segment<6>(kFm) = f;
+}
+
+void Plant::legState(const State& x, Vector6d& length, Vector6d& rate) const {
+  const Pose p = poseOf(x);
+  const Eigen::Vector3d c = x.segment<3>(kC), v = x.segment<3>(kV), w = x.segment<3>(kW);
+  for (int n = 0; n < 6; ++n) {
+    const Eigen::Vector3d r = p.toBase(params_.actuators.platform[n]);
+    const Eigen::Vector3d lv = r - params_.actuators.base[n];
+    length(n) = lv.norm();
+    rate(n) = lv.dot(v + w.cross(r - c)) / length(n);
+  }
+}
+
+Plant::State Plant::derivative(const State& x, const Vector6d& command) const {
+  const ActuatorParams& a = params_.actuator;
+  const Payload& m = params_.payload;
+  const Pose p = poseOf(x);
+  const Eigen::Matrix3d R = p.R();
+  const Eigen::Vector3d c = x.segment<3>(kC), v = x.segment<3>(kV), w = x.segment<3>(kW);
+  State dx = State::Zero();
+  Eigen::Vector3d force = m.mass * gravity_;
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // about the COM
+  for (int n = 0; n < 6; ++n) {
+    const Eigen::Vector3d r = R * params_.actuators.platform[n] + p.position;
+    const Eigen::Vector3d lv = r - params_.actuators.base[n];
+    const double L = lv.norm();
+    const Eigen::Vector3d u = lv / L;
+    const double Ldot = u.dot(v + w.cross(r - c));
+    const double xm = x(kXm + n), vm = x(kVm + n), fm = x(kFm + n);
+    const double f_leg = a.stiffness * (xm - L) + a.damping * (vm - Ldot);
+    force += f_leg * u;
+    torque += (r - c).cross(f_leg * u);
+    // Servo: first-order lag towards the saturated command.
+    const double cmd = std::clamp(command(n), -a.force_limit, a.force_limit);
+    dx(kFm + n) = (cmd - fm) / a.servo_time_constant;
+    double drive = fm;
+    if (actuator_fault_[n] == ActuatorFault::Dead) drive = 0;
+    if (actuator_fault_[n] == ActuatorFault::Saturated) drive = saturated_sign_(n) * a.force_limit;
+    if (!brake_) {
+      const double friction =
+          a.viscous_friction * vm + a.coulomb_friction * std::tanh(vm / a.coulomb_velocity);
+      dx(kXm + n) = vm;
+      dx(kVm + n) = (drive - f_leg - friction) / a.reflected_mass;
+    }
+  }
+  dx.segment<3>(kC) = v;
+  dx.segment<3>(kV) = force / m.mass;
+  const Eigen::Matrix3d Iw = R * m.inertia_com * R.transpose();
+  dx.segment<3>(kW) = Iw.ldlt().solve(torque - w.cross(Iw * w));
+  // q' = 0.5 [0, w] (x) q  (angular velocity in the base frame multiplies on the left)
+  const double qw = x(kQ);
+  const Eigen::Vector3d qv = x.segment<3>(kQ + 1);
+  dx(kQ) = -0.5 * w.dot(qv);
+  dx.segment<3>(kQ + 1) = 0.5 * (qw * w + w.cross(qv));
+  return dx;
+}
+
+void Plant::step(const Vector6d& force_command, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) return;
+  const Vector6d cmd = force_command.allFinite() ? force_command : Vector6d::Zero();
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / params_.substep - 1e-9)));
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
+    const State k1 = derivative(x_, cmd);
+    const State k2 = derivative(x_ + 0.5 * h * k1, cmd);
+    const State k3 = derivative(x_ + 0.5 * h * k2, cmd);
+    const State k4 = derivative(x_ + h * k3, cmd);
+    x_ += (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
+    x_.segment<4>(kQ).normalize();
+  }
+  time_ += dt;
+}
+
+void Plant::setBrake(bool engaged) {
+  brake_ = engaged;
+  if (engaged) x_.segment<6>(kVm).setZero();
+}
+
+Pose Plant::truePose() const { return poseOf(x_); }
+
+Vector6d Plant::trueTwist() const {
+  const Pose p = poseOf(x_);
+  const Eigen::Vector3d w = x_.segment<3>(kW);
+  Vector6d t;
+  t.head<3>() = x_.segment<3>(kV) - w.cross(p.rotation * params_.payload.com_platform);
+  t.tail<3>() = w;
+  return t;
+}
+
+Vector6d Plant::actuatorLengths() const { return legLengths(params_.actuators, truePose()); }
+
+Vector6d Plant::trueSensorLengths() const { return legLengths(params_.sensors, truePose()); }
+
+Vector6d Plant::motorPositions() const {
+  Vector6d m;
+  for (int n = 0; n < 6; ++n) m(n) = quantise(x_(kXm + n), params_.actuator.encoder_resolution);
+  return m;
+}
+
+Vector6d Plant::legForces() const {
+  Vector6d L, Ldot;
+  legState(x_, L, Ldot);
+  const ActuatorParams& a = params_.actuator;
+  return a.stiffness * (x_.segment<6>(kXm) - L) + a.damping * (x_.segment<6>(kVm) - Ldot);
+}
+
+Vector6d Plant::driveForces() const {
+  Vector6d d = x_.segment<6>(kFm);
+  for (int n = 0; n < 6; ++n) {
+    if (actuator_fault_[n] == ActuatorFault::Dead) d(n) = 0;
+    if (actuator_fault_[n] == ActuatorFault::Saturated)
+      d(n) = saturated_sign_(n) * params_.actuator.force_limit;
+  }
+  return d;
+}
+
+double Plant::energy() const {
+  const Payload& m = params_.payload;
+  const Pose p = poseOf(x_);
+  const Eigen::Matrix3d R = p.R();
+  const Eigen::Vector3d v = x_.segment<3>(kV), w = x_.segment<3>(kW);
+  double e = 0.5 * m.mass * v.squaredNorm() + 0.5 * w.dot(R * m.inertia_com * R.transpose() * w);
+  e -= m.mass * gravity_.dot(x_.segment<3>(kC));
+  const Vector6d L = legLengths(params_.actuators, p);
+  for (int n = 0; n < 6; ++n) {
+    const double s = x_(kXm + n) - L(n);
+    e += 0.5 * params_.actuator.stiffness * s * s;
+    e += 0.5 * params_.actuator.reflected_mass * x_(kVm + n) * x_(kVm + n);
+  }
+  return e;
+}
+
+SensorReading Plant::readSensors() {
+  SensorReading r;
+  r.time = time_;
+  r.sequence = ++sequence_;
+  const Vector6d truth = trueSensorLengths();
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int n = 0; n < 6; ++n) {
+    double v = truth(n) + systematic_(n);
+    if (params_.sensor.noise_sigma > 0) v += params_.sensor.noise_sigma * noise(rng_);
+    v = quantise(v + jump_(n), params_.sensor.resolution);
+    r.status[n] = kStatusOk;
+    switch (sensor_fault_[n]) {
+      case SensorFault::Stuck: v = stuck_value_(n); break;
+      case SensorFault::Dropped:
+        v = std::numeric_limits<double>::quiet_NaN();
+        r.status[n] = kStatusNoSignal;
+        break;
+      default: break;
+    }
+    r.lengths(n) = v;
+  }
+  return r;
+}
+
+void Plant::injectSensorFault(int channel, SensorFault fault, double jump) {
+  if (channel < 0 || channel > 5) throw std::out_of_range("Plant::injectSensorFault: channel");
+  if (fault == SensorFault::Stuck) {
+    const Vector6d truth = trueSensorLengths();
+    stuck_value_(channel) =
+        quantise(truth(channel) + systematic_(channel) + jump_(channel), params_.sensor.resolution);
+  }
+  jump_(channel) = fault == SensorFault::Jump ? jump : 0.0;
+  sensor_fault_[channel] = fault;
+}
+
+void Plant::injectActuatorFault(int channel, ActuatorFault fault, double sign) {
+  if (channel < 0 || channel > 5) throw std::out_of_range("Plant::injectActuatorFault: channel");
+  actuator_fault_[channel] = fault;
+  saturated_sign_(channel) = sign >= 0 ? 1.0 : -1.0;
+}
+
+void Plant::clearFaults() {
+  sensor_fault_.fill(SensorFault::None);
+  actuator_fault_.fill(ActuatorFault::None);
+  jump_.setZero();
+}
+
+}  // namespace hexapod::plant

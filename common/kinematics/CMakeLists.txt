@@ -4,6 +4,7 @@ add_library(hexapod_kinematics
   src/pose.cpp
   src/geometry.cpp
   src/inverse.cpp
+  src/statics.cpp
 )
 add_library(hexapod::kinematics ALIAS hexapod_kinematics)
 target_include_directories(hexapod_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

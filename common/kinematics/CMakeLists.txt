@@ -4,6 +4,11 @@ add_library(hexapod_kinematics
   src/pose.cpp
   src/geometry.cpp
   src/inverse.cpp
+  src/solver_detail.cpp
+  src/forward_similar.cpp
+  src/forward_general.cpp
+  src/validate.cpp
+  src/wrench.cpp
   src/statics.cpp
 )
 add_library(hexapod::kinematics ALIAS hexapod_kinematics)

@@ -5,7 +5,9 @@
 #include "hexapod/kinematics/inverse.hpp"
 
 #include <memory>
+#include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace hexapod {
@@ -18,6 +20,14 @@ struct WorkspaceBox {
   double max_rotation = 0.2;                                                ///< rad
   bool contains(const Pose& p) const;
 };
+
+/// Nominal home for a set of measured lengths (used when nothing better is known): R = I,
+/// platform joint centroid over the base joint centroid (x, y), height z the larger root of
+/// sum_n |a_n + P - b_n|^2 = sum_n l_n^2 (rms leg length matches; z >= 0).
+Pose nominalHome(const LegSet& legs, const Vector6d& lengths);
+/// Default start-up workspace: nominalHome(), +-0.3 x the mean measured length in x, y, z,
+/// rotations up to 0.5 rad (~29 deg) from home.
+WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths);
 
 struct FkSolution {
   Pose pose;              ///< canonical (w >= 0)
@@ -40,10 +50,22 @@ class SimilarForwardKinematics {
   /// Throws GeometryError: not a Similar geometry, mu <= 0 or ~1, joints on one conic
   /// (message gives cond(Q)), coincident joints.
   explicit SimilarForwardKinematics(const SensorGeometry& geometry);
+  /// As above; `startup` is the workspace of the start-up rule (solve() without `near`).
+  SimilarForwardKinematics(const SensorGeometry& geometry, const WorkspaceBox& startup);
+  /// Condition number of Q with its columns scaled by the rms joint radius (unit-free).
   double qCondition() const { return q_condition_; }
-  /// All real candidate poses (each polished by Gauss-Newton), the one nearest `near`
-  /// selected; without `near`, the start-up rule (docs/kinematics.md).
-  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt) const;
+  /// All real candidate poses (each polished by Gauss-Newton; those whose residual stays
+  /// above 1e-6 x the mean length are dropped, duplicates merged), the one nearest `near`
+  /// selected; without `near`, the start-up rule (docs/kinematics.md): among candidates with
+  /// every platform joint above the base plane (and inside the start-up workspace if one
+  /// was given) the one nearest its home (else nominalHome()).
+  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt,
+                 bool compute_condition = true) const;
+  /// The control-loop path: all 8 closed-form branches, the one nearest `near` selected and
+  /// polished; the others are listed unpolished. Allocates only the result vector.
+  FkResult track(const Vector6d& lengths, const Pose& near, bool compute_condition = false) const;
+  /// The raw closed-form candidates (no polish); returns how many were written (<= 8).
+  int candidates(const Vector6d& lengths, std::array<Pose, 8>& out) const;
 
  private:
   SensorGeometry geometry_;
@@ -57,10 +79,12 @@ class GeneralForwardKinematics {
  public:
   GeneralForwardKinematics(const LegSet& legs, const WorkspaceBox& workspace);
   /// Gauss-Newton / Levenberg-Marquardt from `reference` (the previous estimate).
-  FkResult track(const Vector6d& lengths, const Pose& reference) const;
+  FkResult track(const Vector6d& lengths, const Pose& reference,
+                 bool compute_condition = true) const;
   /// Start-up without a prior: many starts across the workspace, accepted only if the
   /// converged poses inside it agree on one; else error "ambiguous ..." / "no solution ...".
   FkResult solveGlobal(const Vector6d& lengths) const;
+  const WorkspaceBox& workspace() const { return workspace_; }
 
  private:
   LegSet legs_;
@@ -72,7 +96,10 @@ class GeneralForwardKinematics {
 class ForwardKinematics {
  public:
   ForwardKinematics(const SensorGeometry& geometry, const WorkspaceBox& workspace);
-  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt) const;
+  /// With `near`: Similar -> SimilarForwardKinematics::track, General -> track. Without:
+  /// Similar -> the start-up rule in `workspace`, General -> solveGlobal.
+  FkResult solve(const Vector6d& lengths, const std::optional<Pose>& near = std::nullopt,
+                 bool compute_condition = true) const;
   const SensorGeometry& geometry() const { return geometry_; }
 
  private:

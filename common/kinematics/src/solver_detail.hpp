@@ -1,0 +1,40 @@
+#pragma once
+// Internal to hexapod_kinematics: the fused residual/Jacobian and the Gauss-Newton /
+// Levenberg-Marquardt polish shared by the similar and general forward kinematics.
+// Fixed-size Eigen only: nothing here allocates.
+#include "hexapod/kinematics/geometry.hpp"
+#include "hexapod/kinematics/pose.hpp"
+
+namespace hexapod::detail {
+
+/// Joint coordinates as 3x6 matrices (columns = legs) for cache-friendly loops.
+struct LegMatrices {
+  Eigen::Matrix<double, 3, 6> base;
+  Eigen::Matrix<double, 3, 6> platform;
+  double scale = 1;  ///< characteristic length (rms platform joint radius, >= 1e-3 m)
+  explicit LegMatrices(const LegSet& legs);
+};
+
+/// r = lengths(pose) - measured; when J != nullptr also the length Jacobian (retract()
+/// parameterisation, same as lengthJacobian()).
+void residualJacobian(const LegMatrices& legs, const Pose& pose, const Vector6d& measured,
+                      Vector6d& r, Matrix6d* J);
+
+struct PolishStats {
+  double residual = 0;  ///< max |r| at the returned pose (m)
+  int iterations = 0;
+  bool converged = false;  ///< step fell to rounding level
+};
+
+/// Gauss-Newton on the six length equations, Levenberg-Marquardt steps where GN does not
+/// reduce the residual (singular or far). Returns the best pose seen; never non-finite.
+PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose,
+                   int max_iterations = 30);
+
+/// |dP| + scale * angle: the distance used to pick the candidate nearest a reference.
+double poseDistance(const Pose& a, const Pose& b, double scale);
+
+/// Small, allocation-free rotation angle between two unit quaternions (rad).
+double quaternionAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+
+}  // namespace hexapod::detail

@@ -1,0 +1,178 @@
+// The hexapod-kin request handlers (issue 2 section 3), called in-process.
+#include "commands.hpp"
+#include "fixtures.hpp"
+#include "json.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+
+using namespace hexapod;
+using hexapod::kin::handleRequest;
+using hexapod::kin::JsonValue;
+using hexapod::kin::parseJson;
+
+namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+std::string vec(const Eigen::Vector3d& v) { return "[" + num(v.x()) + "," + num(v.y()) + "," + num(v.z()) + "]"; }
+std::string points3(const Points6& p) {
+  std::string s = "[";
+  for (int n = 0; n < 6; ++n) s += (n ? "," : "") + vec(p[n]);
+  return s + "]";
+}
+std::string points2(const Points6& p) {
+  std::string s = "[";
+  for (int n = 0; n < 6; ++n) s += std::string(n ? "," : "") + "[" + num(p[n].x()) + "," + num(p[n].y()) + "]";
+  return s + "]";
+}
+std::string poseJson(const Pose& p) {
+  const auto& q = p.rotation;
+  return "{\"position\":" + vec(p.position) + ",\"quaternion\":[" + num(q.w()) + "," + num(q.x()) + "," +
+         num(q.y()) + "," + num(q.z()) + "]}";
+}
+std::string sixJson(const Vector6d& v) {
+  std::string s = "[";
+  for (int i = 0; i < 6; ++i) s += (i ? "," : "") + num(v(i));
+  return s + "]";
+}
+std::string generalJson(const LegSet& l) {
+  return "{\"layout\":\"general\",\"base_joints\":" + points3(l.base) + ",\"platform_joints\":" + points3(l.platform) + "}";
+}
+std::string similarJson(const SensorGeometry& g) {
+  return "{\"layout\":\"similar\",\"mu\":" + num(g.mu) + ",\"base_joints\":" + points2(g.legs.base) + "}";
+}
+Pose poseOf(const JsonValue& v) {
+  Pose p;
+  const auto& pos = v.find("position")->array;
+  const auto& q = v.find("quaternion")->array;
+  p.position = {pos[0].number, pos[1].number, pos[2].number};
+  p.rotation = Eigen::Quaterniond(q[0].number, q[1].number, q[2].number, q[3].number);
+  return p;
+}
+bool isError(const std::string& line) { return parseJson(line).find("error") != nullptr; }
+
+}  // namespace
+
+TEST_CASE("hexapod-kin fk general: selected to 1e-12 with and without near", "[tool][fk]") {
+  const LegSet s = examples::generalSensors().legs;
+  std::mt19937 rng(41);
+  for (int k = 0; k < 30; ++k) {
+    const Pose truth = k == 0 ? test::exampleHome() : test::randomPose(rng, 0.2, 10 * M_PI / 180);
+    const std::string base = "{\"sensors\":" + generalJson(s) + ",\"lengths\":" + sixJson(legLengths(s, truth));
+    for (const std::string& req : {base + "}", base + ",\"near\":" + poseJson(test::exampleHome()) + "}"}) {
+      const JsonValue a = parseJson(handleRequest("fk", req));
+      REQUIRE(a.find("error") == nullptr);
+      const int sel = static_cast<int>(a.find("selected")->number);
+      const Pose p = poseOf(a.find("solutions")->array.at(static_cast<std::size_t>(sel)));
+      CHECK(test::positionError(p, truth) < 1e-12);
+      CHECK(test::rotationError(p, truth) < 1e-12);
+      CHECK(a.find("condition")->number < 10);
+    }
+  }
+}
+
+TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[tool][fk]") {
+  const SensorGeometry g = examples::similarSensors();
+  Pose truth = test::exampleHome();
+  truth.position += Eigen::Vector3d(0.03, -0.02, 0.05);
+  truth.rotation = fromFixedXYZ({0.05, -0.04, 0.06});
+  const std::string req = "{\"sensors\":" + similarJson(g) + ",\"lengths\":" + sixJson(legLengths(g.legs, truth)) +
+                          ",\"near\":" + poseJson(truth) + "}";
+  const JsonValue a = parseJson(handleRequest("fk", req));
+  REQUIRE(a.find("error") == nullptr);
+  CHECK(a.find("solutions")->array.size() == 8);
+  const Pose p = poseOf(a.find("solutions")->array.at(static_cast<std::size_t>(a.find("selected")->number)));
+  CHECK(test::positionError(p, truth) < 1e-8);
+  CHECK(test::rotationError(p, truth) < 1e-8);
+  // Home: singular.
+  const std::string home = "{\"sensors\":" + similarJson(g) + ",\"lengths\":" +
+                           sixJson(legLengths(g.legs, test::exampleHome())) + "}";
+  const JsonValue h = parseJson(handleRequest("fk", home));
+  REQUIRE(h.find("error") == nullptr);
+  CHECK(h.find("condition")->number > 1e8);
+  // A circle of base joints: error naming cond(Q).
+  std::string circle = "{\"sensors\":{\"layout\":\"similar\",\"mu\":0.7,\"base_joints\":[";
+  for (int n = 0; n < 6; ++n) {
+    const Eigen::Vector3d b = examples::polarPoint(1.0, 60.0 * n + 10);
+    circle += std::string(n ? "," : "") + "[" + num(b.x()) + "," + num(b.y()) + "]";
+  }
+  circle += "]},\"lengths\":[1,1,1,1,1,1]}";
+  const std::string e = handleRequest("fk", circle);
+  CHECK(isError(e));
+  CHECK(e.find("cond(Q)") != std::string::npos);
+  // Inconsistent lengths.
+  const std::string bad = "{\"sensors\":" + similarJson(g) + ",\"lengths\":[5,0.1,5,0.1,5,0.1]}";
+  const std::string b = handleRequest("fk", bad);
+  CHECK(b.find("nan") == std::string::npos);
+  const JsonValue bv = parseJson(b);
+  CHECK((bv.find("error") != nullptr || bv.find("solutions")->array.empty()));
+}
+
+TEST_CASE("hexapod-kin: malformed requests get an error line", "[tool]") {
+  for (const std::string& line : std::vector<std::string>{"", "{", "[1,2]", "{\"sensors\": 3}", "{\"lengths\": [1,2,3]}",
+                                  "{\"sensors\":{\"layout\":\"weird\"},\"lengths\":[1,1,1,1,1,1]}",
+                                  "{\"a\":1,\"a\":2}", "{\"x\": NaN}", "{\"x\": 1e999}", "nul",
+                                  std::string(200, '[')}) {
+    for (const char* cmd : {"fk", "ik", "forces", "resolution"}) {
+      const std::string out = handleRequest(cmd, line);
+      CHECK(isError(out));
+    }
+  }
+}
+
+TEST_CASE("hexapod-kin ik and forces", "[tool]") {
+  const LegSet s = examples::generalSensors().legs;
+  const LegSet act = examples::actuators();
+  Pose p = test::exampleHome();
+  p.rotation = fromFixedXYZ({0.01, 0.02, -0.03});
+  const JsonValue a = parseJson(handleRequest("ik", "{\"sensors\":" + generalJson(s) + ",\"pose\":" + poseJson(p) + "}"));
+  REQUIRE(a.find("lengths") != nullptr);
+  const Vector6d l = legLengths(s, p);
+  for (int n = 0; n < 6; ++n) CHECK(a.find("lengths")->array[static_cast<std::size_t>(n)].number == l(n));
+  Vector6d fv;
+  fv << 100, -200, 300, -400, 500, -600;
+  const std::string req = "{\"sensors\":" + generalJson(s) + ",\"actuators\":{\"base_joints\":" + points3(act.base) +
+                          ",\"platform_joints\":" + points3(act.platform) + "},\"pose\":" + poseJson(p) +
+                          ",\"virtual_forces\":" + sixJson(fv) + "}";
+  const JsonValue f = parseJson(handleRequest("forces", req));
+  REQUIRE(f.find("actuator_forces") != nullptr);
+  Vector6d fa;
+  for (int n = 0; n < 6; ++n) fa(n) = f.find("actuator_forces")->array[static_cast<std::size_t>(n)].number;
+  const Vector6d want = lengthJacobian(s, p).transpose() * fv;
+  const Vector6d got = lengthJacobian(act, p).transpose() * fa;
+  CHECK((got - want).norm() < 1e-9 * want.norm());
+}
+
+TEST_CASE("hexapod-kin resolution reproduces the design paper's Table 1", "[tool][resolution]") {
+  const LegSet legs = test::paper100mmLegs();
+  Pose home;
+  home.position = {0, 0, test::paper100mmHomeHeight()};
+  const double deg = M_PI / 180;
+  const std::string req = "{\"legs\":{\"base_joints\":" + points3(legs.base) + ",\"platform_joints\":" +
+                          points3(legs.platform) + "},\"home\":" + poseJson(home) +
+                          ",\"pivot\":[0,0,0],\"steps\":[1e-4,1e-4,1e-4," + num(0.1 * deg) + "," +
+                          num(0.1 * deg) + "," + num(0.1 * deg) + "]}";
+  const JsonValue a = parseJson(handleRequest("resolution", req));
+  REQUIRE(a.find("table") != nullptr);
+  // Table 1 (mm). Its theta_Y column is only consistent with the leg directions when its
+  // sense is reversed (moment vectors must be perpendicular to the legs): negated here.
+  const double table1[6][6] = {
+      {-0.0518, 0.0001, 0.0855, 0.0923, 0.0214, 0.0560},  {-0.0259, -0.0449, 0.0855, -0.0276, 0.0907, -0.0559},
+      {0.0260, 0.0449, 0.0855, -0.0647, 0.0693, 0.0560},  {-0.0259, 0.0449, 0.0855, -0.0647, -0.0692, -0.0559},
+      {0.0260, -0.0449, 0.0855, -0.0276, -0.0907, 0.0560}, {0.0519, 0.0001, 0.0855, 0.0923, -0.0214, -0.0559}};
+  for (std::size_t n = 0; n < 6; ++n) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      const double want = (i == 4 ? -1.0 : 1.0) * table1[n][i] * 1e-3;
+      CHECK(a.find("table")->array.at(n).array.at(i).number == Approx(want).margin(1.5e-7));
+    }
+  }
+  // Exactness: a single step reproduces direct IK.
+  Pose moved = rotateAboutPivot(home, Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * deg, Eigen::Vector3d::UnitY())),
+                                Eigen::Vector3d::Zero());
+  const Vector6d d = legLengths(legs, moved) - legLengths(legs, home);
+  for (std::size_t n = 0; n < 6; ++n) CHECK(a.find("table")->array[n].array[4].number == d(static_cast<int>(n)));
+}

@@ -1,0 +1,79 @@
+#pragma once
+// Starting the system as separate processes (hexapod-run, hexapod-bench realtime, the
+// integration tests). Only PIDs started here are ever signalled.
+#include "hexapod/dds/clock.hpp"
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace hexapod::dds {
+
+/// Directory of the running executable (build/bin for every binary of this project).
+std::string executableDir();
+/// The source tree's deploy/ (compiled in), or $HEXAPOD_DEPLOY_DIR when set.
+std::string defaultDeployDir();
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;  ///< waitpid status once it has exited
+};
+
+/// A set of child processes. Each child gets its own process group (Ctrl-C in the terminal
+/// reaches only the launcher, which then stops them in order), SIGTERM if the launcher dies
+/// (PR_SET_PDEATHSIG), SIGINT/SIGTERM unblocked, stdout+stderr to `output_file`.
+class ProcessGroup {
+ public:
+  ProcessGroup() = default;
+  ~ProcessGroup();  ///< stopAll()
+  ProcessGroup(const ProcessGroup&) = delete;
+  ProcessGroup& operator=(const ProcessGroup&) = delete;
+
+  /// Starts argv[0] (a path). Throws std::runtime_error if fork/exec fails.
+  pid_t spawn(const std::string& name, const std::vector<std::string>& argv,
+              const std::string& output_file);
+  /// Reaps exited children; returns the names of those that exited since the last call.
+  std::vector<std::string> poll();
+  bool running(const std::string& name);
+  /// Sends `sig` to the named child (if running).
+  bool signal(const std::string& name, int sig);
+  /// Waits for the named child to exit; returns its exit code (128+signal when killed), or -1
+  /// on timeout.
+  int wait(const std::string& name, std::chrono::milliseconds timeout);
+  /// SIGTERM to every running child in reverse start order, SIGKILL after `grace`.
+  void stopAll(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
+  const std::vector<Child>& children() const { return children_; }
+  /// Exit code (or 128+signal) of an exited child, -1 if still running / unknown.
+  int exitCode(const std::string& name) const;
+
+ private:
+  Child* find(const std::string& name);
+  std::vector<Child> children_;
+};
+
+/// The whole control system on this host.
+struct SystemOptions {
+  std::string bin_dir;       ///< empty: executableDir()
+  std::string deploy_dir;    ///< empty: defaultDeployDir()
+  int domain_id = -1;        ///< required
+  std::string profile_file;  ///< empty: <deploy>/qos/single_host.xml
+  ClockMode clock = ClockMode::RealTime;
+  std::string log_dir;       ///< required: service logs and outputs
+  std::string log_level = "info";
+  /// Services in start order; config <deploy>/services/<name>.pbtxt unless overridden below.
+  std::vector<std::string> services = {"hexapod_sim",     "actuator_io", "controller",
+                                       "state_estimator", "encoder_io",  "trajectory_planner"};
+  /// Optional per-service config overrides: {"controller", "/path/to/bad.pbtxt"}.
+  std::vector<std::pair<std::string, std::string>> configs;
+};
+
+/// The command line a service gets from these options.
+std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service);
+/// Starts every service of `o` in `group`.
+void startSystem(ProcessGroup& group, const SystemOptions& o);
+
+}  // namespace hexapod::dds

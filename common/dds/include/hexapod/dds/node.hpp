@@ -1,0 +1,210 @@
+#pragma once
+// A DDS participant with its publisher, subscriber and topics, plus typed writer/reader
+// helpers. QoS comes only from XML profiles (deploy/qos/*.xml), picked by name.
+// Fast DDS-examples style: every entity is checked at creation and a failure throws DdsError.
+#include "hexapod/dds/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace hexapod::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where a participant comes from. Nothing here has a default that matters: the domain id and
+/// the profile file come from the service config or the command line.
+struct NodeOptions {
+  int domain_id = -1;                       ///< 0..232
+  std::string profile_file;                 ///< Fast DDS XML profiles file (absolute path)
+  std::string participant_profile = "hexapod.participant";
+  std::string name;                         ///< participant name (the service name)
+};
+
+/// Loads an XML profiles file into the participant factory. Throws DdsError when the file is
+/// missing or malformed (Fast DDS would only log and fall back to defaults).
+void loadProfiles(const std::string& file);
+
+/// Wall clock (CLOCK_REALTIME), ns since the Unix epoch: the clock of every header timestamp.
+std::uint64_t wallNs() noexcept;
+
+template <class T>
+class Writer {
+ public:
+  Writer(fdds::Publisher* pub, fdds::Topic* topic, const std::string& profile);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  /// Stamps header().publish_time_ns (types that have a header) and writes.
+  bool write(T& sample);
+  int matched() const { return listener_.matched.load(); }
+
+ private:
+  struct Listener : fdds::DataWriterListener {
+    std::atomic<int> matched{0};
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+      matched = s.current_count;
+    }
+  };
+  fdds::Publisher* pub_;
+  fdds::DataWriter* writer_ = nullptr;
+  Listener listener_;
+};
+
+/// A listener-based reader: the callback runs on a Fast DDS thread and must only hand the
+/// sample over (Mailbox, queue). Listeners deliver ~20 us sooner than a WaitSet (FACTS.md).
+template <class T>
+class Reader : public fdds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&, const fdds::SampleInfo&)>;
+  Reader(fdds::Subscriber* sub, fdds::Topic* topic, const std::string& profile, Callback cb);
+  ~Reader() override;
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  int matched() const { return matched_.load(); }
+  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
+  std::uint64_t samplesLost() const { return lost_.load(); }
+
+  void on_data_available(fdds::DataReader* r) override;
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    matched_ = s.current_count;
+  }
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus&) override {
+    ++deadline_missed_;
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus&) override { ++lost_; }
+
+ private:
+  fdds::Subscriber* sub_;
+  fdds::DataReader* reader_ = nullptr;
+  Callback cb_;
+  T sample_;
+  std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0}, lost_{0};
+};
+
+class Node {
+ public:
+  /// Loads the profile file (throws DdsError on failure) and creates the participant from
+  /// `participant_profile` on `domain_id`.
+  explicit Node(const NodeOptions& options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  /// Writer on `topic_name` with profile "<qos_kind>.writer".
+  template <class T>
+  std::unique_ptr<Writer<T>> writer(const std::string& topic_name, const std::string& qos_kind) {
+    return std::make_unique<Writer<T>>(publisher_, topic<T>(topic_name), qos_kind + ".writer");
+  }
+  /// Reader on `topic_name` with profile "<qos_kind>.reader".
+  template <class T>
+  std::unique_ptr<Reader<T>> reader(const std::string& topic_name, const std::string& qos_kind,
+                                    typename Reader<T>::Callback cb) {
+    return std::make_unique<Reader<T>>(subscriber_, topic<T>(topic_name), qos_kind + ".reader",
+                                       std::move(cb));
+  }
+  const NodeOptions& options() const { return options_; }
+  fdds::DomainParticipant* participant() { return participant_; }
+
+ private:
+  template <class T>
+  fdds::Topic* topic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport ts(new typename TypeSupportOf<T>::type());
+    const std::string type_name = ts.get_type_name();
+    if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK &&
+        participant_->find_type(type_name).empty())
+      throw DdsError("cannot register type " + type_name);
+    fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw DdsError("cannot create topic " + name);
+    topics_[name] = t;
+    return t;
+  }
+
+  NodeOptions options_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+// ---- template implementations ----
+
+template <class T>
+Writer<T>::Writer(fdds::Publisher* pub, fdds::Topic* topic, const std::string& profile) : pub_(pub) {
+  writer_ = pub_->create_datawriter_with_profile(topic, profile, &listener_);
+  if (!writer_)
+    throw DdsError("cannot create writer on " + topic->get_name() + " with profile '" + profile +
+                   "' (missing from the XML file?)");
+}
+
+template <class T>
+Writer<T>::~Writer() {
+  if (writer_) {
+    writer_->set_listener(nullptr);
+    pub_->delete_datawriter(writer_);
+  }
+}
+
+template <class T>
+bool Writer<T>::write(T& sample) {
+  if constexpr (requires { sample.header().publish_time_ns(); }) {
+    sample.header().publish_time_ns(wallNs());
+  } else if constexpr (requires { sample.publish_time_ns(); }) {
+    sample.publish_time_ns(wallNs());
+  }
+  return writer_->write(&sample);
+}
+
+template <class T>
+Reader<T>::Reader(fdds::Subscriber* sub, fdds::Topic* topic, const std::string& profile, Callback cb)
+    : sub_(sub), cb_(std::move(cb)) {
+  reader_ = sub_->create_datareader_with_profile(topic, profile, this);
+  if (!reader_)
+    throw DdsError("cannot create reader on " + topic->get_name() + " with profile '" + profile +
+                   "' (missing from the XML file?)");
+}
+
+template <class T>
+Reader<T>::~Reader() {
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    sub_->delete_datareader(reader_);
+  }
+}
+
+template <class T>
+void Reader<T>::on_data_available(fdds::DataReader* r) {
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) cb_(sample_, info);
+  }
+}
+
+}  // namespace hexapod::dds

@@ -1,0 +1,134 @@
+#pragma once
+// What every service shares: command line, the common config block, the lifecycle published
+// on the Health topic (heartbeat), and a uniform main() wrapper (exit codes below).
+#include "hexapod/dds/clock.hpp"
+#include "hexapod/dds/node.hpp"
+#include "hexapod/dds/signals.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace hexapod {
+class TextProtoLocations;
+namespace config {
+class ServiceCommon;
+}
+}  // namespace hexapod
+
+namespace hexapod::dds {
+
+/// Exit codes of every service.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,    ///< unexpected error at run time
+  kExitUsage = 2,    ///< bad command line
+  kExitConfig = 3,   ///< bad configuration file (message names file, line and field)
+  kExitDds = 4,      ///< DDS could not be set up (profiles file, participant, entities)
+};
+
+/// Command line shared by every service:
+///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
+///             [--log-dir DIR] [--log-level LEVEL]
+struct ServiceArgs {
+  std::string config_file;
+  int domain_id = -1;        ///< -1: from the config
+  std::string profile_file;  ///< empty: from the config
+  std::string clock;         ///< empty: from the config
+  std::string log_dir;       ///< empty: console only
+  std::string log_level;
+};
+
+/// Everything resolved and validated from args + config.
+struct ServiceContext {
+  std::string name;
+  std::string config_file;
+  NodeOptions node;
+  ClockMode clock = ClockMode::RealTime;
+  double heartbeat_hz = 10;
+  std::string log_dir;
+  std::string log_level = "info";
+};
+
+/// Resolves `rel` against the directory of `config_file` (absolute paths are kept).
+std::string resolvePath(const std::string& config_file, const std::string& rel);
+
+/// Validates the common block (throws ConfigError naming file:line:field, e.g. a missing
+/// domain id or profile file) with the command-line overrides applied.
+ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
+                              const config::ServiceCommon& common, const TextProtoLocations& where,
+                              const std::string& field_prefix = "common");
+
+/// main() of every service: parses the command line, blocks SIGINT/SIGTERM (before any DDS
+/// thread exists), runs `body`, and maps exceptions to exit codes with one clear message on
+/// stderr (ConfigError -> kExitConfig, DdsError -> kExitDds).
+int serviceMain(const char* name, int argc, char** argv,
+                const std::function<int(const ServiceArgs&)>& body);
+
+/// Lifecycle state and loop counters, published on the Health topic at a steady rate and at
+/// once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
+class ServiceHealth {
+ public:
+  ServiceHealth(Node& node, std::string service, double rate_hz);
+  ~ServiceHealth();  ///< publishes STATE_STOPPING, stops the heartbeat thread
+  ServiceHealth(const ServiceHealth&) = delete;
+  ServiceHealth& operator=(const ServiceHealth&) = delete;
+
+  /// Publishes at once if anything changed. Logs transitions.
+  void set(msg::LifecycleState state, std::uint32_t error_code = 0, const std::string& text = {});
+  msg::LifecycleState state() const { return state_.load(); }
+  void cycle(bool overrun = false) noexcept {
+    cycles_.fetch_add(1, std::memory_order_relaxed);
+    if (overrun) overruns_.fetch_add(1, std::memory_order_relaxed);
+  }
+
+ private:
+  void publish();
+  void loop();
+
+  std::string service_;
+  std::unique_ptr<Writer<msg::Health>> writer_;
+  std::chrono::nanoseconds period_;
+  std::atomic<msg::LifecycleState> state_{msg::STATE_STARTING};
+  std::atomic<std::uint64_t> cycles_{0}, overruns_{0};
+  std::mutex mutex_;  // guards text_, code_, msg_, writes
+  std::condition_variable cv_;
+  bool quit_ = false;
+  std::uint32_t code_ = 0;
+  std::string text_;
+  msg::Health msg_;
+  std::uint64_t last_cycles_ = 0;
+  std::chrono::steady_clock::time_point last_time_;
+  std::thread thread_;
+};
+
+/// A stop flag with a wait: services' run() loops check stopRequested(); stop() is what the
+/// signal thread calls.
+class StopFlag {
+ public:
+  void request() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+  }
+  bool requested() const { return stop_.load(); }
+  /// Sleeps up to `d`; true if stop was requested.
+  template <class D>
+  bool waitFor(D d) {
+    std::unique_lock<std::mutex> l(m_);
+    return cv_.wait_for(l, d, [&] { return stop_.load(); });
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::mutex m_;
+  std::condition_variable cv_;
+};
+
+}  // namespace hexapod::dds

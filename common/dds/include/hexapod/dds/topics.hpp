@@ -1,0 +1,63 @@
+#pragma once
+// Topic names and the generated type behind each. One place, so every service, tool and test
+// agrees. QoS profile names (deploy/qos/*.xml) are "<kind>.writer" / "<kind>.reader".
+#include <hexapod/idl/ActuatorCommandPubSubTypes.h>
+#include <hexapod/idl/ActuatorFeedbackPubSubTypes.h>
+#include <hexapod/idl/HealthPubSubTypes.h>
+#include <hexapod/idl/MoveCommandPubSubTypes.h>
+#include <hexapod/idl/PlatformStatePubSubTypes.h>
+#include <hexapod/idl/SensorLengthsPubSubTypes.h>
+#include <hexapod/idl/SetpointPubSubTypes.h>
+#include <hexapod/idl/SimPubSubTypes.h>
+
+namespace hexapod::dds {
+
+/// Maps a generated sample type to its PubSubType (type support).
+template <class T>
+struct TypeSupportOf;
+
+#define HEXAPOD_DDS_TYPE(T)                    \
+  template <>                                  \
+  struct TypeSupportOf<hexapod::msg::T> {      \
+    using type = hexapod::msg::T##PubSubType;  \
+  };
+HEXAPOD_DDS_TYPE(SensorLengths)
+HEXAPOD_DDS_TYPE(PlatformState)
+HEXAPOD_DDS_TYPE(Setpoint)
+HEXAPOD_DDS_TYPE(ActuatorCommand)
+HEXAPOD_DDS_TYPE(ActuatorFeedback)
+HEXAPOD_DDS_TYPE(Health)
+HEXAPOD_DDS_TYPE(MoveCommand)
+HEXAPOD_DDS_TYPE(CommandAck)
+HEXAPOD_DDS_TYPE(SimSensorReadings)
+HEXAPOD_DDS_TYPE(SimActuatorDrive)
+HEXAPOD_DDS_TYPE(SimActuatorStatus)
+HEXAPOD_DDS_TYPE(SimTruth)
+HEXAPOD_DDS_TYPE(SimFault)
+#undef HEXAPOD_DDS_TYPE
+
+namespace topic {
+inline constexpr const char* kSensorLengths = "hexapod/SensorLengths";
+inline constexpr const char* kPlatformState = "hexapod/PlatformState";
+inline constexpr const char* kSetpoint = "hexapod/Setpoint";
+inline constexpr const char* kActuatorCommand = "hexapod/ActuatorCommand";
+inline constexpr const char* kActuatorFeedback = "hexapod/ActuatorFeedback";
+inline constexpr const char* kHealth = "hexapod/Health";
+inline constexpr const char* kMoveCommand = "hexapod/MoveCommand";
+inline constexpr const char* kCommandAck = "hexapod/CommandAck";
+inline constexpr const char* kSimSensorReadings = "hexapod/sim/SensorReadings";
+inline constexpr const char* kSimActuatorDrive = "hexapod/sim/ActuatorDrive";
+inline constexpr const char* kSimActuatorStatus = "hexapod/sim/ActuatorStatus";
+inline constexpr const char* kSimTruth = "hexapod/sim/Truth";
+inline constexpr const char* kSimFault = "hexapod/sim/Fault";
+}  // namespace topic
+
+/// QoS kinds (profile "<kind>.writer" / "<kind>.reader" in the XML file).
+namespace qos {
+inline constexpr const char* kLoop = "loop";        ///< 1 kHz control data: best effort, keep last, deadline
+inline constexpr const char* kHealth = "health";    ///< heartbeats: reliable, transient local, liveliness
+inline constexpr const char* kCommand = "command";  ///< commands and acks: reliable, keep last 32
+inline constexpr const char* kMonitor = "monitor";  ///< tools watching loop topics: best effort, deeper history
+}  // namespace qos
+
+}  // namespace hexapod::dds

@@ -1,0 +1,156 @@
+#include "hexapod/dds/launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+namespace hexapod::dds {
+
+namespace fs = std::filesystem;
+
+std::string executableDir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
+
+std::string defaultDeployDir() {
+  if (const char* env = std::getenv("HEXAPOD_DEPLOY_DIR")) return env;
+  return (fs::path(HEXAPOD_SOURCE_DIR) / "deploy").string();
+}
+
+ProcessGroup::~ProcessGroup() { stopAll(); }
+
+pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string>& argv,
+                          const std::string& output_file) {
+  if (argv.empty()) throw std::runtime_error("spawn " + name + ": empty command");
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed for " + name);
+  if (pid == 0) {
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    sigset_t set;
+    sigemptyset(&set);
+    sigprocmask(SIG_SETMASK, &set, nullptr);
+    if (!output_file.empty()) {
+      const int fd = open(output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+        close(fd);
+      }
+    }
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  children_.push_back(Child{name, pid, true, 0});
+  return pid;
+}
+
+std::vector<std::string> ProcessGroup::poll() {
+  std::vector<std::string> exited;
+  for (auto& c : children_) {
+    if (!c.running) continue;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
+      c.running = false;
+      c.status = status;
+      exited.push_back(c.name);
+    }
+  }
+  return exited;
+}
+
+Child* ProcessGroup::find(const std::string& name) {
+  for (auto& c : children_)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+bool ProcessGroup::running(const std::string& name) {
+  poll();
+  Child* c = find(name);
+  return c && c->running;
+}
+
+bool ProcessGroup::signal(const std::string& name, int sig) {
+  Child* c = find(name);
+  if (!c || !c->running) return false;
+  return ::kill(c->pid, sig) == 0;
+}
+
+int ProcessGroup::exitCode(const std::string& name) const {
+  for (const auto& c : children_) {
+    if (c.name != name) continue;
+    if (c.running) return -1;
+    if (WIFEXITED(c.status)) return WEXITSTATUS(c.status);
+    if (WIFSIGNALED(c.status)) return 128 + WTERMSIG(c.status);
+  }
+  return -1;
+}
+
+int ProcessGroup::wait(const std::string& name, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    poll();
+    Child* c = find(name);
+    if (!c) return -1;
+    if (!c->running) return exitCode(name);
+    if (std::chrono::steady_clock::now() > until) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void ProcessGroup::stopAll(std::chrono::milliseconds grace) {
+  poll();
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it)
+    if (it->running) ::kill(it->pid, SIGTERM);
+  const auto until = std::chrono::steady_clock::now() + grace;
+  while (std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running; })) {
+    if (std::chrono::steady_clock::now() > until) {
+      for (auto& c : children_)
+        if (c.running) ::kill(c.pid, SIGKILL);
+      for (auto& c : children_)
+        if (c.running && waitpid(c.pid, &c.status, 0) == c.pid) c.running = false;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    poll();
+  }
+}
+
+std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service) {
+  const std::string bin = o.bin_dir.empty() ? executableDir() : o.bin_dir;
+  const std::string deploy = o.deploy_dir.empty() ? defaultDeployDir() : o.deploy_dir;
+  std::string config = deploy + "/services/" + service + ".pbtxt";
+  for (const auto& [name, file] : o.configs)
+    if (name == service) config = file;
+  const std::string profile = o.profile_file.empty() ? deploy + "/qos/single_host.xml" : o.profile_file;
+  return {bin + "/" + service, "--config", config, "--domain", std::to_string(o.domain_id),
+          "--profile", profile, "--clock", toString(o.clock), "--log-dir", o.log_dir,
+          "--log-level", o.log_level};
+}
+
+void startSystem(ProcessGroup& group, const SystemOptions& o) {
+  if (o.domain_id < 0) throw std::runtime_error("startSystem: no domain id");
+  if (o.log_dir.empty()) throw std::runtime_error("startSystem: no log directory");
+  fs::create_directories(o.log_dir);
+  for (const auto& s : o.services) {
+    const auto cmd = serviceCommand(o, s);
+    if (!fs::exists(cmd[0]))
+      throw std::runtime_error(cmd[0] + " not found: build it first (cmake --build build)");
+    group.spawn(s, cmd, o.log_dir + "/" + s + ".out");
+  }
+}
+
+}  // namespace hexapod::dds

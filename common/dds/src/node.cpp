@@ -1,0 +1,56 @@
+#include "hexapod/dds/node.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <ctime>
+#include <filesystem>
+
+namespace hexapod::dds {
+
+std::uint64_t wallNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+void loadProfiles(const std::string& file) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  if (file.empty()) throw DdsError("no Fast DDS XML profiles file given");
+  if (!std::filesystem::is_regular_file(file))
+    throw DdsError("Fast DDS XML profiles file not found: " + file);
+  // A malformed file only logs "XMLPARSER Error" and keeps the defaults: fail loudly instead.
+  const auto rc = fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file);
+  if (rc != ReturnCode_t::RETCODE_OK)
+    throw DdsError("cannot load Fast DDS XML profiles file " + file + " (malformed XML or schema error)");
+}
+
+Node::Node(const NodeOptions& options) : options_(options) {
+  if (options_.domain_id < 0 || options_.domain_id > 232)
+    throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " outside 0..232");
+  loadProfiles(options_.profile_file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile(options_.participant_profile, pqos) !=
+      ReturnCode_t::RETCODE_OK)
+    throw DdsError("participant profile '" + options_.participant_profile + "' not found in " +
+                   options_.profile_file);
+  if (!options_.name.empty()) pqos.name(options_.name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos);
+  if (!participant_) throw DdsError("cannot create DDS participant on domain " + std::to_string(options_.domain_id));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create DDS publisher/subscriber");
+  }
+}
+
+Node::~Node() {
+  // Writers and readers are owned by the services and deleted before the node.
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace hexapod::dds

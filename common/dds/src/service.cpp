@@ -1,0 +1,208 @@
+#include "hexapod/dds/service.hpp"
+
+#include "hexapod/config/text_proto.hpp"
+#include "service_common.pb.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace hexapod::dds {
+
+std::string resolvePath(const std::string& config_file, const std::string& rel) {
+  namespace fs = std::filesystem;
+  if (rel.empty()) return rel;
+  fs::path p(rel);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  return (fs::absolute(config_file).parent_path() / p).lexically_normal().string();
+}
+
+ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
+                              const config::ServiceCommon& common, const TextProtoLocations& where,
+                              const std::string& prefix) {
+  ServiceContext ctx;
+  ctx.name = name;
+  ctx.config_file = args.config_file;
+  ctx.node.name = name;
+  if (args.domain_id >= 0) {
+    ctx.node.domain_id = args.domain_id;
+  } else {
+    where.check(common.has_domain_id(), prefix + ".domain_id", "missing (DDS domain id 0..232)");
+    where.check(common.domain_id() <= 232, prefix + ".domain_id",
+                "DDS domain id " + std::to_string(common.domain_id()) + " outside 0..232");
+    ctx.node.domain_id = static_cast<int>(common.domain_id());
+  }
+  if (!args.profile_file.empty()) {
+    ctx.node.profile_file = std::filesystem::absolute(args.profile_file).lexically_normal().string();
+  } else {
+    where.check(!common.qos_profile_file().empty(), prefix + ".qos_profile_file",
+                "missing (Fast DDS XML profiles file)");
+    ctx.node.profile_file = resolvePath(args.config_file, common.qos_profile_file());
+    where.check(std::filesystem::is_regular_file(ctx.node.profile_file), prefix + ".qos_profile_file",
+                "file not found: " + ctx.node.profile_file);
+  }
+  if (!common.participant_profile().empty()) ctx.node.participant_profile = common.participant_profile();
+  ctx.heartbeat_hz = common.heartbeat_hz() == 0 ? 10.0 : common.heartbeat_hz();
+  where.check(ctx.heartbeat_hz >= 0.1 && ctx.heartbeat_hz <= 1000, prefix + ".heartbeat_hz",
+              "must be within 0.1..1000 Hz");
+  const std::string clock = args.clock.empty() ? common.clock() : args.clock;
+  try {
+    ctx.clock = parseClockMode(clock);
+  } catch (const std::invalid_argument& e) {
+    where.fail(prefix + ".clock", e.what());
+  }
+  ctx.log_dir = args.log_dir;
+  ctx.log_level = !args.log_level.empty() ? args.log_level
+                  : common.log_level().empty() ? "info" : common.log_level();
+  where.check(spdlog::level::from_str(ctx.log_level) != spdlog::level::off || ctx.log_level == "off",
+              prefix + ".log_level", "unknown level \"" + ctx.log_level + "\"");
+  return ctx;
+}
+
+namespace {
+
+void usage(const char* name) {
+  std::fprintf(stderr,
+               "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
+               "          [--log-dir DIR] [--log-level LEVEL]\n",
+               name);
+}
+
+bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (k == "--config") {
+      if (!value(a.config_file)) return false;
+    } else if (k == "--domain") {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      const long d = std::strtol(v.c_str(), &end, 10);
+      if (*end != '\0' || d < 0 || d > 232) {
+        std::fprintf(stderr, "%s: --domain %s: must be an integer 0..232\n", name, v.c_str());
+        return false;
+      }
+      a.domain_id = static_cast<int>(d);
+    } else if (k == "--profile") {
+      if (!value(a.profile_file)) return false;
+    } else if (k == "--clock") {
+      if (!value(a.clock)) return false;
+    } else if (k == "--log-dir") {
+      if (!value(a.log_dir)) return false;
+    } else if (k == "--log-level") {
+      if (!value(a.log_level)) return false;
+    } else {
+      std::fprintf(stderr, "%s: unknown argument '%s'\n", name, k.c_str());
+      return false;
+    }
+  }
+  if (a.config_file.empty()) {
+    std::fprintf(stderr, "%s: --config FILE is required\n", name);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int serviceMain(const char* name, int argc, char** argv,
+                const std::function<int(const ServiceArgs&)>& body) {
+  ServiceArgs args;
+  if (!parseArgs(name, argc, argv, args)) {
+    usage(name);
+    return kExitUsage;
+  }
+  blockStopSignals();
+  try {
+    return body(args);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: configuration error: %s\n", name, e.what());
+    spdlog::error("configuration error: {}", e.what());
+    return kExitConfig;
+  } catch (const DdsError& e) {
+    std::fprintf(stderr, "%s: DDS error: %s\n", name, e.what());
+    spdlog::error("DDS error: {}", e.what());
+    return kExitDds;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    spdlog::error("error: {}", e.what());
+    return kExitError;
+  }
+}
+
+// ---------------------------------------------------------------- ServiceHealth
+
+ServiceHealth::ServiceHealth(Node& node, std::string service, double rate_hz)
+    : service_(std::move(service)),
+      writer_(node.writer<msg::Health>(topic::kHealth, qos::kHealth)),
+      period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))),
+      last_time_(std::chrono::steady_clock::now()) {
+  msg_.service(service_);
+  publish();
+  thread_ = std::thread([this] { loop(); });
+}
+
+ServiceHealth::~ServiceHealth() {
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    quit_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  state_ = msg::STATE_STOPPING;
+  publish();
+}
+
+void ServiceHealth::set(msg::LifecycleState state, std::uint32_t code, const std::string& text) {
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (state == state_.load() && code == code_ && text == text_) return;
+    static const char* names[] = {"STARTING", "STANDBY", "DISABLED", "ENABLED", "FAULT", "STOPPING"};
+    const auto idx = static_cast<unsigned>(state);
+    if (state != state_.load())
+      spdlog::info("state {} -> {}{}{}", names[static_cast<unsigned>(state_.load()) % 6], names[idx % 6],
+                   text.empty() ? "" : ": ", text);
+    state_ = state;
+    code_ = code;
+    text_ = text.substr(0, 160);
+  }
+  publish();
+}
+
+void ServiceHealth::publish() {
+  std::lock_guard<std::mutex> l(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  const auto cycles = cycles_.load(std::memory_order_relaxed);
+  const double dt = std::chrono::duration<double>(now - last_time_).count();
+  if (dt > 0.05) {
+    msg_.loop_rate_hz(static_cast<double>(cycles - last_cycles_) / dt);
+    last_cycles_ = cycles;
+    last_time_ = now;
+  }
+  msg_.state(state_.load());
+  msg_.error_code(code_);
+  msg_.text(text_);
+  msg_.counter(msg_.counter() + 1);
+  msg_.cycles(cycles);
+  msg_.overruns(overruns_.load(std::memory_order_relaxed));
+  writer_->write(msg_);
+}
+
+void ServiceHealth::loop() {
+  std::unique_lock<std::mutex> l(mutex_);
+  while (!quit_) {
+    if (cv_.wait_for(l, period_, [&] { return quit_; })) break;
+    l.unlock();
+    publish();
+    l.lock();
+  }
+}
+
+}  // namespace hexapod::dds

@@ -1,0 +1,130 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Fast DDS 2.9 profiles: the whole system on ONE host (tracker computer, simulation, tests).
+  Transports: shared memory for data between processes of this host, UDPv4 restricted to the
+  loopback interface (discovery and fallback). Discovery: SIMPLE with unicast initial peers on
+  127.0.0.1 (no multicast needed on lo); maxInitialPeersRange covers the participants of one
+  domain (services + tools).
+  Profile names used by the code (common/dds/include/hexapod/dds/topics.hpp):
+    hexapod.participant, <kind>.writer / <kind>.reader for kind = loop, health, command, monitor.
+  Domain id: given on the command line / in the service config, never here.
+-->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>shm</transport_id>
+      <type>SHM</type>
+      <segment_size>2097152</segment_size>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>udp_loopback</transport_id>
+      <type>UDPv4</type>
+      <interfaceWhiteList>
+        <address>127.0.0.1</address>
+      </interfaceWhiteList>
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <participant profile_name="hexapod.participant">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports>
+        <transport_id>shm</transport_id>
+        <transport_id>udp_loopback</transport_id>
+      </userTransports>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          <initialAnnouncements>
+            <count>10</count>
+            <period><nanosec>50000000</nanosec></period>
+          </initialAnnouncements>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <!-- loop: 1 kHz control data (SensorLengths, PlatformState, Setpoint, ActuatorCommand,
+       ActuatorFeedback, simulated hardware). Newest sample wins: best effort, keep last.
+       Deadline 5 ms is a diagnostic (counted in Health); the controller's own 3 ms timer is
+       the safety mechanism. Readers keep 4 so a late loop thread does not lose a sample the
+       listener has already handed over. -->
+  <data_writer profile_name="loop.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><nanosec>5000000</nanosec></period></deadline>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+      <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="loop.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><nanosec>5000000</nanosec></period></deadline>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+  </data_reader>
+
+  <!-- monitor: tools and tests observing loop topics (no deadline: they may start late). -->
+  <data_reader profile_name="monitor.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="monitor.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+  </data_writer>
+
+  <!-- health: heartbeats (10 Hz) and state changes. Reliable, late joiners get the last one
+       (transient local); liveliness lease 1 s so a dead service is noticed. -->
+  <data_writer profile_name="health.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+    <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="health.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+  </data_reader>
+
+  <!-- command: MoveCommand, CommandAck, SimFault. Reliable, nothing dropped, volatile (an old
+       command must never run late). Fast heartbeats so a lost packet is repaired in ~10 ms. -->
+  <data_writer profile_name="command.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="command.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_reader>
+</profiles>

@@ -1,0 +1,140 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Fast DDS 2.9 profiles: TWO hosts. The latency-critical loop (hexapod_sim or hardware,
+  encoder_io, state_estimator, controller, actuator_io) on the tracker computer, the planner,
+  recorder and TCS link on the dome computer. UDPv4 only (shared memory cannot cross hosts;
+  same-host pairs still talk over UDP loopback). Discovery WITHOUT multicast:
+    hexapod.participant        - discovery-server CLIENT of a server on the tracker computer:
+                                   setsid fastdds discovery -i 0 -l 10.77.0.1 -p 11811
+                                 (with the server down nothing is discovered: no multicast fallback)
+    hexapod.participant.peers  - SIMPLE discovery with static unicast peers (both hosts), no server.
+  Addresses: tracker 10.77.0.1, dome 10.77.0.2 (edit for the site; also used by the
+  network-namespace test setup). Endpoint profiles are the same as single_host.xml, with
+  faster reliable heartbeats for the lossy link.
+-->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>udp</transport_id>
+      <type>UDPv4</type>
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <participant profile_name="hexapod.participant">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports><transport_id>udp</transport_id></userTransports>
+      <builtin>
+        <discovery_config>
+          <discoveryProtocol>CLIENT</discoveryProtocol>
+          <discoveryServersList>
+            <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+              <metatrafficUnicastLocatorList>
+                <locator><udpv4><address>10.77.0.1</address><port>11811</port></udpv4></locator>
+              </metatrafficUnicastLocatorList>
+            </RemoteServer>
+          </discoveryServersList>
+          <clientAnnouncementPeriod><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <participant profile_name="hexapod.participant.peers">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports><transport_id>udp</transport_id></userTransports>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          <locator><udpv4><address>10.77.0.1</address></udpv4></locator>
+          <locator><udpv4><address>10.77.0.2</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+
+  <!-- loop: 1 kHz control data (SensorLengths, PlatformState, Setpoint, ActuatorCommand,
+       ActuatorFeedback, simulated hardware). Newest sample wins: best effort, keep last.
+       Deadline 5 ms is a diagnostic (counted in Health); the controller's own 3 ms timer is
+       the safety mechanism. Readers keep 4 so a late loop thread does not lose a sample the
+       listener has already handed over. -->
+  <data_writer profile_name="loop.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><nanosec>5000000</nanosec></period></deadline>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+      <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="loop.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><nanosec>5000000</nanosec></period></deadline>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+  </data_reader>
+
+  <!-- monitor: tools and tests observing loop topics (no deadline: they may start late). -->
+  <data_reader profile_name="monitor.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="monitor.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+  </data_writer>
+
+  <!-- health: heartbeats (10 Hz) and state changes. Reliable, late joiners get the last one
+       (transient local); liveliness lease 1 s so a dead service is noticed. -->
+  <data_writer profile_name="health.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+    <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="health.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+    </qos>
+  </data_reader>
+
+  <!-- command: MoveCommand, CommandAck, SimFault. Reliable, nothing dropped, volatile (an old
+       command must never run late). Fast heartbeats so a lost packet is repaired in ~10 ms. -->
+  <data_writer profile_name="command.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="command.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+  </data_reader>
+</profiles>

@@ -1,0 +1,173 @@
+// hexapod-bench fk: forward kinematics speed and accuracy over a sweep of poses of the example
+// geometry (issue 2 section 5). Not a test: prints figures, last line one JSON object.
+//
+//   hexapod-bench fk [--geometry FILE] [--similar-geometry FILE] [--poses N] [--repeat R]
+//
+// similar: SimilarForwardKinematics::track (all closed-form branches, nearest the previous
+// estimate selected, Gauss-Newton polish of the selected one) on the 'similar' sensors of
+// paper_similar.pbtxt, over poses that avoid that layout's singular set (tilt and yaw of at
+// least 20 mrad: at home and pure tilts it cannot be accurate, DESIGN.md point 4).
+// general: GeneralForwardKinematics::track from the previous estimate on example.pbtxt's
+// sensors over the whole workspace (+-0.2 m, +-10 deg, through home). Timings exclude the
+// condition number (an SVD, reported separately as *_with_condition_median_us).
+#include "bench.hpp"
+
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/kinematics/forward.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace hexapod::bench {
+namespace {
+
+std::string findGeometry(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> tries = {fs::path("deploy/geometry") / name};
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    exe[n] = 0;
+    tries.push_back(fs::path(exe).parent_path() / "../../deploy/geometry" / name);
+  }
+  for (const auto& p : tries) {
+    if (fs::exists(p)) return p.string();
+  }
+  throw std::runtime_error("cannot find deploy/geometry/" + name + " (run from the repository root or pass --geometry)");
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// Smooth closed path through the workspace: translations up to +-half, rotations (fixed
+/// axes) up to +-rot. With `regular`, tilt and yaw stay >= 20 mrad in magnitude.
+std::vector<Pose> sweep(const Pose& home, const Eigen::Vector3d& pivot, int n, double half,
+                        double rot, bool regular) {
+  std::vector<Pose> out;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * M_PI * k / n;
+    const Eigen::Vector3d dp(half * std::sin(t), half * std::sin(2 * t + 0.3), half * std::sin(3 * t + 0.7));
+    Eigen::Quaterniond q;
+    if (regular) {
+      const double tilt = 0.02 + (rot - 0.02) * 0.5 * (1 + std::sin(5 * t));
+      const double yaw = 0.02 + (rot - 0.02) * 0.5 * (1 + std::cos(3 * t));  // no jump through 0
+      const double az = 2 * t;
+      q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
+          Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+    } else {
+      q = fromFixedXYZ({rot * std::sin(2 * t), rot * std::sin(3 * t + 1.0), rot * std::sin(t + 2.0)});
+    }
+    out.push_back(poseFromPivotMotion(home, pivot, dp, q));
+  }
+  return out;
+}
+
+struct Figures {
+  double median_us = 0, median_with_condition_us = 0, max_pos = 0, max_rot = 0;
+  int failures = 0;
+};
+
+template <class Solve>
+Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solve solve) {
+  using clock = std::chrono::steady_clock;
+  std::vector<Vector6d> lengths;
+  for (const auto& p : poses) lengths.push_back(legLengths(legs, p));
+  Figures f;
+  std::vector<double> times, times_c;
+  times.reserve(poses.size() * static_cast<std::size_t>(repeat));
+  for (int r = 0; r < repeat; ++r) {
+    Pose prev = poses.back();
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto t0 = clock::now();
+      const FkResult res = solve(lengths[i], prev, false);
+      const auto t1 = clock::now();
+      times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      if (!res.ok()) {
+        ++f.failures;
+        continue;
+      }
+      prev = res.pose();
+      if (r == 0) {
+        f.max_pos = std::max(f.max_pos, (prev.position - poses[i].position).norm());
+        f.max_rot = std::max(f.max_rot, rotationDistance(prev, poses[i]));
+      }
+    }
+  }
+  Pose prev = poses.back();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto t0 = clock::now();
+    const FkResult res = solve(lengths[i], prev, true);
+    const auto t1 = clock::now();
+    times_c.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (res.ok()) prev = res.pose();
+  }
+  f.median_us = median(times);
+  f.median_with_condition_us = median(times_c);
+  return f;
+}
+
+}  // namespace
+
+int fk(const Args& args) {
+  std::string geometry_file, similar_file;
+  int n = 2000, repeat = 5;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::runtime_error(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--geometry") geometry_file = value();
+    else if (args[i] == "--similar-geometry") similar_file = value();
+    else if (args[i] == "--poses") n = std::max(10, std::stoi(value()));
+    else if (args[i] == "--repeat") repeat = std::max(1, std::stoi(value()));
+    else throw std::runtime_error("unknown option " + args[i] +
+                                  " (options: --geometry FILE --similar-geometry FILE --poses N --repeat R)");
+  }
+  if (geometry_file.empty()) geometry_file = findGeometry("example.pbtxt");
+  if (similar_file.empty()) similar_file = findGeometry("paper_similar.pbtxt");
+  const HexapodGeometry g = loadGeometry(geometry_file);
+  const HexapodGeometry gs = loadGeometry(similar_file);
+  if (g.sensors.layout != SensorLayout::General) throw std::runtime_error(geometry_file + ": sensors are not 'general'");
+  if (gs.sensors.layout != SensorLayout::Similar) throw std::runtime_error(similar_file + ": sensors are not 'similar'");
+
+  const double half = g.workspace.translation_half_range.minCoeff();
+  const double rot = g.workspace.max_rotation;
+  const auto poses_general = sweep(g.home, g.pivot, n, half, rot, false);
+  const auto poses_similar = sweep(gs.home, gs.pivot, n, half, rot, true);
+
+  const GeneralForwardKinematics general(g.sensors.legs, g.workspace);
+  const SimilarForwardKinematics similar(gs.sensors, gs.workspace);
+
+  const Figures fs = run(poses_similar, gs.sensors.legs, repeat,
+                         [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); });
+  const Figures fg = run(poses_general, g.sensors.legs, repeat,
+                         [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); });
+
+  std::printf("geometry %s (general sensors), %s (similar sensors, cond(Q) %.3g)\n", geometry_file.c_str(),
+              similar_file.c_str(), similar.qCondition());
+  std::printf("%d poses x %d repeats, +-%.3g m, +-%.3g rad\n", n, repeat, half, rot);
+  std::printf("similar closed form (8 branches, select, polish): median %.3f us (%.3f us with condition), "
+              "max error %.3g m / %.3g rad, failures %d\n",
+              fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures);
+  std::printf("general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
+              "max error %.3g m / %.3g rad, failures %d\n",
+              fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
+  std::printf(
+      "{\"poses\": %d, \"repeat\": %d, \"similar_median_us\": %.6g, \"similar_with_condition_median_us\": %.6g, "
+      "\"similar_max_position_error_m\": %.6g, \"similar_max_rotation_error_rad\": %.6g, \"similar_failures\": %d, "
+      "\"general_median_us\": %.6g, \"general_with_condition_median_us\": %.6g, "
+      "\"general_max_position_error_m\": %.6g, \"general_max_rotation_error_rad\": %.6g, \"general_failures\": %d}\n",
+      n, repeat, fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures, fg.median_us,
+      fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
+  return fs.failures + fg.failures == 0 ? 0 : 1;
+}
+
+}  // namespace hexapod::bench

@@ -64,7 +64,7 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
         J = Jt;
         cost = ct;
         accepted = true;
-        if (step < 1e-3 * tiny_step) {  // quadratic convergence: the next step is rounding
+        if (step < tiny_step) {  // quadratic convergence: what is left is ~step^2, rounding
           st.converged = true;
           ++st.iterations;
           break;

@@ -18,3 +18,9 @@ target_include_directories(hexapod_telemetry PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(hexapod_telemetry PUBLIC protobuf::libprotobuf)
 set_target_properties(hexapod_telemetry PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# hexapod::telemetry_dds: the opaque DDS type used by the recorder and hexapod-log replay.
+add_library(hexapod_telemetry_dds dds/src/raw_type.cpp)
+add_library(hexapod::telemetry_dds ALIAS hexapod_telemetry_dds)
+target_include_directories(hexapod_telemetry_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
+target_link_libraries(hexapod_telemetry_dds PUBLIC hexapod::telemetry fastrtps fastcdr)

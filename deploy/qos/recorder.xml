@@ -83,7 +83,11 @@
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
-      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+      <liveliness>
+        <kind>AUTOMATIC</kind>
+        <lease_duration><sec>1</sec></lease_duration>
+        <announcement_period><nanosec>250000000</nanosec></announcement_period>
+      </liveliness>
     </qos>
     <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
   </data_writer>

@@ -62,6 +62,9 @@ void SegmentWriter::fail(const std::string& what, int err) {
     fd_ = -1;
   }
   buffer_.clear();
+  stats_.lost_samples += buffered_samples_;
+  stats_.samples -= buffered_samples_;
+  buffered_samples_ = 0;
 }
 
 bool SegmentWriter::writeOut() {
@@ -84,6 +87,7 @@ bool SegmentWriter::writeOut() {
   }
   file_bytes_ += done;
   buffer_.clear();
+  buffered_samples_ = 0;
   return true;
 }
 
@@ -217,6 +221,7 @@ bool SegmentWriter::write(const pb::Record& record, std::int64_t now_ns) {
   stats_.bytes += kFrameHeaderSize + scratch_.size();
   if (record.has_sample()) {
     ++stats_.samples;
+    ++buffered_samples_;
     const auto& s = record.sample();
     if (first_sample_ns_ == 0) first_sample_ns_ = s.reception_ns();
     last_sample_ns_ = s.reception_ns();

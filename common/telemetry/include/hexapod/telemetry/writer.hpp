@@ -34,7 +34,8 @@ struct SegmentWriterStats {
   std::uint64_t samples = 0;
   std::uint64_t bytes = 0;
   std::uint32_t segments = 0;
-  std::uint64_t failed_records = 0;  // records not written because of an error
+  std::uint64_t failed_records = 0;  // records refused because of an error (write() false)
+  std::uint64_t lost_samples = 0;    // samples accepted into the buffer, lost when writing failed
 };
 
 class SegmentWriter {
@@ -90,6 +91,7 @@ class SegmentWriter {
   std::uint64_t file_bytes_ = 0;         // bytes in the file (written out)
   std::uint64_t segment_bytes_ = 0;      // bytes in the segment (written + buffered)
   std::uint64_t segment_records_ = 0;
+  std::uint64_t buffered_samples_ = 0;   // samples in buffer_
   std::int64_t segment_opened_ns_ = 0;
   std::int64_t last_flush_ns_ = 0;
   std::int64_t first_sample_ns_ = 0;

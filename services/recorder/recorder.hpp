@@ -1,0 +1,204 @@
+#pragma once
+// Recorder service: records every topic of the DDS domain to framed Protobuf segments
+// (common/telemetry). See README.md.
+//
+// Readers:  one per discovered (topic, reliability, durability, ownership, representation)
+//           combination, created at run time from DDS discovery (DomainParticipantListener::
+//           on_publisher_discovery) with the opaque RawPubSubType registered under the writer's
+//           type name; QoS profile `reader_profile` (RELIABLE, KEEP_ALL) with the writer's
+//           reliability/durability/ownership/representation mirrored so every writer matches.
+// Writers:  Health on `health_topic` (hexapod::msg::Health, heartbeat_hz and on every state
+//           change) when built with the project's IDL (HEXAPOD_RECORDER_HEALTH); else logged only.
+// Params:   RecorderSettings below (from RecorderConfig + command line).
+// Threads:  DDS listener threads only copy the sample into the queue; the writer thread owns
+//           the SegmentWriter (disk I/O, gap tracking, rotation, flush, error recovery); the
+//           caller's thread runs run(): creates readers for discovered writers, publishes Health.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hexapod/telemetry/gaps.hpp"
+#include "hexapod/telemetry/idl.hpp"
+#include "hexapod/telemetry/raw_type.hpp"
+#include "hexapod/telemetry/writer.hpp"
+#include "recording.pb.h"
+
+namespace hexapod::recorder {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct RecorderSettings {
+  int domain_id = 0;
+  std::vector<std::string> profile_files;
+  std::string participant_profile = "recorder.participant";
+  std::string reader_profile = "recorder.reader";
+  std::string health_writer_profile = "recorder.health.writer";
+  std::string health_topic = "hexapod/Health";
+  double heartbeat_hz = 10;
+  telemetry::SegmentWriterOptions files;  // directory, prefix, rotation, flush
+  double retry_interval_s = 2;
+  std::size_t queue_max_samples = 500000;
+  std::vector<std::string> idl_paths;
+  std::vector<std::string> include_topics, exclude_topics;
+};
+
+// Totals, for the log summary and tests.
+struct RecorderSummary {
+  std::uint64_t samples = 0, writers = 0, gaps = 0, missing = 0, dds_lost = 0, dropped = 0;
+  std::uint32_t segments = 0;
+  std::string error;  // last disk error ("" if none)
+};
+
+class Recorder {
+ public:
+  explicit Recorder(RecorderSettings settings);  // throws std::runtime_error on DDS/IDL setup failure
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Until stop(): handles discoveries, publishes Health. Returns after the writer thread has
+  // written and flushed everything queued.
+  void run(double max_seconds = 0);
+  void stop();
+  RecorderSummary summary() const;
+
+ private:
+  struct ReaderKey {
+    std::string topic;
+    bool reliable = true;
+    bool transient_local = false;
+    bool exclusive = false;
+    std::string representation;  // e.g. "0" (XCDR) or "0,2"
+    std::string partitions;
+    bool operator<(const ReaderKey& o) const;
+  };
+  // One DataReader and its listener. The listener only copies the sample into the queue.
+  struct TopicReader : public fdds::DataReaderListener {
+    Recorder* owner = nullptr;
+    ReaderKey key;
+    std::string type_name;
+    fdds::Subscriber* subscriber = nullptr;
+    fdds::DataReader* reader = nullptr;
+    telemetry::RawSample sample;
+    std::atomic<bool> shared_topic{false};  // another reader records the same topic
+    std::atomic<int> matched{0};
+
+    void on_data_available(fdds::DataReader* r) override;
+    void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
+    void on_requested_incompatible_qos(fdds::DataReader*,
+                                       const fdds::RequestedIncompatibleQosStatus& s) override;
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+      matched = s.current_count;
+    }
+  };
+  struct Item {        // one entry of the DDS -> disk queue
+    TopicReader* reader = nullptr;
+    std::array<char, 16> guid{};
+    std::uint64_t seq = 0;
+    std::int64_t source_ns = 0, reception_ns = 0;
+    std::vector<std::uint8_t> payload;
+    std::unique_ptr<telemetry::pb::Event> event;  // set: an event instead of a sample
+  };
+  struct Discovery {
+    telemetry::pb::WriterInfo info;
+    ReaderKey key;
+    std::uint32_t max_size = 0;
+    std::vector<fdds::DataRepresentationId_t> representation;
+  };
+  class ParticipantListener;
+
+  // DDS side (listener threads).
+  void onWriterDiscovered(Discovery d);
+  void enqueue(Item&& item);
+  void enqueueEvent(telemetry::pb::Event ev);
+  // Main thread.
+  void handleDiscoveries();
+  void createReader(const Discovery& d);
+  bool topicWanted(const std::string& topic) const;
+  void publishHealth(bool force);
+  // Writer thread.
+  void writerLoop();
+  void writeItem(Item& item, std::int64_t now);
+  void writeRecord(const telemetry::pb::Record& rec, std::int64_t now);
+  void diskError(std::int64_t now);
+  void setState(int state, std::uint32_t code, const std::string& text);
+
+  RecorderSettings s_;
+  std::map<std::string, std::string> type_idl_;  // type name -> IDL text (from idl_paths)
+  std::string own_prefix_;                      // our participant's GUID prefix (12 bytes)
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<ParticipantListener> plistener_;
+  fdds::Publisher* publisher_ = nullptr;
+  std::map<std::string, fdds::Subscriber*> subscribers_;   // by partition set
+  std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, std::shared_ptr<telemetry::RawPubSubType>> types_;
+  std::map<ReaderKey, std::unique_ptr<TopicReader>> readers_;
+  fdds::Topic* health_topic_ = nullptr;
+  fdds::DataWriter* health_writer_ = nullptr;
+
+  // Discoveries, handed from the listener thread to run().
+  std::mutex disc_mutex_;
+  std::deque<Discovery> discoveries_;
+  std::map<std::string, ReaderKey> writer_keys_;  // writer guid -> the reader that records it
+
+  // DDS -> disk queue.
+  std::mutex q_mutex_;
+  std::condition_variable q_cv_;
+  std::vector<Item> queue_;
+  std::atomic<std::uint64_t> queue_dropped_{0};
+  std::atomic<std::uint64_t> dds_lost_{0};
+
+  // run() / stop().
+  std::mutex run_mutex_;
+  std::condition_variable run_cv_;
+  std::atomic<bool> stop_{false};
+
+  // Writer thread state.
+  std::thread writer_thread_;
+  std::atomic<bool> writer_stop_{false};
+  telemetry::pb::SegmentHeader pb_header_;
+  std::unique_ptr<telemetry::SegmentWriter> files_;
+  telemetry::GapTracker gaps_;
+  telemetry::pb::Record scratch_;
+  std::uint64_t dropped_unreported_ = 0;  // samples lost while the disk failed, not yet in an event
+  std::uint64_t dropped_disk_ = 0;        // all samples lost to disk errors
+  std::uint64_t queue_dropped_reported_ = 0;
+  std::int64_t last_retry_ns_ = 0;
+
+  // Shared status (Health).
+  mutable std::mutex status_mutex_;
+  int state_ = 0;
+  std::uint32_t error_code_ = 0;
+  std::string status_text_;
+  bool status_changed_ = true;
+  RecorderSummary summary_;
+  std::uint64_t health_counter_ = 0;
+  std::uint64_t last_health_samples_ = 0;
+  std::int64_t last_health_ns_ = 0;
+  std::atomic<std::uint64_t> samples_in_{0};
+};
+
+// Error codes published in Health.error_code.
+inline constexpr std::uint32_t kErrorDisk = 1;        // cannot write the recording (disk full, unwritable)
+inline constexpr std::uint32_t kErrorQueueFull = 2;   // samples dropped: disk slower than the input
+
+}  // namespace hexapod::recorder

@@ -57,20 +57,19 @@ const char* limitKindName(LimitKind k) {
 }
 
 std::string Violation::describe() const {
+  // At a boundary found by bisection value ~ bound: name the limit and its bound.
   std::ostringstream os;
   os.precision(6);
   os << set << ' ' << leg << ' ';
   switch (kind) {
-    case LimitKind::StrokeMin: os << "length " << value << " m < min " << bound << " m"; break;
-    case LimitKind::StrokeMax: os << "length " << value << " m > max " << bound << " m"; break;
-    case LimitKind::BaseJointAngle:
-      os << "base joint angle " << value * 180 / M_PI << " deg > " << bound * 180 / M_PI << " deg";
-      break;
+    case LimitKind::StrokeMin: os << "length at min " << bound << " m"; break;
+    case LimitKind::StrokeMax: os << "length at max " << bound << " m"; break;
+    case LimitKind::BaseJointAngle: os << "base joint angle at limit " << bound * 180 / M_PI << " deg"; break;
     case LimitKind::PlatformJointAngle:
-      os << "platform joint angle " << value * 180 / M_PI << " deg > " << bound * 180 / M_PI << " deg";
+      os << "platform joint angle at limit " << bound * 180 / M_PI << " deg";
       break;
     case LimitKind::Clearance:
-      os << "to " << other_set << ' ' << other_leg << " distance " << value << " m < " << bound << " m";
+      os << "clearance to " << other_set << ' ' << other_leg << " at " << bound * 1e3 << " mm (sum of radii)";
       break;
   }
   return os.str();

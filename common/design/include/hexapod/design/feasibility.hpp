@@ -25,7 +25,7 @@ struct Violation {
   int other_leg = 0;      ///< Clearance only, 1-based
   double value = 0;       ///< length (m), angle (rad) or distance (m)
   double bound = 0;       ///< the limit it crossed
-  std::string describe() const;  ///< e.g. "actuator 3 length 1.4251 m > max 1.4245 m"
+  std::string describe() const;  ///< e.g. "actuator 3 length at max 1.4245 m"
 };
 
 /// Checks poses against every limit of a DesignModel. Leg pairs are all actuator pairs, all

@@ -49,6 +49,16 @@ Pose poseAt(const Context& c, const std::optional<Vector6d>& m) {
   return m ? design::applyMotion(c.model.home, c.model.pivot, *m) : c.model.home;
 }
 
+// A note when `pose` is outside the motion limits (the analysis still runs).
+void noteLimits(const Context& c, const Pose& pose, Section& s) {
+  const design::Feasibility f(c.model);
+  if (const auto v = f.check(pose)) {
+    s.notes.push_back(std::string("WARNING: this pose is outside the motion limits: ") + design::limitKindName(v->kind) +
+                      std::string(", ") + v->set + " " + std::to_string(v->leg) + " (value " +
+                      fmt("%.6g", v->value) + ", limit " + fmt("%.6g", v->bound) + ")");
+  }
+}
+
 struct LabelledPose {
   std::string label;
   Vector6d motion;
@@ -235,6 +245,7 @@ std::vector<Section> analyseJointAngles(const Context& c) {
   s.notes.push_back("to:   " + motionText(to));
   s.notes.push_back("swing = acos((Lf^2 + L0^2 - D^2) / (2 Lf L0)) (paper eq. 2 with the division it lacks);");
   s.notes.push_back("from axis = angle between the leg at 'to' and the joint's mounting axis (what the limit applies to)");
+  noteLimits(c, pf, s);
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
     const design::JointAngles a = design::jointAngles(set, p0, pf);
@@ -278,6 +289,7 @@ std::vector<Section> analyseLoads(const Context& c) {
                     fmt("%.4g", payload.mass * 9.80665 / 1e3) + " kN");
   s.notes.push_back(c.options.at ? "pose: " + motionText(*c.options.at) + " from home" : "pose: home");
   s.notes.push_back("+ = compression (the leg pushes the platform away from the base); elevation 90 deg = zenith");
+  noteLimits(c, pose, s);
   Table t;
   t.title = "leg forces";
   t.columns = {Column::label("leg")};
@@ -311,11 +323,12 @@ std::vector<Section> analyseStiffness(const Context& c) {
                     " N/m (series combination, paper eq. 4); " +
                     (c.options.at ? "pose: " + motionText(*c.options.at) : std::string("pose: home")));
   s.notes.push_back("K = J^T diag(k) J; blocks [N/m, N/rad; N m/m, N m/rad]; symmetric positive definite");
+  noteLimits(c, pose, s);
   auto matrixTable = [](const std::string& title, const Matrix6d& M) {
     Table t;
     t.title = title;
     t.columns = {Column::label("row")};
-    for (int j = 0; j < 6; ++j) t.columns.push_back(Column::number(design::axisName(j), "SI", 1, "SI", 0));
+    for (int j = 0; j < 6; ++j) t.columns.push_back(Column::number(design::axisName(j), "", 1, "SI", 0));
     const double tiny = 1e-12 * M.cwiseAbs().maxCoeff();  // rounding noise shows as 0
     for (int i = 0; i < 6; ++i) {
       std::vector<Cell> row = {std::string(design::axisName(i))};
@@ -328,8 +341,8 @@ std::vector<Section> analyseStiffness(const Context& c) {
   s.tables.push_back(matrixTable("6x6 stiffness, translations of the pivot and rotations about it", Kp));
   const Vector6d ax = design::axisStiffness(Kp);
   Table a;
-  a.title = "stiffness about the pivot, one axis loaded alone: 1/(K^-1)_kk";
-  a.columns = {Column::label("axis"), Column::number("stiffness", "SI", 1e-6, "N/um | N m/urad", 3)};
+  a.title = "stiffness about the pivot, one axis loaded alone: 1/(K^-1)_kk (machine output: N/m, N m/rad)";
+  a.columns = {Column::label("axis"), Column::number("stiffness", "", 1e-6, "N/um | N m/urad", 3)};
   for (int i = 0; i < 6; ++i) a.add({std::string(design::axisName(i)), ax(i)});
   s.tables.push_back(a);
   // Sag of the pivot under the payload's weight.

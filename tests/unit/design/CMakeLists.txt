@@ -1,3 +1,25 @@
 hexapod_add_test(NAME design_test
   SOURCES statics_test.cpp resolution_test.cpp joint_angles_test.cpp workspace_test.cpp
   LIBS hexapod::design)
+
+# The hexapod-design command line on the bundled geometries (starts the real executable).
+if(TARGET hexapod-design)
+  set(_geo ${PROJECT_SOURCE_DIR}/deploy/geometry)
+  set(_fix ${PROJECT_SOURCE_DIR}/tests/unit/config/fixtures)
+  add_test(NAME design_cli_all_json
+    COMMAND hexapod-design ${_geo}/example.pbtxt all --json --out-dir ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+  set_tests_properties(design_cli_all_json PROPERTIES LABELS integration TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\"analysis\": \"workspace\"")
+  add_test(NAME design_cli_similar_is_singular
+    COMMAND hexapod-design ${_geo}/paper_similar.pbtxt conditioning)
+  set_tests_properties(design_cli_similar_is_singular PROPERTIES LABELS integration TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "home +inf +inf +inf .*SINGULAR")
+  add_test(NAME design_cli_bad_config
+    COMMAND hexapod-design ${_fix}/bad_mass.pbtxt legs)
+  set_tests_properties(design_cli_bad_config PROPERTIES LABELS integration TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "bad_mass\\.pbtxt:[0-9]+:[0-9]+: payload\\.mass_kg: must be > 0")
+  add_test(NAME design_cli_bad_usage
+    COMMAND hexapod-design ${_geo}/example.pbtxt nonsense)
+  set_tests_properties(design_cli_bad_usage PROPERTIES LABELS integration TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "unknown analysis 'nonsense'")
+endif()

@@ -98,3 +98,35 @@ TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[
   CHECK(xz.centre_feasible);
   for (const auto& p : xz.points) CHECK(p.radius > 0.05);
 }
+
+TEST_CASE("thick legs: leg-to-leg clearance limits the envelope", "[workspace][clearance]") {
+  design::DesignModel m = test::exampleModel();
+  // Sensors thick enough to come within 5 mm of the nearest actuator at home.
+  double dmin = 1e9;
+  const LegSet& a = m.actuators.legs;
+  const LegSet& se = m.sensors.legs;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      dmin = std::min(dmin, design::segmentDistance(a.base[i], m.home.toBase(a.platform[i]), se.base[j],
+                                                    m.home.toBase(se.platform[j])));
+    }
+  }
+  m.sensors.leg_diameter = 2 * (dmin - 0.005) - m.actuators.leg_diameter;
+  const design::Feasibility f(m);
+  CHECK_FALSE(f.check(m.home).has_value());
+  CHECK(f.clearanceMargin(m.home) > 0);
+  design::SliceOptions o;
+  o.plane = design::SlicePlane::XY;
+  o.rays = 36;
+  const design::Slice s = design::workspaceSlice(f, o);
+  int clearance = 0;
+  for (const auto& p : s.points) {
+    if (p.limit.kind != design::LimitKind::Clearance) continue;
+    ++clearance;
+    Pose at = m.home;
+    at.position += Vector3d(p.u, p.v, 0);
+    CHECK(f.clearanceMargin(at) >= -1e-9);
+    CHECK(f.clearanceMargin(at) < 1e-5);  // the boundary is where the legs touch
+  }
+  CHECK(clearance > 0);
+}

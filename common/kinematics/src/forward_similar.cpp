@@ -23,6 +23,9 @@ struct SimilarForwardKinematics::Impl {
   Vector6d offset;   // (1 + mu^2) |B_n|^2
   double mean_length_hint = 1;
   std::optional<WorkspaceBox> startup;
+  // Candidates closer than this are branches meeting at a singularity: rounding of W (~cond(Q)
+  // eps) splits a double root by ~sqrt(cond(Q) eps); 10x that, at least 1e-6, times s.
+  double near_branch = 1e-6;
   explicit Impl(const SensorGeometry& g) : legs(g.legs), mu(g.mu) {}
 };
 
@@ -45,6 +48,8 @@ SimilarForwardKinematics::SimilarForwardKinematics(const SensorGeometry& geometr
   Vector6d S;
   S << 1.0, 1.0 / r, 1.0 / r, 1.0 / (r * r), 1.0 / (r * r), 1.0 / (r * r);
   impl->M = S.asDiagonal() * Qs.inverse();  // Q = Qs diag(S), so W = diag(S) Qs^-1 d
+  impl->near_branch =
+      impl->legs.scale * std::max(1e-6, 10.0 * std::sqrt(q_condition_ * std::numeric_limits<double>::epsilon()));
   impl_ = impl;
 }
 
@@ -132,6 +137,30 @@ bool aboveBase(const detail::LegMatrices& legs, const Pose& p) {
   return true;
 }
 
+// cond(J) at the selected pose, and at the midpoint between it and every other candidate
+// closer than `near_branch`: two solutions that close straddle a singularity (branches of the
+// closed form meet only where J is singular), which the selected pose itself, ~sqrt(error of
+// W) away from it even after the polish, shows only as cond ~1e7-1e8.
+// `pair_with` is the selected candidate as the other candidates are (raw or polished): raw
+// branches are exact sign flips of each other, so their midpoint lies on the singular set.
+double selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, const FkResult& r,
+                         double near_branch, const Pose& pair_with) {
+  const Pose& sel = pair_with;
+  double c = conditionNumber(lengthJacobian(legs, r.pose()));
+  for (std::size_t i = 0; i < r.solutions.size(); ++i) {
+    if (static_cast<int>(i) == r.selected) continue;
+    const Pose& o = r.solutions[i].pose;
+    if (!(detail::poseDistance(o, sel, lm.scale) < near_branch)) continue;
+    Pose mid;
+    mid.position = 0.5 * (sel.position + o.position);
+    Eigen::Vector4d q = o.rotation.coeffs();
+    if (q.dot(sel.rotation.coeffs()) < 0) q = -q;
+    mid.rotation.coeffs() = (0.5 * (q + sel.rotation.coeffs())).normalized();
+    c = std::max(c, conditionNumber(lengthJacobian(legs, mid)));
+  }
+  return c;
+}
+
 }  // namespace
 
 FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::optional<Pose>& near,
@@ -185,7 +214,7 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
       return res;
     }
   }
-  if (compute_condition) res.condition = conditionNumber(lengthJacobian(geometry_.legs, res.pose()));
+  if (compute_condition) res.condition = selectedCondition(geometry_.legs, im.legs, res, im.near_branch, res.pose());
   return res;
 }
 
@@ -228,7 +257,10 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
     return res;
   }
   res.selected = sel;
-  if (compute_condition) res.condition = conditionNumber(lengthJacobian(geometry_.legs, chosen.pose));
+  if (compute_condition) {
+    res.condition = selectedCondition(geometry_.legs, im.legs, res, im.near_branch,
+                                      cand[static_cast<std::size_t>(sel)].canonical());
+  }
   return res;
 }
 

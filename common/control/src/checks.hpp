@@ -2,6 +2,7 @@
 // Small helpers shared by the two control laws (internal).
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
+#include "hexapod/kinematics/statics.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -39,6 +40,21 @@ inline std::uint8_t clampForces(Vector6d& f, const Vector6d& limit) noexcept {
     }
   }
   return mask;
+}
+
+/// Mass matrix of the payload about the platform origin, base frame, for the retract()
+/// parameterisation: wrench [force; moment about the origin] = M [a_origin; alpha].
+inline Matrix6d payloadMassMatrix(const Payload& m, const Pose& pose) noexcept {
+  const Eigen::Matrix3d R = pose.R();
+  const Eigen::Vector3d c = R * m.com_platform;
+  Eigen::Matrix3d C;
+  C << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
+  Matrix6d M;
+  M.topLeftCorner<3, 3>() = m.mass * Eigen::Matrix3d::Identity();
+  M.topRightCorner<3, 3>() = -m.mass * C;
+  M.bottomLeftCorner<3, 3>() = m.mass * C;
+  M.bottomRightCorner<3, 3>() = R * m.inertia_com * R.transpose() - m.mass * C * C;
+  return M;
 }
 
 }  // namespace hexapod::control::detail

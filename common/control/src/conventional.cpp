@@ -3,6 +3,8 @@
 #include "checks.hpp"
 #include "hexapod/kinematics/inverse.hpp"
 
+#include <Eigen/LU>
+
 namespace hexapod::control {
 
 void validate(const ConventionalParams& p) {
@@ -65,7 +67,8 @@ bool ConventionalController::feedForwardAt(const Pose& pose, Vector6d& out) cons
 
 FaultCode ConventionalController::check(const ConventionalInput& in) const noexcept {
   if (!std::isfinite(in.now) || !std::isfinite(in.sample_time) ||
-      !std::isfinite(in.setpoint_time) || !in.desired_rates.allFinite())
+      !std::isfinite(in.setpoint_time) || !in.desired_rates.allFinite() ||
+      !in.desired_acceleration.allFinite())
     return FaultCode::NonFiniteInput;
   if (in.now - in.sample_time > params_.sensor_timeout) return FaultCode::StaleSensors;
   if (in.now - in.setpoint_time > params_.setpoint_timeout) return FaultCode::StaleSetpoint;
@@ -107,6 +110,12 @@ const ActuatorCommand& ConventionalController::update(const ConventionalInput& i
   if (!feedForwardAt(in.desired_pose, ff)) {
     enterSafeState(FaultCode::IllConditioned);
     return command_;
+  }
+  if (params_.inertia_feed_forward) {
+    const Matrix6d M = detail::payloadMassMatrix(params_.payload, in.desired_pose);
+    const Eigen::PartialPivLU<Matrix6d> jat(
+        lengthJacobian(params_.actuators, in.desired_pose).transpose());
+    ff += jat.solve(M * in.desired_acceleration);
   }
   Vector6d force = pid_.output() + ff;
   if (!force.allFinite()) {

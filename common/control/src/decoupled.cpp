@@ -1,7 +1,10 @@
 #include "hexapod/control/decoupled.hpp"
 
 #include "checks.hpp"
+#include "hexapod/kinematics/inverse.hpp"
 #include "hexapod/kinematics/wrench.hpp"
+
+#include <Eigen/LU>
 
 namespace hexapod::control {
 
@@ -75,7 +78,7 @@ bool DecoupledController::feedForwardAt(const Pose& pose, Vector6d& out) const n
 FaultCode DecoupledController::check(const DecoupledInput& in) const noexcept {
   if (!std::isfinite(in.now) || !std::isfinite(in.sensor_time) ||
       !std::isfinite(in.setpoint_time) || !in.desired_lengths.allFinite() ||
-      !in.desired_rates.allFinite())
+      !in.desired_rates.allFinite() || !in.desired_acceleration.allFinite())
     return FaultCode::NonFiniteInput;
   if (in.now - in.sensor_time > params_.sensor_timeout) return FaultCode::StaleSensors;
   if (in.now - in.setpoint_time > params_.setpoint_timeout) return FaultCode::StaleSetpoint;
@@ -117,6 +120,20 @@ const ActuatorCommand& DecoupledController::update(const DecoupledInput& in) noe
     return command_;
   }
   virtual_forces_ = pid_.output();
+  if (params_.inertia_weighting || params_.inertia_feed_forward) {
+    const Matrix6d M = detail::payloadMassMatrix(params_.payload, in.pose);
+    if (params_.inertia_weighting) {
+      // F_v = J_s^-T M J_s^-1 u
+      const Eigen::PartialPivLU<Matrix6d> js(lengthJacobian(params_.sensors, in.pose));
+      const Vector6d w = M * js.solve(pid_.output());
+      virtual_forces_ = js.transpose().solve(w);
+    }
+    if (params_.inertia_feed_forward) {
+      // Acceleration feed-forward as virtual forces too: J_s^T F = M a.
+      const Eigen::PartialPivLU<Matrix6d> jst(lengthJacobian(params_.sensors, in.pose).transpose());
+      virtual_forces_ += jst.solve(M * in.desired_acceleration);
+    }
+  }
   Vector6d feedback;
   if (!actuatorForcesFromVirtual(params_.actuators, params_.sensors, in.pose, virtual_forces_,
                                  feedback, params_.max_condition)) {

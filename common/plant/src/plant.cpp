@@ -27,12 +27,6 @@ void requireNonNegative(double v, const char* name) {
 
 double quantise(double v, double q) { return q > 0 ? std::round(v / q) * q : v; }
 
-// The convention of statics.hpp gravityAtElevation (docs/architecture.md): base Z is the
-// optical axis, the elevation axis is parallel to base X.
-Eigen::Vector3d gravityAt(double elevation, double g0) {
-  return Eigen::Vector3d(0.0, -g0 * std::cos(elevation), -g0 * std::sin(elevation));
-}
-
 }  // namespace
 
 void validate(const PlantParams& p) {
@@ -74,7 +68,7 @@ void validate(const PlantParams& p) {
 }
 
 Plant::Plant(const PlantParams& params)
-    : params_(params), gravity_(gravityAt(params.elevation, params.g0)), rng_(params.sensor.seed) {
+    : params_(params), gravity_(gravityAtElevation(params.elevation, params.g0)), rng_(params.sensor.seed) {
   validate(params_);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n = 0; n < 6; ++n) systematic_(n) = params_.sensor.systematic_half_range * u(rng_);

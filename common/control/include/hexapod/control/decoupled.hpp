@@ -19,8 +19,15 @@ struct DecoupledParams {
   Payload payload;   ///< for the gravity feed-forward (moving mass incl. platform)
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);  ///< m/s^2, base frame
   bool gravity_feed_forward = true;
-  Pid6Params pid;                                   ///< error m -> virtual force N
-  Vector6d force_limit = Vector6d::Constant(3e4);   ///< N, |actuator force| per channel
+  Pid6Params pid;  ///< error m -> virtual force N (or m/s^2 with inertia_weighting)
+  /// false: the paper's law, each PID output is its virtual actuator's force. true: each PID
+  /// output is an acceleration of its sensor length; the virtual forces are M_s u with
+  /// M_s = J_s^-T M J_s^-1 the payload's mass seen by the virtual actuators at the current
+  /// pose, so every mode of the 6-DOF payload gets the same bandwidth.
+  bool inertia_weighting = false;
+  /// Adds J_a^-T M a_desired (the forces accelerating the payload along the setpoint).
+  bool inertia_feed_forward = true;
+  Vector6d force_limit = Vector6d::Constant(5e4);   ///< N, |actuator force| per channel
   double sensor_timeout = 5e-3;        ///< s, fault when now - sensor_time exceeds it
   double setpoint_timeout = 20e-3;     ///< s, fault when now - setpoint_time exceeds it
   double max_following_error = 2e-3;   ///< m, fault when any |desired - measured| exceeds it
@@ -42,6 +49,9 @@ struct DecoupledInput {
   double setpoint_time = 0;                         ///< s, timestamp of the setpoint
   Vector6d desired_lengths = Vector6d::Zero();      ///< m, sensor lengths of the setpoint
   Vector6d desired_rates = Vector6d::Zero();        ///< m/s, optional feed-forward (J_s * twist)
+  /// [linear of the platform origin m/s^2; angular rad/s^2], base frame (retract()
+  /// parameterisation), optional: the setpoint's acceleration for the inertia feed-forward.
+  Vector6d desired_acceleration = Vector6d::Zero();
 };
 
 class DecoupledController {

@@ -24,7 +24,7 @@ struct ActuatorParams {
   double viscous_friction = 2e3;    ///< N s/m, on the motor velocity
   double coulomb_friction = 100;    ///< N, smoothed: Fc tanh(v / coulomb_velocity)
   double coulomb_velocity = 1e-3;   ///< m/s, smoothing velocity of the Coulomb term
-  double force_limit = 3e4;         ///< N, amplifier saturation (symmetric)
+  double force_limit = 5e4;         ///< N, amplifier saturation (symmetric)
   double servo_time_constant = 3e-4;  ///< s, first-order lag of the current (force) loop
   double encoder_resolution = 5e-9;   ///< m, quantum of motorPositions() (0: none)
 };

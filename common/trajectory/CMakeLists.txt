@@ -1,0 +1,8 @@
+# Trajectories: jerk-limited scalar profiles and straight-line pose moves. Eigen + kinematics.
+add_library(hexapod_trajectory
+  src/scurve.cpp
+  src/move.cpp
+)
+add_library(hexapod::trajectory ALIAS hexapod_trajectory)
+target_include_directories(hexapod_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hexapod_trajectory PUBLIC hexapod::kinematics)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace hexapod::design {
@@ -104,7 +105,7 @@ Feasibility::Feasibility(const DesignModel& model) : model_(model) {
                                      B.legs.base[p.leg_b], home.toBase(B.legs.platform[p.leg_b]));
     if (d < p.radii) {
       std::ostringstream os;
-      os.precision(4);
+      os << std::fixed << std::setprecision(1);
       os << A.name << ' ' << p.leg_a + 1 << " and " << B.name << ' ' << p.leg_b + 1
          << " are " << d * 1e3 << " mm apart at home (< " << p.radii * 1e3
          << " mm, the sum of their radii): excluded from the clearance limit";

@@ -183,3 +183,53 @@ TEST_CASE("similar FK start-up rule: above the base, inside the workspace, neare
   CHECK(ws.contains(r.pose()));
   CHECK(r.solutions.size() == 8);
 }
+
+TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses > 1e8", "[fk][similar]") {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int gi = 0; gi < 8; ++gi) {
+    const double scale = gi % 3 == 0 ? 0.05 : (gi % 3 == 1 ? 1.0 : 2.0);
+    const double mu = gi < 4 ? 0.5 + 0.1 * gi : 1.2 + 0.1 * gi;
+    std::array<Eigen::Vector2d, 6> xy;
+    for (int n = 0; n < 6; ++n) {
+      const double a = (n * 60 + 15 * u(rng)) * M_PI / 180;
+      const double r = scale * (gi % 2 ? 1.0 + 1e-3 * (n % 2) : 1.0 + 0.1 * u(rng));
+      xy[n] = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    }
+    const SensorGeometry g = makeSimilarGeometry(mu, xy);
+    const SimilarForwardKinematics fk(g);
+    INFO("layout " << gi << " mu " << mu << " scale " << scale << " cond(Q) " << fk.qCondition());
+    for (int k = 0; k < 60; ++k) {
+      Pose truth;
+      truth.position = scale * Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 1.0 + 0.2 * u(rng));
+      const int kind = k % 5;  // 0 regular, 1 home, 2 pure tilt, 3 pure yaw, 4 regular
+      const double a = std::pow(10.0, -6 + 5 * std::abs(u(rng)));
+      const double az = M_PI * u(rng);
+      if (kind == 0 || kind == 4) {
+        truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)), Eigen::Vector3d::UnitZ())) *
+                         Eigen::Quaterniond(Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)),
+                                                              Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+      } else if (kind == 2) {
+        truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+      } else if (kind == 3) {
+        truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+      }
+      const Vector6d l = legLengths(g.legs, truth);
+      const FkResult r = fk.solve(l, truth);
+      const FkResult t = fk.track(l, truth, true);
+      REQUIRE(r.ok());
+      REQUIRE(t.ok());
+      CHECK(allFinite(r));
+      if (kind == 0 || kind == 4) {
+        CHECK(r.solutions.size() == 8);
+        CHECK(test::positionError(r.pose(), truth) < 1e-8 * std::max(scale, 1.0));
+        CHECK(test::rotationError(r.pose(), truth) < 1e-8);
+        CHECK(test::positionError(t.pose(), truth) < 1e-8 * std::max(scale, 1.0));
+        CHECK(r.condition < 1e8);
+      } else {
+        CHECK(r.condition > 1e8);
+        CHECK(t.condition > 1e8);
+      }
+    }
+  }
+}

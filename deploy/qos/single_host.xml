@@ -63,7 +63,7 @@
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
       <deadline><period><nanosec>5000000</nanosec></period></deadline>
-      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
       <publishMode><kind>SYNCHRONOUS</kind></publishMode>
     </qos>
   </data_writer>
@@ -97,7 +97,7 @@
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
-      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
+      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
     </qos>
     <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
   </data_writer>

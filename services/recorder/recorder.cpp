@@ -261,15 +261,19 @@ void Recorder::handleDiscoveries() {
     }
     spdlog::info("recorder: writer {} on {} ({}, {})", gtext, d.info.topic(), d.info.type_name(),
                  d.info.reliable() ? "reliable" : "best effort");
+    // The event (and with it the type's IDL) goes into the queue before the reader exists, so
+    // it precedes the writer's first sample in the file.
+    ev.set_kind(Event::WRITER_DISCOVERED);
+    enqueueEvent(ev);
     try {
       createReader(d);
-      ev.set_kind(Event::WRITER_DISCOVERED);
     } catch (const std::exception& e) {
-      ev.set_kind(Event::ERROR);
-      ev.set_message(e.what());
+      Event err = ev;
+      err.set_kind(Event::ERROR);
+      err.set_message(std::string("cannot record this writer: ") + e.what());
       spdlog::error("recorder: cannot record {}: {}", d.info.topic(), e.what());
+      enqueueEvent(std::move(err));
     }
-    enqueueEvent(std::move(ev));
   }
 }
 

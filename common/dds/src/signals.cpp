@@ -1,31 +1,41 @@
 #include "hexapod/dds/signals.hpp"
 
-#include <csignal>
-#include <pthread.h>
+#include <semaphore.h>
+#include <signal.h>
+
+#include <atomic>
 #include <thread>
 
 namespace hexapod::dds {
 
 namespace {
-sigset_t stopSet() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  return set;
+sem_t g_sem;
+std::atomic<bool> g_installed{false};
+
+extern "C" void onSignal(int) {
+  sem_post(&g_sem);  // async-signal-safe
 }
 }  // namespace
 
 void blockStopSignals() {
-  const sigset_t set = stopSet();
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // Handlers rather than a blocked mask: Fast DDS may start threads before main() whose mask
+  // we do not control; a handler works whichever thread the kernel picks.
+  if (g_installed.exchange(true)) return;
+  sem_init(&g_sem, 0, 0);
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 void onStopSignal(std::function<void()> on_stop) {
+  blockStopSignals();
   std::thread([cb = std::move(on_stop)] {
-    const sigset_t set = stopSet();
-    int sig = 0;
-    if (sigwait(&set, &sig) == 0) cb();
+    while (sem_wait(&g_sem) != 0) {
+    }
+    cb();
   }).detach();
 }
 

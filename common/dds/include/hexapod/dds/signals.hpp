@@ -1,15 +1,14 @@
 #pragma once
-// SIGINT / SIGTERM -> stop. blockStopSignals() must run in main() before any thread exists
-// (Fast DDS threads then inherit the mask); a dedicated thread sigwait()s and calls the
-// registered callback once.
+// SIGINT / SIGTERM -> stop. blockStopSignals() (call it first thing in main) installs
+// async-signal-safe handlers that post a semaphore; onStopSignal() starts a thread that waits
+// on it and runs the callback once (a signal that came before is not lost).
 #include <functional>
 
 namespace hexapod::dds {
 
-/// Blocks SIGINT and SIGTERM in the calling thread (and every thread created after).
+/// Installs the SIGINT/SIGTERM handlers (idempotent). The name is historical: nothing is blocked.
 void blockStopSignals();
-/// Starts the signal thread; `on_stop` runs on it when SIGINT or SIGTERM arrives.
-/// Call once; the thread is detached and lives until the process exits.
+/// Starts the signal thread; `on_stop` runs on it once SIGINT or SIGTERM has arrived.
 void onStopSignal(std::function<void()> on_stop);
 
 }  // namespace hexapod::dds

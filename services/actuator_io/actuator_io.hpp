@@ -1,0 +1,40 @@
+#pragma once
+// actuator_io: hands every ActuatorCommand to the actuator driver and publishes what was applied.
+//   reads:   hexapod/ActuatorCommand (trigger, loop QoS), the driver's status
+//   writes:  the driver (simulation: hexapod/sim/ActuatorDrive), hexapod/ActuatorFeedback,
+//            hexapod/Health
+// Forces are clamped to force_limit_n; non-finite forces -> brake. No command for
+// command_timeout_ms -> brake by itself (the amplifier watchdog), repeated while stale.
+#include "actuator_driver.hpp"
+#include "hexapod/dds/service.hpp"
+
+namespace hexapod::services {
+
+struct ActuatorIoParams {
+  std::string driver = "sim";
+  double force_limit_n = 3e4;
+  double command_timeout_ms = 20;
+};
+
+ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+
+/// Command -> demand with limiting (pure; unit-testable). Returns false when it had to brake.
+bool toDemand(const ActuatorIoParams& p, const msg::ActuatorCommand& c, ActuatorDemand& d);
+
+class ActuatorIo {
+ public:
+  ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const ActuatorIoParams& params);
+  void run();
+  void stop();
+
+ private:
+  ActuatorIoParams params_;
+  dds::ServiceHealth health_;
+  std::unique_ptr<ActuatorDriver> driver_;                      // output (hardware)
+  dds::Mailbox<msg::ActuatorCommand> box_;
+  std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;       // input
+  std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;     // output
+  dds::StopFlag stop_;
+};
+
+}  // namespace hexapod::services

@@ -1,0 +1,168 @@
+#include "controller.hpp"
+
+#include "controller.pb.h"
+#include "hexapod/kinematics/statics.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace hexapod::services {
+
+ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
+  auto f = loadTextProtoFile<config::ControllerConfig>(args.config_file);
+  const auto& m = f.message;
+  const auto& w = f.where;
+  ctx = dds::resolveContext("controller", args, m.common(), w);
+  w.check(!m.geometry_file().empty(), "geometry_file", "missing");
+  const auto g = loadGeometry(dds::resolvePath(args.config_file, m.geometry_file()));
+  ControllerParams p;
+  auto& d = p.law;
+  d.sensors = g.sensors.legs;
+  d.actuators = g.actuators;
+  d.payload = g.payload;
+  w.check(std::isfinite(m.elevation_rad()) && m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9,
+          "elevation_rad", "must be within 0..pi/2");
+  d.gravity = gravityAtElevation(m.elevation_rad());
+  d.gravity_feed_forward = m.gravity_feed_forward();
+  const auto& g6 = m.pid();
+  w.check(g6.kp_n_per_m() > 0, "pid.kp_n_per_m", "must be > 0");
+  w.check(g6.ki_n_per_m_s() >= 0, "pid.ki_n_per_m_s", "must be >= 0");
+  w.check(g6.kd_n_s_per_m() >= 0, "pid.kd_n_s_per_m", "must be >= 0");
+  w.check(g6.output_limit_n() > 0, "pid.output_limit_n", "must be > 0");
+  w.check(g6.integral_limit_n() > 0, "pid.integral_limit_n", "must be > 0");
+  d.pid.kp.setConstant(g6.kp_n_per_m());
+  d.pid.ki.setConstant(g6.ki_n_per_m_s());
+  d.pid.kd.setConstant(g6.kd_n_s_per_m());
+  d.pid.output_limit.setConstant(g6.output_limit_n());
+  d.pid.integral_limit.setConstant(g6.integral_limit_n());
+  if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
+  if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
+  d.pid.anti_windup = control::AntiWindup::BackCalculation;
+  w.check(m.force_limit_n() > 0, "force_limit_n", "must be > 0");
+  d.force_limit.setConstant(m.force_limit_n());
+  const bool lockstep = ctx.clock == dds::ClockMode::Lockstep;
+  w.check(m.state_timeout_ms() >= 1 && m.state_timeout_ms() <= 1000, "state_timeout_ms", "must be within 1..1000 ms");
+  w.check(m.setpoint_timeout_ms() >= 1 && m.setpoint_timeout_ms() <= 1000, "setpoint_timeout_ms", "must be within 1..1000 ms");
+  if (lockstep) w.check(m.lockstep_timeout_ms() >= 1, "lockstep_timeout_ms", "must be >= 1 ms in lockstep");
+  d.sensor_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.state_timeout_ms());
+  d.setpoint_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.setpoint_timeout_ms());
+  w.check(m.max_following_error_m() > 0, "max_following_error_m", "must be > 0");
+  d.max_following_error = m.max_following_error_m();
+  p.check_period_ms = m.check_period_ms() == 0 ? 0.5 : m.check_period_ms();
+  w.check(p.check_period_ms >= 0.05 && p.check_period_ms <= 10, "check_period_ms", "must be within 0.05..10 ms");
+  p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
+  d.nominal_dt = p.period_s;
+  d.pid.dt_max = std::max(d.pid.dt_max, 5 * p.period_s);
+  try {
+    control::validate(d);
+  } catch (const std::invalid_argument& e) {
+    w.fail("pid", e.what());
+  }
+  return p;
+}
+
+Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const ControllerParams& params)
+    : params_(params),
+      law_(params.law),
+      health_(node, ctx.name, ctx.heartbeat_hz),
+      state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
+                                                [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
+      setpoint_in_(node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
+                                              [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); })),
+      out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
+      t0_(dds::wallNs()) {
+  spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
+               1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
+  health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
+}
+
+void Controller::stop() {
+  stop_.request();
+  state_box_.interrupt();
+}
+
+void Controller::cycle(bool fresh_state) {
+  const std::uint64_t now_ns = dds::wallNs();
+  have_setpoint_ = setpoint_box_.latest(setpoint_) || have_setpoint_;
+  // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
+  const bool enable = have_setpoint_ && setpoint_.enable();
+  if (enable && !last_enable_) {
+    if (law_.state() == control::ControllerState::Fault) law_.clearFault();
+    if (law_.enable()) spdlog::info("enabled");
+  } else if (!enable && last_enable_) {
+    law_.disable();
+    spdlog::info("disabled");
+  }
+  last_enable_ = enable;
+
+  control::DecoupledInput in;
+  in.now = seconds(now_ns);
+  if (have_state_) {
+    in.sensor_time = seconds(state_.header().source_time_ns());
+    for (int n = 0; n < 6; ++n) in.measured_lengths(n) = state_.sensor_lengths_m()[n];
+    in.sensors_ok = state_.valid();
+    in.pose_valid = state_.valid();
+    const auto& p = state_.pose().position_m();
+    const auto& q = state_.pose().quaternion();
+    in.pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
+    in.pose.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  }
+  if (have_setpoint_) {
+    in.setpoint_time = seconds(setpoint_.header().publish_time_ns());
+    for (int n = 0; n < 6; ++n) {
+      in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n];
+      in.desired_rates(n) = setpoint_.sensor_velocity_mps()[n];
+    }
+  }
+  const auto before = law_.state();
+  const control::ActuatorCommand& c = law_.update(in);
+  const auto after = law_.state();
+  // Publish for every fresh state; on the timer only when something changed or every 10 ms,
+  // so actuator_io (and the simulator's amplifiers) always hear a recent command.
+  const bool publish = fresh_state || before != after || now_ns - last_publish_ns_ > 10'000'000;
+  if (after == control::ControllerState::Fault && before != after)
+    spdlog::warn("safe state: {}", control::toString(law_.fault()));
+  if (publish) {
+    cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
+    cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
+    cmd_.mode(c.mode == control::ActuatorMode::Force ? msg::ACTUATOR_FORCE : msg::ACTUATOR_BRAKE);
+    for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
+    cmd_.state(static_cast<std::uint32_t>(after));
+    cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
+    cmd_.input_stale(!fresh_state);
+    out_->write(cmd_);
+    last_publish_ns_ = now_ns;
+  }
+  if (fresh_state) health_.cycle(false);
+  switch (after) {
+    case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED); break;
+    case control::ControllerState::Disabled:
+      health_.set(msg::STATE_DISABLED, 0, have_state_ ? "" : "no platform state");
+      break;
+    case control::ControllerState::Fault:
+      health_.set(msg::STATE_FAULT, static_cast<std::uint32_t>(law_.fault()), control::toString(law_.fault()));
+      break;
+  }
+}
+
+void Controller::run() {
+  std::uint64_t seen = 0;
+  const auto check = std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
+  while (!stop_.requested()) {
+    // Wake on a new platform state, or after check_period at the latest: staleness is
+    // detected by this timer, not only by arrivals.
+    const bool fresh = state_box_.waitNewer(seen, state_, std::chrono::steady_clock::now() + check);
+    if (stop_.requested()) break;
+    if (fresh) have_state_ = true;
+    cycle(fresh);
+  }
+  // Leaving: one last brake command.
+  law_.enterSafeState(control::FaultCode::Commanded);
+  cmd_.mode(msg::ACTUATOR_BRAKE);
+  cmd_.state(static_cast<std::uint32_t>(law_.state()));
+  cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
+  out_->write(cmd_);
+}
+
+}  // namespace hexapod::services

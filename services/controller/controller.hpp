@@ -1,0 +1,54 @@
+#pragma once
+// controller: the decoupled law (hexapod::control::DecoupledController) on every platform
+// state; safe on its own.
+//   reads:   hexapod/PlatformState (trigger, loop QoS), hexapod/Setpoint (latest value)
+//   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
+//            inputs go stale), hexapod/Health
+// Safe state (mode BRAKE, latched fault): platform state older than state_timeout_ms (checked
+// every check_period_ms on a timer), invalid pose, stale setpoint, following error, bad
+// conditioning. A rising edge of Setpoint.enable clears the fault and enables again.
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/control/decoupled.hpp"
+#include "hexapod/dds/mailbox.hpp"
+#include "hexapod/dds/service.hpp"
+
+#include <memory>
+
+namespace hexapod::services {
+
+struct ControllerParams {
+  control::DecoupledParams law;
+  double check_period_ms = 0.5;
+  double period_s = 1e-3;
+};
+
+ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+
+class Controller {
+ public:
+  Controller(dds::Node& node, const dds::ServiceContext& ctx, const ControllerParams& params);
+  void run();
+  void stop();
+
+ private:
+  void cycle(bool fresh_state);
+  double seconds(std::uint64_t wall_ns) const { return static_cast<double>(static_cast<std::int64_t>(wall_ns - t0_)) * 1e-9; }
+
+  ControllerParams params_;
+  control::DecoupledController law_;
+  dds::ServiceHealth health_;
+  dds::Mailbox<msg::PlatformState> state_box_;
+  dds::Mailbox<msg::Setpoint> setpoint_box_;
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (trigger)
+  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;     // input (latest)
+  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;      // output
+  dds::StopFlag stop_;
+  std::uint64_t t0_ = 0;
+  msg::PlatformState state_;
+  msg::Setpoint setpoint_;
+  bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;
+  msg::ActuatorCommand cmd_;
+  std::uint64_t last_publish_ns_ = 0;
+};
+
+}  // namespace hexapod::services

@@ -1,0 +1,200 @@
+#include "hexapod_sim.hpp"
+
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod_sim.pb.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace hexapod::services {
+
+HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
+  auto f = loadTextProtoFile<config::HexapodSimConfig>(args.config_file);
+  const auto& m = f.message;
+  const auto& w = f.where;
+  ctx = dds::resolveContext("hexapod_sim", args, m.common(), w);
+  w.check(!m.geometry_file().empty(), "geometry_file", "missing");
+  const auto g = loadGeometry(dds::resolvePath(args.config_file, m.geometry_file()));
+  HexapodSimParams p;
+  auto& pp = p.plant;
+  pp.actuators = g.actuators;
+  pp.sensors = g.sensors.legs;
+  pp.payload = g.payload;
+  pp.initial_pose = g.home;
+  w.check(m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9, "elevation_rad", "must be within 0..pi/2");
+  pp.elevation = m.elevation_rad();
+  const auto& a = m.actuator();
+  const double k = a.stiffness_n_per_m() > 0 ? a.stiffness_n_per_m() : g.actuator_axial_stiffness;
+  w.check(k > 0, "actuator.stiffness_n_per_m", "missing here and in the geometry file");
+  w.check(a.stiffness_scale() >= 0, "actuator.stiffness_scale", "must be > 0");
+  pp.actuator.stiffness = k * (a.stiffness_scale() > 0 ? a.stiffness_scale() : 1.0);
+  if (a.damping_n_s_per_m() > 0) pp.actuator.damping = a.damping_n_s_per_m();
+  if (a.reflected_mass_kg() > 0) pp.actuator.reflected_mass = a.reflected_mass_kg();
+  if (a.viscous_friction_n_s_per_m() > 0) pp.actuator.viscous_friction = a.viscous_friction_n_s_per_m();
+  if (a.coulomb_friction_n() > 0) pp.actuator.coulomb_friction = a.coulomb_friction_n();
+  if (a.force_limit_n() > 0) pp.actuator.force_limit = a.force_limit_n();
+  if (a.servo_time_constant_s() > 0) pp.actuator.servo_time_constant = a.servo_time_constant_s();
+  const auto& s = m.sensors();
+  w.check(s.resolution_m() >= 0 && s.noise_sigma_m() >= 0 && s.systematic_half_range_m() >= 0, "sensors",
+          "values must be >= 0");
+  if (s.resolution_m() > 0) pp.sensor.resolution = s.resolution_m();
+  pp.sensor.noise_sigma = s.noise_sigma_m();
+  pp.sensor.systematic_half_range = s.systematic_half_range_m();
+  if (s.seed() != 0) pp.sensor.seed = s.seed();
+  p.rate_hz = m.rate_hz() == 0 ? 1000 : m.rate_hz();
+  w.check(p.rate_hz >= 10 && p.rate_hz <= 20000, "rate_hz", "must be within 10..20000 Hz");
+  p.lockstep_resend_ms = m.lockstep_resend_ms() == 0 ? 50 : m.lockstep_resend_ms();
+  w.check(p.lockstep_resend_ms >= 1, "lockstep_resend_ms", "must be >= 1 ms");
+  p.drive_timeout_ms = m.drive_timeout_ms() == 0 ? 20 : m.drive_timeout_ms();
+  w.check(p.drive_timeout_ms >= 1, "drive_timeout_ms", "must be >= 1 ms");
+  try {
+    plant::validate(pp);
+  } catch (const std::invalid_argument& e) {
+    w.fail("actuator", e.what());
+  }
+  return p;
+}
+
+HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx, const HexapodSimParams& params)
+    : params_(params),
+      clock_(ctx.clock),
+      plant_(params.plant),
+      dt_(1.0 / params.rate_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz),
+      drive_in_(node.reader<msg::SimActuatorDrive>(dds::topic::kSimActuatorDrive, dds::qos::kLoop,
+                                                   [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) { drive_box_.put(d); })),
+      fault_in_(node.reader<msg::SimFault>(dds::topic::kSimFault, dds::qos::kCommand,
+                                           [this](const msg::SimFault& f, const dds::fdds::SampleInfo&) {
+                                             std::lock_guard<std::mutex> l(fault_mutex_);
+                                             faults_.push_back(f);
+                                           })),
+      readings_out_(node.writer<msg::SimSensorReadings>(dds::topic::kSimSensorReadings, dds::qos::kLoop)),
+      status_out_(node.writer<msg::SimActuatorStatus>(dds::topic::kSimActuatorStatus, dds::qos::kLoop)),
+      truth_out_(node.writer<msg::SimTruth>(dds::topic::kSimTruth, dds::qos::kLoop)) {
+  plant_.setBrake(true);
+  spdlog::info("hexapod_sim: {} clock, {} Hz, payload {} kg, elevation {:.3f} rad, actuator stiffness {:.3g} N/m",
+               dds::toString(clock_), params.rate_hz, params.plant.payload.mass, params.plant.elevation,
+               params.plant.actuator.stiffness);
+  health_.set(msg::STATE_ENABLED, 0, dds::toString(clock_));
+}
+
+void HexapodSim::stop() {
+  stop_.request();
+  drive_box_.interrupt();
+}
+
+void HexapodSim::applyFaults() {
+  std::vector<msg::SimFault> todo;
+  {
+    std::lock_guard<std::mutex> l(fault_mutex_);
+    todo.swap(faults_);
+  }
+  for (const auto& f : todo) {
+    const int ch = static_cast<int>(f.channel());
+    if (ch < 0 || ch > 5) continue;
+    spdlog::warn("fault injection: kind {} channel {} value {}", static_cast<int>(f.kind()), ch + 1, f.value());
+    switch (f.kind()) {
+      case msg::FAULT_NONE: plant_.clearFaults(); break;
+      case msg::FAULT_SENSOR_STUCK: plant_.injectSensorFault(ch, plant::SensorFault::Stuck); break;
+      case msg::FAULT_SENSOR_DROP: plant_.injectSensorFault(ch, plant::SensorFault::Dropped); break;
+      case msg::FAULT_SENSOR_JUMP: plant_.injectSensorFault(ch, plant::SensorFault::Jump, f.value()); break;
+      case msg::FAULT_ACTUATOR_DEAD: plant_.injectActuatorFault(ch, plant::ActuatorFault::Dead); break;
+      case msg::FAULT_ACTUATOR_SATURATED:
+        plant_.injectActuatorFault(ch, plant::ActuatorFault::Saturated, f.value() < 0 ? -1 : 1);
+        break;
+    }
+  }
+}
+
+void HexapodSim::publishOutputs() {
+  const std::uint64_t now = dds::wallNs();
+  const auto r = plant_.readSensors();
+  readings_.header().source_seq(step_);
+  readings_.header().source_time_ns(now);
+  readings_.sim_time_ns(static_cast<std::uint64_t>(std::llround(plant_.time() * 1e9)));
+  readings_.lockstep(clock_ == dds::ClockMode::Lockstep);
+  for (int n = 0; n < 6; ++n) {
+    readings_.length_m()[n] = r.lengths(n);
+    readings_.status_bits()[n] = r.status[static_cast<std::size_t>(n)];
+  }
+  readings_out_->write(readings_);
+
+  const Vector6d fd = plant_.driveForces(), xm = plant_.motorPositions();
+  status_.header().source_seq(step_);
+  status_.header().source_time_ns(now);
+  for (int n = 0; n < 6; ++n) {
+    status_.force_n()[n] = fd(n);
+    status_.motor_position_m()[n] = xm(n);
+    status_.saturated()[n] = std::abs(fd(n)) >= params_.plant.actuator.force_limit * (1 - 1e-9);
+  }
+  status_.brake_engaged(plant_.brake());
+  status_out_->write(status_);
+
+  const Pose p = plant_.truePose();
+  const Vector6d ls = plant_.trueSensorLengths(), la = plant_.actuatorLengths();
+  truth_.header() = readings_.header();
+  truth_.sim_time_ns(readings_.sim_time_ns());
+  truth_.pose().position_m({p.position.x(), p.position.y(), p.position.z()});
+  truth_.pose().quaternion({p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()});
+  for (int n = 0; n < 6; ++n) {
+    truth_.sensor_lengths_m()[n] = ls(n);
+    truth_.actuator_lengths_m()[n] = la(n);
+  }
+  truth_out_->write(truth_);
+}
+
+void HexapodSim::stepWith(const msg::SimActuatorDrive& d) {
+  applyFaults();
+  if (d.brake() != plant_.brake()) plant_.setBrake(d.brake());
+  Vector6d f;
+  for (int n = 0; n < 6; ++n) f(n) = d.force_n()[n];
+  plant_.step(f, dt_);
+  ++step_;
+  health_.cycle();
+}
+
+void HexapodSim::runRealTime() {
+  dds::PeriodicClock clock(std::chrono::nanoseconds(static_cast<long long>(1e9 / params_.rate_hz)));
+  msg::SimActuatorDrive drive;
+  drive.brake(true);
+  std::chrono::steady_clock::duration age{};
+  const auto timeout = std::chrono::microseconds(static_cast<long long>(params_.drive_timeout_ms * 1e3));
+  publishOutputs();
+  while (!stop_.requested()) {
+    const bool in_time = clock.wait();
+    if (!drive_box_.latest(drive, &age) || age > timeout) drive.brake(true);  // amplifiers' own watchdog
+    stepWith(drive);
+    if (!in_time) health_.cycle(true);
+    publishOutputs();
+  }
+}
+
+void HexapodSim::runLockstep() {
+  std::uint64_t seen = 0;
+  msg::SimActuatorDrive drive;
+  const auto resend = std::chrono::microseconds(static_cast<long long>(params_.lockstep_resend_ms * 1e3));
+  publishOutputs();
+  auto deadline = std::chrono::steady_clock::now() + resend;
+  while (!stop_.requested()) {
+    if (drive_box_.waitNewer(seen, drive, deadline)) {
+      if (drive.header().source_seq() != step_) continue;  // an answer to an older step
+      stepWith(drive);
+      publishOutputs();
+      deadline = std::chrono::steady_clock::now() + resend;
+    } else if (!stop_.requested()) {
+      publishOutputs();  // nobody answered (start-up, lost sample): send the same step again
+      deadline = std::chrono::steady_clock::now() + resend;
+    }
+  }
+}
+
+void HexapodSim::run() {
+  if (clock_ == dds::ClockMode::Lockstep)
+    runLockstep();
+  else
+    runRealTime();
+  spdlog::info("hexapod_sim: stopped after {} steps ({:.3f} s simulated)", step_, plant_.time());
+}
+
+}  // namespace hexapod::services

@@ -1,0 +1,61 @@
+#pragma once
+// hexapod_sim: the simulated hardware (hexapod::plant::Plant) behind encoder_io and
+// actuator_io, over the hardware topics.
+//   reads:   hexapod/sim/ActuatorDrive (force demands + brake), hexapod/sim/Fault (injection)
+//   writes:  hexapod/sim/SensorReadings, hexapod/sim/ActuatorStatus, hexapod/sim/Truth, Health
+// Clocks: real time steps at rate_hz on the wall clock with the newest drive (no drive for
+// drive_timeout_ms -> brake); lockstep steps as soon as the drive answering the current
+// readings (source_seq == step) arrived, re-sending the readings after lockstep_resend_ms.
+#include "hexapod/dds/mailbox.hpp"
+#include "hexapod/dds/service.hpp"
+#include "hexapod/plant/plant.hpp"
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace hexapod::services {
+
+struct HexapodSimParams {
+  plant::PlantParams plant;
+  double rate_hz = 1000;
+  double lockstep_resend_ms = 50;
+  double drive_timeout_ms = 20;
+};
+
+HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+
+class HexapodSim {
+ public:
+  HexapodSim(dds::Node& node, const dds::ServiceContext& ctx, const HexapodSimParams& params);
+  void run();
+  void stop();
+
+ private:
+  void publishOutputs();
+  void applyFaults();
+  void stepWith(const msg::SimActuatorDrive& d);
+  void runRealTime();
+  void runLockstep();
+
+  HexapodSimParams params_;
+  dds::ClockMode clock_;
+  plant::Plant plant_;
+  double dt_;
+  std::uint64_t step_ = 0;
+  dds::ServiceHealth health_;
+  dds::Mailbox<msg::SimActuatorDrive> drive_box_;
+  std::mutex fault_mutex_;
+  std::vector<msg::SimFault> faults_;
+  std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;      // input
+  std::unique_ptr<dds::Reader<msg::SimFault>> fault_in_;              // input
+  std::unique_ptr<dds::Writer<msg::SimSensorReadings>> readings_out_; // output
+  std::unique_ptr<dds::Writer<msg::SimActuatorStatus>> status_out_;   // output
+  std::unique_ptr<dds::Writer<msg::SimTruth>> truth_out_;             // output
+  msg::SimSensorReadings readings_;
+  msg::SimActuatorStatus status_;
+  msg::SimTruth truth_;
+  dds::StopFlag stop_;
+};
+
+}  // namespace hexapod::services

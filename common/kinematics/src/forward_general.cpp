@@ -42,8 +42,8 @@ WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths) {
   WorkspaceBox ws;
   ws.home = nominalHome(legs, lengths);
   const double mean = lengths.allFinite() ? std::max(lengths.cwiseAbs().mean(), 1e-3) : 1.0;
-  ws.translation_half_range = Eigen::Vector3d::Constant(0.3 * mean);
-  ws.max_rotation = 0.5;
+  ws.translation_half_range = Eigen::Vector3d::Constant(0.35 * mean);
+  ws.max_rotation = 0.35;
   return ws;
 }
 

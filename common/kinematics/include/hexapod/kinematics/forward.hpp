@@ -25,8 +25,8 @@ struct WorkspaceBox {
 /// platform joint centroid over the base joint centroid (x, y), height z the larger root of
 /// sum_n |a_n + P - b_n|^2 = sum_n l_n^2 (rms leg length matches; z >= 0).
 Pose nominalHome(const LegSet& legs, const Vector6d& lengths);
-/// Default start-up workspace: nominalHome(), +-0.3 x the mean measured length in x, y, z,
-/// rotations up to 0.5 rad (~29 deg) from home.
+/// Default start-up workspace: nominalHome(), +-0.35 x the mean measured length in x, y, z,
+/// rotations up to 0.35 rad (20 deg) from home.
 WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths);
 
 struct FkSolution {

@@ -1,0 +1,1 @@
+hexapod_add_test(NAME test_control_pid SOURCES test_pid.cpp LIBS hexapod::control)

@@ -1,0 +1,1 @@
+hexapod_add_test(NAME test_trajectory SOURCES test_trajectory.cpp LIBS hexapod::trajectory)

@@ -118,8 +118,10 @@ struct Walker {
   Cursor& c;
   std::vector<FieldValue>& out;
 
+  std::string column;  // column of the value being decoded (set by value())
+
   void emit(const std::string& path, const std::string* unit, Value v) {
-    out.push_back(FieldValue{path, unit, std::move(v)});
+    out.push_back(FieldValue{path, column, unit, std::move(v)});
   }
 
   void primitive(Prim p, const std::string& path, const std::string* unit) {
@@ -156,7 +158,8 @@ struct Walker {
     emit(path, unit, std::move(v));
   }
 
-  void value(const Type& t, const std::string& path, const std::string* unit) {
+  void value(const Type& t, const std::string& path, const std::string& col, const std::string* unit) {
+    column = col;
     switch (t.kind) {
       case Type::Kind::Primitive: primitive(t.prim, path, unit); return;
       case Type::Kind::String: {
@@ -188,26 +191,28 @@ struct Walker {
           throw DecodeError(path + ": sequence length " + std::to_string(n) + " exceeds bound " +
                             std::to_string(t.bound));
         }
-        for (std::uint32_t k = 0; k < n; ++k) value(*t.element, path + "[" + std::to_string(k) + "]", unit);
+        for (std::uint32_t k = 0; k < n; ++k) value(*t.element, path + "[" + std::to_string(k) + "]", col + "[]", unit);
         return;
       }
-      case Type::Kind::Array: array(t, 0, path, unit); return;
-      case Type::Kind::Struct: structure(*t.struct_def, path); return;
+      case Type::Kind::Array: array(t, 0, path, col, unit); return;
+      case Type::Kind::Struct: structure(*t.struct_def, path, col); return;
     }
   }
 
-  void array(const Type& t, std::size_t dim, const std::string& path, const std::string* unit) {
+  void array(const Type& t, std::size_t dim, const std::string& path, const std::string& col,
+             const std::string* unit) {
     for (std::uint32_t k = 0; k < t.dims[dim]; ++k) {
-      const std::string p = path + "[" + std::to_string(k) + "]";
-      if (dim + 1 < t.dims.size()) array(t, dim + 1, p, unit);
-      else value(*t.element, p, unit);
+      const std::string idx = "[" + std::to_string(k) + "]";
+      if (dim + 1 < t.dims.size()) array(t, dim + 1, path + idx, col + idx, unit);
+      else value(*t.element, path + idx, col + idx, unit);
     }
   }
 
-  void structure(const idl::StructDef& s, const std::string& prefix) {
-    if (s.base) structure(*s.base, prefix);
+  void structure(const idl::StructDef& s, const std::string& prefix, const std::string& col) {
+    if (s.base) structure(*s.base, prefix, col);
     for (const auto& f : s.fields) {
-      value(*f.type, prefix.empty() ? f.name : prefix + "." + f.name, &f.unit);
+      value(*f.type, prefix.empty() ? f.name : prefix + "." + f.name,
+            col.empty() ? f.name : col + "." + f.name, &f.unit);
     }
   }
 };
@@ -228,8 +233,45 @@ void CdrDecoder::decode(const std::uint8_t* data, std::size_t size, std::vector<
     throw DecodeError(b);
   }
   Cursor c(data + 4, size - 4, data[1] == 1);
-  Walker w{c, out};
-  w.structure(*root_, "");
+  Walker w{c, out, {}};
+  w.structure(*root_, "", "");
+}
+
+namespace {
+void columnsOf(const Type& t, const std::string& col, const std::string& unit, bool in_seq,
+               std::vector<CdrDecoder::Column>& out);
+void columnsOfStruct(const idl::StructDef& s, const std::string& prefix, bool in_seq,
+                     std::vector<CdrDecoder::Column>& out) {
+  if (s.base) columnsOfStruct(*s.base, prefix, in_seq, out);
+  for (const auto& f : s.fields) columnsOf(*f.type, prefix.empty() ? f.name : prefix + "." + f.name, f.unit, in_seq, out);
+}
+void columnsOfArray(const Type& t, std::size_t dim, const std::string& col, const std::string& unit, bool in_seq,
+                    std::vector<CdrDecoder::Column>& out) {
+  for (std::uint32_t k = 0; k < t.dims[dim]; ++k) {
+    const std::string c = col + "[" + std::to_string(k) + "]";
+    if (dim + 1 < t.dims.size()) columnsOfArray(t, dim + 1, c, unit, in_seq, out);
+    else columnsOf(*t.element, c, unit, in_seq, out);
+  }
+}
+void columnsOf(const Type& t, const std::string& col, const std::string& unit, bool in_seq,
+               std::vector<CdrDecoder::Column>& out) {
+  switch (t.kind) {
+    case Type::Kind::Primitive:
+      out.push_back({col, unit, t.prim != Prim::Char, in_seq});
+      return;
+    case Type::Kind::String:
+    case Type::Kind::Enum: out.push_back({col, unit, false, in_seq}); return;
+    case Type::Kind::Sequence: columnsOf(*t.element, col + "[]", unit, true, out); return;
+    case Type::Kind::Array: columnsOfArray(t, 0, col, unit, in_seq, out); return;
+    case Type::Kind::Struct: columnsOfStruct(*t.struct_def, col, in_seq, out); return;
+  }
+}
+}  // namespace
+
+std::vector<CdrDecoder::Column> CdrDecoder::columns() const {
+  std::vector<Column> out;
+  columnsOfStruct(*root_, "", false, out);
+  return out;
 }
 
 std::unique_ptr<CdrDecoder> makeDecoder(const std::string& type_name, const std::string& idl_text) {

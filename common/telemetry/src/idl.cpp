@@ -26,13 +26,21 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// Unit from a trailing comment: "[m]" anywhere, or "unit: m" / "units: m".
+// Unit from a trailing comment: "unit: m" / "units: m", "[m]" anywhere, or the project's style
+// "m, what it is" / "ns: what" / just "m" (a short unit-like first token).
 std::string unitFromComment(const std::string& c) {
-  static const std::regex bracket(R"(\[([^\]\s][^\]]*)\])");
   static const std::regex keyed(R"((?:units?|Units?)\s*[:=]\s*([^\s,;)]+))");
+  static const std::regex bracket(R"(\[([^\]\s][^\]]*)\])");
+  static const std::regex lead(R"(^\s*([A-Za-z%][A-Za-z0-9/^*.%-]{0,11})\s*(?:[,:;]|$))");
   std::smatch m;
   if (std::regex_search(c, m, keyed)) return m[1];
   if (std::regex_search(c, m, bracket)) return m[1];
+  if (std::regex_search(c, m, lead)) {
+    static const std::set<std::string> not_units = {"true", "false", "none", "see", "e.g", "i.e", "per",
+                                                    "the", "if", "when", "why", "how", "set", "not"};
+    const std::string u = m[1];
+    if (!not_units.count(u)) return u;
+  }
   return {};
 }
 
@@ -409,7 +417,10 @@ class Parser {
         const std::string u = unitFromComment(it->second);
         for (std::size_t k = first; k < def->fields.size(); ++k) {
           def->fields[k].comment = it->second;
-          if (def->fields[k].unit.empty()) def->fields[k].unit = u;
+          // Units belong to numbers: not to nested structs (their own fields carry units).
+          const Type* leaf = def->fields[k].type.get();
+          while (leaf->element) leaf = leaf->element.get();
+          if (def->fields[k].unit.empty() && leaf->kind != Type::Kind::Struct) def->fields[k].unit = u;
         }
       }
     }

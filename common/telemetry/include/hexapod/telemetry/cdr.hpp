@@ -33,7 +33,8 @@ struct Value {
 };
 
 struct FieldValue {
-  std::string path;
+  std::string path;    // "extra[2]", "pose.position_m[0]"
+  std::string column;  // path with sequence indices as "[]": "extra[]" (fixed arrays keep theirs)
   const std::string* unit = nullptr;  // points into the decoder's IDL (may be empty)
   Value value;
 };
@@ -44,6 +45,16 @@ class CdrDecoder {
   // Decodes `size` bytes (encapsulation header included) into `out` (cleared first).
   void decode(const std::uint8_t* data, std::size_t size, std::vector<FieldValue>& out) const;
   const idl::StructDef& root() const { return *root_; }
+
+  // The columns of the type, from its IDL (not from data): one per primitive of fixed layout,
+  // one per primitive inside a sequence ("extra[]", "points[].x"), with units.
+  struct Column {
+    std::string name;
+    std::string unit;
+    bool numeric = true;
+    bool sequence = false;
+  };
+  std::vector<Column> columns() const;
 
  private:
   std::shared_ptr<const idl::StructDef> root_;

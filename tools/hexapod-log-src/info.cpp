@@ -1,0 +1,204 @@
+// hexapod-log info: what a recording holds, per segment and per topic.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "commands.hpp"
+#include "hexapod/telemetry/gaps.hpp"
+
+namespace hexapod::log {
+
+namespace {
+
+struct TopicStats {
+  std::string type;
+  std::uint64_t samples = 0, bytes = 0, gap_events = 0, gap_missing_events = 0, lost = 0;
+  std::int64_t first_ns = 0, last_ns = 0;
+  std::set<std::string> writers;
+  telemetry::GapTracker seq;
+};
+
+struct FileStats {
+  std::uint64_t bytes = 0, records = 0, samples = 0;
+  std::int64_t first_ns = 0, last_ns = 0;
+  bool closed = false;
+  std::uint64_t issues = 0;
+};
+
+double rateHz(std::uint64_t n, std::int64_t a, std::int64_t b) {
+  return (n > 1 && b > a) ? (n - 1) / ((b - a) * 1e-9) : 0.0;
+}
+
+}  // namespace
+
+int info(const Options& o) {
+  Recording rec(o.path);
+  std::map<std::string, TopicStats> topics;
+  std::vector<FileStats> files(rec.files().size());
+  std::uint64_t dropped = 0, lost = 0, errors = 0, incompatible = 0;
+  std::vector<std::string> error_texts;
+  std::vector<std::string> event_lines;
+  rec.forEach([&](const pb::Record& r, std::size_t fi, std::uint64_t) {
+    FileStats& f = files[fi];
+    ++f.records;
+    if (r.has_sample()) {
+      const auto& s = r.sample();
+      ++f.samples;
+      if (!f.first_ns) f.first_ns = s.reception_ns();
+      f.last_ns = s.reception_ns();
+      TopicStats& t = topics[s.topic()];
+      t.type = s.type_name();
+      ++t.samples;
+      t.bytes += s.payload().size();
+      if (!t.first_ns) t.first_ns = s.reception_ns();
+      t.last_ns = s.reception_ns();
+      t.writers.insert(s.writer_guid());
+      t.seq.observe(s.writer_guid(), s.sequence());
+    } else if (r.has_event()) {
+      const auto& e = r.event();
+      switch (e.kind()) {
+        case pb::Event::GAP:
+          ++topics[e.topic()].gap_events;
+          topics[e.topic()].gap_missing_events += e.count();
+          break;
+        case pb::Event::SAMPLE_LOST:
+          topics[e.topic()].lost += e.count();
+          lost += e.count();
+          break;
+        case pb::Event::DROPPED: dropped += e.count(); break;
+        case pb::Event::ERROR:
+          ++errors;
+          error_texts.push_back(formatTime(e.time_ns()) + " " + e.topic() + " " + e.message());
+          break;
+        case pb::Event::INCOMPATIBLE_QOS: ++incompatible; break;
+        case pb::Event::SEGMENT_CLOSED: f.closed = true; break;
+        default: break;
+      }
+      if (o.events && e.kind() != pb::Event::SEGMENT_CLOSED) {
+        char b[512];
+        std::snprintf(b, sizeof b, "%s %-18s %-28s %s first=%llu count=%llu %s", formatTime(e.time_ns()).c_str(),
+                      pb::Event::Kind_Name(e.kind()).c_str(), e.topic().c_str(),
+                      e.writer_guid().empty() ? "" : telemetry::guidToString(e.writer_guid()).c_str(),
+                      static_cast<unsigned long long>(e.first_missing()),
+                      static_cast<unsigned long long>(e.count()), e.message().c_str());
+        event_lines.push_back(b);
+      }
+    }
+    return true;
+  });
+  for (std::size_t i = 0; i < files.size(); ++i) files[i].bytes = std::filesystem::file_size(rec.files()[i]);
+  std::uint64_t corrupt = 0, truncated = 0;
+  for (const auto& is : rec.issues()) {
+    (is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? truncated : corrupt)++;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (rec.files()[i] == is.file) ++files[i].issues;
+    }
+  }
+  std::uint64_t samples = 0, gaps = 0, missing = 0;
+  std::int64_t first = 0, last = 0;
+  for (auto& [name, t] : topics) {
+    samples += t.samples;
+    gaps += t.seq.totalGaps();
+    missing += t.seq.totalMissing();
+    if (t.samples && (!first || t.first_ns < first)) first = t.first_ns;
+    if (t.last_ns > last) last = t.last_ns;
+  }
+
+  if (o.json) {
+    std::string j = "{\"path\":" + telemetry::jsonQuote(o.path) + ",\"files\":[";
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const auto& f = files[i];
+      char b[512];
+      std::snprintf(b, sizeof b,
+                    "%s{\"file\":%s,\"bytes\":%llu,\"records\":%llu,\"samples\":%llu,\"first_ns\":%lld,"
+                    "\"last_ns\":%lld,\"closed\":%s,\"issues\":%llu}",
+                    i ? "," : "", telemetry::jsonQuote(rec.files()[i]).c_str(),
+                    (unsigned long long)f.bytes, (unsigned long long)f.records, (unsigned long long)f.samples,
+                    (long long)f.first_ns, (long long)f.last_ns, f.closed ? "true" : "false",
+                    (unsigned long long)f.issues);
+      j += b;
+    }
+    j += "],\"topics\":[";
+    bool firstt = true;
+    for (auto& [name, t] : topics) {
+      if (!t.samples && !t.gap_events && !t.lost) continue;
+      char b[1024];
+      const bool decodable = rec.decoder(t.type) != nullptr;
+      std::snprintf(b, sizeof b,
+                    "%s{\"topic\":%s,\"type\":%s,\"samples\":%llu,\"writers\":%zu,\"first_ns\":%lld,"
+                    "\"last_ns\":%lld,\"rate_hz\":%.3f,\"gaps\":%llu,\"missing\":%llu,\"gap_events\":%llu,"
+                    "\"sample_lost\":%llu,\"decodable\":%s}",
+                    firstt ? "" : ",", telemetry::jsonQuote(name).c_str(), telemetry::jsonQuote(t.type).c_str(),
+                    (unsigned long long)t.samples, t.writers.size(), (long long)t.first_ns, (long long)t.last_ns,
+                    rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
+                    (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.gap_events,
+                    (unsigned long long)t.lost, decodable ? "true" : "false");
+      j += b;
+      firstt = false;
+    }
+    j += "],\"issues\":[";
+    for (std::size_t i = 0; i < rec.issues().size(); ++i) {
+      const auto& is = rec.issues()[i];
+      j += (i ? "," : "") + std::string("{\"file\":") + telemetry::jsonQuote(is.file) +
+           ",\"offset\":" + std::to_string(is.offset) + ",\"kind\":\"" +
+           (is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated_tail" : "corrupt") +
+           "\",\"message\":" + telemetry::jsonQuote(is.describe()) + "}";
+    }
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "],\"samples\":%llu,\"gaps\":%llu,\"missing\":%llu,\"sample_lost\":%llu,\"dropped\":%llu,"
+                  "\"errors\":%llu,\"incompatible_qos\":%llu,\"corrupt\":%llu,\"truncated_tail\":%llu,"
+                  "\"first_ns\":%lld,\"last_ns\":%lld}",
+                  (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
+                  (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
+                  (unsigned long long)incompatible, (unsigned long long)corrupt, (unsigned long long)truncated,
+                  (long long)first, (long long)last);
+    j += b;
+    std::printf("%s\n", j.c_str());
+  } else {
+    std::printf("recording: %s (%zu segment%s, %.2f MiB)\n", o.path.c_str(), files.size(),
+                files.size() == 1 ? "" : "s", rec.totalBytes() / 1048576.0);
+    if (samples) {
+      std::printf("time span: %s .. %s (%.3f s)\n", formatTime(first).c_str(), formatTime(last).c_str(),
+                  (last - first) * 1e-9);
+    }
+    std::printf("\n%-44s %10s %9s %9s %9s  %s\n", "segment", "bytes", "records", "samples", "span s", "state");
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const auto& f = files[i];
+      const std::string state = f.closed ? "closed" : "not closed (recorder still running or killed)";
+      std::printf("%-44s %10llu %9llu %9llu %9.3f  %s%s\n",
+                  std::filesystem::path(rec.files()[i]).filename().string().c_str(), (unsigned long long)f.bytes,
+                  (unsigned long long)f.records, (unsigned long long)f.samples,
+                  f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0, state.c_str(),
+                  f.issues ? (", " + std::to_string(f.issues) + " read issue(s)").c_str() : "");
+    }
+    std::printf("\n%-32s %-34s %9s %4s %9s %8s %10s %6s %s\n", "topic", "type", "samples", "wrtr", "rate Hz",
+                "gaps", "missing", "lost", "decode");
+    for (auto& [name, t] : topics) {
+      if (!t.samples && !t.gap_events && !t.lost) continue;
+      std::printf("%-32s %-34s %9llu %4zu %9.2f %8llu %10llu %6llu %s\n", name.c_str(), t.type.c_str(),
+                  (unsigned long long)t.samples, t.writers.size(), rateHz(t.samples, t.first_ns, t.last_ns),
+                  (unsigned long long)t.seq.totalGaps(), (unsigned long long)t.seq.totalMissing(),
+                  (unsigned long long)t.lost, rec.decoder(t.type) ? "IDL" : "raw only");
+    }
+    std::printf("\ntotal: %llu samples; %llu gaps (%llu samples missing), %llu DDS sample-lost, "
+                "%llu dropped by the recorder, %llu errors, %llu incompatible-QoS events\n",
+                (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
+                (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
+                (unsigned long long)incompatible);
+    for (const auto& e : error_texts) std::printf("error: %s\n", e.c_str());
+    for (const auto& l : event_lines) std::printf("event: %s\n", l.c_str());
+    if (!rec.issues().empty()) std::printf("\n");
+    for (const auto& is : rec.issues()) {
+      std::printf("%s: %s\n", is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated" : "CORRUPT",
+                  is.describe().c_str());
+    }
+  }
+  for (const auto& is : rec.issues()) {
+    if (is.kind == telemetry::ReadIssue::Kind::Corrupt) std::fprintf(stderr, "hexapod-log: %s\n", is.describe().c_str());
+  }
+  return corrupt ? 3 : 0;
+}
+
+}  // namespace hexapod::log

@@ -1,0 +1,58 @@
+#pragma once
+// A recording on disk (one segment file or a directory of segments), read in order.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hexapod/telemetry/cdr.hpp"
+#include "hexapod/telemetry/reader.hpp"
+#include "recording.pb.h"
+
+namespace hexapod::log {
+
+namespace pb = telemetry::pb;
+
+class Recording {
+ public:
+  explicit Recording(const std::string& file_or_dir);  // throws telemetry::FileError
+
+  const std::vector<std::string>& files() const { return files_; }
+  std::uint64_t totalBytes() const { return total_bytes_; }
+
+  // Every record of every segment in order. `fn(record, file index, offset)`; return false to
+  // stop. progress(bytes_done) is called now and then. Read damage goes to issues().
+  void forEach(const std::function<bool(const pb::Record&, std::size_t, std::uint64_t)>& fn,
+               const std::function<void(std::uint64_t)>& progress = {});
+  const std::vector<telemetry::ReadIssue>& issues() const { return issues_; }
+
+  // Types whose IDL is stored anywhere in the recording (segment headers, type records seen).
+  const std::map<std::string, std::string>& typeIdl() const { return type_idl_; }
+  // Decoder for a type (nullptr if its IDL is not in the recording or does not parse; why() says).
+  const telemetry::CdrDecoder* decoder(const std::string& type_name);
+  std::string why(const std::string& type_name) const;
+
+ private:
+  void learnTypes(const pb::Record& r);
+  std::vector<std::string> files_;
+  std::uint64_t total_bytes_ = 0;
+  std::vector<telemetry::ReadIssue> issues_;
+  std::map<std::string, std::string> type_idl_;
+  std::map<std::string, std::unique_ptr<telemetry::CdrDecoder>> decoders_;
+  std::map<std::string, std::string> decoder_errors_;
+};
+
+// Seconds since the epoch as "YYYY-MM-DD HH:MM:SS.mmm UTC".
+std::string formatTime(std::int64_t ns);
+// Selection of fields: empty = all; "a" matches "a", "a.b", "a[2]".
+bool fieldSelected(const std::vector<std::string>& selection, const std::string& path);
+std::vector<std::string> splitList(const std::string& s, char sep = ',');
+
+// Time range of an export/plot/replay: seconds relative to the first sample of the recording.
+struct TimeRange {
+  double from_s = -1e300, to_s = 1e300;
+};
+
+}  // namespace hexapod::log

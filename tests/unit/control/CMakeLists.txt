@@ -1,1 +1,3 @@
 hexapod_add_test(NAME test_control_pid SOURCES test_pid.cpp LIBS hexapod::control)
+hexapod_add_test(NAME test_control_laws SOURCES test_controllers.cpp
+  LIBS hexapod::control hexapod::plant)

@@ -2,6 +2,7 @@
 
 #include "hexapod/config/geometry.pb.h"
 #include "hexapod/kinematics/inverse.hpp"
+#include "hexapod/kinematics/validate.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -208,10 +209,13 @@ HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m, const TextPro
   } else {
     c.fail("sensors", "needs a layout: 'similar { ... }' or 'general { ... }'");
   }
+  // The kinematics library's checks: coincident joints; for 'similar' also mu and cond(Q)
+  // (six base joints on one conic make the closed form singular).
   try {
     checkLegSet(g.sensors.legs, "sensors");
+    validateSensorGeometry(g.sensors);
   } catch (const GeometryError& e) {
-    c.fail(m.sensors().has_similar() ? "sensors.similar" : "sensors.general", e.what());
+    c.fail(m.sensors().has_similar() ? "sensors.similar.base_joints" : "sensors.general", e.what());
   }
 
   c.require(m.has_payload(), "payload");

@@ -183,3 +183,48 @@ TEST_CASE("generic loader: paths with indices and lists", "[config]") {
   CHECK(where.locate("limits.actuators").line == 0);  // nothing on the path written
   CHECK_THROWS_AS(where.locate("payload.nope"), std::invalid_argument);
 }
+
+TEST_CASE("a similar layout with its base joints on one circle is rejected with cond(Q)", "[config]") {
+  const std::string path = fixture("similar_on_circle.pbtxt");
+  const ConfigError e = loadError(path);
+  INFO(e.what());
+  CHECK(e.field() == "sensors.similar.base_joints");
+  CHECK(e.line() == lineOf(path, "<- broken"));
+  CHECK(e.reason().find("Q") != std::string::npos);
+}
+
+TEST_CASE("home pose as a quaternion; a non-unit quaternion is an error on its line", "[config]") {
+  std::ifstream in(kRoot + "/deploy/geometry/example.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string example = ss.str();
+  const std::string fixed = "  fixed_axes { rx_rad: 0 ry_rad: 0 rz_rad: 0 }\n";
+  REQUIRE(example.find(fixed) != std::string::npos);
+  auto withHome = [&](const std::string& rotation) {
+    std::string text = example;
+    text.replace(text.find(fixed), fixed.size(), rotation);
+    return text;
+  };
+  {
+    // 10 mrad about X: w = cos(0.005), x = sin(0.005).
+    const std::string text = withHome("  quaternion { w: 0.999987500026 x: 0.004999979167 y: 0 z: 0 }\n");
+    config::HexapodGeometry msg;
+    auto where = parseTextProto(text, "q.pbtxt", msg);
+    const HexapodGeometry g = geometryFromMessage(msg, where);
+    CHECK(toFixedXYZ(g.home.rotation).rx == Approx(0.01).epsilon(1e-9));
+  }
+  {
+    const std::string text = withHome("  quaternion { w: 0.9 x: 0 y: 0 z: 0 }\n");
+    config::HexapodGeometry msg;
+    auto where = parseTextProto(text, "q.pbtxt", msg);
+    try {
+      geometryFromMessage(msg, where);
+      FAIL("no error");
+    } catch (const ConfigError& e) {
+      INFO(e.what());
+      CHECK(e.field() == "home.quaternion");
+      CHECK(e.reason().find("unit quaternion") != std::string::npos);
+      CHECK(e.line() > 0);
+    }
+  }
+}

@@ -181,6 +181,7 @@ class Recorder {
   telemetry::pb::Record scratch_;
   std::uint64_t dropped_unreported_ = 0;  // samples lost while the disk failed, not yet in an event
   std::uint64_t dropped_disk_ = 0;        // all samples lost to disk errors
+  std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event
   std::uint64_t queue_dropped_reported_ = 0;
   std::int64_t last_retry_ns_ = 0;
 

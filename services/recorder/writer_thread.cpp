@@ -21,8 +21,7 @@ void Recorder::writeRecord(const Record& rec, std::int64_t now) {
     return;
   }
   if (files_->write(rec, now)) return;
-  if (rec.has_sample()) ++dropped_unreported_, ++dropped_disk_;
-  diskError(now);
+  diskError(now);  // the SegmentWriter counts the samples it lost (stats().lost_samples)
 }
 
 void Recorder::diskError(std::int64_t now) {
@@ -131,6 +130,11 @@ void Recorder::writerLoop() {
         ev->set_time_ns(now);
         ev->set_message(old_error);
         files_->write(r, now);
+        // Lost: samples that arrived while the file was unusable, and those that were in the
+        // write buffer when the write failed.
+        const std::uint64_t lost_buffer = files_->stats().lost_samples - lost_buffer_reported_;
+        lost_buffer_reported_ = files_->stats().lost_samples;
+        dropped_unreported_ += lost_buffer;
         ev->set_kind(Event::DROPPED);
         ev->set_count(dropped_unreported_);
         ev->set_message("samples lost while the recording could not be written");

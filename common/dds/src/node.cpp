@@ -3,6 +3,10 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+
 #include <ctime>
 #include <filesystem>
 
@@ -30,6 +34,13 @@ Node::Node(const NodeOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " outside 0..232");
   loadProfiles(options_.profile_file);
+  if (options_.realtime_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = options_.realtime_priority;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+      spdlog::warn("cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): normal scheduling",
+                   options_.realtime_priority);
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile(options_.participant_profile, pqos) !=

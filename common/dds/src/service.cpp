@@ -53,6 +53,9 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   } catch (const std::invalid_argument& e) {
     where.fail(prefix + ".clock", e.what());
   }
+  where.check(common.realtime_priority() <= 99, prefix + ".realtime_priority", "must be within 0..99");
+  ctx.node.realtime_priority = args.realtime_priority >= 0 ? args.realtime_priority
+                                                           : static_cast<int>(common.realtime_priority());
   ctx.log_dir = args.log_dir;
   ctx.log_level = !args.log_level.empty() ? args.log_level
                   : common.log_level().empty() ? "info" : common.log_level();
@@ -66,7 +69,7 @@ namespace {
 void usage(const char* name) {
   std::fprintf(stderr,
                "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
-               "          [--log-dir DIR] [--log-level LEVEL]\n",
+               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N]\n",
                name);
 }
 
@@ -96,6 +99,13 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
       if (!value(a.clock)) return false;
     } else if (k == "--log-dir") {
       if (!value(a.log_dir)) return false;
+    } else if (k == "--rt-priority") {
+      if (!value(v)) return false;
+      a.realtime_priority = std::atoi(v.c_str());
+      if (a.realtime_priority < 0 || a.realtime_priority > 99) {
+        std::fprintf(stderr, "%s: --rt-priority %s: must be 0..99\n", name, v.c_str());
+        return false;
+      }
     } else if (k == "--log-level") {
       if (!value(a.log_level)) return false;
     } else {

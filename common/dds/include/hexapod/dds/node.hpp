@@ -40,6 +40,9 @@ struct NodeOptions {
   std::string profile_file;                 ///< Fast DDS XML profiles file (absolute path)
   std::string participant_profile = "hexapod.participant";
   std::string name;                         ///< participant name (the service name)
+  /// SCHED_FIFO priority set on the calling thread before the participant exists (so Fast
+  /// DDS's threads inherit it); 0: leave the scheduling alone.
+  int realtime_priority = 0;
 };
 
 /// Loads an XML profiles file into the participant factory. Throws DdsError when the file is

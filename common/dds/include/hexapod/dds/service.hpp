@@ -33,7 +33,7 @@ enum ExitCode : int {
 
 /// Command line shared by every service:
 ///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
-///             [--log-dir DIR] [--log-level LEVEL]
+///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority N]
 struct ServiceArgs {
   std::string config_file;
   int domain_id = -1;        ///< -1: from the config
@@ -41,6 +41,7 @@ struct ServiceArgs {
   std::string clock;         ///< empty: from the config
   std::string log_dir;       ///< empty: console only
   std::string log_level;
+  int realtime_priority = -1;  ///< -1: from the config
 };
 
 /// Everything resolved and validated from args + config.

@@ -1,0 +1,12 @@
+# Integration tests: the real service processes with real DDS on loopback, each test on its
+# own private domain id (160..169). Label `integration`.
+hexapod_add_test(NAME loop_integration_tests
+  SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp
+  LIBS hexapod::dds hexapod::kinematics
+  LABELS integration
+  TIMEOUT 180)
+target_compile_definitions(loop_integration_tests PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(loop_integration_tests
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)

@@ -1,0 +1,71 @@
+#pragma once
+// Starts the whole system for one test on a private domain, with its logs under the build
+// tree; stops only what it started when the test ends.
+#include "hexapod/dds/launcher.hpp"
+#include "hexapod/dds/monitor.hpp"
+#include "hexapod/kinematics/pose.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace hexapod::test {
+
+inline std::string logDir(const std::string& test) {
+  const auto d = std::filesystem::temp_directory_path() / ("hexapod-it-" + test + "-" + std::to_string(getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+struct System {
+  dds::SystemOptions options;
+  dds::ProcessGroup group;
+  std::unique_ptr<dds::Node> node;
+  std::unique_ptr<dds::Monitor> monitor;
+
+  System(int domain, dds::ClockMode clock, const std::string& name) {
+    options.domain_id = domain;
+    options.clock = clock;
+    options.bin_dir = HEXAPOD_BIN_DIR;
+    options.deploy_dir = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
+    options.log_dir = logDir(name);
+  }
+  void start() {
+    dds::startSystem(group, options);
+    node = std::make_unique<dds::Node>(dds::NodeOptions{options.domain_id, options.deploy_dir + "/qos/single_host.xml",
+                                                        "hexapod.participant", "integration-test", 20});
+    monitor = std::make_unique<dds::Monitor>(*node);
+  }
+  bool ready() {
+    return monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+                               "trajectory_planner"},
+                              std::chrono::seconds(30)) &&
+           dds::Monitor::waitUntil([&] { auto s = monitor->state(); return s && s->valid(); }, std::chrono::seconds(10));
+  }
+  /// Sends a command, waits for its final ack; returns the ack result.
+  msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0}, std::array<double, 3> r = {0, 0, 0},
+                         std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
+    msg::MoveCommand c;
+    c.kind(kind);
+    c.translation_m(t);
+    c.rotation_rad(r);
+    const auto id = monitor->send(c);
+    msg::CommandAck ack;
+    if (!monitor->waitAck(id, {msg::ACK_COMPLETED}, timeout, &ack)) return msg::ACK_IN_PROGRESS;  // timed out
+    return ack.result();
+  }
+  ~System() {
+    monitor.reset();
+    node.reset();
+    group.stopAll();
+  }
+};
+
+inline Pose toPose(const msg::PlatformPose& p) {
+  Pose o;
+  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
+  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
+  return o;
+}
+
+}  // namespace hexapod::test

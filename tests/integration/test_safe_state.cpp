@@ -1,0 +1,52 @@
+// Killing the state estimator makes the controller stop commanding motion within 5 ms, by
+// itself (its own timer), measured from the controller's own published commands. Real time.
+#include "system_fixture.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <thread>
+
+using namespace hexapod;
+
+TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integration]") {
+  test::System sys(163, dds::ClockMode::RealTime, "safe-state");
+  sys.start();
+  REQUIRE(sys.ready());
+  REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5)) == msg::ACK_COMPLETED);
+  // Closed loop for a while: the controller commands forces.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  auto cmd = sys.monitor->command();
+  REQUIRE(cmd);
+  REQUIRE(cmd->mode() == msg::ACTUATOR_FORCE);
+
+  sys.monitor->recordCommands(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::uint64_t t_kill = dds::wallNs();
+  REQUIRE(sys.group.signal("state_estimator", SIGKILL));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sys.monitor->recordCommands(false);
+  const auto records = sys.monitor->commands();
+  REQUIRE(!records.empty());
+
+  // The last platform state the controller could have used left the estimator before the kill.
+  std::uint64_t first_brake = 0, last_force_after_kill = 0;
+  for (const auto& r : records) {
+    if (r.publish_ns < t_kill) continue;
+    if (!r.force_mode && first_brake == 0) first_brake = r.publish_ns;
+    if (r.force_mode) last_force_after_kill = r.publish_ns;
+  }
+  REQUIRE(first_brake != 0);
+  const double brake_ms = static_cast<double>(first_brake - t_kill) * 1e-6;
+  INFO("first brake command " << brake_ms << " ms after the kill");
+  CHECK(brake_ms <= 5.0);
+  if (last_force_after_kill) {
+    INFO("last force command " << static_cast<double>(last_force_after_kill - t_kill) * 1e-6 << " ms after the kill");
+    CHECK(last_force_after_kill < first_brake);
+  }
+  // And it stays in the safe state (fault latched: stale sensors).
+  cmd = sys.monitor->command();
+  REQUIRE(cmd);
+  CHECK(cmd->mode() == msg::ACTUATOR_BRAKE);
+  CHECK(cmd->fault_code() == 2);
+}

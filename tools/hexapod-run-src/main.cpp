@@ -1,0 +1,234 @@
+// hexapod-run: starts the whole system on this machine as separate processes on a private
+// DDS domain, runs a short demo (enable, a few moves, return home) with a live status line,
+// prints a summary and stops everything it started (also on Ctrl-C). Builds nothing.
+//   hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]
+//               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
+#include "hexapod/dds/launcher.hpp"
+#include "hexapod/dds/logging.hpp"
+#include "hexapod/dds/monitor.hpp"
+#include "hexapod/dds/signals.hpp"
+#include "hexapod/kinematics/pose.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+namespace hexapod::run {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+struct Options {
+  int domain = -1;
+  std::string log_dir, profile, clock = "realtime", log_level = "info";
+  double hold_s = 0;
+};
+
+struct Step {
+  const char* label;
+  msg::CommandKind kind;
+  double x_mm, y_mm, z_mm, rx_deg, ry_deg, rz_deg;
+};
+
+Pose toPose(const msg::PlatformPose& p) {
+  Pose o;
+  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
+  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
+  return o;
+}
+
+const char* stateName(msg::LifecycleState s) {
+  static const char* n[] = {"starting", "standby", "disabled", "enabled", "FAULT", "stopping"};
+  return n[static_cast<unsigned>(s) % 6];
+}
+
+/// Pose error true (simulator) vs. setpoint: um (origin), urad.
+bool poseError(const dds::Monitor& m, double& um, double& urad) {
+  const auto t = m.truth();
+  const auto s = m.setpoint();
+  if (!t || !s) return false;
+  const Vector6d d = difference(toPose(t->pose()), toPose(s->pose()));
+  um = 1e6 * d.head<3>().norm();
+  urad = 1e6 * d.tail<3>().norm();
+  return true;
+}
+
+void statusLine(const dds::Monitor& m, const char* phase, double t) {
+  const auto stats = m.loopStats();
+  const auto h = m.health();
+  std::string states;
+  for (const char* s : {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"}) {
+    auto it = h.find(s);
+    states += it == h.end() ? '?' : stateName(it->second.state())[0];
+  }
+  double um = NAN, urad = NAN;
+  poseError(m, um, urad);
+  const auto cmd = m.command();
+  std::fprintf(stderr, "\r%6.1fs %-14s [%s] err %9.3f um %8.3f urad | %6.0f Hz | lat p50 %5.0f us p99 %5.0f us | %s   ", t,
+               phase, states.c_str(), um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
+               cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
+  std::fflush(stderr);
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* v = nullptr;
+    if (k == "--domain" && (v = next())) o.domain = std::atoi(v);
+    else if (k == "--log-dir" && (v = next())) o.log_dir = v;
+    else if (k == "--clock" && (v = next())) o.clock = v;
+    else if (k == "--profile" && (v = next())) o.profile = v;
+    else if (k == "--hold" && (v = next())) o.hold_s = std::atof(v);
+    else if (k == "--log-level" && (v = next())) o.log_level = v;
+    else {
+      std::fprintf(stderr,
+                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]\n"
+                   "                   [--hold SECONDS] [--log-level LEVEL]\n");
+      return false;
+    }
+  }
+  return true;
+}
+
+int runMain(int argc, char** argv) {
+  Options o;
+  if (!parse(argc, argv, o)) return 2;
+  dds::blockStopSignals();
+  dds::onStopSignal([] { g_stop = true; });
+  if (o.domain < 0) o.domain = 100 + static_cast<int>(getpid() % 100);  // private, 100..199
+  if (o.log_dir.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    o.log_dir = (std::filesystem::current_path() / "run" / stamp).string();
+  }
+  std::filesystem::create_directories(o.log_dir);
+  dds::setupLogging("hexapod-run", o.log_dir, o.log_level);
+
+  dds::SystemOptions so;
+  so.domain_id = o.domain;
+  so.log_dir = o.log_dir;
+  so.clock = dds::parseClockMode(o.clock);
+  so.log_level = o.log_level;
+  if (!o.profile.empty()) so.profile_file = std::filesystem::absolute(o.profile).string();
+  const std::string profile = so.profile_file.empty() ? dds::defaultDeployDir() + "/qos/single_host.xml" : so.profile_file;
+  spdlog::info("domain {}, {} clock, logs in {}", o.domain, o.clock, o.log_dir);
+
+  dds::ProcessGroup group;
+  dds::startSystem(group, so);
+  int rc = 0;
+  {
+    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
+    dds::Monitor mon(node);
+    const auto t_start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+    auto failed = [&] {
+      for (const auto& name : group.poll()) {
+        spdlog::error("{} exited with code {} (see {}/{}.out)", name, group.exitCode(name), o.log_dir, name);
+        return true;
+      }
+      return false;
+    };
+    const std::vector<std::string> services = {"hexapod_sim", "encoder_io", "state_estimator",
+                                               "controller", "actuator_io", "trajectory_planner"};
+    if (!mon.waitReady(services, std::chrono::seconds(20)) || failed()) {
+      spdlog::error("the system did not come up within 20 s (logs in {})", o.log_dir);
+      return 1;
+    }
+    spdlog::info("all services up after {:.1f} s", elapsed());
+    // wait for a valid estimate (start-up solve)
+    dds::Monitor::waitUntil([&] { auto s = mon.state(); return (s && s->valid()) || g_stop; }, std::chrono::seconds(10));
+
+    auto command = [&](const Step& s, double timeout_s) {
+      msg::MoveCommand c;
+      c.kind(s.kind);
+      c.translation_m({1e-3 * s.x_mm, 1e-3 * s.y_mm, 1e-3 * s.z_mm});
+      const double d = M_PI / 180;
+      c.rotation_rad({s.rx_deg * d, s.ry_deg * d, s.rz_deg * d});
+      const auto id = mon.send(c);
+      msg::CommandAck ack;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+      bool done = false;
+      while (!g_stop && std::chrono::steady_clock::now() < until) {
+        if (mon.waitAck(id, {msg::ACK_COMPLETED}, std::chrono::milliseconds(200), &ack)) {
+          done = true;
+          break;
+        }
+        statusLine(mon, s.label, elapsed());
+        if (failed()) break;
+      }
+      std::fprintf(stderr, "\n");
+      if (!done) {
+        spdlog::error("{}: no completion (timeout or stopped)", s.label);
+        return false;
+      }
+      if (ack.result() != msg::ACK_COMPLETED) {
+        spdlog::error("{}: {} ({})", s.label, ack.result() == msg::ACK_REJECTED ? "rejected" : "failed", ack.reason().to_string());
+        return false;
+      }
+      spdlog::info("{}: completed", s.label);
+      return true;
+    };
+    auto settle = [&](const char* label, double seconds) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+      while (!g_stop && std::chrono::steady_clock::now() < until && !failed()) {
+        statusLine(mon, label, elapsed());
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+      std::fprintf(stderr, "\n");
+    };
+
+    const Step steps[] = {
+        {"enable", msg::CMD_ENABLE, 0, 0, 0, 0, 0, 0},
+        {"move +x 20mm", msg::CMD_MOVE_ABSOLUTE, 20, 0, 0, 0, 0, 0},
+        {"move y z rx", msg::CMD_MOVE_ABSOLUTE, 0, -10, 10, 0.2, 0, 0},
+        {"move rz", msg::CMD_MOVE_ABSOLUTE, 5, 5, -5, 0, -0.1, 0.3},
+        {"home", msg::CMD_HOME, 0, 0, 0, 0, 0, 0},
+    };
+    bool ok = command(steps[0], 5);
+    mon.resetStats();
+    if (o.hold_s > 0) {
+      settle("hold", o.hold_s);
+    } else {
+      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i) ok = command(steps[i], 60);
+      if (ok && !g_stop) settle("settle", 2.0);
+    }
+    const auto stats = mon.loopStats();
+    double um = NAN, urad = NAN;
+    poseError(mon, um, urad);
+    std::printf("\nhexapod-run summary (domain %d, %s clock, logs %s)\n", o.domain, o.clock.c_str(), o.log_dir.c_str());
+    std::printf("  demo:                %s\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
+    std::printf("  final pose error:    %.4f um, %.4f urad (simulator truth vs setpoint)\n", um, urad);
+    std::printf("  loop rate:           %.1f Hz over %.1f s (%llu sensor samples, %llu commands)\n", stats.loop_rate_hz,
+                stats.window_s, static_cast<unsigned long long>(stats.cycles), static_cast<unsigned long long>(stats.commands));
+    std::printf("  in time (< 1 ms):    %.4f\n", stats.latency.count ? static_cast<double>(stats.in_time) / static_cast<double>(stats.latency.count) : 0.0);
+    std::printf("  latency sensor->cmd: p50 %.0f us, p99 %.0f us, max %.0f us\n", stats.latency.p50_us, stats.latency.p99_us, stats.latency.max_us);
+    std::printf("  raw DDS hop:         p50 %.0f us, p99 %.0f us\n", stats.raw_hop.p50_us, stats.raw_hop.p99_us);
+    std::fflush(stdout);
+    rc = (ok || g_stop) ? 0 : 1;
+  }
+  group.stopAll();
+  for (const auto& c : group.children())
+    spdlog::info("{} exit {}", c.name, group.exitCode(c.name));
+  return rc;
+}
+
+}  // namespace
+}  // namespace hexapod::run
+
+int main(int argc, char** argv) {
+  try {
+    return hexapod::run::runMain(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexapod-run: %s\n", e.what());
+    return 1;
+  }
+}

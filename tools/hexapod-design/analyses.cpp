@@ -20,6 +20,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 namespace hexapod::design_tool {
 namespace {
@@ -380,14 +381,18 @@ std::vector<Section> analyseWorkspace(const Context& c) {
     o.plane = plane == "xy" ? design::SlicePlane::XY : design::SlicePlane::XZ;
     o.offset = o.plane == design::SlicePlane::XY ? c.options.z : 0.0;
     o.rays = c.options.rays;
+    // Progress on stderr once a slice has taken more than a second, twice a second after
+    // that ('\r' on a terminal, one line per update otherwise).
     const auto start = std::chrono::steady_clock::now();
-    bool shown = false;
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    double last = -1;
     o.progress = [&](int done, int total) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (t > 1.0 || (shown && done == total)) {
-        std::fprintf(stderr, "\rworkspace %s: %d/%d rays (%.1f s)", plane.c_str(), done, total, t);
-        shown = true;
-        if (done == total) std::fprintf(stderr, "\n");
+      const bool final = done == total;
+      if ((t > 1.0 && t - last >= 0.5) || (final && last >= 0)) {
+        std::fprintf(stderr, "%sworkspace %s: %d/%d rays (%.1f s)%s", tty ? "\r" : "", plane.c_str(), done, total,
+                     t, tty && !final ? "" : "\n");
+        last = t;
       }
     };
     const design::Slice slice = design::workspaceSlice(feasibility, o);

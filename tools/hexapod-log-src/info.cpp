@@ -166,7 +166,7 @@ int info(const Options& o) {
     std::printf("\n%-44s %10s %9s %9s %9s  %s\n", "segment", "bytes", "records", "samples", "span s", "state");
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& f = files[i];
-      const std::string state = f.closed ? "closed" : "not closed (recorder still running or killed)";
+      const std::string state = f.closed ? "closed" : "not closed (recorder running, killed, or write error)";
       std::printf("%-44s %10llu %9llu %9llu %9.3f  %s%s\n",
                   std::filesystem::path(rec.files()[i]).filename().string().c_str(), (unsigned long long)f.bytes,
                   (unsigned long long)f.records, (unsigned long long)f.samples,

@@ -123,7 +123,11 @@ int plot(const Options& o) {
     row.assign(columns.size(), std::string());
     for (const auto& v : values) {
       auto it = index.find(v.path);
-      if (it != index.end()) row[it->second] = std::to_string(v.value.asDouble());
+      if (it != index.end()) {
+        char num[40];
+        std::snprintf(num, sizeof num, "%.17g", v.value.asDouble());
+        row[it->second] = num;
+      }
     }
     char b[32];
     std::snprintf(b, sizeof b, "%.9f", t);

@@ -203,6 +203,7 @@ void SegmentWriter::addWriter(const pb::WriterInfo& writer) {
 bool SegmentWriter::write(const pb::Record& record, std::int64_t now_ns) {
   if (fd_ < 0) {
     ++stats_.failed_records;
+    if (record.has_sample()) ++stats_.lost_samples;
     return false;
   }
   const bool too_old = opt_.max_segment_seconds > 0 &&
@@ -210,6 +211,7 @@ bool SegmentWriter::write(const pb::Record& record, std::int64_t now_ns) {
   if ((segment_bytes_ >= opt_.max_segment_bytes || too_old) && segment_records_ > 1) {
     if (!closeSegment(now_ns) || !openSegment(now_ns)) {
       ++stats_.failed_records;
+      if (record.has_sample()) ++stats_.lost_samples;
       return false;
     }
   }

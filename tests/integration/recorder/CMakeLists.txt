@@ -17,3 +17,14 @@ target_link_libraries(rec_test_pub PRIVATE fastrtps fastcdr)
 set_source_files_properties(${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx
   PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-pedantic")
 set_target_properties(rec_test_pub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+# Each scenario on its own domain id so they may run in parallel.
+set(rectest_driver ${CMAKE_CURRENT_SOURCE_DIR}/recorder_test.py)
+set(rectest_domain 151)
+foreach(scenario roundtrip kill9 corrupt diskfull unwritable python)
+  add_test(NAME recorder_${scenario}
+    COMMAND /usr/bin/python3 ${rectest_driver} ${scenario} --build ${PROJECT_BINARY_DIR}
+            --source ${PROJECT_SOURCE_DIR} --domain ${rectest_domain})
+  set_tests_properties(recorder_${scenario} PROPERTIES LABELS integration TIMEOUT 180)
+  math(EXPR rectest_domain "${rectest_domain} + 1")
+endforeach()

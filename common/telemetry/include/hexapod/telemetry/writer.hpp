@@ -35,7 +35,7 @@ struct SegmentWriterStats {
   std::uint64_t bytes = 0;
   std::uint32_t segments = 0;
   std::uint64_t failed_records = 0;  // records refused because of an error (write() false)
-  std::uint64_t lost_samples = 0;    // samples accepted into the buffer, lost when writing failed
+  std::uint64_t lost_samples = 0;    // samples not on disk: refused, or in the buffer when writing failed
 };
 
 class SegmentWriter {

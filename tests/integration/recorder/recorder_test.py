@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+"""Recorder integration tests: the real recorder process and rec_test_pub processes on a private
+DDS domain over loopback.  Usage (ctest runs these):
+    recorder_test.py SCENARIO --build DIR --source DIR --domain N
+SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python
+"""
+import argparse
+import csv
+import json
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ARGS = None
+
+
+def fail(msg):
+    print("FAIL: " + msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+    print("ok: " + msg)
+
+
+def paths():
+    b, s = os.path.abspath(ARGS.build), os.path.abspath(ARGS.source)
+    return {
+        "recorder": os.path.join(b, "bin", "recorder"),
+        "log": os.path.join(b, "bin", "hexapod-log"),
+        "pub": os.path.join(b, "tests", "rec_test_pub"),
+        "config": os.path.join(s, "deploy", "services", "recorder.pbtxt"),
+        "qos": os.path.join(s, "deploy", "qos", "recorder.xml"),
+        "idl": os.path.join(s, "tests", "integration", "recorder", "RecTest.idl"),
+        "pyreader": os.path.join(s, "tools", "hexapod_log_read.py"),
+    }
+
+
+def write_config(work, **overrides):
+    """A recorder config for this test (absolute paths, test-sized segments)."""
+    p = paths()
+    fields = {
+        "domain_id": str(ARGS.domain),
+        "qos_profile_files": '"%s"' % p["qos"],
+        "output_dir": '"%s"' % os.path.join(work, "rec"),
+        "flush_interval_s": "0.2",
+        "segment_max_mb": "64",
+        "retry_interval_s": "0.5",
+        "heartbeat_hz": "10",
+    }
+    fields.update({k: str(v) for k, v in overrides.items()})
+    cfg = os.path.join(work, "recorder.pbtxt")
+    with open(cfg, "w") as f:
+        f.write("# written by recorder_test.py\n")
+        for k, v in fields.items():
+            f.write("%s: %s\n" % (k, v))
+        f.write('idl_paths: "%s"\n' % p["idl"])
+    return cfg
+
+
+def start_recorder(work, cfg, extra=(), preexec=None):
+    p = paths()
+    log = open(os.path.join(work, "recorder.log"), "w")
+    proc = subprocess.Popen([p["recorder"], "--config", cfg] + list(extra), stdout=log,
+                            stderr=subprocess.STDOUT, preexec_fn=preexec)
+    time.sleep(0.5)
+    check(proc.poll() is None, "recorder started (pid %d)" % proc.pid)
+    return proc
+
+
+def publish(work, topic, count, rate=1000, profile="replay.writer", truth=None, wait=True):
+    p = paths()
+    cmd = [p["pub"], "--domain", str(ARGS.domain), "--profile", p["qos"], "--topic", topic,
+           "--count", str(count), "--rate", str(rate), "--writer-profile", profile]
+    if truth:
+        cmd += ["--truth", truth]
+    proc = subprocess.Popen(cmd)
+    if wait:
+        rc = proc.wait(timeout=120)
+        check(rc == 0, "publisher on %s exited 0" % topic)
+    return proc
+
+
+def stop_recorder(proc, expect_rc=0):
+    proc.send_signal(signal.SIGTERM)
+    rc = proc.wait(timeout=30)
+    check(rc == expect_rc, "recorder exit code %d (expected %d)" % (rc, expect_rc))
+
+
+def log_info(recdir):
+    r = subprocess.run([paths()["log"], "info", recdir, "--json"], capture_output=True, text=True, timeout=120)
+    return r.returncode, json.loads(r.stdout.strip().splitlines()[-1]), r.stderr
+
+
+def export_csv(recdir, topic, work, fields=None):
+    out = os.path.join(work, "export.csv")
+    cmd = [paths()["log"], "export", recdir, "--topic", topic, "-o", out, "--no-progress"]
+    if fields:
+        cmd += ["--fields", fields]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, "export of %s exit 0 (%s)" % (topic, r.stderr.strip()))
+    with open(out) as f:
+        rows = list(csv.reader(f))
+    header = [h.split(" (")[0] for h in rows[0]]
+    return header, rows[1:]
+
+
+def topic_stats(info, topic):
+    for t in info["topics"]:
+        if t["topic"] == topic:
+            return t
+    fail("topic %s not in hexapod-log info" % topic)
+
+
+# ------------------------------------------------------------------ scenarios
+
+def roundtrip(work):
+    cfg = write_config(work)
+    rec = start_recorder(work, cfg)
+    truth = os.path.join(work, "truth.csv")
+    a = publish(work, "rectest/A", 3000, truth=truth, wait=False)
+    b = publish(work, "rectest/B", 3000, wait=False)
+    check(a.wait(timeout=120) == 0 and b.wait(timeout=120) == 0, "two 1 kHz publishers done")
+    time.sleep(0.5)
+    stop_recorder(rec)
+    recdir = os.path.join(work, "rec")
+    rc, info, err = log_info(recdir)
+    check(rc == 0, "hexapod-log info exit 0")
+    check(info["corrupt"] == 0 and info["truncated_tail"] == 0, "no damaged records after a clean stop")
+    for t in ("rectest/A", "rectest/B"):
+        st = topic_stats(info, t)
+        check(st["samples"] == 3000, "%s: 3000 samples recorded (got %d)" % (t, st["samples"]))
+        check(st["gaps"] == 0 and st["missing"] == 0, "%s: zero gaps" % t)
+        check(st["decodable"], "%s decodable from the IDL stored in the file" % t)
+    check(info["gaps"] == 0 and info["sample_lost"] == 0 and info["dropped"] == 0, "no gaps, losses or drops")
+    check(all(f["closed"] for f in info["files"]), "every segment closed cleanly")
+    # Export round trip: exactly the published values.
+    header, rows = export_csv(recdir, "rectest/A", work)
+    with open(truth) as f:
+        trows = list(csv.reader(f))
+    theader, trows = trows[0], trows[1:]
+    check(len(rows) == len(trows) == 3000, "export has 3000 rows")
+    idx = [header.index(c) for c in theader]
+    mismatches = 0
+    for r, t in zip(rows, trows):
+        got = [r[i] for i in idx]
+        if got != t:
+            # Text differs only if the values differ: compare as numbers where numeric.
+            for g, e in zip(got, t):
+                try:
+                    same = float(g) == float(e)
+                except ValueError:
+                    same = g == e
+                if not same:
+                    mismatches += 1
+                    if mismatches < 5:
+                        print("mismatch:", g, e, file=sys.stderr)
+    check(mismatches == 0, "exported values equal the published values exactly (%d fields)" % (len(idx) * 3000))
+    extra_col = header.index("extra[]")
+    check(rows[2][extra_col] == "30 31 32", "sequence field exported in one cell")
+    check(rows[0][header.index("sequence")] == "1", "writer sequence numbers start at 1")
+    # JSON lines export.
+    out = subprocess.run([paths()["log"], "export", recdir, "--topic", "rectest/A", "--format", "jsonl",
+                          "--fields", "counter,value", "--no-progress"], capture_output=True, text=True, timeout=60)
+    lines = out.stdout.splitlines()
+    check(json.loads(lines[0])["_header"]["units"]["value[0]"] == "m", "JSON header carries units")
+    first = json.loads(lines[1])
+    check(first["counter"] == 1 and repr(first["value[0]"]) == trows[0][1], "JSON values round trip")
+    python_reader(recdir, 6000)
+
+
+def python_reader(recdir, expected):
+    r = subprocess.run(["/usr/bin/python3", paths()["pyreader"], recdir, "--json"], capture_output=True,
+                       text=True, timeout=60)
+    check(r.returncode == 0, "python3-protobuf reader runs (%s)" % r.stderr.strip()[-300:])
+    check(json.loads(r.stdout)["samples"] == expected, "python reader counts %d samples" % expected)
+
+
+def python(work):
+    cfg = write_config(work)
+    rec = start_recorder(work, cfg)
+    publish(work, "rectest/Py", 500)
+    time.sleep(0.3)
+    stop_recorder(rec)
+    python_reader(os.path.join(work, "rec"), 500)
+
+
+def kill9(work):
+    flush = 0.2
+    cfg = write_config(work, segment_max_mb=0.05, flush_interval_s=flush)
+    rec = start_recorder(work, cfg)
+    pub = publish(work, "rectest/K", 6000, wait=False)
+    time.sleep(3.0)
+    kill_ns = time.time_ns()
+    os.kill(rec.pid, signal.SIGKILL)
+    rec.wait(timeout=10)
+    check(pub.wait(timeout=60) == 0, "publisher finished after the recorder was killed")
+    recdir = os.path.join(work, "rec")
+    rc, info, err = log_info(recdir)
+    check(rc == 0 and info["corrupt"] == 0, "hexapod-log info reads every segment after kill -9 (%s)" % err.strip())
+    check(len(info["files"]) > 3, "segments rotated (%d segments)" % len(info["files"]))
+    st = topic_stats(info, "rectest/K")
+    check(st["gaps"] == 0, "recorded sequence numbers are contiguous")
+    check(not info["files"][-1]["closed"], "the last segment is reported as not closed")
+    header, rows = export_csv(recdir, "rectest/K", work, fields="counter,stamp_ns")
+    last_stamp = int(rows[-1][header.index("stamp_ns")])
+    lost_s = (kill_ns - last_stamp) * 1e-9
+    print("samples recorded %d, newest recorded sample %.3f s before the kill" % (len(rows), lost_s))
+    check(int(rows[-1][header.index("counter")]) == len(rows), "samples 1..N all present")
+    check(lost_s <= flush + 0.15, "loss within the flush interval (%.3f s <= %.2f s + 0.15 s)" % (lost_s, flush))
+
+
+def corrupt(work):
+    cfg = write_config(work)
+    rec = start_recorder(work, cfg)
+    publish(work, "rectest/C", 2000, rate=2000)
+    time.sleep(0.3)
+    stop_recorder(rec)
+    recdir = os.path.join(work, "rec")
+    seg = sorted(n for n in os.listdir(recdir) if n.endswith(".hxr"))[0]
+    damaged = os.path.join(work, "damaged.hxr")
+    shutil.copy(os.path.join(recdir, seg), damaged)
+    size = os.path.getsize(damaged)
+    with open(damaged, "r+b") as f:
+        f.seek(size // 2)
+        b = f.read(1)
+        f.seek(size // 2)
+        f.write(bytes([b[0] ^ 0xFF]))
+    rc, info, err = log_info(damaged)
+    check(rc == 3, "info exits 3 on a corrupted file")
+    check(info["corrupt"] == 1, "one damaged record reported")
+    issue = info["issues"][0]
+    check(issue["file"] == damaged and size // 2 - 400 < issue["offset"] <= size // 2,
+          "error names the file and the offset (%s)" % issue["message"])
+    check(damaged in err and ("offset %d" % issue["offset"]) in err, "stderr names file and offset: " + err.strip())
+    st = topic_stats(info, "rectest/C")
+    check(st["samples"] == 1999, "every other record still read (1999 of 2000)")
+    check(st["gaps"] == 1 and st["missing"] == 1, "the lost record shows as a gap of 1")
+    # A truncated copy: read up to the last whole record.
+    cut = os.path.join(work, "cut.hxr")
+    shutil.copy(os.path.join(recdir, seg), cut)
+    with open(cut, "r+b") as f:
+        f.truncate(size - 150)
+    rc, info, err = log_info(cut)
+    check(rc == 0 and info["truncated_tail"] == 1 and info["corrupt"] == 0, "truncated file: a truncated tail, not corruption")
+    check(topic_stats(info, "rectest/C")["samples"] >= 1997, "truncated file read up to its last whole record")
+
+
+def diskfull(work):
+    limit = 300 * 1024
+    cfg = write_config(work, retry_interval_s=0.5)
+
+    def small_disk():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    rec = start_recorder(work, cfg, preexec=small_disk)
+    publish(work, "rectest/D", 4000, rate=2000)
+    time.sleep(1.0)
+    check(rec.poll() is None, "recorder still running after the disk filled")
+    stop_recorder(rec, expect_rc=1)
+    with open(os.path.join(work, "recorder.log")) as f:
+        log = f.read()
+    check("File too large" in log and "kept intact" in log, "clear error in the recorder log")
+    check("FAULT" in log, "recorder reported FAULT (Health state)")
+    recdir = os.path.join(work, "rec")
+    rc, info, err = log_info(recdir)
+    check(rc == 0 and info["corrupt"] == 0, "the data on disk is intact (no damaged records)")
+    st = topic_stats(info, "rectest/D")
+    check(1000 < st["samples"] < 4000, "recorded what fitted (%d samples)" % st["samples"])
+    # The recorder resumes in a new segment (the limit is per file): the samples it could not
+    # write are a reported gap, and the DROPPED event counts exactly them.
+    check(len(info["files"]) >= 2, "recording resumed in a new segment after the error")
+    check(st["missing"] > 0 and info["dropped"] == st["missing"],
+          "lost samples reported: DROPPED %d == missing sequence numbers %d" % (info["dropped"], st["missing"]))
+    check(info["errors"] >= 1, "the write error is recorded as an event")
+
+
+def unwritable(work):
+    blocker = os.path.join(work, "a-file")
+    open(blocker, "w").close()
+    cfg = write_config(work, output_dir='"%s"' % os.path.join(blocker, "rec"))
+    rec = start_recorder(work, cfg, extra=["--seconds", "2"])
+    rc = rec.wait(timeout=30)
+    with open(os.path.join(work, "recorder.log")) as f:
+        log = f.read()
+    check(rc == 1, "recorder exits 1 when it could not record")
+    check("cannot create recording directory" in log and blocker in log, "clear error naming the directory")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("scenario")
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--source", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--keep", action="store_true")
+    ARGS = ap.parse_args()
+    work = tempfile.mkdtemp(prefix="hexapod-rec-%s-" % ARGS.scenario)
+    try:
+        {"roundtrip": roundtrip, "kill9": kill9, "corrupt": corrupt, "diskfull": diskfull,
+         "unwritable": unwritable, "python": python}[ARGS.scenario](work)
+        print("PASS " + ARGS.scenario)
+    finally:
+        if not ARGS.keep:
+            shutil.rmtree(work, ignore_errors=True)
+        else:
+            print("kept " + work)
+
+
+if __name__ == "__main__":
+    main()

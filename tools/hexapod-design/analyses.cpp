@@ -234,8 +234,12 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
 
 // --------------------------------------------------------------------------- joint-angles
 std::vector<Section> analyseJointAngles(const Context& c) {
+  // Default move: half the workspace in x, a quarter in y and z and a quarter of the
+  // largest rotation about each axis.
+  const WorkspaceBox& w = c.geometry.workspace;
   Vector6d to;
-  to << 0.1, 0.05, 0.05, 0.05, 0.05, 0.05;
+  to << w.translation_half_range.x() / 2, w.translation_half_range.y() / 4, w.translation_half_range.z() / 4,
+      w.max_rotation / 4, w.max_rotation / 4, w.max_rotation / 4;
   if (c.options.to) to = *c.options.to;
   const Vector6d from = c.options.from.value_or(Vector6d::Zero());
   const Pose p0 = design::applyMotion(c.model.home, c.model.pivot, from);

@@ -36,7 +36,8 @@ base axes through the pivot):
   --sensor-resolution M        reverse-resolution: sensor step (default 5e-9 m)
   --actuator-resolution M      reverse-resolution: actuator step (default 5e-9 m)
   --from x,y,z,rx,ry,rz        joint-angles: start of the move (default home)
-  --to x,y,z,rx,ry,rz          joint-angles: end of the move (default 0.1,0.05,0.05,0.05,0.05,0.05)
+  --to x,y,z,rx,ry,rz          joint-angles: end of the move (default: half the workspace
+                               in x, a quarter in y, z and of the max rotation about each axis)
   --at x,y,z,rx,ry,rz          loads, stiffness: pose (default home); reverse-resolution,
                                conditioning: an extra pose
   --elevation RAD              loads: one elevation (default 90, 60, 30, 0 deg)

@@ -228,3 +228,14 @@ TEST_CASE("home pose as a quaternion; a non-unit quaternion is an error on its l
     }
   }
 }
+
+TEST_CASE("every bundled geometry loads", "[config]") {
+  for (const char* name : {"example", "paper_similar", "paper_100mm"}) {
+    INFO(name);
+    const HexapodGeometry g = loadGeometry(kRoot + "/deploy/geometry/" + name + ".pbtxt");
+    CHECK(g.name == name);
+  }
+  const HexapodGeometry p = loadGeometry(kRoot + "/deploy/geometry/paper_100mm.pbtxt");
+  const Vector6d l = legLengths(p.actuators, p.home);
+  for (int n = 0; n < 6; ++n) CHECK(l(n) == Approx(0.100).epsilon(1e-6));  // "nominally 100 mm"
+}

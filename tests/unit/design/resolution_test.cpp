@@ -84,3 +84,35 @@ TEST_CASE("reverse resolution: general layout fine, paper's similar layout singu
   CHECK_FALSE(s.singular);
   CHECK(s.worst_case.maxCoeff() > 100 * g.worst_case.maxCoeff());
 }
+
+TEST_CASE("resolution table reproduces the design paper's Table 1 (100-mm hexapod)", "[resolution]") {
+  // The reconstruction of deploy/geometry/paper_100mm.pbtxt (and the kinematics tests).
+  const double ap = 13.05, ab = 46.95;
+  const double t[6] = {90 - ap, -30 + ap, -30 - ap, -150 + ap, -150 - ap, 90 + ap};
+  const double b[6] = {90 - ab, -30 + ab, -30 - ab, -150 + ab, -150 - ab, 90 + ab};
+  LegSet legs;
+  for (int n = 0; n < 6; ++n) {
+    legs.base[n] = Eigen::Vector3d(0.0906 * std::cos(b[n] * M_PI / 180), 0.0906 * std::sin(b[n] * M_PI / 180), 0);
+    legs.platform[n] = Eigen::Vector3d(0.0635 * std::cos(t[n] * M_PI / 180), 0.0635 * std::sin(t[n] * M_PI / 180), 0);
+  }
+  Pose home;
+  home.position = Eigen::Vector3d(0, 0, 0.08549665113186782);
+  Vector6d steps;
+  steps << 1e-4, 1e-4, 1e-4, 0.1 * M_PI / 180, 0.1 * M_PI / 180, 0.1 * M_PI / 180;
+  const Matrix6d T = design::resolutionTable(legs, home, Eigen::Vector3d::Zero(), steps);
+  // Table 1, mm. Its theta_Y column has the opposite sign convention (docs/kinematics.md).
+  const double table1[6][6] = {{-0.0518, 0.0001, 0.0855, 0.0923, 0.0214, 0.0560},
+                               {-0.0259, -0.0449, 0.0855, -0.0276, 0.0907, -0.0559},
+                               {0.0260, 0.0449, 0.0855, -0.0647, 0.0693, 0.0560},
+                               {-0.0259, 0.0449, 0.0855, -0.0647, -0.0692, -0.0559},
+                               {0.0260, -0.0449, 0.0855, -0.0276, -0.0907, 0.0560},
+                               {0.0519, 0.0001, 0.0855, 0.0923, -0.0214, -0.0559}};
+  for (int n = 0; n < 6; ++n) {
+    for (int i = 0; i < 6; ++i) {
+      INFO("leg " << n + 1 << " column " << i);
+      const double want = (i == 4 ? -1.0 : 1.0) * table1[n][i] * 1e-3;
+      // The table is rounded to 1e-4 mm and the geometry is a reconstruction: 1.5e-4 mm.
+      CHECK(T(n, i) == Approx(want).margin(1.5e-7));
+    }
+  }
+}

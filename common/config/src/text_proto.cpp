@@ -260,7 +260,9 @@ TextProtoLocations parseTextProto(const std::string& text, const std::string& na
   if (!parser.ParseFromString(text, &msg)) {
     if (!errors.has_error) throw ConfigError(name, "cannot be parsed as " + msg.GetTypeName());
     const std::string field = fieldPathAt(text, msg.GetDescriptor(), errors.line, errors.column);
-    throw ConfigError(name, errors.line + 1, errors.column + 1, field, errors.message);
+    std::string what = errors.message;
+    if (what.size() >= 5 && what.compare(what.size() - 5, 5, "got: ") == 0) what += "end of file";
+    throw ConfigError(name, errors.line + 1, errors.column + 1, field, what);
   }
   return where;
 }

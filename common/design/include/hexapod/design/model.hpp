@@ -3,6 +3,7 @@
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
+#include <cmath>
 #include <limits>
 #include <string>
 

@@ -55,6 +55,7 @@ struct Setup {
   Payload payload;
   WorkspaceBox workspace;
   double stiffness = 2e8;
+  double sensor_noise = 5e-9;  // m, 1 sigma (from the geometry file)
 };
 
 std::string findGeometry(const std::string& given) {
@@ -84,6 +85,7 @@ Setup loadSetup(const Options& o) {
     s.payload = g.payload;
     s.workspace = g.workspace;
     if (g.actuator_axial_stiffness > 0) s.stiffness = g.actuator_axial_stiffness;
+    if (g.sensor_noise > 0) s.sensor_noise = g.sensor_noise;
   } else {  // no file found: the same numbers from docs/architecture.md
     s.source = "built-in example (docs/architecture.md)";
     s.actuators = plant::example::actuators();
@@ -150,6 +152,7 @@ struct RunConfig {
   bool weighted = true;  // decoupled: inertia-weighted PID (false: the paper's plain PID)
   double stiffness_scale = 1;
   int delay = 0;
+  bool realistic_sensors = false;  // white noise + a +-3 um systematic error per channel
 };
 
 struct RunResult {
@@ -182,6 +185,11 @@ RunResult run(const Setup& s, const Options& o, const RunConfig& rc) {
   pp.elevation = o.elevation_deg * kDeg;
   pp.actuator.stiffness = s.stiffness * rc.stiffness_scale;
   pp.initial_pose = s.home;  // sensors: the defaults, ideal (5 nm quantisation only)
+  if (rc.realistic_sensors) {
+    pp.sensor.noise_sigma = s.sensor_noise;
+    pp.sensor.systematic_half_range = 3e-6;  // LC183 accuracy grade
+    pp.sensor.seed = 7;
+  }
   plant::Plant sim(pp);
 
   Payload ctl_payload = s.payload;
@@ -362,7 +370,10 @@ int closedLoop(const Args& args) {
   // The paper's law without inertia weighting, for comparison.
   const RunResult pstiff = run(s, o, {Law::Decoupled, false, 1.0, o.delay});
   const RunResult psoft = run(s, o, {Law::Decoupled, false, 0.1, o.delay});
-  const RunResult* all[] = {&stiff, &soft, &cstiff, &csoft, &dstiff, &dsoft, &pstiff, &psoft};
+  // Real sensors: noise and the +-3 um accuracy grade, uncalibrated.
+  const RunResult real = run(s, o, {Law::Decoupled, true, 1.0, o.delay, true});
+  const RunResult* all[] = {&stiff, &soft, &cstiff, &csoft, &dstiff, &dsoft, &pstiff, &psoft,
+                            &real};
   int faults = 0;
   double max_force = 0;
   for (const RunResult* r : all) {
@@ -389,6 +400,8 @@ int closedLoop(const Args& args) {
     printRow(name, dsoft);
     printRow("decoupled plain PID, stiff", pstiff);
     printRow("decoupled plain PID, soft", psoft);
+    std::snprintf(name, sizeof name, "decoupled, %.0f nm noise, +-3 um syst.", 1e9 * s.sensor_noise);
+    printRow(name, real);
     std::printf("  static leg deflection F/k moves the platform by %.2f um (stiff) / %.2f um "
                 "(soft) at home\n", stiff.deflection_um, soft.deflection_um);
     std::printf("  decoupled soft - stiff: %+.4f um (target: within 0.1); conventional soft - "
@@ -406,13 +419,14 @@ int closedLoop(const Args& args) {
       "\"delayed_soft_pose_error_um\": %.6f, \"delayed_settle_time_s\": %.3f, "
       "\"plain_pid_pose_error_um\": %.6f, \"plain_pid_pose_error_urad\": %.6f, "
       "\"plain_pid_soft_pose_error_um\": %.6f, \"plain_pid_settle_time_s\": %.3f, "
+      "\"real_sensors_pose_error_um\": %.4f, \"real_sensors_pose_error_urad\": %.4f, "
       "\"faults\": %d}\n",
       stiff.pose_error_um, stiff.pose_error_urad, soft.pose_error_um, cstiff.pose_error_um,
       csoft.pose_error_um, soft.pose_error_urad, stiff.pivot_error_um, stiff.settle_time_s,
       soft.settle_time_s, max_force, stiff.deflection_um, soft.deflection_um, o.delay, d1,
       dstiff.pose_error_um, dstiff.pose_error_urad, dsoft.pose_error_um, dstiff.settle_time_s,
       pstiff.pose_error_um, pstiff.pose_error_urad, psoft.pose_error_um, pstiff.settle_time_s,
-      faults);
+      real.pose_error_um, real.pose_error_urad, faults);
   return faults == 0 ? 0 : 1;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The example geometry of docs/architecture.md (deploy/geometry/example.pbtxt), built in code
-// for unit tests and for the benchmark until hexapod::config loads the file. Services load
-// the file; do not add parameters here.
+// The example hexapod of docs/architecture.md (deploy/geometry/example.pbtxt) in code, for
+// unit tests and as the benchmark's fallback when the file is not found: the geometry comes
+// from hexapod/kinematics/example_geometry.hpp, the payload is added here. Services load the
+// file; do not add parameters here.
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/kinematics/statics.hpp"

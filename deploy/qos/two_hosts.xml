@@ -64,15 +64,16 @@
 
   <!-- loop: 1 kHz control data (SensorLengths, PlatformState, Setpoint, ActuatorCommand,
        ActuatorFeedback, simulated hardware). Newest sample wins: best effort, keep last.
-       Deadline 5 ms is a diagnostic (counted in Health); the controller's own 3 ms timer is
-       the safety mechanism. Readers keep 4 so a late loop thread does not lose a sample the
+       No DEADLINE QoS here on purpose: Fast DDS 2.9 re-arms a deadline timer on every sample
+       (writer and reader), which on this 2-core VM raised the loop's p99 latency from ~0.65 ms
+       to ~3.5 ms and cost ~10 % CPU per process. The controller's own 0.5 ms staleness timer
+       is the safety mechanism; Health carries the deadline instead. Readers keep 4 so a late loop thread does not lose a sample the
        listener has already handed over. -->
   <data_writer profile_name="loop.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><nanosec>5000000</nanosec></period></deadline>
       <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
       <publishMode><kind>SYNCHRONOUS</kind></publishMode>
     </qos>
@@ -82,7 +83,6 @@
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <deadline><period><nanosec>5000000</nanosec></period></deadline>
       <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
     </qos>
   </data_reader>
@@ -101,12 +101,14 @@
   </data_writer>
 
   <!-- health: heartbeats (10 Hz) and state changes. Reliable, late joiners get the last one
-       (transient local); liveliness lease 1 s so a dead service is noticed. -->
+       (transient local); deadline 500 ms (5 missed heartbeats) and liveliness lease 1 s so a
+       dead or stuck service is noticed. -->
   <data_writer profile_name="health.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <deadline><period><nanosec>500000000</nanosec></period></deadline>
       <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
     </qos>
     <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
@@ -116,6 +118,7 @@
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <deadline><period><nanosec>500000000</nanosec></period></deadline>
       <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
     </qos>
   </data_reader>

@@ -71,7 +71,8 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       setpoint_in_(node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
                                               [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); })),
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
-      t0_(dds::wallNs()) {
+      t0_(dds::wallNs()),
+      lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
@@ -87,6 +88,20 @@ void Controller::cycle(bool fresh_state) {
   have_setpoint_ = setpoint_box_.latest(setpoint_) || have_setpoint_;
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
   const bool enable = have_setpoint_ && setpoint_.enable();
+  const bool edge = enable != last_enable_;
+  if (!fresh_state && !edge) {
+    // Timer wake without a new state: run the law (which then goes to the safe state) only
+    // when an input is older than its timeout, or every 10 ms to keep actuator_io informed.
+    const auto& d = params_.law;
+    const bool enabled = law_.state() == control::ControllerState::Enabled;
+    const double now_s = seconds(now_ns);
+    const bool state_old = !have_state_ || now_s - seconds(state_.header().source_time_ns()) > d.sensor_timeout;
+    const bool sp_old = !have_setpoint_ || now_s - seconds(setpoint_.header().publish_time_ns()) > d.setpoint_timeout;
+    // (Not in lockstep: there every command answers one simulator step, and a keep-alive
+    // with an old sequence could overwrite the answer in actuator_io's mailbox.)
+    const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
+    if (!(enabled && (state_old || sp_old)) && !keep_alive) return;
+  }
   if (enable && !last_enable_) {
     if (law_.state() == control::ControllerState::Fault) law_.clearFault();
     if (law_.enable()) spdlog::info("enabled");
@@ -120,7 +135,7 @@ void Controller::cycle(bool fresh_state) {
   const auto after = law_.state();
   // Publish for every fresh state; on the timer only when something changed or every 10 ms,
   // so actuator_io (and the simulator's amplifiers) always hear a recent command.
-  const bool publish = fresh_state || before != after || now_ns - last_publish_ns_ > 10'000'000;
+  const bool publish = fresh_state || before != after || (!lockstep_ && now_ns - last_publish_ns_ > 10'000'000);
   if (after == control::ControllerState::Fault && before != after)
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
   if (publish) {

@@ -44,6 +44,7 @@ class Controller {
   std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;      // output
   dds::StopFlag stop_;
   std::uint64_t t0_ = 0;
+  bool lockstep_ = false;
   msg::PlatformState state_;
   msg::Setpoint setpoint_;
   bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;

@@ -87,6 +87,13 @@ void EncoderIo::run() {
       continue;
     }
     const std::uint64_t t = dds::wallNs();  // the sample's time on this computer's clock
+    if (have_previous && sample.sequence == previous.sequence && sample.length_m == previous.length_m) {
+      // The device sent the same sample again (the lockstep simulator re-sends a step nobody
+      // answered): forward it unchanged, do not judge it against itself.
+      out.header().source_time_ns(t);
+      out_->write(out);
+      continue;
+    }
     validateChannels(params_, sample, have_previous ? &previous : nullptr, out);
     out.header().source_time_ns(t);
     out.header().source_seq(sample.sequence);

@@ -46,7 +46,7 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
   void on_publisher_discovery(fdds::DomainParticipant* p,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     const auto& w = info.info;
-    if (w.guid().guidPrefix == p->guid().guidPrefix) return;  // our own Health writer
+    if (w.guid().guidPrefix == p->guid().guidPrefix) return;  // (none today: Health has its own participant)
     Discovery d;
     d.info.set_guid(telemetry::guidBytes(w.guid()));
     d.info.set_topic(w.topicName().to_string());
@@ -149,8 +149,6 @@ Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(s_.domain_id));
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  if (publisher_ == nullptr) throw std::runtime_error("cannot create DDS publisher");
   fdds::DataReaderQos check;
   auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (sub == nullptr) throw std::runtime_error("cannot create DDS subscriber");
@@ -160,10 +158,18 @@ Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
   subscribers_[""] = sub;
 
 #ifdef HEXAPOD_RECORDER_HEALTH
+  // Health goes out from a participant of its own: the recording participant registers the
+  // opaque type under every discovered type name, Health's included (a participant holds one
+  // type per name). The recorder thus records its own heartbeat too.
+  pqos.name("recorder-health");
+  health_participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(s_.domain_id), pqos);
+  if (health_participant_ == nullptr) throw std::runtime_error("cannot create the Health participant");
+  publisher_ = health_participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (publisher_ == nullptr) throw std::runtime_error("cannot create DDS publisher");
   fdds::TypeSupport health_type(new hexapod::msg::HealthPubSubType());
-  health_type.register_type(participant_);
-  health_topic_ = participant_->create_topic(s_.health_topic, health_type.get_type_name(),
-                                             fdds::TOPIC_QOS_DEFAULT);
+  health_type.register_type(health_participant_);
+  health_topic_ = health_participant_->create_topic(s_.health_topic, health_type.get_type_name(),
+                                                    fdds::TOPIC_QOS_DEFAULT);
   if (health_topic_ == nullptr) throw std::runtime_error("cannot create topic " + s_.health_topic);
   health_writer_ = publisher_->create_datawriter_with_profile(health_topic_, s_.health_writer_profile);
   if (health_writer_ == nullptr) {
@@ -187,9 +193,11 @@ Recorder::~Recorder() {
   writer_stop_ = true;
   q_cv_.notify_all();
   if (writer_thread_.joinable()) writer_thread_.join();
-  if (participant_ != nullptr) {
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  for (auto* p : {participant_, health_participant_}) {
+    if (p != nullptr) {
+      p->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+    }
   }
 }
 
@@ -281,6 +289,9 @@ void Recorder::createReader(const Discovery& d) {
   if (readers_.count(d.key)) return;  // an existing reader matches this writer too
   const std::string& type_name = d.info.type_name();
   auto tt = types_.find(type_name);
+  if (tt == types_.end() && !participant_->find_type(type_name).empty()) {
+    throw std::runtime_error("type name " + type_name + " is already registered with another type");
+  }
   if (tt == types_.end()) {
     auto* raw = new telemetry::RawPubSubType(type_name, d.info.keyed(), d.max_size ? d.max_size : 1024);
     fdds::TypeSupport ts(raw);

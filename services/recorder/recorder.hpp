@@ -12,7 +12,8 @@
 // Params:   RecorderSettings below (from RecorderConfig + command line).
 // Threads:  DDS listener threads only copy the sample into the queue; the writer thread owns
 //           the SegmentWriter (disk I/O, gap tracking, rotation, flush, error recovery); the
-//           caller's thread runs run(): creates readers for discovered writers, publishes Health.
+//           caller's thread runs run(): creates readers for discovered writers, publishes Health
+//           (from a second participant: see recorder.cpp).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -143,9 +144,9 @@ class Recorder {
 
   RecorderSettings s_;
   std::map<std::string, std::string> type_idl_;  // type name -> IDL text (from idl_paths)
-  std::string own_prefix_;                      // our participant's GUID prefix (12 bytes)
 
-  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::DomainParticipant* participant_ = nullptr;         // records (readers only)
+  fdds::DomainParticipant* health_participant_ = nullptr;  // publishes Health
   std::unique_ptr<ParticipantListener> plistener_;
   fdds::Publisher* publisher_ = nullptr;
   std::map<std::string, fdds::Subscriber*> subscribers_;   // by partition set

@@ -64,10 +64,16 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                                             })),
       state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
                                                 [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
-      sensor_in_(node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
-                                                 [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { sensor_box_.put(s); })),
-      actuator_in_(node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
-                                                     [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { command_box_.put(c); })),
+      // The sensor samples are this planner's clock in lockstep only (not needed otherwise).
+      sensor_in_(ctx.clock != dds::ClockMode::Lockstep
+                     ? nullptr
+                     : node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
+                                                       [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { sensor_box_.put(s); })),
+      // The controller's state from its Health (10 Hz and at once on every change).
+      health_in_(node.reader<msg::Health>(dds::topic::kHealth, dds::qos::kHealth,
+                                          [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
+                                            if (h.service().to_string() == "controller") controller_box_.put(h);
+                                          })),
       setpoint_out_(node.writer<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop)),
       ack_out_(node.writer<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand)),
       target_(params.geometry.home) {
@@ -192,10 +198,10 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
 
   // A controller fault disables the planner (it must be enabled again, which clears it).
   // Grace of 50 ticks after enable: the controller must first see the enable edge.
-  msg::ActuatorCommand ac;
-  if (enabled_ && ++ticks_since_enable_ > 50 && command_box_.latest(ac) && ac.state() == 2 /* Fault */) {
-    spdlog::warn("controller fault {}: planner disabled", ac.fault_code());
-    if (move_) ack(move_cmd_, msg::ACK_FAILED, "controller fault " + std::to_string(ac.fault_code()));
+  msg::Health ch;
+  if (enabled_ && ++ticks_since_enable_ > 50 && controller_box_.latest(ch) && ch.state() == msg::STATE_FAULT) {
+    spdlog::warn("controller fault {} ({}): planner disabled", ch.error_code(), ch.text().to_string());
+    if (move_) ack(move_cmd_, msg::ACK_FAILED, "controller fault: " + ch.text().to_string());
     move_.reset();
     enabled_ = false;
   }
@@ -240,14 +246,15 @@ void TrajectoryPlanner::run() {
   if (clock_ == dds::ClockMode::Lockstep) {
     // One setpoint per sensor sample; time = sample sequence x period (simulated time).
     std::uint64_t seen = 0;
+    double last_t = 0;
     while (!stop_.requested()) {
       if (!sensor_box_.waitNewer(seen, s, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) {
         // No sensor samples: keep the setpoint stream alive (the controller checks its age).
-        msg::SampleHeader h;
-        tick(move_ ? move_t0_ : 0, h);
+        if (!stop_.requested()) tick(last_t, s.header());  // time stands still in lockstep
         continue;
       }
-      tick(static_cast<double>(s.header().source_seq()) * period, s.header());
+      last_t = static_cast<double>(s.header().source_seq()) * period;
+      tick(last_t, s.header());
     }
     return;
   }
@@ -255,8 +262,8 @@ void TrajectoryPlanner::run() {
   const auto t0 = std::chrono::steady_clock::now();
   while (!stop_.requested()) {
     clock.wait();
-    msg::SampleHeader h;
-    if (sensor_box_.latest(s)) h = s.header();
+    msg::SampleHeader h;  // no sensor sample behind a real-time setpoint
+    h.source_time_ns(dds::wallNs());
     tick(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), h);
   }
 }

@@ -4,8 +4,8 @@
 // setpoint stream at the control rate. Simple command input for now (MoveCommand); the TCS
 // interface of issue 4 replaces it.
 //   reads:   hexapod/MoveCommand (command QoS), hexapod/PlatformState (latest: start pose
-//            on enable), hexapod/SensorLengths (lockstep clock), hexapod/ActuatorCommand
-//            (controller state: a fault disables the planner)
+//            on enable), hexapod/SensorLengths (lockstep clock only), hexapod/Health of the
+//            controller (a fault disables the planner)
 //   writes:  hexapod/Setpoint (loop QoS, every period), hexapod/CommandAck, hexapod/Health
 // Every command is acknowledged: ACCEPTED then COMPLETED for moves, COMPLETED for enable /
 // disable / stop, REJECTED with a reason (not enabled, busy, outside the workspace...).
@@ -48,13 +48,13 @@ class TrajectoryPlanner {
   dds::ServiceHealth health_;
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::SensorLengths> sensor_box_;
-  dds::Mailbox<msg::ActuatorCommand> command_box_;
+  dds::Mailbox<msg::Health> controller_box_;
   std::mutex cmd_mutex_;
   std::deque<msg::MoveCommand> commands_;
   std::unique_ptr<dds::Reader<msg::MoveCommand>> cmd_in_;           // input
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;       // input (latest)
   std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;      // input (lockstep clock)
-  std::unique_ptr<dds::Reader<msg::ActuatorCommand>> actuator_in_;  // input (controller state)
+  std::unique_ptr<dds::Reader<msg::Health>> health_in_;             // input (controller state)
   std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;        // output
   std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;           // output
   dds::StopFlag stop_;

@@ -116,19 +116,7 @@ std::vector<Pose> targets(const Setup& s) {
   return out;
 }
 
-control::Pid6Params pidFromBandwidth(double kd, double zero, double limit) {
-  // C(s) = kd (s + zero)^2 / s: kp = 2 zero kd, ki = zero^2 kd (a double PI zero).
-  control::Pid6Params p;
-  p.kd.setConstant(kd);
-  p.kp.setConstant(2 * zero * kd);
-  p.ki.setConstant(zero * zero * kd);
-  p.output_limit.setConstant(limit);
-  p.integral_limit.setConstant(0.5 * limit);
-  p.derivative_time_constant = 1e-3;  // s: 160 Hz, well above the crossovers
-  p.anti_windup = control::AntiWindup::BackCalculation;
-  p.tracking_time = 0.05;
-  return p;
-}
+using control::pidFromBandwidth;
 
 /// Decoupled law, inertia-weighted (the default): the PID outputs are sensor-length
 /// accelerations (m/s^2), so every payload mode sees the same loop: crossover ~100 rad/s

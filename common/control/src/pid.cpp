@@ -32,6 +32,20 @@ void validate(const Pid6Params& p) {
     throw std::invalid_argument("Pid6Params.dt_min/dt_max (s): need 0 < dt_min <= dt_max");
 }
 
+Pid6Params pidFromBandwidth(double kd, double zero, double output_limit) {
+  Pid6Params p;
+  p.kd.setConstant(kd);
+  p.kp.setConstant(2 * zero * kd);
+  p.ki.setConstant(zero * zero * kd);
+  p.output_limit.setConstant(output_limit);
+  p.integral_limit.setConstant(0.5 * output_limit);
+  p.derivative_time_constant = 1e-3;
+  p.anti_windup = AntiWindup::BackCalculation;
+  p.tracking_time = 0.05;
+  validate(p);
+  return p;
+}
+
 Pid6::Pid6(const Pid6Params& params) : params_(params) { validate(params_); }
 
 void Pid6::reset() noexcept { state_ = Pid6State{}; }

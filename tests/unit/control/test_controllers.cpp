@@ -34,15 +34,7 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Pid6Params weightedGains() {  // the inertia-weighted set of docs/control.md
-  Pid6Params p;
-  p.kd.setConstant(100.0);
-  p.kp.setConstant(2 * 20.0 * 100.0);
-  p.ki.setConstant(20.0 * 20.0 * 100.0);
-  p.output_limit.setConstant(10.0);
-  p.integral_limit.setConstant(5.0);
-  return p;
-}
+Pid6Params weightedGains() { return pidFromBandwidth(100.0, 20.0, 10.0); }  // docs/control.md
 
 DecoupledParams decoupledParams() {
   DecoupledParams p;

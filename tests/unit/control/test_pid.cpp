@@ -132,3 +132,12 @@ TEST_CASE("Pid6Params validation names the field", "[control][pid]") {
   p.dt_min = 0;
   CHECK_THROWS_WITH(Pid6(p), Catch::Contains("dt_min"));
 }
+
+TEST_CASE("pidFromBandwidth places a double PI zero", "[control][pid]") {
+  const Pid6Params p = pidFromBandwidth(100.0, 20.0, 10.0);
+  CHECK(p.kd(0) == 100.0);
+  CHECK(p.kp(3) == 4000.0);
+  CHECK(p.ki(5) == 40000.0);
+  CHECK(p.integral_limit(0) == 5.0);
+  CHECK_THROWS_AS(pidFromBandwidth(-1.0, 20.0, 10.0), std::invalid_argument);
+}

@@ -34,6 +34,12 @@ struct Pid6Params {
 /// Throws std::invalid_argument naming the field if a parameter is out of range.
 void validate(const Pid6Params& p);
 
+/// The same gains on all six channels with a double PI zero: C(s) = kd (s + zero)^2 / s, i.e.
+/// kp = 2 zero kd, ki = zero^2 kd; integral limit = half the output limit; derivative filter
+/// 1 ms; back-calculation with Tt = 50 ms. For a unit-mass loop (inertia-weighted decoupled
+/// law) kd is the crossover in rad/s. Starting values: docs/control.md.
+Pid6Params pidFromBandwidth(double kd, double zero, double output_limit);
+
 struct Pid6State {
   Vector6d integral = Vector6d::Zero();       ///< integral term (output units)
   Vector6d rate = Vector6d::Zero();           ///< filtered measurement rate

@@ -1,8 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Fast DDS 2.9 profiles of the recorder (services/recorder) and of hexapod-log replay.
-  The participant matches deploy/qos/single_host.xml (SHM for data, UDPv4 on loopback with
-  unicast initial peers for discovery) with deeper buffers: the recorder takes every topic.
+  The participant discovers like deploy/qos/single_host.xml (UDPv4 on loopback, unicast initial
+  peers) but takes data over UDPv4 only, with 4 MiB socket buffers: measured with
+  `hexapod-bench recorder` on this 2-vCPU VM, 8 topics at 1 kHz cost the recorder 28 % of a core
+  over SHM and 16 % over UDP loopback (SHM wakes a thread per message here; FACTS.md: SHM is no
+  faster than UDP on 2 vCPUs). The SHM descriptor is kept for hosts where it pays off.
   Reader: RELIABLE, KEEP_ALL, deep resource limits, dynamic payload memory (types are opaque to
   the recorder, sizes unknown in advance). The recorder mirrors each discovered writer's
   reliability, durability, ownership and data representation on top of this profile (a
@@ -34,7 +37,6 @@
       <name>recorder</name>
       <useBuiltinTransports>false</useBuiltinTransports>
       <userTransports>
-        <transport_id>recorder_shm</transport_id>
         <transport_id>recorder_udp</transport_id>
       </userTransports>
       <builtin>
@@ -57,6 +59,7 @@
   </participant>
 
   <!-- Every recorded topic. max_samples >= max_instances * max_samples_per_instance. -->
+  <!-- heartbeatResponseDelay 20 ms: ACKNACKs batched (a recorder needs no fast repair). -->
   <data_reader profile_name="recorder.reader">
     <topic>
       <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -72,7 +75,7 @@
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <times>
-      <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+      <heartbeatResponseDelay><nanosec>20000000</nanosec></heartbeatResponseDelay>
     </times>
     <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
   </data_reader>

@@ -17,4 +17,4 @@ hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
 hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
-hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::dds hexapod::config)
+hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

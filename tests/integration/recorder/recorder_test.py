@@ -180,7 +180,10 @@ def python_reader(recdir, expected):
     r = subprocess.run(["/usr/bin/python3", paths()["pyreader"], recdir, "--json"], capture_output=True,
                        text=True, timeout=60)
     check(r.returncode == 0, "python3-protobuf reader runs (%s)" % r.stderr.strip()[-300:])
-    check(json.loads(r.stdout)["samples"] == expected, "python reader counts %d samples" % expected)
+    topics = json.loads(r.stdout)["topics"]
+    got = sum(n for t, n in topics.items() if t.startswith("rectest/"))
+    check(got == expected, "python reader counts %d test samples (got %d)" % (expected, got))
+    check(topics.get("hexapod/Health", 0) > 0, "the recorder's own Health heartbeat is in the recording")
 
 
 def python(work):
@@ -277,8 +280,9 @@ def diskfull(work):
     # The recorder resumes in a new segment (the limit is per file): the samples it could not
     # write are a reported gap, and the DROPPED event counts exactly them.
     check(len(info["files"]) >= 2, "recording resumed in a new segment after the error")
-    check(st["missing"] > 0 and info["dropped"] == st["missing"],
-          "lost samples reported: DROPPED %d == missing sequence numbers %d" % (info["dropped"], st["missing"]))
+    check(st["missing"] > 0 and info["dropped"] == info["missing"],
+          "lost samples reported: DROPPED %d == missing sequence numbers %d (all topics, Health included)"
+          % (info["dropped"], info["missing"]))
     check(info["errors"] >= 1, "the write error is recorded as an event")
 
 

@@ -72,41 +72,44 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
 };
 
 void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
-    fdds::SampleInfo info;
-    while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      Item it;
-      it.reader = this;
-      const auto& g = info.sample_identity.writer_guid();
-      std::memcpy(it.guid.data(), g.guidPrefix.value, 12);
-      std::memcpy(it.guid.data() + 12, g.entityId.value, 4);
-      it.seq = static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
-      it.source_ns = telemetry::toNs(info.source_timestamp);
-      it.reception_ns = telemetry::toNs(info.reception_timestamp);
-      it.payload = std::move(sample.bytes);
-      owner->enqueue(std::move(it));
-    }
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    Item it;
+    it.reader = this;
+    const auto& g = info.sample_identity.writer_guid();
+    std::memcpy(it.guid.data(), g.guidPrefix.value, 12);
+    std::memcpy(it.guid.data() + 12, g.entityId.value, 4);
+    it.seq = static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+    it.source_ns = telemetry::toNs(info.source_timestamp);
+    it.reception_ns = telemetry::toNs(info.reception_timestamp);
+    it.payload = std::move(sample.bytes);
+    owner->enqueue(std::move(it));
   }
+}
+
 void Recorder::TopicReader::on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) {
-    owner->dds_lost_ += static_cast<std::uint64_t>(s.total_count_change);
-    Event ev;
-    ev.set_kind(Event::SAMPLE_LOST);
-    ev.set_time_ns(wallClockNs());
-    ev.set_topic(key.topic);
-    ev.set_count(static_cast<std::uint64_t>(s.total_count_change));
-    ev.set_message("DDS sample lost (total " + std::to_string(s.total_count) + ")");
-    owner->enqueueEvent(std::move(ev));
-  }
+  owner->dds_lost_ += static_cast<std::uint64_t>(s.total_count_change);
+  Event ev;
+  ev.set_kind(Event::SAMPLE_LOST);
+  ev.set_time_ns(wallClockNs());
+  ev.set_topic(key.topic);
+  ev.set_count(static_cast<std::uint64_t>(s.total_count_change));
+  ev.set_message("DDS sample lost (total " + std::to_string(s.total_count) + ")");
+  owner->enqueueEvent(std::move(ev));
+}
+
 void Recorder::TopicReader::on_requested_incompatible_qos(fdds::DataReader*,
-                                                         const fdds::RequestedIncompatibleQosStatus& s) {
-    Event ev;
-    ev.set_kind(Event::INCOMPATIBLE_QOS);
-    ev.set_time_ns(wallClockNs());
-    ev.set_topic(key.topic);
-    ev.set_count(static_cast<std::uint64_t>(s.total_count_change));
-    ev.set_message("incompatible QoS, policy id " + std::to_string(s.last_policy_id));
-    owner->enqueueEvent(std::move(ev));
-  }
+                                                       const fdds::RequestedIncompatibleQosStatus& s) {
+  Event ev;
+  ev.set_kind(Event::INCOMPATIBLE_QOS);
+  ev.set_time_ns(wallClockNs());
+  ev.set_topic(key.topic);
+  ev.set_count(static_cast<std::uint64_t>(s.total_count_change));
+  ev.set_message("incompatible QoS, policy id " + std::to_string(s.last_policy_id));
+  owner->enqueueEvent(std::move(ev));
+}
+
 
 // ---------------------------------------------------------------- construction
 

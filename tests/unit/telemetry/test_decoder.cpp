@@ -169,3 +169,22 @@ TEST_CASE("stored IDL text builds a decoder", "[telemetry]") {
   CHECK(dec->root().name == "hexapod::test::Sample");
   CHECK_THROWS(makeDecoder("hexapod::test::Nope", reg.sourceFor("hexapod::test::Sample")));
 }
+
+TEST_CASE("the project's idl/ parses, with units from its comments", "[telemetry]") {
+  idl::Registry reg;
+  reg.parseFile(HEXAPOD_SOURCE_DIR "/idl");
+  auto s = reg.findStruct("hexapod::msg::SensorLengths");
+  REQUIRE(s);
+  CdrDecoder dec(s);
+  std::map<std::string, std::string> units;
+  for (const auto& c : dec.columns()) units[c.name] = c.unit;
+  CHECK(units.at("length_m[5]") == "m");
+  CHECK(units.at("header.source_time_ns") == "ns");
+  CHECK(units.at("header.source_seq") == "count");
+  CHECK(units.at("status[0]").empty());
+  CHECK(units.at("all_ok").empty());
+  for (const auto& name : reg.structNames()) {
+    CHECK_FALSE(reg.sourceFor(name).empty());
+    CHECK_NOTHROW(makeDecoder(name, reg.sourceFor(name)));
+  }
+}

@@ -2,7 +2,7 @@
 """Recorder integration tests: the real recorder process and rec_test_pub processes on a private
 DDS domain over loopback.  Usage (ctest runs these):
     recorder_test.py SCENARIO --build DIR --source DIR --domain N
-SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python
+SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python | replay
 """
 import argparse
 import csv
@@ -298,6 +298,34 @@ def unwritable(work):
     check("cannot create recording directory" in log and blocker in log, "clear error naming the directory")
 
 
+def replay(work):
+    """hexapod-log replay publishes a recording back (raw payloads, recorded type names); a
+    second recorder records it; both exports carry the same decoded values."""
+    cfg = write_config(work)
+    rec = start_recorder(work, cfg)
+    publish(work, "rectest/R", 1000)
+    time.sleep(0.3)
+    stop_recorder(rec)
+    first = os.path.join(work, "rec")
+    os.rename(first, os.path.join(work, "first"))
+    first = os.path.join(work, "first")
+    rec = start_recorder(work, cfg)
+    r = subprocess.run([paths()["log"], "replay", first, "--domain", str(ARGS.domain), "--speed", "4",
+                        "--topics", "rectest/*", "--profile", paths()["qos"]],
+                       capture_output=True, text=True, timeout=60)
+    check(r.returncode == 0, "hexapod-log replay exit 0 (%s)" % (r.stdout + r.stderr).strip()[-300:])
+    time.sleep(0.5)
+    stop_recorder(rec)
+    h1, rows1 = export_csv(first, "rectest/R", work)
+    h2, rows2 = export_csv(os.path.join(work, "rec"), "rectest/R", work)
+    check(len(rows2) == len(rows1) == 1000, "replayed all 1000 samples (got %d)" % len(rows2))
+    start = h1.index("counter")
+    check([r[start:] for r in rows1] == [r[start:] for r in rows2], "replayed values identical")
+    t1 = float(rows1[-1][0]) - float(rows1[0][0])
+    t2 = float(rows2[-1][0]) - float(rows2[0][0])
+    check(0.15 < t2 / t1 < 0.5, "replay at 4x speed kept the timing (%.3f s -> %.3f s)" % (t1, t2))
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -310,7 +338,7 @@ def main():
     work = tempfile.mkdtemp(prefix="hexapod-rec-%s-" % ARGS.scenario)
     try:
         {"roundtrip": roundtrip, "kill9": kill9, "corrupt": corrupt, "diskfull": diskfull,
-         "unwritable": unwritable, "python": python}[ARGS.scenario](work)
+         "unwritable": unwritable, "python": python, "replay": replay}[ARGS.scenario](work)
         print("PASS " + ARGS.scenario)
     finally:
         if not ARGS.keep:

@@ -415,7 +415,10 @@ int closedLoop(const Args& args) {
       dstiff.pose_error_um, dstiff.pose_error_urad, dsoft.pose_error_um, dstiff.settle_time_s,
       pstiff.pose_error_um, pstiff.pose_error_urad, psoft.pose_error_um, pstiff.settle_time_s,
       real.pose_error_um, real.pose_error_urad, faults);
-  return faults == 0 ? 0 : 1;
+  // Exit status: the decoupled law must not fault (the baseline may, e.g. with long delays).
+  const bool decoupled_ok = !stiff.faulted && !soft.faulted && !dstiff.faulted && !dsoft.faulted &&
+                            !pstiff.faulted && !psoft.faulted && !real.faulted;
+  return decoupled_ok ? 0 : 1;
 }
 
 }  // namespace hexapod::bench

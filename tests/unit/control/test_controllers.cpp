@@ -290,3 +290,50 @@ TEST_CASE("Closed loop: the decoupled law holds a step with stiff and soft legs,
     }
   }
 }
+
+TEST_CASE("Closed loop: a dead estimator or a dropped sensor channel brakes within the timeout",
+          "[control][closed-loop][fault]") {
+  for (int scenario : {0, 1}) {
+    plant::PlantParams pp;
+    pp.actuators = plant::example::actuators();
+    pp.sensors = plant::example::sensors();
+    pp.payload = plant::example::payload();
+    pp.initial_pose = plant::example::home();
+    plant::Plant sim(pp);
+    DecoupledParams dp = decoupledParams();
+    dp.sensor_timeout = 5e-3;
+    DecoupledController c(dp);
+    REQUIRE(c.enable());
+    const Vector6d desired = legLengths(pp.sensors, pp.initial_pose);
+    DecoupledInput last;  // what the controller last received from the "estimator"
+    int fault_cycle = -1;
+    const int stop_cycle = 300;
+    for (int i = 0; i < 600; ++i) {
+      const double now = i * 1e-3;
+      if (scenario == 1 && i == stop_cycle) sim.injectSensorFault(3, plant::SensorFault::Dropped);
+      if (scenario == 1 || i < stop_cycle) {  // scenario 0: the estimator dies at stop_cycle
+        const plant::SensorReading r = sim.readSensors();
+        last.sensor_time = r.time;
+        last.measured_lengths = r.lengths;
+        last.sensors_ok = r.allOk();
+        last.pose = sim.truePose();
+        last.pose_valid = true;
+      }
+      last.now = now;
+      last.setpoint_time = now;
+      last.desired_lengths = desired;
+      const ActuatorCommand& cmd = c.update(last);
+      if (c.state() == ControllerState::Fault && fault_cycle < 0) fault_cycle = i;
+      sim.setBrake(cmd.mode == ActuatorMode::Brake);
+      sim.step(cmd.force, 1e-3);
+    }
+    INFO("scenario " << scenario);
+    REQUIRE(fault_cycle >= stop_cycle);
+    // Stale: the first cycle whose sample is older than 5 ms. Dropped: at once.
+    CHECK(fault_cycle - stop_cycle <= (scenario == 0 ? 6 : 0));
+    CHECK(c.fault() == (scenario == 0 ? FaultCode::StaleSensors : FaultCode::SensorStatus));
+    CHECK(sim.brake());
+    // Braked: the payload stays within the springs' play of where it was.
+    CHECK(difference(sim.truePose(), pp.initial_pose).head<3>().norm() < 1e-4);
+  }
+}

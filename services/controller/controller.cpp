@@ -89,19 +89,6 @@ void Controller::cycle(bool fresh_state) {
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
   const bool enable = have_setpoint_ && setpoint_.enable();
   const bool edge = enable != last_enable_;
-  if (!fresh_state && !edge) {
-    // Timer wake without a new state: run the law (which then goes to the safe state) only
-    // when an input is older than its timeout, or every 10 ms to keep actuator_io informed.
-    const auto& d = params_.law;
-    const bool enabled = law_.state() == control::ControllerState::Enabled;
-    const double now_s = seconds(now_ns);
-    const bool state_old = !have_state_ || now_s - seconds(state_.header().source_time_ns()) > d.sensor_timeout;
-    const bool sp_old = !have_setpoint_ || now_s - seconds(setpoint_.header().publish_time_ns()) > d.setpoint_timeout;
-    // (Not in lockstep: there every command answers one simulator step, and a keep-alive
-    // with an old sequence could overwrite the answer in actuator_io's mailbox.)
-    const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
-    if (!(enabled && (state_old || sp_old)) && !keep_alive) return;
-  }
   if (enable && !last_enable_) {
     if (law_.state() == control::ControllerState::Fault) law_.clearFault();
     if (law_.enable()) spdlog::info("enabled");
@@ -111,10 +98,31 @@ void Controller::cycle(bool fresh_state) {
   }
   last_enable_ = enable;
 
-  control::DecoupledInput in;
-  in.now = seconds(now_ns);
-  if (have_state_) {
-    in.sensor_time = seconds(state_.header().source_time_ns());
+  // Staleness on the wall clock, checked here on every wake (arrival or timer).
+  const auto& d = params_.law;
+  auto age = [&](std::uint64_t t) { return t == 0 || t > now_ns ? (t == 0 ? INFINITY : 0.0) : static_cast<double>(now_ns - t) * 1e-9; };
+  const double state_age = have_state_ ? age(state_.header().source_time_ns()) : INFINITY;
+  const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
+  const bool enabled = law_.state() == control::ControllerState::Enabled;
+  const bool stale = enabled && (state_age > d.sensor_timeout || sp_age > d.setpoint_timeout);
+  // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
+  // lockstep: there every command answers one simulator step, and a keep-alive with an old
+  // sequence could overwrite the answer in actuator_io's mailbox).
+  const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
+  if (!fresh_state && !edge && !stale && !keep_alive) return;
+
+  const auto before = law_.state();
+  if (stale) {
+    law_.enterSafeState(state_age > d.sensor_timeout ? control::FaultCode::StaleSensors
+                                                     : control::FaultCode::StaleSetpoint);
+  } else if (fresh_state && have_state_) {
+    // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
+    // jitter of arrival times, and identical in real time and lockstep. Staleness is checked
+    // above on the wall clock, so the law's own timeout checks see age 0.
+    control::DecoupledInput in;
+    in.sensor_time = static_cast<double>(state_.header().source_seq()) * params_.period_s;
+    in.now = in.sensor_time;
+    in.setpoint_time = in.sensor_time;
     for (int n = 0; n < 6; ++n) in.measured_lengths(n) = state_.sensor_lengths_m()[n];
     in.sensors_ok = state_.valid();
     in.pose_valid = state_.valid();
@@ -122,33 +130,31 @@ void Controller::cycle(bool fresh_state) {
     const auto& q = state_.pose().quaternion();
     in.pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
     in.pose.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-  }
-  if (have_setpoint_) {
-    in.setpoint_time = seconds(setpoint_.header().publish_time_ns());
-    for (int n = 0; n < 6; ++n) {
-      in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n];
-      in.desired_rates(n) = setpoint_.sensor_velocity_mps()[n];
+    if (have_setpoint_) {
+      for (int n = 0; n < 6; ++n) {
+        in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n];
+        in.desired_rates(n) = setpoint_.sensor_velocity_mps()[n];
+      }
+    } else {
+      in.desired_lengths = in.measured_lengths;
     }
+    law_.update(in);
   }
-  const auto before = law_.state();
-  const control::ActuatorCommand& c = law_.update(in);
+  const control::ActuatorCommand& c = law_.command();
   const auto after = law_.state();
-  // Publish for every fresh state; on the timer only when something changed or every 10 ms,
-  // so actuator_io (and the simulator's amplifiers) always hear a recent command.
-  const bool publish = fresh_state || before != after || (!lockstep_ && now_ns - last_publish_ns_ > 10'000'000);
   if (after == control::ControllerState::Fault && before != after)
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
-  if (publish) {
-    cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
-    cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
-    cmd_.mode(c.mode == control::ActuatorMode::Force ? msg::ACTUATOR_FORCE : msg::ACTUATOR_BRAKE);
-    for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
-    cmd_.state(static_cast<std::uint32_t>(after));
-    cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
-    cmd_.input_stale(!fresh_state);
-    out_->write(cmd_);
-    last_publish_ns_ = now_ns;
-  }
+  cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
+  cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
+  cmd_.mode(c.mode == control::ActuatorMode::Force && after == control::ControllerState::Enabled
+                ? msg::ACTUATOR_FORCE
+                : msg::ACTUATOR_BRAKE);
+  for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
+  cmd_.state(static_cast<std::uint32_t>(after));
+  cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
+  cmd_.input_stale(!fresh_state);
+  out_->write(cmd_);
+  last_publish_ns_ = now_ns;
   if (fresh_state) health_.cycle(false);
   switch (after) {
     case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED); break;

@@ -32,7 +32,6 @@ class Controller {
 
  private:
   void cycle(bool fresh_state);
-  double seconds(std::uint64_t wall_ns) const { return static_cast<double>(static_cast<std::int64_t>(wall_ns - t0_)) * 1e-9; }
 
   ControllerParams params_;
   control::DecoupledController law_;

@@ -63,7 +63,14 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx, const He
       dt_(1.0 / params.rate_hz),
       health_(node, ctx.name, ctx.heartbeat_hz),
       drive_in_(node.reader<msg::SimActuatorDrive>(dds::topic::kSimActuatorDrive, dds::qos::kLoop,
-                                                   [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) { drive_box_.put(d); })),
+                                                   [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) {
+                                                     // Lockstep: only the answer to the current step may
+                                                     // wake the loop (an older drive, e.g. an actuator_io
+                                                     // watchdog brake, must not overwrite it).
+                                                     if (clock_ != dds::ClockMode::Lockstep ||
+                                                         d.header().source_seq() == expected_step_.load())
+                                                       drive_box_.put(d);
+                                                   })),
       fault_in_(node.reader<msg::SimFault>(dds::topic::kSimFault, dds::qos::kCommand,
                                            [this](const msg::SimFault& f, const dds::fdds::SampleInfo&) {
                                              std::lock_guard<std::mutex> l(fault_mutex_);
@@ -151,6 +158,7 @@ void HexapodSim::stepWith(const msg::SimActuatorDrive& d) {
   for (int n = 0; n < 6; ++n) f(n) = d.force_n()[n];
   plant_.step(f, dt_);
   ++step_;
+  expected_step_ = step_;
   health_.cycle();
 }
 

@@ -10,6 +10,7 @@
 #include "hexapod/dds/service.hpp"
 #include "hexapod/plant/plant.hpp"
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -43,6 +44,7 @@ class HexapodSim {
   plant::Plant plant_;
   double dt_;
   std::uint64_t step_ = 0;
+  std::atomic<std::uint64_t> expected_step_{0};  // lockstep: the step whose drive is awaited
   dds::ServiceHealth health_;
   dds::Mailbox<msg::SimActuatorDrive> drive_box_;
   std::mutex fault_mutex_;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 
 namespace hexapod::test {
 
@@ -33,14 +34,21 @@ struct System {
   void start() {
     dds::startSystem(group, options);
     node = std::make_unique<dds::Node>(dds::NodeOptions{options.domain_id, options.deploy_dir + "/qos/single_host.xml",
-                                                        "hexapod.participant", "integration-test", 20});
+                                                        "hexapod.participant", "integration-test", 0});
     monitor = std::make_unique<dds::Monitor>(*node);
   }
   bool ready() {
     return monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
                                "trajectory_planner"},
                               std::chrono::seconds(30)) &&
-           dds::Monitor::waitUntil([&] { auto s = monitor->state(); return s && s->valid(); }, std::chrono::seconds(10));
+           dds::Monitor::waitUntil([&] { auto s = monitor->state(); return s && s->valid(); }, std::chrono::seconds(10)) &&
+           settle();
+  }
+  /// Discovery (this participant joining matches every endpoint again) briefly stalls the
+  /// loop on this 2-core VM: let it finish before closing the loop.
+  static bool settle() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    return true;
   }
   /// Sends a command, waits for its final ack; returns the ack result.
   msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0}, std::array<double, 3> r = {0, 0, 0},

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-using namespace hexapod;
+namespace hexapod {
 
 namespace {
 
@@ -102,3 +102,5 @@ TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults"
   CHECK(code == 4);
   CHECK_THAT(ss.str(), Catch::Contains(xml));
 }
+
+}  // namespace hexapod

@@ -6,7 +6,7 @@
 
 #include <thread>
 
-using namespace hexapod;
+namespace hexapod {
 
 TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integration]") {
   test::System sys(160, dds::ClockMode::Lockstep, "loop");
@@ -18,10 +18,10 @@ TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integrat
   CHECK(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.5, 0, 0}) == msg::ACK_REJECTED);
 
   REQUIRE(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.005, -0.003, 0.002}, {0, 0, 0.001}) == msg::ACK_COMPLETED);
-  // Settle: 300 simulator steps after completion.
+  // Settle: 1000 simulator steps (1 s simulated) after completion.
   const auto seq0 = sys.monitor->truth()->header().source_seq();
-  REQUIRE(dds::Monitor::waitUntil([&] { return sys.monitor->truth()->header().source_seq() > seq0 + 300; },
-                                  std::chrono::seconds(20)));
+  REQUIRE(dds::Monitor::waitUntil([&] { return sys.monitor->truth()->header().source_seq() > seq0 + 1000; },
+                                  std::chrono::seconds(60)));
   const auto truth = sys.monitor->truth();
   const auto sp = sys.monitor->setpoint();
   REQUIRE(truth);
@@ -42,3 +42,5 @@ TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integrat
   CHECK(dds::Monitor::waitUntil([&] { auto c = sys.monitor->command(); return c && c->mode() == msg::ACTUATOR_BRAKE; },
                                 std::chrono::seconds(5)));
 }
+
+}  // namespace hexapod

@@ -7,7 +7,7 @@
 #include <csignal>
 #include <thread>
 
-using namespace hexapod;
+namespace hexapod {
 
 TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integration]") {
   test::System sys(163, dds::ClockMode::RealTime, "safe-state");
@@ -50,3 +50,5 @@ TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integrati
   CHECK(cmd->mode() == msg::ACTUATOR_BRAKE);
   CHECK(cmd->fault_code() == 2);
 }
+
+}  // namespace hexapod

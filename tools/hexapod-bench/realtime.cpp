@@ -61,13 +61,15 @@ int realtime(const Args& args) {
   bool enabled = false;
   std::uint64_t faults = 0;
   {
-    // Same priority as the loop services: the measuring receiver must not be the bottleneck.
-    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20});
+    // Normal scheduling: SCHED_FIFO for this 1 kHz observer too would push the RT load past the
+    // kernel throttle (95 %) on 2 cores, which stalls every RT thread for tens of ms.
+    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 0});
     dds::Monitor mon(node);
     if (!mon.waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"},
                        std::chrono::seconds(30)))
       throw std::runtime_error("the system did not come up within 30 s (logs in " + log_dir + ")");
     dds::Monitor::waitUntil([&] { auto s = mon.state(); return s && s->valid(); }, std::chrono::seconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // discovery settles
     msg::MoveCommand enable;
     enable.kind(msg::CMD_ENABLE);
     msg::CommandAck ack;

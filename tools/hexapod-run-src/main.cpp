@@ -126,7 +126,7 @@ int runMain(int argc, char** argv) {
   dds::startSystem(group, so);
   int rc = 0;
   {
-    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
+    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 0});
     dds::Monitor mon(node);
     const auto t_start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
@@ -144,6 +144,9 @@ int runMain(int argc, char** argv) {
       return 1;
     }
     spdlog::info("all services up after {:.1f} s", elapsed());
+    // Discovery (this participant matching every endpoint) briefly stalls the loop on a small
+    // machine: let it finish before closing the loop.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     // wait for a valid estimate (start-up solve)
     dds::Monitor::waitUntil([&] { auto s = mon.state(); return (s && s->valid()) || g_stop; }, std::chrono::seconds(10));
 

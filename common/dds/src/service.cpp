@@ -56,6 +56,9 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   where.check(common.realtime_priority() <= 99, prefix + ".realtime_priority", "must be within 0..99");
   ctx.node.realtime_priority = args.realtime_priority >= 0 ? args.realtime_priority
                                                            : static_cast<int>(common.realtime_priority());
+  // Lockstep runs the loop as fast as the CPUs allow: with SCHED_FIFO it would starve every
+  // other process (and hit the kernel's RT throttle). Real-time priority is for real time only.
+  if (ctx.clock == ClockMode::Lockstep) ctx.node.realtime_priority = 0;
   ctx.log_dir = args.log_dir;
   ctx.log_level = !args.log_level.empty() ? args.log_level
                   : common.log_level().empty() ? "info" : common.log_level();

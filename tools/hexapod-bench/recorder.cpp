@@ -365,14 +365,22 @@ int recorder(const Args& args) {
   const Run main = runOnce(work, "load", roles, seconds, domain, qos);
   std::uint64_t published = 0;
   for (const auto& [t, n] : main.pub.per_topic) published += n;
-  const std::uint64_t shortfall = published > main.rec.samples ? published - main.rec.samples : 0;
+  // Samples a writer published that are not in the files (beyond the sequence gaps: also a lost
+  // tail). Health is recorded from the recorder's own writer too, so it is compared as a floor.
+  std::uint64_t shortfall = 0;
+  for (const auto& [t, n] : main.pub.per_topic) {
+    const auto it = main.rec.per_topic.find(t);
+    const std::uint64_t got = it == main.rec.per_topic.end() ? 0 : it->second;
+    if (n > got) shortfall += n - got;
+  }
   for (const auto& [t, n] : main.pub.per_topic) {
     const auto it = main.rec.per_topic.find(t);
     std::printf("  %-30s published %9llu recorded %9llu\n", t.c_str(), (unsigned long long)n,
                 (unsigned long long)(it == main.rec.per_topic.end() ? 0 : it->second));
   }
   const double cpu_fraction = main.wall > 0 ? main.recorder_cpu / main.wall : 0.0;
-  std::printf("load: %llu writers, %llu samples recorded of %llu published, %llu gaps (%llu missing), "
+  std::printf("load: %llu writers, %llu samples recorded (the recorder's own Health included) of %llu published, "
+              "%llu gaps (%llu missing), "
               "recorder CPU %.1f s over %.1f s = %.1f %% of one core, recorder exit %d, read issues %llu\n",
               (unsigned long long)main.rec.writers, (unsigned long long)main.rec.samples,
               (unsigned long long)published, (unsigned long long)main.rec.gaps,
@@ -395,7 +403,7 @@ int recorder(const Args& args) {
               "\"recorder_cpu_fraction\": %.4f, \"burst_rate_per_s\": %.0f, \"burst_lost\": %llu, "
               "\"seconds\": %.0f, \"load\": \"synthetic\", \"loop_qos\": \"%s\"}\n",
               (unsigned long long)main.rec.writers, (unsigned long long)main.rec.samples,
-              (unsigned long long)main.rec.gaps, (unsigned long long)(main.rec.missing + shortfall),
+              (unsigned long long)main.rec.gaps, (unsigned long long)std::max(main.rec.missing, shortfall),
               (unsigned long long)published, cpu_fraction, burst_rate, (unsigned long long)burst_lost, seconds,
               qos.c_str());
   return 0;

@@ -9,7 +9,3 @@ add_library(hexapod_control
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hexapod_control PUBLIC hexapod::kinematics)
-# Not used by the control code itself: tools/hexapod-bench links closed_loop.cpp against
-# hexapod::control but not hexapod::trajectory, which the benchmark needs for its setpoints.
-# Remove once that list names hexapod::trajectory.
-target_link_libraries(hexapod_control INTERFACE hexapod::trajectory)

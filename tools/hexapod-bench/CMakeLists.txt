@@ -13,7 +13,7 @@ endfunction()
 
 hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::config)
 hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
-  hexapod::kinematics hexapod::control hexapod::plant hexapod::config)
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Fast DDS 2.9 profiles: the whole system on ONE host (tracker computer, simulation, tests).
-  Transports: shared memory for data between processes of this host, UDPv4 restricted to the
-  loopback interface (discovery and fallback). Discovery: SIMPLE with unicast initial peers on
+  Transports: UDPv4 restricted to the loopback interface (hexapod.participant), or shared
+  memory + UDP loopback (hexapod.participant.shm); see the note at the participant profiles. Discovery: SIMPLE with unicast initial peers on
   127.0.0.1 (no multicast needed on lo); maxInitialPeersRange covers the participants of one
   domain (services + tools).
   Profile names used by the code (common/dds/include/hexapod/dds/topics.hpp):
@@ -26,7 +26,39 @@
     </transport_descriptor>
   </transport_descriptors>
 
+  <!-- hexapod.participant (the default): UDP loopback only. Measured here: shared memory is no
+       faster than UDP loopback on 2 vCPUs, and its inter-process port mutexes are a priority-
+       inversion hazard when SCHED_FIFO loop services share ports with normally scheduled ones
+       (seen: "Interprocess mutex timeout when locking" thrown from a planner write while the
+       FIFO loop saturated the CPUs). hexapod.participant.shm: shared memory + UDP loopback, for
+       hosts where every participant runs at the same scheduling class
+       (set common.participant_profile: "hexapod.participant.shm"). -->
   <participant profile_name="hexapod.participant">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports>
+        <transport_id>udp_loopback</transport_id>
+      </userTransports>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          <initialAnnouncements>
+            <count>10</count>
+            <period><nanosec>50000000</nanosec></period>
+          </initialAnnouncements>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <participant profile_name="hexapod.participant.shm">
     <rtps>
       <useBuiltinTransports>false</useBuiltinTransports>
       <userTransports>

@@ -61,9 +61,9 @@ int realtime(const Args& args) {
   bool enabled = false;
   std::uint64_t faults = 0;
   {
-    // Normal scheduling: SCHED_FIFO for this 1 kHz observer too would push the RT load past the
-    // kernel throttle (95 %) on 2 cores, which stalls every RT thread for tens of ms.
-    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 0});
+    // SCHED_FIFO like the loop services: the measuring receiver must not be the bottleneck
+    // (at normal priority, next to compilers, its own receive delays dominated: hop p99 0.5 s).
+    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20});
     dds::Monitor mon(node);
     if (!mon.waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"},
                        std::chrono::seconds(30)))

@@ -126,7 +126,7 @@ int runMain(int argc, char** argv) {
   dds::startSystem(group, so);
   int rc = 0;
   {
-    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 0});
+    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
     dds::Monitor mon(node);
     const auto t_start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };

@@ -59,7 +59,10 @@
   </participant>
 
   <!-- Every recorded topic. max_samples >= max_instances * max_samples_per_instance. -->
-  <!-- heartbeatResponseDelay 20 ms: ACKNACKs batched (a recorder needs no fast repair). -->
+  <!-- heartbeatResponseDelay 1 ms: it must stay below the writers' heartbeat period (10 ms for
+       replay.writer / command.writer): at 20 ms the ACKNACKs never went out, the writers' keep-all
+       histories filled and a 600 s reliable run collapsed from 1 kHz to ~20 Hz (zero gaps, but
+       flow-controlled). -->
   <data_reader profile_name="recorder.reader">
     <topic>
       <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -75,7 +78,7 @@
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <times>
-      <heartbeatResponseDelay><nanosec>20000000</nanosec></heartbeatResponseDelay>
+      <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
     </times>
     <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
   </data_reader>

@@ -60,7 +60,7 @@
 
   <!-- Every recorded topic. max_samples >= max_instances * max_samples_per_instance. -->
   <!-- heartbeatResponseDelay 1 ms: it must stay below the writers' heartbeat period (10 ms for
-       replay.writer / command.writer): at 20 ms the ACKNACKs never went out, the writers' keep-all
+       replay.writer / command.writer): with 20 ms (most likely: every heartbeat postponed the ACKNACK) the writers' keep-all
        histories filled and a 600 s reliable run collapsed from 1 kHz to ~20 Hz (zero gaps, but
        flow-controlled). -->
   <data_reader profile_name="recorder.reader">

@@ -55,7 +55,8 @@ TEST_CASE("example geometry loads with the documented numbers", "[config]") {
   const Vector6d ls = legLengths(g.sensors.legs, g.home);
   for (int n = 0; n < 6; ++n) {
     CHECK(la(n) == Approx(1.17447).epsilon(1e-4));
-    CHECK(ls(n) == Approx(1.37022).epsilon(1e-4));
+    // Crossed pairs on two radii: even sensors 1.1/0.8 m, odd ones 1.0/0.7 m.
+    CHECK(ls(n) == Approx(n % 2 == 0 ? 1.40357 : 1.33791).epsilon(1e-4));
     // Default mounting axes are the home leg directions.
     CHECK(g.actuator_axes.base[n].isApprox(legDirections(g.actuators, g.home).col(n)));
   }

@@ -12,7 +12,9 @@ TEST_CASE("example geometry leg lengths at home", "[ik]") {
   const double d2 = 1.2 * 1.2 + 0.9 * 0.9 - 2 * 1.2 * 0.9 * std::cos(30.0 * M_PI / 180.0);
   for (int n = 0; n < 6; ++n) {
     CHECK(la(n) == Approx(std::sqrt(d2 + 1.0)).epsilon(1e-14));
-    CHECK(ls(n) == Approx(1.37022).epsilon(1e-5));
+    // sensors: 60 deg apart in azimuth, radii 1.1/0.8 m (even) or 1.0/0.7 m (odd), height 1 m
+    const double rb = n % 2 == 0 ? 1.1 : 1.0, rp = n % 2 == 0 ? 0.8 : 0.7;
+    CHECK(ls(n) == Approx(std::sqrt(rb * rb + rp * rp - rb * rp + 1.0)).epsilon(1e-14));
   }
   CHECK(conditionNumber(lengthJacobian(examples::actuators(), home)) == Approx(2.4).epsilon(0.1));
 }

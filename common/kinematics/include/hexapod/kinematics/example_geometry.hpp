@@ -26,15 +26,17 @@ inline LegSet actuators() {
   return legs;
 }
 
-/// Sensors, general layout (crossed pairs between the actuators): base radius 1.05 m at 40,
-/// 80, 160, 200, 280, 320 deg; platform radius 0.75 m at 100, 20, 220, 140, 340, 260 deg.
+/// Sensors, general layout (crossed pairs between the actuators): base joints at 40, 80, 160,
+/// 200, 280, 320 deg, platform joints at 100, 20, 220, 140, 340, 260 deg; even sensors at
+/// base/platform radii 1.1/0.8 m, odd ones at 1.0/0.7 m so the crossed lines of a pair miss
+/// each other by 80 mm.
 inline SensorGeometry generalSensors() {
   const double b[6] = {40, 80, 160, 200, 280, 320};
   const double p[6] = {100, 20, 220, 140, 340, 260};
   LegSet legs;
   for (int n = 0; n < 6; ++n) {
-    legs.base[n] = polarPoint(1.05, b[n]);
-    legs.platform[n] = polarPoint(0.75, p[n]);
+    legs.base[n] = polarPoint(n % 2 == 0 ? 1.1 : 1.0, b[n]);
+    legs.platform[n] = polarPoint(n % 2 == 0 ? 0.8 : 0.7, p[n]);
   }
   return makeGeneralGeometry(legs);
 }

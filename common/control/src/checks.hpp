@@ -27,6 +27,25 @@ inline void requireLegs(const LegSet& legs, const char* name) {
                                   " is not finite");
 }
 
+/// Actuator forces holding the payload at `pose` (zero when the feed-forward is off). False
+/// when the legs are singular there or the result is not finite; `out` is then untouched.
+inline bool gravityFeedForward(bool enabled, const LegSet& actuators, const Pose& pose,
+                               const Payload& payload, const Eigen::Vector3d& gravity,
+                               Vector6d& out) noexcept {
+  if (!enabled) {
+    out.setZero();
+    return true;
+  }
+  try {
+    const Vector6d f = legForcesHoldingPayload(actuators, pose, payload, gravity);
+    if (!f.allFinite()) return false;
+    out = f;
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
 /// Clamps each channel to +-limit; returns the mask of clamped channels.
 inline std::uint8_t clampForces(Vector6d& f, const Vector6d& limit) noexcept {
   std::uint8_t mask = 0;

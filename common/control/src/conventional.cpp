@@ -50,19 +50,8 @@ void ConventionalController::enterSafeState(FaultCode reason) noexcept {
 bool ConventionalController::clearFault() noexcept { return life_.clearFault(); }
 
 bool ConventionalController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {
-  if (!params_.gravity_feed_forward) {
-    out.setZero();
-    return true;
-  }
-  try {
-    const Vector6d f = legForcesHoldingPayload(params_.actuators, pose, params_.payload,
-                                               params_.gravity);
-    if (!f.allFinite()) return false;
-    out = f;
-    return true;
-  } catch (...) {
-    return false;
-  }
+  return detail::gravityFeedForward(params_.gravity_feed_forward, params_.actuators, pose,
+                                    params_.payload, params_.gravity, out);
 }
 
 FaultCode ConventionalController::check(const ConventionalInput& in) const noexcept {

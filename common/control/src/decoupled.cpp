@@ -60,19 +60,8 @@ void DecoupledController::holdCommand() noexcept {
 }
 
 bool DecoupledController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {
-  if (!params_.gravity_feed_forward) {
-    out.setZero();
-    return true;
-  }
-  try {
-    const Vector6d f = legForcesHoldingPayload(params_.actuators, pose, params_.payload,
-                                               params_.gravity);
-    if (!f.allFinite()) return false;
-    out = f;
-    return true;
-  } catch (...) {
-    return false;
-  }
+  return detail::gravityFeedForward(params_.gravity_feed_forward, params_.actuators, pose,
+                                    params_.payload, params_.gravity, out);
 }
 
 FaultCode DecoupledController::check(const DecoupledInput& in) const noexcept {

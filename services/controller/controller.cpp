@@ -52,6 +52,9 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   p.check_period_ms = m.check_period_ms() == 0 ? 0.5 : m.check_period_ms();
   w.check(p.check_period_ms >= 0.05 && p.check_period_ms <= 10, "check_period_ms", "must be within 0.05..10 ms");
   p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
+  p.stale_fault_after_s = 1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
+  w.check(p.stale_fault_after_s >= 1e-3 && p.stale_fault_after_s <= 10.0, "stale_fault_after_ms",
+          "must be within 1..10000 ms");
   d.nominal_dt = p.period_s;
   d.pid.dt_max = std::max(d.pid.dt_max, 5 * p.period_s);
   try {
@@ -111,11 +114,17 @@ void Controller::cycle(bool fresh_state) {
   const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
   if (!fresh_state && !edge && !stale && !keep_alive) return;
 
+  // Stale: hold (brake) at once; latch the fault only when it lasts (a scheduler stall of a
+  // few ms must not need an operator to re-enable).
+  if (!stale) stale_since_ns_ = 0;
+  else if (stale_since_ns_ == 0) stale_since_ns_ = now_ns;
+  const bool hold =
+      stale && static_cast<double>(now_ns - stale_since_ns_) * 1e-9 < params_.stale_fault_after_s;
   const auto before = law_.state();
-  if (stale) {
+  if (stale && !hold) {
     law_.enterSafeState(state_age > d.sensor_timeout ? control::FaultCode::StaleSensors
                                                      : control::FaultCode::StaleSetpoint);
-  } else if (fresh_state && have_state_) {
+  } else if (!stale && fresh_state && have_state_) {
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
     // jitter of arrival times, and identical in real time and lockstep. Staleness is checked
     // above on the wall clock, so the law's own timeout checks see age 0.
@@ -146,7 +155,8 @@ void Controller::cycle(bool fresh_state) {
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
   cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
   cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
-  cmd_.mode(c.mode == control::ActuatorMode::Force && after == control::ControllerState::Enabled
+  cmd_.mode(c.mode == control::ActuatorMode::Force && after == control::ControllerState::Enabled &&
+                    !hold
                 ? msg::ACTUATOR_FORCE
                 : msg::ACTUATOR_BRAKE);
   for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);

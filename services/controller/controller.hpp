@@ -20,6 +20,9 @@ struct ControllerParams {
   control::DecoupledParams law;
   double check_period_ms = 0.5;
   double period_s = 1e-3;
+  /// Inputs stale for longer than this latch the fault; a shorter gap only holds (brakes)
+  /// and the loop resumes when fresh samples return (s).
+  double stale_fault_after_s = 0.25;
 };
 
 ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
@@ -49,6 +52,7 @@ class Controller {
   bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;
   msg::ActuatorCommand cmd_;
   std::uint64_t last_publish_ns_ = 0;
+  std::uint64_t stale_since_ns_ = 0;  ///< 0: inputs fresh
 };
 
 }  // namespace hexapod::services

@@ -140,4 +140,36 @@
       <durability><kind>VOLATILE</kind></durability>
     </qos>
   </data_reader>
+  <!-- status: HexapodStatus (20 Hz) and HexapodEvent. Reliable; late joiners get the current
+       status at once and the last state changes (transient local). -->
+  <data_writer profile_name="status.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="status.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="event.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="event.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+  </data_reader>
 </profiles>

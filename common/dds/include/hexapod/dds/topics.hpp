@@ -45,6 +45,10 @@ inline constexpr const char* kActuatorFeedback = "hexapod/ActuatorFeedback";
 inline constexpr const char* kHealth = "hexapod/Health";
 inline constexpr const char* kMoveCommand = "hexapod/MoveCommand";
 inline constexpr const char* kCommandAck = "hexapod/CommandAck";
+inline constexpr const char* kHexapodCommand = "hexapod/HexapodCommand";  ///< TCS / engineer commands
+inline constexpr const char* kTrackTarget = "hexapod/TrackTarget";        ///< time-tagged tracking poses
+inline constexpr const char* kHexapodStatus = "hexapod/HexapodStatus";    ///< 20 Hz status, durable
+inline constexpr const char* kHexapodEvent = "hexapod/HexapodEvent";      ///< state changes, durable
 inline constexpr const char* kSimSensorReadings = "hexapod/sim/SensorReadings";
 inline constexpr const char* kSimActuatorDrive = "hexapod/sim/ActuatorDrive";
 inline constexpr const char* kSimActuatorStatus = "hexapod/sim/ActuatorStatus";
@@ -57,6 +61,8 @@ namespace qos {
 inline constexpr const char* kLoop = "loop";        ///< 1 kHz control data: best effort, keep last, deadline
 inline constexpr const char* kHealth = "health";    ///< heartbeats: reliable, transient local, liveliness
 inline constexpr const char* kCommand = "command";  ///< commands and acks: reliable, keep last 32
+inline constexpr const char* kStatus = "status";    ///< HexapodStatus: reliable, transient local, keep last 1
+inline constexpr const char* kEvent = "event";      ///< HexapodEvent: reliable, transient local, keep last 16
 inline constexpr const char* kMonitor = "monitor";  ///< tools watching loop topics: best effort, deeper history
 }  // namespace qos
 

@@ -5,7 +5,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(hexapod_idl_names
   Header Pose SensorLengths PlatformState Setpoint ActuatorCommand ActuatorFeedback Health
-  MoveCommand Sim)
+  HexapodCommand CommandAck TrackTarget HexapodStatus Sim)
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/include/hexapod/idl)
 set(idl_files)

@@ -123,7 +123,7 @@
     </qos>
   </data_reader>
 
-  <!-- command: MoveCommand, CommandAck, SimFault. Reliable, nothing dropped, volatile (an old
+  <!-- command: HexapodCommand, CommandAck, SimFault. Reliable, nothing dropped, volatile (an old
        command must never run late). Fast heartbeats so a lost packet is repaired in ~10 ms. -->
   <data_writer profile_name="command.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>

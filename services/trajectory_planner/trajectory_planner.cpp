@@ -57,8 +57,8 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
     : params_(params),
       clock_(ctx.clock),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      cmd_in_(node.reader<msg::MoveCommand>(dds::topic::kMoveCommand, dds::qos::kCommand,
-                                            [this](const msg::MoveCommand& c, const dds::fdds::SampleInfo&) {
+      cmd_in_(node.reader<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand,
+                                            [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
                                               std::lock_guard<std::mutex> l(cmd_mutex_);
                                               commands_.push_back(c);
                                             })),
@@ -88,7 +88,7 @@ void TrajectoryPlanner::stop() {
   sensor_box_.interrupt();
 }
 
-void TrajectoryPlanner::ack(const msg::MoveCommand& c, msg::AckResult r, const std::string& reason) {
+void TrajectoryPlanner::ack(const msg::HexapodCommand& c, msg::AckResult r, const std::string& reason) {
   msg::CommandAck a;
   a.command_id(c.command_id());
   a.sender(c.sender());
@@ -107,7 +107,7 @@ std::optional<Pose> TrajectoryPlanner::estimatedPose() const {
   return poseOf(s.pose());
 }
 
-bool TrajectoryPlanner::startMove(const msg::MoveCommand& c, const Pose& goal, double t, std::string& why) {
+bool TrajectoryPlanner::startMove(const msg::HexapodCommand& c, const Pose& goal, double t, std::string& why) {
   const Vector6d d = difference(goal, params_.geometry.home);
   // Workspace: the pivot translation and the rotation from home.
   const Eigen::Vector3d pivot_home = params_.geometry.home.toBase(params_.geometry.pivot);
@@ -139,7 +139,7 @@ bool TrajectoryPlanner::startMove(const msg::MoveCommand& c, const Pose& goal, d
   return true;
 }
 
-void TrajectoryPlanner::handle(const msg::MoveCommand& c, double t) {
+void TrajectoryPlanner::handle(const msg::HexapodCommand& c, double t) {
   const auto& home = params_.geometry.home;
   const auto& pivot = params_.geometry.pivot;
   switch (c.kind()) {
@@ -169,10 +169,10 @@ void TrajectoryPlanner::handle(const msg::MoveCommand& c, double t) {
     case msg::CMD_HOME: {
       if (!enabled_) return ack(c, msg::ACK_REJECTED, "not enabled");
       if (move_) return ack(c, msg::ACK_REJECTED, "busy: a move is in progress");
-      if (!finite3(c.translation_m()) || !finite3(c.rotation_rad()))
+      if (!finite3(c.target().translation_m()) || !finite3(c.target().rotation_rad()))
         return ack(c, msg::ACK_REJECTED, "malformed: non-finite translation or rotation");
-      const Eigen::Vector3d tr(c.translation_m()[0], c.translation_m()[1], c.translation_m()[2]);
-      const Eigen::Quaterniond q = fromFixedXYZ({c.rotation_rad()[0], c.rotation_rad()[1], c.rotation_rad()[2]});
+      const Eigen::Vector3d tr(c.target().translation_m()[0], c.target().translation_m()[1], c.target().translation_m()[2]);
+      const Eigen::Quaterniond q = fromFixedXYZ({c.target().rotation_rad()[0], c.target().rotation_rad()[1], c.target().rotation_rad()[2]});
       Pose goal = home;
       if (c.kind() == msg::CMD_MOVE_ABSOLUTE) {
         goal = poseFromPivotMotion(home, pivot, tr, q);
@@ -189,7 +189,7 @@ void TrajectoryPlanner::handle(const msg::MoveCommand& c, double t) {
 }
 
 void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
-  std::deque<msg::MoveCommand> todo;
+  std::deque<msg::HexapodCommand> todo;
   {
     std::lock_guard<std::mutex> l(cmd_mutex_);
     todo.swap(commands_);

@@ -1,9 +1,9 @@
 #pragma once
 // trajectory_planner: point-to-point moves (hexapod::trajectory::PointToPointMove, jerk-
 // limited, translation of the pivot on a straight line + rotation about it) and the
-// setpoint stream at the control rate. Simple command input for now (MoveCommand); the TCS
+// setpoint stream at the control rate. Simple command input for now (HexapodCommand); the TCS
 // interface of issue 4 replaces it.
-//   reads:   hexapod/MoveCommand (command QoS), hexapod/PlatformState (latest: start pose
+//   reads:   hexapod/HexapodCommand (command QoS), hexapod/PlatformState (latest: start pose
 //            on enable), hexapod/SensorLengths (lockstep clock only), hexapod/Health of the
 //            controller (a fault disables the planner)
 //   writes:  hexapod/Setpoint (loop QoS, every period), hexapod/CommandAck, hexapod/Health
@@ -38,10 +38,10 @@ class TrajectoryPlanner {
 
  private:
   void tick(double t, const msg::SampleHeader& source);
-  void handle(const msg::MoveCommand& c, double t);
-  void ack(const msg::MoveCommand& c, msg::AckResult r, const std::string& reason = {});
+  void handle(const msg::HexapodCommand& c, double t);
+  void ack(const msg::HexapodCommand& c, msg::AckResult r, const std::string& reason = {});
   std::optional<Pose> estimatedPose() const;
-  bool startMove(const msg::MoveCommand& c, const Pose& goal, double t, std::string& why);
+  bool startMove(const msg::HexapodCommand& c, const Pose& goal, double t, std::string& why);
 
   TrajectoryPlannerParams params_;
   dds::ClockMode clock_;
@@ -50,8 +50,8 @@ class TrajectoryPlanner {
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;
   std::mutex cmd_mutex_;
-  std::deque<msg::MoveCommand> commands_;
-  std::unique_ptr<dds::Reader<msg::MoveCommand>> cmd_in_;           // input
+  std::deque<msg::HexapodCommand> commands_;
+  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;           // input
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;       // input (latest)
   std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;      // input (lockstep clock)
   std::unique_ptr<dds::Reader<msg::Health>> health_in_;             // input (controller state)
@@ -63,7 +63,7 @@ class TrajectoryPlanner {
   Pose target_;                                   // current setpoint pose (hold)
   std::optional<trajectory::PointToPointMove> move_;
   double move_t0_ = 0;
-  msg::MoveCommand move_cmd_;
+  msg::HexapodCommand move_cmd_;
   std::uint64_t move_id_ = 0;
   std::uint64_t ticks_since_enable_ = 0;
   msg::Setpoint sp_;

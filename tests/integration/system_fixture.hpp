@@ -53,10 +53,10 @@ struct System {
   /// Sends a command, waits for its final ack; returns the ack result.
   msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0}, std::array<double, 3> r = {0, 0, 0},
                          std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
-    msg::MoveCommand c;
+    msg::HexapodCommand c;
     c.kind(kind);
-    c.translation_m(t);
-    c.rotation_rad(r);
+    c.target().translation_m(t);
+    c.target().rotation_rad(r);
     const auto id = monitor->send(c);
     msg::CommandAck ack;
     if (!monitor->waitAck(id, {msg::ACK_COMPLETED}, timeout, &ack)) return msg::ACK_IN_PROGRESS;  // timed out

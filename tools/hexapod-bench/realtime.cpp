@@ -70,7 +70,7 @@ int realtime(const Args& args) {
       throw std::runtime_error("the system did not come up within 30 s (logs in " + log_dir + ")");
     dds::Monitor::waitUntil([&] { auto s = mon.state(); return s && s->valid(); }, std::chrono::seconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // discovery settles
-    msg::MoveCommand enable;
+    msg::HexapodCommand enable;
     enable.kind(msg::CMD_ENABLE);
     msg::CommandAck ack;
     const auto id = mon.send(enable);

@@ -151,11 +151,11 @@ int runMain(int argc, char** argv) {
     dds::Monitor::waitUntil([&] { auto s = mon.state(); return (s && s->valid()) || g_stop; }, std::chrono::seconds(10));
 
     auto command = [&](const Step& s, double timeout_s) {
-      msg::MoveCommand c;
+      msg::HexapodCommand c;
       c.kind(s.kind);
-      c.translation_m({1e-3 * s.x_mm, 1e-3 * s.y_mm, 1e-3 * s.z_mm});
+      c.target().translation_m({1e-3 * s.x_mm, 1e-3 * s.y_mm, 1e-3 * s.z_mm});
       const double d = M_PI / 180;
-      c.rotation_rad({s.rx_deg * d, s.ry_deg * d, s.rz_deg * d});
+      c.target().rotation_rad({s.rx_deg * d, s.ry_deg * d, s.rz_deg * d});
       const auto id = mon.send(c);
       msg::CommandAck ack;
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

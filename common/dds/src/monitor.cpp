@@ -50,7 +50,7 @@ struct Monitor::Impl {
   std::unique_ptr<Reader<msg::SimTruth>> r_truth;
   std::unique_ptr<Reader<msg::Health>> r_health;
   std::unique_ptr<Reader<msg::CommandAck>> r_ack;
-  std::unique_ptr<Writer<msg::MoveCommand>> w_move;
+  std::unique_ptr<Writer<msg::HexapodCommand>> w_move;
 
   explicit Impl(Node& n, std::chrono::nanoseconds p) : node(n), period(p) {
     latency_us.reserve(1 << 17);
@@ -108,7 +108,7 @@ struct Monitor::Impl {
           std::lock_guard<std::mutex> l(m);
           if (a.sender().to_string() == sender) acks.push_back(a);
         });
-    w_move = node.writer<msg::MoveCommand>(topic::kMoveCommand, qos::kCommand);
+    w_move = node.writer<msg::HexapodCommand>(topic::kHexapodCommand, qos::kCommand);
   }
 };
 
@@ -172,7 +172,7 @@ std::uint64_t Monitor::lastStateRecvNs() const {
   return impl_->last_state_recv;
 }
 
-std::uint64_t Monitor::send(msg::MoveCommand cmd) {
+std::uint64_t Monitor::send(msg::HexapodCommand cmd) {
   std::uint64_t id;
   {
     std::lock_guard<std::mutex> l(impl_->m);

@@ -59,8 +59,8 @@ class Monitor {
   /// Last PlatformState receive time (wall ns), 0 if none.
   std::uint64_t lastStateRecvNs() const;
 
-  /// Publishes a MoveCommand (id and sender filled in) and returns its id.
-  std::uint64_t send(msg::MoveCommand cmd);
+  /// Publishes a HexapodCommand (id and sender filled in) and returns its id.
+  std::uint64_t send(msg::HexapodCommand cmd);
   /// Waits for an ack of `id` whose result is one of `results`; false on timeout.
   bool waitAck(std::uint64_t id, std::initializer_list<msg::AckResult> results,
                std::chrono::milliseconds timeout, msg::CommandAck* out = nullptr);

@@ -4,11 +4,14 @@
 #include <hexapod/idl/ActuatorCommandPubSubTypes.h>
 #include <hexapod/idl/ActuatorFeedbackPubSubTypes.h>
 #include <hexapod/idl/HealthPubSubTypes.h>
-#include <hexapod/idl/MoveCommandPubSubTypes.h>
+#include <hexapod/idl/CommandAckPubSubTypes.h>
+#include <hexapod/idl/HexapodCommandPubSubTypes.h>
+#include <hexapod/idl/HexapodStatusPubSubTypes.h>
 #include <hexapod/idl/PlatformStatePubSubTypes.h>
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <hexapod/idl/SetpointPubSubTypes.h>
 #include <hexapod/idl/SimPubSubTypes.h>
+#include <hexapod/idl/TrackTargetPubSubTypes.h>
 
 namespace hexapod::dds {
 
@@ -27,7 +30,10 @@ HEXAPOD_DDS_TYPE(Setpoint)
 HEXAPOD_DDS_TYPE(ActuatorCommand)
 HEXAPOD_DDS_TYPE(ActuatorFeedback)
 HEXAPOD_DDS_TYPE(Health)
-HEXAPOD_DDS_TYPE(MoveCommand)
+HEXAPOD_DDS_TYPE(HexapodCommand)
+HEXAPOD_DDS_TYPE(TrackTarget)
+HEXAPOD_DDS_TYPE(HexapodStatus)
+HEXAPOD_DDS_TYPE(HexapodEvent)
 HEXAPOD_DDS_TYPE(CommandAck)
 HEXAPOD_DDS_TYPE(SimSensorReadings)
 HEXAPOD_DDS_TYPE(SimActuatorDrive)
@@ -43,7 +49,6 @@ inline constexpr const char* kSetpoint = "hexapod/Setpoint";
 inline constexpr const char* kActuatorCommand = "hexapod/ActuatorCommand";
 inline constexpr const char* kActuatorFeedback = "hexapod/ActuatorFeedback";
 inline constexpr const char* kHealth = "hexapod/Health";
-inline constexpr const char* kMoveCommand = "hexapod/MoveCommand";
 inline constexpr const char* kCommandAck = "hexapod/CommandAck";
 inline constexpr const char* kHexapodCommand = "hexapod/HexapodCommand";  ///< TCS / engineer commands
 inline constexpr const char* kTrackTarget = "hexapod/TrackTarget";        ///< time-tagged tracking poses

@@ -1,0 +1,141 @@
+#pragma once
+// The planner of the TCS interface, without DDS: commands in, acknowledgements, setpoints,
+// status and events out. trajectory_planner (services/) wires it to topics;
+// hexapod-bench trajectory runs it in lockstep against the simulated plant.
+//
+// Time is the planner's clock in seconds (wall clock or simulated time); the caller converts
+// message timestamps to it. One step() per control period.
+#include "hexapod/trajectory/motion.hpp"
+#include "hexapod/trajectory/path_check.hpp"
+#include "hexapod/trajectory/tracker.hpp"
+#include "hexapod/trajectory/user_frame.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hexapod::trajectory {
+
+enum class PlannerState { Disabled, EnabledIdle, Moving, Tracking, Stopping, Fault };
+const char* toString(PlannerState s);
+
+/// The active limits: profile limits of every motion and the user's workspace.
+struct ActiveLimits {
+  MoveLimits motion;
+  WorkspaceLimits workspace;
+};
+
+enum class CommandKind {
+  Enable, Disable, MoveAbsolute, MoveRelative, Home, Stop, Abort, ClearFault, SetPivot, SetLimits, Track
+};
+const char* toString(CommandKind k);
+
+struct Command {
+  std::uint64_t id = 0;  ///< > 0
+  std::string sender;    ///< not empty
+  CommandKind kind = CommandKind::Stop;
+  double valid_until = 0;  ///< s, planner clock; <= 0: no deadline
+  UserPose target;         ///< MoveAbsolute / MoveRelative
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< SetPivot, platform frame
+  /// SetLimits: a field <= 0 (or a zero vector component) keeps the active value.
+  ActiveLimits limits{MoveLimits{{0, 0, 0}, {0, 0, 0}}, WorkspaceLimits{}};
+  std::uint64_t track_id = 0;  ///< Track
+};
+
+enum class AckResult { Accepted, InProgress, Completed, Rejected, Failed };
+const char* toString(AckResult r);
+
+struct Ack {
+  std::uint64_t command_id = 0;
+  std::string sender;
+  AckResult result = AckResult::Rejected;
+  std::string reason;  ///< for Rejected / Failed: what to do about it, naming the limit
+};
+
+struct TrackSample {
+  std::uint64_t track_id = 0;
+  std::uint64_t seq = 0;
+  double time = 0;  ///< s, planner clock: when the platform should be at `pose`
+  UserPose pose;
+};
+
+struct Event {
+  PlannerState from = PlannerState::Disabled, to = PlannerState::Disabled;
+  std::uint64_t command_id = 0;
+  std::string text;
+  double time = 0;
+};
+
+/// What the planner knows of the rest of the system at a step.
+struct PlannerInputs {
+  double time = 0;               ///< s, planner clock
+  std::optional<Pose> estimate;  ///< valid, fresh estimated platform pose; nullopt otherwise
+  bool controller_fault = false; ///< the controller is in FAULT (or gone)
+  std::string controller_text;   ///< its reason
+};
+
+struct SetpointOut {
+  bool enable = false;  ///< false: the controller must hold (safe state)
+  PoseSample sample;    ///< pose, velocity, acceleration (base frame)
+  bool in_motion = false;
+  std::uint64_t command_id = 0;  ///< the move / track being executed (0: none)
+};
+
+struct Status {
+  PlannerState state = PlannerState::Disabled;
+  bool in_position = false;
+  double tolerance_translation = 0, tolerance_rotation = 0;  ///< m, rad
+  UserPose target, commanded, estimated;
+  bool estimate_valid = false;
+  Pose commanded_base, estimated_base;
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  ActiveLimits limits;
+  std::uint64_t active_command_id = 0;
+  std::string active_sender;
+  std::vector<std::string> faults;
+};
+
+enum class OnNewMove { Blend, Reject };
+
+struct PlannerConfig {
+  HexapodGeometry geometry;
+  ActiveLimits hard_limits;     ///< SetLimits may not exceed these
+  ActiveLimits initial_limits;  ///< active after start-up (within hard_limits)
+  double max_sensor_condition = 1e3;
+  OnNewMove on_new_move = OnNewMove::Blend;
+  TrackConfig tracking;
+  double in_position_translation = 1e-6;  ///< m
+  double in_position_rotation = 1e-6;     ///< rad
+  double estimate_timeout = 0.1;          ///< s without a valid estimate while enabled: fault
+};
+
+class Planner {
+ public:
+  /// Throws std::invalid_argument naming the bad field (limits <= 0, initial over hard...).
+  explicit Planner(const PlannerConfig& config);
+
+  /// Handles a command received at `now`: appends its acks (and events); a rejected command
+  /// changes nothing. Never throws on any command content.
+  void command(const Command& c, double now);
+  /// A sample of a tracking stream; ignored unless it belongs to the active track (returns
+  /// "" or why it was refused).
+  std::string track(const TrackSample& s, double now);
+  /// One control period: advances the active motion, checks faults, completes commands.
+  SetpointOut step(const PlannerInputs& in);
+
+  Status status() const;
+  PlannerState state() const { return state_; }
+  /// Acks and events produced since the last call (in order).
+  std::vector<Ack> takeAcks();
+  std::vector<Event> takeEvents();
+
+ private:
+  struct Impl;
+  PlannerConfig config_;
+  PlannerState state_ = PlannerState::Disabled;
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace hexapod::trajectory

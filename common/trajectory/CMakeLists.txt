@@ -2,6 +2,7 @@
 add_library(hexapod_trajectory
   src/scurve.cpp
   src/move.cpp
+  src/user_frame.cpp
 )
 add_library(hexapod::trajectory ALIAS hexapod_trajectory)
 target_include_directories(hexapod_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

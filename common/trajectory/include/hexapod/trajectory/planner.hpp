@@ -5,6 +5,15 @@
 //
 // Time is the planner's clock in seconds (wall clock or simulated time); the caller converts
 // message timestamps to it. One step() per control period.
+//
+// States: DISABLED (setpoint follows the estimate, enable false) -ENABLE-> ENABLED_IDLE
+// (holding) -move-> MOVING -profile ends-> ENABLED_IDLE (the ack completes once in position);
+// -TRACK-> TRACKING (fades from the held pose into the stream, follows it); STOP / DISABLE /
+// end of a stream -> STOPPING (makeStop) -> ENABLED_IDLE or DISABLED. ABORT: enable false at
+// once, state DISABLED (an operator action, not a fault: re-enable needs no CLEAR_FAULT).
+// A lost estimate or a controller fault while enabled: FAULT (enable false) until CLEAR_FAULT.
+// A stream ends under control when no sample arrives within the extrapolation bound: the stop
+// starts from the extrapolated motion, so the setpoint never halts abruptly.
 #include "hexapod/trajectory/motion.hpp"
 #include "hexapod/trajectory/path_check.hpp"
 #include "hexapod/trajectory/tracker.hpp"
@@ -109,12 +118,22 @@ struct PlannerConfig {
   double in_position_translation = 1e-6;  ///< m
   double in_position_rotation = 1e-6;     ///< rad
   double estimate_timeout = 0.1;          ///< s without a valid estimate while enabled: fault
+  /// s after a move's profile ends within which the estimate must come in position, else
+  /// the move fails (the platform holds the goal).
+  double settle_timeout = 5.0;
+  /// s after ENABLE during which a controller fault is not yet believed: the controller
+  /// clears its latched fault on the enable edge, which it sees a few periods later.
+  double controller_grace = 0.05;
 };
 
 class Planner {
  public:
   /// Throws std::invalid_argument naming the bad field (limits <= 0, initial over hard...).
   explicit Planner(const PlannerConfig& config);
+  Planner(const Planner&) = delete;  // the state lives in one Impl
+  Planner& operator=(const Planner&) = delete;
+  Planner(Planner&&) = default;
+  Planner& operator=(Planner&&) = default;
 
   /// Handles a command received at `now`: appends its acks (and events); a rejected command
   /// changes nothing. Never throws on any command content.

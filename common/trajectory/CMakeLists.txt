@@ -3,6 +3,7 @@ add_library(hexapod_trajectory
   src/scurve.cpp
   src/move.cpp
   src/user_frame.cpp
+  src/motion.cpp
   src/planner.cpp
   src/planner_config.cpp
   src/planner_track.cpp

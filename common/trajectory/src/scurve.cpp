@@ -72,4 +72,73 @@ ScalarSample ScurveProfile::sample(double t) const {
   return {distance_ - m.position, m.velocity, -m.acceleration, m.jerk};
 }
 
+ScalarStop::ScalarStop(double v0, double a0, const Limits& l) : v0_(v0), a0_(a0) {
+  if (!std::isfinite(v0) || !std::isfinite(a0))
+    throw std::invalid_argument("ScalarStop: start velocity and acceleration must be finite");
+  if (!(l.acceleration > 0) || !(l.jerk > 0) || !std::isfinite(l.acceleration) || !std::isfinite(l.jerk))
+    throw std::invalid_argument("ScalarStop: acceleration and jerk limits must be finite and > 0");
+  const double A = l.acceleration, J = l.jerk;
+  // Velocity left if the acceleration went to zero at full jerk right now: its sign says
+  // whether the stop decelerates (the usual case) or has to come back.
+  const double v_stop = v0 + a0 * std::abs(a0) / (2 * J);
+  if (v_stop == 0 && std::abs(a0) == 0) return;
+  const double sign = v_stop >= 0 ? 1.0 : -1.0;
+  const double v = sign * v0, a = sign * a0;  // now v + a|a|/2J >= 0
+  // Segments: a -> -ap (jerk -+J), hold -ap for t2, -ap -> 0 (jerk +J). The velocity balance
+  // v + (a^2 - ap^2)/2J [first segment, if it ramps down] - ap t2 - ap^2/2J = 0.
+  double ap = 0, t2 = 0;
+  if (a >= -A) {
+    // First segment at jerk -J: v + a^2/2J - ap^2/J - ap t2 = 0.
+    const double need = v + a * a / (2 * J);
+    if (need >= A * A / J) {
+      ap = A;
+      t2 = (need - A * A / J) / A;
+    } else {
+      ap = std::sqrt(std::max(0.0, J * need));
+    }
+    t_[0] = (a + ap) / J;
+    jerk_[0] = -sign * J;
+  } else {
+    // Decelerating harder than the limit: ease off to -A at +J first, then hold, then end.
+    ap = A;
+    t_[0] = (-A - a) / J;
+    jerk_[0] = sign * J;
+    const double v1 = v + (A * A - a * a) / (2 * J);  // velocity at the end of segment 0
+    t2 = std::max(0.0, (v1 - A * A / (2 * J)) / A);
+  }
+  t_[0] = std::max(0.0, t_[0]);
+  t_[1] = t2;
+  t_[2] = ap / J;
+  jerk_[1] = 0;
+  jerk_[2] = sign * J;
+  double p = 0, vv = v0, aa = a0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = t_[i], j = jerk_[i];
+    p += vv * d + aa * d * d / 2 + j * d * d * d / 6;
+    vv += aa * d + j * d * d / 2;
+    aa += j * d;
+  }
+  distance_ = p;
+}
+
+ScalarSample ScalarStop::sample(double t) const {
+  double p = 0, v = v0_, a = a0_;
+  if (!(t > 0)) return {0, v, a, 0};
+  // At rest by construction; the rounding residue of v and a is dropped so rest is exact.
+  if (t >= duration()) return {distance_, 0, 0, 0};
+  double start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = std::min(t - start, t_[i]);
+    const double j = jerk_[i];
+    if (t - start <= t_[i]) {
+      return {p + v * d + a * d * d / 2 + j * d * d * d / 6, v + a * d + j * d * d / 2, a + j * d, d > 0 ? j : 0};
+    }
+    p += v * d + a * d * d / 2 + j * d * d * d / 6;
+    v += a * d + j * d * d / 2;
+    a += j * d;
+    start += t_[i];
+  }
+  return {distance_, 0, 0, 0};
+}
+
 }  // namespace hexapod::trajectory

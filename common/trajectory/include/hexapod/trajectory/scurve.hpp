@@ -42,4 +42,32 @@ class ScurveProfile {
   double v_peak_ = 0, a_peak_ = 0;
 };
 
+/// Jerk-limited stop of a scalar from a moving state (v0, a0) to rest (v = a = 0) in
+/// minimum time: jerk towards a peak deceleration (at most the acceleration limit), an
+/// optional constant-deceleration segment, jerk back to zero. If v0 with a0 would overshoot
+/// zero velocity even with the acceleration ramped straight to 0 (a0 decelerating hard at a
+/// low speed), the mirror image is used: the scalar comes back a little, still jerk-limited.
+/// A state already over the limits (a0 above the acceleration limit) is brought back at
+/// once at full jerk. The velocity limit is not used: a stop only slows down, except by
+/// a0^2 / 2J when it starts while still accelerating.
+class ScalarStop {
+ public:
+  ScalarStop() = default;
+  /// Throws std::invalid_argument for non-finite v0 / a0 or limits <= 0.
+  ScalarStop(double v0, double a0, const Limits& limits);
+
+  double duration() const { return t_[0] + t_[1] + t_[2]; }
+  /// Position travelled from the start of the stop to rest.
+  double distance() const { return distance_; }
+  /// t is clamped to [0, duration()]; position 0 at t <= 0, exactly distance() with v = a = 0
+  /// at t >= duration().
+  ScalarSample sample(double t) const;
+
+ private:
+  double v0_ = 0, a0_ = 0;
+  double t_[3] = {0, 0, 0};     // segment durations
+  double jerk_[3] = {0, 0, 0};  // jerk of each segment
+  double distance_ = 0;
+};
+
 }  // namespace hexapod::trajectory

@@ -3,7 +3,8 @@
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/validate.hpp"
 #include "hexapod/kinematics/wrench.hpp"
-#include "json.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <cfloat>
 #include <cmath>
@@ -13,50 +14,51 @@
 namespace hexapod::kin {
 namespace {
 
-using Type = JsonValue::Type;
+using nlohmann::json;
+
+// A request is a handful of small arrays; anything nested deeper is not one of ours.
+constexpr int kMaxDepth = 16;
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
 
-const JsonValue& member(const JsonValue& obj, const std::string& key, const std::string& where) {
-  const JsonValue* v = obj.find(key);
-  if (!v) bad(where + ": missing \"" + key + "\"");
-  return *v;
+const json& member(const json& obj, const std::string& key, const std::string& where) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) bad(where + ": missing \"" + key + "\"");
+  return *it;
 }
 
-double number(const JsonValue& v, const std::string& where) {
-  if (v.type != Type::Number) bad(where + ": expected a number");
-  return v.number;
+double number(const json& v, const std::string& where) {
+  if (!v.is_number()) bad(where + ": expected a number");
+  return v.get<double>();
 }
 
-std::vector<double> numbers(const JsonValue& v, std::size_t n, const std::string& where) {
-  if (v.type != Type::Array || v.array.size() != n) {
-    bad(where + ": expected an array of " + std::to_string(n) + " numbers");
-  }
+std::vector<double> numbers(const json& v, std::size_t n, const std::string& where) {
+  if (!v.is_array() || v.size() != n) bad(where + ": expected an array of " + std::to_string(n) + " numbers");
   std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(number(v.array[i], where + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < n; ++i) out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
   return out;
 }
 
-Vector6d vector6(const JsonValue& v, const std::string& where) {
+Vector6d vector6(const json& v, const std::string& where) {
   const auto a = numbers(v, 6, where);
   Vector6d out;
   for (int i = 0; i < 6; ++i) out(i) = a[static_cast<std::size_t>(i)];
   return out;
 }
 
-Eigen::Vector3d vector3(const JsonValue& v, const std::string& where) {
+Eigen::Vector3d vector3(const json& v, const std::string& where) {
   const auto a = numbers(v, 3, where);
   return {a[0], a[1], a[2]};
 }
 
 /// Six points of `dims` coordinates (2: z = 0 implied; 3: x, y, z; 0: 2 or 3).
-Points6 points(const JsonValue& v, int dims, const std::string& where) {
-  if (v.type != Type::Array || v.array.size() != 6) bad(where + ": expected 6 points");
+Points6 points(const json& v, int dims, const std::string& where) {
+  if (!v.is_array() || v.size() != 6) bad(where + ": expected 6 points");
   Points6 out;
   for (std::size_t n = 0; n < 6; ++n) {
-    const JsonValue& p = v.array[n];
+    const json& p = v[n];
     const std::string w = where + "[" + std::to_string(n) + "]";
-    const std::size_t k = p.type == Type::Array ? p.array.size() : 0;
+    const std::size_t k = p.is_array() ? p.size() : 0;
     if ((dims == 2 && k != 2) || (dims == 3 && k != 3) || (dims == 0 && k != 2 && k != 3)) {
       bad(w + (dims == 2 ? ": expected [x, y]" : dims == 3 ? ": expected [x, y, z]" : ": expected [x, y] or [x, y, z]"));
     }
@@ -66,8 +68,8 @@ Points6 points(const JsonValue& v, int dims, const std::string& where) {
   return out;
 }
 
-Pose pose(const JsonValue& v, const std::string& where) {
-  if (v.type != Type::Object) bad(where + ": expected {\"position\": [x,y,z], \"quaternion\": [w,x,y,z]}");
+Pose pose(const json& v, const std::string& where) {
+  if (!v.is_object()) bad(where + ": expected {\"position\": [x,y,z], \"quaternion\": [w,x,y,z]}");
   Pose p;
   p.position = vector3(member(v, "position", where), where + ".position");
   const auto q = numbers(member(v, "quaternion", where), 4, where + ".quaternion");
@@ -78,8 +80,8 @@ Pose pose(const JsonValue& v, const std::string& where) {
   return p;
 }
 
-LegSet legSet(const JsonValue& v, const std::string& where) {
-  if (v.type != Type::Object) bad(where + ": expected {\"base_joints\": ..., \"platform_joints\": ...}");
+LegSet legSet(const json& v, const std::string& where) {
+  if (!v.is_object()) bad(where + ": expected {\"base_joints\": ..., \"platform_joints\": ...}");
   LegSet legs;
   legs.base = points(member(v, "base_joints", where), 0, where + ".base_joints");
   legs.platform = points(member(v, "platform_joints", where), 0, where + ".platform_joints");
@@ -87,14 +89,14 @@ LegSet legSet(const JsonValue& v, const std::string& where) {
   return legs;
 }
 
-SensorGeometry sensorGeometry(const JsonValue& v, const std::string& where) {
-  if (v.type != Type::Object) bad(where + ": expected an object");
-  const JsonValue& layout = member(v, "layout", where);
-  if (layout.type != Type::String) bad(where + ".layout: expected \"similar\" or \"general\"");
-  if (layout.string == "similar") {
+SensorGeometry sensorGeometry(const json& v, const std::string& where) {
+  if (!v.is_object()) bad(where + ": expected an object");
+  const json& layout = member(v, "layout", where);
+  if (!layout.is_string()) bad(where + ".layout: expected \"similar\" or \"general\"");
+  const std::string name = layout.get<std::string>();
+  if (name == "similar") {
     const double mu = number(member(v, "mu", where), where + ".mu");
-    const JsonValue& bj = member(v, "base_joints", where);
-    const Points6 b = points(bj, 0, where + ".base_joints");
+    const Points6 b = points(member(v, "base_joints", where), 0, where + ".base_joints");
     std::array<Eigen::Vector2d, 6> xy;
     for (int n = 0; n < 6; ++n) {
       if (b[n].z() != 0.0) bad(where + ".base_joints[" + std::to_string(n) + "]: the similar layout is planar (z must be 0)");
@@ -104,14 +106,31 @@ SensorGeometry sensorGeometry(const JsonValue& v, const std::string& where) {
     validateSimilarGeometry(g);
     return g;
   }
-  if (layout.string == "general") {
-    SensorGeometry g = makeGeneralGeometry(legSet(v, where));
-    return g;
-  }
-  bad(where + ".layout: \"" + layout.string + "\" is neither \"similar\" nor \"general\"");
+  if (name == "general") return makeGeneralGeometry(legSet(v, where));
+  bad(where + ".layout: \"" + name + "\" is neither \"similar\" nor \"general\"");
 }
 
-Vector6d lengths(const JsonValue& v, const std::string& where) {
+json vectorJson(const double* v, int n) {
+  json out = json::array();
+  for (int i = 0; i < n; ++i) out.push_back(v[i]);
+  return out;
+}
+
+json poseJson(const Pose& p) {
+  const Pose c = p.canonical();
+  const double q[4] = {c.rotation.w(), c.rotation.x(), c.rotation.y(), c.rotation.z()};
+  return {{"position", vectorJson(c.position.data(), 3)}, {"quaternion", vectorJson(q, 4)}};
+}
+
+double finiteOrMax(double v) { return std::isfinite(v) ? v : DBL_MAX; }
+
+/// One output line. Messages may quote request bytes that are not UTF-8: replaced, not thrown.
+/// Results are checked finite before (a NaN would print as null).
+std::string line(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+std::string errorLine(const std::string& what) { return line({{"error", what}}); }
+
+Vector6d lengths(const json& v, const std::string& where) {
   const Vector6d l = vector6(v, where);
   for (int i = 0; i < 6; ++i) {
     if (!(l(i) > 0)) bad(where + "[" + std::to_string(i) + "]: a length must be > 0");
@@ -119,42 +138,15 @@ Vector6d lengths(const JsonValue& v, const std::string& where) {
   return l;
 }
 
-void appendVector(std::string& out, const double* v, int n) {
-  out += '[';
-  for (int i = 0; i < n; ++i) {
-    if (i) out += ", ";
-    appendNumber(out, v[i]);
-  }
-  out += ']';
-}
-
-void appendPose(std::string& out, const Pose& p) {
-  const Pose c = p.canonical();
-  const double q[4] = {c.rotation.w(), c.rotation.x(), c.rotation.y(), c.rotation.z()};
-  out += "{\"position\": ";
-  appendVector(out, c.position.data(), 3);
-  out += ", \"quaternion\": ";
-  appendVector(out, q, 4);
-}
-
-double finiteOrMax(double v) { return std::isfinite(v) ? v : DBL_MAX; }
-
-std::string errorLine(const std::string& what) {
-  std::string out = "{\"error\": ";
-  appendString(out, what);
-  out += '}';
-  return out;
-}
-
 void requireFinite(const Vector6d& v, const std::string& what) {
   if (!v.allFinite()) throw std::runtime_error(what + " is not finite");
 }
 
-std::string fk(const JsonValue& req) {
+std::string fk(const json& req) {
   const SensorGeometry g = sensorGeometry(member(req, "sensors", "request"), "sensors");
   const Vector6d l = lengths(member(req, "lengths", "request"), "lengths");
   std::optional<Pose> near;
-  if (const JsonValue* n = req.find("near"); n && n->type != Type::Null) near = pose(*n, "near");
+  if (const auto n = req.find("near"); n != req.end() && !n->is_null()) near = pose(*n, "near");
   const WorkspaceBox ws = defaultWorkspace(g.legs, l);
   FkResult r;
   if (g.layout == SensorLayout::Similar) {
@@ -165,39 +157,31 @@ std::string fk(const JsonValue& req) {
     r = near ? solver.track(l, *near) : solver.solveGlobal(l);
   }
   if (!r.ok()) return errorLine(r.error);
-  std::string out = "{\"solutions\": [";
-  for (std::size_t i = 0; i < r.solutions.size(); ++i) {
-    const auto& s = r.solutions[i];
+  json solutions = json::array();
+  for (const auto& s : r.solutions) {
     if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() || !std::isfinite(s.residual)) {
       return errorLine("internal: non-finite solution");
     }
-    if (i) out += ", ";
-    appendPose(out, s.pose);
-    out += ", \"residual\": ";
-    appendNumber(out, s.residual);
-    out += '}';
+    json one = poseJson(s.pose);
+    one["residual"] = s.residual;
+    solutions.push_back(std::move(one));
   }
-  out += "], \"selected\": " + std::to_string(r.selected) + ", \"condition\": ";
-  appendNumber(out, finiteOrMax(r.condition));
-  out += '}';
-  return out;
+  return line({{"solutions", std::move(solutions)}, {"selected", r.selected}, {"condition", finiteOrMax(r.condition)}});
 }
 
-std::string ik(const JsonValue& req) {
-  const JsonValue* s = req.find("sensors");
-  if (!s) s = req.find("legs");
-  if (!s) bad("request: missing \"sensors\"");
-  const SensorGeometry g = s->find("layout") ? sensorGeometry(*s, "sensors") : makeGeneralGeometry(legSet(*s, "legs"));
+std::string ik(const json& req) {
+  auto s = req.find("sensors");
+  if (s == req.end()) s = req.find("legs");
+  if (s == req.end()) bad("request: missing \"sensors\"");
+  const bool has_layout = s->is_object() && s->contains("layout");
+  const SensorGeometry g = has_layout ? sensorGeometry(*s, "sensors") : makeGeneralGeometry(legSet(*s, "legs"));
   const Pose p = pose(member(req, "pose", "request"), "pose");
   const Vector6d l = legLengths(g.legs, p);
   requireFinite(l, "lengths");
-  std::string out = "{\"lengths\": ";
-  appendVector(out, l.data(), 6);
-  out += '}';
-  return out;
+  return line({{"lengths", vectorJson(l.data(), 6)}});
 }
 
-std::string forces(const JsonValue& req) {
+std::string forces(const json& req) {
   const SensorGeometry g = sensorGeometry(member(req, "sensors", "request"), "sensors");
   const LegSet act = legSet(member(req, "actuators", "request"), "actuators");
   const Pose p = pose(member(req, "pose", "request"), "pose");
@@ -205,17 +189,12 @@ std::string forces(const JsonValue& req) {
   Vector6d fa;
   if (!actuatorForcesFromVirtual(act, g.legs, p, fv, fa, 1e12)) {
     const double c = conditionNumber(lengthJacobian(act, p));
-    std::string msg = "the actuator Jacobian is singular at this pose (condition ";
-    appendNumber(msg, finiteOrMax(c));
-    return errorLine(msg + ")");
+    return errorLine("the actuator Jacobian is singular at this pose (condition " + json(finiteOrMax(c)).dump() + ")");
   }
-  std::string out = "{\"actuator_forces\": ";
-  appendVector(out, fa.data(), 6);
-  out += '}';
-  return out;
+  return line({{"actuator_forces", vectorJson(fa.data(), 6)}});
 }
 
-std::string resolution(const JsonValue& req) {
+std::string resolution(const json& req) {
   const LegSet legs = legSet(member(req, "legs", "request"), "legs");
   const Pose home = pose(member(req, "home", "request"), "home");
   const Eigen::Vector3d pivot = vector3(member(req, "pivot", "request"), "pivot");
@@ -233,14 +212,28 @@ std::string resolution(const JsonValue& req) {
     table.col(i) = legLengths(legs, moved) - l0;
   }
   if (!table.allFinite()) throw std::runtime_error("table is not finite");
-  std::string out = "{\"table\": [";
+  json rows = json::array();
   for (int n = 0; n < 6; ++n) {
-    if (n) out += ", ";
     const Vector6d row = table.row(n).transpose();
-    appendVector(out, row.data(), 6);
+    rows.push_back(vectorJson(row.data(), 6));
   }
-  out += "]}";
-  return out;
+  return line({{"table", std::move(rows)}});
+}
+
+/// Parses one request; a syntax error or a too deep document names the byte where it is.
+json parseRequest(const std::string& text) {
+  const json::parser_callback_t depth_limit = [](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth) throw std::invalid_argument("request nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    return true;
+  };
+  try {
+    return json::parse(text, depth_limit);
+  } catch (const json::exception& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
+    const std::string what = e.what();
+    const auto k = what.find("] ");
+    throw std::invalid_argument("malformed JSON: " + (k == std::string::npos ? what : what.substr(k + 2)));
+  }
 }
 
 }  // namespace
@@ -249,13 +242,13 @@ bool isCommand(const std::string& c) {
   return c == "fk" || c == "ik" || c == "forces" || c == "resolution";
 }
 
-std::string handleRequest(const std::string& command, const std::string& line) {
+std::string handleRequest(const std::string& command, const std::string& text) {
   try {
     std::size_t k = 0;
-    while (k < line.size() && (line[k] == ' ' || line[k] == '\t' || line[k] == '\r')) ++k;
-    if (k == line.size()) return errorLine("empty request");
-    const JsonValue req = parseJson(line);
-    if (req.type != Type::Object) return errorLine("request: expected a JSON object");
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == '\r')) ++k;
+    if (k == text.size()) return errorLine("empty request");
+    const json req = parseRequest(text);
+    if (!req.is_object()) return errorLine("request: expected a JSON object");
     if (command == "fk") return fk(req);
     if (command == "ik") return ik(req);
     if (command == "forces") return forces(req);

@@ -1,15 +1,14 @@
 // The hexapod-kin request handlers (issue 2 section 3), called in-process.
 #include "commands.hpp"
 #include "fixtures.hpp"
-#include "json.hpp"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <cstdio>
 
 using namespace hexapod;
 using hexapod::kin::handleRequest;
-using hexapod::kin::JsonValue;
-using hexapod::kin::parseJson;
+using nlohmann::json;
 
 namespace {
 
@@ -45,15 +44,15 @@ std::string generalJson(const LegSet& l) {
 std::string similarJson(const SensorGeometry& g) {
   return "{\"layout\":\"similar\",\"mu\":" + num(g.mu) + ",\"base_joints\":" + points2(g.legs.base) + "}";
 }
-Pose poseOf(const JsonValue& v) {
+Pose poseOf(const json& v) {
   Pose p;
-  const auto& pos = v.find("position")->array;
-  const auto& q = v.find("quaternion")->array;
-  p.position = {pos[0].number, pos[1].number, pos[2].number};
-  p.rotation = Eigen::Quaterniond(q[0].number, q[1].number, q[2].number, q[3].number);
+  const auto& pos = v.at("position");
+  const auto& q = v.at("quaternion");
+  p.position = {pos[0].get<double>(), pos[1].get<double>(), pos[2].get<double>()};
+  p.rotation = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
   return p;
 }
-bool isError(const std::string& line) { return parseJson(line).find("error") != nullptr; }
+bool isError(const std::string& line) { return json::parse(line).contains("error"); }
 
 }  // namespace
 
@@ -64,13 +63,13 @@ TEST_CASE("hexapod-kin fk general: selected to 1e-12 with and without near", "[t
     const Pose truth = k == 0 ? test::exampleHome() : test::randomPose(rng, 0.2, 10 * M_PI / 180);
     const std::string base = "{\"sensors\":" + generalJson(s) + ",\"lengths\":" + sixJson(legLengths(s, truth));
     for (const std::string& req : {base + "}", base + ",\"near\":" + poseJson(test::exampleHome()) + "}"}) {
-      const JsonValue a = parseJson(handleRequest("fk", req));
-      REQUIRE(a.find("error") == nullptr);
-      const int sel = static_cast<int>(a.find("selected")->number);
-      const Pose p = poseOf(a.find("solutions")->array.at(static_cast<std::size_t>(sel)));
+      const json a = json::parse(handleRequest("fk", req));
+      REQUIRE(!a.contains("error"));
+      const int sel = static_cast<int>(a.at("selected").get<double>());
+      const Pose p = poseOf(a.at("solutions").at(static_cast<std::size_t>(sel)));
       CHECK(test::positionError(p, truth) < 1e-12);
       CHECK(test::rotationError(p, truth) < 1e-12);
-      CHECK(a.find("condition")->number < 10);
+      CHECK(a.at("condition").get<double>() < 10);
     }
   }
 }
@@ -82,18 +81,18 @@ TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[t
   truth.rotation = fromFixedXYZ({0.05, -0.04, 0.06});
   const std::string req = "{\"sensors\":" + similarJson(g) + ",\"lengths\":" + sixJson(legLengths(g.legs, truth)) +
                           ",\"near\":" + poseJson(truth) + "}";
-  const JsonValue a = parseJson(handleRequest("fk", req));
-  REQUIRE(a.find("error") == nullptr);
-  CHECK(a.find("solutions")->array.size() == 8);
-  const Pose p = poseOf(a.find("solutions")->array.at(static_cast<std::size_t>(a.find("selected")->number)));
+  const json a = json::parse(handleRequest("fk", req));
+  REQUIRE(!a.contains("error"));
+  CHECK(a.at("solutions").size() == 8);
+  const Pose p = poseOf(a.at("solutions").at(static_cast<std::size_t>(a.at("selected").get<double>())));
   CHECK(test::positionError(p, truth) < 1e-8);
   CHECK(test::rotationError(p, truth) < 1e-8);
   // Home: singular.
   const std::string home = "{\"sensors\":" + similarJson(g) + ",\"lengths\":" +
                            sixJson(legLengths(g.legs, test::exampleHome())) + "}";
-  const JsonValue h = parseJson(handleRequest("fk", home));
-  REQUIRE(h.find("error") == nullptr);
-  CHECK(h.find("condition")->number > 1e8);
+  const json h = json::parse(handleRequest("fk", home));
+  REQUIRE(!h.contains("error"));
+  CHECK(h.at("condition").get<double>() > 1e8);
   // A circle of base joints: error naming cond(Q).
   std::string circle = "{\"sensors\":{\"layout\":\"similar\",\"mu\":0.7,\"base_joints\":[";
   for (int n = 0; n < 6; ++n) {
@@ -108,15 +107,16 @@ TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[t
   const std::string bad = "{\"sensors\":" + similarJson(g) + ",\"lengths\":[5,0.1,5,0.1,5,0.1]}";
   const std::string b = handleRequest("fk", bad);
   CHECK(b.find("nan") == std::string::npos);
-  const JsonValue bv = parseJson(b);
-  CHECK((bv.find("error") != nullptr || bv.find("solutions")->array.empty()));
+  const json bv = json::parse(b);
+  CHECK((bv.contains("error") || bv.at("solutions").empty()));
 }
 
 TEST_CASE("hexapod-kin: malformed requests get an error line", "[tool]") {
   for (const std::string& line : std::vector<std::string>{"", "{", "[1,2]", "{\"sensors\": 3}", "{\"lengths\": [1,2,3]}",
                                   "{\"sensors\":{\"layout\":\"weird\"},\"lengths\":[1,1,1,1,1,1]}",
                                   "{\"a\":1,\"a\":2}", "{\"x\": NaN}", "{\"x\": 1e999}", "nul",
-                                  std::string(200, '[')}) {
+                                  std::string(200, '['), std::string(100000, '['), "{} trailing", "\xff\xfe",
+                                  "{\"sensors\": \"\xff\"}"}) {
     for (const char* cmd : {"fk", "ik", "forces", "resolution"}) {
       const std::string out = handleRequest(cmd, line);
       CHECK(isError(out));
@@ -129,19 +129,19 @@ TEST_CASE("hexapod-kin ik and forces", "[tool]") {
   const LegSet act = examples::actuators();
   Pose p = test::exampleHome();
   p.rotation = fromFixedXYZ({0.01, 0.02, -0.03});
-  const JsonValue a = parseJson(handleRequest("ik", "{\"sensors\":" + generalJson(s) + ",\"pose\":" + poseJson(p) + "}"));
-  REQUIRE(a.find("lengths") != nullptr);
+  const json a = json::parse(handleRequest("ik", "{\"sensors\":" + generalJson(s) + ",\"pose\":" + poseJson(p) + "}"));
+  REQUIRE(a.contains("lengths"));
   const Vector6d l = legLengths(s, p);
-  for (int n = 0; n < 6; ++n) CHECK(a.find("lengths")->array[static_cast<std::size_t>(n)].number == l(n));
+  for (int n = 0; n < 6; ++n) CHECK(a.at("lengths")[static_cast<std::size_t>(n)].get<double>() == l(n));
   Vector6d fv;
   fv << 100, -200, 300, -400, 500, -600;
   const std::string req = "{\"sensors\":" + generalJson(s) + ",\"actuators\":{\"base_joints\":" + points3(act.base) +
                           ",\"platform_joints\":" + points3(act.platform) + "},\"pose\":" + poseJson(p) +
                           ",\"virtual_forces\":" + sixJson(fv) + "}";
-  const JsonValue f = parseJson(handleRequest("forces", req));
-  REQUIRE(f.find("actuator_forces") != nullptr);
+  const json f = json::parse(handleRequest("forces", req));
+  REQUIRE(f.contains("actuator_forces"));
   Vector6d fa;
-  for (int n = 0; n < 6; ++n) fa(n) = f.find("actuator_forces")->array[static_cast<std::size_t>(n)].number;
+  for (int n = 0; n < 6; ++n) fa(n) = f.at("actuator_forces")[static_cast<std::size_t>(n)].get<double>();
   const Vector6d want = lengthJacobian(s, p).transpose() * fv;
   const Vector6d got = lengthJacobian(act, p).transpose() * fa;
   CHECK((got - want).norm() < 1e-9 * want.norm());
@@ -156,8 +156,8 @@ TEST_CASE("hexapod-kin resolution reproduces the design paper's Table 1", "[tool
                           points3(legs.platform) + "},\"home\":" + poseJson(home) +
                           ",\"pivot\":[0,0,0],\"steps\":[1e-4,1e-4,1e-4," + num(0.1 * deg) + "," +
                           num(0.1 * deg) + "," + num(0.1 * deg) + "]}";
-  const JsonValue a = parseJson(handleRequest("resolution", req));
-  REQUIRE(a.find("table") != nullptr);
+  const json a = json::parse(handleRequest("resolution", req));
+  REQUIRE(a.contains("table"));
   // Table 1 (mm). Its theta_Y column is only consistent with the leg directions when its
   // sense is reversed (moment vectors must be perpendicular to the legs): negated here.
   const double table1[6][6] = {
@@ -167,12 +167,12 @@ TEST_CASE("hexapod-kin resolution reproduces the design paper's Table 1", "[tool
   for (std::size_t n = 0; n < 6; ++n) {
     for (std::size_t i = 0; i < 6; ++i) {
       const double want = (i == 4 ? -1.0 : 1.0) * table1[n][i] * 1e-3;
-      CHECK(a.find("table")->array.at(n).array.at(i).number == Approx(want).margin(1.5e-7));
+      CHECK(a.at("table").at(n).at(i).get<double>() == Approx(want).margin(1.5e-7));
     }
   }
   // Exactness: a single step reproduces direct IK.
   Pose moved = rotateAboutPivot(home, Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * deg, Eigen::Vector3d::UnitY())),
                                 Eigen::Vector3d::Zero());
   const Vector6d d = legLengths(legs, moved) - legLengths(legs, home);
-  for (std::size_t n = 0; n < 6; ++n) CHECK(a.find("table")->array[n].array[4].number == d(static_cast<int>(n)));
+  for (std::size_t n = 0; n < 6; ++n) CHECK(a.at("table")[n][4].get<double>() == d(static_cast<int>(n)));
 }

@@ -1,0 +1,63 @@
+#pragma once
+// hexapodctl's side of the TCS interface: one participant, a HexapodCommand and a TrackTarget
+// writer, readers for this sender's CommandAcks, HexapodStatus and HexapodEvent.
+#include "hexapod/dds/node.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace hexapod::ctl {
+
+class Client {
+ public:
+  /// Throws dds::DdsError (bad profile file, participant or endpoint not created).
+  Client(int domain, const std::string& profile_file, std::string sender);
+
+  /// Waits until the planner's command reader and ack writer have matched ours. False on
+  /// timeout (no trajectory_planner on this domain).
+  bool waitPlanner(std::chrono::steady_clock::time_point deadline);
+  /// Waits for a TrackTarget reader (the planner) to match the track writer.
+  bool waitTrackReader(std::chrono::steady_clock::time_point deadline);
+
+  /// Fills command_id (unique: wall-clock ns), sender and send_time_ns; writes it; returns the id.
+  std::uint64_t send(msg::HexapodCommand& c);
+  void sendTrack(msg::TrackTarget& t);
+  const std::string& sender() const { return sender_; }
+
+  /// The next acknowledgement of command `id` (in arrival order), or nullopt at `deadline`.
+  std::optional<msg::CommandAck> nextAck(std::uint64_t id, std::chrono::steady_clock::time_point deadline);
+  /// The newest status sample (drops older ones not yet taken), or nullopt at `deadline`.
+  std::optional<msg::HexapodStatus> latestStatus(std::chrono::steady_clock::time_point deadline);
+  /// The next status sample not yet taken, or nullopt at `deadline`.
+  std::optional<msg::HexapodStatus> nextStatus(std::chrono::steady_clock::time_point deadline);
+  /// Events not yet taken.
+  std::deque<msg::HexapodEvent> takeEvents();
+  /// Wakes every wait (Ctrl-C).
+  void interrupt();
+  bool interrupted() const;
+
+ private:
+  std::string sender_;
+  dds::Node node_;
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  bool interrupted_ = false;
+  std::deque<msg::CommandAck> acks_;
+  std::deque<msg::HexapodStatus> statuses_;
+  std::deque<msg::HexapodEvent> events_;
+  std::unique_ptr<dds::Writer<msg::HexapodCommand>> cmd_out_;
+  std::unique_ptr<dds::Writer<msg::TrackTarget>> track_out_;
+  std::unique_ptr<dds::Reader<msg::CommandAck>> ack_in_;
+  std::unique_ptr<dds::Reader<msg::HexapodStatus>> status_in_;
+  std::unique_ptr<dds::Reader<msg::HexapodEvent>> event_in_;
+};
+
+/// deploy/qos/single_host.xml next to the build tree the executable runs from, else the
+/// source tree's (or $HEXAPOD_DEPLOY_DIR's).
+std::string defaultProfile();
+
+}  // namespace hexapod::ctl

@@ -1,0 +1,264 @@
+// hexapodctl: the command-line client of the TCS interface (see usage() in args.cpp and the
+// README's "Commanding the hexapod"). Sends one command, waits for its acknowledgements and
+// turns the final one into the exit code.
+#include "args.hpp"
+#include "client.hpp"
+#include "print.hpp"
+#include "track_csv.hpp"
+
+#include "hexapod/dds/signals.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <thread>
+
+namespace hexapod::ctl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kExitInterrupted = 130;
+std::atomic<Client*> g_client{nullptr};
+std::atomic<bool> g_interrupted{false};
+
+Clock::time_point after(double s) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+msg::HexapodCommand commandFor(const Options& o) {
+  msg::HexapodCommand c;
+  switch (o.verb) {
+    case Verb::Enable: c.kind(msg::CMD_ENABLE); break;
+    case Verb::Disable: c.kind(msg::CMD_DISABLE); break;
+    case Verb::Move:
+      c.kind(o.relative ? msg::CMD_MOVE_RELATIVE : msg::CMD_MOVE_ABSOLUTE);
+      c.target().translation_m(o.translation);
+      c.target().rotation_rad(o.rotation);
+      break;
+    case Verb::Home: c.kind(msg::CMD_HOME); break;
+    case Verb::Pivot:
+      c.kind(msg::CMD_SET_PIVOT);
+      c.pivot_m(o.pivot);
+      break;
+    case Verb::Limits: {
+      c.kind(msg::CMD_SET_LIMITS);
+      auto& l = c.limits();
+      l.translation_velocity_mps(o.limits.velocity);
+      l.translation_acceleration_mps2(o.limits.acceleration);
+      l.translation_jerk_mps3(o.limits.jerk);
+      l.rotation_velocity_radps(o.limits.rot_velocity);
+      l.rotation_acceleration_radps2(o.limits.rot_acceleration);
+      l.rotation_jerk_radps3(o.limits.rot_jerk);
+      l.workspace_translation_m(o.limits.workspace);
+      l.workspace_rotation_rad(o.limits.workspace_rotation);
+      break;
+    }
+    case Verb::Track: c.kind(msg::CMD_TRACK); break;
+    case Verb::Stop: c.kind(msg::CMD_STOP); break;
+    case Verb::Abort: c.kind(msg::CMD_ABORT); break;
+    case Verb::Clear: c.kind(msg::CMD_CLEAR_FAULT); break;
+    default: break;
+  }
+  c.send_time_ns(dds::wallNs());
+  if (o.valid_for_s)  // 0 in the IDL means "no deadline", so --valid-for 0 is the send time itself
+    c.valid_until_ns(c.send_time_ns() + static_cast<std::uint64_t>(*o.valid_for_s * 1e9));
+  return c;
+}
+
+/// Prints one acknowledgement; returns the exit code when it is final (or ends the wait).
+std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_at_accept) {
+  const std::string reason = a.reason().to_string();
+  const auto id = static_cast<unsigned long long>(a.command_id());
+  switch (a.result()) {
+    case msg::ACK_ACCEPTED:
+    case msg::ACK_IN_PROGRESS:
+      std::printf("hexapodctl: %s %llu: %s%s%s\n", what, id, resultName(a.result()), reason.empty() ? "" : ": ",
+                  reason.c_str());
+      std::fflush(stdout);
+      if (stop_at_accept) return kExitCompleted;
+      return std::nullopt;
+    case msg::ACK_COMPLETED:
+      std::printf("hexapodctl: %s %llu: completed\n", what, id);
+      return kExitCompleted;
+    case msg::ACK_REJECTED:
+      std::fprintf(stderr, "hexapodctl: %s %llu: REJECTED: %s\n", what, id, reason.c_str());
+      return kExitRejected;
+    case msg::ACK_FAILED:
+      std::fprintf(stderr, "hexapodctl: %s %llu: FAILED: %s\n", what, id, reason.c_str());
+      return kExitFailed;
+  }
+  std::fprintf(stderr, "hexapodctl: %s %llu: unknown acknowledgement %u\n", what, id,
+               static_cast<unsigned>(a.result()));
+  return kExitFailed;
+}
+
+int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point deadline, bool stop_at_accept,
+              double timeout_s) {
+  bool acked = false;
+  while (true) {
+    const auto a = c.nextAck(id, deadline);
+    if (!a) {
+      if (g_interrupted) {
+        std::fprintf(stderr, "hexapodctl: %s %llu: interrupted; the command goes on (hexapodctl stop stops a move)\n",
+                     what, static_cast<unsigned long long>(id));
+        return kExitInterrupted;
+      }
+      std::fprintf(stderr, "hexapodctl: %s %llu: TIMED OUT after %.1f s %s\n", what,
+                   static_cast<unsigned long long>(id), timeout_s,
+                   acked ? "waiting for completion" : "without any acknowledgement");
+      return kExitTimedOut;
+    }
+    acked = true;
+    if (const auto rc = report(*a, what, stop_at_accept)) return *rc;
+  }
+}
+
+bool connect(Client& c, const Options& o) {
+  if (c.waitPlanner(after(std::min(o.timeout_s, 10.0)))) return true;
+  if (!g_interrupted)
+    std::fprintf(stderr,
+                 "hexapodctl: no trajectory_planner answers on DDS domain %d (is the system running on that "
+                 "domain? hexapod-run prints its domain)\n",
+                 o.domain);
+  return false;
+}
+
+int runStatus(Client& c, const Options& o) {
+  if (!o.watch) {
+    const auto s = c.latestStatus(after(o.timeout_s));
+    if (!s) {
+      std::fprintf(stderr, "hexapodctl: no HexapodStatus within %.1f s on DDS domain %d (is trajectory_planner running?)\n",
+                   o.timeout_s, o.domain);
+      return g_interrupted ? kExitInterrupted : kExitTimedOut;
+    }
+    std::fputs(o.json ? (statusJson(*s) + "\n").c_str() : formatStatus(*s, dds::wallNs()).c_str(), stdout);
+    return kExitCompleted;
+  }
+  int n = 0;
+  while (!g_interrupted && (!o.count || n < *o.count)) {
+    const auto s = c.nextStatus(after(o.timeout_s));
+    if (!o.json)
+      for (const auto& e : c.takeEvents()) std::printf("%s\n", formatEvent(e).c_str());
+    if (!s) {
+      if (!g_interrupted) std::fprintf(stderr, "hexapodctl: no status for %.1f s\n", o.timeout_s);
+      continue;
+    }
+    std::printf("%s\n", o.json ? statusJson(*s).c_str() : formatStatusLine(*s).c_str());
+    std::fflush(stdout);
+    ++n;
+  }
+  return kExitCompleted;  // Ctrl-C is how a watch ends
+}
+
+int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
+  if (!connect(c, o)) return g_interrupted ? kExitInterrupted : kExitTimedOut;
+  if (!c.waitTrackReader(after(std::min(o.timeout_s, 10.0)))) {
+    std::fprintf(stderr, "hexapodctl: nobody reads hexapod/TrackTarget on DDS domain %d\n", o.domain);
+    return g_interrupted ? kExitInterrupted : kExitTimedOut;
+  }
+  msg::HexapodCommand cmd = commandFor(o);
+  const std::uint64_t track_id = dds::wallNs();
+  cmd.track_id(track_id);
+  const auto id = c.send(cmd);
+  // The planner takes samples of the active track only: start streaming once it is accepted.
+  while (true) {
+    const auto a = c.nextAck(id, after(std::min(o.timeout_s, 10.0)));
+    if (!a) {
+      std::fprintf(stderr, "hexapodctl: track %llu: TIMED OUT without any acknowledgement\n",
+                   static_cast<unsigned long long>(id));
+      return g_interrupted ? kExitInterrupted : kExitTimedOut;
+    }
+    if (const auto rc = report(*a, "track", false)) return *rc;
+    if (a->result() == msg::ACK_ACCEPTED) break;
+  }
+  // Each sample leaves lead_s before its time, so it is there before the planner needs it.
+  const std::uint64_t t0_ns = dds::wallNs() + static_cast<std::uint64_t>(o.lead_s * 1e9);
+  const auto start = Clock::now();
+  std::uint64_t seq = 0;
+  for (const auto& r : rows) {
+    std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.t)));
+    if (g_interrupted) {
+      std::fprintf(stderr, "hexapodctl: track %llu: interrupted after %llu samples; the planner stops when the stream "
+                           "times out\n", static_cast<unsigned long long>(id), static_cast<unsigned long long>(seq));
+      return kExitInterrupted;
+    }
+    while (const auto a = c.nextAck(id, Clock::now()))
+      if (const auto rc = report(*a, "track", false)) return *rc;
+    msg::TrackTarget t;
+    t.track_id(track_id);
+    t.seq(++seq);
+    t.target_time_ns(t0_ns + static_cast<std::uint64_t>(r.t * 1e9));
+    t.pose().translation_m(r.translation);
+    t.pose().rotation_rad(r.rotation);
+    c.sendTrack(t);
+  }
+  std::printf("hexapodctl: track %llu: %llu samples sent over %.2f s\n", static_cast<unsigned long long>(id),
+              static_cast<unsigned long long>(seq), rows.back().t - rows.front().t);
+  std::fflush(stdout);
+  if (o.no_wait) return kExitCompleted;
+  return waitFinal(c, id, "track", after(o.timeout_s), false, o.timeout_s);
+}
+
+int run(int argc, char** argv) {
+  Options o;
+  std::vector<TrackRow> rows;
+  try {
+    o = parseArgs(std::vector<std::string>(argv + 1, argv + argc), std::getenv("HEXAPOD_DOMAIN"));
+    if (o.verb == Verb::Help) {
+      std::fputs(usage().c_str(), stdout);
+      return kExitCompleted;
+    }
+    // A bad file is found before anything is sent.
+    if (o.verb == Verb::Track) rows = readTrackCsv(o.track_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexapodctl: %s\n", e.what());
+    if (dynamic_cast<const UsageError*>(&e)) std::fprintf(stderr, "(hexapodctl --help for usage)\n");
+    return kExitUsage;
+  }
+  if (o.sender.empty()) {
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    o.sender = defaultSender(host, static_cast<long>(getpid()));
+  }
+  dds::blockStopSignals();
+  dds::onStopSignal([] {
+    g_interrupted = true;
+    if (Client* c = g_client.load()) c->interrupt();
+  });
+
+  std::unique_ptr<Client> client;
+  try {
+    client = std::make_unique<Client>(o.domain, o.profile.empty() ? defaultProfile() : o.profile, o.sender);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexapodctl: DDS setup failed: %s\n", e.what());
+    return kExitDds;
+  }
+  g_client = client.get();
+  if (g_interrupted) client->interrupt();
+  int rc = kExitFailed;
+  try {
+    if (o.verb == Verb::Status) {
+      rc = runStatus(*client, o);
+    } else if (o.verb == Verb::Track) {
+      rc = runTrack(*client, o, rows);
+    } else if (!connect(*client, o)) {
+      rc = g_interrupted ? kExitInterrupted : kExitTimedOut;
+    } else {
+      msg::HexapodCommand cmd = commandFor(o);
+      const auto id = client->send(cmd);
+      rc = waitFinal(*client, id, toString(o.verb), after(o.timeout_s), o.no_wait, o.timeout_s);
+    }
+  } catch (const dds::DdsError& e) {
+    std::fprintf(stderr, "hexapodctl: %s\n", e.what());
+    rc = kExitDds;
+  }
+  g_client = nullptr;
+  std::fflush(stdout);
+  return rc;
+}
+
+}  // namespace
+}  // namespace hexapod::ctl
+
+int main(int argc, char** argv) { return hexapod::ctl::run(argc, argv); }

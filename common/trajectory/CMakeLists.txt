@@ -4,6 +4,8 @@ add_library(hexapod_trajectory
   src/move.cpp
   src/user_frame.cpp
   src/motion.cpp
+  src/design_model.cpp
+  src/path_check.cpp
   src/planner.cpp
   src/planner_config.cpp
   src/planner_track.cpp

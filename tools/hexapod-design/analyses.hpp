@@ -2,6 +2,7 @@
 // The analyses of hexapod-design; each returns report sections (SI values, display units).
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/design/model.hpp"
+#include "hexapod/trajectory/design_model.hpp"
 #include "report.hpp"
 
 #include <functional>
@@ -32,7 +33,8 @@ struct Context {
   Options options;
 };
 
-design::DesignModel toDesignModel(const HexapodGeometry& g);
+/// The planner's path check uses the same model: one definition, in common/trajectory.
+inline design::DesignModel toDesignModel(const HexapodGeometry& g) { return trajectory::designModelOf(g); }
 
 std::vector<Section> analyseLegs(const Context& c);
 std::vector<Section> analyseResolution(const Context& c);

@@ -6,6 +6,7 @@
 // path it is first crossed.
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/design/feasibility.hpp"
+#include "hexapod/trajectory/design_model.hpp"
 #include "hexapod/trajectory/motion.hpp"
 #include "hexapod/trajectory/user_frame.hpp"
 
@@ -26,6 +27,7 @@ struct PathViolation {
   double time = 0;      ///< s from the start of the motion (0 for a single pose)
   double fraction = 0;  ///< of the motion's duration, 0..1
   UserPose where;       ///< user-frame pose where it is first crossed
+  bool on_path = false; ///< from checkMotion (else a single pose from checkPose)
   /// e.g. "outside the workspace at 42 % of the path (t = 1.234 s, x 12.000 mm y 0.000 mm
   /// z 0.000 mm rx 0.000 deg ...): actuator 3 length at max ..."
   std::string describe() const;
@@ -51,8 +53,5 @@ class PathChecker {
   SensorGeometry sensors_;
   double max_condition_;
 };
-
-/// The design model (leg sets with their limits, home, pivot) of a loaded geometry.
-design::DesignModel designModelOf(const HexapodGeometry& g);
 
 }  // namespace hexapod::trajectory

@@ -1,0 +1,11 @@
+#pragma once
+// The design model (leg sets with their limits, home, pivot) of a loaded geometry file: what
+// the path check and hexapod-design's analyses both check poses against.
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/design/model.hpp"
+
+namespace hexapod::trajectory {
+
+design::DesignModel designModelOf(const HexapodGeometry& g);
+
+}  // namespace hexapod::trajectory

@@ -6,6 +6,7 @@ add_library(hexapod_trajectory
   src/motion.cpp
   src/design_model.cpp
   src/path_check.cpp
+  src/tracker.cpp
   src/planner.cpp
   src/planner_config.cpp
   src/planner_track.cpp

@@ -4,6 +4,7 @@ add_library(hexapod_trajectory
   src/move.cpp
   src/user_frame.cpp
   src/motion.cpp
+  src/blend.cpp
   src/design_model.cpp
   src/path_check.cpp
   src/tracker.cpp

@@ -4,3 +4,4 @@ hexapod_add_test(NAME test_motion SOURCES test_motion.cpp LIBS hexapod::trajecto
 hexapod_add_test(NAME test_path_check SOURCES test_path_check.cpp LIBS hexapod::trajectory hexapod::config)
 target_compile_definitions(test_path_check PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hexapod_add_test(NAME test_tracker SOURCES test_tracker.cpp LIBS hexapod::trajectory)
+hexapod_add_test(NAME test_blend SOURCES test_blend.cpp LIBS hexapod::trajectory)

@@ -30,22 +30,27 @@ std::string userText(const UserPose& u) {
              u.rotation.z() / kDeg);
 }
 
-// The value and its bound, so an operator sees by how much and in which direction.
+// The value and its bound, so an operator sees by how much and in which direction; at a
+// crossing found by bisection the value is the bound, and the text says so.
 std::string violationText(const design::Violation& v) {
   const std::string who = v.set + " " + std::to_string(v.leg);
+  const bool at_bound = std::abs(v.value - v.bound) < 1e-6;  // m or rad
+  auto text = [&](const char* what, const char* over, const char* unit, double scale, const char* f) {
+    const std::string b = fmt(f, v.bound * scale) + " " + unit;
+    if (at_bound)
+      return who + " " + what + " reaches its " + (v.kind == design::LimitKind::StrokeMin ? "min " : "max ") + b;
+    return who + " " + what + " " + fmt(f, v.value * scale) + " " + unit + " " + over + " " + b;
+  };
   switch (v.kind) {
-    case design::LimitKind::StrokeMin:
-      return who + " length " + fmt("%.4f m below its min %.4f m", v.value, v.bound);
-    case design::LimitKind::StrokeMax:
-      return who + " length " + fmt("%.4f m above its max %.4f m", v.value, v.bound);
+    case design::LimitKind::StrokeMin: return text("length", "below its min", "m", 1, "%.4f");
+    case design::LimitKind::StrokeMax: return text("length", "above its max", "m", 1, "%.4f");
     case design::LimitKind::BaseJointAngle:
-      return who + " base joint angle " + fmt("%.2f deg above its limit %.2f deg", v.value / kDeg, v.bound / kDeg);
+      return text("base joint angle", "above its max", "deg", 1 / kDeg, "%.2f");
     case design::LimitKind::PlatformJointAngle:
-      return who + " platform joint angle " +
-             fmt("%.2f deg above its limit %.2f deg", v.value / kDeg, v.bound / kDeg);
+      return text("platform joint angle", "above its max", "deg", 1 / kDeg, "%.2f");
     case design::LimitKind::Clearance:
       return who + " clearance to " + v.other_set + " " + std::to_string(v.other_leg) +
-             fmt(" %.1f mm below the leg diameters' %.1f mm", v.value * 1e3, v.bound * 1e3);
+             fmt(" %.1f mm, below the legs' radii %.1f mm", v.value * 1e3, v.bound * 1e3);
   }
   return who + " " + v.describe();
 }

@@ -82,7 +82,8 @@ TEST_CASE("Path check: a path across a stroke limit is rejected where it crosses
   REQUIRE(v);
   INFO(v->describe());
   CHECK(v->on_path);
-  CHECK_THAT(v->limit, Contains("length") && Contains("above its max"));
+  CHECK_THAT(v->limit, Contains("length reaches its max"));
+  CHECK_THAT(at_goal->limit, Contains("m above its max"));
   CHECK((v->limit.rfind("actuator ", 0) == 0 || v->limit.rfind("sensor ", 0) == 0));
   CHECK(v->fraction > 0.05);
   CHECK(v->fraction < 0.95);

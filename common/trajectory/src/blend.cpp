@@ -106,9 +106,10 @@ class BlendMotion final : public Motion {
   Pose goal() const override { return goal_; }
 
   // The speed of the sum, sampled: the triangle inequality covers acceleration and jerk,
-  // but the speeds of the two parts can add up in unusual limit ratios.
+  // but the speeds of the two parts can add up in unusual limit ratios. Only while the stop
+  // runs: after it the correction alone moves, within its own limits.
   bool speedWithin(const MoveLimits& l) const {
-    const int n = static_cast<int>(std::ceil((duration_ - tau0_) / 1e-3));
+    const int n = static_cast<int>(std::ceil(std::min(stop_->duration(), duration_ - tau0_) / 1e-3));
     for (int i = 0; i <= n; ++i) {
       const PivotState p = detail::pivotState(sample(tau0_ + i * 1e-3), pivot_);
       if (p.dc.norm() > l.translation.velocity * (1 + 1e-9) || p.w.norm() > l.rotation.velocity * (1 + 1e-9))

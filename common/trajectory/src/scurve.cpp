@@ -38,6 +38,8 @@ ScurveProfile::ScurveProfile(double distance, const Limits& l) : distance_(dista
   }
   a_peak_ = J * tj_;
   v_peak_ = J * tj_ * (ta_ - tj_);
+  if (!std::isfinite(duration()) || !std::isfinite(v_peak_))
+    throw std::invalid_argument("ScurveProfile: the distance is too large for the limits (the profile overflows)");
 }
 
 ScalarSample ScurveProfile::accelerationPhase(double t) const {
@@ -119,6 +121,9 @@ ScalarStop::ScalarStop(double v0, double a0, const Limits& l) : v0_(v0), a0_(a0)
     aa += j * d;
   }
   distance_ = p;
+  // Extreme states against tiny limits overflow; refuse them rather than return inf or NaN.
+  if (!std::isfinite(duration()) || !std::isfinite(distance_) || !std::isfinite(vv) || !std::isfinite(aa))
+    throw std::invalid_argument("ScalarStop: the state is too large for the limits (the stop overflows)");
 }
 
 ScalarSample ScalarStop::sample(double t) const {

@@ -5,3 +5,4 @@ hexapod_add_test(NAME test_path_check SOURCES test_path_check.cpp LIBS hexapod::
 target_compile_definitions(test_path_check PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hexapod_add_test(NAME test_tracker SOURCES test_tracker.cpp LIBS hexapod::trajectory)
 hexapod_add_test(NAME test_blend SOURCES test_blend.cpp LIBS hexapod::trajectory)
+hexapod_add_test(NAME test_motion_fuzz SOURCES test_motion_fuzz.cpp LIBS hexapod::trajectory)

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 using namespace hexapod;
 using namespace hexapod::trajectory;
@@ -176,4 +177,33 @@ TEST_CASE("Path check: malformed input is a violation or an exception, never a c
   // A zero-length motion is one pose.
   const auto still = makeMove(g.home, g.home, g.pivot, MoveLimits{});
   CHECK_FALSE(check.checkMotion(*still, frame, box(0.2, 0.1)));
+}
+
+TEST_CASE("Path check: random poses and moves never crash and far ones are refused", "[trajectory][path_check][fuzz]") {
+  const HexapodGeometry& g = example();
+  const PathChecker check(g, 1e3);
+  const UserFrame frame(g.home, g.pivot);
+  const WorkspaceLimits ws = box(0.2, 10 * kDeg);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double scale = i % 3 == 0 ? 1.0 : 0.1;  // some far outside every limit
+    UserPose a = user(u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale);
+    if (i % 50 == 7) a.translation.y() = NAN;
+    const auto v = check.checkPose(frame.toBase(a), frame, ws);
+    (v ? outside : inside)++;
+    if (v) CHECK_FALSE(v->limit.empty());
+    if (!a.finite()) CHECK(v.has_value());
+    if (a.translation.cwiseAbs().maxCoeff() > 0.2) CHECK(v.has_value());
+    if (i % 10 == 0 && a.finite()) {
+      const auto m = makeMove(g.home, frame.toBase(a), g.pivot, MoveLimits{});
+      const auto on_path = check.checkMotion(*m, frame, ws);
+      // A path is never better than its end.
+      if (v) CHECK(on_path.has_value());
+      if (on_path) CHECK(on_path->fraction <= 1.0);
+    }
+  }
+  CHECK(inside > 20);
+  CHECK(outside > 20);
 }

@@ -1,7 +1,8 @@
 // A new goal during a motion (docs/trajectory.md, "Blend"): the running motion is stopped
 // under control and, superposed on that stop, a straight-line correction carries the stop's
-// end point to the new goal. Both parts start together, each on its own share of the limits,
-// so their sum stays within them without searching.
+// end point to the new goal. Both parts start together, each on its own share of the
+// acceleration and jerk limits, so their sum stays within those by construction; the speed
+// of the sum is checked by sampling.
 #include "hexapod/trajectory/motion.hpp"
 
 #include "pivot_state.hpp"
@@ -28,17 +29,21 @@ double speedRate(const PoseSample& s, const Eigen::Vector3d& pivot, const MoveLi
          p.w.dot(p.dw) / (l.rotation.velocity * l.rotation.acceleration);
 }
 
-MoveLimits scaled(const MoveLimits& l, double translation, double rotation) {
+// Velocity limits times `velocity`, acceleration and jerk limits times `share`; rotation
+// limits besides times `rotation`.
+MoveLimits scaled(const MoveLimits& l, double velocity, double share, double rotation) {
   MoveLimits s = l;
-  for (double* v : {&s.translation.velocity, &s.translation.acceleration, &s.translation.jerk}) *v *= translation;
-  for (double* v : {&s.rotation.velocity, &s.rotation.acceleration, &s.rotation.jerk}) *v *= rotation;
+  s.translation.velocity *= velocity;
+  s.rotation.velocity *= velocity * rotation;
+  for (double* v : {&s.translation.acceleration, &s.translation.jerk}) *v *= share;
+  for (double* v : {&s.rotation.acceleration, &s.rotation.jerk}) *v *= share * rotation;
   return s;
 }
 
 class BlendMotion final : public Motion {
  public:
   BlendMotion(std::shared_ptr<const Motion> current, double t_now, const Pose& goal, const Eigen::Vector3d& pivot,
-              const MoveLimits& l, double share)
+              const MoveLimits& l, double share, double velocity_share)
       : current_(std::move(current)), t_now_(t_now), pivot_(pivot), goal_(goal.canonical()) {
     // While the running motion still speeds up, a stop would first have to take that
     // acceleration out on a smaller jerk budget than it was planned with, and overshoot the
@@ -60,12 +65,13 @@ class BlendMotion final : public Motion {
     tau0_ = t - t_now;
     // Composing two rotations adds cross terms (w_corr x w_stop and its derivatives) to the
     // angular acceleration and jerk; the rotation budget is shrunk by their bound.
-    const double Vr = l.rotation.velocity, Ar = l.rotation.acceleration, Jr = l.rotation.jerk, f = share;
-    const double k = std::min(Ar / (Ar + f * Vr * Vr),
-                              Jr / (Jr + f * Ar * Vr + f * f * Vr * Vr * Vr + 2 * f * (1 - f) * Vr * Ar));
-    stop_ = makeStop(current_->sample(t), pivot, scaled(l, 1 - f, (1 - f) * k));
+    const double Vr = l.rotation.velocity, Ar = l.rotation.acceleration, Jr = l.rotation.jerk, f = share,
+                 fv = velocity_share;
+    const double k = std::min(Ar / (Ar + fv * Vr * Vr),
+                              Jr / (Jr + f * Ar * Vr + fv * fv * Vr * Vr * Vr + 2 * fv * (1 - f) * Vr * Ar));
+    stop_ = makeStop(current_->sample(t), pivot, scaled(l, 1 - f, 1 - f, k));
     end_of_stop_ = detail::pivotState(stop_->sample(stop_->duration()), pivot);
-    correction_ = PointToPointMove(stop_->goal(), goal_, pivot, scaled(l, f, f * k));
+    correction_ = PointToPointMove(stop_->goal(), goal_, pivot, scaled(l, fv, f, k));
     duration_ = tau0_ + std::max(stop_->duration(), correction_.duration());
   }
 
@@ -109,10 +115,13 @@ class BlendMotion final : public Motion {
   // but the speeds of the two parts can add up in unusual limit ratios. Only while the stop
   // runs: after it the correction alone moves, within its own limits.
   bool speedWithin(const MoveLimits& l) const {
-    const int n = static_cast<int>(std::ceil(std::min(stop_->duration(), duration_ - tau0_) / 1e-3));
+    constexpr double h = 1e-4;
+    const int n = static_cast<int>(std::ceil(std::min(stop_->duration(), duration_ - tau0_) / h));
     for (int i = 0; i <= n; ++i) {
-      const PivotState p = detail::pivotState(sample(tau0_ + i * 1e-3), pivot_);
-      if (p.dc.norm() > l.translation.velocity * (1 + 1e-9) || p.w.norm() > l.rotation.velocity * (1 + 1e-9))
+      const PivotState p = detail::pivotState(sample(tau0_ + i * h), pivot_);
+      // Between samples a maximum of the speed exceeds the samples by at most
+      // (|j| + |a|^2 / |v|) h^2 / 8: ~1e-8 of the limit near it.
+      if (p.dc.norm() > l.translation.velocity * (1 + 1e-7) || p.w.norm() > l.rotation.velocity * (1 + 1e-7))
         return false;
     }
     return true;
@@ -147,8 +156,12 @@ std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double 
   // At rest (finished, or not yet started): an ordinary move from here.
   if (t >= current->duration() || (now.velocity.norm() == 0 && now.acceleration.norm() == 0))
     return makeMove(now.pose, goal, pivot_platform, limits);
-  for (double share = kShare; share > 0.05; share /= 2) {
-    auto b = std::make_unique<BlendMotion>(current, t, goal, pivot_platform, limits, share);
+  // The correction first tries the full velocity limit (it cruises at full speed once the
+  // stop is over); if the two speeds add up beyond the limit while the stop runs, less.
+  const double tries[][2] = {{kShare, 1.0}, {kShare, 0.75}, {kShare, kShare}, {kShare / 2, kShare / 2},
+                             {kShare / 4, kShare / 4}};
+  for (const auto& s : tries) {
+    auto b = std::make_unique<BlendMotion>(current, t, goal, pivot_platform, limits, s[0], s[1]);
     if (b->speedWithin(limits)) return b;
   }
   throw std::invalid_argument("makeBlend: no blend within the velocity limits from this state");

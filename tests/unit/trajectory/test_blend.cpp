@@ -81,6 +81,15 @@ TEST_CASE("Blend to a new goal during every phase of a move", "[trajectory][blen
   }
 }
 
+TEST_CASE("A blend to a far goal cruises at full speed once the stop is over", "[trajectory][blend]") {
+  const MoveLimits lim;
+  const std::shared_ptr<const Motion> m = makeMove(home(), at(0.05, 0, 0, 0, 0, 0), kPivot, lim);
+  const auto b = checkBlend(m, m->duration() / 2, at(0.15, 0.02, 0, 0, 0, 0), lim);
+  const auto late = sampledExtremes([&](double t) { return b->sample(t).pose; }, kPivot, b->duration() / 2,
+                                    b->duration() / 2 + 1);
+  CHECK(late.vt > 0.999 * lim.translation.velocity);
+}
+
 TEST_CASE("Blend with rotation-dominated and fast limits", "[trajectory][blend]") {
   // Fast rotation: the cross terms of composing two rotations matter.
   const MoveLimits lim{{0.01, 0.02, 0.2}, {0.05, 0.05, 0.5}};

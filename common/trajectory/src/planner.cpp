@@ -106,7 +106,7 @@ void Planner::Impl::startStop(bool then_disable, const std::string& why, std::ui
   motion_t0 = now;
   target = motion->goal().canonical();
   target_user = frame.fromBase(target);
-  setState(PlannerState::Stopping, cmd, why);
+  setState(PlannerState::Stopping, cmd, why + fmt(" (stop %.3f s)", motion->duration()));
 }
 
 void Planner::Impl::finishStop() {

@@ -227,8 +227,9 @@ void Planner::Impl::trackStep() {
   }
   if (phase == TrackPhase::Capture && now - capture_t0 >= capture.duration()) phase = TrackPhase::Follow;
   // Past the extrapolation bound the stream has ended (or is lost): stop under control from
-  // the extrapolated motion rather than hold still abruptly.
-  if (p.status == TrackPoint::Status::Lost || now > stream.lastTime() + cfg.tracking.max_extrapolation) {
+  // the extrapolated motion rather than hold still abruptly. One finite-difference step
+  // early, so that the stop's start velocity and acceleration do not see the hold beyond.
+  if (p.status == TrackPoint::Status::Lost || now + kFd > stream.lastTime() + cfg.tracking.max_extrapolation) {
     current = trackingSample(now);
     return endTrack(AckResult::Completed,
                     fmt("stream %llu ended: no sample after t = %.3f s, controlled stop",

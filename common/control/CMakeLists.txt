@@ -1,10 +1,13 @@
 # Control laws: PID with anti-windup, the decoupled virtual-actuator law, the conventional
-# baseline, lifecycle and safe state. Eigen + kinematics only.
+# baseline, lifecycle and safe state, the wall-clock input supervision of the controller
+# service, the state estimator's pose trust decision. Eigen + kinematics only.
 add_library(hexapod_control
   src/pid.cpp
   src/safety.cpp
   src/decoupled.cpp
   src/conventional.cpp
+  src/supervisor.cpp
+  src/estimator.cpp
 )
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,3 +1,5 @@
 hexapod_add_test(NAME test_control_pid SOURCES test_pid.cpp LIBS hexapod::control)
 hexapod_add_test(NAME test_control_laws SOURCES test_controllers.cpp
   LIBS hexapod::control hexapod::plant)
+hexapod_add_test(NAME test_control_service_logic SOURCES test_supervisor.cpp test_estimator.cpp
+  LIBS hexapod::control hexapod::plant)

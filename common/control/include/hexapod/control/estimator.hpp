@@ -1,0 +1,54 @@
+#pragma once
+// The state estimator's logic, without DDS: forward kinematics on one sensor sample and the
+// decision whether the controller may trust the pose. A pose is valid only when every channel
+// is OK, FK found one unambiguous pose, its residual and the conditioning are within limits,
+// and the pose uncertainty (sensor noise x ||J^-1||) meets the required accuracy. So with the
+// paper's `similar` layout at home (singular) it refuses to report a trustworthy pose, and the
+// controller, which faults on an invalid pose, cannot enable there.
+#include "hexapod/kinematics/forward.hpp"
+
+#include <optional>
+
+namespace hexapod::control {
+
+struct EstimatorParams {
+  SensorGeometry sensors;
+  WorkspaceBox workspace;        ///< of the start-up (global) solve
+  double sensor_noise = 0;       ///< m, 1 sigma per reading (for the uncertainty check)
+  double max_residual = 1e-6;    ///< m, max_n |L_n(pose) - measured_n|
+  double max_condition = 100;    ///< cond(sensor length Jacobian)
+  double max_position_uncertainty = 0;  ///< m; 0: no check
+};
+/// Throws std::invalid_argument naming the field.
+void validate(const EstimatorParams& p);
+
+/// Same values and order as msg::EstimateSource (idl/PlatformState.idl).
+enum class EstimateSource : std::uint8_t { None = 0, Tracked = 1, Global = 2 };
+
+struct PoseEstimate {
+  Pose pose;                 ///< meaningful when source != None
+  bool valid = false;        ///< the controller may close the loop on `pose`
+  EstimateSource source = EstimateSource::None;
+  double residual = 0;       ///< m
+  double condition = 0;      ///< unitless, 0 when not computed
+  char reason[120] = "";     ///< why invalid (empty when valid)
+};
+
+class PoseEstimator {
+ public:
+  explicit PoseEstimator(const EstimatorParams& p);  ///< validates; geometry errors throw
+  /// One sample. `channel_status[n]` 0 = OK (any other value: the channel is bad and is
+  /// named in the reason). Tracks from the previous trusted pose; without one (start-up,
+  /// after a failure) a global solve.
+  const PoseEstimate& estimate(const Vector6d& lengths, const std::array<int, 6>& channel_status);
+  bool hasPrior() const noexcept { return prior_.has_value(); }
+  const PoseEstimate& last() const noexcept { return out_; }
+
+ private:
+  EstimatorParams params_;
+  ForwardKinematics fk_;
+  std::optional<Pose> prior_;
+  PoseEstimate out_;
+};
+
+}  // namespace hexapod::control

@@ -25,19 +25,44 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
           "elevation_rad", "must be within 0..pi/2");
   d.gravity = gravityAtElevation(m.elevation_rad());
   d.gravity_feed_forward = m.gravity_feed_forward();
-  const auto& g6 = m.pid();
-  w.check(g6.kp_n_per_m() > 0, "pid.kp_n_per_m", "must be > 0");
-  w.check(g6.ki_n_per_m_s() >= 0, "pid.ki_n_per_m_s", "must be >= 0");
-  w.check(g6.kd_n_s_per_m() >= 0, "pid.kd_n_s_per_m", "must be >= 0");
-  w.check(g6.output_limit_n() > 0, "pid.output_limit_n", "must be > 0");
-  w.check(g6.integral_limit_n() > 0, "pid.integral_limit_n", "must be > 0");
-  d.pid.kp.setConstant(g6.kp_n_per_m());
-  d.pid.ki.setConstant(g6.ki_n_per_m_s());
-  d.pid.kd.setConstant(g6.kd_n_s_per_m());
-  d.pid.output_limit.setConstant(g6.output_limit_n());
-  d.pid.integral_limit.setConstant(g6.integral_limit_n());
-  if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
-  if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
+  // One gain block per law; the unused one must be absent so that a file never carries gains
+  // that silently do nothing.
+  d.inertia_weighting = m.inertia_weighting();
+  if (d.inertia_weighting) {
+    w.check(m.has_weighted_pid(), "weighted_pid", "missing (inertia_weighting: true needs it)");
+    w.check(!m.has_pid(), "pid", "not used with inertia_weighting: true (gains go in weighted_pid)");
+    const auto& g6 = m.weighted_pid();
+    w.check(g6.kp_per_s2() > 0, "weighted_pid.kp_per_s2", "must be > 0");
+    w.check(g6.ki_per_s3() >= 0, "weighted_pid.ki_per_s3", "must be >= 0");
+    w.check(g6.kd_per_s() >= 0, "weighted_pid.kd_per_s", "must be >= 0");
+    w.check(g6.output_limit_m_per_s2() > 0, "weighted_pid.output_limit_m_per_s2", "must be > 0");
+    w.check(g6.integral_limit_m_per_s2() > 0, "weighted_pid.integral_limit_m_per_s2", "must be > 0");
+    w.check(g6.derivative_time_constant_s() >= 0, "weighted_pid.derivative_time_constant_s", "must be >= 0");
+    w.check(g6.tracking_time_s() >= 0, "weighted_pid.tracking_time_s", "must be >= 0");
+    d.pid.kp.setConstant(g6.kp_per_s2());
+    d.pid.ki.setConstant(g6.ki_per_s3());
+    d.pid.kd.setConstant(g6.kd_per_s());
+    d.pid.output_limit.setConstant(g6.output_limit_m_per_s2());
+    d.pid.integral_limit.setConstant(g6.integral_limit_m_per_s2());
+    if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
+    if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
+  } else {
+    w.check(m.has_pid(), "pid", "missing (the plain law needs it)");
+    w.check(!m.has_weighted_pid(), "weighted_pid", "only used with inertia_weighting: true");
+    const auto& g6 = m.pid();
+    w.check(g6.kp_n_per_m() > 0, "pid.kp_n_per_m", "must be > 0");
+    w.check(g6.ki_n_per_m_s() >= 0, "pid.ki_n_per_m_s", "must be >= 0");
+    w.check(g6.kd_n_s_per_m() >= 0, "pid.kd_n_s_per_m", "must be >= 0");
+    w.check(g6.output_limit_n() > 0, "pid.output_limit_n", "must be > 0");
+    w.check(g6.integral_limit_n() > 0, "pid.integral_limit_n", "must be > 0");
+    d.pid.kp.setConstant(g6.kp_n_per_m());
+    d.pid.ki.setConstant(g6.ki_n_per_m_s());
+    d.pid.kd.setConstant(g6.kd_n_s_per_m());
+    d.pid.output_limit.setConstant(g6.output_limit_n());
+    d.pid.integral_limit.setConstant(g6.integral_limit_n());
+    if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
+    if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
+  }
   d.pid.anti_windup = control::AntiWindup::BackCalculation;
   w.check(m.force_limit_n() > 0, "force_limit_n", "must be > 0");
   d.force_limit.setConstant(m.force_limit_n());
@@ -47,20 +72,22 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   if (lockstep) w.check(m.lockstep_timeout_ms() >= 1, "lockstep_timeout_ms", "must be >= 1 ms in lockstep");
   d.sensor_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.state_timeout_ms());
   d.setpoint_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.setpoint_timeout_ms());
+  p.supervisor.state_timeout = d.sensor_timeout;
+  p.supervisor.setpoint_timeout = d.setpoint_timeout;
   w.check(m.max_following_error_m() > 0, "max_following_error_m", "must be > 0");
   d.max_following_error = m.max_following_error_m();
   p.check_period_ms = m.check_period_ms() == 0 ? 0.5 : m.check_period_ms();
   w.check(p.check_period_ms >= 0.05 && p.check_period_ms <= 10, "check_period_ms", "must be within 0.05..10 ms");
   p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
-  p.stale_fault_after_s = 1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
-  w.check(p.stale_fault_after_s >= 1e-3 && p.stale_fault_after_s <= 10.0, "stale_fault_after_ms",
+  p.supervisor.stale_fault_after = 1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
+  w.check(p.supervisor.stale_fault_after >= 1e-3 && p.supervisor.stale_fault_after <= 10.0, "stale_fault_after_ms",
           "must be within 1..10000 ms");
   d.nominal_dt = p.period_s;
   d.pid.dt_max = std::max(d.pid.dt_max, 5 * p.period_s);
   try {
     control::validate(d);
   } catch (const std::invalid_argument& e) {
-    w.fail("pid", e.what());
+    w.fail(d.inertia_weighting ? "weighted_pid" : "pid", e.what());
   }
   return p;
 }
@@ -68,6 +95,7 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
 Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const ControllerParams& params)
     : params_(params),
       law_(params.law),
+      supervisor_(params.supervisor),
       health_(node, ctx.name, ctx.heartbeat_hz),
       state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
                                                 [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
@@ -76,6 +104,8 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
       t0_(dds::wallNs()),
       lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
+  spdlog::info("controller: {} law, kd {:g}", params.law.inertia_weighting ? "inertia-weighted" : "plain",
+               params.law.pid.kd(0));
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
@@ -90,43 +120,29 @@ void Controller::cycle(bool fresh_state) {
   const std::uint64_t now_ns = dds::wallNs();
   have_setpoint_ = setpoint_box_.latest(setpoint_) || have_setpoint_;
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
-  const bool enable = have_setpoint_ && setpoint_.enable();
-  const bool edge = enable != last_enable_;
-  if (enable && !last_enable_) {
-    if (law_.state() == control::ControllerState::Fault) law_.clearFault();
-    if (law_.enable()) spdlog::info("enabled");
-  } else if (!enable && last_enable_) {
-    law_.disable();
-    spdlog::info("disabled");
-  }
-  last_enable_ = enable;
+  const auto state_before_edge = law_.state();
+  const bool edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
+  if (edge) spdlog::info("{} -> {}", control::toString(state_before_edge), control::toString(law_.state()));
 
-  // Staleness on the wall clock, checked here on every wake (arrival or timer).
-  const auto& d = params_.law;
-  auto age = [&](std::uint64_t t) { return t == 0 || t > now_ns ? (t == 0 ? INFINITY : 0.0) : static_cast<double>(now_ns - t) * 1e-9; };
+  // Staleness on the wall clock, judged on every wake (arrival or timer).
+  auto age = [&](std::uint64_t t) { return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9; };
   const double state_age = have_state_ ? age(state_.header().source_time_ns()) : INFINITY;
   const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
-  const bool enabled = law_.state() == control::ControllerState::Enabled;
-  const bool stale = enabled && (state_age > d.sensor_timeout || sp_age > d.setpoint_timeout);
+  const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
+                                           law_.state() == control::ControllerState::Enabled);
+  const bool stale = decision.action != control::InputAction::Run;
   // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
   // lockstep: there every command answers one simulator step, and a keep-alive with an old
   // sequence could overwrite the answer in actuator_io's mailbox).
   const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
   if (!fresh_state && !edge && !stale && !keep_alive) return;
 
-  // Stale: hold (brake) at once; latch the fault only when it lasts (a scheduler stall of a
-  // few ms must not need an operator to re-enable).
-  if (!stale) stale_since_ns_ = 0;
-  else if (stale_since_ns_ == 0) stale_since_ns_ = now_ns;
-  const bool hold =
-      stale && static_cast<double>(now_ns - stale_since_ns_) * 1e-9 < params_.stale_fault_after_s;
   const auto before = law_.state();
-  if (stale && !hold) {
-    law_.enterSafeState(state_age > d.sensor_timeout ? control::FaultCode::StaleSensors
-                                                     : control::FaultCode::StaleSetpoint);
-  } else if (!stale && fresh_state && have_state_) {
+  if (decision.action == control::InputAction::Latch) {
+    law_.enterSafeState(decision.reason);
+  } else if (decision.action == control::InputAction::Run && fresh_state && have_state_) {
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
-    // jitter of arrival times, and identical in real time and lockstep. Staleness is checked
+    // jitter of arrival times, and identical in real time and lockstep. Staleness is judged
     // above on the wall clock, so the law's own timeout checks see age 0.
     control::DecoupledInput in;
     in.sensor_time = static_cast<double>(state_.header().source_seq()) * params_.period_s;
@@ -155,10 +171,8 @@ void Controller::cycle(bool fresh_state) {
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
   cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
   cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
-  cmd_.mode(c.mode == control::ActuatorMode::Force && after == control::ControllerState::Enabled &&
-                    !hold
-                ? msg::ACTUATOR_FORCE
-                : msg::ACTUATOR_BRAKE);
+  cmd_.mode(control::outputMode(c, after, decision.action) == control::ActuatorMode::Force ? msg::ACTUATOR_FORCE
+                                                                                          : msg::ACTUATOR_BRAKE);
   for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
   cmd_.state(static_cast<std::uint32_t>(after));
   cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));

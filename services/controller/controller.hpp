@@ -4,11 +4,14 @@
 //   reads:   hexapod/PlatformState (trigger, loop QoS), hexapod/Setpoint (latest value)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
-// Safe state (mode BRAKE, latched fault): platform state older than state_timeout_ms (checked
-// every check_period_ms on a timer), invalid pose, stale setpoint, following error, bad
-// conditioning. A rising edge of Setpoint.enable clears the fault and enables again.
+// Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
+// setpoint_timeout_ms (checked every check_period_ms on a timer) brake at once and latch after
+// stale_fault_after_ms (control::InputSupervisor); invalid pose, following error, bad
+// conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
+// enables again (control::followEnable). The decisions live in common/control.
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/control/decoupled.hpp"
+#include "hexapod/control/supervisor.hpp"
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 
@@ -18,11 +21,10 @@ namespace hexapod::services {
 
 struct ControllerParams {
   control::DecoupledParams law;
+  /// Wall-clock staleness: timeouts and when a stale input latches the fault (common/control).
+  control::SupervisorParams supervisor;
   double check_period_ms = 0.5;
   double period_s = 1e-3;
-  /// Inputs stale for longer than this latch the fault; a shorter gap only holds (brakes)
-  /// and the loop resumes when fresh samples return (s).
-  double stale_fault_after_s = 0.25;
 };
 
 ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
@@ -38,6 +40,7 @@ class Controller {
 
   ControllerParams params_;
   control::DecoupledController law_;
+  control::InputSupervisor supervisor_;
   dds::ServiceHealth health_;
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::Setpoint> setpoint_box_;
@@ -52,7 +55,6 @@ class Controller {
   bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;
   msg::ActuatorCommand cmd_;
   std::uint64_t last_publish_ns_ = 0;
-  std::uint64_t stale_since_ns_ = 0;  ///< 0: inputs fresh
 };
 
 }  // namespace hexapod::services

@@ -5,6 +5,7 @@
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -29,6 +30,9 @@ struct System {
     options.clock = clock;
     options.bin_dir = HEXAPOD_BIN_DIR;
     options.deploy_dir = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
+    // A copy of deploy/ with one file changed (e.g. the plain law in controller.pbtxt) to
+    // compare against; the default is the source tree's.
+    if (const char* d = std::getenv("HEXAPOD_TEST_DEPLOY_DIR")) options.deploy_dir = d;
     options.log_dir = logDir(name);
   }
   void start() {

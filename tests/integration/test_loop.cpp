@@ -18,7 +18,8 @@ TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integrat
   CHECK(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.5, 0, 0}) == msg::ACK_REJECTED);
 
   REQUIRE(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.005, -0.003, 0.002}, {0, 0, 0.001}) == msg::ACK_COMPLETED);
-  // Settle: 4000 simulator steps (4 s simulated; the PI zeros sit at 4 rad/s) after completion.
+  // Settle: 4000 simulator steps (4 s simulated) after completion; the deployed inertia-weighted
+  // law settles in ~0.5 s (the paper's plain law, PI zeros at 6 rad/s, needs ~2 s).
   const auto seq0 = sys.monitor->truth()->header().source_seq();
   REQUIRE(dds::Monitor::waitUntil([&] { return sys.monitor->truth()->header().source_seq() > seq0 + 4000; },
                                   std::chrono::seconds(60)));
@@ -27,9 +28,12 @@ TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integrat
   REQUIRE(truth);
   REQUIRE(sp);
   const Vector6d err = difference(test::toPose(truth->pose()), test::toPose(sp->pose()));
-  INFO("position error " << 1e6 * err.head<3>().norm() << " um, rotation " << 1e6 * err.tail<3>().norm() << " urad");
-  CHECK(err.head<3>().norm() < 1e-6);
-  CHECK(err.tail<3>().norm() < 1e-6);
+  // Printed for the record (docs/control.md quotes it).
+  WARN("steady-state error over DDS: position " << 1e6 * err.head<3>().norm() << " um, rotation "
+                                                << 1e6 * err.tail<3>().norm() << " urad");
+  // Issue 3's figure (ideal sensors: 5 nm quantisation only): < 0.05 um and 0.05 urad.
+  CHECK(err.head<3>().norm() < 0.05e-6);
+  CHECK(err.tail<3>().norm() < 0.05e-6);
   // The setpoint is the commanded target and the controller is still in force mode.
   CHECK_FALSE(sp->in_motion());
   const auto cmd = sys.monitor->command();

@@ -32,7 +32,7 @@ struct System {
     options.deploy_dir = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
     // A copy of deploy/ with one file changed (e.g. the plain law in controller.pbtxt) to
     // compare against; the default is the source tree's.
-    if (const char* d = std::getenv("HEXAPOD_TEST_DEPLOY_DIR")) options.deploy_dir = d;
+    if (const char* d = std::getenv("HEXAPOD_TEST_DEPLOY_DIR"); d && *d) options.deploy_dir = d;
     options.log_dir = logDir(name);
   }
   void start() {

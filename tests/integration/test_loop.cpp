@@ -18,10 +18,11 @@ TEST_CASE("closed loop over DDS: enable, move, settle on the target", "[integrat
   CHECK(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.5, 0, 0}) == msg::ACK_REJECTED);
 
   REQUIRE(sys.command(msg::CMD_MOVE_ABSOLUTE, {0.005, -0.003, 0.002}, {0, 0, 0.001}) == msg::ACK_COMPLETED);
-  // Settle: 4000 simulator steps (4 s simulated) after completion; the deployed inertia-weighted
-  // law settles in ~0.5 s (the paper's plain law, PI zeros at 6 rad/s, needs ~2 s).
+  // Settle: 1000 simulator steps (1 s simulated) after completion; the deployed inertia-weighted
+  // law settles in ~0.5 s (the paper's plain law, PI zeros at 6 rad/s, needs ~2 s and fails the
+  // bound below here: run with HEXAPOD_TEST_DEPLOY_DIR pointing at a copy with the plain law).
   const auto seq0 = sys.monitor->truth()->header().source_seq();
-  REQUIRE(dds::Monitor::waitUntil([&] { return sys.monitor->truth()->header().source_seq() > seq0 + 4000; },
+  REQUIRE(dds::Monitor::waitUntil([&] { return sys.monitor->truth()->header().source_seq() > seq0 + 1000; },
                                   std::chrono::seconds(60)));
   const auto truth = sys.monitor->truth();
   const auto sp = sys.monitor->setpoint();

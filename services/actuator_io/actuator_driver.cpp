@@ -10,7 +10,7 @@ SimActuatorDriver::SimActuatorDriver(dds::Node& node)
           dds::topic::kSimActuatorStatus, dds::qos::kLoop,
           [this](const msg::SimActuatorStatus& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {}
 
-void SimActuatorDriver::write(const ActuatorDemand& d) {
+void SimActuatorDriver::write(const io::ActuatorDemand& d) {
   msg_.header().source_seq(d.source_seq);
   msg_.header().source_time_ns(d.source_time_ns);
   msg_.brake(d.brake);
@@ -18,8 +18,8 @@ void SimActuatorDriver::write(const ActuatorDemand& d) {
   drive_->write(msg_);
 }
 
-ActuatorStatus SimActuatorDriver::status() const {
-  ActuatorStatus s;
+io::ActuatorStatus SimActuatorDriver::status() const {
+  io::ActuatorStatus s;
   msg::SimActuatorStatus m;
   if (!box_.latest(m)) return s;
   s.force_n = m.force_n();
@@ -30,7 +30,7 @@ ActuatorStatus SimActuatorDriver::status() const {
   return s;
 }
 
-std::unique_ptr<ActuatorDriver> makeActuatorDriver(const std::string& kind, dds::Node& node) {
+std::unique_ptr<io::ActuatorDriver> makeActuatorDriver(const std::string& kind, dds::Node& node) {
   if (kind == "sim") return std::make_unique<SimActuatorDriver>(node);
   throw std::invalid_argument("unknown actuator driver \"" + kind + "\" (available: sim)");
 }

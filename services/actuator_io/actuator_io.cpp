@@ -17,26 +17,12 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
   ActuatorIoParams p;
   p.driver = m.driver().empty() ? "sim" : m.driver();
   f.where.check(p.driver == "sim", "driver", "unknown driver \"" + p.driver + "\" (available: sim)");
-  p.force_limit_n = m.force_limit_n();
-  f.where.check(p.force_limit_n > 0 && std::isfinite(p.force_limit_n), "force_limit_n", "must be > 0");
-  p.command_timeout_ms = m.command_timeout_ms();
-  f.where.check(p.command_timeout_ms >= 1 && p.command_timeout_ms <= 1000, "command_timeout_ms",
+  p.limits.force_limit_n = m.force_limit_n();
+  f.where.check(p.limits.force_limit_n > 0 && std::isfinite(p.limits.force_limit_n), "force_limit_n", "must be > 0");
+  f.where.check(m.command_timeout_ms() >= 1 && m.command_timeout_ms() <= 1000, "command_timeout_ms",
                 "must be within 1..1000 ms");
+  p.limits.command_timeout_s = 1e-3 * m.command_timeout_ms();
   return p;
-}
-
-bool toDemand(const ActuatorIoParams& p, const msg::ActuatorCommand& c, ActuatorDemand& d) {
-  d.source_seq = c.header().source_seq();
-  d.source_time_ns = c.header().source_time_ns();
-  d.brake = c.mode() != msg::ACTUATOR_FORCE;
-  bool finite = true;
-  for (int n = 0; n < 6; ++n) {
-    const double f = c.force_n()[n];
-    finite = finite && std::isfinite(f);
-    d.force_n[n] = std::isfinite(f) ? std::clamp(f, -p.force_limit_n, p.force_limit_n) : 0.0;
-  }
-  if (!finite) d.brake = true;
-  return finite;
 }
 
 ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const ActuatorIoParams& params)
@@ -46,8 +32,8 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
       in_(node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
                                             [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { box_.put(c); })),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
-  spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(), params.force_limit_n,
-               params.command_timeout_ms);
+  spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
+               params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
   health_.set(msg::STATE_STANDBY, 0, "waiting for commands");
 }
 
@@ -57,25 +43,33 @@ void ActuatorIo::stop() {
 }
 
 void ActuatorIo::run() {
+  io::ActuatorOutput output(*driver_, params_.limits);
   std::uint64_t seen = 0;
   msg::ActuatorCommand cmd;
   msg::ActuatorFeedback fb;
-  ActuatorDemand demand;  // brake until the first command
-  const auto timeout = std::chrono::microseconds(static_cast<long long>(params_.command_timeout_ms * 1e3));
+  io::ActuatorRequest req;
+  // Wake at least every timeout: the watchdog must fire without commands.
+  const auto timeout = std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
+  auto now_s = [] { return static_cast<double>(dds::wallNs()) * 1e-9; };
   while (!stop_.requested()) {
     const bool fresh = box_.waitNewer(seen, cmd, std::chrono::steady_clock::now() + timeout);
     if (stop_.requested()) break;
     if (fresh) {
-      const bool ok = toDemand(params_, cmd, demand);
+      req.source_seq = cmd.header().source_seq();
+      req.source_time_ns = cmd.header().source_time_ns();
+      req.force_mode = cmd.mode() == msg::ACTUATOR_FORCE;
+      req.force_n = cmd.force_n();
+      const bool ok = output.command(req, now_s());
       if (!ok) spdlog::warn("non-finite force command: brake");
       health_.cycle(!ok);
-      health_.set(demand.brake ? msg::STATE_DISABLED : msg::STATE_ENABLED);
-    } else {
-      demand.brake = true;  // watchdog: no command -> brakes on, repeated while stale
+      health_.set(output.demand().brake ? msg::STATE_DISABLED : msg::STATE_ENABLED);
+    } else if (output.watchdog(now_s())) {
       health_.set(msg::STATE_STANDBY, 1, "no actuator command: brakes on");
+    } else {
+      continue;  // woke early, nothing new, not stale yet
     }
-    driver_->write(demand);
-    const ActuatorStatus st = driver_->status();
+    const io::ActuatorDemand& demand = output.demand();
+    const io::ActuatorStatus st = driver_->status();
     fb.header().source_seq(demand.source_seq);
     fb.header().source_time_ns(demand.source_time_ns);
     fb.mode(demand.brake ? msg::ACTUATOR_BRAKE : msg::ACTUATOR_FORCE);
@@ -85,8 +79,7 @@ void ActuatorIo::run() {
     fb.brake_engaged(st.valid ? st.brake_engaged : demand.brake);
     out_->write(fb);
   }
-  demand.brake = true;
-  driver_->write(demand);
+  output.brake();
 }
 
 }  // namespace hexapod::services

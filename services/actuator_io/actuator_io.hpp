@@ -3,8 +3,9 @@
 //   reads:   hexapod/ActuatorCommand (trigger, loop QoS), the driver's status
 //   writes:  the driver (simulation: hexapod/sim/ActuatorDrive), hexapod/ActuatorFeedback,
 //            hexapod/Health
-// Forces are clamped to force_limit_n; non-finite forces -> brake. No command for
-// command_timeout_ms -> brake by itself (the amplifier watchdog), repeated while stale.
+// Limiting and watchdog: io::ActuatorOutput (common/io): forces clamped to force_limit_n,
+// non-finite forces -> brake; no command for command_timeout_ms -> brake by itself (the
+// amplifier watchdog), repeated while stale.
 #include "actuator_driver.hpp"
 #include "hexapod/dds/service.hpp"
 
@@ -12,14 +13,10 @@ namespace hexapod::services {
 
 struct ActuatorIoParams {
   std::string driver = "sim";
-  double force_limit_n = 3e4;
-  double command_timeout_ms = 20;
+  io::ActuatorLimits limits;  ///< force limit, watchdog timeout (common/io)
 };
 
 ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
-
-/// Command -> demand with limiting (pure; unit-testable). Returns false when it had to brake.
-bool toDemand(const ActuatorIoParams& p, const msg::ActuatorCommand& c, ActuatorDemand& d);
 
 class ActuatorIo {
  public:
@@ -30,7 +27,7 @@ class ActuatorIo {
  private:
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
-  std::unique_ptr<ActuatorDriver> driver_;                      // output (hardware)
+  std::unique_ptr<io::ActuatorDriver> driver_;                  // output (hardware)
   dds::Mailbox<msg::ActuatorCommand> box_;
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;       // input
   std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;     // output

@@ -9,7 +9,7 @@ SimEncoderDriver::SimEncoderDriver(dds::Node& node)
           dds::topic::kSimSensorReadings, dds::qos::kLoop,
           [this](const msg::SimSensorReadings& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {}
 
-bool SimEncoderDriver::read(EncoderSample& out, std::chrono::milliseconds timeout) {
+bool SimEncoderDriver::read(io::EncoderSample& out, std::chrono::nanoseconds timeout) {
   if (!box_.waitNewer(seen_, last_, std::chrono::steady_clock::now() + timeout)) return false;
   out.sequence = last_.header().source_seq();
   out.length_m = last_.length_m();
@@ -17,7 +17,7 @@ bool SimEncoderDriver::read(EncoderSample& out, std::chrono::milliseconds timeou
   return true;
 }
 
-std::unique_ptr<EncoderDriver> makeEncoderDriver(const std::string& kind, dds::Node& node) {
+std::unique_ptr<io::EncoderDriver> makeEncoderDriver(const std::string& kind, dds::Node& node) {
   if (kind == "sim") return std::make_unique<SimEncoderDriver>(node);
   throw std::invalid_argument("unknown encoder driver \"" + kind + "\" (available: sim)");
 }

@@ -1,38 +1,22 @@
 #pragma once
-// The encoder driver interface of encoder_io and its simulation implementation.
-// A hardware driver (EnDat 2.2 absolute linear encoders, e.g. Heidenhain LC183) implements the
-// same interface: read() blocks until the next bus cycle's six positions are latched.
+// The simulation implementation of encoder_io's driver interface (hexapod::io::EncoderDriver,
+// common/io). A hardware driver (EnDat 2.2 absolute linear encoders, e.g. Heidenhain LC183)
+// implements the same interface: read() blocks until the next bus cycle's six positions are
+// latched.
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/node.hpp"
+#include "hexapod/io/encoder.hpp"
 
-#include <array>
-#include <chrono>
-#include <cstdint>
 #include <memory>
 #include <string>
 
 namespace hexapod::services {
 
-struct EncoderSample {
-  std::uint64_t sequence = 0;           ///< sample counter of the device (simulator step)
-  std::array<double, 6> length_m{};     ///< m, joint-to-joint lengths as reported
-  std::array<std::uint32_t, 6> status{};  ///< device status word per channel, 0 = ok
-};
-
-class EncoderDriver {
- public:
-  virtual ~EncoderDriver() = default;
-  /// Waits up to `timeout` for the next sample; false on timeout (or interrupt()).
-  virtual bool read(EncoderSample& out, std::chrono::milliseconds timeout) = 0;
-  virtual void interrupt() = 0;
-  virtual std::string name() const = 0;
-};
-
 /// Reads the simulator's SimSensorReadings topic (the "field bus" in simulation).
-class SimEncoderDriver final : public EncoderDriver {
+class SimEncoderDriver final : public io::EncoderDriver {
  public:
   explicit SimEncoderDriver(dds::Node& node);
-  bool read(EncoderSample& out, std::chrono::milliseconds timeout) override;
+  bool read(io::EncoderSample& out, std::chrono::nanoseconds timeout) override;
   void interrupt() override { box_.interrupt(); }
   std::string name() const override { return "sim"; }
 
@@ -43,6 +27,6 @@ class SimEncoderDriver final : public EncoderDriver {
   msg::SimSensorReadings last_;
 };
 
-std::unique_ptr<EncoderDriver> makeEncoderDriver(const std::string& kind, dds::Node& node);
+std::unique_ptr<io::EncoderDriver> makeEncoderDriver(const std::string& kind, dds::Node& node);
 
 }  // namespace hexapod::services

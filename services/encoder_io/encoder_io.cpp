@@ -6,58 +6,48 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace hexapod::services {
+
+static_assert(static_cast<int>(msg::CHANNEL_OUT_OF_RANGE) == static_cast<int>(io::ChannelStatus::OutOfRange) &&
+                  static_cast<int>(msg::CHANNEL_RATE_EXCEEDED) == static_cast<int>(io::ChannelStatus::RateExceeded) &&
+                  static_cast<int>(msg::CHANNEL_DEVICE_ERROR) == static_cast<int>(io::ChannelStatus::DeviceError) &&
+                  static_cast<int>(msg::CHANNEL_STALE) == static_cast<int>(io::ChannelStatus::Stale) &&
+                  static_cast<int>(msg::CHANNEL_NOT_FINITE) == static_cast<int>(io::ChannelStatus::NotFinite),
+              "io::ChannelStatus mirrors msg::ChannelStatus");
 
 EncoderIoParams loadEncoderIoConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
   auto f = loadTextProtoFile<config::EncoderIoConfig>(args.config_file);
   const auto& m = f.message;
   ctx = dds::resolveContext("encoder_io", args, m.common(), f.where);
   EncoderIoParams p;
+  auto& l = p.limits;
   p.driver = m.driver().empty() ? "sim" : m.driver();
   f.where.check(p.driver == "sim", "driver", "unknown driver \"" + p.driver + "\" (available: sim)");
-  p.min_length_m = m.min_length_m();
-  p.max_length_m = m.max_length_m();
-  if (p.min_length_m == 0 && p.max_length_m == 0) {
+  l.min_length_m = m.min_length_m();
+  l.max_length_m = m.max_length_m();
+  if (l.min_length_m == 0 && l.max_length_m == 0) {
     f.where.check(!m.geometry_file().empty(), "geometry_file", "missing (needed for the sensor range)");
     const auto g = loadGeometry(dds::resolvePath(args.config_file, m.geometry_file()));
-    p.min_length_m = g.limits.sensors.min_length;
-    p.max_length_m = g.limits.sensors.max_length;
+    l.min_length_m = g.limits.sensors.min_length;
+    l.max_length_m = g.limits.sensors.max_length;
   }
-  f.where.check(p.min_length_m > 0 && p.max_length_m > p.min_length_m, "max_length_m",
+  f.where.check(l.min_length_m > 0 && l.max_length_m > l.min_length_m, "max_length_m",
                 "need 0 < min_length_m < max_length_m");
-  p.max_rate_m_per_s = m.max_rate_m_per_s();
-  f.where.check(p.max_rate_m_per_s > 0 && std::isfinite(p.max_rate_m_per_s), "max_rate_m_per_s", "must be > 0");
-  p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
-  f.where.check(p.period_s >= 1e-5 && p.period_s <= 0.1, "period_s", "must be within 1e-5..0.1 s");
+  l.max_rate_m_per_s = m.max_rate_m_per_s();
+  f.where.check(l.max_rate_m_per_s > 0 && std::isfinite(l.max_rate_m_per_s), "max_rate_m_per_s", "must be > 0");
+  l.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
+  f.where.check(l.period_s >= 1e-5 && l.period_s <= 0.1, "period_s", "must be within 1e-5..0.1 s");
+  l.status_error_mask = m.status_error_mask() == 0 ? 0xFFFFFFFFu : m.status_error_mask();
   p.stale_timeout_ms = m.stale_timeout_ms() == 0 ? 100 : m.stale_timeout_ms();
   f.where.check(p.stale_timeout_ms >= 1, "stale_timeout_ms", "must be >= 1 ms");
-  return p;
-}
-
-void validateChannels(const EncoderIoParams& p, const EncoderSample& s, const EncoderSample* prev,
-                      msg::SensorLengths& out) {
-  bool all_ok = true;
-  for (int n = 0; n < 6; ++n) {
-    const double L = s.length_m[n];
-    msg::ChannelStatus st = msg::CHANNEL_OK;
-    if (s.status[n] != 0) {
-      st = msg::CHANNEL_DEVICE_ERROR;
-    } else if (!std::isfinite(L)) {
-      st = msg::CHANNEL_NOT_FINITE;
-    } else if (L < p.min_length_m || L > p.max_length_m) {
-      st = msg::CHANNEL_OUT_OF_RANGE;
-    } else if (prev && prev->status[n] == 0 && std::isfinite(prev->length_m[n]) && s.sequence > prev->sequence) {
-      const double dt = static_cast<double>(s.sequence - prev->sequence) * p.period_s;
-      if (std::abs(L - prev->length_m[n]) > p.max_rate_m_per_s * dt) st = msg::CHANNEL_RATE_EXCEEDED;
-    } else if (prev && s.sequence == prev->sequence) {
-      st = msg::CHANNEL_STALE;
-    }
-    out.length_m()[n] = L;
-    out.status()[n] = st;
-    all_ok = all_ok && st == msg::CHANNEL_OK;
+  try {
+    io::validate(l);
+  } catch (const std::invalid_argument& e) {
+    f.where.fail("max_length_m", e.what());
   }
-  out.all_ok(all_ok);
+  return p;
 }
 
 EncoderIo::EncoderIo(dds::Node& node, const dds::ServiceContext& ctx, const EncoderIoParams& params)
@@ -65,8 +55,9 @@ EncoderIo::EncoderIo(dds::Node& node, const dds::ServiceContext& ctx, const Enco
       health_(node, ctx.name, ctx.heartbeat_hz),
       driver_(makeEncoderDriver(params.driver, node)),
       out_(node.writer<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop)) {
-  spdlog::info("encoder_io: driver {}, range {:.4f}..{:.4f} m, max rate {} m/s", driver_->name(),
-               params_.min_length_m, params_.max_length_m, params_.max_rate_m_per_s);
+  spdlog::info("encoder_io: driver {}, range {:.4f}..{:.4f} m, max rate {} m/s, status error mask {:#x}",
+               driver_->name(), params_.limits.min_length_m, params_.limits.max_length_m,
+               params_.limits.max_rate_m_per_s, params_.limits.status_error_mask);
   health_.set(msg::STATE_STANDBY, 0, "waiting for readings");
 }
 
@@ -76,42 +67,38 @@ void EncoderIo::stop() {
 }
 
 void EncoderIo::run() {
-  EncoderSample sample, previous;
-  bool have_previous = false;
+  io::EncoderInput input(*driver_, params_.limits);
   msg::SensorLengths out;
-  std::uint64_t bad_samples = 0;
-  const auto timeout = std::chrono::milliseconds(static_cast<long>(params_.stale_timeout_ms));
+  const auto timeout = std::chrono::nanoseconds(static_cast<long long>(params_.stale_timeout_ms * 1e6));
   while (!stop_.requested()) {
-    if (!driver_->read(sample, timeout)) {
+    const auto r = input.next(timeout);
+    if (r == io::EncoderInput::Result::Timeout) {
       if (!stop_.requested()) health_.set(msg::STATE_STANDBY, 1, "no readings from the driver");
       continue;
     }
     const std::uint64_t t = dds::wallNs();  // the sample's time on this computer's clock
-    if (have_previous && sample.sequence == previous.sequence && sample.length_m == previous.length_m) {
-      // The device sent the same sample again (the lockstep simulator re-sends a step nobody
-      // answered): forward it unchanged, do not judge it against itself.
-      out.header().source_time_ns(t);
-      out_->write(out);
-      continue;
-    }
-    validateChannels(params_, sample, have_previous ? &previous : nullptr, out);
     out.header().source_time_ns(t);
-    out.header().source_seq(sample.sequence);
+    if (r == io::EncoderInput::Result::New) {
+      // A repeat (the lockstep simulator re-sends a step nobody answered) goes out unchanged.
+      const auto& s = input.sample();
+      const auto& rep = input.report();
+      out.header().source_seq(s.sequence);
+      out.length_m(s.length_m);
+      for (int n = 0; n < 6; ++n) out.status()[n] = static_cast<msg::ChannelStatus>(rep.status[n]);
+      out.all_ok(rep.all_ok);
+    }
     out_->write(out);
+    if (r != io::EncoderInput::Result::New) continue;
     health_.cycle(!out.all_ok());
     if (out.all_ok()) {
       health_.set(msg::STATE_ENABLED, 0, "");
     } else {
-      ++bad_samples;
-      int bad = 0;
-      while (bad < 5 && out.status()[bad] == msg::CHANNEL_OK) ++bad;
-      health_.set(msg::STATE_ENABLED, 2, "channel " + std::to_string(bad + 1) + " status " +
-                                             std::to_string(static_cast<int>(out.status()[bad])));
+      const int bad = input.report().firstBad();
+      health_.set(msg::STATE_ENABLED, 2, "channel " + std::to_string(bad + 1) + " " +
+                                             io::toString(input.report().status[bad]));
     }
-    previous = sample;
-    have_previous = true;
   }
-  spdlog::info("encoder_io: stopping ({} samples with a bad channel)", bad_samples);
+  spdlog::info("encoder_io: stopping ({} samples with a bad channel)", input.badSamples());
 }
 
 }  // namespace hexapod::services

@@ -58,11 +58,15 @@ TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integrati
     INFO("last force command " << static_cast<double>(last_force_after_kill - t_kill) * 1e-6 << " ms after the kill");
     CHECK(last_force_after_kill < first_brake);
   }
-  // And it stays in the safe state (fault latched: stale sensors).
+  // And it stays braked: the stale-sensor fault latched (code 2, state Fault), or Disabled
+  // when the planner, which faults after 0.1 s without a valid pose, dropped enable first.
+  // Either way the first brake above (<= 50 ms) came from the controller's own timer.
   cmd = sys.monitor->command();
   REQUIRE(cmd);
   CHECK(cmd->mode() == msg::ACTUATOR_BRAKE);
-  CHECK(cmd->fault_code() == 2);
+  INFO("state " << cmd->state() << ", fault " << cmd->fault_code());
+  CHECK(cmd->state() != 1);
+  CHECK((cmd->fault_code() == 2 || (cmd->state() == 0 && cmd->fault_code() == 0)));
 }
 
 }  // namespace hexapod

@@ -22,32 +22,9 @@ void validate(const ConventionalParams& p) {
 }
 
 ConventionalController::ConventionalController(const ConventionalParams& params)
-    : params_(params), pid_(params.pid) {
+    : LawLifecycle(params.pid), params_(params) {
   validate(params_);
 }
-
-bool ConventionalController::enable() noexcept {
-  if (life_.state() == ControllerState::Enabled) return true;
-  if (!life_.enable()) return false;
-  pid_.reset();
-  have_sample_ = false;
-  freeze_integrator_ = false;
-  return true;
-}
-
-void ConventionalController::disable() noexcept {
-  life_.disable();
-  pid_.reset();
-  command_ = ActuatorCommand{hold_, ActuatorMode::Brake};
-}
-
-void ConventionalController::enterSafeState(FaultCode reason) noexcept {
-  life_.enterFault(reason);
-  pid_.reset();
-  command_ = ActuatorCommand{hold_, ActuatorMode::Brake};
-}
-
-bool ConventionalController::clearFault() noexcept { return life_.clearFault(); }
 
 bool ConventionalController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {
   return detail::gravityFeedForward(params_.gravity_feed_forward, params_.actuators, pose,
@@ -75,7 +52,7 @@ const ActuatorCommand& ConventionalController::update(const ConventionalInput& i
       Vector6d ff;
       if (feedForwardAt(in.desired_pose, ff)) hold_ = ff;
     }
-    command_ = ActuatorCommand{hold_, ActuatorMode::Brake};
+    holdCommand();
     return command_;
   }
   if (f != FaultCode::None) {

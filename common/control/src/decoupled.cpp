@@ -26,37 +26,8 @@ void validate(const DecoupledParams& p) {
 }
 
 DecoupledController::DecoupledController(const DecoupledParams& params)
-    : params_(params), pid_(params.pid) {
+    : LawLifecycle(params.pid), params_(params) {
   validate(params_);
-}
-
-bool DecoupledController::enable() noexcept {
-  if (life_.state() == ControllerState::Enabled) return true;
-  if (!life_.enable()) return false;
-  pid_.reset();
-  have_sample_ = false;
-  freeze_integrator_ = false;
-  return true;
-}
-
-void DecoupledController::disable() noexcept {
-  life_.disable();
-  pid_.reset();
-  holdCommand();
-}
-
-void DecoupledController::enterSafeState(FaultCode reason) noexcept {
-  life_.enterFault(reason);  // keeps the first reason
-  pid_.reset();
-  virtual_forces_.setZero();
-  holdCommand();
-}
-
-bool DecoupledController::clearFault() noexcept { return life_.clearFault(); }
-
-void DecoupledController::holdCommand() noexcept {
-  command_.mode = ActuatorMode::Brake;
-  command_.force = hold_;
 }
 
 bool DecoupledController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {

@@ -4,8 +4,7 @@
 // giving actuator forces directly, plus the same gravity feed-forward (at the desired pose:
 // a conventional system has no pose measurement). Same lifecycle and safe state as the
 // decoupled law.
-#include "hexapod/control/pid.hpp"
-#include "hexapod/control/safety.hpp"
+#include "hexapod/control/law_lifecycle.hpp"
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/kinematics/statics.hpp"
@@ -39,18 +38,13 @@ struct ConventionalInput {
   Vector6d desired_acceleration = Vector6d::Zero();  ///< as DecoupledInput, optional
 };
 
-class ConventionalController {
+class ConventionalController : public LawLifecycle<ConventionalController> {
  public:
   explicit ConventionalController(const ConventionalParams& params);
-  bool enable() noexcept;
-  void disable() noexcept;
-  void enterSafeState(FaultCode reason) noexcept;
-  bool clearFault() noexcept;
+  // enable(), disable(), enterSafeState(reason), clearFault(), state(), fault(), command(),
+  // pid(): LawLifecycle (law_lifecycle.hpp).
   const ActuatorCommand& update(const ConventionalInput& in) noexcept;
 
-  ControllerState state() const noexcept { return life_.state(); }
-  FaultCode fault() const noexcept { return life_.fault(); }
-  const ActuatorCommand& command() const noexcept { return command_; }
   const Vector6d& lengthError() const noexcept { return error_; }
   const Vector6d& feedForward() const noexcept { return feed_forward_; }
   const ConventionalParams& params() const noexcept { return params_; }
@@ -60,16 +54,10 @@ class ConventionalController {
   bool feedForwardAt(const Pose& pose, Vector6d& out) const noexcept;
 
   ConventionalParams params_;
-  Lifecycle life_;
-  Pid6 pid_;
-  ActuatorCommand command_;
   Vector6d feed_forward_ = Vector6d::Zero();
-  Vector6d hold_ = Vector6d::Zero();
   Vector6d error_ = Vector6d::Zero();
   Vector6d desired_ = Vector6d::Zero();
   double last_sample_time_ = 0;
-  bool have_sample_ = false;
-  bool freeze_integrator_ = false;
 };
 
 }  // namespace hexapod::control

@@ -4,8 +4,7 @@
 // equivalence turns them into real actuator forces at the current pose; a gravity feed-forward
 // (the forces that hold the payload at that pose) is added; force limits last. Actuator
 // lengths are never needed.
-#include "hexapod/control/pid.hpp"
-#include "hexapod/control/safety.hpp"
+#include "hexapod/control/law_lifecycle.hpp"
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/kinematics/statics.hpp"
@@ -54,51 +53,35 @@ struct DecoupledInput {
   Vector6d desired_acceleration = Vector6d::Zero();
 };
 
-class DecoupledController {
+class DecoupledController : public LawLifecycle<DecoupledController> {
  public:
   explicit DecoupledController(const DecoupledParams& params);  ///< validates, may throw
 
-  /// Disabled -> Enabled, resets the PID. False (rejected) in Fault.
-  bool enable() noexcept;
-  /// -> Disabled (brakes), from Enabled. No effect in Fault.
-  void disable() noexcept;
-  /// The safe state: brakes on (mode Brake, no motion), integrators reset. Idempotent: a
-  /// second call keeps the first reason. update() calls it itself on stale / invalid input
-  /// and on an ill-conditioned wrench mapping.
-  void enterSafeState(FaultCode reason) noexcept;
-  /// Fault -> Disabled. False when not in Fault.
-  bool clearFault() noexcept;
+  // enable(), disable(), enterSafeState(reason), clearFault(), state(), fault(), command(),
+  // pid(): LawLifecycle (law_lifecycle.hpp). update() enters the safe state itself on stale /
+  // invalid input and on an ill-conditioned wrench mapping.
 
   /// One control cycle. Allocates nothing, throws nothing. In Disabled / Fault it returns a
   /// Brake command (forces = gravity hold of the last valid pose, or zero).
   const ActuatorCommand& update(const DecoupledInput& in) noexcept;
 
-  ControllerState state() const noexcept { return life_.state(); }
-  FaultCode fault() const noexcept { return life_.fault(); }
-  const ActuatorCommand& command() const noexcept { return command_; }
   const Vector6d& virtualForces() const noexcept { return virtual_forces_; }  ///< N
   const Vector6d& feedForward() const noexcept { return feed_forward_; }      ///< N
   const Vector6d& lengthError() const noexcept { return error_; }             ///< m
   std::uint8_t forceLimitedMask() const noexcept { return limited_; }  ///< bit n: clamped
-  const Pid6& pid() const noexcept { return pid_; }
   const DecoupledParams& params() const noexcept { return params_; }
 
  private:
+  friend class LawLifecycle<DecoupledController>;
+  void onSafeState() noexcept { virtual_forces_.setZero(); }
   FaultCode check(const DecoupledInput& in) const noexcept;
   bool feedForwardAt(const Pose& pose, Vector6d& out) const noexcept;
-  void holdCommand() noexcept;
 
   DecoupledParams params_;
-  Lifecycle life_;
-  Pid6 pid_;
-  ActuatorCommand command_;
   Vector6d virtual_forces_ = Vector6d::Zero();
   Vector6d feed_forward_ = Vector6d::Zero();
-  Vector6d hold_ = Vector6d::Zero();
   Vector6d error_ = Vector6d::Zero();
   double last_sensor_time_ = 0;
-  bool have_sample_ = false;
-  bool freeze_integrator_ = false;
   std::uint8_t limited_ = 0;
 };
 

@@ -23,3 +23,18 @@ target_compile_definitions(tcs_integration_tests PRIVATE
 add_dependencies(tcs_integration_tests hexapodctl
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
+# Two hosts: network namespaces joined by a veth pair, deploy/qos/two_hosts.xml (UDP, discovery
+# server, no multicast); tracker loop in one, planner + checker in the other. Needs root and
+# `ip netns` (skipped otherwise, exit 77). Domain 171.
+add_executable(two_hosts_dome two_hosts_dome.cpp)
+target_link_libraries(two_hosts_dome PRIVATE hexapod::dds hexapod::kinematics)
+set_target_properties(two_hosts_dome PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+target_compile_definitions(two_hosts_dome PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(two_hosts_dome
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+add_test(NAME two_hosts_loop
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh ${PROJECT_BINARY_DIR}/bin
+          ${PROJECT_SOURCE_DIR}/deploy $<TARGET_FILE:two_hosts_dome> 171)
+set_tests_properties(two_hosts_loop PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 200)

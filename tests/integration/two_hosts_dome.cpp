@@ -1,0 +1,105 @@
+// The "dome" side of the two-host test (two_hosts.sh runs it in the dome network namespace,
+// next to trajectory_planner; the loop runs in the tracker namespace). A participant of its own
+// with deploy/qos/two_hosts.xml (UDP only, discovery through the server on the tracker host,
+// no multicast) checks that the loop closes across the link:
+//   - Health of all six services (both hosts) is received here: discovery works,
+//   - PlatformState (tracker) is received here and valid,
+//   - ENABLE and a move sent here go to the planner, whose Setpoints reach the controller on
+//     the tracker host: it commands FORCE, and the simulated platform (SimTruth, tracker)
+//     settles on the setpoint.
+// Usage: two_hosts_dome --domain N --profile FILE. Exit 0 when every check holds, 1 otherwise;
+// the last line is one JSON object with the figures.
+#include "system_fixture.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace hexapod {
+namespace {
+int failures = 0;
+void check(bool ok, const std::string& what) {
+  std::fprintf(stderr, "%s: %s\n", ok ? "ok  " : "FAIL", what.c_str());
+  if (!ok) ++failures;
+}
+}  // namespace
+
+int run(int argc, char** argv) {
+  int domain = -1;
+  std::string profile;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--domain") domain = std::stoi(argv[i + 1]);
+    else if (a == "--profile") profile = argv[i + 1];
+  }
+  if (domain < 0 || profile.empty()) {
+    std::fprintf(stderr, "usage: two_hosts_dome --domain N --profile FILE\n");
+    return 2;
+  }
+  try {
+    test::System sys(domain, dds::ClockMode::RealTime, "two-hosts-dome");  // starts nothing here
+    sys.node = std::make_unique<dds::Node>(dds::NodeOptions{domain, profile, "hexapod.participant", "two-hosts-dome", 0});
+    sys.monitor = std::make_unique<dds::Monitor>(*sys.node);
+    const bool ready = sys.monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+                                               "trajectory_planner"},
+                                              std::chrono::seconds(60));
+    check(ready, "Health of all six services (tracker and dome) received on the dome host");
+    if (!ready) return 1;
+    const bool state = dds::Monitor::waitUntil([&] { auto s = sys.monitor->state(); return s && s->valid(); },
+                                               std::chrono::seconds(20));
+    check(state, "a valid PlatformState from the tracker host received on the dome host");
+    if (!state) return 1;
+    test::System::settle();
+
+    // Enable through the planner (dome); the controller (tracker) follows Setpoint.enable. A
+    // scheduler stall of this loaded 2-core VM can trip the controller's safe state: enable
+    // again, up to 3 times, as the single-host safe-state test does.
+    std::optional<msg::ActuatorCommand> cmd;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      sys.command(msg::CMD_DISABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
+      if (sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5)) != msg::ACK_COMPLETED) continue;
+      dds::Monitor::waitUntil([&] { auto c = sys.monitor->command(); return c && c->mode() == msg::ACTUATOR_FORCE; },
+                              std::chrono::seconds(2));
+      cmd = sys.monitor->command();
+      if (cmd && cmd->mode() == msg::ACTUATOR_FORCE) break;
+      std::fprintf(stderr, "note: controller not in FORCE after enable (fault %u), again\n", cmd ? cmd->fault_code() : 0u);
+    }
+    check(cmd && cmd->mode() == msg::ACTUATOR_FORCE, "setpoints from the dome host enabled the controller on the tracker host");
+
+    const std::array<double, 3> target = {0.002, -0.001, 0.001};
+    const auto sp0 = sys.monitor->setpoint();
+    const auto move = sys.command(msg::CMD_MOVE_ABSOLUTE, target, {0, 0, 0.0005}, std::chrono::seconds(30));
+    check(move == msg::ACK_COMPLETED, "move planned on the dome host completed");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // settle (the law: ~0.5 s)
+    const auto truth = sys.monitor->truth();
+    const auto sp = sys.monitor->setpoint();
+    cmd = sys.monitor->command();
+    double err_um = -1, err_urad = -1, moved_mm = -1;
+    if (truth && sp) {
+      const Vector6d e = difference(test::toPose(truth->pose()), test::toPose(sp->pose()));
+      err_um = 1e6 * e.head<3>().norm();
+      err_urad = 1e6 * e.tail<3>().norm();
+      if (sp0) moved_mm = 1e3 * difference(test::toPose(sp->pose()), test::toPose(sp0->pose())).head<3>().norm();
+    }
+    check(truth && sp, "SimTruth (tracker) and Setpoint (dome) received");
+    check(moved_mm > 1.0, "the setpoint moved (by " + std::to_string(moved_mm) + " mm; target 2.4 mm)");
+    check(err_um >= 0 && err_um < 1.0 && err_urad < 1.0,
+          "the platform settled on the setpoint across the two hosts (< 1 um, < 1 urad)");
+    check(cmd && cmd->mode() == msg::ACTUATOR_FORCE, "the controller still commands FORCE");
+    const auto stats = sys.monitor->loopStats();
+    std::printf("{\"pose_error_um\": %.4f, \"pose_error_urad\": %.4f, \"setpoint_moved_mm\": %.3f, \"cycles\": %llu, \"loop_rate_hz\": %.1f, "
+                "\"latency_to_dome_us_p50\": %.1f, \"latency_to_dome_us_p99\": %.1f, \"failures\": %d}\n",
+                err_um, err_urad, moved_mm, static_cast<unsigned long long>(stats.cycles), stats.loop_rate_hz, stats.latency.p50_us,
+                stats.latency.p99_us, failures);
+    // Leave the loop braked before the services are stopped.
+    sys.command(msg::CMD_DISABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "FAIL: %s\n", e.what());
+    return 1;
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace hexapod
+
+int main(int argc, char** argv) { return hexapod::run(argc, argv); }

@@ -1,55 +1,18 @@
 #include "trajectory_planner.hpp"
 
 #include "hexapod/kinematics/inverse.hpp"
-#include "trajectory_planner.pb.h"
+#include "messages.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <cmath>
-#include <cstdio>
 
 namespace hexapod::services {
 
-namespace {
-Pose poseOf(const msg::PlatformPose& p) {
-  Pose out;
-  out.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  out.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
-  return out;
-}
-void toMsg(const Pose& p, msg::PlatformPose& out) {
-  const Pose c = p.canonical();
-  out.position_m({c.position.x(), c.position.y(), c.position.z()});
-  out.quaternion({c.rotation.w(), c.rotation.x(), c.rotation.y(), c.rotation.z()});
-}
-bool finite3(const std::array<double, 3>& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
-}  // namespace
+namespace tj = hexapod::trajectory;
 
-TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
-  auto f = loadTextProtoFile<config::TrajectoryPlannerConfig>(args.config_file);
-  const auto& m = f.message;
-  const auto& w = f.where;
-  ctx = dds::resolveContext("trajectory_planner", args, m.common(), w);
-  w.check(!m.geometry_file().empty(), "geometry_file", "missing");
-  TrajectoryPlannerParams p;
-  p.geometry = loadGeometry(dds::resolvePath(args.config_file, m.geometry_file()));
-  p.rate_hz = m.rate_hz() == 0 ? 1000 : m.rate_hz();
-  w.check(p.rate_hz >= 10 && p.rate_hz <= 10000, "rate_hz", "must be within 10..10000 Hz");
-  auto limits = [&](const config::ProfileLimits& l, const std::string& name, trajectory::Limits& out) {
-    w.check(l.velocity() > 0, name + ".velocity", "must be > 0");
-    w.check(l.acceleration() > 0, name + ".acceleration", "must be > 0");
-    w.check(l.jerk() > 0, name + ".jerk", "must be > 0");
-    out = {l.velocity(), l.acceleration(), l.jerk()};
-  };
-  limits(m.translation(), "translation", p.limits.translation);
-  limits(m.rotation(), "rotation", p.limits.rotation);
-  const auto& ws = p.geometry.workspace;
-  p.max_translation_m = m.max_translation_m() > 0 ? m.max_translation_m() : ws.translation_half_range.minCoeff();
-  p.max_rotation_rad = m.max_rotation_rad() > 0 ? m.max_rotation_rad() : ws.max_rotation;
-  w.check(p.max_translation_m <= ws.translation_half_range.minCoeff() + 1e-12, "max_translation_m",
-          "exceeds the geometry's workspace");
-  w.check(p.max_rotation_rad <= ws.max_rotation + 1e-12, "max_rotation_rad", "exceeds the geometry's workspace");
-  return p;
+namespace {
+constexpr double kClockOffset = 1.0;  // s: the planner clock starts here, so no deadline maps to <= 0
 }
 
 TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext& ctx,
@@ -57,11 +20,18 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
     : params_(params),
       clock_(ctx.clock),
       health_(node, ctx.name, ctx.heartbeat_hz),
+      planner_(params.planner),
+      // DDS callbacks only hand data over; the loop thread does the work.
       cmd_in_(node.reader<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand,
-                                            [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
-                                              std::lock_guard<std::mutex> l(cmd_mutex_);
-                                              commands_.push_back(c);
-                                            })),
+                                               [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
+                                                 std::lock_guard<std::mutex> l(in_mutex_);
+                                                 if (commands_.size() < 1024) commands_.push_back(c);
+                                               })),
+      track_in_(node.reader<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand,
+                                              [this](const msg::TrackTarget& s, const dds::fdds::SampleInfo&) {
+                                                std::lock_guard<std::mutex> l(in_mutex_);
+                                                if (tracks_.size() < 1024) tracks_.push_back(s);
+                                              })),
       state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
                                                 [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
       // The sensor samples are this planner's clock in lockstep only (not needed otherwise).
@@ -76,11 +46,15 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                                           })),
       setpoint_out_(node.writer<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop)),
       ack_out_(node.writer<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand)),
-      target_(params.geometry.home) {
-  spdlog::info("trajectory_planner: {} clock, {} Hz, limits {} m/s {} m/s^2 {} m/s^3, {} rad/s",
-               dds::toString(clock_), params.rate_hz, params.limits.translation.velocity,
-               params.limits.translation.acceleration, params.limits.translation.jerk, params.limits.rotation.velocity);
+      status_out_(node.writer<msg::HexapodStatus>(dds::topic::kHexapodStatus, dds::qos::kStatus)),
+      event_out_(node.writer<msg::HexapodEvent>(dds::topic::kHexapodEvent, dds::qos::kEvent)) {
+  const auto& l = params.planner.initial_limits.motion;
+  spdlog::info("trajectory_planner: {} clock, {} Hz, status {} Hz, limits {} m/s {} m/s^2 {} m/s^3, {} rad/s, on new move {}",
+               dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
+               l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
+               params.planner.on_new_move == tj::OnNewMove::Blend ? "BLEND" : "REJECT");
   health_.set(msg::STATE_DISABLED, 0, "disabled");
+  publishStatus();  // late joiners see a status before the loop runs
 }
 
 void TrajectoryPlanner::stop() {
@@ -88,156 +62,116 @@ void TrajectoryPlanner::stop() {
   sensor_box_.interrupt();
 }
 
-void TrajectoryPlanner::ack(const msg::HexapodCommand& c, msg::AckResult r, const std::string& reason) {
-  msg::CommandAck a;
-  a.command_id(c.command_id());
-  a.sender(c.sender());
-  a.result(r);
-  a.reason(reason.substr(0, 160));
-  ack_out_->write(a);
-  if (r == msg::ACK_REJECTED || r == msg::ACK_FAILED)
-    spdlog::warn("command {} from {}: {} {}", c.command_id(), c.sender().to_string(),
-                 r == msg::ACK_REJECTED ? "rejected" : "failed", reason);
+double TrajectoryPlanner::toPlanner(std::uint64_t wall_ns, double t_now, std::uint64_t wall_now) const {
+  return t_now + 1e-9 * static_cast<double>(static_cast<std::int64_t>(wall_ns - wall_now));
 }
 
-std::optional<Pose> TrajectoryPlanner::estimatedPose() const {
+tj::PlannerInputs TrajectoryPlanner::inputs(double t) {
+  tj::PlannerInputs in;
+  in.time = t;
   msg::PlatformState s;
   std::chrono::steady_clock::duration age{};
-  if (!state_box_.latest(s, &age) || !s.valid() || age > std::chrono::milliseconds(100)) return std::nullopt;
-  return poseOf(s.pose());
+  if (state_box_.latest(s, &age)) {
+    last_state_header_ = s.header();
+    if (s.valid() && std::chrono::duration<double>(age).count() <= params_.estimate_max_age) in.estimate = poseOf(s.pose());
+  }
+  msg::Health h;
+  if (!controller_box_.latest(h, &age)) {
+    in.controller_fault = true;
+    in.controller_text = "no controller Health received";
+  } else if (std::chrono::duration<double>(age).count() > params_.controller_timeout) {
+    in.controller_fault = true;
+    in.controller_text = fmtAge("no controller Health for", std::chrono::duration<double>(age).count());
+  } else if (h.state() == msg::STATE_FAULT) {
+    in.controller_fault = true;
+    in.controller_text = h.text().to_string() + " (code " + std::to_string(h.error_code()) + ")";
+  }
+  return in;
 }
 
-bool TrajectoryPlanner::startMove(const msg::HexapodCommand& c, const Pose& goal, double t, std::string& why) {
-  const Vector6d d = difference(goal, params_.geometry.home);
-  // Workspace: the pivot translation and the rotation from home.
-  const Eigen::Vector3d pivot_home = params_.geometry.home.toBase(params_.geometry.pivot);
-  const Eigen::Vector3d dp = goal.toBase(params_.geometry.pivot) - pivot_home;
-  char buf[160];
-  for (int i = 0; i < 3; ++i)
-    if (std::abs(dp(i)) > params_.max_translation_m) {
-      std::snprintf(buf, sizeof buf, "outside the workspace: pivot %c offset %.4f m exceeds +-%.4f m", "xyz"[i], dp(i),
-                    params_.max_translation_m);
-      why = buf;
-      return false;
-    }
-  const double angle = d.tail<3>().norm();
-  if (angle > params_.max_rotation_rad) {
-    std::snprintf(buf, sizeof buf, "outside the workspace: rotation %.4f rad exceeds %.4f rad", angle, params_.max_rotation_rad);
-    why = buf;
-    return false;
+void TrajectoryPlanner::publishAcks() {
+  for (const tj::Ack& a : planner_.takeAcks()) {
+    msg::CommandAck m = toMsg(a);
+    m.publish_time_ns(dds::wallNs());
+    ack_out_->write(m);
+    if (a.result == tj::AckResult::Rejected || a.result == tj::AckResult::Failed)
+      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tj::toString(a.result), a.reason);
+    else
+      spdlog::info("command {} from {}: {}", a.command_id, a.sender, tj::toString(a.result));
   }
-  try {
-    move_.emplace(target_, goal, params_.geometry.pivot, params_.limits);
-  } catch (const std::exception& e) {
-    why = std::string("cannot plan the move: ") + e.what();
-    return false;
-  }
-  move_t0_ = t;
-  move_cmd_ = c;
-  move_id_ = c.command_id();
-  spdlog::info("move {}: {:.3f} s", c.command_id(), move_->duration());
-  return true;
 }
 
-void TrajectoryPlanner::handle(const msg::HexapodCommand& c, double t) {
-  const auto& home = params_.geometry.home;
-  const auto& pivot = params_.geometry.pivot;
-  switch (c.kind()) {
-    case msg::CMD_ENABLE: {
-      const auto est = estimatedPose();
-      if (!est) return ack(c, msg::ACK_REJECTED, "no valid pose estimate: cannot enable (see state_estimator health)");
-      target_ = *est;  // hold where the platform is: no jump
-      move_.reset();
-      enabled_ = true;
-      ticks_since_enable_ = 0;
-      return ack(c, msg::ACK_COMPLETED);
-    }
-    case msg::CMD_DISABLE:
-      if (move_) ack(move_cmd_, msg::ACK_FAILED, "disabled during the move");
-      move_.reset();
-      enabled_ = false;
-      return ack(c, msg::ACK_COMPLETED);
-    case msg::CMD_STOP:
-      if (move_) {
-        target_ = move_->sample(t - move_t0_).pose;
-        ack(move_cmd_, msg::ACK_FAILED, "stopped");
-        move_.reset();
-      }
-      return ack(c, msg::ACK_COMPLETED);
-    case msg::CMD_MOVE_ABSOLUTE:
-    case msg::CMD_MOVE_RELATIVE:
-    case msg::CMD_HOME: {
-      if (!enabled_) return ack(c, msg::ACK_REJECTED, "not enabled");
-      if (move_) return ack(c, msg::ACK_REJECTED, "busy: a move is in progress");
-      if (!finite3(c.target().translation_m()) || !finite3(c.target().rotation_rad()))
-        return ack(c, msg::ACK_REJECTED, "malformed: non-finite translation or rotation");
-      const Eigen::Vector3d tr(c.target().translation_m()[0], c.target().translation_m()[1], c.target().translation_m()[2]);
-      const Eigen::Quaterniond q = fromFixedXYZ({c.target().rotation_rad()[0], c.target().rotation_rad()[1], c.target().rotation_rad()[2]});
-      Pose goal = home;
-      if (c.kind() == msg::CMD_MOVE_ABSOLUTE) {
-        goal = poseFromPivotMotion(home, pivot, tr, q);
-      } else if (c.kind() == msg::CMD_MOVE_RELATIVE) {
-        goal = rotateAboutPivot(target_, q, pivot);
-        goal.position += tr;
-      }
-      std::string why;
-      if (!startMove(c, goal, t, why)) return ack(c, msg::ACK_REJECTED, why);
-      return ack(c, msg::ACK_ACCEPTED);
-    }
+void TrajectoryPlanner::publishEvents() {
+  auto events = planner_.takeEvents();
+  for (const tj::Event& e : events) {
+    msg::HexapodEvent m = toMsg(e);
+    m.seq(++event_seq_);
+    m.time_ns(dds::wallNs());
+    event_out_->write(m);
+    spdlog::info("state {} -> {} (command {}): {}", tj::toString(e.from), tj::toString(e.to), e.command_id, e.text);
   }
-  ack(c, msg::ACK_REJECTED, "unknown command kind");
+  if (events.empty()) return;
+  const tj::PlannerState s = planner_.state();
+  const auto faults = planner_.status().faults;
+  if (s == tj::PlannerState::Fault)
+    health_.set(msg::STATE_FAULT, 1, faults.empty() ? "fault" : faults.front());
+  else
+    health_.set(s == tj::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, 0, tj::toString(s));
+  publishStatus();  // at once on every state change
+}
+
+void TrajectoryPlanner::publishStatus() {
+  toMsg(planner_.status(), status_);
+  status_.header().source_seq(last_state_header_.source_seq());
+  status_.header().source_time_ns(last_state_header_.source_time_ns());
+  status_.seq(++status_seq_);
+  status_out_->write(status_);
 }
 
 void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
-  std::deque<msg::HexapodCommand> todo;
+  std::deque<msg::HexapodCommand> cmds;
+  std::deque<msg::TrackTarget> tracks;
   {
-    std::lock_guard<std::mutex> l(cmd_mutex_);
-    todo.swap(commands_);
+    std::lock_guard<std::mutex> l(in_mutex_);
+    cmds.swap(commands_);
+    tracks.swap(tracks_);
   }
-  for (const auto& c : todo) handle(c, t);
+  const tj::PlannerInputs in = inputs(t);
+  // The estimate reaches the planner through step(); ENABLE in the same period needs it first.
+  if (!cmds.empty() && planner_.state() == tj::PlannerState::Disabled) planner_.step(in);
+  const std::uint64_t wall = dds::wallNs();
+  for (const auto& c : cmds) planner_.command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
+  for (const auto& s : tracks) {
+    const std::string why = planner_.track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);
+    if (!why.empty() && (++refused_samples_ < 20 || refused_samples_ % 1000 == 0))
+      spdlog::warn("track sample {} of stream {} refused ({} so far): {}", s.seq(), s.track_id(), refused_samples_, why);
+  }
+  const tj::SetpointOut out = planner_.step(in);
+  publishAcks();
+  publishEvents();
 
-  // A controller fault disables the planner (it must be enabled again, which clears it).
-  // Grace of 50 ticks after enable: the controller must first see the enable edge.
-  msg::Health ch;
-  if (enabled_ && ++ticks_since_enable_ > 50 && controller_box_.latest(ch) && ch.state() == msg::STATE_FAULT) {
-    spdlog::warn("controller fault {} ({}): planner disabled", ch.error_code(), ch.text().to_string());
-    if (move_) ack(move_cmd_, msg::ACK_FAILED, "controller fault: " + ch.text().to_string());
-    move_.reset();
-    enabled_ = false;
-  }
-
-  Pose pose = target_;
-  Vector6d twist = Vector6d::Zero();
-  if (move_) {
-    const auto s = move_->sample(t - move_t0_);
-    pose = s.pose;
-    twist = s.velocity;
-    if (s.done) {
-      target_ = move_->goal();
-      ack(move_cmd_, msg::ACK_COMPLETED);
-      spdlog::info("move {} completed", move_id_);
-      move_.reset();
-    }
-  }
-  if (!enabled_) {
-    if (const auto est = estimatedPose()) pose = target_ = *est;  // follow the platform while disabled
-  }
-  const auto& sensors = params_.geometry.sensors.legs;
+  const auto& sensors = params_.planner.geometry.sensors.legs;
+  const Pose& pose = out.sample.pose;
   const Vector6d L = legLengths(sensors, pose);
-  const Vector6d Ldot = lengthJacobian(sensors, pose) * twist;
+  const Vector6d Ldot = lengthJacobian(sensors, pose) * out.sample.velocity;
   sp_.header().source_seq(source.source_seq());
   sp_.header().source_time_ns(source.source_time_ns());
-  sp_.enable(enabled_);
+  sp_.enable(out.enable);
   toMsg(pose, sp_.pose());
   for (int n = 0; n < 6; ++n) {
     sp_.sensor_lengths_m()[n] = L(n);
     sp_.sensor_velocity_mps()[n] = Ldot(n);
   }
-  sp_.move_id(move_ ? move_id_ : 0);
-  sp_.in_motion(move_.has_value());
+  sp_.move_id(out.command_id);
+  sp_.in_motion(out.in_motion);
   setpoint_out_->write(sp_);
   health_.cycle();
-  health_.set(enabled_ ? msg::STATE_ENABLED : msg::STATE_DISABLED, 0, move_ ? "moving" : (enabled_ ? "holding" : "disabled"));
+
+  const auto now = std::chrono::steady_clock::now();
+  if (now >= next_status_) {
+    publishStatus();
+    next_status_ = now + std::chrono::nanoseconds(static_cast<long long>(1e9 / params_.status_rate_hz));
+  }
 }
 
 void TrajectoryPlanner::run() {
@@ -246,14 +180,14 @@ void TrajectoryPlanner::run() {
   if (clock_ == dds::ClockMode::Lockstep) {
     // One setpoint per sensor sample; time = sample sequence x period (simulated time).
     std::uint64_t seen = 0;
-    double last_t = 0;
+    double last_t = kClockOffset;
     while (!stop_.requested()) {
       if (!sensor_box_.waitNewer(seen, s, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) {
         // No sensor samples: keep the setpoint stream alive (the controller checks its age).
         if (!stop_.requested()) tick(last_t, s.header());  // time stands still in lockstep
         continue;
       }
-      last_t = static_cast<double>(s.header().source_seq()) * period;
+      last_t = std::max(last_t, kClockOffset + static_cast<double>(s.header().source_seq()) * period);
       tick(last_t, s.header());
     }
     return;
@@ -264,7 +198,7 @@ void TrajectoryPlanner::run() {
     clock.wait();
     msg::SampleHeader h;  // no sensor sample behind a real-time setpoint
     h.source_time_ns(dds::wallNs());
-    tick(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), h);
+    tick(kClockOffset + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), h);
   }
 }
 

@@ -1,31 +1,33 @@
 #pragma once
-// trajectory_planner: point-to-point moves (hexapod::trajectory::PointToPointMove, jerk-
-// limited, translation of the pivot on a straight line + rotation about it) and the
-// setpoint stream at the control rate. Simple command input for now (HexapodCommand); the TCS
-// interface of issue 4 replaces it.
-//   reads:   hexapod/HexapodCommand (command QoS), hexapod/PlatformState (latest: start pose
-//            on enable), hexapod/SensorLengths (lockstep clock only), hexapod/Health of the
-//            controller (a fault disables the planner)
-//   writes:  hexapod/Setpoint (loop QoS, every period), hexapod/CommandAck, hexapod/Health
-// Every command is acknowledged: ACCEPTED then COMPLETED for moves, COMPLETED for enable /
-// disable / stop, REJECTED with a reason (not enabled, busy, outside the workspace...).
-#include "hexapod/config/geometry_config.hpp"
+// trajectory_planner: DDS wiring of hexapod::trajectory::Planner (the TCS interface: commands,
+// acks, status, events, tracking) and the setpoint stream at the control rate.
+//   reads:   hexapod/HexapodCommand, hexapod/TrackTarget (command QoS, queued to the loop),
+//            hexapod/PlatformState (latest: the estimate, stale after estimate_max_age_ms),
+//            hexapod/SensorLengths (lockstep clock only), hexapod/Health of the controller
+//            (FAULT, or none for controller_timeout_ms: a controller fault)
+//   writes:  hexapod/Setpoint (loop QoS, every period: pose, sensor lengths and rates),
+//            hexapod/CommandAck (command QoS), hexapod/HexapodStatus (status QoS, durable;
+//            status_rate_hz and at once on a state change), hexapod/HexapodEvent (event QoS,
+//            one per state change), hexapod/Health
+// Planner clock: s since start + 1 (real time: wall clock; lockstep: sensor sample sequence x
+// period); wall-clock ns in messages (deadlines, target times) map to it by their offset
+// from now.
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
-#include "hexapod/trajectory/move.hpp"
+#include "hexapod/trajectory/planner.hpp"
 
 #include <deque>
 #include <memory>
 #include <mutex>
-#include <optional>
 
 namespace hexapod::services {
 
 struct TrajectoryPlannerParams {
-  HexapodGeometry geometry;
+  trajectory::PlannerConfig planner;
   double rate_hz = 1000;
-  trajectory::MoveLimits limits;
-  double max_translation_m = 0.2, max_rotation_rad = 0.17;
+  double status_rate_hz = 20;
+  double estimate_max_age = 0.1;    // s, wall clock
+  double controller_timeout = 1.0;  // s, wall clock
 };
 
 TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
@@ -38,35 +40,38 @@ class TrajectoryPlanner {
 
  private:
   void tick(double t, const msg::SampleHeader& source);
-  void handle(const msg::HexapodCommand& c, double t);
-  void ack(const msg::HexapodCommand& c, msg::AckResult r, const std::string& reason = {});
-  std::optional<Pose> estimatedPose() const;
-  bool startMove(const msg::HexapodCommand& c, const Pose& goal, double t, std::string& why);
+  trajectory::PlannerInputs inputs(double t);
+  void publishAcks();
+  void publishEvents();
+  void publishStatus();
+  double toPlanner(std::uint64_t wall_ns, double t_now, std::uint64_t wall_now) const;
 
   TrajectoryPlannerParams params_;
   dds::ClockMode clock_;
   dds::ServiceHealth health_;
+  trajectory::Planner planner_;
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;
-  std::mutex cmd_mutex_;
+  std::mutex in_mutex_;  // guards commands_, tracks_ (filled by DDS callbacks)
   std::deque<msg::HexapodCommand> commands_;
-  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;           // input
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;       // input (latest)
-  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;      // input (lockstep clock)
-  std::unique_ptr<dds::Reader<msg::Health>> health_in_;             // input (controller state)
-  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;        // output
-  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;           // output
+  std::deque<msg::TrackTarget> tracks_;
+  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;    // input
+  std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;     // input
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (latest)
+  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;  // input (lockstep clock)
+  std::unique_ptr<dds::Reader<msg::Health>> health_in_;         // input (controller state)
+  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;    // output
+  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;       // output
+  std::unique_ptr<dds::Writer<msg::HexapodStatus>> status_out_; // output
+  std::unique_ptr<dds::Writer<msg::HexapodEvent>> event_out_;   // output
   dds::StopFlag stop_;
 
-  bool enabled_ = false;
-  Pose target_;                                   // current setpoint pose (hold)
-  std::optional<trajectory::PointToPointMove> move_;
-  double move_t0_ = 0;
-  msg::HexapodCommand move_cmd_;
-  std::uint64_t move_id_ = 0;
-  std::uint64_t ticks_since_enable_ = 0;
   msg::Setpoint sp_;
+  msg::HexapodStatus status_;
+  msg::SampleHeader last_state_header_;
+  std::uint64_t status_seq_ = 0, event_seq_ = 0, refused_samples_ = 0;
+  std::chrono::steady_clock::time_point next_status_{};
 };
 
 }  // namespace hexapod::services

@@ -1,6 +1,7 @@
 // hexapod-run: starts the whole system on this machine as separate processes on a private
 // DDS domain, runs a short demo (enable, a few moves, return home) with a live status line,
-// prints a summary and stops everything it started (also on Ctrl-C). Builds nothing.
+// ends with a hexapodctl round trip (the TCS interface from its command-line client), prints
+// a summary and stops everything it started (also on Ctrl-C). Builds nothing.
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]
 //               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
 #include "hexapod/dds/launcher.hpp"
@@ -9,6 +10,7 @@
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -75,6 +77,21 @@ void statusLine(const dds::Monitor& m, const char* phase, double t) {
                phase, states.c_str(), um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
                cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
   std::fflush(stderr);
+}
+
+/// Runs build/bin/hexapodctl against this system, echoing its output: the demo's last step
+/// shows the TCS interface from the client a person or a script would use. Returns its exit code.
+int hexapodctl(const Options& o, const std::string& profile, const std::string& args) {
+  const std::string exe = dds::executableDir() + "/hexapodctl";
+  if (access(exe.c_str(), X_OK) != 0) return -1;
+  const std::string cmd = exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile + "' " + args;
+  std::fprintf(stderr, "$ hexapodctl %s\n", args.c_str());
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) std::fprintf(stderr, "  %s", line);
+  const int st = pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -199,10 +216,21 @@ int runMain(int argc, char** argv) {
     bool ok = command(steps[0], 5);
     mon.resetStats();
     if (o.hold_s > 0) {
+      spdlog::info("holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
+                   "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
+                   o.hold_s, o.domain);
       settle("hold", o.hold_s);
     } else {
       for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i) ok = command(steps[i], 60);
       if (ok && !g_stop) settle("settle", 2.0);
+      // The same over the TCS interface, from the command-line client (when it was built).
+      if (ok && !g_stop && access((dds::executableDir() + "/hexapodctl").c_str(), X_OK) == 0) {
+        std::fprintf(stderr, "hexapodctl round trip (the TCS interface; exit codes 0 completed, 1 rejected):\n");
+        ok = hexapodctl(o, profile, "move --relative x=2mm rz=0.02deg") == 0 &&
+             hexapodctl(o, profile, "move x=500mm") == 1 &&  // outside the workspace: rejected, nothing moves
+             hexapodctl(o, profile, "home") == 0 && hexapodctl(o, profile, "status") == 0;
+        if (!ok) spdlog::error("hexapodctl round trip failed (see above)");
+      }
     }
     const auto stats = mon.loopStats();
     double um = NAN, urad = NAN;

@@ -15,11 +15,16 @@ std::string fmt(const char* f, auto... a) {
   return buf;
 }
 
+// Below half the last printed digit a value prints as 0, not "-0.0000" (nm-level noise).
+double shown(double v, double half_digit) { return std::abs(v) < half_digit ? 0.0 : v; }
+
 std::string userPose(const msg::UserPose& p) {
   const auto& t = p.translation_m();
   const auto& r = p.rotation_rad();
-  return fmt("x %10.4f y %10.4f z %10.4f mm   rx %9.5f ry %9.5f rz %9.5f deg", 1e3 * t[0], 1e3 * t[1], 1e3 * t[2],
-             kDeg * r[0], kDeg * r[1], kDeg * r[2]);
+  auto mm = [&](int i) { return shown(1e3 * t[i], 5e-5); };
+  auto deg = [&](int i) { return shown(kDeg * r[i], 5e-6); };
+  return fmt("x %10.4f y %10.4f z %10.4f mm   rx %9.5f ry %9.5f rz %9.5f deg", mm(0), mm(1), mm(2), deg(0), deg(1),
+             deg(2));
 }
 
 std::string jsonString(const std::string& s) {

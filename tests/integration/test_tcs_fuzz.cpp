@@ -2,7 +2,7 @@
 // range, NaN / inf / huge numbers, empty or full-length senders, zero ids, expired deadlines)
 // against the running system, enabled and holding. Every one is malformed, so: no service
 // crashes or faults, nothing is accepted, the platform does not move, and a good command
-// afterwards still works.
+// afterwards still works. Then a stream whose every sample is malformed: never followed.
 #include "tcs_helpers.hpp"
 
 #include <catch2/catch.hpp>
@@ -167,6 +167,50 @@ TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves"
   const auto cmd = sys.monitor->command();
   REQUIRE(cmd);
   CHECK(cmd->mode() == msg::ACTUATOR_FORCE);
+  // Malformed samples on the ACTIVE stream: every one non-finite, absurd, or timed in the
+  // past / far future / out of order. None may be followed: the track ends without motion.
+  {
+    msg::HexapodCommand track;
+    track.kind(msg::CMD_TRACK);
+    track.track_id(777);
+    const auto id = sys.monitor->send(track);
+    msg::CommandAck first;
+    REQUIRE(sys.monitor->waitAck(id, {msg::ACK_ACCEPTED}, std::chrono::seconds(10), &first));
+    INFO(first.reason().to_string());
+    REQUIRE(first.result() == msg::ACK_ACCEPTED);
+    const auto before = sys.monitor->truth();
+    REQUIRE(before);
+    for (int i = 0; i < 500; ++i) {
+      msg::TrackTarget t;
+      t.track_id(777);
+      t.sender("fuzz");
+      t.seq(static_cast<std::uint64_t>(i));
+      t.target_time_ns(dds::wallNs() + 200'000'000);
+      t.pose().translation_m({0, 0, 0});
+      t.pose().rotation_rad({0, 0, 0});
+      switch (fz.pick(5)) {
+        case 0: t.pose().translation_m()[fz.pick(3)] = fz.nonFinite(); break;
+        case 1: t.pose().rotation_rad()[fz.pick(3)] = fz.chance(0.5) ? fz.nonFinite() : 1e6; break;
+        case 2: t.target_time_ns(dds::wallNs() - 10'000'000'000ull); break;  // 10 s ago
+        case 3: t.target_time_ns(dds::wallNs() + 7'200'000'000'000ull); break;  // 2 h ahead
+        default: t.target_time_ns(fz.chance(0.5) ? 0 : ~0ull);
+      }
+      track_out->write(t);
+      if (i % 4 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    msg::CommandAck end;
+    REQUIRE(sys.monitor->waitAck(id, {msg::ACK_COMPLETED}, std::chrono::seconds(20), &end));
+    WARN("500 malformed samples on the active stream; the track ended " << (end.result() == msg::ACK_FAILED ? "FAILED: " : "") << end.reason().to_string());
+    CHECK(end.result() == msg::ACK_FAILED);
+    const auto after = sys.monitor->truth();
+    REQUIRE(after);
+    const Vector6d dt = difference(test::toPose(before->pose()), test::toPose(after->pose()));
+    CHECK(dt.head<3>().norm() < 1e-6);
+    CHECK(dt.tail<3>().norm() < 1e-6);
+    const auto h = sys.monitor->health();
+    REQUIRE(h.count("controller"));
+    CHECK(h.at("controller").state() != msg::STATE_FAULT);
+  }
   // And a good command still works.
   CHECK(sys.command(msg::CMD_MOVE_RELATIVE, {0.001, 0, 0}, {0, 0, 0}, std::chrono::seconds(60)) ==
         msg::ACK_COMPLETED);

@@ -163,11 +163,15 @@ PoseSample Planner::Impl::trackingSample(double t) const {
     out.pose = target;
     return out;
   }
-  const Pose a = trackingPose(t - kFd), b = trackingPose(t), c = trackingPose(t + kFd);
-  out.pose = b;
+  // Central differences, but backward ones at the extrapolation bound: beyond it the stream
+  // is held, and a difference across the bound would see a velocity step that is not there.
+  const bool at_bound = t + kFd > stream.lastTime() + cfg.tracking.max_extrapolation;
+  const double t1 = at_bound ? t - kFd : t;
+  const Pose a = trackingPose(t1 - kFd), b = trackingPose(t1), c = trackingPose(t1 + kFd);
+  out.pose = at_bound ? c : b;
   const Vector6d d1 = difference(c, b), d0 = difference(b, a);
-  out.velocity = (d1 + d0) / (2 * kFd);
   out.acceleration = (d1 - d0) / (kFd * kFd);
+  out.velocity = at_bound ? (d1 / kFd + 0.5 * kFd * out.acceleration).eval() : ((d1 + d0) / (2 * kFd)).eval();
   return out;
 }
 
@@ -177,13 +181,15 @@ void Planner::Impl::startCapture(const TrackPoint& p) {
   const Pose goal = frame.toBase(p.pose);
   const double d = (goal.toBase(frame.pivot()) - target.toBase(frame.pivot())).norm();
   const double a = rotationDistance(goal, target);
-  // Half the limits for the fade, half for the stream's own motion; and no shorter than the
-  // stream's velocity allows (s' times its velocity is an acceleration too).
+  // pose = (1 - s) held + s target: its acceleration is s'' (target - held) + 2 s' v + s a
+  // and its jerk s''' (..) + 3 s'' v + 3 s' a + s j (v, a, j: the stream's). Half the limits
+  // go to the fade itself; the fade is slow enough (s' <= 2/T, s'' <= 8/T^2) that the terms
+  // in the stream's velocity take at most a quarter; the stream's own motion the rest.
   const double vt = p.velocity.head<3>().norm(), vr = p.velocity.tail<3>().norm();
   const auto& L = limits.motion;
   double tmin = kMinCapture;
-  tmin = std::max({tmin, 4 * vt / L.translation.acceleration, 4 * vr / L.rotation.acceleration,
-                   std::sqrt(12 * vt / L.translation.jerk), std::sqrt(12 * vr / L.rotation.jerk)});
+  tmin = std::max({tmin, 16 * vt / L.translation.acceleration, 16 * vr / L.rotation.acceleration,
+                   std::sqrt(96 * vt / L.translation.jerk), std::sqrt(96 * vr / L.rotation.jerk)});
   auto scaled = [](double lt, double dist, double lr, double ang, double cap) {
     double v = cap;
     if (dist > 0) v = std::min(v, 0.5 * lt / dist);

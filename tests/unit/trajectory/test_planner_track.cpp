@@ -79,6 +79,40 @@ TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled 
   CHECK(sp.back().sample.velocity.norm() < 1e-12);
 }
 
+TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase to the control period", "[planner][track]") {
+  // The stream's last sample falls anywhere within a control period.
+  for (const double offset : {0.0, 0.0002, 0.0005, 0.0007, 0.00099}) {
+    Rig r;
+    r.enable();
+    Command c = r.cmd(CommandKind::Track);
+    c.track_id = 3;
+    Feeder f;
+    f.next = r.t + offset;
+    f.t_end = r.t + 3;
+    REQUIRE(r.sendResult(c) == A::Accepted);
+    auto fast = [](double t) { return user(5 * std::sin(0.5 * t), 0, 0); };  // 2.5 mm/s
+    while (r.t < f.t_end + 3 && !r.finalAck(c.id)) {
+      f.feed(r, fast);
+      r.step();
+    }
+    REQUIRE(r.finalAck(c.id));
+    CHECK(r.last(c.id)->result == A::Completed);
+    r.run(2);
+    double jump = 0;
+    const auto& sp = r.setpoints;
+    const Eigen::Vector3d piv = r.cfg.geometry.pivot;
+    for (std::size_t i = 2; i < sp.size(); ++i) {
+      const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(piv), b = sp[i - 1].sample.pose.toBase(piv),
+                            d = sp[i].sample.pose.toBase(piv);
+      jump = std::max(jump, ((d - b) - (b - a)).norm() / (kDt * kDt));
+    }
+    INFO("offset " << offset);
+    CHECK(jump < 0.02);
+    CHECK(r.planner.state() == S::EnabledIdle);
+    CHECK(sp.back().sample.velocity.norm() < 1e-12);
+  }
+}
+
 TEST_CASE("planner: the stream fades in from the held pose without a jump", "[planner][track]") {
   Rig r;
   r.enable();

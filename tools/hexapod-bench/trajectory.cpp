@@ -1,0 +1,399 @@
+// hexapod-bench trajectory: the Planner driving the decoupled-sensor law against the simulated
+// hexapod in one process, lockstep at 1 kHz (sensor read -> FK -> planner step -> controller
+// -> plant step), ideal sensors (5 nm quantisation).
+//   (a) a 50 mm / 0.5 deg straight-line move (translation and rotation combined): the largest
+//       distance of the TRUE pivot from the straight line and of the true rotation from the
+//       single rotation axis, during the move (accept -> completed); limit violations = 1 kHz
+//       setpoint samples whose pivot velocity / acceleration / jerk or angular velocity /
+//       acceleration / jerk (finite differences) exceed the active limits by more than 1e-9
+//       relative plus the rounding floor of the differences (8 ulp of the pivot's coordinates
+//       / dt^3 for jerk: a jerk phase runs exactly at the limit). The same move again without
+//       the actuators' Coulomb friction (extra keys no_coulomb_*) separates the loop's reaction
+//       to that friction, whose wrench is not along the motion, from the path itself.
+//   (b) a 20 Hz stream of a slow sky-like path (mm drift, 1e-4 rad tilts over tens of s),
+//       sample times 0.1 s ahead of sending: the largest error of the true pose against the
+//       analytic path after --settle s; then the stream stops and must end in a controlled
+//       stop (the track completes, the setpoint decelerates within the limits, ends at rest).
+// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2),
+// --translation V,A,J and --rotation V,A,J (default: the deployed planner's initial limits,
+// 0.01,0.02,0.1 and 0.005,0.01,0.05), --quiet.
+#include "bench.hpp"
+
+#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/control/decoupled.hpp"
+#include "hexapod/kinematics/forward.hpp"
+#include "hexapod/kinematics/inverse.hpp"
+#include "hexapod/plant/plant.hpp"
+#include "hexapod/trajectory/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace hexapod::bench {
+
+namespace {
+
+namespace tj = hexapod::trajectory;
+
+constexpr double kDt = 1e-3;
+constexpr double kDeg = M_PI / 180;
+
+struct Options {
+  std::string geometry;
+  // deploy/services/trajectory_planner.pbtxt's initial limits (m/s, m/s^2, m/s^3; rad/...).
+  tj::Limits translation{0.01, 0.02, 0.1}, rotation{0.005, 0.01, 0.05};
+  double track_seconds = 30;
+  double settle = 2;
+  bool quiet = false;
+};
+
+std::string findGeometry(const std::string& given) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  const fs::path rel = "deploy/geometry/example.pbtxt";
+  if (fs::exists(rel)) return rel.string();
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && fs::exists(exe.parent_path() / ".." / ".." / rel))
+    return (exe.parent_path() / ".." / ".." / rel).lexically_normal().string();
+  throw std::runtime_error("trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
+}
+
+/// The sky-like path: user pose at s since the stream started, from `u0`.
+tj::UserPose skyPath(const tj::UserPose& u0, double s) {
+  const double w = 2 * M_PI;
+  tj::UserPose u = u0;
+  u.translation += Eigen::Vector3d(3e-3 * std::sin(w * s / 60), 2e-3 * (1 - std::cos(w * s / 40)), 1e-3 * std::sin(w * s / 30));
+  u.rotation += Eigen::Vector3d(1e-4 * std::sin(w * s / 50), 1e-4 * (1 - std::cos(w * s / 45)), 5e-5 * std::sin(w * s / 35));
+  return u;
+}
+
+/// Finite-difference limit check of the setpoint stream (pivot translation and rotation).
+struct LimitMonitor {
+  tj::MoveLimits limits;
+  Eigen::Vector3d pivot;
+  int n = 0;
+  Pose prev{};
+  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero(), a_prev = v_prev, w_prev = v_prev, al_prev = v_prev;
+  int violations = 0;
+  double ratio[6] = {0, 0, 0, 0, 0, 0};  // max |x| / limit: v, a, j, w, alpha, jerk_r
+
+  void add(const Pose& p) {
+    if (n > 0) {
+      const Eigen::Vector3d v = (p.toBase(pivot) - prev.toBase(pivot)) / kDt;
+      const Eigen::Vector3d w = difference(p, prev).tail<3>() / kDt;
+      if (n > 1) {
+        const Eigen::Vector3d a = (v - v_prev) / kDt, al = (w - w_prev) / kDt;
+        if (n > 2) check(v, a, (a - a_prev) / kDt, w, al, (al - al_prev) / kDt, p);
+        a_prev = a;
+        al_prev = al;
+      }
+      v_prev = v;
+      w_prev = w;
+    }
+    prev = p;
+    ++n;
+  }
+  void check(const Eigen::Vector3d& v, const Eigen::Vector3d& a, const Eigen::Vector3d& j, const Eigen::Vector3d& w,
+             const Eigen::Vector3d& al, const Eigen::Vector3d& jr, const Pose& p) {
+    const double m = std::max(1.0, p.toBase(pivot).cwiseAbs().maxCoeff());
+    const double ulp = std::nextafter(m, 2 * m) - m;
+    const double floor_[3] = {2 * ulp / kDt, 4 * ulp / (kDt * kDt), 8 * ulp / (kDt * kDt * kDt)};
+    const double value[6] = {v.norm(), a.norm(), j.norm(), w.norm(), al.norm(), jr.norm()};
+    const double lim[6] = {limits.translation.velocity, limits.translation.acceleration, limits.translation.jerk,
+                           limits.rotation.velocity,    limits.rotation.acceleration,    limits.rotation.jerk};
+    bool bad = false;
+    for (int i = 0; i < 6; ++i) {
+      ratio[i] = std::max(ratio[i], value[i] / lim[i]);
+      if (value[i] > lim[i] * (1 + 1e-9) + floor_[i % 3]) bad = true;
+    }
+    violations += bad ? 1 : 0;
+  }
+};
+
+control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim, double force_limit);
+
+struct Sim {
+  Sim(const tj::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g)
+      : planner(pc), plant(pp), law(lawParams(g, plant, pp.actuator.force_limit)), fk(g.sensors, g.workspace),
+        sensors(g.sensors) {}
+  tj::Planner planner;
+  plant::Plant plant;
+  control::DecoupledController law;
+  ForwardKinematics fk;
+  SensorGeometry sensors;
+  Pose estimate;
+  double t = 0;
+  bool law_enabled = false;
+  std::uint64_t next_id = 1;
+  tj::SetpointOut last;
+  std::vector<tj::Ack> acks;
+
+  /// One control period; `each` sees the setpoint and the true pose after the plant step.
+  void step() {
+    const plant::SensorReading r = plant.readSensors();
+    const FkResult e = fk.solve(r.lengths, estimate, false);
+    const bool valid = e.ok() && r.allOk();
+    if (valid) estimate = e.pose();
+    tj::PlannerInputs in;
+    in.time = t;
+    if (valid) in.estimate = estimate;
+    in.controller_fault = law.state() == control::ControllerState::Fault;
+    in.controller_text = in.controller_fault ? control::toString(law.fault()) : "";
+    last = planner.step(in);
+    for (auto& a : planner.takeAcks()) acks.push_back(a);
+    planner.takeEvents();
+    if (last.enable && !law_enabled) law_enabled = law.enable();
+    if (!last.enable && law_enabled) {
+      law.disable();
+      law_enabled = false;
+    }
+    control::DecoupledInput ci;
+    ci.now = ci.sensor_time = ci.setpoint_time = t;
+    ci.measured_lengths = r.lengths;
+    ci.sensors_ok = r.allOk();
+    ci.pose = estimate;
+    ci.pose_valid = valid;
+    ci.desired_lengths = legLengths(sensors.legs, last.sample.pose);
+    ci.desired_rates = lengthJacobian(sensors.legs, last.sample.pose) * last.sample.velocity;
+    ci.desired_acceleration = last.sample.acceleration;
+    const control::ActuatorCommand cmd = law.update(ci);
+    plant.setBrake(cmd.mode == control::ActuatorMode::Brake);
+    plant.step(cmd.force, kDt);
+    t += kDt;
+  }
+  tj::Ack send(tj::Command c) {
+    c.id = next_id++;
+    c.sender = "hexapod-bench";
+    planner.command(c, t);
+    auto a = planner.takeAcks();
+    if (a.empty()) throw std::runtime_error("no ack");
+    for (auto& x : a) acks.push_back(x);
+    return a.front();
+  }
+  std::optional<tj::Ack> final(std::uint64_t id) const {
+    for (auto it = acks.rbegin(); it != acks.rend(); ++it)
+      if (it->command_id == id && it->result != tj::AckResult::Accepted && it->result != tj::AckResult::InProgress)
+        return *it;
+    return std::nullopt;
+  }
+};
+
+control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim, double force_limit) {
+  control::DecoupledParams dp;
+  dp.sensors = g.sensors.legs;
+  dp.actuators = g.actuators;
+  dp.payload = g.payload;
+  dp.gravity = sim.gravity();
+  dp.inertia_weighting = true;  // as hexapod-bench closed-loop: PID outputs are accelerations
+  dp.pid = control::pidFromBandwidth(100.0, 20.0, 10.0);
+  dp.force_limit.setConstant(force_limit);
+  dp.max_following_error = 2e-3;
+  dp.sensor_timeout = dp.setpoint_timeout = 2 * kDt;
+  return dp;
+}
+
+tj::Limits limits(const std::string& v) {
+  tj::Limits l;
+  if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &l.velocity, &l.acceleration, &l.jerk) != 3 || !(l.velocity > 0) ||
+      !(l.acceleration > 0) || !(l.jerk > 0) || !std::isfinite(l.velocity + l.acceleration + l.jerk))
+    throw std::invalid_argument("trajectory: limits are VELOCITY,ACCELERATION,JERK, all > 0 (got '" + v + "')");
+  return l;
+}
+
+Options parse(const Args& args) {
+  Options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument("trajectory: " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--geometry") o.geometry = value();
+    else if (a == "--track-seconds") o.track_seconds = std::stod(value());
+    else if (a == "--settle") o.settle = std::stod(value());
+    else if (a == "--quiet") o.quiet = true;
+    else if (a == "--translation") o.translation = limits(value());
+    else if (a == "--rotation") o.rotation = limits(value());
+    else throw std::invalid_argument("trajectory: unknown option " + a);
+  }
+  if (!(o.track_seconds > o.settle + 1) || !(o.settle >= 0))
+    throw std::invalid_argument("trajectory: need --track-seconds > --settle + 1, --settle >= 0");
+  return o;
+}
+
+}  // namespace
+
+int trajectory(const Args& args) {
+  const Options o = parse(args);
+  const HexapodGeometry g = loadGeometry(findGeometry(o.geometry));
+
+  tj::PlannerConfig pc;
+  pc.geometry = g;
+  pc.hard_limits.motion.translation = o.translation;
+  pc.hard_limits.motion.rotation = o.rotation;
+  pc.hard_limits.workspace.translation_half_range = g.workspace.translation_half_range;
+  pc.hard_limits.workspace.max_rotation = g.workspace.max_rotation;
+  pc.initial_limits = pc.hard_limits;
+  pc.max_sensor_condition = 100;
+
+  plant::PlantParams pp;
+  pp.actuators = g.actuators;
+  pp.sensors = g.sensors.legs;
+  pp.payload = g.payload;
+  pp.elevation = 90 * kDeg;
+  if (g.actuator_axial_stiffness > 0) pp.actuator.stiffness = g.actuator_axial_stiffness;
+  pp.initial_pose = g.home;  // sensors: the defaults, ideal (5 nm quantisation only)
+  struct MoveFigures {
+    double dev_t = 0, dev_r = 0, time = 0;
+    bool ok = false;
+    LimitMonitor lm;
+  };
+  // Enable, hold 0.5 s, move; returns the figures and the simulation (tracking goes on in it).
+  auto moveRun = [&](const plant::PlantParams& pp, MoveFigures& f) {
+  auto owned = std::make_unique<Sim>(pc, pp, g);
+  Sim& sim = *owned;
+  const FkResult start = sim.fk.solve(sim.plant.readSensors().lengths);
+  if (!start.ok()) throw std::runtime_error("start-up FK failed: " + start.error);
+  sim.estimate = start.pose();
+
+  sim.step();
+  tj::Command c;
+  c.kind = tj::CommandKind::Enable;
+  if (sim.send(c).result != tj::AckResult::Completed) throw std::runtime_error("enable rejected");
+  for (int i = 0; i < 500; ++i) sim.step();
+
+  // (a) the move
+  const tj::UserFrame frame(g.home, g.pivot);
+  const Pose start_pose = sim.planner.status().commanded_base;
+  tj::Command mv;
+  mv.kind = tj::CommandKind::MoveAbsolute;
+  mv.target.translation = 0.05 * Eigen::Vector3d(3, -2, 1).normalized();
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
+  const FixedXYZ r = toFixedXYZ(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * kDeg, axis)));
+  mv.target.rotation = Eigen::Vector3d(r.rx, r.ry, r.rz);
+  const tj::Ack acc = sim.send(mv);
+  if (acc.result != tj::AckResult::Accepted) throw std::runtime_error("move rejected: " + acc.reason);
+  const Pose goal = frame.toBase(mv.target);
+  const Eigen::Vector3d c0 = start_pose.toBase(g.pivot), dir = (goal.toBase(g.pivot) - c0).normalized();
+  const Eigen::AngleAxisd full(goal.rotation * start_pose.rotation.conjugate());
+  LimitMonitor lm;
+  lm.limits = pc.initial_limits.motion;
+  lm.pivot = g.pivot;
+  double dev_t = 0, dev_r = 0;
+  const double t_move = sim.t;
+  while (!sim.final(acc.command_id) && sim.t < t_move + 60) {
+    sim.step();
+    lm.add(sim.last.sample.pose);
+    const Pose truth = sim.plant.truePose();
+    const Eigen::Vector3d d = truth.toBase(g.pivot) - c0;
+    dev_t = std::max(dev_t, (d - d.dot(dir) * dir).norm());
+    const Eigen::AngleAxisd rel(truth.rotation * start_pose.rotation.conjugate());
+    const double along = (rel.angle() * rel.axis()).dot(full.axis());
+    const Eigen::Quaterniond on_axis(Eigen::AngleAxisd(along, full.axis()));
+    dev_r = std::max(dev_r, on_axis.angularDistance(truth.rotation * start_pose.rotation.conjugate()));
+  }
+  const auto move_ack = sim.final(acc.command_id);
+  f.ok = move_ack && move_ack->result == tj::AckResult::Completed;
+  f.time = sim.t - t_move;
+  f.dev_t = dev_t;
+  f.dev_r = dev_r;
+  f.lm = lm;
+  for (int i = 0; i < 1000; ++i) sim.step();
+  return owned;
+  };
+  MoveFigures mf, nc;
+  const auto owned = moveRun(pp, mf);
+  Sim& sim = *owned;
+  // The same move without the actuators' Coulomb friction: what is left is the loop and the
+  // path itself (the friction's wrench is not along the motion).
+  plant::PlantParams pp_nc = pp;
+  pp_nc.actuator.coulomb_friction = 0;
+  moveRun(pp_nc, nc);
+  const bool move_ok = mf.ok;
+  const double move_time = mf.time, dev_t = mf.dev_t, dev_r = mf.dev_r;
+  const LimitMonitor& lm = mf.lm;
+  const tj::UserFrame frame(g.home, g.pivot);
+
+  // (b) tracking
+  const tj::UserPose u0 = sim.planner.status().target;
+  tj::Command tc;
+  tc.kind = tj::CommandKind::Track;
+  tc.track_id = 1;
+  const tj::Ack tacc = sim.send(tc);
+  if (tacc.result != tj::AckResult::Accepted) throw std::runtime_error("track rejected: " + tacc.reason);
+  const double t0 = sim.t, lead = 0.1, rate = 20;
+  double next = t0;
+  std::uint64_t seq = 0;
+  int refused = 0;
+  double trk_t = 0, trk_r = 0, last_bad = t0;
+  while (sim.t < t0 + o.track_seconds) {
+    while (next <= sim.t + lead) {
+      if (!sim.planner.track({1, ++seq, next, skyPath(u0, next - t0)}, sim.t).empty()) ++refused;
+      next += 1 / rate;
+    }
+    sim.step();
+    const Pose want = frame.toBase(skyPath(u0, sim.t - t0));  // the plant is now at sim.t
+    const Pose truth = sim.plant.truePose();
+    const double et = (truth.toBase(g.pivot) - want.toBase(g.pivot)).norm(), er = rotationDistance(truth, want);
+    if (et > 2e-6 || er > 2e-6) last_bad = sim.t;
+    if (sim.t > t0 + o.settle) {
+      trk_t = std::max(trk_t, et);
+      trk_r = std::max(trk_r, er);
+    }
+  }
+  // Stop the stream: the planner extrapolates, then stops under control.
+  const double t_last = next - 1 / rate;
+  LimitMonitor sm;
+  sm.limits = pc.initial_limits.motion;
+  sm.pivot = g.pivot;
+  while (!sim.final(tacc.command_id) && sim.t < t_last + 10) {
+    sim.step();
+    sm.add(sim.last.sample.pose);
+  }
+  const auto track_ack = sim.final(tacc.command_id);
+  for (int i = 0; i < 500; ++i) {
+    sim.step();
+    sm.add(sim.last.sample.pose);
+  }
+  const bool stop_ok = track_ack && track_ack->result == tj::AckResult::Completed &&
+                       sim.planner.state() == tj::PlannerState::EnabledIdle && sm.violations == 0 &&
+                       sim.last.sample.velocity.norm() == 0 && sim.plant.trueTwist().head<3>().norm() < 1e-6;
+  const bool fault = sim.law.state() == control::ControllerState::Fault;
+
+  if (!o.quiet) {
+    std::printf("trajectory: lockstep 1 kHz, geometry %s, payload %.0f kg, decoupled law (inertia-weighted), "
+                "ideal sensors (5 nm)\n", g.source.c_str(), g.payload.mass);
+    std::printf("  (a) move 50 mm / 0.5 deg: %s in %.3f s; true pivot off the line max %.4f um, rotation off "
+                "the axis max %.4f urad; setpoint limit violations %d (max ratio v %.6f a %.6f j %.6f, w %.6f "
+                "alpha %.6f jerk %.6f)\n",
+                move_ok ? "completed" : "NOT completed", move_time, 1e6 * dev_t, 1e6 * dev_r, lm.violations,
+                lm.ratio[0], lm.ratio[1], lm.ratio[2], lm.ratio[3], lm.ratio[4], lm.ratio[5]);
+    std::printf("      without the actuators' Coulomb friction (%.0f N): %.4f um / %.4f urad off the line / axis\n",
+                pp.actuator.coulomb_friction, 1e6 * nc.dev_t, 1e6 * nc.dev_r);
+    std::printf("  (b) 20 Hz stream for %.0f s (%d samples refused): true pose vs path after %.1f s max %.4f um / "
+                "%.4f urad, within 2 um / 2 urad from %.3f s; stream stopped at t+%.1f s: %s (%s), stop "
+                "violations %d\n",
+                o.track_seconds, refused, o.settle, 1e6 * trk_t, 1e6 * trk_r, last_bad - t0, t_last - t0,
+                stop_ok ? "controlled stop" : "NOT a controlled stop",
+                track_ack ? track_ack->reason.c_str() : "no final ack", sm.violations);
+  }
+  std::printf("{\"path_deviation_um\": %.6f, \"path_deviation_urad\": %.6f, \"limit_violations\": %d, "
+              "\"tracking_error_um\": %.6f, \"tracking_error_urad\": %.6f, \"move_completed\": %s, "
+              "\"move_time_s\": %.3f, \"tracking_settle_s\": %.3f, \"stream_stop_ok\": %s, "
+              "\"stop_limit_violations\": %d, \"refused_samples\": %d, \"controller_fault\": %s, "
+              "\"no_coulomb_path_deviation_um\": %.6f, \"no_coulomb_path_deviation_urad\": %.6f}\n",
+              1e6 * dev_t, 1e6 * dev_r, lm.violations, 1e6 * trk_t, 1e6 * trk_r, move_ok ? "true" : "false", move_time,
+              last_bad - t0, stop_ok ? "true" : "false", sm.violations, refused, fault ? "true" : "false",
+              1e6 * nc.dev_t, 1e6 * nc.dev_r);
+  return move_ok && stop_ok && !fault ? 0 : 1;
+}
+
+}  // namespace hexapod::bench

@@ -5,11 +5,16 @@
 // 3 configuration file, 4 DDS setup.
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <spdlog/spdlog.h>
+#include <optional>
 #include <thread>
 
 #include "hexapod/config/text_proto.hpp"
@@ -28,13 +33,14 @@ struct Args {
   std::vector<std::string> profiles, idl, include, exclude;
   std::string output, log_level;
   double seconds = 0;
+  std::optional<int> nice;
 };
 
 void usage() {
   std::fprintf(stderr,
                "usage: recorder --config FILE [--domain N] [--profile XML]... [--output DIR]\n"
                "                [--idl PATH]... [--include GLOB]... [--exclude GLOB]...\n"
-               "                [--seconds S] [--log-level LEVEL]\n");
+               "                [--seconds S] [--nice N] [--log-level LEVEL]\n");
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -52,6 +58,7 @@ bool parse(int argc, char** argv, Args& a) {
       else if (k == "--exclude") a.exclude.push_back(v);
       else if (k == "--seconds") a.seconds = std::stod(v);
       else if (k == "--log-level") a.log_level = v;
+      else if (k == "--nice") a.nice = std::stoi(v);
       else return false;
     } catch (const std::exception&) {
       return false;
@@ -109,6 +116,8 @@ RecorderSettings settingsFrom(const Args& a) {
   if (c.retry_interval_s() != 0) s.retry_interval_s = c.retry_interval_s();
   where.check(s.retry_interval_s > 0, "retry_interval_s", "must be > 0 s");
   if (c.queue_max_samples() != 0) s.queue_max_samples = c.queue_max_samples();
+  s.nice = a.nice ? *a.nice : c.has_nice() ? c.nice() : -10;
+  if (s.nice < -20 || s.nice > 19) where.fail("nice", "must be within -20..19");
   for (int i = 0; i < c.idl_paths_size(); ++i) {
     const std::string p = relativeTo(a.config, c.idl_paths(i));
     where.check(fs::exists(p), "idl_paths[" + std::to_string(i) + "]", "not found: " + p);
@@ -149,6 +158,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "recorder: %s\n", e.what());
     return 3;
   }
+  // Before any thread exists: every thread (Fast DDS's included) inherits the nice value.
+  errno = 0;
+  const int current = ::getpriority(PRIO_PROCESS, 0);
+  if (errno == 0 && current != settings.nice && ::setpriority(PRIO_PROCESS, 0, settings.nice) != 0) {
+    spdlog::warn("recorder: cannot set nice {} ({}): running at nice {}, samples may be lost under load",
+                 settings.nice, std::strerror(errno), current);
+  }
   std::unique_ptr<Recorder> rec;
   try {
     rec = std::make_unique<Recorder>(settings);
@@ -164,6 +180,15 @@ int main(int argc, char** argv) {
   }).detach();
   rec->run(args.seconds);
   const auto s = rec->summary();
+  const int rc = s.error.empty() ? 0 : 1;
+  // The recording is complete and closed here. Deleting the DDS entities can lock up inside
+  // Fast DDS 2.9.1 (seen once under heavy load, see Recorder::run): do not hang on it.
+  std::thread([rc] {
+    std::this_thread::sleep_for(std::chrono::seconds(10));
+    std::fprintf(stderr, "recorder: Fast DDS did not shut down within 10 s; exiting (the recording is complete)\n");
+    std::fflush(stderr);
+    std::_Exit(rc);
+  }).detach();
   rec.reset();
-  return s.error.empty() ? 0 : 1;
+  return rc;
 }

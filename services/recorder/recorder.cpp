@@ -73,6 +73,7 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
 
 void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
   fdds::SampleInfo info;
+  // sample.bytes keeps its capacity from one call to the next: no allocation per sample.
   while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     Item it;
@@ -83,8 +84,8 @@ void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
     it.seq = static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
     it.source_ns = telemetry::toNs(info.source_timestamp);
     it.reception_ns = telemetry::toNs(info.reception_timestamp);
-    it.payload = std::move(sample.bytes);
-    owner->enqueue(std::move(it));
+    it.size = sample.bytes.size();
+    owner->enqueue(it, sample.bytes.data());
   }
 }
 
@@ -212,16 +213,18 @@ void Recorder::onWriterDiscovered(Discovery d) {
   discoveries_.push_back(std::move(d));
 }
 
-void Recorder::enqueue(Item&& item) {
+void Recorder::enqueue(const Item& item, const std::uint8_t* payload) {
   std::size_t n;
   {
     std::lock_guard<std::mutex> l(q_mutex_);
-    if (queue_.size() >= s_.queue_max_samples) {
+    if (queue_.items.size() >= s_.queue_max_samples) {
       ++queue_dropped_;
       return;
     }
-    queue_.push_back(std::move(item));
-    n = queue_.size();
+    queue_.items.push_back(item);
+    queue_.items.back().offset = queue_.bytes.size();
+    queue_.bytes.insert(queue_.bytes.end(), payload, payload + item.size);
+    n = queue_.items.size();
   }
   samples_in_.fetch_add(1, std::memory_order_relaxed);
   if (n == 8192) q_cv_.notify_one();  // the writer thread wakes on its own every few ms
@@ -229,9 +232,10 @@ void Recorder::enqueue(Item&& item) {
 
 void Recorder::enqueueEvent(Event ev) {
   Item it;
-  it.event = std::make_unique<Event>(std::move(ev));
   std::lock_guard<std::mutex> l(q_mutex_);
-  queue_.push_back(std::move(it));
+  it.offset = queue_.events.size();
+  queue_.events.push_back(std::move(ev));
+  queue_.items.push_back(it);
 }
 
 // ---------------------------------------------------------------- main thread
@@ -416,13 +420,12 @@ void Recorder::run(double max_seconds) {
     publishHealth(false);
   }
   handleDiscoveries();
-  // No callbacks after this: readers go first, then the writer thread drains the queue.
+  // No new samples after this; then the writer thread drains the queue and closes the segment.
+  // The readers are deleted later (destructor): Fast DDS 2.9.1 was seen to lock up for good in
+  // delete_datareader while writers left (its event thread and a receive thread waiting for
+  // each other's mutex), and the recording must be complete and closed before that can happen.
   for (auto& [key, r] : readers_) {
-    if (r->reader) {
-      r->reader->set_listener(nullptr);
-      r->subscriber->delete_datareader(r->reader);
-      r->reader = nullptr;
-    }
+    if (r->reader) r->reader->set_listener(nullptr);
   }
   writer_stop_ = true;
   q_cv_.notify_all();

@@ -57,6 +57,7 @@ struct RecorderSettings {
   telemetry::SegmentWriterOptions files;  // directory, prefix, rotation, flush
   double retry_interval_s = 2;
   std::size_t queue_max_samples = 500000;
+  int nice = -10;  // applied by main() before the Recorder (and Fast DDS's threads) exist
   std::vector<std::string> idl_paths;
   std::vector<std::string> include_topics, exclude_topics;
 };
@@ -110,13 +111,25 @@ class Recorder {
       matched = s.current_count;
     }
   };
-  struct Item {        // one entry of the DDS -> disk queue
-    TopicReader* reader = nullptr;
+  struct Item {        // one entry of the DDS -> disk queue (trivially copyable: no allocation)
+    TopicReader* reader = nullptr;  // nullptr: an event (events_[offset])
     std::array<char, 16> guid{};
     std::uint64_t seq = 0;
     std::int64_t source_ns = 0, reception_ns = 0;
-    std::vector<std::uint8_t> payload;
-    std::unique_ptr<telemetry::pb::Event> event;  // set: an event instead of a sample
+    std::size_t offset = 0, size = 0;  // payload bytes in Queue::bytes, or the event's index
+  };
+  // The DDS -> disk queue: items, their payloads packed in one buffer, and events. The writer
+  // thread swaps the whole queue with an empty one of the same capacity, so once the buffers
+  // have grown a sample costs no heap allocation.
+  struct Queue {
+    std::vector<Item> items;
+    std::vector<std::uint8_t> bytes;
+    std::vector<telemetry::pb::Event> events;
+    void clear() {
+      items.clear();
+      bytes.clear();
+      events.clear();
+    }
   };
   struct Discovery {
     telemetry::pb::WriterInfo info;
@@ -128,7 +141,7 @@ class Recorder {
 
   // DDS side (listener threads).
   void onWriterDiscovered(Discovery d);
-  void enqueue(Item&& item);
+  void enqueue(const Item& item, const std::uint8_t* payload);
   void enqueueEvent(telemetry::pb::Event ev);
   // Main thread.
   void handleDiscoveries();
@@ -137,7 +150,7 @@ class Recorder {
   void publishHealth(bool force);
   // Writer thread.
   void writerLoop();
-  void writeItem(Item& item, std::int64_t now);
+  void writeItem(const Item& item, const Queue& q, std::int64_t now);
   void writeRecord(const telemetry::pb::Record& rec, std::int64_t now);
   void diskError(std::int64_t now);
   void setState(int state, std::uint32_t code, const std::string& text);
@@ -164,7 +177,7 @@ class Recorder {
   // DDS -> disk queue.
   std::mutex q_mutex_;
   std::condition_variable q_cv_;
-  std::vector<Item> queue_;
+  Queue queue_;
   std::atomic<std::uint64_t> queue_dropped_{0};
   std::atomic<std::uint64_t> dds_lost_{0};
 
@@ -180,6 +193,7 @@ class Recorder {
   std::unique_ptr<telemetry::SegmentWriter> files_;
   telemetry::GapTracker gaps_;
   telemetry::pb::Record scratch_;
+  std::string guid_scratch_;  // 16 bytes: beyond std::string's small buffer, so reused
   std::uint64_t dropped_unreported_ = 0;  // samples lost while the disk failed, not yet in an event
   std::uint64_t dropped_disk_ = 0;        // all samples lost to disk errors
   std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event

@@ -32,9 +32,9 @@ void Recorder::diskError(std::int64_t now) {
   last_retry_ns_ = now;
 }
 
-void Recorder::writeItem(Item& it, std::int64_t now) {
-  if (it.event) {
-    const Event& ev = *it.event;
+void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
+  if (it.reader == nullptr) {
+    const Event& ev = q.events[it.offset];
     if (ev.kind() == Event::WRITER_DISCOVERED) {
       files_->addWriter(ev.writer());
       auto idl = type_idl_.find(ev.writer().type_name());
@@ -52,7 +52,8 @@ void Recorder::writeItem(Item& it, std::int64_t now) {
     writeRecord(scratch_, now);
     return;
   }
-  const std::string guid(it.guid.data(), it.guid.size());
+  std::string& guid = guid_scratch_;
+  guid.assign(it.guid.data(), it.guid.size());
   if (it.reader->shared_topic.load(std::memory_order_relaxed)) {
     // Several readers on this topic (writers with different QoS): each writer is recorded by the
     // reader made for its QoS only, so a sample is never recorded twice.
@@ -85,23 +86,24 @@ void Recorder::writeItem(Item& it, std::int64_t now) {
   s->set_sequence(it.seq);
   s->set_source_ns(it.source_ns);
   s->set_reception_ns(it.reception_ns);
-  s->set_payload(it.payload.data(), it.payload.size());
+  s->set_payload(q.bytes.data() + it.offset, it.size);
   writeRecord(scratch_, now);
 }
 
 void Recorder::writerLoop() {
-  std::vector<Item> batch;
-  batch.reserve(16384);
+  Queue batch;
+  batch.items.reserve(16384);
+  batch.bytes.reserve(16384 * 256);
   while (true) {
     {
       std::unique_lock<std::mutex> l(q_mutex_);
       q_cv_.wait_for(l, std::chrono::milliseconds(10),
-                     [&] { return writer_stop_.load() || queue_.size() >= 8192; });
-      batch.swap(queue_);
+                     [&] { return writer_stop_.load() || queue_.items.size() >= 8192; });
+      std::swap(batch, queue_);
     }
     const std::int64_t now = wallClockNs();
-    for (auto& it : batch) writeItem(it, now);
-    const bool last_round = writer_stop_.load() && batch.empty();
+    for (const auto& it : batch.items) writeItem(it, batch, now);
+    const bool last_round = writer_stop_.load() && batch.items.empty();
     batch.clear();
 
     const std::uint64_t qd = queue_dropped_.load();

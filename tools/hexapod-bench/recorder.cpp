@@ -1,16 +1,24 @@
-// hexapod-bench recorder: the recorder under a realistic 1 kHz load, then a burst.
-//   hexapod-bench recorder [--seconds N (600)] [--burst-seconds S (10)] [--qos project|reliable]
-//                          [--domain D (170)] [--keep]
-// Load: synthetic publisher processes (one per service of the closed loop, the project's topic
-// names and generated IDL types, 1 kHz loop topics + 10 Hz Health), NOT the real simulation.
-// --qos project (default): the loop topics with deploy/qos/single_host.xml's loop.writer (best
-// effort, as the services publish them) and Health with health.writer; reliable: every topic with
-// deploy/qos/recorder.xml's replay.writer (reliable, keep-all). The burst is always reliable. The recorder runs as its own process (build/bin/recorder); its CPU use
-// is utime+stime from /proc/<pid>/stat over the wall time of the run. Afterwards the files are
-// read back and every writer's sequence numbers checked against what it published.
+// hexapod-bench recorder: the recorder on the running system (1 kHz, real-time clock), then a burst.
+//   hexapod-bench recorder [--seconds N (600)] [--burst-seconds S (10, 0: no burst)]
+//                          [--domain D (158; the burst uses D+1)] [--profile XML] [--keep]
+// Load: the real system. build/bin/recorder (deploy/services/recorder.pbtxt) is started first,
+// then build/bin/hexapod-run --clock realtime --hold N (every service of the closed loop as its
+// own process, the loop enabled and held, hexapod-run's own monitor participant included), with
+// the system's QoS file (deploy/qos/single_host.xml, or --profile). The measuring window runs
+// from hexapod-run's "enable" to its summary (the hold); the recorder's CPU use is utime+stime
+// from /proc/<pid>/stat over the wall time of that window (per thread too), and over its whole
+// life (wait4) for reference. Afterwards the files are read back and every writer's sequence
+// numbers checked: gaps = jumps between a writer's first and last recorded sample.
+// head_missed = sequence numbers a writer had published before the recorder matched it (the
+// loop topics are volatile: the first samples of a service that starts after the recorder went
+// out before discovery completed); they are not gaps.
+// Burst: one reliable keep-all writer (deploy/qos/recorder.xml replay.writer) publishing
+// SensorLengths samples as fast as it can; record rate = recorded / publishing time.
 // Last line: {"writers", "samples", "gaps", "recorder_cpu_fraction", "burst_rate_per_s",
 // "burst_lost", ...}.
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,14 +28,10 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <hexapod/idl/ActuatorCommandPubSubTypes.h>
-#include <hexapod/idl/ActuatorFeedbackPubSubTypes.h>
-#include <hexapod/idl/HealthPubSubTypes.h>
-#include <hexapod/idl/PlatformStatePubSubTypes.h>
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
-#include <hexapod/idl/SetpointPubSubTypes.h>
-#include <hexapod/idl/SimPubSubTypes.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -67,10 +71,15 @@ fs::path sourceDir() {
   throw std::runtime_error("cannot find the source tree (deploy/qos/recorder.xml) above " + selfExe().string());
 }
 
+// fork/exec with stdout+stderr to `log`; the child gets SIGTERM if the bench dies.
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  if (!fs::exists(argv[0])) throw std::runtime_error(argv[0] + " not found: build it first");
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
     FILE* f = std::fopen(log.c_str(), "w");
     if (f) {
       ::dup2(::fileno(f), 1);
@@ -85,17 +94,42 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   return pid;
 }
 
-int waitFor(pid_t pid) {
+// Exit code (128+signal if killed); `cpu_s` = the child's user+system CPU over its life.
+// SIGKILL after `timeout_s` (a child that hangs must not hang the benchmark).
+int waitFor(pid_t pid, double* cpu_s = nullptr, double timeout_s = 60) {
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  struct rusage ru {};
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (::wait4(pid, &status, WNOHANG, &ru) == 0) {
+    if (Clock::now() > until) {
+      std::fprintf(stderr, "bench recorder: pid %d did not exit within %.0f s: SIGKILL\n", static_cast<int>(pid), timeout_s);
+      ::kill(pid, SIGKILL);
+      ::wait4(pid, &status, 0, &ru);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (cpu_s) {
+    *cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+             1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-double cpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+bool exited(pid_t pid, int* rc) {
+  int status = 0;
+  if (::waitpid(pid, &status, WNOHANG) != pid) return false;
+  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return true;
+}
+
+// utime+stime (s) of a /proc/.../stat file; `comm` gets the name between the parentheses.
+double statCpu(const std::string& stat_file, std::string* comm = nullptr) {
+  std::ifstream in(stat_file);
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close = s.rfind(')');
-  if (close == std::string::npos) return 0.0;
+  const auto open = s.find('('), close = s.rfind(')');
+  if (open == std::string::npos || close == std::string::npos) return 0.0;
+  if (comm) *comm = s.substr(open + 1, close - open - 1);
   std::istringstream rest(s.substr(close + 2));
   std::string field;
   unsigned long long utime = 0, stime = 0;
@@ -106,307 +140,323 @@ double cpuSeconds(pid_t pid) {
   return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-// ------------------------------------------------------------------ publisher child
+double cpuSeconds(pid_t pid) { return statCpu("/proc/" + std::to_string(pid) + "/stat"); }
 
-struct AnyWriter : fdds::DataWriterListener {
-  std::string topic;
-  fdds::DataWriter* writer = nullptr;
-  std::uint64_t sent = 0, failed = 0;
+// CPU seconds per thread (tid -> {name, s}).
+std::map<int, std::pair<std::string, double>> threadCpu(pid_t pid) {
+  std::map<int, std::pair<std::string, double>> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    std::string comm;
+    const double s = statCpu((e.path() / "stat").string(), &comm);
+    out[std::stoi(e.path().filename().string())] = {comm, s};
+  }
+  return out;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// ------------------------------------------------------------------ burst publisher (child)
+
+struct BurstWriter : fdds::DataWriterListener {
   std::atomic<int> matched{0};
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     matched = s.current_count;
   }
-  virtual bool publish(std::uint64_t n) = 0;
-  ~AnyWriter() override = default;
 };
 
-template <class T, class PS>
-struct TypedWriter : AnyWriter {
-  T sample;
-  bool publish(std::uint64_t n) override {
-    const std::uint64_t now = wallNs();
-    if constexpr (requires { sample.header(); }) {
-      sample.header().source_seq(n);
-      sample.header().source_time_ns(now);
-      sample.header().publish_time_ns(now);
-    }
-    if constexpr (requires { sample.length_m(); }) {
-      for (int i = 0; i < 6; ++i) sample.length_m()[i] = 1.37 + 1e-6 * std::sin(1e-3 * n + i);
-    }
-    if constexpr (requires { sample.force_n(); }) {
-      for (int i = 0; i < 6; ++i) sample.force_n()[i] = 8000.0 + 10.0 * std::cos(1e-3 * n + i);
-    }
-    if constexpr (requires { sample.counter(); }) {
-      sample.counter(n);
-      sample.publish_time_ns(now);
-      sample.state(hexapod::msg::STATE_ENABLED);
-      sample.loop_rate_hz(1000.0);
-    }
-    const bool ok = writer->write(&sample);
-    ok ? ++sent : ++failed;
-    return ok;
-  }
-};
-
-struct Child {
-  fdds::DomainParticipant* participant = nullptr;
-  fdds::Publisher* publisher = nullptr;
-  std::vector<std::unique_ptr<AnyWriter>> loop;
-  std::unique_ptr<AnyWriter> health;
-
-  template <class T, class PS>
-  std::unique_ptr<AnyWriter> make(const std::string& topic_name, const std::string& profile) {
-    fdds::TypeSupport ts(new PS());
-    if (participant->find_type(ts.get_type_name()).empty()) ts.register_type(participant);
-    auto* topic = participant->create_topic(topic_name, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    auto w = std::make_unique<TypedWriter<T, PS>>();
-    w->topic = topic_name;
-    w->writer = topic ? publisher->create_datawriter_with_profile(topic, profile, w.get()) : nullptr;
-    if (!w->writer) throw std::runtime_error("cannot create writer " + topic_name + " (" + profile + ")");
-    if constexpr (requires { w->sample.service(); }) w->sample.service("bench");
-    return w;
-  }
-};
-
-int runPublisher(const std::map<std::string, std::string>& a) {
-  const std::string role = a.at("--role");
+int runBurstPublisher(const std::map<std::string, std::string>& a) {
   const int domain = std::stoi(a.at("--domain"));
   const double seconds = std::stod(a.at("--seconds"));
-  const bool project_qos = a.at("--qos") == "project";
   const fs::path src = sourceDir();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  for (const char* f : {"deploy/qos/recorder.xml", "deploy/qos/single_host.xml"}) {
-    if (fs::exists(src / f) && factory->load_XML_profiles_file((src / f).string()) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("cannot load " + (src / f).string());
-    }
-  }
+  const std::string xml = (src / "deploy/qos/recorder.xml").string();
+  if (factory->load_XML_profiles_file(xml) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot load " + xml);
   fdds::DomainParticipantQos pq;
   factory->get_participant_qos_from_profile("recorder.participant", pq);
-  pq.name("bench-" + role);
-  Child c;
-  c.participant = factory->create_participant(domain, pq);
-  if (!c.participant) throw std::runtime_error("cannot create participant");
-  c.publisher = c.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  const std::string loop_profile = project_qos ? "loop.writer" : "replay.writer";
-  const std::string health_profile = project_qos ? "health.writer" : "replay.writer";
-  using namespace hexapod::msg;
-  if (role == "encoder_io" || role == "burst") c.loop.push_back(c.make<SensorLengths, SensorLengthsPubSubType>(
-      role == "burst" ? "bench/Burst" : "hexapod/SensorLengths", role == "burst" ? "replay.writer" : loop_profile));
-  if (role == "state_estimator") c.loop.push_back(c.make<PlatformState, PlatformStatePubSubType>("hexapod/PlatformState", loop_profile));
-  if (role == "controller") c.loop.push_back(c.make<ActuatorCommand, ActuatorCommandPubSubType>("hexapod/ActuatorCommand", loop_profile));
-  if (role == "actuator_io") c.loop.push_back(c.make<ActuatorFeedback, ActuatorFeedbackPubSubType>("hexapod/ActuatorFeedback", loop_profile));
-  if (role == "trajectory_planner") c.loop.push_back(c.make<Setpoint, SetpointPubSubType>("hexapod/Setpoint", loop_profile));
-  if (role == "hexapod_sim") {
-    c.loop.push_back(c.make<SimSensorReadings, SimSensorReadingsPubSubType>("hexapod/sim/SensorReadings", loop_profile));
-    c.loop.push_back(c.make<SimActuatorStatus, SimActuatorStatusPubSubType>("hexapod/sim/ActuatorStatus", loop_profile));
-    c.loop.push_back(c.make<SimTruth, SimTruthPubSubType>("hexapod/sim/Truth", loop_profile));
-  }
-  if (role != "burst") c.health = c.make<Health, HealthPubSubType>("hexapod/Health", health_profile);
-  // Start once the recorder's readers matched.
+  pq.name("bench-burst");
+  auto* participant = factory->create_participant(domain, pq);
+  if (!participant) throw std::runtime_error("cannot create participant");
+  auto* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::TypeSupport ts(new hexapod::msg::SensorLengthsPubSubType());
+  ts.register_type(participant);
+  auto* topic = participant->create_topic("bench/Burst", ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  BurstWriter listener;
+  auto* writer = topic ? publisher->create_datawriter_with_profile(topic, "replay.writer", &listener) : nullptr;
+  if (!writer) throw std::runtime_error("cannot create the burst writer (replay.writer)");
   const auto wait_end = Clock::now() + std::chrono::seconds(30);
-  auto matched = [&] {
-    for (auto& w : c.loop) if (w->matched == 0) return false;
-    return !c.health || c.health->matched > 0;
-  };
-  while (!matched() && Clock::now() < wait_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (!matched()) throw std::runtime_error(role + ": the recorder did not match within 30 s");
+  while (listener.matched == 0 && Clock::now() < wait_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (listener.matched == 0) throw std::runtime_error("burst: the recorder did not match within 30 s");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  hexapod::msg::SensorLengths sample;
+  std::uint64_t n = 0, sent = 0, failed = 0;
   const auto t0 = Clock::now();
   const auto end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  std::uint64_t n = 0;
-  if (role == "burst") {
-    while (Clock::now() < end) c.loop[0]->publish(++n);
-  } else {
-    for (auto next = t0; next < end; next += std::chrono::milliseconds(1)) {
-      std::this_thread::sleep_until(next);
-      ++n;
-      for (auto& w : c.loop) w->publish(n);
-      if (n % 100 == 1) c.health->publish(n / 100 + 1);
-    }
+  while (Clock::now() < end) {
+    ++n;
+    const std::uint64_t now = wallNs();
+    sample.header().source_seq(n);
+    sample.header().source_time_ns(now);
+    sample.header().publish_time_ns(now);
+    for (int i = 0; i < 6; ++i) sample.length_m()[i] = 1.37 + 1e-6 * std::sin(1e-3 * static_cast<double>(n) + i);
+    writer->write(&sample) ? ++sent : ++failed;
   }
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (auto& w : c.loop) w->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
-  if (c.health) c.health->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
-  std::ofstream out(a.at("--result"));
-  out << "seconds " << secs << "\n";
-  for (auto& w : c.loop) out << "topic " << w->topic << ' ' << w->sent << ' ' << w->failed << "\n";
-  if (c.health) out << "topic " << c.health->topic << ' ' << c.health->sent << ' ' << c.health->failed << "\n";
-  c.participant->delete_contained_entities();
-  factory->delete_participant(c.participant);
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+  std::ofstream(a.at("--result")) << secs << ' ' << sent << ' ' << failed << "\n";
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
   return 0;
 }
 
-// ------------------------------------------------------------------ parent
+// ------------------------------------------------------------------ reading the recording
 
-struct Published {
-  double seconds = 0;
-  std::map<std::string, std::uint64_t> per_topic;  // "Health" summed over processes
-  std::uint64_t failed = 0;
+struct WriterTally {
+  std::string topic;
+  bool reliable = false;
 };
 
-void readResult(const std::string& file, Published& p) {
-  std::ifstream in(file);
-  std::string key;
-  while (in >> key) {
-    if (key == "seconds") {
-      double s;
-      in >> s;
-      p.seconds = std::max(p.seconds, s);
-    } else if (key == "topic") {
-      std::string t;
-      std::uint64_t sent, failed;
-      in >> t >> sent >> failed;
-      p.per_topic[t] += sent;
-      p.failed += failed;
-    }
-  }
-}
-
 struct Recorded {
-  std::uint64_t samples = 0, gaps = 0, missing = 0, writers = 0, dropped_events = 0, read_issues = 0;
-  std::map<std::string, std::uint64_t> per_topic;
+  std::uint64_t samples = 0, gaps = 0, missing = 0, head_missed = 0, read_issues = 0;
+  std::uint64_t ev_gap = 0, ev_lost = 0, ev_dropped = 0;  // the recorder's own events
+  telemetry::GapTracker seq;
+  std::map<std::string, WriterTally> writers;  // guid -> topic (writers with samples)
 };
 
 Recorded readRecording(const std::string& dir) {
   Recorded r;
-  telemetry::GapTracker g;
-  std::set<std::string> writers;
+  std::map<std::string, bool> reliable;  // guid -> reliable, from discovery events / headers
   for (const auto& f : telemetry::listSegments(dir)) {
     telemetry::SegmentReader rd(f);
     telemetry::pb::Record rec;
     while (rd.next(rec)) {
       if (rec.has_sample()) {
+        const auto& s = rec.sample();
         ++r.samples;
-        ++r.per_topic[rec.sample().topic()];
-        g.observe(rec.sample().writer_guid(), rec.sample().sequence());
-        writers.insert(rec.sample().writer_guid());
-      } else if (rec.has_event() && rec.event().kind() == telemetry::pb::Event::DROPPED) {
-        r.dropped_events += rec.event().count();
+        r.seq.observe(s.writer_guid(), s.sequence());
+        r.writers[s.writer_guid()].topic = s.topic();
+      } else if (rec.has_header()) {
+        for (const auto& w : rec.header().writers()) reliable[w.guid()] = w.reliable();
+      } else if (rec.has_event()) {
+        const auto& e = rec.event();
+        if (e.kind() == telemetry::pb::Event::GAP) r.ev_gap += e.count();
+        if (e.kind() == telemetry::pb::Event::SAMPLE_LOST) r.ev_lost += e.count();
+        if (e.kind() == telemetry::pb::Event::DROPPED) r.ev_dropped += e.count();
+        if (e.kind() == telemetry::pb::Event::WRITER_DISCOVERED) reliable[e.writer().guid()] = e.writer().reliable();
       }
     }
     r.read_issues += rd.issues().size();
   }
-  r.gaps = g.totalGaps();
-  r.missing = g.totalMissing();
-  r.writers = writers.size();
+  for (auto& [g, w] : r.writers) w.reliable = reliable.count(g) && reliable[g];
+  r.gaps = r.seq.totalGaps();
+  r.missing = r.seq.totalMissing();
+  for (const auto& [g, st] : r.seq.writers()) r.head_missed += st.first > 1 ? st.first - 1 : 0;
   return r;
 }
 
-struct Run {
-  Published pub;
+// ------------------------------------------------------------------ parent
+
+struct LoadResult {
   Recorded rec;
-  double recorder_cpu = 0, wall = 0;
-  int recorder_rc = 0;
+  double window_s = 0, window_cpu_s = 0, life_s = 0, life_cpu_s = 0;
+  int recorder_rc = -1, run_rc = -1;
+  bool enabled = false;
+  std::string run_summary;
+  std::vector<std::pair<std::string, double>> threads;  // name, CPU s in the window (summed by name)
 };
 
-Run runOnce(const fs::path& work, const std::string& name, const std::vector<std::string>& roles, double seconds,
-            int domain, const std::string& qos) {
+LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std::string& profile) {
   const fs::path src = sourceDir();
   const fs::path bin = selfExe().parent_path();
-  const fs::path dir = work / name;
+  fs::create_directories(dir);
+  LoadResult res;
+  const auto life0 = Clock::now();
+  const pid_t rec = spawn({(bin / "recorder").string(), "--config", (src / "deploy/services/recorder.pbtxt").string(),
+                           "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
+                          (dir / "recorder.log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::vector<std::string> run_cmd = {(bin / "hexapod-run").string(), "--domain", std::to_string(domain), "--clock",
+                                      "realtime", "--hold", std::to_string(seconds), "--log-dir",
+                                      (dir / "system").string()};
+  if (!profile.empty()) run_cmd.insert(run_cmd.end(), {"--profile", profile});
+  const fs::path run_out = dir / "hexapod-run.out";
+  const pid_t run = spawn(run_cmd, run_out.string());
+
+  // Window: from hexapod-run's enable (completed or not) to its summary.
+  enum { kStarting, kHolding, kDone } phase = kStarting;
+  Clock::time_point w0{}, w1{};
+  double cpu0 = 0, cpu1 = 0;
+  std::map<int, std::pair<std::string, double>> th0, th1;
+  const auto give_up = Clock::now() + std::chrono::duration<double>(seconds + 120);
+  while (phase != kDone) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string out = slurp(run_out);
+    if (phase == kStarting && out.find("enable: ") != std::string::npos) {
+      res.enabled = out.find("enable: completed") != std::string::npos;
+      th0 = threadCpu(rec);
+      cpu0 = cpuSeconds(rec);
+      w0 = Clock::now();
+      phase = kHolding;
+      std::printf("recorder bench: loop %s, holding %.0f s\n", res.enabled ? "enabled" : "NOT enabled (brake mode)", seconds);
+      std::fflush(stdout);
+    }
+    const bool summary = out.find("hexapod-run summary") != std::string::npos;
+    if (summary || exited(run, &res.run_rc) || Clock::now() > give_up) {
+      if (phase == kHolding) {
+        cpu1 = cpuSeconds(rec);
+        th1 = threadCpu(rec);
+        w1 = Clock::now();
+      }
+      if (summary) res.run_summary = out.substr(out.find("hexapod-run summary"));
+      phase = kDone;
+    }
+  }
+  if (res.run_rc < 0) {
+    const auto until = Clock::now() + std::chrono::seconds(30);
+    while (!exited(run, &res.run_rc) && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (res.run_rc < 0) {
+      ::kill(run, SIGTERM);
+      res.run_rc = waitFor(run);
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // last samples and writer removals reach the disk
+  ::kill(rec, SIGTERM);
+  res.recorder_rc = waitFor(rec, &res.life_cpu_s);
+  res.life_s = std::chrono::duration<double>(Clock::now() - life0).count();
+  if (w1 > w0) {
+    res.window_s = std::chrono::duration<double>(w1 - w0).count();
+    res.window_cpu_s = cpu1 - cpu0;
+    std::map<std::string, double> by_name;
+    for (const auto& [tid, t] : th1) by_name[t.first] += t.second - (th0.count(tid) ? th0[tid].second : 0.0);
+    for (const auto& [name, s] : by_name) res.threads.emplace_back(name, s);
+    std::sort(res.threads.begin(), res.threads.end(), [](auto& x, auto& y) { return x.second > y.second; });
+  }
+  res.rec = readRecording((dir / "rec").string());
+  return res;
+}
+
+struct BurstResult {
+  double seconds = 0, cpu_fraction = 0;
+  std::uint64_t sent = 0, failed = 0, recorded = 0, lost = 0;
+  int recorder_rc = -1;
+};
+
+BurstResult runBurst(const fs::path& dir, double seconds, int domain) {
+  const fs::path src = sourceDir();
+  const fs::path bin = selfExe().parent_path();
   fs::create_directories(dir);
   const pid_t rec = spawn({(bin / "recorder").string(), "--config", (src / "deploy/services/recorder.pbtxt").string(),
                            "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
                           (dir / "recorder.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  Run run;
   const auto t0 = Clock::now();
   const double cpu0 = cpuSeconds(rec);
-  std::vector<pid_t> pubs;
-  for (const auto& role : roles) {
-    pubs.push_back(spawn({selfExe().string(), "recorder", "--child-publisher", "--role", role, "--domain",
-                          std::to_string(domain), "--seconds", std::to_string(seconds), "--qos", qos, "--result",
-                          (dir / (role + ".result")).string()},
-                         (dir / (role + ".log")).string()));
-  }
-  for (std::size_t i = 0; i < pubs.size(); ++i) {
-    const int rc = waitFor(pubs[i]);
-    if (rc != 0) std::fprintf(stderr, "bench recorder: publisher %s exited %d (see %s)\n", roles[i].c_str(), rc,
-                              (dir / (roles[i] + ".log")).c_str());
-    readResult((dir / (roles[i] + ".result")).string(), run.pub);
-  }
+  const pid_t pub = spawn({selfExe().string(), "recorder", "--child-burst", "--domain", std::to_string(domain),
+                           "--seconds", std::to_string(seconds), "--result", (dir / "burst.result").string()},
+                          (dir / "burst.log").string());
+  const int prc = waitFor(pub);
+  if (prc != 0) std::fprintf(stderr, "bench recorder: burst publisher exited %d (see %s)\n", prc, (dir / "burst.log").c_str());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  run.recorder_cpu = cpuSeconds(rec) - cpu0;
-  run.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  BurstResult b;
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  b.cpu_fraction = wall > 0 ? (cpuSeconds(rec) - cpu0) / wall : 0.0;
   ::kill(rec, SIGTERM);
-  run.recorder_rc = waitFor(rec);
-  run.rec = readRecording((dir / "rec").string());
-  return run;
+  b.recorder_rc = waitFor(rec);
+  std::ifstream(dir / "burst.result") >> b.seconds >> b.sent >> b.failed;
+  const Recorded r = readRecording((dir / "rec").string());
+  for (const auto& [g, w] : r.writers) {
+    if (w.topic == "bench/Burst") b.recorded += r.seq.writers().at(g).received;
+  }
+  b.lost = (b.sent > b.recorded ? b.sent - b.recorded : 0) + r.missing;
+  return b;
 }
 
 }  // namespace
 
 int recorder(const Args& args) {
   std::map<std::string, std::string> a;
-  bool child = false, keep = false;
+  bool burst_child = false, keep = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--child-publisher") child = true;
+    if (args[i] == "--child-burst") burst_child = true;
     else if (args[i] == "--keep") keep = true;
-    else if (i + 1 < args.size()) a[args[i]] = args[i + 1], ++i;
-    else throw std::invalid_argument("missing value after " + args[i]);
+    else if (i + 1 < args.size() && args[i].rfind("--", 0) == 0) a[args[i]] = args[i + 1], ++i;
+    else throw std::invalid_argument("bad argument " + args[i] +
+                                     " (--seconds N --burst-seconds S --domain D --profile XML --keep)");
   }
-  if (child) return runPublisher(a);
+  if (burst_child) return runBurstPublisher(a);
+  for (const auto& [k, v] : a) {
+    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile")
+      throw std::invalid_argument("unknown option " + k + " (--seconds N --burst-seconds S --domain D --profile XML --keep)");
+  }
   const double seconds = a.count("--seconds") ? std::stod(a["--seconds"]) : 600.0;
   const double burst_s = a.count("--burst-seconds") ? std::stod(a["--burst-seconds"]) : 10.0;
-  const int domain = a.count("--domain") ? std::stoi(a["--domain"]) : 170;
-  const std::string qos = a.count("--qos") ? a["--qos"] : "project";
-  if (qos != "reliable" && qos != "project") throw std::invalid_argument("--qos must be reliable or project");
+  const int domain = a.count("--domain") ? std::stoi(a["--domain"]) : 158;
+  const std::string profile = a.count("--profile") ? fs::absolute(a["--profile"]).string() : "";
+  if (!(seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
+  if (domain < 0 || domain > 231) throw std::invalid_argument("--domain must be within 0..231 (the burst uses D+1)");
   const fs::path work = fs::temp_directory_path() / ("hexapod-bench-recorder-" + std::to_string(::getpid()));
   fs::create_directories(work);
 
-  const std::vector<std::string> roles = {"encoder_io", "state_estimator", "controller", "actuator_io",
-                                          "trajectory_planner", "hexapod_sim"};
-  std::printf("recorder bench: SYNTHETIC publishers (6 processes standing for the closed-loop services: "
-              "8 topics at 1 kHz with the project's types + Health at 10 Hz), not the real simulation\n");
-  std::printf("recorder bench: loop QoS %s; %.0f s; recorder = build/bin/recorder, domain %d; files in %s\n",
-              qos == "project" ? "deploy/qos/single_host.xml loop.writer (best effort)"
-                               : "deploy/qos/recorder.xml replay.writer (reliable, keep all)",
-              seconds, domain, work.c_str());
+  std::printf("recorder bench: the running system (hexapod-run --clock realtime --hold %.0f, QoS %s) + "
+              "build/bin/recorder, domain %d; files in %s\n",
+              seconds, profile.empty() ? "deploy/qos/single_host.xml" : profile.c_str(), domain, work.c_str());
   std::fflush(stdout);
-  const Run main = runOnce(work, "load", roles, seconds, domain, qos);
-  std::uint64_t published = 0;
-  for (const auto& [t, n] : main.pub.per_topic) published += n;
-  // Samples a writer published that are not in the files (beyond the sequence gaps: also a lost
-  // tail). Health is recorded from the recorder's own writer too, so it is compared as a floor.
-  std::uint64_t shortfall = 0;
-  for (const auto& [t, n] : main.pub.per_topic) {
-    const auto it = main.rec.per_topic.find(t);
-    const std::uint64_t got = it == main.rec.per_topic.end() ? 0 : it->second;
-    if (n > got) shortfall += n - got;
+  const LoadResult L = runSystem(work / "load", seconds, domain, profile);
+  std::printf("%s", L.run_summary.c_str());
+  std::map<std::string, std::tuple<int, std::uint64_t, std::uint64_t, std::uint64_t, bool>> topics;  // writers, samples, gaps, head
+  for (const auto& [g, w] : L.rec.writers) {
+    const auto& st = L.rec.seq.writers().at(g);
+    auto& t = topics[w.topic];
+    std::get<0>(t) += 1;
+    std::get<1>(t) += st.received;
+    std::get<2>(t) += st.gaps;
+    std::get<3>(t) += st.first > 1 ? st.first - 1 : 0;
+    std::get<4>(t) = std::get<4>(t) || w.reliable;
   }
-  for (const auto& [t, n] : main.pub.per_topic) {
-    const auto it = main.rec.per_topic.find(t);
-    std::printf("  %-30s published %9llu recorded %9llu\n", t.c_str(), (unsigned long long)n,
-                (unsigned long long)(it == main.rec.per_topic.end() ? 0 : it->second));
+  std::printf("  %-28s %7s %10s %6s %11s %s\n", "topic", "writers", "samples", "gaps", "head_missed", "writer QoS");
+  for (const auto& [name, t] : topics) {
+    std::printf("  %-28s %7d %10llu %6llu %11llu %s\n", name.c_str(), std::get<0>(t),
+                (unsigned long long)std::get<1>(t), (unsigned long long)std::get<2>(t),
+                (unsigned long long)std::get<3>(t), std::get<4>(t) ? "reliable" : "best effort");
   }
-  const double cpu_fraction = main.wall > 0 ? main.recorder_cpu / main.wall : 0.0;
-  std::printf("load: %llu writers, %llu samples recorded (the recorder's own Health included) of %llu published, "
-              "%llu gaps (%llu missing), "
-              "recorder CPU %.1f s over %.1f s = %.1f %% of one core, recorder exit %d, read issues %llu\n",
-              (unsigned long long)main.rec.writers, (unsigned long long)main.rec.samples,
-              (unsigned long long)published, (unsigned long long)main.rec.gaps,
-              (unsigned long long)main.rec.missing, main.recorder_cpu, main.wall, 100 * cpu_fraction,
-              main.recorder_rc, (unsigned long long)main.rec.read_issues);
+  const double cpu_fraction = L.window_s > 0 ? L.window_cpu_s / L.window_s : 0.0;
+  std::printf("recorder threads, CPU in the window (%% of one core):");
+  for (const auto& [name, s] : L.threads) {
+    if (s > 0.005 * L.window_s) std::printf(" %s %.1f", name.c_str(), 100 * s / L.window_s);
+  }
+  std::printf("\nload: %zu writers, %llu samples, %llu gaps (%llu missing), head missed %llu; recorder events: "
+              "GAP %llu, SAMPLE_LOST %llu, DROPPED %llu; read issues %llu; recorder CPU %.1f s over %.1f s = %.1f %% "
+              "of one core (whole life %.1f s / %.1f s = %.1f %%); recorder exit %d, hexapod-run exit %d\n",
+              L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
+              (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed,
+              (unsigned long long)L.rec.ev_gap, (unsigned long long)L.rec.ev_lost, (unsigned long long)L.rec.ev_dropped,
+              (unsigned long long)L.rec.read_issues, L.window_cpu_s, L.window_s, 100 * cpu_fraction, L.life_cpu_s,
+              L.life_s, L.life_s > 0 ? 100 * L.life_cpu_s / L.life_s : 0.0, L.recorder_rc, L.run_rc);
   std::fflush(stdout);
 
-  const Run burst = runOnce(work, "burst", {"burst"}, burst_s, domain - 1, "reliable");
-  std::uint64_t bpub = 0;
-  for (const auto& [t, n] : burst.pub.per_topic) bpub += n;
-  const std::uint64_t brec = burst.rec.per_topic.count("bench/Burst") ? burst.rec.per_topic.at("bench/Burst") : 0;
-  const std::uint64_t burst_lost = (bpub > brec ? bpub - brec : 0) + burst.rec.missing;
-  const double burst_rate = burst.pub.seconds > 0 ? brec / burst.pub.seconds : 0.0;
-  std::printf("burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published, %llu recorded "
-              "(%.0f /s), lost %llu, recorder CPU %.1f %%\n",
-              burst.pub.seconds, (unsigned long long)bpub, (unsigned long long)brec, burst_rate,
-              (unsigned long long)burst_lost, burst.wall > 0 ? 100 * burst.recorder_cpu / burst.wall : 0.0);
+  BurstResult B;
+  if (burst_s > 0) {
+    B = runBurst(work / "burst", burst_s, domain + 1);
+    std::printf("burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published (%llu refused), "
+                "%llu recorded (%.0f /s), lost %llu, recorder CPU %.1f %%, recorder exit %d\n",
+                B.seconds, (unsigned long long)B.sent, (unsigned long long)B.failed, (unsigned long long)B.recorded,
+                B.seconds > 0 ? B.recorded / B.seconds : 0.0, (unsigned long long)B.lost, 100 * B.cpu_fraction,
+                B.recorder_rc);
+  }
   if (!keep) fs::remove_all(work);
-  std::printf("{\"writers\": %llu, \"samples\": %llu, \"gaps\": %llu, \"missing\": %llu, \"published\": %llu, "
-              "\"recorder_cpu_fraction\": %.4f, \"burst_rate_per_s\": %.0f, \"burst_lost\": %llu, "
-              "\"seconds\": %.0f, \"load\": \"synthetic\", \"loop_qos\": \"%s\"}\n",
-              (unsigned long long)main.rec.writers, (unsigned long long)main.rec.samples,
-              (unsigned long long)main.rec.gaps, (unsigned long long)std::max(main.rec.missing, shortfall),
-              (unsigned long long)published, cpu_fraction, burst_rate, (unsigned long long)burst_lost, seconds,
-              qos.c_str());
-  return 0;
+  bool loop_reliable = false;
+  for (const auto& [g, w] : L.rec.writers) loop_reliable |= w.topic == "hexapod/SensorLengths" && w.reliable;
+  std::printf("{\"writers\": %zu, \"samples\": %llu, \"gaps\": %llu, \"missing\": %llu, \"head_missed\": %llu, "
+              "\"recorder_cpu_fraction\": %.4f, \"recorder_cpu_fraction_life\": %.4f, \"burst_rate_per_s\": %.0f, "
+              "\"burst_lost\": %llu, \"seconds\": %.1f, \"enabled\": %s, \"load\": \"system\", \"loop_reliable\": %s}\n",
+              L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
+              (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed, cpu_fraction,
+              L.life_s > 0 ? L.life_cpu_s / L.life_s : 0.0, B.seconds > 0 ? B.recorded / B.seconds : 0.0,
+              (unsigned long long)B.lost, L.window_s, L.enabled ? "true" : "false", loop_reliable ? "true" : "false");
+  return (L.recorder_rc == 0 && L.enabled) ? 0 : 1;
 }
 
 }  // namespace hexapod::bench

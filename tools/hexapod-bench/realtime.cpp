@@ -1,4 +1,4 @@
-// hexapod-bench realtime [--seconds N] [--domain N] [--log-dir DIR] [--warmup S]
+// hexapod-bench realtime [--seconds N] [--domain N] [--log-dir DIR] [--warmup S] [--dump FILE]
 // Starts the whole system (real-time clock, 1 kHz) as separate processes on a private domain,
 // enables the loop, holds for N seconds and measures, from a participant of its own:
 //   cycles            sensor samples (SensorLengths) in the window
@@ -6,6 +6,14 @@
 //   latency_us_*      SensorLengths source time (encoder_io read the sample) -> ActuatorCommand
 //                     received here (the same hop actuator_io makes): p50, p99, max
 //   raw_hop_us_*      SensorLengths publish -> received here: one Fast DDS hop, same run
+//   in_time_fraction_by_seq  the same question per sensor sample, by source_seq: of the
+//                     samples between the first and last commanded one, the fraction answered by
+//                     a command received within 1 ms (a sample that got no command, or only a
+//                     late or stale one, counts against; hold commands repeating an old sample
+//                     cannot raise it above 1, as they can in_time_fraction before its clamp)
+//   stalls_50ms       gaps of more than 50 ms between received commands (whole-machine stalls)
+//   --dump FILE       every command received in the window as CSV (recv_ns, source_ns,
+//                     source_seq, force, fault) to see when the late ones come
 // Last line: one JSON object.
 #include "bench.hpp"
 #include "hexapod/dds/launcher.hpp"
@@ -15,11 +23,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace hexapod::bench {
 
@@ -30,7 +40,7 @@ std::atomic<bool> g_interrupted{false};
 int realtime(const Args& args) {
   double seconds = 60, warmup = 2;
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
-  std::string log_dir;
+  std::string log_dir, dump;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> const std::string& {
       if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
@@ -40,7 +50,8 @@ int realtime(const Args& args) {
     else if (args[i] == "--domain") domain = std::stoi(next());
     else if (args[i] == "--log-dir") log_dir = next();
     else if (args[i] == "--warmup") warmup = std::stod(next());
-    else throw std::invalid_argument("unknown option " + args[i] + " (--seconds N --domain N --log-dir DIR --warmup S)");
+    else if (args[i] == "--dump") dump = next();
+    else throw std::invalid_argument("unknown option " + args[i] + " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE)");
   }
   if (log_dir.empty()) log_dir = "/tmp/hexapod-bench-realtime-" + std::to_string(getpid());
   std::filesystem::create_directories(log_dir);
@@ -59,7 +70,7 @@ int realtime(const Args& args) {
 
   dds::LoopStats stats;
   bool enabled = false;
-  std::uint64_t faults = 0;
+  std::uint64_t faults = 0, seq_cycles = 0, seq_in_time = 0, stalls = 0;
   {
     // SCHED_FIFO like the loop services: the measuring receiver must not be the bottleneck
     // (at normal priority, next to compilers, its own receive delays dominated: hop p99 0.5 s).
@@ -93,17 +104,45 @@ int realtime(const Args& args) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     stats = mon.loopStats();
-    for (const auto& c : mon.commands()) faults += c.force_mode ? 0 : 1;
+    const auto records = mon.commands();
+    for (const auto& c : records) faults += c.force_mode ? 0 : 1;
+    if (!records.empty()) {
+      std::uint64_t first = records.front().source_seq, last = first, prev_recv = records.front().recv_ns;
+      for (const auto& c : records) {
+        first = std::min(first, c.source_seq);
+        last = std::max(last, c.source_seq);
+        if (c.recv_ns > prev_recv + 50'000'000) ++stalls;
+        prev_recv = std::max(prev_recv, c.recv_ns);
+      }
+      std::vector<bool> ok(last - first + 1, false);
+      for (const auto& c : records)
+        if (c.recv_ns >= c.source_ns && c.recv_ns - c.source_ns <= 1'000'000) ok[c.source_seq - first] = true;
+      seq_cycles = ok.size();
+      seq_in_time = static_cast<std::uint64_t>(std::count(ok.begin(), ok.end(), true));
+    }
+    if (!dump.empty()) {
+      if (std::FILE* f = std::fopen(dump.c_str(), "w")) {
+        std::fprintf(f, "recv_ns,source_ns,source_seq,force,fault\n");
+        for (const auto& c : records)
+          std::fprintf(f, "%llu,%llu,%llu,%d,%u\n", static_cast<unsigned long long>(c.recv_ns),
+                       static_cast<unsigned long long>(c.source_ns), static_cast<unsigned long long>(c.source_seq),
+                       c.force_mode ? 1 : 0, c.fault_code);
+        std::fclose(f);
+      }
+    }
   }
   group.stopAll();
   const double in_time = stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles)) : 0.0;
   std::printf(
       "{\"cycles\": %llu, \"in_time_fraction\": %.6f, \"latency_us_p50\": %.1f, \"latency_us_p99\": %.1f, "
       "\"latency_us_max\": %.1f, \"raw_hop_us_p50\": %.1f, \"raw_hop_us_p99\": %.1f, \"commands\": %llu, "
-      "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f}\n",
+      "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f, \"in_time_fraction_by_seq\": %.6f, "
+      "\"stalls_50ms\": %llu}\n",
       static_cast<unsigned long long>(stats.cycles), in_time, stats.latency.p50_us, stats.latency.p99_us,
       stats.latency.max_us, stats.raw_hop.p50_us, stats.raw_hop.p99_us, static_cast<unsigned long long>(stats.commands),
-      static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s);
+      static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s,
+      seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0,
+      static_cast<unsigned long long>(stalls));
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

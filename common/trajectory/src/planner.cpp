@@ -254,7 +254,7 @@ void Planner::Impl::move(const Command& c) {
     return reject(c, "target " + formatUser(goal_u) + " is outside the workspace (absurd value)");
   const Pose goal = frame.toBase(goal_u);
   if (const auto v = checker.checkPose(goal, frame, limits.workspace))
-    return reject(c, "target " + formatUser(goal_u) + " is outside the workspace: " + v->limit);
+    return reject(c, "target " + formatUser(goal_u) + ": " + v->limit);
   std::shared_ptr<const Motion> m;
   try {
     if (state == PlannerState::Moving) m = makeBlend(motion, now - motion_t0, goal, frame.pivot(), limits.motion);

@@ -58,15 +58,20 @@ TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integrati
     INFO("last force command " << static_cast<double>(last_force_after_kill - t_kill) * 1e-6 << " ms after the kill");
     CHECK(last_force_after_kill < first_brake);
   }
-  // And it stays braked: the stale-sensor fault latched (code 2, state Fault), or Disabled
-  // when the planner, which faults after 0.1 s without a valid pose, dropped enable first.
-  // Either way the first brake above (<= 50 ms) came from the controller's own timer.
+  // And it stays braked: a stale-input fault latched (2 sensors, or 3 setpoint when the
+  // planner at normal priority was starved too), or Disabled when the planner, which faults
+  // after 0.1 s without a valid pose, dropped enable first. Either way the first brake above
+  // (<= 50 ms) came from the controller's own timer.
+  // The latch comes stale_fault_after (250 ms) after the last state; this participant, at
+  // normal priority next to compilers, may still be working through the hold commands before
+  // it: wait for the newest.
+  dds::Monitor::waitUntil([&] { auto c = sys.monitor->command(); return c && c->state() != 1; }, std::chrono::seconds(3));
   cmd = sys.monitor->command();
   REQUIRE(cmd);
   CHECK(cmd->mode() == msg::ACTUATOR_BRAKE);
   INFO("state " << cmd->state() << ", fault " << cmd->fault_code());
   CHECK(cmd->state() != 1);
-  CHECK((cmd->fault_code() == 2 || (cmd->state() == 0 && cmd->fault_code() == 0)));
+  CHECK((cmd->fault_code() == 2 || cmd->fault_code() == 3 || (cmd->state() == 0 && cmd->fault_code() == 0)));
 }
 
 }  // namespace hexapod

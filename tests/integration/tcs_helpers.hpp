@@ -80,8 +80,8 @@ struct StatusWatch {
   std::mutex m;
   std::vector<msg::HexapodStatus> seen;
   std::unique_ptr<dds::Reader<msg::HexapodStatus>> reader;
-  explicit StatusWatch(dds::Node& node)
-      : reader(node.reader<msg::HexapodStatus>(dds::topic::kHexapodStatus, dds::qos::kStatus,
+  explicit StatusWatch(dds::Node& node, const char* qos_kind = dds::qos::kStatus)
+      : reader(node.reader<msg::HexapodStatus>(dds::topic::kHexapodStatus, qos_kind,
                                                [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
                                                  std::lock_guard<std::mutex> l(m);
                                                  seen.push_back(s);

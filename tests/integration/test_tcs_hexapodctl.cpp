@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace hexapod {
@@ -203,17 +205,30 @@ TEST_CASE("hexapodctl without a planner times out with exit code 3", "[integrati
   CHECK(s.code == 3);
 }
 
-TEST_CASE("late joiner gets the durable HexapodStatus published before it existed", "[integration][tcs]") {
+TEST_CASE("late joiner gets the durable HexapodStatus published before it joined", "[integration][tcs]") {
   test::System sys(191, dds::ClockMode::Lockstep, "tcs-late-joiner");
+  // The planner's own config, but status every 5 s: a sample seen within 2 s of joining that
+  // was published before the join can only come from the durable (transient-local) history.
+  const std::string cfg = sys.options.log_dir + "/trajectory_planner.pbtxt";
+  {
+    std::ifstream in(sys.options.deploy_dir + "/services/trajectory_planner.pbtxt");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    for (std::size_t p; (p = s.find("\"../")) != std::string::npos;) s.replace(p, 4, "\"" + sys.options.deploy_dir + "/");
+    const auto r = s.find("status_rate_hz: 20");
+    REQUIRE(r != std::string::npos);
+    s.replace(r, 18, "status_rate_hz: 0.2");
+    std::ofstream(cfg) << s;
+  }
+  sys.options.configs = {{"trajectory_planner", cfg}};
   sys.start();
   REQUIRE(sys.ready());
-  // A second participant, created now: with transient-local durability its first sample was
-  // published before it existed; with volatile QoS it could only get later ones.
   dds::Node late(dds::NodeOptions{191, sys.options.deploy_dir + "/qos/single_host.xml", "hexapod.participant",
                                   "late-joiner", 0});
   const std::uint64_t created = dds::wallNs();
   test::StatusWatch w(late);
-  REQUIRE(dds::Monitor::waitUntil([&] { return w.latest().has_value(); }, std::chrono::seconds(5)));
+  REQUIRE(dds::Monitor::waitUntil([&] { return w.latest().has_value(); }, std::chrono::seconds(2)));
   std::lock_guard<std::mutex> l(w.m);
   CHECK(w.seen.front().header().publish_time_ns() < created);
 }

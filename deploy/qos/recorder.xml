@@ -98,7 +98,7 @@
     <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
   </data_writer>
 
-  <!-- hexapod-log replay and the recorder benchmark's synthetic publishers: reliable and
+  <!-- hexapod-log replay and the recorder benchmark's burst writer: reliable and
        keep-all, so a replay or a burst is flow-controlled instead of dropping samples. -->
   <data_writer profile_name="replay.writer">
     <topic>

@@ -68,7 +68,11 @@
        (writer and reader), which on this 2-core VM raised the loop's p99 latency from ~0.65 ms
        to ~3.5 ms and cost ~10 % CPU per process. The controller's own 0.5 ms staleness timer
        is the safety mechanism; Health carries the deadline instead. Readers keep 4 so a late loop thread does not lose a sample the
-       listener has already handed over. -->
+       listener has already handed over.
+       Tried for the recorder (zero gaps): RELIABLE, KEEP_LAST 200, 50 ms heartbeat. hexapod-bench
+       realtime, 30 s, 3 alternating pairs on the loaded 2-vCPU VM: latency p50 381/506/464 us
+       vs 332/388/429 us best effort (worse in every pair, +76 us in the median), raw hop p50 +16 us,
+       in_time the same; so the loop stays best effort (see services/recorder/README.md). -->
   <data_writer profile_name="loop.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>

@@ -141,6 +141,12 @@ def roundtrip(work):
         check(st["decodable"], "%s decodable from the IDL stored in the file" % t)
     check(info["gaps"] == 0 and info["sample_lost"] == 0 and info["dropped"] == 0, "no gaps, losses or drops")
     check(all(f["closed"] for f in info["files"]), "every segment closed cleanly")
+    # The gettid cache (services/recorder/gettid_cache.cpp) is bound only if the executable
+    # exports syscall(); a wrong cached id would trip Fast DDS's own WriterProxy asserts
+    # (get_mutex_owner() == get_thread_id()) and abort the recorder in this reliable run.
+    nm = subprocess.run(["nm", "-D", "--defined-only", paths()["recorder"]], capture_output=True, text=True)
+    check(any(l.split()[-1:] == ["syscall"] for l in nm.stdout.splitlines()),
+          "the recorder exports its own syscall() (gettid cache)")
     # Export round trip: exactly the published values.
     header, rows = export_csv(recdir, "rectest/A", work)
     with open(truth) as f:

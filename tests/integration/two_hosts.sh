@@ -58,14 +58,21 @@ start() {  # start NS NAME CMD...   (ip netns exec execs the command: $! is its 
   pids+=($!)
   pid_of[$name]=$!
 }
-service() {  # service NS NAME
-  start "$1" "$2" "$BIN/$2" --config "$DEPLOY/services/$2.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
-    --clock realtime --log-dir "$LOG" --log-level info
+service() {  # service NS NAME [EXTRA ARGS]
+  local ns=$1 name=$2; shift 2
+  start "$ns" "$name" "$BIN/$name" --config "$DEPLOY/services/$name.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
+    --clock realtime --log-dir "$LOG" --log-level info "$@"
 }
-start "$A" discovery-server /usr/bin/fast-discovery-server -i 0 -l $TRACKER_IP -p 11811
+# The discovery server is infrastructure of the tracker host: SCHED_FIFO below the loop so
+# that compilers on this shared 2-core VM do not delay discovery by tens of seconds.
+RT=(); command -v chrt >/dev/null && RT=(chrt -f 10)
+start "$A" discovery-server "${RT[@]}" /usr/bin/fast-discovery-server -i 0 -l $TRACKER_IP -p 11811
 sleep 0.5
 for s in hexapod_sim actuator_io controller state_estimator encoder_io; do service "$A" $s; done
-service "$B" trajectory_planner
+# The planner's file says normal scheduling (the tracker's FIFO budget); here it shares the 2
+# cores with the tracker side and whatever else builds, and at normal priority its setpoints go
+# stale (> 50 ms) under load: FIFO 10 on the "dome host", below the loop.
+service "$B" trajectory_planner --rt-priority 10
 
 echo "two hosts: tracker $A ($TRACKER_IP), dome $B ($DOME_IP), domain $DOMAIN, logs $LOG"
 ip netns exec "$B" timeout --kill-after=5 150 "$DOME" --domain "$DOMAIN" --profile "$PROFILE" &

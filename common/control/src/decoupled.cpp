@@ -23,6 +23,14 @@ void validate(const DecoupledParams& p) {
   detail::requirePositive(p.nominal_dt, "DecoupledParams.nominal_dt (s)");
   if (!(p.max_condition >= 1))
     throw std::invalid_argument("DecoupledParams.max_condition must be >= 1");
+  const FrictionFeedForward& f = p.friction_feed_forward;
+  if (!(f.viscous >= 0) || !std::isfinite(f.viscous))
+    throw std::invalid_argument("DecoupledParams.friction_feed_forward.viscous (N s/m) must be finite and >= 0");
+  if (!(f.coulomb >= 0) || !std::isfinite(f.coulomb))
+    throw std::invalid_argument("DecoupledParams.friction_feed_forward.coulomb (N) must be finite and >= 0");
+  detail::requirePositive(f.coulomb_velocity, "DecoupledParams.friction_feed_forward.coulomb_velocity (m/s)");
+  if (!(f.reflected_mass >= 0) || !std::isfinite(f.reflected_mass))
+    throw std::invalid_argument("DecoupledParams.friction_feed_forward.reflected_mass (kg) must be finite and >= 0");
 }
 
 DecoupledController::DecoupledController(const DecoupledParams& params)
@@ -33,6 +41,24 @@ DecoupledController::DecoupledController(const DecoupledParams& params)
 bool DecoupledController::feedForwardAt(const Pose& pose, Vector6d& out) const noexcept {
   return detail::gravityFeedForward(params_.gravity_feed_forward, params_.actuators, pose,
                                     params_.payload, params_.gravity, out);
+}
+
+bool DecoupledController::frictionAt(const DecoupledInput& in, Vector6d& out) const noexcept {
+  const FrictionFeedForward& m = params_.friction_feed_forward;
+  if (!m.enabled) {
+    out.setZero();
+    return true;
+  }
+  // The planned motion only (never the measured or actuator lengths): the twist the setpoint's
+  // sensor-length rates mean at the current pose, v_a = J_a J_s^-1 ldot_s. The acceleration
+  // term drops Jdot_a twist (v^2 / leg length: ~1e-4 m/s^2 at 10 mm/s, against 2e-2 planned).
+  const Eigen::PartialPivLU<Matrix6d> js(lengthJacobian(params_.sensors, in.pose));
+  const Matrix6d ja = lengthJacobian(params_.actuators, in.pose);
+  const Vector6d v = ja * js.solve(in.desired_rates);
+  const Vector6d a = ja * in.desired_acceleration;
+  for (int n = 0; n < 6; ++n)
+    out(n) = m.viscous * v(n) + m.coulomb * std::tanh(v(n) / m.coulomb_velocity) + m.reflected_mass * a(n);
+  return out.allFinite();
 }
 
 FaultCode DecoupledController::check(const DecoupledInput& in) const noexcept {
@@ -105,7 +131,11 @@ const ActuatorCommand& DecoupledController::update(const DecoupledInput& in) noe
     enterSafeState(FaultCode::IllConditioned);
     return command_;
   }
-  Vector6d force = feedback + ff;
+  if (!frictionAt(in, friction_ff_)) {
+    enterSafeState(FaultCode::IllConditioned);
+    return command_;
+  }
+  Vector6d force = feedback + ff + friction_ff_;
   if (!force.allFinite()) {
     enterSafeState(FaultCode::NonFiniteOutput);
     return command_;

@@ -3,3 +3,5 @@ hexapod_add_test(NAME test_control_laws SOURCES test_controllers.cpp
   LIBS hexapod::control hexapod::plant)
 hexapod_add_test(NAME test_control_service_logic SOURCES test_supervisor.cpp test_estimator.cpp
   LIBS hexapod::control hexapod::plant)
+hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forward.cpp
+  LIBS hexapod::control hexapod::plant)

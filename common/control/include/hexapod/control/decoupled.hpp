@@ -11,6 +11,19 @@
 
 namespace hexapod::control {
 
+/// Model of the actuators' drive-train friction (and optionally their reflected mass), from
+/// identification on the real actuators. Used only as a feed-forward on the PLANNED motion:
+/// per actuator f = viscous v + coulomb tanh(v / coulomb_velocity) + reflected_mass a, with v,
+/// a the actuator velocity / acceleration the setpoint asks for at the current pose. A wrong
+/// constant only leaves the PID to correct the remainder, as it corrects all friction without it.
+struct FrictionFeedForward {
+  bool enabled = false;
+  double viscous = 0;             ///< N s/m
+  double coulomb = 0;             ///< N
+  double coulomb_velocity = 1e-3; ///< m/s, smoothing velocity of the Coulomb term (> 0)
+  double reflected_mass = 0;      ///< kg, 0: no inertial term
+};
+
 /// Fixed for the life of the controller (the "model").
 struct DecoupledParams {
   LegSet sensors;    ///< the six linear sensors = virtual actuators
@@ -26,6 +39,8 @@ struct DecoupledParams {
   bool inertia_weighting = false;
   /// Adds J_a^-T M a_desired (the forces accelerating the payload along the setpoint).
   bool inertia_feed_forward = true;
+  /// Actuator friction feed-forward from the setpoint's sensor-length rates (off by default).
+  FrictionFeedForward friction_feed_forward;
   Vector6d force_limit = Vector6d::Constant(5e4);   ///< N, |actuator force| per channel
   double sensor_timeout = 5e-3;        ///< s, fault when now - sensor_time exceeds it
   double setpoint_timeout = 20e-3;     ///< s, fault when now - setpoint_time exceeds it
@@ -66,20 +81,27 @@ class DecoupledController : public LawLifecycle<DecoupledController> {
   const ActuatorCommand& update(const DecoupledInput& in) noexcept;
 
   const Vector6d& virtualForces() const noexcept { return virtual_forces_; }  ///< N
-  const Vector6d& feedForward() const noexcept { return feed_forward_; }      ///< N
+  const Vector6d& feedForward() const noexcept { return feed_forward_; }      ///< N, gravity
+  /// N, the friction feed-forward of the last cycle (zero when disabled or at rest).
+  const Vector6d& frictionFeedForward() const noexcept { return friction_ff_; }
   const Vector6d& lengthError() const noexcept { return error_; }             ///< m
   std::uint8_t forceLimitedMask() const noexcept { return limited_; }  ///< bit n: clamped
   const DecoupledParams& params() const noexcept { return params_; }
 
  private:
   friend class LawLifecycle<DecoupledController>;
-  void onSafeState() noexcept { virtual_forces_.setZero(); }
+  void onSafeState() noexcept {
+    virtual_forces_.setZero();
+    friction_ff_.setZero();
+  }
   FaultCode check(const DecoupledInput& in) const noexcept;
   bool feedForwardAt(const Pose& pose, Vector6d& out) const noexcept;
+  bool frictionAt(const DecoupledInput& in, Vector6d& out) const noexcept;
 
   DecoupledParams params_;
   Vector6d virtual_forces_ = Vector6d::Zero();
   Vector6d feed_forward_ = Vector6d::Zero();
+  Vector6d friction_ff_ = Vector6d::Zero();
   Vector6d error_ = Vector6d::Zero();
   double last_sensor_time_ = 0;
   std::uint8_t limited_ = 0;

@@ -14,7 +14,13 @@
 //       sample times 0.1 s ahead of sending: the largest error of the true pose against the
 //       analytic path after --settle s; then the stream stops and must end in a controlled
 //       stop (the track completes, the setpoint decelerates within the limits, ends at rest).
-// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2),
+// The law runs the actuator friction feed-forward (DecoupledParams::friction_feed_forward) with the
+// plant's own viscous / Coulomb constants times --friction-ff-scale F (default 1; 0.7 / 1.3: an
+// identification 30 % off; 0: off); each run's model is its own plant's (the no-Coulomb run's
+// has no Coulomb term either, so that run still shows the loop and the path alone).
+// --ff-inertia adds the feed-forward's inertial term (the plant's reflected mass x the planned
+// actuator acceleration).
+// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2), --friction-ff-scale F,
 // --translation V,A,J and --rotation V,A,J (default: the deployed planner's initial limits,
 // 0.01,0.02,0.1 and 0.005,0.01,0.05), --quiet.
 #include "bench.hpp"
@@ -51,6 +57,8 @@ struct Options {
   tj::Limits translation{0.01, 0.02, 0.1}, rotation{0.005, 0.01, 0.05};
   double track_seconds = 30;
   double settle = 2;
+  double friction_ff_scale = 1;
+  bool ff_inertia = false;
   bool quiet = false;
 };
 
@@ -118,11 +126,13 @@ struct LimitMonitor {
   }
 };
 
-control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim, double force_limit);
+control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim,
+                                   const plant::ActuatorParams& model, double ff_scale);
 
 struct Sim {
-  Sim(const tj::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g)
-      : planner(pc), plant(pp), law(lawParams(g, plant, pp.actuator.force_limit)), fk(g.sensors, g.workspace),
+  Sim(const tj::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g,
+      const plant::ActuatorParams& model, double ff_scale)
+      : planner(pc), plant(pp), law(lawParams(g, plant, model, ff_scale)), fk(g.sensors, g.workspace),
         sensors(g.sensors) {}
   tj::Planner planner;
   plant::Plant plant;
@@ -186,7 +196,9 @@ struct Sim {
   }
 };
 
-control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim, double force_limit) {
+control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant& sim,
+                                   const plant::ActuatorParams& model, double ff_scale) {
+  const double force_limit = model.force_limit;
   control::DecoupledParams dp;
   dp.sensors = g.sensors.legs;
   dp.actuators = g.actuators;
@@ -197,6 +209,12 @@ control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant&
   dp.force_limit.setConstant(force_limit);
   dp.max_following_error = 2e-3;
   dp.sensor_timeout = dp.setpoint_timeout = 2 * kDt;
+  // The identified drive-train friction (here: the plant's, scaled to mimic a wrong model).
+  dp.friction_feed_forward.enabled = ff_scale > 0;
+  dp.friction_feed_forward.viscous = ff_scale * model.viscous_friction;
+  dp.friction_feed_forward.coulomb = ff_scale * model.coulomb_friction;
+  dp.friction_feed_forward.coulomb_velocity = model.coulomb_velocity;
+  dp.friction_feed_forward.reflected_mass = ff_scale * model.reflected_mass;
   return dp;
 }
 
@@ -219,11 +237,15 @@ Options parse(const Args& args) {
     if (a == "--geometry") o.geometry = value();
     else if (a == "--track-seconds") o.track_seconds = std::stod(value());
     else if (a == "--settle") o.settle = std::stod(value());
+    else if (a == "--friction-ff-scale") o.friction_ff_scale = std::stod(value());
+    else if (a == "--ff-inertia") o.ff_inertia = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--translation") o.translation = limits(value());
     else if (a == "--rotation") o.rotation = limits(value());
     else throw std::invalid_argument("trajectory: unknown option " + a);
   }
+  if (!(o.friction_ff_scale >= 0) || !std::isfinite(o.friction_ff_scale))
+    throw std::invalid_argument("trajectory: --friction-ff-scale must be finite and >= 0");
   if (!(o.track_seconds > o.settle + 1) || !(o.settle >= 0))
     throw std::invalid_argument("trajectory: need --track-seconds > --settle + 1, --settle >= 0");
   return o;
@@ -258,7 +280,9 @@ int trajectory(const Args& args) {
   };
   // Enable, hold 0.5 s, move; returns the figures and the simulation (tracking goes on in it).
   auto moveRun = [&](const plant::PlantParams& pp, MoveFigures& f) {
-  auto owned = std::make_unique<Sim>(pc, pp, g);
+  plant::ActuatorParams model = pp.actuator;
+  if (!o.ff_inertia) model.reflected_mass = 0;
+  auto owned = std::make_unique<Sim>(pc, pp, g, model, o.friction_ff_scale);
   Sim& sim = *owned;
   const FkResult start = sim.fk.solve(sim.plant.readSensors().lengths);
   if (!start.ok()) throw std::runtime_error("start-up FK failed: " + start.error);
@@ -370,7 +394,8 @@ int trajectory(const Args& args) {
 
   if (!o.quiet) {
     std::printf("trajectory: lockstep 1 kHz, geometry %s, payload %.0f kg, decoupled law (inertia-weighted), "
-                "ideal sensors (5 nm)\n", g.source.c_str(), g.payload.mass);
+                "friction feed-forward x%.2f of the plant's constants, ideal sensors (5 nm)\n", g.source.c_str(),
+                g.payload.mass, o.friction_ff_scale);
     std::printf("  (a) move 50 mm / 0.5 deg: %s in %.3f s; true pivot off the line max %.4f um, rotation off "
                 "the axis max %.4f urad; setpoint limit violations %d (max ratio v %.6f a %.6f j %.6f, w %.6f "
                 "alpha %.6f jerk %.6f)\n",
@@ -389,10 +414,11 @@ int trajectory(const Args& args) {
               "\"tracking_error_um\": %.6f, \"tracking_error_urad\": %.6f, \"move_completed\": %s, "
               "\"move_time_s\": %.3f, \"tracking_settle_s\": %.3f, \"stream_stop_ok\": %s, "
               "\"stop_limit_violations\": %d, \"refused_samples\": %d, \"controller_fault\": %s, "
-              "\"no_coulomb_path_deviation_um\": %.6f, \"no_coulomb_path_deviation_urad\": %.6f}\n",
+              "\"no_coulomb_path_deviation_um\": %.6f, \"no_coulomb_path_deviation_urad\": %.6f, "
+              "\"friction_ff_scale\": %.3f}\n",
               1e6 * dev_t, 1e6 * dev_r, lm.violations, 1e6 * trk_t, 1e6 * trk_r, move_ok ? "true" : "false", move_time,
               last_bad - t0, stop_ok ? "true" : "false", sm.violations, refused, fault ? "true" : "false",
-              1e6 * nc.dev_t, 1e6 * nc.dev_r);
+              1e6 * nc.dev_t, 1e6 * nc.dev_r, o.friction_ff_scale);
   return move_ok && stop_ok && !fault ? 0 : 1;
 }
 

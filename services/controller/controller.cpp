@@ -82,6 +82,25 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   p.supervisor.stale_fault_after = 1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
   w.check(p.supervisor.stale_fault_after >= 1e-3 && p.supervisor.stale_fault_after <= 10.0, "stale_fault_after_ms",
           "must be within 1..10000 ms");
+  if (m.has_friction_feed_forward()) {
+    const auto& ff = m.friction_feed_forward();
+    auto& o = d.friction_feed_forward;
+    w.check(std::isfinite(ff.viscous_n_s_per_m()) && ff.viscous_n_s_per_m() >= 0,
+            "friction_feed_forward.viscous_n_s_per_m", "must be finite and >= 0");
+    w.check(std::isfinite(ff.coulomb_n()) && ff.coulomb_n() >= 0, "friction_feed_forward.coulomb_n",
+            "must be finite and >= 0");
+    w.check(std::isfinite(ff.coulomb_velocity_mps()) && ff.coulomb_velocity_mps() > 0,
+            "friction_feed_forward.coulomb_velocity_mps", "must be finite and > 0 (e.g. 0.001)");
+    w.check(std::isfinite(ff.reflected_mass_kg()) && ff.reflected_mass_kg() >= 0,
+            "friction_feed_forward.reflected_mass_kg", "must be finite and >= 0");
+    // Without an acceleration on the Setpoint topic an inertial term would silently do nothing.
+    w.check(ff.reflected_mass_kg() == 0, "friction_feed_forward.reflected_mass_kg",
+            "must be 0: the Setpoint topic carries no acceleration");
+    o.enabled = ff.enabled();
+    o.viscous = ff.viscous_n_s_per_m();
+    o.coulomb = ff.coulomb_n();
+    o.coulomb_velocity = ff.coulomb_velocity_mps();
+  }
   d.nominal_dt = p.period_s;
   d.pid.dt_max = std::max(d.pid.dt_max, 5 * p.period_s);
   try {
@@ -106,6 +125,12 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
   spdlog::info("controller: {} law, kd {:g}", params.law.inertia_weighting ? "inertia-weighted" : "plain",
                params.law.pid.kd(0));
+  const auto& ff = params.law.friction_feed_forward;
+  if (ff.enabled)
+    spdlog::info("controller: friction feed-forward viscous {:g} N s/m, Coulomb {:g} N over {:g} m/s", ff.viscous,
+                 ff.coulomb, ff.coulomb_velocity);
+  else
+    spdlog::info("controller: friction feed-forward off");
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");

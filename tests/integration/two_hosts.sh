@@ -63,10 +63,10 @@ service() {  # service NS NAME [EXTRA ARGS]
   start "$ns" "$name" "$BIN/$name" --config "$DEPLOY/services/$name.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
     --clock realtime --log-dir "$LOG" --log-level info "$@"
 }
-# The discovery server is infrastructure of the tracker host: SCHED_FIFO below the loop so
-# that compilers on this shared 2-core VM do not delay discovery by tens of seconds.
-RT=(); command -v chrt >/dev/null && RT=(chrt -f 10)
-start "$A" discovery-server "${RT[@]}" /usr/bin/fast-discovery-server -i 0 -l $TRACKER_IP -p 11811
+# The discovery server runs at normal priority: started under `chrt -f 10` it came up ("Server
+# is running") but matched nobody across the namespaces in 4 of 4 runs on a quiet machine (the
+# same binaries passed at once without chrt), so SCHED_FIFO is not used for it.
+start "$A" discovery-server /usr/bin/fast-discovery-server -i 0 -l $TRACKER_IP -p 11811
 sleep 0.5
 for s in hexapod_sim actuator_io controller state_estimator encoder_io; do service "$A" $s; done
 # The planner's file says normal scheduling (the tracker's FIFO budget); here it shares the 2

@@ -1,12 +1,20 @@
 #pragma once
 // hexapod-bench subcommands. Each lives in its own source file and prints, as its last line,
 // one JSON object with its figures. args excludes the program and subcommand names.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hexapod::bench {
 
 using Args = std::vector<std::string>;
+
+/// The value after option args[i] (advancing i past it); `what` prefixes the error, e.g.
+/// "trajectory: --settle needs a value".
+inline const std::string& optionValue(const Args& args, std::size_t& i, const std::string& what = {}) {
+  if (i + 1 >= args.size()) throw std::invalid_argument(what + args[i] + " needs a value");
+  return args[++i];
+}
 
 int fk(const Args& args);           // fk.cpp
 int closedLoop(const Args& args);   // closed_loop.cpp

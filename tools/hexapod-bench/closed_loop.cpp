@@ -317,10 +317,7 @@ Options parse(const Args& args) {
   Options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument("closed-loop: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> std::string { return optionValue(args, i, "closed-loop: "); };
     if (a == "--geometry") o.geometry = value();
     else if (a == "--delay") o.delay = std::stoi(value());
     else if (a == "--settle") o.settle = std::stod(value());

@@ -120,10 +120,7 @@ int fk(const Args& args) {
   std::string geometry_file, similar_file;
   int n = 2000, repeat = 5;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::runtime_error(args[i] + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> std::string { return optionValue(args, i); };
     if (args[i] == "--geometry") geometry_file = value();
     else if (args[i] == "--similar-geometry") similar_file = value();
     else if (args[i] == "--poses") n = std::max(10, std::stoi(value()));

@@ -42,10 +42,7 @@ int realtime(const Args& args) {
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
   std::string log_dir, dump;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
-      return args[++i];
-    };
+    auto next = [&]() -> const std::string& { return optionValue(args, i); };
     if (args[i] == "--seconds") seconds = std::stod(next());
     else if (args[i] == "--domain") domain = std::stoi(next());
     else if (args[i] == "--log-dir") log_dir = next();

@@ -230,10 +230,7 @@ Options parse(const Args& args) {
   Options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument("trajectory: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> std::string { return optionValue(args, i, "trajectory: "); };
     if (a == "--geometry") o.geometry = value();
     else if (a == "--track-seconds") o.track_seconds = std::stod(value());
     else if (a == "--settle") o.settle = std::stod(value());

@@ -2,6 +2,8 @@
 // next to trajectory_planner; the loop runs in the tracker namespace). A participant of its own
 // with deploy/qos/two_hosts.xml (UDP only, discovery through the server on the tracker host,
 // no multicast) checks that the loop closes across the link:
+//   - before its participant exists, a non-loopback interface is RUNNING (else Fast DDS would
+//     announce 127.0.0.1 only and nobody on the other host could answer; see two_hosts.sh),
 //   - Health of all six services (both hosts) is received here: discovery works,
 //   - PlatformState (tracker) is received here and valid,
 //   - ENABLE and a move sent here go to the planner, whose Setpoints reach the controller on
@@ -10,6 +12,11 @@
 // Usage: two_hosts_dome --domain N --profile FILE. Exit 0 when every check holds, 1 otherwise;
 // the last line is one JSON object with the figures.
 #include "system_fixture.hpp"
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
 
 #include <cstdio>
 #include <iostream>
@@ -21,6 +28,26 @@ int failures = 0;
 void check(bool ok, const std::string& what) {
   std::fprintf(stderr, "%s: %s\n", ok ? "ok  " : "FAIL", what.c_str());
   if (!ok) ++failures;
+}
+
+// The IPv4 interfaces as Fast DDS 2.9 sees them when it creates a participant: it announces the
+// addresses of the interfaces flagged RUNNING (IPFinder::getIPs skips the others) and, if none but
+// loopback is, 127.0.0.1 only -- which nobody on the other host can reach. Checked and printed.
+std::string ipv4Interfaces(bool& non_loopback_running) {
+  non_loopback_running = false;
+  std::string out;
+  ifaddrs* ifa = nullptr;
+  if (getifaddrs(&ifa) != 0) return "(getifaddrs failed)";
+  for (const ifaddrs* i = ifa; i; i = i->ifa_next) {
+    if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET) continue;
+    char a[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, a, sizeof a);
+    if ((i->ifa_flags & IFF_RUNNING) && !(i->ifa_flags & IFF_LOOPBACK)) non_loopback_running = true;
+    out += std::string(out.empty() ? "" : ", ") + i->ifa_name + " " + a + ((i->ifa_flags & IFF_UP) ? " UP" : " down") +
+           ((i->ifa_flags & IFF_RUNNING) ? " RUNNING" : " not-RUNNING");
+  }
+  freeifaddrs(ifa);
+  return out;
 }
 }  // namespace
 
@@ -38,6 +65,10 @@ int run(int argc, char** argv) {
   }
   try {
     test::System sys(domain, dds::ClockMode::RealTime, "two-hosts-dome");  // starts nothing here
+    bool reachable = false;
+    const std::string ifs = ipv4Interfaces(reachable);
+    check(reachable, "an IPv4 interface other than loopback is RUNNING before the participant is created (" + ifs + ")");
+    if (!reachable) return 1;
     // SCHED_FIFO 20 like the bench's observer: the checking receiver must not be the bottleneck.
     sys.node = std::make_unique<dds::Node>(dds::NodeOptions{domain, profile, "hexapod.participant", "two-hosts-dome", 20});
     sys.monitor = std::make_unique<dds::Monitor>(*sys.node);
@@ -45,7 +76,15 @@ int run(int argc, char** argv) {
                                                "trajectory_planner"},
                                               std::chrono::seconds(90));
     check(ready, "Health of all six services (tracker and dome) received on the dome host");
-    if (!ready) return 1;
+    if (!ready) {
+      // Say what did arrive: which services' Health, and which loop topics (waitReady needs all).
+      std::string got;
+      for (const auto& [name, h] : sys.monitor->health()) got += " " + name;
+      std::fprintf(stderr, "  Health received from:%s\n", got.empty() ? " (none)" : got.c_str());
+      std::fprintf(stderr, "  PlatformState %s, Setpoint %s, ActuatorCommand %s\n", sys.monitor->state() ? "yes" : "no",
+                   sys.monitor->setpoint() ? "yes" : "no", sys.monitor->command() ? "yes" : "no");
+      return 1;
+    }
     const bool state = dds::Monitor::waitUntil([&] { auto s = sys.monitor->state(); return s && s->valid(); },
                                                std::chrono::seconds(20));
     check(state, "a valid PlatformState from the tracker host received on the dome host");

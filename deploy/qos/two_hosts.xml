@@ -11,6 +11,18 @@
   Addresses: tracker 10.77.0.1, dome 10.77.0.2 (edit for the site; also used by the
   network-namespace test setup). Endpoint profiles are the same as single_host.xml, with
   faster reliable heartbeats for the lossy link.
+
+  The default stays the discovery server: tests/integration/two_hosts.sh (ctest two_hosts_loop)
+  runs every process with hexapod.participant, i.e. through the server; the .peers profile is
+  the alternative and is not run by a test.
+  START A PARTICIPANT ONLY ONCE ITS HOST'S INTERFACE IS RUNNING. Fast DDS 2.9 reads the
+  interfaces once, at participant creation. It skips those not flagged IFF_RUNNING, and with only
+  loopback left it announces 127.0.0.1 as its unicast locators for good. The server and the other
+  host then answer to 127.0.0.1 on their own host, and that participant never discovers
+  anybody. This does not depend on the discovery kind (SIMPLE with peers announces the same
+  locators). It was the cause of the two-host test's random failures: the dome's veth end was
+  UP but not yet RUNNING for ~1 s after link-up. On a real computer: start the services after
+  network-online.target.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>

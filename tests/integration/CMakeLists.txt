@@ -37,11 +37,8 @@ add_dependencies(two_hosts_dome
 add_test(NAME two_hosts_loop
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh ${PROJECT_BINARY_DIR}/bin
           ${PROJECT_SOURCE_DIR}/deploy $<TARGET_FILE:two_hosts_dome> 171)
-# DISABLED (ctest lists it as "Not Run"; by hand:
-# `bash tests/integration/two_hosts.sh build/bin deploy build/tests/two_hosts_dome 171`): it
-# passed for its author, then on 2026-12-14 15:00-15:17 in 1 of 7 runs (the checker
-# never received the tracker services' Health through the discovery server within 90 s), with
-# the same binaries passing and failing; the cause is not found yet. A test that fails at random
-# would hide real failures in CI, so it does not run there until it is fixed.
-set_tests_properties(two_hosts_loop PROPERTIES LABELS "integration;netns" SKIP_RETURN_CODE 77 TIMEOUT 200
-  DISABLED TRUE)
+# It failed at random until 2026-12-14 (6 of 7 runs: the dome side discovered nobody): the dome
+# participants were created while their veth end was UP but not yet RUNNING, so Fast DDS
+# announced 127.0.0.1 only. two_hosts.sh now waits for both ends to be RUNNING (the comment there
+# says why). By hand: `bash tests/integration/two_hosts.sh build/bin deploy build/tests/two_hosts_dome 171`.
+set_tests_properties(two_hosts_loop PROPERTIES LABELS "integration;netns" SKIP_RETURN_CODE 77 TIMEOUT 200)

@@ -156,6 +156,7 @@ void Controller::cycle(bool fresh_state) {
   const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
                                            law_.state() == control::ControllerState::Enabled);
   const bool stale = decision.action != control::InputAction::Run;
+  last_cycle_ran_ = !stale;
   // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
   // lockstep: there every command answers one simulator step, and a keep-alive with an old
   // sequence could overwrite the answer in actuator_io's mailbox).
@@ -216,13 +217,26 @@ void Controller::cycle(bool fresh_state) {
   }
 }
 
+std::chrono::nanoseconds Controller::nextCheck(std::chrono::nanoseconds check) const {
+  if (!have_state_ || !have_setpoint_ || !last_cycle_ran_) return check;
+  // Wall-clock instants at which the state or the setpoint turns stale, or a keep-alive is due.
+  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
+  const std::int64_t now = static_cast<std::int64_t>(dds::wallNs());
+  std::int64_t due = static_cast<std::int64_t>(state_.header().source_time_ns()) + ns(params_.law.sensor_timeout);
+  due = std::min(due, static_cast<std::int64_t>(setpoint_.header().publish_time_ns()) + ns(params_.law.setpoint_timeout));
+  if (!lockstep_) due = std::min(due, static_cast<std::int64_t>(last_publish_ns_) + 10'000'000);
+  return std::max(check, std::chrono::nanoseconds(due - now));
+}
+
 void Controller::run() {
   std::uint64_t seen = 0;
   const auto check = std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
   while (!stop_.requested()) {
-    // Wake on a new platform state, or after check_period at the latest: staleness is
-    // detected by this timer, not only by arrivals.
-    const bool fresh = state_box_.waitNewer(seen, state_, std::chrono::steady_clock::now() + check);
+    // Wake on a new platform state, or when something can next go stale: staleness is
+    // detected by this timer, not only by arrivals. While the loop runs at its rate every wake
+    // is an arrival (a wake costs tens of microseconds of the CPU budget on a paravirtualised
+    // VM); while an input is stale or missing it wakes every check_period.
+    const bool fresh = state_box_.waitNewer(seen, state_, std::chrono::steady_clock::now() + nextCheck(check));
     if (stop_.requested()) break;
     if (fresh) have_state_ = true;
     cycle(fresh);

@@ -5,7 +5,7 @@
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
-// setpoint_timeout_ms (checked every check_period_ms on a timer) brake at once and latch after
+// setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once and latch after
 // stale_fault_after_ms (control::InputSupervisor); invalid pose, following error, bad
 // conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
 // enables again (control::followEnable). The decisions live in common/control.
@@ -37,6 +37,9 @@ class Controller {
 
  private:
   void cycle(bool fresh_state);
+  /// How long the loop may sleep before an input can turn stale or a keep-alive is due
+  /// (at least `check`; exactly `check` while an input is missing or stale).
+  std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check) const;
 
   ControllerParams params_;
   control::DecoupledController law_;
@@ -55,6 +58,7 @@ class Controller {
   bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;
   msg::ActuatorCommand cmd_;
   std::uint64_t last_publish_ns_ = 0;
+  bool last_cycle_ran_ = false;  // the last wake found every input fresh
 };
 
 }  // namespace hexapod::services

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <spdlog/spdlog.h>
@@ -34,13 +35,14 @@ struct Args {
   std::string output, log_level;
   double seconds = 0;
   std::optional<int> nice;
+  std::optional<int> rt_priority;
 };
 
 void usage() {
   std::fprintf(stderr,
                "usage: recorder --config FILE [--domain N] [--profile XML]... [--output DIR]\n"
                "                [--idl PATH]... [--include GLOB]... [--exclude GLOB]...\n"
-               "                [--seconds S] [--nice N] [--log-level LEVEL]\n");
+               "                [--seconds S] [--nice N] [--rt-priority N] [--log-level LEVEL]\n");
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -59,6 +61,7 @@ bool parse(int argc, char** argv, Args& a) {
       else if (k == "--seconds") a.seconds = std::stod(v);
       else if (k == "--log-level") a.log_level = v;
       else if (k == "--nice") a.nice = std::stoi(v);
+      else if (k == "--rt-priority") a.rt_priority = std::stoi(v);
       else return false;
     } catch (const std::exception&) {
       return false;
@@ -116,8 +119,13 @@ RecorderSettings settingsFrom(const Args& a) {
   if (c.retry_interval_s() != 0) s.retry_interval_s = c.retry_interval_s();
   where.check(s.retry_interval_s > 0, "retry_interval_s", "must be > 0 s");
   if (c.queue_max_samples() != 0) s.queue_max_samples = c.queue_max_samples();
+  if (c.has_receive_batch_ms()) s.receive_batch_s = 1e-3 * c.receive_batch_ms();
+  if (!std::isfinite(s.receive_batch_s) || s.receive_batch_s < 0 || s.receive_batch_s > 0.05)
+    where.fail("receive_batch_ms", "must be within 0..50 ms (0: no pause)");
   s.nice = a.nice ? *a.nice : c.has_nice() ? c.nice() : -10;
   if (s.nice < -20 || s.nice > 19) where.fail("nice", "must be within -20..19");
+  s.realtime_priority = a.rt_priority ? *a.rt_priority : c.has_realtime_priority() ? c.realtime_priority() : 5;
+  if (s.realtime_priority < 0 || s.realtime_priority > 99) where.fail("realtime_priority", "must be within 0..99 (0: normal scheduling)");
   for (int i = 0; i < c.idl_paths_size(); ++i) {
     const std::string p = relativeTo(a.config, c.idl_paths(i));
     where.check(fs::exists(p), "idl_paths[" + std::to_string(i) + "]", "not found: " + p);

@@ -1,5 +1,8 @@
 #include "recorder.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <fnmatch.h>
 #include <unistd.h>
 
@@ -10,6 +13,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <thread>
 #include <tuple>
 #include <stdexcept>
 
@@ -18,6 +22,36 @@
 #endif
 
 namespace hexapod::recorder {
+
+
+namespace {
+// SCHED_FIFO `priority` for the calling thread while it lives (0: no change); back to normal
+// scheduling (the nice value is kept) when it ends.
+class RealtimeScope {
+ public:
+  explicit RealtimeScope(int priority) {
+    if (priority <= 0) return;
+    sched_param sp{};
+    sp.sched_priority = priority;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) {
+      active_ = true;
+    } else {
+      spdlog::warn("recorder: cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): its receive threads run at "
+                   "normal priority, samples may be lost under load", priority);
+    }
+  }
+  ~RealtimeScope() {
+    if (!active_) return;
+    sched_param sp{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+  }
+  RealtimeScope(const RealtimeScope&) = delete;
+  RealtimeScope& operator=(const RealtimeScope&) = delete;
+
+ private:
+  bool active_ = false;
+};
+}  // namespace
 
 using telemetry::pb::Event;
 using telemetry::pb::Record;
@@ -73,6 +107,7 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
 
 void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
   fdds::SampleInfo info;
+  std::int64_t newest_source_ns = 0;
   // sample.bytes keeps its capacity from one call to the next: no allocation per sample.
   while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
@@ -86,7 +121,25 @@ void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
     it.reception_ns = telemetry::toNs(info.reception_timestamp);
     it.size = sample.bytes.size();
     owner->enqueue(it, sample.bytes.data());
+    newest_source_ns = it.source_ns;
   }
+  paceReceive(newest_source_ns);
+}
+
+// On the receive thread, after each batch of samples taken. If the newest one is fresh (its
+// source time within 0.5 ms of now) the thread has caught up with the writers: it pauses
+// receive_batch_s, the socket gathers the next samples, and it reads them back to back. So the
+// thread wakes about once per pause instead of once per sample (9 000 samples/s at 1 kHz; a
+// wake costs tens of microseconds of CPU on a paravirtualised VM). A backlog (older samples,
+// e.g. after the loop preempted this thread) is read without pauses, so the pause never limits
+// the record rate. Freshness is judged on the writer's clock: a writer host whose clock is off
+// by more than 0.5 ms makes every sample look old (or from the future): no pauses, only more
+// wakes. The socket buffer (8 MiB) holds ~0.4 s of the loop's samples.
+void Recorder::TopicReader::paceReceive(std::int64_t newest_source_ns) {
+  const double pause = owner->s_.receive_batch_s;
+  if (pause <= 0 || newest_source_ns <= 0) return;
+  const std::int64_t age = wallClockNs() - newest_source_ns;
+  if (age > -500'000 && age < 500'000) std::this_thread::sleep_for(std::chrono::duration<double>(pause));
 }
 
 void Recorder::TopicReader::on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) {
@@ -148,8 +201,13 @@ Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
   }
 
   plistener_ = std::make_unique<ParticipantListener>(*this);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(s_.domain_id), pqos,
-                                             plistener_.get(), fdds::StatusMask::none());
+  {
+    // Fast DDS creates the participant's receive and event threads here; they inherit this
+    // thread's policy, so only they run SCHED_FIFO (the writer thread, created below, does not).
+    RealtimeScope rt(s_.realtime_priority);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(s_.domain_id), pqos,
+                                               plistener_.get(), fdds::StatusMask::none());
+  }
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(s_.domain_id));
   }

@@ -58,6 +58,8 @@ struct RecorderSettings {
   double retry_interval_s = 2;
   std::size_t queue_max_samples = 500000;
   int nice = -10;  // applied by main() before the Recorder (and Fast DDS's threads) exist
+  int realtime_priority = 5;  // SCHED_FIFO of the recording participant's threads (0: none)
+  double receive_batch_s = 0.002;  // pause of the receive thread once it has drained its socket (0: none)
   std::vector<std::string> idl_paths;
   std::vector<std::string> include_topics, exclude_topics;
 };
@@ -104,6 +106,7 @@ class Recorder {
     std::atomic<int> matched{0};
 
     void on_data_available(fdds::DataReader* r) override;
+    void paceReceive(std::int64_t newest_source_ns);
     void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
     void on_requested_incompatible_qos(fdds::DataReader*,
                                        const fdds::RequestedIncompatibleQosStatus& s) override;

@@ -16,7 +16,7 @@ target_include_directories(hexapod_telemetry PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/proto
   ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hexapod_telemetry PUBLIC protobuf::libprotobuf)
+target_link_libraries(hexapod_telemetry PUBLIC protobuf::libprotobuf PRIVATE ZLIB::ZLIB)
 set_target_properties(hexapod_telemetry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # hexapod::telemetry_dds: the opaque DDS type used by the recorder and hexapod-log replay.

@@ -76,9 +76,9 @@
 
   <!-- loop: 1 kHz control data (SensorLengths, PlatformState, Setpoint, ActuatorCommand,
        ActuatorFeedback, simulated hardware). Newest sample wins: best effort, keep last.
-       No DEADLINE QoS here on purpose: Fast DDS 2.9 re-arms a deadline timer on every sample
-       (writer and reader), which on this 2-core VM raised the loop's p99 latency from ~0.65 ms
-       to ~3.5 ms and cost ~10 % CPU per process. The controller's own 0.5 ms staleness timer
+       No DEADLINE and no LIVELINESS QoS here on purpose (as single_host.xml, which says why:
+       a timer re-armed or a liveliness assertion on every sample); data sharing is off on every
+       endpoint (it cannot cross hosts, and same-host pairs keep to UDP like the rest). The controller's own 0.5 ms staleness timer
        is the safety mechanism; Health carries the deadline instead. Readers keep 4 so a late loop thread does not lose a sample the
        listener has already handed over.
        Tried for the recorder (zero gaps): RELIABLE, KEEP_LAST 200, 50 ms heartbeat. hexapod-bench
@@ -87,33 +87,31 @@
        in_time the same; so the loop stays best effort (see services/recorder/README.md). -->
   <data_writer profile_name="loop.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration><announcement_period><nanosec>250000000</nanosec></announcement_period></liveliness>
       <publishMode><kind>SYNCHRONOUS</kind></publishMode>
     </qos>
   </data_writer>
   <data_reader profile_name="loop.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
-      <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>1</sec></lease_duration></liveliness>
     </qos>
   </data_reader>
 
   <!-- monitor: tools and tests observing loop topics (no deadline: they may start late). -->
   <data_reader profile_name="monitor.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>BEST_EFFORT</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
   </data_reader>
   <data_writer profile_name="monitor.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-    <qos><reliability><kind>BEST_EFFORT</kind></reliability></qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing><reliability><kind>BEST_EFFORT</kind></reliability></qos>
   </data_writer>
 
   <!-- health: heartbeats (10 Hz) and state changes. Reliable, late joiners get the last one
@@ -121,7 +119,7 @@
        dead or stuck service is noticed. -->
   <data_writer profile_name="health.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
       <deadline><period><nanosec>500000000</nanosec></period></deadline>
@@ -131,7 +129,7 @@
   </data_writer>
   <data_reader profile_name="health.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
       <deadline><period><nanosec>500000000</nanosec></period></deadline>
@@ -143,7 +141,7 @@
        command must never run late). Fast heartbeats so a lost packet is repaired in ~10 ms. -->
   <data_writer profile_name="command.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
@@ -151,7 +149,7 @@
   </data_writer>
   <data_reader profile_name="command.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
@@ -160,7 +158,7 @@
        status at once and the last state changes (transient local). -->
   <data_writer profile_name="status.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
@@ -168,14 +166,14 @@
   </data_writer>
   <data_reader profile_name="status.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
   </data_reader>
   <data_writer profile_name="event.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
@@ -183,7 +181,7 @@
   </data_writer>
   <data_reader profile_name="event.reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
-    <qos>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>

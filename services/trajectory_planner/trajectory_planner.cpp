@@ -85,6 +85,7 @@ tj::PlannerInputs TrajectoryPlanner::inputs(double t) {
   } else if (h.state() == msg::STATE_FAULT) {
     in.controller_fault = true;
     in.controller_text = h.text().to_string() + " (code " + std::to_string(h.error_code()) + ")";
+    in.controller_report_time = toPlanner(h.publish_time_ns(), t, dds::wallNs());
   }
   return in;
 }

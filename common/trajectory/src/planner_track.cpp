@@ -43,11 +43,13 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   }
   controller_fault = in.controller_fault;
   controller_text = in.controller_text;
+  const bool fault_since_enable =
+      controller_fault && (!in.controller_report_time || *in.controller_report_time >= enabled_at);
 
   if (enabled()) {
     if (!estimate && now - last_estimate_time > cfg.estimate_timeout)
       enterFault(fmt("no valid pose estimate for %.3f s (check state_estimator)", now - last_estimate_time));
-    else if (controller_fault && now - enabled_at > cfg.controller_grace)
+    else if (fault_since_enable && now - enabled_at > cfg.controller_grace)
       enterFault("controller: " + (controller_text.empty() ? std::string("in FAULT") : controller_text));
   }
 

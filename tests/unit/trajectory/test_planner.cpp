@@ -308,6 +308,29 @@ TEST_CASE("planner: disable during a move stops under control first", "[planner]
   CHECK(maxVelocityJump(r.setpoints, r.cfg.geometry.pivot) / kDt < 0.02 * 1.05);
 }
 
+TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[planner]") {
+  Rig r;
+  r.step();
+  const double before_enable = r.t;
+  r.run(0.1);
+  r.enable();
+  // The controller's last Health still says FAULT (its ENABLED report is late): no fault.
+  r.controller_fault = true;
+  r.controller_report_time = before_enable;
+  r.run(0.5);  // ten times the 50 ms grace
+  CHECK(r.planner.state() == S::EnabledIdle);
+  // A FAULT reported after the enable is one.
+  r.controller_report_time = r.t;
+  r.run(0.1);
+  CHECK(r.planner.state() == S::Fault);
+  // A report without a time (e.g. no Health at all) is current.
+  Rig q;
+  q.enable();
+  q.controller_fault = true;
+  q.run(0.1);
+  CHECK(q.planner.state() == S::Fault);
+}
+
 TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[planner]") {
   SECTION("abort") {
     Rig r;

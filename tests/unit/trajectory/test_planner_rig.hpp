@@ -50,6 +50,7 @@ struct Rig {
   std::optional<Pose> estimate;
   bool estimate_valid = true;
   bool controller_fault = false;
+  std::optional<double> controller_report_time;  // nullopt: current
   std::uint64_t next_id = 1;
   std::vector<Ack> acks;
   std::vector<Event> events;
@@ -88,6 +89,7 @@ struct Rig {
     if (estimate_valid) in.estimate = estimate;
     in.controller_fault = controller_fault;
     in.controller_text = controller_fault ? "following error" : "";
+    in.controller_report_time = controller_report_time;
     const SetpointOut out = planner.step(in);
     if (record) setpoints.push_back(out);
     estimate = out.sample.pose;  // ideal platform: where it was told to be

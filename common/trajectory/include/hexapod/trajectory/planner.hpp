@@ -83,6 +83,11 @@ struct PlannerInputs {
   std::optional<Pose> estimate;  ///< valid, fresh estimated platform pose; nullopt otherwise
   bool controller_fault = false; ///< the controller is in FAULT (or gone)
   std::string controller_text;   ///< its reason
+  /// Planner-clock time the controller made that report (its Health publish time); nullopt:
+  /// the report is current (e.g. "no Health for 1 s"). A FAULT reported before the planner's
+  /// last enable says nothing about the controller since that enable (the enable edge clears
+  /// its latch; its ENABLED report can be late when a Health sample must be repaired).
+  std::optional<double> controller_report_time;
 };
 
 struct SetpointOut {

@@ -29,57 +29,82 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
     : params_(params),
       health_(node, ctx.name, ctx.heartbeat_hz),
       driver_(makeActuatorDriver(params.driver, node)),
+      output_(*driver_, params_.limits),
       in_(node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
-                                            [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { box_.put(c); })),
+                                            [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); })),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
   spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
   health_.set(msg::STATE_STANDBY, 0, "waiting for commands");
+  std::lock_guard<std::mutex> l(mutex_);
+  accepting_ = true;
 }
+
+ActuatorIo::~ActuatorIo() { stop(); }
 
 void ActuatorIo::stop() {
   stop_.request();
-  box_.interrupt();
+  std::lock_guard<std::mutex> l(mutex_);  // waits for a command being written; none after this
+  accepting_ = false;
+}
+
+namespace {
+double nowS() { return static_cast<double>(dds::wallNs()) * 1e-9; }
+}  // namespace
+
+void ActuatorIo::onCommand(const msg::ActuatorCommand& c) {
+  std::lock_guard<std::mutex> l(mutex_);
+  if (!accepting_) return;
+  io::ActuatorRequest req;
+  req.source_seq = c.header().source_seq();
+  req.source_time_ns = c.header().source_time_ns();
+  req.force_mode = c.mode() == msg::ACTUATOR_FORCE;
+  req.force_n = c.force_n();
+  const bool ok = output_.command(req, nowS());
+  ++commands_;
+  last_command_ = std::chrono::steady_clock::now();
+  if (!ok) spdlog::warn("non-finite force command: brake");
+  health_.cycle(!ok);
+  health_.set(output_.demand().brake ? msg::STATE_DISABLED : msg::STATE_ENABLED);
+  publishFeedback();
+}
+
+void ActuatorIo::publishFeedback() {
+  const io::ActuatorDemand& demand = output_.demand();
+  const io::ActuatorStatus st = driver_->status();
+  fb_.header().source_seq(demand.source_seq);
+  fb_.header().source_time_ns(demand.source_time_ns);
+  fb_.mode(demand.brake ? msg::ACTUATOR_BRAKE : msg::ACTUATOR_FORCE);
+  fb_.force_n(st.valid ? st.force_n : demand.force_n);
+  fb_.motor_position_m(st.motor_position_m);
+  fb_.saturated(st.saturated);
+  fb_.brake_engaged(st.valid ? st.brake_engaged : demand.brake);
+  out_->write(fb_);
 }
 
 void ActuatorIo::run() {
-  io::ActuatorOutput output(*driver_, params_.limits);
-  std::uint64_t seen = 0;
-  msg::ActuatorCommand cmd;
-  msg::ActuatorFeedback fb;
-  io::ActuatorRequest req;
-  // Wake at least every timeout: the watchdog must fire without commands.
+  // The watchdog must fire without commands: sleep until the newest command is `timeout` old
+  // (each command moves that on), then every timeout while none comes.
   const auto timeout = std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
-  auto now_s = [] { return static_cast<double>(dds::wallNs()) * 1e-9; };
-  while (!stop_.requested()) {
-    const bool fresh = box_.waitNewer(seen, cmd, std::chrono::steady_clock::now() + timeout);
-    if (stop_.requested()) break;
-    if (fresh) {
-      req.source_seq = cmd.header().source_seq();
-      req.source_time_ns = cmd.header().source_time_ns();
-      req.force_mode = cmd.mode() == msg::ACTUATOR_FORCE;
-      req.force_n = cmd.force_n();
-      const bool ok = output.command(req, now_s());
-      if (!ok) spdlog::warn("non-finite force command: brake");
-      health_.cycle(!ok);
-      health_.set(output.demand().brake ? msg::STATE_DISABLED : msg::STATE_ENABLED);
-    } else if (output.watchdog(now_s())) {
-      health_.set(msg::STATE_STANDBY, 1, "no actuator command: brakes on");
-    } else {
-      continue;  // woke early, nothing new, not stale yet
+  while (true) {
+    std::chrono::nanoseconds wait = timeout;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      if (commands_ > 0) {
+        const auto due = last_command_ + timeout + std::chrono::microseconds(100);
+        const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now());
+        if (left.count() > 0) wait = left;  // else stale already: repeat the brake every timeout
+      }
     }
-    const io::ActuatorDemand& demand = output.demand();
-    const io::ActuatorStatus st = driver_->status();
-    fb.header().source_seq(demand.source_seq);
-    fb.header().source_time_ns(demand.source_time_ns);
-    fb.mode(demand.brake ? msg::ACTUATOR_BRAKE : msg::ACTUATOR_FORCE);
-    fb.force_n(st.valid ? st.force_n : demand.force_n);
-    fb.motor_position_m(st.motor_position_m);
-    fb.saturated(st.saturated);
-    fb.brake_engaged(st.valid ? st.brake_engaged : demand.brake);
-    out_->write(fb);
+    if (stop_.waitFor(wait)) break;
+    std::lock_guard<std::mutex> l(mutex_);
+    if (accepting_ && output_.watchdog(nowS())) {
+      health_.set(msg::STATE_STANDBY, 1, "no actuator command: brakes on");
+      publishFeedback();
+    }
   }
-  output.brake();
+  std::lock_guard<std::mutex> l(mutex_);
+  output_.brake();
 }
 
 }  // namespace hexapod::services

@@ -1,6 +1,7 @@
 #pragma once
 // actuator_io: hands every ActuatorCommand to the actuator driver and publishes what was applied.
-//   reads:   hexapod/ActuatorCommand (trigger, loop QoS), the driver's status
+//   reads:   hexapod/ActuatorCommand (trigger, loop QoS; written to the driver on the DDS
+//            listener thread, no hand-over: one wake per sample less), the driver's status
 //   writes:  the driver (simulation: hexapod/sim/ActuatorDrive), hexapod/ActuatorFeedback,
 //            hexapod/Health
 // Limiting and watchdog: io::ActuatorOutput (common/io): forces clamped to force_limit_n,
@@ -8,6 +9,10 @@
 // amplifier watchdog), repeated while stale.
 #include "actuator_driver.hpp"
 #include "hexapod/dds/service.hpp"
+
+#include <chrono>
+#include <memory>
+#include <mutex>
 
 namespace hexapod::services {
 
@@ -21,14 +26,23 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
 class ActuatorIo {
  public:
   ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const ActuatorIoParams& params);
-  void run();
+  ~ActuatorIo();
+  void run();  ///< the watchdog, until stop(); then brakes
   void stop();
 
  private:
+  void onCommand(const msg::ActuatorCommand& c);  ///< DDS listener thread
+  void publishFeedback();                         ///< with mutex_ held
+
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
   std::unique_ptr<io::ActuatorDriver> driver_;                  // output (hardware)
-  dds::Mailbox<msg::ActuatorCommand> box_;
+  io::ActuatorOutput output_;
+  std::mutex mutex_;        // onCommand against the watchdog, construction and stop()
+  bool accepting_ = false;  // out_ exists and stop() has not been called
+  std::uint64_t commands_ = 0;
+  std::chrono::steady_clock::time_point last_command_{};
+  msg::ActuatorFeedback fb_;
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;       // input
   std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;     // output
   dds::StopFlag stop_;

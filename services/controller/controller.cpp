@@ -117,7 +117,7 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       supervisor_(params.supervisor),
       health_(node, ctx.name, ctx.heartbeat_hz),
       state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
-                                                [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
+                                                [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); })),
       setpoint_in_(node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
                                               [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); })),
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
@@ -134,11 +134,25 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
+  std::lock_guard<std::mutex> l(mutex_);
+  accepting_ = true;
 }
+
+Controller::~Controller() { stop(); }
 
 void Controller::stop() {
   stop_.request();
-  state_box_.interrupt();
+  std::lock_guard<std::mutex> l(mutex_);  // waits for a cycle in progress; none after this
+  accepting_ = false;
+}
+
+void Controller::onState(const msg::PlatformState& s) {
+  std::lock_guard<std::mutex> l(mutex_);
+  if (!accepting_) return;
+  state_ = s;
+  have_state_ = true;
+  ++states_;
+  cycle(true);
 }
 
 void Controller::cycle(bool fresh_state) {
@@ -229,19 +243,25 @@ std::chrono::nanoseconds Controller::nextCheck(std::chrono::nanoseconds check) c
 }
 
 void Controller::run() {
-  std::uint64_t seen = 0;
   const auto check = std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
-  while (!stop_.requested()) {
-    // Wake on a new platform state, or when something can next go stale: staleness is
-    // detected by this timer, not only by arrivals. While the loop runs at its rate every wake
-    // is an arrival (a wake costs tens of microseconds of the CPU budget on a paravirtualised
-    // VM); while an input is stale or missing it wakes every check_period.
-    const bool fresh = state_box_.waitNewer(seen, state_, std::chrono::steady_clock::now() + nextCheck(check));
-    if (stop_.requested()) break;
-    if (fresh) have_state_ = true;
-    cycle(fresh);
+  while (true) {
+    // Sleep until something can next go stale: while the loop runs every cycle happens on the
+    // listener thread and this timer wakes about once per state_timeout (each arrival moves
+    // the deadline on); while an input is stale or missing it wakes every check_period and
+    // commands BRAKE (cycle(false)).
+    std::chrono::nanoseconds wait;
+    std::uint64_t seen;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      wait = nextCheck(check);
+      seen = states_;
+    }
+    if (stop_.waitFor(wait)) break;
+    std::lock_guard<std::mutex> l(mutex_);
+    if (accepting_ && states_ == seen) cycle(false);
   }
   // Leaving: one last brake command.
+  std::lock_guard<std::mutex> l(mutex_);
   law_.enterSafeState(control::FaultCode::Commanded);
   cmd_.mode(msg::ACTUATOR_BRAKE);
   cmd_.state(static_cast<std::uint32_t>(law_.state()));

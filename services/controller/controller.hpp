@@ -1,7 +1,8 @@
 #pragma once
 // controller: the decoupled law (hexapod::control::DecoupledController) on every platform
 // state; safe on its own.
-//   reads:   hexapod/PlatformState (trigger, loop QoS), hexapod/Setpoint (latest value)
+//   reads:   hexapod/PlatformState (trigger, loop QoS; the law runs on the DDS listener thread,
+//            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (latest)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
@@ -16,6 +17,7 @@
 #include "hexapod/dds/service.hpp"
 
 #include <memory>
+#include <mutex>
 
 namespace hexapod::services {
 
@@ -32,11 +34,13 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
 class Controller {
  public:
   Controller(dds::Node& node, const dds::ServiceContext& ctx, const ControllerParams& params);
-  void run();
+  ~Controller();
+  void run();  ///< the staleness timer, until stop()
   void stop();
 
  private:
-  void cycle(bool fresh_state);
+  void onState(const msg::PlatformState& s);  ///< DDS listener thread
+  void cycle(bool fresh_state);               ///< with mutex_ held
   /// How long the loop may sleep before an input can turn stale or a keep-alive is due
   /// (at least `check`; exactly `check` while an input is missing or stale).
   std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check) const;
@@ -45,7 +49,9 @@ class Controller {
   control::DecoupledController law_;
   control::InputSupervisor supervisor_;
   dds::ServiceHealth health_;
-  dds::Mailbox<msg::PlatformState> state_box_;
+  std::mutex mutex_;        // onState and the timer; construction and stop()
+  bool accepting_ = false;  // out_ exists and stop() has not been called
+  std::uint64_t states_ = 0;  // platform states received
   dds::Mailbox<msg::Setpoint> setpoint_box_;
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (trigger)
   std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;     // input (latest)

@@ -50,45 +50,52 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, 
     : estimator_(params.estimator),
       health_(node, ctx.name, ctx.heartbeat_hz),
       in_(node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
-                                          [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { box_.put(s); })),
+                                          [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); })),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
   health_.set(msg::STATE_STANDBY, 0, "waiting for sensor lengths");
+  std::lock_guard<std::mutex> l(mutex_);
+  accepting_ = true;
 }
+
+StateEstimator::~StateEstimator() { stop(); }
 
 void StateEstimator::stop() {
   stop_.request();
-  box_.interrupt();
+  std::lock_guard<std::mutex> l(mutex_);  // waits for a sample being solved; none after this
+  accepting_ = false;
+}
+
+void StateEstimator::onSensors(const msg::SensorLengths& in) {
+  std::lock_guard<std::mutex> l(mutex_);
+  if (!accepting_) return;
+  Vector6d L;
+  std::array<int, 6> status{};
+  for (int n = 0; n < 6; ++n) {
+    L(n) = in.length_m()[n];
+    status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
+  }
+  toPlatformState(in, estimator_.estimate(L, status), out_msg_);
+  out_->write(out_msg_);
+  samples_.fetch_add(1, std::memory_order_relaxed);
+  health_.cycle(!out_msg_.valid());
+  const std::string reason = out_msg_.reason().to_string();
+  if (out_msg_.valid()) {
+    health_.set(msg::STATE_ENABLED, 0, "");
+  } else {
+    health_.set(msg::STATE_DISABLED, 2, reason);
+    if (reason != last_reason_) spdlog::warn("invalid estimate: {}", reason);
+  }
+  last_reason_ = reason;
 }
 
 void StateEstimator::run() {
-  std::uint64_t seen = 0;
-  msg::SensorLengths in;
-  msg::PlatformState out;
-  std::string last_reason;
-  while (!stop_.requested()) {
-    if (!box_.waitNewer(seen, in, std::chrono::steady_clock::now() + std::chrono::milliseconds(100))) {
-      if (!stop_.requested()) health_.set(msg::STATE_STANDBY, 1, "no sensor lengths");
-      continue;
-    }
-    Vector6d L;
-    std::array<int, 6> status{};
-    for (int n = 0; n < 6; ++n) {
-      L(n) = in.length_m()[n];
-      status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
-    }
-    toPlatformState(in, estimator_.estimate(L, status), out);
-    out_->write(out);
-    health_.cycle(!out.valid());
-    const std::string reason = out.reason().to_string();
-    if (out.valid()) {
-      health_.set(msg::STATE_ENABLED, 0, "");
-    } else {
-      health_.set(msg::STATE_DISABLED, 2, reason);
-      if (reason != last_reason) spdlog::warn("invalid estimate: {}", reason);
-    }
-    last_reason = reason;
+  std::uint64_t seen = samples_.load();
+  while (!stop_.waitFor(std::chrono::milliseconds(100))) {
+    const std::uint64_t n = samples_.load();
+    if (n == seen) health_.set(msg::STATE_STANDBY, 1, "no sensor lengths");
+    seen = n;
   }
 }
 

@@ -1,16 +1,18 @@
 #pragma once
 // state_estimator: forward kinematics on every SensorLengths sample.
-//   reads:   hexapod/SensorLengths (loop QoS; a listener hands samples to the loop thread)
+//   reads:   hexapod/SensorLengths (loop QoS; each sample is solved on the DDS listener thread:
+//            a hand-over to another thread costs a wake per sample)
 //   writes:  hexapod/PlatformState (one per sensor sample, valid or not), hexapod/Health
 // Tracking from the previous valid estimate; without one (start-up, after an invalid sample)
 // a global solve over the workspace (absolute sensors: no homing). A pose is published as
 // valid only when every channel is OK, the residual, the conditioning and the pose
 // uncertainty are within limits: control::PoseEstimator (common/control) decides.
 #include "hexapod/control/estimator.hpp"
-#include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 
 namespace hexapod::services {
@@ -28,13 +30,20 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
 class StateEstimator {
  public:
   StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, const StateEstimatorParams& params);
-  void run();
+  ~StateEstimator();
+  void run();  ///< watches for missing input until stop()
   void stop();
 
  private:
+  void onSensors(const msg::SensorLengths& in);  ///< DDS listener thread
+
   control::PoseEstimator estimator_;
   dds::ServiceHealth health_;
-  dds::Mailbox<msg::SensorLengths> box_;
+  std::mutex mutex_;        // onSensors against construction and stop()
+  bool accepting_ = false;  // out_ exists and stop() has not been called
+  std::atomic<std::uint64_t> samples_{0};
+  msg::PlatformState out_msg_;
+  std::string last_reason_;
   std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;    // input
   std::unique_ptr<dds::Writer<msg::PlatformState>> out_;   // output
   dds::StopFlag stop_;

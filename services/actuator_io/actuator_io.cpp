@@ -36,16 +36,15 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
   spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
   health_.set(msg::STATE_STANDBY, 0, "waiting for commands");
-  std::lock_guard<std::mutex> l(mutex_);
-  accepting_ = true;
+  gate_.open();
 }
 
 ActuatorIo::~ActuatorIo() { stop(); }
 
 void ActuatorIo::stop() {
+  // Closed first: when run() sees the stop, no listener call is running or will run.
+  gate_.close();  // waits for a command being written; none after this
   stop_.request();
-  std::lock_guard<std::mutex> l(mutex_);  // waits for a command being written; none after this
-  accepting_ = false;
 }
 
 namespace {
@@ -53,8 +52,10 @@ double nowS() { return static_cast<double>(dds::wallNs()) * 1e-9; }
 }  // namespace
 
 void ActuatorIo::onCommand(const msg::ActuatorCommand& c) {
-  std::lock_guard<std::mutex> l(mutex_);
-  if (!accepting_) return;
+  gate_.run([&] { apply(c); });
+}
+
+void ActuatorIo::apply(const msg::ActuatorCommand& c) {
   io::ActuatorRequest req;
   req.source_seq = c.header().source_seq();
   req.source_time_ns = c.header().source_time_ns();
@@ -88,23 +89,20 @@ void ActuatorIo::run() {
   const auto timeout = std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
   while (true) {
     std::chrono::nanoseconds wait = timeout;
-    {
-      std::lock_guard<std::mutex> l(mutex_);
-      if (commands_ > 0) {
-        const auto due = last_command_ + timeout + std::chrono::microseconds(100);
-        const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now());
-        if (left.count() > 0) wait = left;  // else stale already: repeat the brake every timeout
-      }
-    }
+    gate_.run([&] {
+      if (commands_ == 0) return;
+      const auto due = last_command_ + timeout + std::chrono::microseconds(100);
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now());
+      if (left.count() > 0) wait = left;  // else stale already: repeat the brake every timeout
+    });
     if (stop_.waitFor(wait)) break;
-    std::lock_guard<std::mutex> l(mutex_);
-    if (accepting_ && output_.watchdog(nowS())) {
+    gate_.run([&] {
+      if (!output_.watchdog(nowS())) return;
       health_.set(msg::STATE_STANDBY, 1, "no actuator command: brakes on");
       publishFeedback();
-    }
+    });
   }
-  std::lock_guard<std::mutex> l(mutex_);
-  output_.brake();
+  output_.brake();  // the gate is closed: no command is written any more
 }
 
 }  // namespace hexapod::services

@@ -12,7 +12,6 @@
 
 #include <chrono>
 #include <memory>
-#include <mutex>
 
 namespace hexapod::services {
 
@@ -32,14 +31,14 @@ class ActuatorIo {
 
  private:
   void onCommand(const msg::ActuatorCommand& c);  ///< DDS listener thread
-  void publishFeedback();                         ///< with mutex_ held
+  void apply(const msg::ActuatorCommand& c);      ///< inside gate_
+  void publishFeedback();                         ///< inside gate_
 
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
   std::unique_ptr<io::ActuatorDriver> driver_;                  // output (hardware)
   io::ActuatorOutput output_;
-  std::mutex mutex_;        // onCommand against the watchdog, construction and stop()
-  bool accepting_ = false;  // out_ exists and stop() has not been called
+  dds::ListenerGate gate_;  // onCommand and the watchdog, between construction and stop()
   std::uint64_t commands_ = 0;
   std::chrono::steady_clock::time_point last_command_{};
   msg::ActuatorFeedback fb_;

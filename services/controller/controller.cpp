@@ -134,25 +134,24 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
-  std::lock_guard<std::mutex> l(mutex_);
-  accepting_ = true;
+  gate_.open();
 }
 
 Controller::~Controller() { stop(); }
 
 void Controller::stop() {
+  // Closed first: when run() sees the stop, no listener call is running or will run.
+  gate_.close();  // waits for a cycle in progress; none after this
   stop_.request();
-  std::lock_guard<std::mutex> l(mutex_);  // waits for a cycle in progress; none after this
-  accepting_ = false;
 }
 
 void Controller::onState(const msg::PlatformState& s) {
-  std::lock_guard<std::mutex> l(mutex_);
-  if (!accepting_) return;
-  state_ = s;
-  have_state_ = true;
-  ++states_;
-  cycle(true);
+  gate_.run([&] {
+    state_ = s;
+    have_state_ = true;
+    ++states_;
+    cycle(true);
+  });
 }
 
 void Controller::cycle(bool fresh_state) {
@@ -249,19 +248,18 @@ void Controller::run() {
     // listener thread and this timer wakes about once per state_timeout (each arrival moves
     // the deadline on); while an input is stale or missing it wakes every check_period and
     // commands BRAKE (cycle(false)).
-    std::chrono::nanoseconds wait;
-    std::uint64_t seen;
-    {
-      std::lock_guard<std::mutex> l(mutex_);
+    std::chrono::nanoseconds wait = check;
+    std::uint64_t seen = 0;
+    gate_.run([&] {
       wait = nextCheck(check);
       seen = states_;
-    }
+    });
     if (stop_.waitFor(wait)) break;
-    std::lock_guard<std::mutex> l(mutex_);
-    if (accepting_ && states_ == seen) cycle(false);
+    gate_.run([&] {
+      if (states_ == seen) cycle(false);
+    });
   }
-  // Leaving: one last brake command.
-  std::lock_guard<std::mutex> l(mutex_);
+  // Leaving (the gate is closed: no cycle runs any more): one last brake command.
   law_.enterSafeState(control::FaultCode::Commanded);
   cmd_.mode(msg::ACTUATOR_BRAKE);
   cmd_.state(static_cast<std::uint32_t>(law_.state()));

@@ -17,7 +17,6 @@
 #include "hexapod/dds/service.hpp"
 
 #include <memory>
-#include <mutex>
 
 namespace hexapod::services {
 
@@ -40,7 +39,7 @@ class Controller {
 
  private:
   void onState(const msg::PlatformState& s);  ///< DDS listener thread
-  void cycle(bool fresh_state);               ///< with mutex_ held
+  void cycle(bool fresh_state);               ///< inside gate_
   /// How long the loop may sleep before an input can turn stale or a keep-alive is due
   /// (at least `check`; exactly `check` while an input is missing or stale).
   std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check) const;
@@ -49,8 +48,7 @@ class Controller {
   control::DecoupledController law_;
   control::InputSupervisor supervisor_;
   dds::ServiceHealth health_;
-  std::mutex mutex_;        // onState and the timer; construction and stop()
-  bool accepting_ = false;  // out_ exists and stop() has not been called
+  dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
   std::uint64_t states_ = 0;  // platform states received
   dds::Mailbox<msg::Setpoint> setpoint_box_;
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (trigger)

@@ -55,21 +55,22 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, 
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
   health_.set(msg::STATE_STANDBY, 0, "waiting for sensor lengths");
-  std::lock_guard<std::mutex> l(mutex_);
-  accepting_ = true;
+  gate_.open();
 }
 
 StateEstimator::~StateEstimator() { stop(); }
 
 void StateEstimator::stop() {
+  // Closed first: when run() sees the stop, no listener call is running or will run.
+  gate_.close();  // waits for a sample being solved; none after this
   stop_.request();
-  std::lock_guard<std::mutex> l(mutex_);  // waits for a sample being solved; none after this
-  accepting_ = false;
 }
 
 void StateEstimator::onSensors(const msg::SensorLengths& in) {
-  std::lock_guard<std::mutex> l(mutex_);
-  if (!accepting_) return;
+  gate_.run([&] { solve(in); });
+}
+
+void StateEstimator::solve(const msg::SensorLengths& in) {
   Vector6d L;
   std::array<int, 6> status{};
   for (int n = 0; n < 6; ++n) {

@@ -12,7 +12,6 @@
 
 #include <atomic>
 #include <memory>
-#include <mutex>
 #include <string>
 
 namespace hexapod::services {
@@ -36,11 +35,11 @@ class StateEstimator {
 
  private:
   void onSensors(const msg::SensorLengths& in);  ///< DDS listener thread
+  void solve(const msg::SensorLengths& in);      ///< inside gate_
 
   control::PoseEstimator estimator_;
   dds::ServiceHealth health_;
-  std::mutex mutex_;        // onSensors against construction and stop()
-  bool accepting_ = false;  // out_ exists and stop() has not been called
+  dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
   msg::PlatformState out_msg_;
   std::string last_reason_;

@@ -109,6 +109,33 @@ class ServiceHealth {
 
 /// A stop flag with a wait: services' run() loops check stopRequested(); stop() is what the
 /// signal thread calls.
+/// Lets DDS listener threads run a service's work only while the service is open: from the end
+/// of its construction (its writers exist) until it stops; close() waits for a call in progress,
+/// and nothing runs after it. It also serialises the listener with the service's timer thread.
+class ListenerGate {
+ public:
+  void open() {
+    std::lock_guard<std::mutex> l(m_);
+    open_ = true;
+  }
+  void close() {
+    std::lock_guard<std::mutex> l(m_);
+    open_ = false;
+  }
+  /// Runs `f` under the gate's lock if it is open; false (and `f` not run) once closed.
+  template <class F>
+  bool run(F&& f) {
+    std::lock_guard<std::mutex> l(m_);
+    if (!open_) return false;
+    f();
+    return true;
+  }
+
+ private:
+  std::mutex m_;
+  bool open_ = false;
+};
+
 class StopFlag {
  public:
   void request() {

@@ -30,13 +30,13 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
       health_(node, ctx.name, ctx.heartbeat_hz),
       driver_(makeActuatorDriver(params.driver, node)),
       output_(*driver_, params_.limits),
-      in_(node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
-                                            [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); })),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
   spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
   health_.set(msg::STATE_STANDBY, 0, "waiting for commands");
-  gate_.open();
+  // The reader last: its listener writes to the driver, so everything it uses exists first.
+  in_ = node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
+                                          [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); });
 }
 
 ActuatorIo::~ActuatorIo() { stop(); }

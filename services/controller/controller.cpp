@@ -116,10 +116,6 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       law_(params.law),
       supervisor_(params.supervisor),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
-                                                [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); })),
-      setpoint_in_(node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
-                                              [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); })),
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
       t0_(dds::wallNs()),
       lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
@@ -134,7 +130,12 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
   health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
-  gate_.open();
+  // Readers last: their listeners run the law, so everything it uses exists first (a sample
+  // that came during construction would be lost, and in lockstep the simulator waits for it).
+  setpoint_in_ = node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
+                                            [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); });
+  state_in_ = node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
+                                              [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); });
 }
 
 Controller::~Controller() { stop(); }

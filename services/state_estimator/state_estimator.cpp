@@ -49,13 +49,14 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
 StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, const StateEstimatorParams& params)
     : estimator_(params.estimator),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      in_(node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
-                                          [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); })),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
   health_.set(msg::STATE_STANDBY, 0, "waiting for sensor lengths");
-  gate_.open();
+  // The reader last: its listener solves, so everything it uses exists first (a sample that
+  // came during construction would be lost, and in lockstep the simulator waits for it).
+  in_ = node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
+                                        [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); });
 }
 
 StateEstimator::~StateEstimator() { stop(); }

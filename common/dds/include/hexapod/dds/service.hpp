@@ -109,15 +109,11 @@ class ServiceHealth {
 
 /// A stop flag with a wait: services' run() loops check stopRequested(); stop() is what the
 /// signal thread calls.
-/// Lets DDS listener threads run a service's work only while the service is open: from the end
-/// of its construction (its writers exist) until it stops; close() waits for a call in progress,
-/// and nothing runs after it. It also serialises the listener with the service's timer thread.
+/// Lets DDS listener threads run a service's work until the service stops (create the readers
+/// last, once everything the work uses exists); close() waits for a call in progress, and
+/// nothing runs after it. It also serialises the listener with the service's timer thread.
 class ListenerGate {
  public:
-  void open() {
-    std::lock_guard<std::mutex> l(m_);
-    open_ = true;
-  }
   void close() {
     std::lock_guard<std::mutex> l(m_);
     open_ = false;
@@ -133,7 +129,7 @@ class ListenerGate {
 
  private:
   std::mutex m_;
-  bool open_ = false;
+  bool open_ = true;
 };
 
 class StopFlag {

@@ -1,6 +1,7 @@
 // Decoupled and conventional laws: lifecycle, safe state on stale / invalid input and its
 // idempotence, the wrench equivalence, the feed-forward, no allocation in update(), and a
 // short closed loop against the plant (with and without one cycle of delay).
+#include "example_law.hpp"
 #include "hexapod/control/conventional.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/kinematics/inverse.hpp"
@@ -270,12 +271,7 @@ TEST_CASE("Closed loop: the decoupled law holds a step with stiff and soft legs,
       for (auto& q : pipe) q.force = sim.holdingForces(pp.initial_pose);
       for (int i = 0; i < 1500; ++i) {
         const plant::SensorReading r = sim.readSensors();
-        DecoupledInput in;
-        in.now = in.sensor_time = in.setpoint_time = r.time;
-        in.measured_lengths = r.lengths;
-        in.sensors_ok = r.allOk();
-        in.pose = sim.truePose();
-        in.pose_valid = true;
+        DecoupledInput in = test::inputFrom(r, sim.truePose());
         in.desired_lengths = legLengths(pp.sensors, goal);
         pipe.push_back(c.update(in));
         sim.setBrake(pipe.front().mode == ActuatorMode::Brake);

@@ -2,6 +2,7 @@
 // it equals the friction the plant model produces for the planned motion, is zero at rest,
 // leaves the law unchanged when disabled, is validated, and a model 30 % off still beats none
 // in a closed loop against the plant (the PID corrects what the model misses).
+#include "example_law.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/kinematics/inverse.hpp"
 #include "hexapod/plant/example.hpp"
@@ -18,13 +19,7 @@ using namespace hexapod::control;
 namespace {
 
 DecoupledParams lawParams(double scale) {
-  DecoupledParams p;
-  p.sensors = plant::example::sensors();
-  p.actuators = plant::example::actuators();
-  p.payload = plant::example::payload();
-  p.gravity = gravityAtElevation(M_PI / 2);
-  p.pid = pidFromBandwidth(100.0, 20.0, 10.0);
-  p.inertia_weighting = true;
+  DecoupledParams p = test::exampleWeightedLaw();
   const plant::ActuatorParams a;  // the plant model's drive train
   p.friction_feed_forward.enabled = scale > 0;
   p.friction_feed_forward.viscous = scale * a.viscous_friction;
@@ -162,12 +157,7 @@ TEST_CASE("Friction feed-forward: closed loop on a moving setpoint, exact and 30
       const double sddot = (i * dt < T) ? 2 * M_PI / T * std::sin(2 * M_PI * t) : 0.0;
       const Pose want = retract(pp.initial_pose, s * kTwist);
       const plant::SensorReading r = sim.readSensors();
-      DecoupledInput in;
-      in.now = in.sensor_time = in.setpoint_time = r.time;
-      in.measured_lengths = r.lengths;
-      in.sensors_ok = r.allOk();
-      in.pose = sim.truePose();
-      in.pose_valid = true;
+      DecoupledInput in = test::inputFrom(r, sim.truePose());
       in.desired_lengths = legLengths(pp.sensors, want);
       in.desired_rates = lengthJacobian(pp.sensors, want) * (sdot * kTwist);
       in.desired_acceleration = sddot * kTwist;

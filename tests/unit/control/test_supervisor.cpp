@@ -2,6 +2,7 @@
 // at once, latch the fault only when they stay stale, a short stall resumes; the enable
 // request drives the law; and the whole decision chain with a real DecoupledController when
 // the estimator dies (its platform states stop).
+#include "example_law.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/control/supervisor.hpp"
 #include "hexapod/kinematics/inverse.hpp"
@@ -26,14 +27,7 @@ SupervisorParams params() {
 }
 
 DecoupledController makeLaw() {
-  DecoupledParams p;
-  p.sensors = plant::example::sensors();
-  p.actuators = plant::example::actuators();
-  p.payload = plant::example::payload();
-  p.gravity = gravityAtElevation(M_PI / 2);
-  p.pid = pidFromBandwidth(100.0, 20.0, 10.0);
-  p.inertia_weighting = true;
-  return DecoupledController(p);
+  return DecoupledController(test::exampleWeightedLaw());
 }
 
 DecoupledInput homeSample(double t) {

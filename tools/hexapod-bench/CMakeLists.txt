@@ -15,6 +15,9 @@ hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::co
 hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/realtime.cpp)
+  target_sources(hexapod-bench PRIVATE timer_probe.cpp)
+endif()
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

@@ -1,4 +1,5 @@
 // hexapod-bench realtime [--seconds N] [--domain N] [--log-dir DIR] [--warmup S] [--dump FILE]
+//                        [--no-timer-probe]
 // Starts the whole system (real-time clock, 1 kHz) as separate processes on a private domain,
 // enables the loop, holds for N seconds and measures, from a participant of its own:
 //   cycles            sensor samples (SensorLengths) in the window
@@ -11,11 +12,20 @@
 //                     a command received within 1 ms (a sample that got no command, or only a
 //                     late or stale one, counts against; hold commands repeating an old sample
 //                     cannot raise it above 1, as they can in_time_fraction before its clamp)
+//   in_time_fraction_of_periods  in-time cycles / wall-clock periods in the window: a period in
+//                     which the simulator produced no sample at all (it skips ticks it woke too
+//                     late for) counts against, as it does in timer_late_fraction
 //   stalls_50ms       gaps of more than 50 ms between received commands (whole-machine stalls)
+//   timer_*           the machine's own floor in the same window (timer_probe.hpp): a bare
+//                     SCHED_FIFO thread per CPU waking at 1 kHz; timer_late_fraction = wakes more
+//                     than one period late. The loop needs ~4 such wakes per cycle, so it cannot be
+//                     in time more often than 1 - timer_late_fraction allows.
 //   --dump FILE       every command received in the window as CSV (recv_ns, source_ns,
 //                     source_seq, force, fault) to see when the late ones come
+//   --no-timer-probe  leave the probe out (the timer_* keys are then 0)
 // Last line: one JSON object.
 #include "bench.hpp"
+#include "timer_probe.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -24,6 +34,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +52,7 @@ int realtime(const Args& args) {
   double seconds = 60, warmup = 2;
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
   std::string log_dir, dump;
+  bool timer_probe = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> const std::string& { return optionValue(args, i); };
     if (args[i] == "--seconds") seconds = std::stod(next());
@@ -48,7 +60,9 @@ int realtime(const Args& args) {
     else if (args[i] == "--log-dir") log_dir = next();
     else if (args[i] == "--warmup") warmup = std::stod(next());
     else if (args[i] == "--dump") dump = next();
-    else throw std::invalid_argument("unknown option " + args[i] + " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE)");
+    else if (args[i] == "--no-timer-probe") timer_probe = false;
+    else throw std::invalid_argument("unknown option " + args[i] +
+                                     " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe)");
   }
   if (log_dir.empty()) log_dir = "/tmp/hexapod-bench-realtime-" + std::to_string(getpid());
   std::filesystem::create_directories(log_dir);
@@ -68,6 +82,7 @@ int realtime(const Args& args) {
   dds::LoopStats stats;
   bool enabled = false;
   std::uint64_t faults = 0, seq_cycles = 0, seq_in_time = 0, stalls = 0;
+  TimerFloor timer_floor;
   {
     // SCHED_FIFO like the loop services: the measuring receiver must not be the bottleneck
     // (at normal priority, next to compilers, its own receive delays dominated: hop p99 0.5 s).
@@ -84,8 +99,12 @@ int realtime(const Args& args) {
     const auto id = mon.send(enable);
     enabled = mon.waitAck(id, {msg::ACK_COMPLETED}, std::chrono::seconds(5), &ack) && ack.result() == msg::ACK_COMPLETED;
     if (!enabled) spdlog::warn("enable was not acknowledged: measuring the loop in brake mode");
+    // Above the loop (10-30) so that it measures the machine, not the loop's own work.
+    std::unique_ptr<TimerProbe> probe;
+    if (timer_probe) probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup);
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
     mon.resetStats();
+    if (probe) probe->reset();
     mon.recordCommands(true);
     const auto t0 = std::chrono::steady_clock::now();
     double next_report = 5;
@@ -101,6 +120,10 @@ int realtime(const Args& args) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     stats = mon.loopStats();
+    if (probe) {
+      timer_floor = probe->finish();
+      if (!timer_floor.realtime) spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
+    }
     const auto records = mon.commands();
     for (const auto& c : records) faults += c.force_mode ? 0 : 1;
     if (!records.empty()) {
@@ -129,17 +152,20 @@ int realtime(const Args& args) {
     }
   }
   group.stopAll();
+  const double periods = std::floor(stats.window_s * 1000.0);  // 1 kHz
   const double in_time = stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles)) : 0.0;
   std::printf(
       "{\"cycles\": %llu, \"in_time_fraction\": %.6f, \"latency_us_p50\": %.1f, \"latency_us_p99\": %.1f, "
       "\"latency_us_max\": %.1f, \"raw_hop_us_p50\": %.1f, \"raw_hop_us_p99\": %.1f, \"commands\": %llu, "
       "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f, \"in_time_fraction_by_seq\": %.6f, "
-      "\"stalls_50ms\": %llu}\n",
+      "\"stalls_50ms\": %llu, \"timer_wake_us_p50\": %.1f, \"timer_wake_us_p99\": %.1f, "
+      "\"timer_wake_us_max\": %.1f, \"timer_late_fraction\": %.6f, \"in_time_fraction_of_periods\": %.6f}\n",
       static_cast<unsigned long long>(stats.cycles), in_time, stats.latency.p50_us, stats.latency.p99_us,
       stats.latency.max_us, stats.raw_hop.p50_us, stats.raw_hop.p99_us, static_cast<unsigned long long>(stats.commands),
       static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s,
       seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0,
-      static_cast<unsigned long long>(stalls));
+      static_cast<unsigned long long>(stalls), timer_floor.wake.p50_us, timer_floor.wake.p99_us, timer_floor.wake.max_us,
+      timer_floor.late_fraction, periods > 0 ? std::min(1.0, static_cast<double>(std::min(stats.in_time, stats.cycles)) / periods) : 0.0);
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

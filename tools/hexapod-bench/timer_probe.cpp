@@ -1,0 +1,89 @@
+#include "timer_probe.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+namespace hexapod::bench {
+
+namespace {
+std::int64_t monoNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+timespec toTimespec(std::int64_t ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(ns % 1'000'000'000);
+  return ts;
+}
+}  // namespace
+
+TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds)
+    : period_(period), priority_(priority),
+      reserve_(static_cast<std::size_t>(std::max(1.0, expected_seconds) * 1e9 / static_cast<double>(period.count())) + 1024) {
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  for (long c = 0; c < std::max(1L, cpus); ++c) {
+    auto lane = std::make_unique<Lane>();
+    lane->cpu = static_cast<int>(c);
+    lane->lateness_us.reserve(reserve_);
+    lanes_.push_back(std::move(lane));
+  }
+  for (auto& lane : lanes_) lane->thread = std::thread([this, l = lane.get()] { run(*l); });
+}
+
+TimerProbe::~TimerProbe() {
+  if (!finished_) finish();
+}
+
+void TimerProbe::run(Lane& lane) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(lane.cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  sched_param sp{};
+  sp.sched_priority = priority_;
+  lane.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  // Deadlines advance by whole periods whatever happened: after a stall of n periods the
+  // wakes that follow come n-1, n-2, ... periods late, so every missed period is counted.
+  std::int64_t deadline = monoNs() + period_.count();
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const timespec ts = toTimespec(deadline);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    const std::int64_t late = monoNs() - deadline;
+    if (lane.reset.exchange(false)) lane.lateness_us.clear();
+    if (lane.lateness_us.size() < reserve_) lane.lateness_us.push_back(static_cast<double>(late) * 1e-3);
+    deadline += period_.count();
+  }
+}
+
+void TimerProbe::reset() {
+  for (auto& lane : lanes_) lane->reset = true;
+}
+
+TimerFloor TimerProbe::finish() {
+  TimerFloor f;
+  if (finished_) return f;
+  finished_ = true;
+  stop_ = true;
+  std::vector<double> all;
+  f.realtime = true;
+  for (auto& lane : lanes_) {
+    if (lane->thread.joinable()) lane->thread.join();
+    all.insert(all.end(), lane->lateness_us.begin(), lane->lateness_us.end());
+    f.realtime = f.realtime && lane->realtime;
+    ++f.threads;
+  }
+  const double period_us = static_cast<double>(period_.count()) * 1e-3;
+  f.wakes = all.size();
+  f.late = static_cast<std::uint64_t>(std::count_if(all.begin(), all.end(), [&](double us) { return us > period_us; }));
+  f.late_fraction = f.wakes ? static_cast<double>(f.late) / static_cast<double>(f.wakes) : 0.0;
+  f.wake = dds::summarize(std::move(all));
+  return f;
+}
+
+}  // namespace hexapod::bench

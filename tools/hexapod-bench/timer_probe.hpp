@@ -1,0 +1,57 @@
+#pragma once
+// The machine's own scheduling floor, measured in the same run as the loop: one thread per CPU,
+// pinned, SCHED_FIFO above the loop, wakes on an absolute 1 kHz deadline and records how late
+// it woke (like cyclictest). A loop cycle needs several such wakes in a row, so when a bare
+// timer wake misses a whole period more often than the loop's goal allows, the host (not the
+// loop) sets the limit. The probe costs two short wakes per ms.
+#include "hexapod/dds/monitor.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace hexapod::bench {
+
+struct TimerFloor {
+  dds::LatencySummary wake;    ///< wake-up lateness after the deadline, us
+  std::uint64_t wakes = 0;
+  std::uint64_t late = 0;      ///< wakes more than one period after their deadline (missed periods)
+  double late_fraction = 0;
+  int threads = 0;             ///< probe threads (one per CPU it could pin)
+  bool realtime = false;       ///< SCHED_FIFO was granted (else the figures include normal scheduling)
+};
+
+class TimerProbe {
+ public:
+  /// Starts the probe threads now; priority: SCHED_FIFO priority (1..99).
+  TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds);
+  ~TimerProbe();
+  TimerProbe(const TimerProbe&) = delete;
+  TimerProbe& operator=(const TimerProbe&) = delete;
+
+  /// Forgets what was recorded so far (call at the start of the measuring window).
+  void reset();
+  /// Stops the threads and summarises the window.
+  TimerFloor finish();
+
+ private:
+  struct Lane {
+    int cpu = 0;
+    std::atomic<bool> realtime{false};
+    std::atomic<bool> reset{false};
+    std::vector<double> lateness_us;
+    std::thread thread;
+  };
+  void run(Lane& lane);
+
+  std::chrono::nanoseconds period_;
+  int priority_;
+  std::size_t reserve_;
+  std::atomic<bool> stop_{false};
+  std::vector<std::unique_ptr<Lane>> lanes_;
+  bool finished_ = false;
+};
+
+}  // namespace hexapod::bench

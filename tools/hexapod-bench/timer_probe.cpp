@@ -1,7 +1,8 @@
 #include "timer_probe.hpp"
 
+#include "hexapod/dds/clock.hpp"
+
 #include <pthread.h>
-#include <sched.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -45,9 +46,7 @@ void TimerProbe::run(Lane& lane) {
   CPU_ZERO(&set);
   CPU_SET(lane.cpu, &set);
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
-  sched_param sp{};
-  sp.sched_priority = priority_;
-  lane.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  lane.realtime = dds::PeriodicClock::tryRealtimePriority(priority_);
   // Deadlines advance by whole periods whatever happened: after a stall of n periods the
   // wakes that follow come n-1, n-2, ... periods late, so every missed period is counted.
   std::int64_t deadline = monoNs() + period_.count();

@@ -1,23 +1,7 @@
-// controller: arguments, config, construct, signals, run, join.
+// controller: the config is loaded and validated before anything starts (dds::runService).
 #include "controller.hpp"
-#include "hexapod/dds/logging.hpp"
-#include "hexapod/dds/signals.hpp"
-
-namespace hexapod::services {
-namespace {
-int run(const dds::ServiceArgs& args) {
-  dds::ServiceContext ctx;
-  const auto params = loadControllerConfig(args, ctx);
-  dds::setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
-  dds::Node node(ctx.node);
-  Controller service(node, ctx, params);
-  dds::onStopSignal([&] { service.stop(); });
-  service.run();
-  return 0;
-}
-}  // namespace
-}  // namespace hexapod::services
 
 int main(int argc, char** argv) {
-  return hexapod::dds::serviceMain("controller", argc, argv, hexapod::services::run);
+  return hexapod::dds::runService<hexapod::services::Controller>("controller", argc, argv,
+      hexapod::services::loadControllerConfig);
 }

@@ -1,23 +1,7 @@
-// encoder_io: arguments, config, construct, signals, run, join.
+// encoder_io: the config is loaded and validated before anything starts (dds::runService).
 #include "encoder_io.hpp"
-#include "hexapod/dds/logging.hpp"
-#include "hexapod/dds/signals.hpp"
-
-namespace hexapod::services {
-namespace {
-int run(const dds::ServiceArgs& args) {
-  dds::ServiceContext ctx;
-  const auto params = loadEncoderIoConfig(args, ctx);
-  dds::setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
-  dds::Node node(ctx.node);
-  EncoderIo service(node, ctx, params);
-  dds::onStopSignal([&] { service.stop(); });
-  service.run();
-  return 0;
-}
-}  // namespace
-}  // namespace hexapod::services
 
 int main(int argc, char** argv) {
-  return hexapod::dds::serviceMain("encoder_io", argc, argv, hexapod::services::run);
+  return hexapod::dds::runService<hexapod::services::EncoderIo>("encoder_io", argc, argv,
+      hexapod::services::loadEncoderIoConfig);
 }

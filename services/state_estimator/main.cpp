@@ -1,23 +1,7 @@
-// state_estimator: arguments, config, construct, signals, run, join.
+// state_estimator: the config is loaded and validated before anything starts (dds::runService).
 #include "state_estimator.hpp"
-#include "hexapod/dds/logging.hpp"
-#include "hexapod/dds/signals.hpp"
-
-namespace hexapod::services {
-namespace {
-int run(const dds::ServiceArgs& args) {
-  dds::ServiceContext ctx;
-  const auto params = loadStateEstimatorConfig(args, ctx);
-  dds::setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
-  dds::Node node(ctx.node);
-  StateEstimator service(node, ctx, params);
-  dds::onStopSignal([&] { service.stop(); });
-  service.run();
-  return 0;
-}
-}  // namespace
-}  // namespace hexapod::services
 
 int main(int argc, char** argv) {
-  return hexapod::dds::serviceMain("state_estimator", argc, argv, hexapod::services::run);
+  return hexapod::dds::runService<hexapod::services::StateEstimator>("state_estimator", argc, argv,
+      hexapod::services::loadStateEstimatorConfig);
 }

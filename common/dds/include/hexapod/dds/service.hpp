@@ -2,6 +2,7 @@
 // What every service shares: command line, the common config block, the lifecycle published
 // on the Health topic (heartbeat), and a uniform main() wrapper (exit codes below).
 #include "hexapod/dds/clock.hpp"
+#include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/node.hpp"
 #include "hexapod/dds/signals.hpp"
 
@@ -69,6 +70,24 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
 /// stderr (ConfigError -> kExitConfig, DdsError -> kExitDds).
 int serviceMain(const char* name, int argc, char** argv,
                 const std::function<int(const ServiceArgs&)>& body);
+
+/// The whole main() of a loop service: serviceMain around "load and validate the config (which
+/// fills the context), start logging, create the participant, construct the service, stop it on
+/// SIGINT/SIGTERM, run it". Service(Node&, const ServiceContext&, const Params&) with run() and
+/// stop(); load(const ServiceArgs&, ServiceContext&) -> Params.
+template <class Service, class LoadConfig>
+int runService(const char* name, int argc, char** argv, LoadConfig load) {
+  return serviceMain(name, argc, argv, [&](const ServiceArgs& args) {
+    ServiceContext ctx;
+    const auto params = load(args, ctx);
+    setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
+    Node node(ctx.node);
+    Service service(node, ctx, params);
+    onStopSignal([&] { service.stop(); });
+    service.run();
+    return 0;
+  });
+}
 
 /// Lifecycle state and loop counters, published on the Health topic at a steady rate and at
 /// once on every change. Thread-safe; cycle() is lock-free (callable from the loop).

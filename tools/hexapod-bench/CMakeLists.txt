@@ -15,9 +15,11 @@ hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::co
 hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/realtime.cpp)
-  target_sources(hexapod-bench PRIVATE timer_probe.cpp)
-endif()
+# The machine-floor probe of `realtime`, a library of its own for its unit test.
+add_library(hexapod_bench_probe STATIC timer_probe.cpp)
+target_include_directories(hexapod_bench_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexapod_bench_probe PUBLIC hexapod::dds)
+target_link_libraries(hexapod-bench PRIVATE hexapod_bench_probe)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

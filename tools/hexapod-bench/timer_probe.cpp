@@ -64,24 +64,30 @@ void TimerProbe::reset() {
   for (auto& lane : lanes_) lane->reset = true;
 }
 
-TimerFloor TimerProbe::finish() {
+TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us) {
   TimerFloor f;
-  if (finished_) return f;
+  f.wakes = lateness_us.size();
+  f.late = static_cast<std::uint64_t>(
+      std::count_if(lateness_us.begin(), lateness_us.end(), [&](double us) { return us > period_us; }));
+  f.late_fraction = f.wakes ? static_cast<double>(f.late) / static_cast<double>(f.wakes) : 0.0;
+  f.wake = dds::summarize(std::move(lateness_us));
+  return f;
+}
+
+TimerFloor TimerProbe::finish() {
+  if (finished_) return {};
   finished_ = true;
   stop_ = true;
   std::vector<double> all;
-  f.realtime = true;
+  bool realtime = true;
   for (auto& lane : lanes_) {
     if (lane->thread.joinable()) lane->thread.join();
     all.insert(all.end(), lane->lateness_us.begin(), lane->lateness_us.end());
-    f.realtime = f.realtime && lane->realtime;
-    ++f.threads;
+    realtime = realtime && lane->realtime;
   }
-  const double period_us = static_cast<double>(period_.count()) * 1e-3;
-  f.wakes = all.size();
-  f.late = static_cast<std::uint64_t>(std::count_if(all.begin(), all.end(), [&](double us) { return us > period_us; }));
-  f.late_fraction = f.wakes ? static_cast<double>(f.late) / static_cast<double>(f.wakes) : 0.0;
-  f.wake = dds::summarize(std::move(all));
+  TimerFloor f = summarizeLateness(std::move(all), static_cast<double>(period_.count()) * 1e-3);
+  f.realtime = realtime;
+  f.threads = static_cast<int>(lanes_.size());
   return f;
 }
 

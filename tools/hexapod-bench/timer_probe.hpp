@@ -23,6 +23,9 @@ struct TimerFloor {
   bool realtime = false;       ///< SCHED_FIFO was granted (else the figures include normal scheduling)
 };
 
+/// Summarises wake lateness samples (us): a wake more than `period_us` late missed a period.
+TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us);
+
 class TimerProbe {
  public:
   /// Starts the probe threads now; priority: SCHED_FIFO priority (1..99).

@@ -1,0 +1,42 @@
+// The realtime benchmark's machine-floor probe: how it counts missed periods, and that the
+// threads record and stop. Nothing here asserts on how late this machine is.
+#include "timer_probe.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <thread>
+#include <unistd.h>
+
+using hexapod::bench::summarizeLateness;
+using hexapod::bench::TimerProbe;
+using Catch::Matchers::WithinAbs;
+
+TEST_CASE("a wake later than one period counts as a missed period, one exactly a period late does not") {
+  // A 3 ms stall seen as deadlines advance by whole periods: 3000, 2000, 1000 us late.
+  const auto f = summarizeLateness({10, 20, 3000, 2000, 1000, 5, 1000.5, 40}, 1000);
+  CHECK(f.wakes == 8);
+  CHECK(f.late == 3);
+  CHECK_THAT(f.late_fraction, WithinAbs(3.0 / 8.0, 1e-12));
+  CHECK_THAT(f.wake.max_us, WithinAbs(3000, 1e-12));
+  CHECK_THAT(f.wake.p50_us, WithinAbs(40, 1e-12));  // nearest rank: 4th of 8 sorted
+}
+
+TEST_CASE("no wakes: zero fractions, no division by zero") {
+  const auto f = summarizeLateness({}, 1000);
+  CHECK(f.wakes == 0);
+  CHECK(f.late == 0);
+  CHECK(f.late_fraction == 0.0);
+}
+
+TEST_CASE("the probe runs one thread per CPU, records wakes, and stops on finish") {
+  TimerProbe probe(std::chrono::milliseconds(1), 1, 1.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  const auto f = probe.finish();
+  CHECK(f.threads == static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  // Each thread wakes once per elapsed period (a stall is counted as the periods it missed),
+  // so 60 ms gives about 60 wakes per thread whatever the machine's load.
+  CHECK(f.wakes >= static_cast<std::uint64_t>(f.threads) * 30);
+  CHECK(f.late <= f.wakes);
+  CHECK(f.wake.p50_us >= 0.0);
+  CHECK(probe.finish().wakes == 0);  // a second finish has nothing left
+}

@@ -78,7 +78,6 @@ int exportTopic(const Options& o) {
   std::map<std::string, std::size_t> column_index;
   std::vector<telemetry::FieldValue> values;
   std::vector<std::string> row;
-  std::int64_t t0 = 0;
   std::uint64_t written = 0, decode_errors = 0;
   std::string first_decode_error;
   const auto start = std::chrono::steady_clock::now();
@@ -86,15 +85,9 @@ int exportTopic(const Options& o) {
   bool progress_shown = false;
   const bool tty = ::isatty(2);
 
-  rec.forEach(
-      [&](const pb::Record& r, std::size_t, std::uint64_t) {
-        if (!r.has_sample()) return true;
-        const auto& s = r.sample();
-        if (!t0) t0 = s.reception_ns();
-        if (s.topic() != o.topic) return true;
-        const double t = (s.reception_ns() - t0) * 1e-9;
-        if (t < o.range.from_s) return true;
-        if (t > o.range.to_s) return false;
+  rec.forEachSample(
+      o.range, [&](const std::string& topic) { return topic == o.topic; },
+      [&](const pb::Sample& s, double t) {
         if (!have_type) {
           have_type = true;
           dec = rec.decoder(s.type_name());

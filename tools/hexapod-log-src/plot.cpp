@@ -81,17 +81,10 @@ int plot(const Options& o) {
   std::vector<std::string> row;
   const telemetry::CdrDecoder* dec = nullptr;
   bool have_type = false;
-  std::int64_t t0 = 0;
   std::uint64_t n = 0;
   std::string problem;
-  rec.forEach([&](const pb::Record& r, std::size_t, std::uint64_t) {
-    if (!r.has_sample()) return true;
-    const auto& s = r.sample();
-    if (!t0) t0 = s.reception_ns();
-    if (s.topic() != o.topic) return true;
-    const double t = (s.reception_ns() - t0) * 1e-9;
-    if (t < o.range.from_s) return true;
-    if (t > o.range.to_s) return false;
+  rec.forEachSample(o.range, [&](const std::string& topic) { return topic == o.topic; },
+                    [&](const pb::Sample& s, double t) {
     if (!have_type) {
       have_type = true;
       dec = rec.decoder(s.type_name());

@@ -27,6 +27,24 @@ void Recording::learnTypes(const pb::Record& r) {
   }
 }
 
+void Recording::forEachSample(const TimeRange& range, const std::function<bool(const std::string&)>& keep,
+                              const std::function<bool(const pb::Sample&, double)>& fn,
+                              const std::function<void(std::uint64_t)>& progress) {
+  std::int64_t t0 = 0;
+  forEach(
+      [&](const pb::Record& r, std::size_t, std::uint64_t) {
+        if (!r.has_sample()) return true;
+        const auto& s = r.sample();
+        if (!t0) t0 = s.reception_ns();
+        if (!keep(s.topic())) return true;
+        const double t = static_cast<double>(s.reception_ns() - t0) * 1e-9;
+        if (t < range.from_s) return true;
+        if (t > range.to_s) return false;
+        return fn(s, t);
+      },
+      progress);
+}
+
 void Recording::forEach(const std::function<bool(const pb::Record&, std::size_t, std::uint64_t)>& fn,
                         const std::function<void(std::uint64_t)>& progress) {
   issues_.clear();

@@ -15,6 +15,11 @@ namespace hexapod::log {
 
 namespace pb = telemetry::pb;
 
+// Time range of an export/plot/replay: seconds relative to the first sample of the recording.
+struct TimeRange {
+  double from_s = -1e300, to_s = 1e300;
+};
+
 class Recording {
  public:
   explicit Recording(const std::string& file_or_dir);  // throws telemetry::FileError
@@ -27,6 +32,12 @@ class Recording {
   void forEach(const std::function<bool(const pb::Record&, std::size_t, std::uint64_t)>& fn,
                const std::function<void(std::uint64_t)>& progress = {});
   const std::vector<telemetry::ReadIssue>& issues() const { return issues_; }
+  // The samples of the topics `keep` selects whose time t (s since the recording's first sample
+  // of any topic) lies in `range`, in order: fn(sample, t); return false to stop. Reading stops
+  // at the first sample past the range.
+  void forEachSample(const TimeRange& range, const std::function<bool(const std::string& topic)>& keep,
+                     const std::function<bool(const pb::Sample&, double)>& fn,
+                     const std::function<void(std::uint64_t)>& progress = {});
 
   // Types whose IDL is stored anywhere in the recording (segment headers, type records seen).
   const std::map<std::string, std::string>& typeIdl() const { return type_idl_; }
@@ -49,10 +60,5 @@ std::string formatTime(std::int64_t ns);
 // Selection of fields: empty = all; "a" matches "a", "a.b", "a[2]".
 bool fieldSelected(const std::vector<std::string>& selection, const std::string& path);
 std::vector<std::string> splitList(const std::string& s, char sep = ',');
-
-// Time range of an export/plot/replay: seconds relative to the first sample of the recording.
-struct TimeRange {
-  double from_s = -1e300, to_s = 1e300;
-};
 
 }  // namespace hexapod::log

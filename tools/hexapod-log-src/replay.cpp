@@ -55,7 +55,6 @@ int replay(const Options& o) {
   // Pass 1: topics, types, writer QoS.
   std::map<std::string, TopicOut> topics;
   std::map<std::string, bool> writer_reliable;  // by guid
-  std::int64_t t0 = 0;
   rec.forEach([&](const pb::Record& r, std::size_t, std::uint64_t) {
     if (r.has_header()) {
       for (const auto& w : r.header().writers()) writer_reliable[w.guid()] = w.reliable();
@@ -63,7 +62,6 @@ int replay(const Options& o) {
       writer_reliable[r.event().writer().guid()] = r.event().writer().reliable();
     } else if (r.has_sample()) {
       const auto& s = r.sample();
-      if (!t0) t0 = s.reception_ns();
       if (!wanted(o.topics, s.topic())) return true;
       auto [it, inserted] = topics.try_emplace(s.topic());
       TopicOut& t = it->second;
@@ -127,14 +125,9 @@ int replay(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   telemetry::RawSample sample;
   std::uint64_t total = 0;
-  rec.forEach([&](const pb::Record& r, std::size_t, std::uint64_t) {
-    if (!r.has_sample()) return true;
-    const auto& s = r.sample();
+  rec.forEachSample(o.range, [&](const std::string& topic) { return topics.count(topic) > 0; },
+                    [&](const pb::Sample& s, double t) {
     auto it = topics.find(s.topic());
-    if (it == topics.end()) return true;
-    const double t = (s.reception_ns() - t0) * 1e-9;
-    if (t < o.range.from_s) return true;
-    if (t > o.range.to_s) return false;
     if (o.speed > 0) {
       const double from = o.range.from_s > 0 ? o.range.from_s : 0.0;
       std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(

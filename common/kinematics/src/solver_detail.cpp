@@ -46,6 +46,18 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
   const double tiny_step = 1e-10 * legs.scale;
   Vector6d rt;
   Matrix6d Jt;
+  // Takes the step if it lowers the cost.
+  auto tryStep = [&](const Vector6d& delta) {
+    const Pose trial = retract(pose, delta);
+    residualJacobian(legs, trial, measured, rt, &Jt);
+    const double ct = rt.squaredNorm();
+    if (!(ct < cost)) return false;
+    pose = trial;
+    r = rt;
+    J = Jt;
+    cost = ct;
+    return true;
+  };
   for (; st.iterations < max_iterations && cost > 0; ++st.iterations) {
     // Gauss-Newton step.
     const Eigen::PartialPivLU<Matrix6d> lu(J);
@@ -55,22 +67,12 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
                       : std::numeric_limits<double>::infinity();
     bool accepted = false;
     if (std::isfinite(step)) {
-      const Pose trial = retract(pose, delta);
-      residualJacobian(legs, trial, measured, rt, &Jt);
-      const double ct = rt.squaredNorm();
-      if (ct < cost) {
-        pose = trial;
-        r = rt;
-        J = Jt;
-        cost = ct;
-        accepted = true;
-        if (step < tiny_step) {  // quadratic convergence: what is left is ~step^2, rounding
-          st.converged = true;
-          ++st.iterations;
-          break;
-        }
-      } else if (step < tiny_step) {  // at rounding level already
+      accepted = tryStep(delta);
+      // A step this small is at rounding level: taken, what is left is ~step^2 (quadratic
+      // convergence); refused, the pose is already as good as the arithmetic allows.
+      if (step < tiny_step) {
         st.converged = true;
+        if (accepted) ++st.iterations;
         break;
       }
     }
@@ -83,17 +85,7 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
       Matrix6d A = JtJ;
       A.diagonal().array() += lambda;
       delta = A.ldlt().solve(-g);
-      if (!delta.allFinite()) continue;
-      const Pose trial = retract(pose, delta);
-      residualJacobian(legs, trial, measured, rt, &Jt);
-      const double ct = rt.squaredNorm();
-      if (ct < cost) {
-        pose = trial;
-        r = rt;
-        J = Jt;
-        cost = ct;
-        accepted = true;
-      }
+      if (delta.allFinite()) accepted = tryStep(delta);
     }
     if (!accepted) {  // no direction reduces the residual: a (possibly singular) minimum
       st.converged = true;

@@ -12,14 +12,16 @@
 //                     a command received within 1 ms (a sample that got no command, or only a
 //                     late or stale one, counts against; hold commands repeating an old sample
 //                     cannot raise it above 1, as they can in_time_fraction before its clamp)
-//   in_time_fraction_of_periods  in-time cycles / wall-clock periods in the window: a period in
-//                     which the simulator produced no sample at all (it skips ticks it woke too
-//                     late for) counts against, as it does in timer_late_fraction
+//   in_time_fraction_of_periods  sensor samples answered in time (as by_seq) / wall-clock
+//                     periods in the window: a period in which the simulator produced no sample
+//                     at all (it skips ticks it woke too late for) counts against, as it does in
+//                     timer_late_fraction
 //   stalls_50ms       gaps of more than 50 ms between received commands (whole-machine stalls)
 //   timer_*           the machine's own floor in the same window (timer_probe.hpp): a bare
 //                     SCHED_FIFO thread per CPU waking at 1 kHz; timer_late_fraction = wakes more
 //                     than one period late. The loop needs ~4 such wakes per cycle, so it cannot be
-//                     in time more often than 1 - timer_late_fraction allows.
+//                     in time more often than 1 - timer_late_fraction allows. timer_threads (one
+//                     per CPU), timer_realtime (false: SCHED_FIFO was refused).
 //   --dump FILE       every command received in the window as CSV (recv_ns, source_ns,
 //                     source_seq, force, fault) to see when the late ones come
 //   --no-timer-probe  leave the probe out (the timer_* keys are then 0)
@@ -123,6 +125,7 @@ int realtime(const Args& args) {
     if (probe) {
       timer_floor = probe->finish();
       if (!timer_floor.realtime) spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
+      if (!timer_floor.pinned) spdlog::warn("timer probe: a thread could not be pinned to its CPU");
     }
     const auto records = mon.commands();
     for (const auto& c : records) faults += c.force_mode ? 0 : 1;
@@ -159,13 +162,15 @@ int realtime(const Args& args) {
       "\"latency_us_max\": %.1f, \"raw_hop_us_p50\": %.1f, \"raw_hop_us_p99\": %.1f, \"commands\": %llu, "
       "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f, \"in_time_fraction_by_seq\": %.6f, "
       "\"stalls_50ms\": %llu, \"timer_wake_us_p50\": %.1f, \"timer_wake_us_p99\": %.1f, "
-      "\"timer_wake_us_max\": %.1f, \"timer_late_fraction\": %.6f, \"in_time_fraction_of_periods\": %.6f}\n",
+      "\"timer_wake_us_max\": %.1f, \"timer_late_fraction\": %.6f, \"in_time_fraction_of_periods\": %.6f, "
+      "\"timer_threads\": %d, \"timer_realtime\": %s}\n",
       static_cast<unsigned long long>(stats.cycles), in_time, stats.latency.p50_us, stats.latency.p99_us,
       stats.latency.max_us, stats.raw_hop.p50_us, stats.raw_hop.p99_us, static_cast<unsigned long long>(stats.commands),
       static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s,
       seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0,
       static_cast<unsigned long long>(stalls), timer_floor.wake.p50_us, timer_floor.wake.p99_us, timer_floor.wake.max_us,
-      timer_floor.late_fraction, periods > 0 ? std::min(1.0, static_cast<double>(std::min(stats.in_time, stats.cycles)) / periods) : 0.0);
+      timer_floor.late_fraction, periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0,
+      timer_floor.threads, timer_floor.realtime ? "true" : "false");
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

@@ -3,10 +3,12 @@
 #include "hexapod/dds/clock.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 
 namespace hexapod::bench {
 
@@ -27,14 +29,26 @@ timespec toTimespec(std::int64_t ns) {
 TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds)
     : period_(period), priority_(priority),
       reserve_(static_cast<std::size_t>(std::max(1.0, expected_seconds) * 1e9 / static_cast<double>(period.count())) + 1024) {
-  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-  for (long c = 0; c < std::max(1L, cpus); ++c) {
+  // One lane per CPU this process may run on (a cpuset or taskset may allow fewer than are online).
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
+  if (cpus.empty()) cpus.push_back(-1);  // affinity unknown: one unpinned lane
+  for (int c : cpus) {
     auto lane = std::make_unique<Lane>();
-    lane->cpu = static_cast<int>(c);
+    lane->cpu = c;
     lane->lateness_us.reserve(reserve_);
     lanes_.push_back(std::move(lane));
   }
-  for (auto& lane : lanes_) lane->thread = std::thread([this, l = lane.get()] { run(*l); });
+  try {
+    for (auto& lane : lanes_) lane->thread = std::thread([this, l = lane.get()] { run(*l); });
+  } catch (...) {
+    finish();  // joins the threads already started
+    throw;
+  }
 }
 
 TimerProbe::~TimerProbe() {
@@ -42,22 +56,26 @@ TimerProbe::~TimerProbe() {
 }
 
 void TimerProbe::run(Lane& lane) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(lane.cpu, &set);
-  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  if (lane.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(lane.cpu, &set);
+    lane.pinned = pthread_setaffinity_np(pthread_self(), sizeof(set), &set) == 0;
+  }
   lane.realtime = dds::PeriodicClock::tryRealtimePriority(priority_);
   // Deadlines advance by whole periods whatever happened: after a stall of n periods the
   // wakes that follow come n-1, n-2, ... periods late, so every missed period is counted.
+  // At least one wake is recorded, however late the thread first ran.
   std::int64_t deadline = monoNs() + period_.count();
-  while (!stop_.load(std::memory_order_relaxed)) {
+  do {
     const timespec ts = toTimespec(deadline);
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
     const std::int64_t late = monoNs() - deadline;
     if (lane.reset.exchange(false)) lane.lateness_us.clear();
     if (lane.lateness_us.size() < reserve_) lane.lateness_us.push_back(static_cast<double>(late) * 1e-3);
     deadline += period_.count();
-  }
+  } while (!stop_.load(std::memory_order_relaxed));
 }
 
 void TimerProbe::reset() {
@@ -79,14 +97,16 @@ TimerFloor TimerProbe::finish() {
   finished_ = true;
   stop_ = true;
   std::vector<double> all;
-  bool realtime = true;
+  bool realtime = true, pinned = true;
   for (auto& lane : lanes_) {
     if (lane->thread.joinable()) lane->thread.join();
     all.insert(all.end(), lane->lateness_us.begin(), lane->lateness_us.end());
     realtime = realtime && lane->realtime;
+    pinned = pinned && lane->pinned;
   }
   TimerFloor f = summarizeLateness(std::move(all), static_cast<double>(period_.count()) * 1e-3);
   f.realtime = realtime;
+  f.pinned = pinned;
   f.threads = static_cast<int>(lanes_.size());
   return f;
 }

@@ -19,8 +19,9 @@ struct TimerFloor {
   std::uint64_t wakes = 0;
   std::uint64_t late = 0;      ///< wakes more than one period after their deadline (missed periods)
   double late_fraction = 0;
-  int threads = 0;             ///< probe threads (one per CPU it could pin)
-  bool realtime = false;       ///< SCHED_FIFO was granted (else the figures include normal scheduling)
+  int threads = 0;             ///< probe threads: one per CPU the process may run on
+  bool realtime = false;       ///< every thread got SCHED_FIFO (else the figures include normal scheduling)
+  bool pinned = false;         ///< every thread is pinned to its CPU
 };
 
 /// Summarises wake lateness samples (us): a wake more than `period_us` late missed a period.
@@ -43,6 +44,7 @@ class TimerProbe {
   struct Lane {
     int cpu = 0;
     std::atomic<bool> realtime{false};
+    std::atomic<bool> pinned{false};
     std::atomic<bool> reset{false};
     std::vector<double> lateness_us;
     std::thread thread;

@@ -4,6 +4,7 @@
 # integration tests. Math stays in the other common/ libraries.
 add_library(hexapod_dds
   src/node.cpp
+  src/cpu.cpp
   src/clock.cpp
   src/signals.cpp
   src/logging.cpp

@@ -34,6 +34,9 @@ struct System {
     // compare against; the default is the source tree's.
     if (const char* d = std::getenv("HEXAPOD_TEST_DEPLOY_DIR"); d && *d) options.deploy_dir = d;
     options.log_dir = logDir(name);
+    // ctest runs two systems at once on this 2-CPU machine: the deploy's CPU plan (the loop on
+    // one CPU, kept from halting) is for one system per machine, so the tests leave it out.
+    options.cpu_plan = false;
   }
   void start() {
     dds::startSystem(group, options);

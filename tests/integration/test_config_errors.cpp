@@ -4,7 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <csignal>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <thread>
+#include <unistd.h>
 #include <sstream>
 
 namespace hexapod {
@@ -18,6 +23,7 @@ struct Result {
 
 Result runService(const std::string& service, const std::string& config, int domain, const std::string& name) {
   dds::SystemOptions o;
+  o.cpu_plan = false;
   o.domain_id = domain;
   o.bin_dir = HEXAPOD_BIN_DIR;
   o.deploy_dir = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
@@ -101,6 +107,87 @@ TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults"
   INFO(ss.str());
   CHECK(code == 4);
   CHECK_THAT(ss.str(), Catch::Contains(xml));
+}
+
+TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --cpus -> exit 2", "[integration]") {
+  const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
+  const std::string dir = test::logDir("cpuplan");
+  const auto cfg = writeFile(dir, "actuator_poll.pbtxt",
+                             "common { domain_id: 1 qos_profile_file: \"" + deploy +
+                                 "/qos/single_host.xml\" idle_poll: true }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
+  auto r = runService("actuator_io", cfg, 163, "cpuplan-poll");
+  INFO(r.output);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.output, Catch::Contains("common.idle_poll"));
+
+  dds::ProcessGroup g;
+  g.spawn("actuator_io", {std::string(HEXAPOD_BIN_DIR) + "/actuator_io", "--config", deploy + "/services/actuator_io.pbtxt",
+                          "--cpus", "1,x"}, dir + "/cpus.out");
+  const int code = g.wait("actuator_io", std::chrono::seconds(20));
+  std::ifstream f(dir + "/cpus.out");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  INFO(ss.str());
+  CHECK(code == 2);
+  CHECK_THAT(ss.str(), Catch::Contains("\"x\" is not a CPU number"));
+}
+
+namespace {
+std::string procField(const std::string& status_file, const std::string& key) {
+  std::ifstream f(status_file);
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind(key + ":", 0) == 0) {
+      const auto v = line.find_first_not_of(" \t", key.size() + 1);
+      return v == std::string::npos ? "" : line.substr(v);
+    }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("CPU plan: the deployed controller runs on CPU 1 with one SCHED_IDLE poller there", "[integration]") {
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) {
+    WARN("needs 2 CPUs: the deployed plan puts the loop on CPU 1");
+    return;
+  }
+  const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
+  const std::string dir = test::logDir("cpuplan-run");
+  dds::ProcessGroup g;
+  const pid_t pid = g.spawn("controller", {std::string(HEXAPOD_BIN_DIR) + "/controller", "--config",
+                                           deploy + "/services/controller.pbtxt", "--domain", "164",
+                                           "--clock", "realtime", "--log-dir", dir},
+                            dir + "/controller.out");
+  // The poller starts with the participant; give the process time to get there.
+  int pollers = 0, on_cpu1 = 0, threads = 0;
+  for (int attempt = 0; attempt < 100 && pollers == 0; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    pollers = on_cpu1 = threads = 0;
+    const std::string task_dir = "/proc/" + std::to_string(pid) + "/task";
+    if (!std::filesystem::exists(task_dir)) break;
+    for (const auto& t : std::filesystem::directory_iterator(task_dir)) {
+      ++threads;
+      const std::string cpus = procField(t.path().string() + "/status", "Cpus_allowed_list");
+      if (cpus == "1") ++on_cpu1;
+      std::ifstream stat(t.path().string() + "/stat");
+      std::string all((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+      // policy is field 41, after the ")" that closes the command name
+      std::istringstream rest(all.substr(all.rfind(')') + 2));
+      std::string field;
+      int policy = -1;
+      for (int i = 3; i <= 41 && rest >> field; ++i)
+        if (i == 41) policy = std::stoi(field);
+      if (policy == 5 && cpus == "1") ++pollers;  // SCHED_IDLE
+    }
+  }
+  g.signal("controller", SIGTERM);
+  const int code = g.wait("controller", std::chrono::seconds(10));
+  std::ifstream f(dir + "/controller.out");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  INFO(ss.str());
+  CHECK(pollers == 1);
+  CHECK(on_cpu1 >= threads - 2);  // all but threads created before the participant (logging)
+  CHECK(code == 0);
 }
 
 }  // namespace hexapod

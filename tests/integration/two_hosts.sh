@@ -90,8 +90,10 @@ start() {  # start NS NAME CMD...   (ip netns exec execs the command: $! is its 
 service() {  # service NS NAME [EXTRA ARGS]
   local ns=$1 name=$2; shift 2
   start "$ns" "$name" "$BIN/$name" --config "$DEPLOY/services/$name.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
-    --clock realtime --log-dir "$LOG" --log-level info "$@"
+    --clock realtime --log-dir "$LOG" --log-level info --cpus any "$@"
 }
+# --cpus any: the deploy's CPU plan pins the loop to one CPU; this test shares the machine
+# with the other ctest jobs and keeps the placement it was stabilised with.
 # TWO_HOSTS_PCAP=1: capture the UDP traffic in both namespaces into $LOG/{tracker,dome}.pcap.
 # Leaves out the loopback user data (odd ports), which is the 1 kHz loop and not discovery.
 if [ "${TWO_HOSTS_PCAP:-0}" = 1 ] && command -v tcpdump >/dev/null; then

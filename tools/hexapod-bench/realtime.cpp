@@ -1,5 +1,5 @@
 // hexapod-bench realtime [--seconds N] [--domain N] [--log-dir DIR] [--warmup S] [--dump FILE]
-//                        [--no-timer-probe]
+//                        [--no-timer-probe] [--no-cpu-plan]
 // Starts the whole system (real-time clock, 1 kHz) as separate processes on a private domain,
 // enables the loop, holds for N seconds and measures, from a participant of its own:
 //   cycles            sensor samples (SensorLengths) in the window
@@ -21,16 +21,22 @@
 //                     SCHED_FIFO thread per CPU waking at 1 kHz; timer_late_fraction = wakes more
 //                     than one period late. The loop needs ~4 such wakes per cycle, so it cannot be
 //                     in time more often than 1 - timer_late_fraction allows. timer_threads (one
-//                     per CPU), timer_realtime (false: SCHED_FIFO was refused).
+//                     per CPU), timer_realtime (false: SCHED_FIFO was refused),
+//                     timer_late_fraction_by_cpu {"cpu": fraction} (the loop's CPU, idle-polled
+//                     under the CPU plan, is the one that counts for the loop)
 //   --dump FILE       every command received in the window as CSV (recv_ns, source_ns,
 //                     source_seq, force, fault) to see when the late ones come
 //   --no-timer-probe  leave the probe out (the timer_* keys are then 0)
+//   --no-cpu-plan     every service on any CPU, no idle poll (deploy's common.cpus / idle_poll
+//                     ignored; key cpu_plan false); by default this participant runs on
+//                     actuator_io's CPUs, whose receive of the command it stands in for
 // Last line: one JSON object.
 #include "bench.hpp"
 #include "timer_probe.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
+#include "hexapod/dds/service.hpp"
 #include "hexapod/dds/signals.hpp"
 
 #include <unistd.h>
@@ -54,7 +60,7 @@ int realtime(const Args& args) {
   double seconds = 60, warmup = 2;
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
   std::string log_dir, dump;
-  bool timer_probe = true;
+  bool timer_probe = true, cpu_plan = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> const std::string& { return optionValue(args, i); };
     if (args[i] == "--seconds") seconds = std::stod(next());
@@ -63,8 +69,10 @@ int realtime(const Args& args) {
     else if (args[i] == "--warmup") warmup = std::stod(next());
     else if (args[i] == "--dump") dump = next();
     else if (args[i] == "--no-timer-probe") timer_probe = false;
+    else if (args[i] == "--no-cpu-plan") cpu_plan = false;
     else throw std::invalid_argument("unknown option " + args[i] +
-                                     " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe)");
+                                     " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe"
+                                     " --no-cpu-plan)");
   }
   if (log_dir.empty()) log_dir = "/tmp/hexapod-bench-realtime-" + std::to_string(getpid());
   std::filesystem::create_directories(log_dir);
@@ -72,10 +80,13 @@ int realtime(const Args& args) {
   dds::blockStopSignals();
   dds::onStopSignal([] { g_interrupted = true; });
 
+  // Before this thread is pinned to actuator_io's CPUs: the probe measures every CPU we may use.
+  const std::vector<int> machine_cpus = dds::allowedCpus();
   dds::SystemOptions so;
   so.domain_id = domain;
   so.log_dir = log_dir;
   so.clock = dds::ClockMode::RealTime;
+  so.cpu_plan = cpu_plan;
   so.services = {"hexapod_sim", "actuator_io", "controller", "state_estimator", "encoder_io", "trajectory_planner"};
   const std::string profile = dds::defaultDeployDir() + "/qos/single_host.xml";
   dds::ProcessGroup group;
@@ -88,7 +99,9 @@ int realtime(const Args& args) {
   {
     // SCHED_FIFO like the loop services: the measuring receiver must not be the bottleneck
     // (at normal priority, next to compilers, its own receive delays dominated: hop p99 0.5 s).
-    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20});
+    // On actuator_io's CPUs: this participant stands in for its receive of the command.
+    const std::vector<int> cpus = cpu_plan ? dds::configuredCpus(dds::serviceConfig(so, "actuator_io")) : std::vector<int>{};
+    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20, cpus});
     dds::Monitor mon(node);
     if (!mon.waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"},
                        std::chrono::seconds(30)))
@@ -103,7 +116,7 @@ int realtime(const Args& args) {
     if (!enabled) spdlog::warn("enable was not acknowledged: measuring the loop in brake mode");
     // Above the loop (10-30) so that it measures the machine, not the loop's own work.
     std::unique_ptr<TimerProbe> probe;
-    if (timer_probe) probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup);
+    if (timer_probe) probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup, machine_cpus);
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
     mon.resetStats();
     if (probe) probe->reset();
@@ -156,6 +169,12 @@ int realtime(const Args& args) {
   }
   group.stopAll();
   const double periods = std::floor(stats.window_s * 1000.0);  // 1 kHz
+  std::string by_cpu;  // {"0": 0.004, "1": 0.0002}
+  for (const auto& [cpu, frac] : timer_floor.late_fraction_by_cpu) {
+    char item[64];
+    std::snprintf(item, sizeof item, "%s\"%d\": %.6f", by_cpu.empty() ? "" : ", ", cpu, frac);
+    by_cpu += item;
+  }
   const double in_time = stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles)) : 0.0;
   std::printf(
       "{\"cycles\": %llu, \"in_time_fraction\": %.6f, \"latency_us_p50\": %.1f, \"latency_us_p99\": %.1f, "
@@ -163,14 +182,14 @@ int realtime(const Args& args) {
       "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f, \"in_time_fraction_by_seq\": %.6f, "
       "\"stalls_50ms\": %llu, \"timer_wake_us_p50\": %.1f, \"timer_wake_us_p99\": %.1f, "
       "\"timer_wake_us_max\": %.1f, \"timer_late_fraction\": %.6f, \"in_time_fraction_of_periods\": %.6f, "
-      "\"timer_threads\": %d, \"timer_realtime\": %s}\n",
+      "\"timer_threads\": %d, \"timer_realtime\": %s, \"cpu_plan\": %s, \"timer_late_fraction_by_cpu\": {%s}}\n",
       static_cast<unsigned long long>(stats.cycles), in_time, stats.latency.p50_us, stats.latency.p99_us,
       stats.latency.max_us, stats.raw_hop.p50_us, stats.raw_hop.p99_us, static_cast<unsigned long long>(stats.commands),
       static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s,
       seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0,
       static_cast<unsigned long long>(stalls), timer_floor.wake.p50_us, timer_floor.wake.p99_us, timer_floor.wake.max_us,
       timer_floor.late_fraction, periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0,
-      timer_floor.threads, timer_floor.realtime ? "true" : "false");
+      timer_floor.threads, timer_floor.realtime ? "true" : "false", cpu_plan ? "true" : "false", by_cpu.c_str());
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

@@ -1,6 +1,7 @@
 #include "timer_probe.hpp"
 
 #include "hexapod/dds/clock.hpp"
+#include "hexapod/dds/cpu.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -26,16 +27,9 @@ timespec toTimespec(std::int64_t ns) {
 }
 }  // namespace
 
-TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds)
+TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds, std::vector<int> cpus)
     : period_(period), priority_(priority),
       reserve_(static_cast<std::size_t>(std::max(1.0, expected_seconds) * 1e9 / static_cast<double>(period.count())) + 1024) {
-  // One lane per CPU this process may run on (a cpuset or taskset may allow fewer than are online).
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  std::vector<int> cpus;
-  if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0)
-    for (int c = 0; c < CPU_SETSIZE; ++c)
-      if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
   if (cpus.empty()) cpus.push_back(-1);  // affinity unknown: one unpinned lane
   for (int c : cpus) {
     auto lane = std::make_unique<Lane>();
@@ -97,14 +91,18 @@ TimerFloor TimerProbe::finish() {
   finished_ = true;
   stop_ = true;
   std::vector<double> all;
+  const double period_us = static_cast<double>(period_.count()) * 1e-3;
+  std::vector<std::pair<int, double>> by_cpu;
   bool realtime = true, pinned = true;
   for (auto& lane : lanes_) {
     if (lane->thread.joinable()) lane->thread.join();
+    by_cpu.emplace_back(lane->cpu, summarizeLateness(lane->lateness_us, period_us).late_fraction);
     all.insert(all.end(), lane->lateness_us.begin(), lane->lateness_us.end());
     realtime = realtime && lane->realtime;
     pinned = pinned && lane->pinned;
   }
-  TimerFloor f = summarizeLateness(std::move(all), static_cast<double>(period_.count()) * 1e-3);
+  TimerFloor f = summarizeLateness(std::move(all), period_us);
+  f.late_fraction_by_cpu = std::move(by_cpu);
   f.realtime = realtime;
   f.pinned = pinned;
   f.threads = static_cast<int>(lanes_.size());

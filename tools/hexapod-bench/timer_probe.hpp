@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace hexapod::bench {
@@ -19,9 +20,12 @@ struct TimerFloor {
   std::uint64_t wakes = 0;
   std::uint64_t late = 0;      ///< wakes more than one period after their deadline (missed periods)
   double late_fraction = 0;
-  int threads = 0;             ///< probe threads: one per CPU the process may run on
+  int threads = 0;             ///< probe threads: one per CPU asked for
   bool realtime = false;       ///< every thread got SCHED_FIFO (else the figures include normal scheduling)
   bool pinned = false;         ///< every thread is pinned to its CPU
+  /// Per probe thread: its CPU (-1: unpinned) and its late fraction. An idle-polled CPU (the
+  /// loop's, ServiceCommon.idle_poll) has a far lower floor than one that halts.
+  std::vector<std::pair<int, double>> late_fraction_by_cpu;
 };
 
 /// Summarises wake lateness samples (us): a wake more than `period_us` late missed a period.
@@ -29,8 +33,9 @@ TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us);
 
 class TimerProbe {
  public:
-  /// Starts the probe threads now; priority: SCHED_FIFO priority (1..99).
-  TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds);
+  /// Starts one probe thread per CPU of `cpus` now (empty: one unpinned thread); priority:
+  /// SCHED_FIFO priority (1..99).
+  TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds, std::vector<int> cpus);
   ~TimerProbe();
   TimerProbe(const TimerProbe&) = delete;
   TimerProbe& operator=(const TimerProbe&) = delete;

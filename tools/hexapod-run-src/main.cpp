@@ -4,6 +4,7 @@
 // a summary and stops everything it started (also on Ctrl-C). Builds nothing.
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]
 //               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
+//               [--no-cpu-plan (every service on any CPU, no idle poll)]
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -31,6 +32,7 @@ struct Options {
   int domain = -1;
   std::string log_dir, profile, clock = "realtime", log_level = "info";
   double hold_s = 0;
+  bool cpu_plan = true;
 };
 
 struct Step {
@@ -105,10 +107,11 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--profile" && (v = next())) o.profile = v;
     else if (k == "--hold" && (v = next())) o.hold_s = std::atof(v);
     else if (k == "--log-level" && (v = next())) o.log_level = v;
+    else if (k == "--no-cpu-plan") o.cpu_plan = false;
     else {
       std::fprintf(stderr,
                    "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]\n"
-                   "                   [--hold SECONDS] [--log-level LEVEL]\n");
+                   "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
       return false;
     }
   }
@@ -135,6 +138,7 @@ int runMain(int argc, char** argv) {
   so.log_dir = o.log_dir;
   so.clock = dds::parseClockMode(o.clock);
   so.log_level = o.log_level;
+  so.cpu_plan = o.cpu_plan;
   if (!o.profile.empty()) so.profile_file = std::filesystem::absolute(o.profile).string();
   const std::string profile = so.profile_file.empty() ? dds::defaultDeployDir() + "/qos/single_host.xml" : so.profile_file;
   spdlog::info("domain {}, {} clock, logs in {}", o.domain, o.clock, o.log_dir);

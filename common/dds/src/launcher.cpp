@@ -129,16 +129,24 @@ void ProcessGroup::stopAll(std::chrono::milliseconds grace) {
   }
 }
 
-std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service) {
-  const std::string bin = o.bin_dir.empty() ? executableDir() : o.bin_dir;
+std::string serviceConfig(const SystemOptions& o, const std::string& service) {
   const std::string deploy = o.deploy_dir.empty() ? defaultDeployDir() : o.deploy_dir;
   std::string config = deploy + "/services/" + service + ".pbtxt";
   for (const auto& [name, file] : o.configs)
     if (name == service) config = file;
+  return config;
+}
+
+std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service) {
+  const std::string bin = o.bin_dir.empty() ? executableDir() : o.bin_dir;
+  const std::string deploy = o.deploy_dir.empty() ? defaultDeployDir() : o.deploy_dir;
   const std::string profile = o.profile_file.empty() ? deploy + "/qos/single_host.xml" : o.profile_file;
-  return {bin + "/" + service, "--config", config, "--domain", std::to_string(o.domain_id),
-          "--profile", profile, "--clock", toString(o.clock), "--log-dir", o.log_dir,
-          "--log-level", o.log_level};
+  std::vector<std::string> cmd{bin + "/" + service, "--config", serviceConfig(o, service),
+                               "--domain", std::to_string(o.domain_id), "--profile", profile,
+                               "--clock", toString(o.clock), "--log-dir", o.log_dir,
+                               "--log-level", o.log_level};
+  if (!o.cpu_plan) cmd.insert(cmd.end(), {"--cpus", "any"});
+  return cmd;
 }
 
 void startSystem(ProcessGroup& group, const SystemOptions& o) {

@@ -34,6 +34,15 @@ Node::Node(const NodeOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " outside 0..232");
   loadProfiles(options_.profile_file);
+  if (!pinCallingThread(options_.cpus)) {
+    spdlog::warn("cannot run on CPUs {} (not on this machine?): running on any CPU, no idle poll",
+                 formatCpuList(options_.cpus));
+    options_.cpus.clear();
+  }
+  if (options_.idle_poll && !options_.cpus.empty()) {
+    idle_poller_ = std::make_unique<IdlePoller>(options_.cpus);
+    spdlog::info("idle poll on CPU {}", formatCpuList(options_.cpus));
+  }
   if (options_.realtime_priority > 0) {
     sched_param sp{};
     sp.sched_priority = options_.realtime_priority;

@@ -3,11 +3,14 @@
 #include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
 
+#include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace hexapod::dds {
 
@@ -59,6 +62,21 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   // Lockstep runs the loop as fast as the CPUs allow: with SCHED_FIFO it would starve every
   // other process (and hit the kernel's RT throttle). Real-time priority is for real time only.
   if (ctx.clock == ClockMode::Lockstep) ctx.node.realtime_priority = 0;
+  for (int i = 0; i < common.cpus_size(); ++i)
+    where.check(common.cpus(i) < 1024, prefix + ".cpus", "CPU " + std::to_string(common.cpus(i)) + " is not a CPU number 0..1023");
+  where.check(!common.idle_poll() || common.cpus_size() > 0, prefix + ".idle_poll",
+              "needs cpus (it polls those CPUs; polling every CPU would take the whole machine)");
+  if (args.cpus_given) {
+    ctx.node.cpus = args.cpus;
+  } else {
+    ctx.node.cpus.assign(common.cpus().begin(), common.cpus().end());
+  }
+  ctx.node.idle_poll = common.idle_poll() && !ctx.node.cpus.empty();
+  // The CPU plan is for the 1 kHz loop; lockstep runs as fast as every CPU allows.
+  if (ctx.clock == ClockMode::Lockstep) {
+    ctx.node.cpus.clear();
+    ctx.node.idle_poll = false;
+  }
   ctx.log_dir = args.log_dir;
   ctx.log_level = !args.log_level.empty() ? args.log_level
                   : common.log_level().empty() ? "info" : common.log_level();
@@ -67,12 +85,24 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   return ctx;
 }
 
+std::vector<int> configuredCpus(const std::string& config_file) {
+  std::ifstream in(config_file);
+  if (!in) throw std::runtime_error("cannot read " + config_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  config::ServiceCommonOnly m;
+  google::protobuf::TextFormat::Parser parser;
+  parser.AllowUnknownField(true);  // the service's own fields
+  if (!parser.ParseFromString(text.str(), &m)) throw std::runtime_error("cannot parse " + config_file);
+  return {m.common().cpus().begin(), m.common().cpus().end()};
+}
+
 namespace {
 
 void usage(const char* name) {
   std::fprintf(stderr,
                "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
-               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N]\n",
+               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n",
                name);
 }
 
@@ -107,6 +137,15 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
       a.realtime_priority = std::atoi(v.c_str());
       if (a.realtime_priority < 0 || a.realtime_priority > 99) {
         std::fprintf(stderr, "%s: --rt-priority %s: must be 0..99\n", name, v.c_str());
+        return false;
+      }
+    } else if (k == "--cpus") {
+      if (!value(v)) return false;
+      try {
+        a.cpus = parseCpuList(v);
+        a.cpus_given = true;
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "%s: --cpus: %s\n", name, e.what());
         return false;
       }
     } else if (k == "--log-level") {

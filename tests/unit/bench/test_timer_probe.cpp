@@ -2,6 +2,8 @@
 // threads record and stop. Nothing here asserts on how late this machine is.
 #include "timer_probe.hpp"
 
+#include "hexapod/dds/cpu.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <thread>
@@ -28,12 +30,12 @@ TEST_CASE("no wakes: zero fractions, no division by zero") {
   CHECK(f.late_fraction == 0.0);
 }
 
-TEST_CASE("the probe runs one thread per CPU it may use, each records, and finish stops them") {
-  TimerProbe probe(std::chrono::milliseconds(1), 1, 1.0);
+TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and finish stops them") {
+  TimerProbe probe(std::chrono::milliseconds(1), 1, 1.0, hexapod::dds::allowedCpus());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const auto f = probe.finish();
-  CHECK(f.threads >= 1);
-  CHECK(f.threads <= static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  CHECK(f.threads == static_cast<int>(hexapod::dds::allowedCpus().size()));
+  CHECK(f.pinned);
   // Every thread records at least its first wake, however late it ran (no timing assumed).
   CHECK(f.wakes >= static_cast<std::uint64_t>(f.threads));
   CHECK(f.late <= f.wakes);

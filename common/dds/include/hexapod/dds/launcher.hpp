@@ -67,10 +67,15 @@ struct SystemOptions {
   /// Services in start order; config <deploy>/services/<name>.pbtxt unless overridden below.
   std::vector<std::string> services = {"hexapod_sim",     "actuator_io", "controller",
                                        "state_estimator", "encoder_io",  "trajectory_planner"};
+  /// The configs' CPU plan (common.cpus, idle_poll). false: every service gets --cpus any,
+  /// e.g. where several systems share the machine, as the integration tests do.
+  bool cpu_plan = true;
   /// Optional per-service config overrides: {"controller", "/path/to/bad.pbtxt"}.
   std::vector<std::pair<std::string, std::string>> configs;
 };
 
+/// The config file a service gets from these options.
+std::string serviceConfig(const SystemOptions& o, const std::string& service);
 /// The command line a service gets from these options.
 std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service);
 /// Starts every service of `o` in `group`.

@@ -2,6 +2,7 @@
 // A DDS participant with its publisher, subscriber and topics, plus typed writer/reader
 // helpers. QoS comes only from XML profiles (deploy/qos/*.xml), picked by name.
 // Fast DDS-examples style: every entity is checked at creation and a failure throws DdsError.
+#include "hexapod/dds/cpu.hpp"
 #include "hexapod/dds/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -23,6 +24,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hexapod::dds {
 
@@ -36,6 +38,11 @@ class DdsError : public std::runtime_error {
 /// Where a participant comes from. Nothing here has a default that matters: the domain id and
 /// the profile file come from the service config or the command line.
 struct NodeOptions {
+  NodeOptions() = default;
+  NodeOptions(int domain, std::string profile, std::string participant, std::string node_name,
+              int priority = 0, std::vector<int> cpu_list = {}, bool poll = false)
+      : domain_id(domain), profile_file(std::move(profile)), participant_profile(std::move(participant)),
+        name(std::move(node_name)), realtime_priority(priority), cpus(std::move(cpu_list)), idle_poll(poll) {}
   int domain_id = -1;                       ///< 0..232
   std::string profile_file;                 ///< Fast DDS XML profiles file (absolute path)
   std::string participant_profile = "hexapod.participant";
@@ -43,6 +50,12 @@ struct NodeOptions {
   /// SCHED_FIFO priority set on the calling thread before the participant exists (so Fast
   /// DDS's threads inherit it); 0: leave the scheduling alone.
   int realtime_priority = 0;
+  /// CPUs for the calling thread, set before the participant exists (Fast DDS's threads inherit
+  /// them); empty: any. Refused (a CPU not on this machine): a warning, any CPU.
+  std::vector<int> cpus;
+  /// One SCHED_IDLE spinning thread per CPU of `cpus` for the Node's lifetime (see
+  /// ServiceCommon.idle_poll).
+  bool idle_poll = false;
 };
 
 /// Loads an XML profiles file into the participant factory. Throws DdsError when the file is
@@ -150,6 +163,7 @@ class Node {
   }
 
   NodeOptions options_;
+  std::unique_ptr<IdlePoller> idle_poller_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

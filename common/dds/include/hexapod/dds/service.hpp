@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace hexapod {
 class TextProtoLocations;
@@ -34,7 +35,7 @@ enum ExitCode : int {
 
 /// Command line shared by every service:
 ///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
-///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority N]
+///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]
 struct ServiceArgs {
   std::string config_file;
   int domain_id = -1;        ///< -1: from the config
@@ -43,6 +44,8 @@ struct ServiceArgs {
   std::string log_dir;       ///< empty: console only
   std::string log_level;
   int realtime_priority = -1;  ///< -1: from the config
+  bool cpus_given = false;     ///< --cpus: overrides the config's cpus ("any": none, no idle poll)
+  std::vector<int> cpus;
 };
 
 /// Everything resolved and validated from args + config.
@@ -55,6 +58,10 @@ struct ServiceContext {
   std::string log_dir;
   std::string log_level = "info";
 };
+
+/// The `common.cpus` of a service's config file, its other fields skipped: for tools that follow
+/// a service's placement. Throws std::runtime_error when the file cannot be read or parsed.
+std::vector<int> configuredCpus(const std::string& config_file);
 
 /// Resolves `rel` against the directory of `config_file` (absolute paths are kept).
 std::string resolvePath(const std::string& config_file, const std::string& rel);

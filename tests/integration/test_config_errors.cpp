@@ -145,17 +145,27 @@ std::string procField(const std::string& status_file, const std::string& key) {
 }
 }  // namespace
 
-TEST_CASE("CPU plan: the deployed controller runs on CPU 1 with one SCHED_IDLE poller there", "[integration]") {
+TEST_CASE("CPU plan: a controller with cpus 1 and idle_poll runs on CPU 1 with one SCHED_IDLE poller there",
+          "[integration]") {
   if (sysconf(_SC_NPROCESSORS_ONLN) < 2) {
-    WARN("needs 2 CPUs: the deployed plan puts the loop on CPU 1");
+    WARN("needs 2 CPUs: the plan under test puts the controller on CPU 1");
     return;
   }
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("cpuplan-run");
+  // The deployed controller config with the plan switched on (its relative paths made absolute).
+  std::ifstream in(deploy + "/services/controller.pbtxt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replaceAll = [&](const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+  };
+  replaceAll("\"../", "\"" + deploy + "/");
+  replaceAll("common {", "common {\n  cpus: 1\n  idle_poll: true");
+  const auto cfg = writeFile(dir, "controller_plan.pbtxt", text);
   dds::ProcessGroup g;
-  const pid_t pid = g.spawn("controller", {std::string(HEXAPOD_BIN_DIR) + "/controller", "--config",
-                                           deploy + "/services/controller.pbtxt", "--domain", "164",
-                                           "--clock", "realtime", "--log-dir", dir},
+  const pid_t pid = g.spawn("controller", {std::string(HEXAPOD_BIN_DIR) + "/controller", "--config", cfg,
+                                           "--domain", "164", "--clock", "realtime", "--log-dir", dir},
                             dir + "/controller.out");
   // The poller starts with the participant; give the process time to get there.
   int pollers = 0, on_cpu1 = 0, threads = 0;

@@ -34,8 +34,8 @@ struct System {
     // compare against; the default is the source tree's.
     if (const char* d = std::getenv("HEXAPOD_TEST_DEPLOY_DIR"); d && *d) options.deploy_dir = d;
     options.log_dir = logDir(name);
-    // ctest runs two systems at once on this 2-CPU machine: the deploy's CPU plan (the loop on
-    // one CPU, kept from halting) is for one system per machine, so the tests leave it out.
+    // ctest runs two systems at once on this 2-CPU machine: a CPU plan in the configs (the loop
+    // on one CPU, kept from halting; none deployed) is for one system per machine.
     options.cpu_plan = false;
   }
   void start() {

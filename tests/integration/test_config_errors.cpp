@@ -10,6 +10,7 @@
 #include <iterator>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 #include <sstream>
 
 namespace hexapod {
@@ -21,6 +22,20 @@ struct Result {
   std::string output;
 };
 
+// Runs a service binary directly with `args` until it exits; its exit code and output.
+Result runBinary(const std::string& service, std::vector<std::string> args, const std::string& out) {
+  args.insert(args.begin(), std::string(HEXAPOD_BIN_DIR) + "/" + service);
+  dds::ProcessGroup g;
+  g.spawn(service, args, out);
+  Result r;
+  r.code = g.wait(service, std::chrono::seconds(20));
+  std::ifstream f(out);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
 Result runService(const std::string& service, const std::string& config, int domain, const std::string& name) {
   dds::SystemOptions o;
   o.cpu_plan = false;
@@ -29,16 +44,9 @@ Result runService(const std::string& service, const std::string& config, int dom
   o.deploy_dir = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   o.log_dir = test::logDir(name);
   o.configs = {{service, config}};
-  dds::ProcessGroup g;
-  const std::string out = o.log_dir + "/" + service + ".out";
-  g.spawn(service, dds::serviceCommand(o, service), out);
-  Result r;
-  r.code = g.wait(service, std::chrono::seconds(20));
-  std::ifstream f(out);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.output = ss.str();
-  return r;
+  auto cmd = dds::serviceCommand(o, service);
+  cmd.erase(cmd.begin());
+  return runBinary(service, cmd, o.log_dir + "/" + service + ".out");
 }
 
 std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
@@ -81,15 +89,10 @@ TEST_CASE("bad config: unknown field and missing domain id", "[integration]") {
   const auto nodomain = writeFile(dir, "actuator_nodomain.pbtxt",
                                   "common { qos_profile_file: \"" + deploy + "/qos/single_host.xml\" }\n"
                                   "force_limit_n: 30000\ncommand_timeout_ms: 20\n");
-  dds::ProcessGroup g;
-  g.spawn("actuator_io", {std::string(HEXAPOD_BIN_DIR) + "/actuator_io", "--config", nodomain}, dir + "/nodomain.out");
-  const int code = g.wait("actuator_io", std::chrono::seconds(20));
-  std::ifstream f(dir + "/nodomain.out");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  INFO(ss.str());
-  CHECK(code == 3);
-  CHECK_THAT(ss.str(), Catch::Contains("common.domain_id"));
+  const auto n = runBinary("actuator_io", {"--config", nodomain}, dir + "/nodomain.out");
+  INFO(n.output);
+  CHECK(n.code == 3);
+  CHECK_THAT(n.output, Catch::Contains("common.domain_id"));
 }
 
 TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults", "[integration]") {
@@ -98,15 +101,10 @@ TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults"
   const auto xml = writeFile(dir, "broken.xml", "<profiles><participant profile_name=\"hexapod.participant\">\n");
   const auto cfg = writeFile(dir, "actuator.pbtxt",
                              "common { domain_id: 1 qos_profile_file: \"" + xml + "\" }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
-  dds::ProcessGroup g;
-  g.spawn("actuator_io", {std::string(HEXAPOD_BIN_DIR) + "/actuator_io", "--config", cfg}, dir + "/qos.out");
-  const int code = g.wait("actuator_io", std::chrono::seconds(20));
-  std::ifstream f(dir + "/qos.out");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  INFO(ss.str());
-  CHECK(code == 4);
-  CHECK_THAT(ss.str(), Catch::Contains(xml));
+  const auto r = runBinary("actuator_io", {"--config", cfg}, dir + "/qos.out");
+  INFO(r.output);
+  CHECK(r.code == 4);
+  CHECK_THAT(r.output, Catch::Contains(xml));
 }
 
 TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --cpus -> exit 2", "[integration]") {
@@ -120,16 +118,11 @@ TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --
   CHECK(r.code == 3);
   CHECK_THAT(r.output, Catch::Contains("common.idle_poll"));
 
-  dds::ProcessGroup g;
-  g.spawn("actuator_io", {std::string(HEXAPOD_BIN_DIR) + "/actuator_io", "--config", deploy + "/services/actuator_io.pbtxt",
-                          "--cpus", "1,x"}, dir + "/cpus.out");
-  const int code = g.wait("actuator_io", std::chrono::seconds(20));
-  std::ifstream f(dir + "/cpus.out");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  INFO(ss.str());
-  CHECK(code == 2);
-  CHECK_THAT(ss.str(), Catch::Contains("\"x\" is not a CPU number"));
+  const auto bad = runBinary("actuator_io", {"--config", deploy + "/services/actuator_io.pbtxt", "--cpus", "1,x"},
+                             dir + "/cpus.out");
+  INFO(bad.output);
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.output, Catch::Contains("\"x\" is not a CPU number"));
 }
 
 namespace {

@@ -92,8 +92,8 @@ service() {  # service NS NAME [EXTRA ARGS]
   start "$ns" "$name" "$BIN/$name" --config "$DEPLOY/services/$name.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
     --clock realtime --log-dir "$LOG" --log-level info --cpus any "$@"
 }
-# --cpus any: the deploy's CPU plan pins the loop to one CPU; this test shares the machine
-# with the other ctest jobs and keeps the placement it was stabilised with.
+# --cpus any: whatever CPU plan the deploy configs carry (none deployed), this test shares the
+# machine with the other ctest jobs and keeps the placement it was stabilised with.
 # TWO_HOSTS_PCAP=1: capture the UDP traffic in both namespaces into $LOG/{tracker,dome}.pcap.
 # Leaves out the loopback user data (odd ports), which is the 1 kHz loop and not discovery.
 if [ "${TWO_HOSTS_PCAP:-0}" = 1 ] && command -v tcpdump >/dev/null; then

@@ -63,7 +63,6 @@ IdlePoller::IdlePoller(const std::vector<int>& cpus) {
       sched_param sp{};
       const bool idle = pthread_setschedparam(pthread_self(), SCHED_IDLE, &sp) == 0;
       if (!pinned || !idle) return;  // spinning unpinned or above SCHED_IDLE would steal CPU
-      ++running_;
       while (!stop_.load(std::memory_order_relaxed)) __builtin_ia32_pause();
     });
   }

@@ -1,10 +1,10 @@
 #include "hexapod/dds/node.hpp"
 
+#include "hexapod/dds/clock.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#include <pthread.h>
-#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <ctime>
@@ -43,13 +43,9 @@ Node::Node(const NodeOptions& options) : options_(options) {
     idle_poller_ = std::make_unique<IdlePoller>(options_.cpus);
     spdlog::info("idle poll on CPU {}", formatCpuList(options_.cpus));
   }
-  if (options_.realtime_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = options_.realtime_priority;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-      spdlog::warn("cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): normal scheduling",
-                   options_.realtime_priority);
-  }
+  if (options_.realtime_priority > 0 && !PeriodicClock::tryRealtimePriority(options_.realtime_priority))
+    spdlog::warn("cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): normal scheduling",
+                 options_.realtime_priority);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile(options_.participant_profile, pqos) !=

@@ -59,9 +59,6 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   where.check(common.realtime_priority() <= 99, prefix + ".realtime_priority", "must be within 0..99");
   ctx.node.realtime_priority = args.realtime_priority >= 0 ? args.realtime_priority
                                                            : static_cast<int>(common.realtime_priority());
-  // Lockstep runs the loop as fast as the CPUs allow: with SCHED_FIFO it would starve every
-  // other process (and hit the kernel's RT throttle). Real-time priority is for real time only.
-  if (ctx.clock == ClockMode::Lockstep) ctx.node.realtime_priority = 0;
   for (int i = 0; i < common.cpus_size(); ++i)
     where.check(common.cpus(i) < 1024, prefix + ".cpus", "CPU " + std::to_string(common.cpus(i)) + " is not a CPU number 0..1023");
   where.check(!common.idle_poll() || common.cpus_size() > 0, prefix + ".idle_poll",
@@ -71,9 +68,12 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   } else {
     ctx.node.cpus.assign(common.cpus().begin(), common.cpus().end());
   }
-  ctx.node.idle_poll = common.idle_poll() && !ctx.node.cpus.empty();
-  // The CPU plan is for the 1 kHz loop; lockstep runs as fast as every CPU allows.
+  ctx.node.idle_poll = common.idle_poll();
+  // Lockstep runs the loop as fast as the CPUs allow: with SCHED_FIFO it would starve every
+  // other process (and hit the kernel's RT throttle), and pinned it would use fewer CPUs.
+  // Real-time priority and the CPU plan are for real time only.
   if (ctx.clock == ClockMode::Lockstep) {
+    ctx.node.realtime_priority = 0;
     ctx.node.cpus.clear();
     ctx.node.idle_poll = false;
   }

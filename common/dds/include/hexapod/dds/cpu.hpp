@@ -28,12 +28,9 @@ class IdlePoller {
   ~IdlePoller();
   IdlePoller(const IdlePoller&) = delete;
   IdlePoller& operator=(const IdlePoller&) = delete;
-  /// CPUs whose poller got both its pinning and SCHED_IDLE (set once the threads have started).
-  int running() const { return running_.load(); }
 
  private:
   std::atomic<bool> stop_{false};
-  std::atomic<int> running_{0};
   std::vector<std::thread> threads_;
 };
 

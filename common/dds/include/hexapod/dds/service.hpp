@@ -133,8 +133,6 @@ class ServiceHealth {
   std::thread thread_;
 };
 
-/// A stop flag with a wait: services' run() loops check stopRequested(); stop() is what the
-/// signal thread calls.
 /// Lets DDS listener threads run a service's work until the service stops (create the readers
 /// last, once everything the work uses exists); close() waits for a call in progress, and
 /// nothing runs after it. It also serialises the listener with the service's timer thread.
@@ -158,6 +156,8 @@ class ListenerGate {
   bool open_ = true;
 };
 
+/// A stop flag with a wait: services' run() loops check stopRequested(); stop() is what the
+/// signal thread calls.
 class StopFlag {
  public:
   void request() {

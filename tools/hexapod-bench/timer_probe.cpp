@@ -3,10 +3,7 @@
 #include "hexapod/dds/clock.hpp"
 #include "hexapod/dds/cpu.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -50,12 +47,7 @@ TimerProbe::~TimerProbe() {
 }
 
 void TimerProbe::run(Lane& lane) {
-  if (lane.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(lane.cpu, &set);
-    lane.pinned = pthread_setaffinity_np(pthread_self(), sizeof(set), &set) == 0;
-  }
+  if (lane.cpu >= 0) lane.pinned = dds::pinCallingThread({lane.cpu});
   lane.realtime = dds::PeriodicClock::tryRealtimePriority(priority_);
   // Deadlines advance by whole periods whatever happened: after a stall of n periods the
   // wakes that follow come n-1, n-2, ... periods late, so every missed period is counted.

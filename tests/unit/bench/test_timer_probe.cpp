@@ -7,7 +7,6 @@
 #include <catch2/catch.hpp>
 
 #include <thread>
-#include <unistd.h>
 
 using hexapod::bench::summarizeLateness;
 using hexapod::bench::TimerProbe;

@@ -149,7 +149,6 @@ void Controller::stop() {
 void Controller::onState(const msg::PlatformState& s) {
   gate_.run([&] {
     state_ = s;
-    have_state_ = true;
     ++states_;
     cycle(true);
   });
@@ -165,7 +164,7 @@ void Controller::cycle(bool fresh_state) {
 
   // Staleness on the wall clock, judged on every wake (arrival or timer).
   auto age = [&](std::uint64_t t) { return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9; };
-  const double state_age = have_state_ ? age(state_.header().source_time_ns()) : INFINITY;
+  const double state_age = haveState() ? age(state_.header().source_time_ns()) : INFINITY;
   const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
   const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
                                            law_.state() == control::ControllerState::Enabled);
@@ -180,7 +179,7 @@ void Controller::cycle(bool fresh_state) {
   const auto before = law_.state();
   if (decision.action == control::InputAction::Latch) {
     law_.enterSafeState(decision.reason);
-  } else if (decision.action == control::InputAction::Run && fresh_state && have_state_) {
+  } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
     // jitter of arrival times, and identical in real time and lockstep. Staleness is judged
     // above on the wall clock, so the law's own timeout checks see age 0.
@@ -209,8 +208,8 @@ void Controller::cycle(bool fresh_state) {
   const auto after = law_.state();
   if (after == control::ControllerState::Fault && before != after)
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
-  cmd_.header().source_time_ns(have_state_ ? state_.header().source_time_ns() : 0);
-  cmd_.header().source_seq(have_state_ ? state_.header().source_seq() : 0);
+  cmd_.header().source_time_ns(haveState() ? state_.header().source_time_ns() : 0);
+  cmd_.header().source_seq(haveState() ? state_.header().source_seq() : 0);
   cmd_.mode(control::outputMode(c, after, decision.action) == control::ActuatorMode::Force ? msg::ACTUATOR_FORCE
                                                                                           : msg::ACTUATOR_BRAKE);
   for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
@@ -223,7 +222,7 @@ void Controller::cycle(bool fresh_state) {
   switch (after) {
     case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED); break;
     case control::ControllerState::Disabled:
-      health_.set(msg::STATE_DISABLED, 0, have_state_ ? "" : "no platform state");
+      health_.set(msg::STATE_DISABLED, 0, haveState() ? "" : "no platform state");
       break;
     case control::ControllerState::Fault:
       health_.set(msg::STATE_FAULT, static_cast<std::uint32_t>(law_.fault()), control::toString(law_.fault()));
@@ -232,7 +231,7 @@ void Controller::cycle(bool fresh_state) {
 }
 
 std::chrono::nanoseconds Controller::nextCheck(std::chrono::nanoseconds check) const {
-  if (!have_state_ || !have_setpoint_ || !last_cycle_ran_) return check;
+  if (!haveState() || !have_setpoint_ || !last_cycle_ran_) return check;
   // Wall-clock instants at which the state or the setpoint turns stale, or a keep-alive is due.
   const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
   const std::int64_t now = static_cast<std::int64_t>(dds::wallNs());

@@ -50,6 +50,7 @@ class Controller {
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
   std::uint64_t states_ = 0;  // platform states received
+  bool haveState() const { return states_ > 0; }
   dds::Mailbox<msg::Setpoint> setpoint_box_;
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (trigger)
   std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;     // input (latest)
@@ -59,7 +60,7 @@ class Controller {
   bool lockstep_ = false;
   msg::PlatformState state_;
   msg::Setpoint setpoint_;
-  bool have_state_ = false, have_setpoint_ = false, last_enable_ = false;
+  bool have_setpoint_ = false, last_enable_ = false;
   msg::ActuatorCommand cmd_;
   std::uint64_t last_publish_ns_ = 0;
   bool last_cycle_ran_ = false;  // the last wake found every input fresh

@@ -1,5 +1,5 @@
 # Command-line tools; every executable lands in build/bin/. A folder is built once it has a
 # CMakeLists.txt. (tools/hexapod-log and tools/hexapod-run, if plain files, are wrapper scripts.)
-foreach(dir hexapod-kin hexapod-design hexapod-bench hexapodctl hexapod-log-src hexapod-run-src)
+foreach(dir timer-probe hexapod-kin hexapod-design hexapod-bench hexapodctl hexapod-log-src hexapod-run-src)
   hexapod_add_subdirectory(tools/${dir})
 endforeach()

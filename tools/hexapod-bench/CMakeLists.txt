@@ -15,11 +15,8 @@ hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::co
 hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
-# The machine-floor probe of `realtime`, a library of its own for its unit test.
-add_library(hexapod_bench_probe STATIC timer_probe.cpp)
-target_include_directories(hexapod_bench_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hexapod_bench_probe PUBLIC hexapod::dds)
-target_link_libraries(hexapod-bench PRIVATE hexapod_bench_probe)
+# The machine-floor probe of `realtime` (tools/timer-probe, shared with hexapod-run).
+target_link_libraries(hexapod-bench PRIVATE hexapod::timer_probe)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

@@ -17,7 +17,7 @@
 //                     at all (it skips ticks it woke too late for) counts against, as it does in
 //                     timer_late_fraction
 //   stalls_50ms       gaps of more than 50 ms between received commands (whole-machine stalls)
-//   timer_*           the machine's own floor in the same window (timer_probe.hpp): a bare
+//   timer_*           the machine's own floor in the same window (tools/timer-probe): a bare
 //                     SCHED_FIFO thread per CPU waking at 1 kHz; timer_late_fraction = wakes more
 //                     than one period late. The loop needs ~4 such wakes per cycle, so it cannot be
 //                     in time more often than 1 - timer_late_fraction allows. timer_threads (one
@@ -32,7 +32,7 @@
 //                     actuator_io's CPUs, whose receive of the command it stands in for
 // Last line: one JSON object.
 #include "bench.hpp"
-#include "timer_probe.hpp"
+#include "hexapod/probe/timer_probe.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -54,6 +54,8 @@ namespace hexapod::bench {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
+using probe::TimerFloor;
+using probe::TimerProbe;
 }
 
 int realtime(const Args& args) {

@@ -1,4 +1,4 @@
-#include "timer_probe.hpp"
+#include "hexapod/probe/timer_probe.hpp"
 
 #include "hexapod/dds/clock.hpp"
 #include "hexapod/dds/cpu.hpp"
@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cerrno>
 
-namespace hexapod::bench {
+#include <fmt/format.h>
+
+namespace hexapod::probe {
 
 namespace {
 std::int64_t monoNs() {
@@ -78,6 +80,18 @@ TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us) 
   return f;
 }
 
+std::optional<std::string> rateProblem(const TimerFloor& f, double period_us, const RateLimits& limits) {
+  const double hz = period_us > 0 ? 1e6 / period_us : 0.0;
+  if (f.wakes == 0) return fmt::format("the timer probe recorded no wake, so this machine's floor at {:.0f} Hz is unknown", hz);
+  if (f.late_fraction > limits.max_late_fraction)
+    return fmt::format("this machine missed {:.1f} % of {:.0f} ms timer periods in {} wakes (the {:.0f} Hz loop needs under {:.0f} %)",
+                       100 * f.late_fraction, 1e-3 * period_us, f.wakes, hz, 100 * limits.max_late_fraction);
+  if (f.wake.p99_us > limits.max_p99_fraction_of_period * period_us)
+    return fmt::format("this machine's timer wakes were {:.0f} us late at p99 (the {:.0f} Hz loop needs under {:.0f} us)",
+                       f.wake.p99_us, hz, limits.max_p99_fraction_of_period * period_us);
+  return std::nullopt;
+}
+
 TimerFloor TimerProbe::finish() {
   if (finished_) return {};
   finished_ = true;
@@ -101,4 +115,4 @@ TimerFloor TimerProbe::finish() {
   return f;
 }
 
-}  // namespace hexapod::bench
+}  // namespace hexapod::probe

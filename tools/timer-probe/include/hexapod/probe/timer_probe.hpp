@@ -4,16 +4,21 @@
 // it woke (like cyclictest). A loop cycle needs several such wakes in a row, so when a bare
 // timer wake misses a whole period more often than the loop's goal allows, the host (not the
 // loop) sets the limit. The probe costs two short wakes per ms.
+// Used by hexapod-bench realtime (the floor next to the loop's figures) and by hexapod-run
+// (whether this machine can run the demo in real time at all: holdsRate()).
 #include "hexapod/dds/monitor.hpp"
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
-namespace hexapod::bench {
+namespace hexapod::probe {
 
 struct TimerFloor {
   dds::LatencySummary wake;    ///< wake-up lateness after the deadline, us
@@ -30,6 +35,25 @@ struct TimerFloor {
 
 /// Summarises wake lateness samples (us): a wake more than `period_us` late missed a period.
 TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us);
+
+/// The limits above which a machine is taken not to hold a control rate (period `period_us`).
+/// A loop cycle is about four timer wakes in a row (simulator or encoder read, estimator,
+/// controller, actuator output), so a fraction f of late wakes makes up to ~4f of the cycles
+/// late, and a 4 ms gap (the controller's state timeout) brakes the loop. At 2 % missed periods
+/// that is up to ~8 % late cycles: the demo's moves show excursions and the sensor rate check
+/// trips (issue 11: 24 % missed gave 400-520 Hz and a RateExceeded fault), while this VM's
+/// ordinary floor, 0.15-0.66 % over a day (docs/benchmarks.md), completes it. An idle halting
+/// VM has been seen up to 2.5 %: it then runs the demo in lockstep, which is the safe side. A p99 wake beyond half a period leaves less than half the period for the four
+/// hops of the 1 % of cycles that meet one.
+struct RateLimits {
+  double max_late_fraction = 0.02;
+  double max_p99_fraction_of_period = 0.5;
+};
+
+/// nullopt when `f` (measured with period `period_us`) holds the rate; otherwise one plain
+/// sentence saying what this machine missed, with the figure. A floor without wakes holds
+/// nothing.
+std::optional<std::string> rateProblem(const TimerFloor& f, double period_us, const RateLimits& limits = {});
 
 class TimerProbe {
  public:
@@ -64,4 +88,4 @@ class TimerProbe {
   bool finished_ = false;
 };
 
-}  // namespace hexapod::bench
+}  // namespace hexapod::probe

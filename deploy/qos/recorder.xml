@@ -4,7 +4,7 @@
   The participant discovers like deploy/qos/single_host.xml (UDPv4 on loopback, unicast initial
   peers) but takes data over UDPv4 only, with 4 MiB socket buffers: measured with
   `hexapod-bench recorder` on this 2-vCPU VM, 8 topics at 1 kHz cost the recorder 28 % of a core
-  over SHM and 16 % over UDP loopback (SHM wakes a thread per message here; FACTS.md: SHM is no
+  over SHM and 16 % over UDP loopback (SHM wakes a thread per message here; docs/benchmarks.md: SHM is no
   faster than UDP on 2 vCPUs). The SHM descriptor is kept for hosts where it pays off.
   Reader: RELIABLE, KEEP_ALL, deep resource limits, dynamic payload memory (types are opaque to
   the recorder, sizes unknown in advance). The recorder mirrors each discovered writer's

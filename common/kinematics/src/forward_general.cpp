@@ -1,5 +1,5 @@
 // Numeric forward kinematics for any sensor layout: Gauss-Newton / Levenberg-Marquardt from a
-// reference, and the global start-up solve (DESIGN.md point 4). See docs/kinematics.md.
+// reference, and the global start-up solve (design point 4, docs/kinematics.md). See docs/kinematics.md.
 #include "hexapod/kinematics/forward.hpp"
 #include "solver_detail.hpp"
 

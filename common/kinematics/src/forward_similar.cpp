@@ -1,5 +1,5 @@
 // The paper's closed form for the 'similar' sensor layout (seed 000 sections 3.2-3.3), with
-// the rotation by quaternion branches (DESIGN.md points 1-3). See docs/kinematics.md.
+// the rotation by quaternion branches (design points 1-3, docs/kinematics.md). See docs/kinematics.md.
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/validate.hpp"
 #include "solver_detail.hpp"
@@ -66,7 +66,7 @@ int SimilarForwardKinematics::candidates(const Vector6d& lengths, std::array<Pos
   if (!lengths.allFinite()) return 0;
   const Vector6d d = lengths.cwiseAbs2() - im.offset;
   const Vector6d W = im.M * d;
-  // Quaternion squares: y^2+z^2 = a, x^2+z^2 = b, xy = c (DESIGN.md point 2).
+  // Quaternion squares: y^2+z^2 = a, x^2+z^2 = b, xy = c (design point 2, docs/kinematics.md).
   const double a = 0.5 * (1.0 - W(3));
   const double b = 0.5 * (1.0 - W(5));
   const double c = 0.25 * W(4);

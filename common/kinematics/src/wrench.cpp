@@ -1,4 +1,4 @@
-// Wrench equivalence (seed 000 section 3.4, DESIGN.md point 5): moments about a point on each
+// Wrench equivalence (seed 000 section 3.4, design point 5, docs/kinematics.md): moments about a point on each
 // line of action. C = J_a^T, D = J_s^T F_v, both about the platform origin.
 #include "hexapod/kinematics/wrench.hpp"
 

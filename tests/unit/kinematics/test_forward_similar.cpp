@@ -13,7 +13,7 @@ bool allFinite(const FkResult& r) {
   }
   return !std::isnan(r.condition);
 }
-// Regular poses: the rotation axis neither horizontal nor vertical (DESIGN.md point 4).
+// Regular poses: the rotation axis neither horizontal nor vertical (design point 4, docs/kinematics.md).
 Pose regularPose(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Pose p = test::exampleHome();

@@ -23,7 +23,7 @@ TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[val
   CHECK(c.worst_condition > 1e8);
   CHECK(!std::isnan(c.position_noise_m));
   CHECK(c.position_noise_m > 1e-6);
-  // Near-singular regular pose: micrometres from nanometres (DESIGN.md point 4).
+  // Near-singular regular pose: micrometres from nanometres (design point 4, docs/kinematics.md).
   Pose p = test::exampleHome();
   p.rotation = fromFixedXYZ({0.0021, 0.0021, 0.003});
   const PoseNoise n = poseNoise(s, p, sigma);

@@ -42,7 +42,7 @@ TEST_CASE("actuator forces reproduce the virtual sensor wrench to 1e-9", "[wrenc
 }
 
 TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[wrench]") {
-  // r_s = R A + P - B is parallel to u_s: r_s x u_s = 0 for every sensor (DESIGN.md point 5).
+  // r_s = R A + P - B is parallel to u_s: r_s x u_s = 0 for every sensor (design point 5, docs/kinematics.md).
   const LegSet s = examples::generalSensors().legs;
   const Pose p = test::exampleHome();
   Vector6d fv;

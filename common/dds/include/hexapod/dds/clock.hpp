@@ -1,5 +1,5 @@
 #pragma once
-// The two clocks of the system (DESIGN.md): real time (a 1 kHz wall-clock tick) and lockstep
+// The two clocks of the system (docs/architecture.md, "Clocks"): real time (a 1 kHz wall-clock tick) and lockstep
 // (the simulator steps when the command for the previous step arrived; the other services
 // follow the sensor samples). Services that own a periodic loop use PeriodicClock in real time.
 #include <chrono>

@@ -89,7 +89,7 @@ class Writer {
 };
 
 /// A listener-based reader: the callback runs on a Fast DDS thread and must only hand the
-/// sample over (Mailbox, queue). Listeners deliver ~20 us sooner than a WaitSet (FACTS.md).
+/// sample over (Mailbox, queue). Listeners deliver ~20 us sooner than a WaitSet (docs/benchmarks.md, "Fast DDS on this VM").
 template <class T>
 class Reader : public fdds::DataReaderListener {
  public:

@@ -1,6 +1,6 @@
 #pragma once
 // Forward kinematics of the sensor hexapod: pose from six sensor lengths.
-// Owner: kinematics. See DESIGN.md points 1-4 and docs/kinematics.md.
+// Owner: kinematics. See docs/kinematics.md (design points 1-4).
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/inverse.hpp"
 
@@ -43,7 +43,7 @@ struct FkResult {
   const Pose& pose() const { return solutions.at(static_cast<std::size_t>(selected)).pose; }
 };
 
-/// The paper's closed form (seed 000 sections 3.2-3.3, done by quaternion branches, DESIGN.md
+/// The paper's closed form (seed 000 sections 3.2-3.3, done by quaternion branches, design
 /// point 2) for SensorLayout::Similar. Q is built and factored once here.
 class SimilarForwardKinematics {
  public:

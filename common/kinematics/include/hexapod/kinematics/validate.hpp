@@ -1,6 +1,6 @@
 #pragma once
-// Geometry validation with the reason and the number (issue 2 section 2, DESIGN.md points 1
-// and 4): checks at configuration time, and the conditioning of a leg set over a workspace
+// Geometry validation with the reason and the number (issue 2 section 2, design points 1
+// and 4 in docs/kinematics.md): checks at configuration time, and the conditioning of a leg set over a workspace
 // expressed as the pose uncertainty a given sensor noise gives.
 #include "hexapod/kinematics/forward.hpp"
 

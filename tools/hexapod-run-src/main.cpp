@@ -2,7 +2,11 @@
 // DDS domain, runs a short demo (enable, a few moves, return home) with a live status line,
 // ends with a hexapodctl round trip (the TCS interface from its command-line client), prints
 // a summary and stops everything it started (also on Ctrl-C). Builds nothing.
-//   hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]
+// Before it starts anything it measures this machine's timer floor for a second
+// (tools/timer-probe): a machine that cannot hold 1 kHz runs the demo in lockstep, so a first run
+// does not end in a failure that is the machine's, not the software's; --clock realtime still
+// runs in real time, with a warning. The summary prints the floor next to the loop's figures.
+//   hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]
 //               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
 //               [--no-cpu-plan (every service on any CPU, no idle poll)]
 #include "hexapod/dds/launcher.hpp"
@@ -10,6 +14,9 @@
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/kinematics/pose.hpp"
+#include "hexapod/probe/timer_probe.hpp"
+
+#include <fmt/format.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +26,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <optional>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -30,7 +38,7 @@ std::atomic<bool> g_stop{false};
 
 struct Options {
   int domain = -1;
-  std::string log_dir, profile, clock = "realtime", log_level = "info";
+  std::string log_dir, profile, clock = "auto", log_level = "info";
   double hold_s = 0;
   bool cpu_plan = true;
 };
@@ -75,9 +83,9 @@ void statusLine(const dds::Monitor& m, const char* phase, double t) {
   double um = NAN, urad = NAN;
   poseError(m, um, urad);
   const auto cmd = m.command();
-  std::fprintf(stderr, "\r%6.1fs %-14s [%s] err %9.3f um %8.3f urad | %6.0f Hz | lat p50 %5.0f us p99 %5.0f us | %s   ", t,
-               phase, states.c_str(), um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
-               cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
+  fmt::print(stderr, "\r{:6.1f}s {:<14} [{}] err {:9.3f} um {:8.3f} urad | {:6.0f} Hz | lat p50 {:5.0f} us p99 {:5.0f} us | {}   ",
+             t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
+             cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
   std::fflush(stderr);
 }
 
@@ -110,12 +118,42 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--no-cpu-plan") o.cpu_plan = false;
     else {
       std::fprintf(stderr,
-                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock realtime|lockstep] [--profile FILE]\n"
+                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]\n"
                    "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
       return false;
     }
   }
+  if (o.clock != "auto" && o.clock != "realtime" && o.clock != "lockstep") {
+    std::fprintf(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"%s\"\n", o.clock.c_str());
+    return false;
+  }
   return true;
+}
+
+constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
+
+/// The machine's floor for about a second, on every CPU this process may use, before any
+/// service runs (so the figure is the machine's, not the loop's load).
+probe::TimerFloor measureFloor() {
+  probe::TimerProbe p(std::chrono::microseconds(static_cast<int>(kPeriodUs)), 90, 1.0, dds::allowedCpus());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the threads start and settle
+  p.reset();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  return p.finish();
+}
+
+/// Chooses the clock: auto runs in real time when the floor holds the rate, else in lockstep;
+/// an explicit choice is kept (realtime with a warning when the floor does not hold it).
+std::string chooseClock(const std::string& asked, const std::optional<std::string>& problem) {
+  if (asked == "lockstep" || !problem) return asked == "auto" ? "realtime" : asked;
+  if (asked == "realtime") {
+    fmt::print(stderr, "hexapod-run: {}; running in real time as asked (--clock realtime): expect a slow loop, "
+                       "excursions and perhaps a safe-state stop.\n", *problem);
+    return "realtime";
+  }
+  fmt::print(stderr, "hexapod-run: {}, so the demo runs in lockstep (the simulator paces the loop); "
+                     "--clock realtime runs it in real time anyway.\n", *problem);
+  return "lockstep";
 }
 
 int runMain(int argc, char** argv) {
@@ -132,6 +170,11 @@ int runMain(int argc, char** argv) {
   }
   std::filesystem::create_directories(o.log_dir);
   dds::setupLogging("hexapod-run", o.log_dir, o.log_level);
+  const probe::TimerFloor floor = measureFloor();
+  const auto problem = probe::rateProblem(floor, kPeriodUs);
+  if (!floor.realtime) spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
+  const std::string asked = o.clock;
+  o.clock = chooseClock(asked, problem);
 
   dds::SystemOptions so;
   so.domain_id = o.domain;
@@ -239,14 +282,22 @@ int runMain(int argc, char** argv) {
     const auto stats = mon.loopStats();
     double um = NAN, urad = NAN;
     poseError(mon, um, urad);
-    std::printf("\nhexapod-run summary (domain %d, %s clock, logs %s)\n", o.domain, o.clock.c_str(), o.log_dir.c_str());
-    std::printf("  demo:                %s\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
-    std::printf("  final pose error:    %.4f um, %.4f urad (simulator truth vs setpoint)\n", um, urad);
-    std::printf("  loop rate:           %.1f Hz over %.1f s (%llu sensor samples, %llu commands)\n", stats.loop_rate_hz,
-                stats.window_s, static_cast<unsigned long long>(stats.cycles), static_cast<unsigned long long>(stats.commands));
-    std::printf("  in time (< 1 ms):    %.4f\n", stats.latency.count ? static_cast<double>(stats.in_time) / static_cast<double>(stats.latency.count) : 0.0);
-    std::printf("  latency sensor->cmd: p50 %.0f us, p99 %.0f us, max %.0f us\n", stats.latency.p50_us, stats.latency.p99_us, stats.latency.max_us);
-    std::printf("  raw DDS hop:         p50 %.0f us, p99 %.0f us\n", stats.raw_hop.p50_us, stats.raw_hop.p99_us);
+    fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock, o.log_dir);
+    fmt::print("  demo:                {}\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
+    if (asked == "auto" && problem) fmt::print("  clock:               lockstep, because {}\n", *problem);
+    if (asked == "realtime" && problem) fmt::print("  clock:               realtime as asked, though {}\n", *problem);
+    fmt::print("  machine floor:       {:.2f} % of 1 ms timer periods missed, wake p50 {:.0f} us, p99 {:.0f} us, "
+               "max {:.0f} us ({} wakes on {} CPUs before the start{})\n",
+               100 * floor.late_fraction, floor.wake.p50_us, floor.wake.p99_us, floor.wake.max_us, floor.wakes, floor.threads,
+               floor.realtime ? "" : ", without SCHED_FIFO");
+    fmt::print("  final pose error:    {:.4f} um, {:.4f} urad (simulator truth vs setpoint)\n", um, urad);
+    fmt::print("  loop rate:           {:.1f} Hz over {:.1f} s ({} sensor samples, {} commands)\n", stats.loop_rate_hz,
+               stats.window_s, stats.cycles, stats.commands);
+    fmt::print("  in time (< 1 ms):    {:.4f}\n",
+               stats.latency.count ? static_cast<double>(stats.in_time) / static_cast<double>(stats.latency.count) : 0.0);
+    fmt::print("  latency sensor->cmd: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us\n", stats.latency.p50_us, stats.latency.p99_us,
+               stats.latency.max_us);
+    fmt::print("  raw DDS hop:         p50 {:.0f} us, p99 {:.0f} us\n", stats.raw_hop.p50_us, stats.raw_hop.p99_us);
     std::fflush(stdout);
     rc = (ok || g_stop) ? 0 : 1;
   }

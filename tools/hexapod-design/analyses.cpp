@@ -14,6 +14,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,17 +29,9 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string fmt(const char* f, double v) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string motionText(const Vector6d& m) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "x %.4g mm, y %.4g mm, z %.4g mm, rx %.4g deg, ry %.4g deg, rz %.4g deg",
-                m(0) * 1e3, m(1) * 1e3, m(2) * 1e3, m(3) / kDeg, m(4) / kDeg, m(5) / kDeg);
-  return buf;
+  return fmt::format("x {:.4g} mm, y {:.4g} mm, z {:.4g} mm, rx {:.4g} deg, ry {:.4g} deg, rz {:.4g} deg", m(0) * 1e3,
+                     m(1) * 1e3, m(2) * 1e3, m(3) / kDeg, m(4) / kDeg, m(5) / kDeg);
 }
 
 std::string legLabel(int n) { return "leg " + std::to_string(n + 1); }
@@ -56,7 +50,7 @@ void noteLimits(const Context& c, const Pose& pose, Section& s) {
   if (const auto v = f.check(pose)) {
     s.notes.push_back(std::string("WARNING: this pose is outside the motion limits: ") + design::limitKindName(v->kind) +
                       std::string(", ") + v->set + " " + std::to_string(v->leg) + " (value " +
-                      fmt("%.6g", v->value) + ", limit " + fmt("%.6g", v->bound) + ")");
+                      fmt::format("{:.6g}", v->value) + ", limit " + fmt::format("{:.6g}", v->bound) + ")");
   }
 }
 
@@ -105,19 +99,19 @@ Options::Options() {
 std::vector<Section> analyseLegs(const Context& c) {
   Section s;
   s.title = "Nominal leg lengths at home";
-  s.notes.push_back("home: position (" + fmt("%.4f", c.model.home.position.x()) + ", " +
-                    fmt("%.4f", c.model.home.position.y()) + ", " + fmt("%.4f", c.model.home.position.z()) +
-                    ") m; pivot (platform frame) (" + fmt("%.4f", c.model.pivot.x()) + ", " +
-                    fmt("%.4f", c.model.pivot.y()) + ", " + fmt("%.4f", c.model.pivot.z()) + ") m");
+  s.notes.push_back("home: position (" + fmt::format("{:.4f}", c.model.home.position.x()) + ", " +
+                    fmt::format("{:.4f}", c.model.home.position.y()) + ", " + fmt::format("{:.4f}", c.model.home.position.z()) +
+                    ") m; pivot (platform frame) (" + fmt::format("{:.4f}", c.model.pivot.x()) + ", " +
+                    fmt::format("{:.4f}", c.model.pivot.y()) + ", " + fmt::format("{:.4f}", c.model.pivot.z()) + ") m");
   s.notes.push_back(std::string("sensor layout: ") +
                     (c.geometry.sensors.layout == SensorLayout::Similar
-                         ? "similar (the paper's; mu = " + fmt("%.4g", c.geometry.sensors.mu) + ")"
+                         ? "similar (the paper's; mu = " + fmt::format("{:.4g}", c.geometry.sensors.mu) + ")"
                          : "general"));
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
     const Vector6d len = legLengths(set.legs, c.model.home);
     const double cond = conditionNumber(lengthJacobian(set.legs, c.model.home));
-    s.notes.push_back(set.name + "s: cond(J) at home = " + fmt("%.4g", cond) +
+    s.notes.push_back(set.name + "s: cond(J) at home = " + fmt::format("{:.4g}", cond) +
                       (std::isfinite(cond) && cond < 1e10 ? "" : "  (SINGULAR at home)"));
     Table t;
     t.title = set.name + "s";
@@ -174,7 +168,7 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
     const design::LegSetModel& set = legSet(c, k);
     const double r = k == 0 ? c.options.actuator_resolution : c.options.sensor_resolution;
     Section s;
-    s.title = "Platform resolution from one " + set.name + " resolution step of " + fmt("%.4g", r * 1e9) + " nm";
+    s.title = "Platform resolution from one " + set.name + " resolution step of " + fmt::format("{:.4g}", r * 1e9) + " nm";
     s.notes.push_back("worst case: every leg off by up to one step with the worst signs, r * sum_n |J^-1(k,n)|;");
     s.notes.push_back("1-sigma: independent leg errors of 1-sigma r, r * |row k of J^-1|. J = d lengths / d motion");
     s.notes.push_back("(translations of the pivot, rotations about it). inf: the legs are singular there (cond > 1e10).");
@@ -236,8 +230,8 @@ std::vector<Section> analyseJointAngles(const Context& c) {
     const Vector6d l0 = legLengths(set.legs, p0);
     const Vector6d lf = legLengths(set.legs, pf);
     Table t;
-    t.title = set.name + "s (limits: base " + fmt("%.2f", set.max_base_joint_angle / kDeg) + " deg, platform " +
-              fmt("%.2f", set.max_platform_joint_angle / kDeg) + " deg)";
+    t.title = set.name + "s (limits: base " + fmt::format("{:.2f}", set.max_base_joint_angle / kDeg) + " deg, platform " +
+              fmt::format("{:.2f}", set.max_platform_joint_angle / kDeg) + " deg)";
     t.columns = {Column::label("leg"),
                  Column::number("length_from", "m", 1e3, "mm", 3),
                  Column::number("length_to", "m", 1e3, "mm", 3),
@@ -267,10 +261,10 @@ std::vector<Section> analyseLoads(const Context& c) {
   const Payload& payload = c.geometry.payload;
   Section s;
   s.title = "Actuator loads holding the payload";
-  s.notes.push_back("payload " + fmt("%.6g", payload.mass) + " kg, COM (platform frame) (" +
-                    fmt("%.4g", payload.com_platform.x()) + ", " + fmt("%.4g", payload.com_platform.y()) + ", " +
-                    fmt("%.4g", payload.com_platform.z()) + ") m; weight " +
-                    fmt("%.4g", payload.mass * 9.80665 / 1e3) + " kN");
+  s.notes.push_back("payload " + fmt::format("{:.6g}", payload.mass) + " kg, COM (platform frame) (" +
+                    fmt::format("{:.4g}", payload.com_platform.x()) + ", " + fmt::format("{:.4g}", payload.com_platform.y()) + ", " +
+                    fmt::format("{:.4g}", payload.com_platform.z()) + ") m; weight " +
+                    fmt::format("{:.4g}", payload.mass * 9.80665 / 1e3) + " kN");
   s.notes.push_back(c.options.at ? "pose: " + motionText(*c.options.at) + " from home" : "pose: home");
   s.notes.push_back("+ = compression (the leg pushes the platform away from the base); elevation 90 deg = zenith");
   noteLimits(c, pose, s);
@@ -279,7 +273,7 @@ std::vector<Section> analyseLoads(const Context& c) {
   t.columns = {Column::label("leg")};
   std::vector<Vector6d> forces;
   for (double e : elevations) {
-    t.columns.push_back(Column::number("force_at_" + fmt("%.4g", e / kDeg) + "deg", "N", 1e-3, "kN", 3));
+    t.columns.push_back(Column::number("force_at_" + fmt::format("{:.4g}", e / kDeg) + "deg", "N", 1e-3, "kN", 3));
     forces.push_back(design::legLoads(c.model.actuators.legs, pose, payload, e));
   }
   for (int n = 0; n < 6; ++n) {
@@ -288,8 +282,8 @@ std::vector<Section> analyseLoads(const Context& c) {
     t.add(row);
   }
   for (std::size_t i = 0; i < elevations.size(); ++i) {
-    s.notes.push_back("elevation " + fmt("%.4g", elevations[i] / kDeg) + " deg: max |force| " +
-                      fmt("%.4g", forces[i].cwiseAbs().maxCoeff() / 1e3) + " kN");
+    s.notes.push_back("elevation " + fmt::format("{:.4g}", elevations[i] / kDeg) + " deg: max |force| " +
+                      fmt::format("{:.4g}", forces[i].cwiseAbs().maxCoeff() / 1e3) + " kN");
   }
   s.tables.push_back(t);
   return {s};
@@ -303,7 +297,7 @@ std::vector<Section> analyseStiffness(const Context& c) {
   const Matrix6d Kp = design::stiffnessAboutPivot(c.model.actuators.legs, pose, c.model.pivot, k);
   Section s;
   s.title = "Actuator stiffness (legs as ideal struts, paper section 3.3)";
-  s.notes.push_back("axial stiffness per actuator " + fmt("%.4g", c.geometry.actuator_axial_stiffness) +
+  s.notes.push_back("axial stiffness per actuator " + fmt::format("{:.4g}", c.geometry.actuator_axial_stiffness) +
                     " N/m (series combination, paper eq. 4); " +
                     (c.options.at ? "pose: " + motionText(*c.options.at) : std::string("pose: home")));
   s.notes.push_back("K = J^T diag(k) J; blocks [N/m, N/rad; N m/m, N m/rad]; symmetric positive definite");
@@ -347,7 +341,7 @@ std::vector<Section> analyseStiffness(const Context& c) {
     const Eigen::Vector3d r = pose.R() * c.model.pivot;  // pivot relative to origin
     m.head<3>() = d.head<3>() + d.tail<3>().cross(r);
     m.tail<3>() = d.tail<3>();
-    std::vector<Cell> row = {fmt("%.0f deg", e / kDeg)};
+    std::vector<Cell> row = {fmt::format("{:.0f} deg", e / kDeg)};
     for (int i = 0; i < 6; ++i) row.push_back(m(i));
     sag.add(row);
   }
@@ -381,13 +375,13 @@ std::vector<Section> analyseWorkspace(const Context& c) {
     const design::Slice slice = design::workspaceSlice(feasibility, o);
     Section s;
     s.title = o.plane == design::SlicePlane::XZ ? "Workspace slice X-Z at Y = 0 (paper Figure 4)"
-                                                : "Workspace slice X-Y at Z = home " + fmt("%+.4g", o.offset * 1e3) +
+                                                : "Workspace slice X-Y at Z = home " + fmt::format("{:+.4g}", o.offset * 1e3) +
                                                       " mm (paper Figure 5)";
     s.notes.push_back("translations of the platform from home without rotation; limits: strokes, joint angles "
                       "(from the mounting axes), leg-to-leg clearance (actuators, sensors, actuator-sensor)");
     s.notes.push_back(std::to_string(o.rays) + " rays, boundary by march (" + std::to_string(o.march_steps) +
-                      " steps to " + fmt("%.3g", o.max_radius) + " m) and bisection to " +
-                      fmt("%.2g", o.tolerance * 1e6) + " um");
+                      " steps to " + fmt::format("{:.3g}", o.max_radius) + " m) and bisection to " +
+                      fmt::format("{:.2g}", o.tolerance * 1e6) + " um");
     for (const auto& w : feasibility.warnings()) s.notes.push_back("note: " + w);
     if (!slice.centre_feasible) {
       s.notes.push_back("the slice centre is outside the workspace: " + slice.centre_limit.describe());
@@ -399,8 +393,8 @@ std::vector<Section> analyseWorkspace(const Context& c) {
         if (p.radius > rmax) { rmax = p.radius; amax = p.angle; }
         kinds[p.limited ? std::string(design::limitKindName(p.limit.kind)) + " (" + p.limit.set + ")" : "none"]++;
       }
-      s.notes.push_back("boundary radius: min " + fmt("%.2f", rmin * 1e3) + " mm at " + fmt("%.1f", amin / kDeg) +
-                        " deg, max " + fmt("%.2f", rmax * 1e3) + " mm at " + fmt("%.1f", amax / kDeg) + " deg");
+      s.notes.push_back("boundary radius: min " + fmt::format("{:.2f}", rmin * 1e3) + " mm at " + fmt::format("{:.1f}", amin / kDeg) +
+                        " deg, max " + fmt::format("{:.2f}", rmax * 1e3) + " mm at " + fmt::format("{:.1f}", amax / kDeg) + " deg");
       std::string lim = "limiting constraint (rays):";
       for (const auto& [k, n] : kinds) lim += " " + k + " " + std::to_string(n) + ";";
       s.notes.push_back(lim);
@@ -460,7 +454,7 @@ std::vector<Section> analyseConditioning(const Context& c) {
   const double sigma = c.geometry.sensor_noise;
   Section s;
   s.title = "Conditioning: pose uncertainty for the configured sensor noise";
-  s.notes.push_back("sensor noise " + fmt("%.4g", sigma * 1e9) + " nm (1 sigma, independent); pose noise = 1-sigma "
+  s.notes.push_back("sensor noise " + fmt::format("{:.4g}", sigma * 1e9) + " nm (1 sigma, independent); pose noise = 1-sigma "
                     "along the worst direction of sigma^2 (J^T J)^-1 (platform origin, rotation)");
   s.notes.push_back(std::string("sensor layout: ") +
                     (c.geometry.sensors.layout == SensorLayout::Similar ? "similar (the paper's)" : "general"));
@@ -469,7 +463,7 @@ std::vector<Section> analyseConditioning(const Context& c) {
     validateSensorGeometry(c.geometry.sensors);
     if (c.geometry.sensors.layout == SensorLayout::Similar) {
       s.notes.push_back("cond(Q) of the similar closed form = " +
-                        fmt("%.4g", similarQCondition(c.geometry.sensors.mu, c.geometry.sensors.legs.base)));
+                        fmt::format("{:.4g}", similarQCondition(c.geometry.sensors.mu, c.geometry.sensors.legs.base)));
     }
   } catch (const GeometryError& e) {
     s.notes.push_back(std::string("GEOMETRY REJECTED by the kinematics validation: ") + e.what());
@@ -509,10 +503,10 @@ std::vector<Section> analyseConditioning(const Context& c) {
     const Conditioning w = evaluateConditioning(c.model.sensors.legs, c.geometry.workspace, sigma);
     const Conditioning wa = evaluateConditioning(c.model.actuators.legs, c.geometry.workspace, sigma);
     s.notes.push_back("over the kinematics library's workspace grid (" + std::to_string(w.poses) +
-                      " poses): sensors worst cond " + fmt("%.4g", w.worst_condition) + ", position noise " +
-                      fmt("%.4g", w.position_noise_m * 1e9) + " nm, rotation noise " +
-                      fmt("%.4g", w.rotation_noise_rad * 1e9) + " nrad; actuators worst cond " +
-                      fmt("%.4g", wa.worst_condition));
+                      " poses): sensors worst cond " + fmt::format("{:.4g}", w.worst_condition) + ", position noise " +
+                      fmt::format("{:.4g}", w.position_noise_m * 1e9) + " nm, rotation noise " +
+                      fmt::format("{:.4g}", w.rotation_noise_rad * 1e9) + " nrad; actuators worst cond " +
+                      fmt::format("{:.4g}", wa.worst_condition));
   }
 #endif
   return {s};

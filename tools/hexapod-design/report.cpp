@@ -1,10 +1,11 @@
 #include "report.hpp"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <ostream>
-#include <sstream>
 
 namespace hexapod::design_tool {
 namespace {
@@ -13,14 +14,7 @@ std::string displayNumber(double v, const Column& c) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   const double d = v * c.scale;
-  char buf[64];
-  const double a = std::abs(d);
-  if (a >= 1e7) {
-    std::snprintf(buf, sizeof buf, "%.4g", d);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.*f", c.precision, d);
-  }
-  std::string out = buf;
+  std::string out = std::abs(d) >= 1e7 ? fmt::format("{:.4g}", d) : fmt::format("{:.{}f}", d, c.precision);
   if (out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos) out = out.substr(1);  // "-0.000"
   return out;
 }
@@ -28,9 +22,7 @@ std::string displayNumber(double v, const Column& c) {
 std::string siNumber(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
+  return fmt::format("{:.12g}", v);
 }
 
 std::string machineName(const Column& c) { return c.unit.empty() || c.text ? c.name : c.name + "_" + c.unit; }
@@ -50,33 +42,6 @@ std::string csvEscape(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return out + "\"";
-}
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string jsonCell(const Cell& cell) {
-  if (const auto* s = std::get_if<std::string>(&cell)) return jsonString(*s);
-  const double v = std::get<double>(cell);
-  return std::isfinite(v) ? siNumber(v) : "null";  // JSON has no inf: null (see notes)
 }
 
 void writeText(const Report& r, std::ostream& out) {
@@ -144,38 +109,37 @@ void writeCsv(const Report& r, std::ostream& out) {
   }
 }
 
+// Key order as written here (ordered_json); the library escapes the strings. JSON has no inf
+// or NaN: the library writes them as null (the "units" note says so).
 void writeJson(const Report& r, std::ostream& out) {
-  out << "{\"geometry\": " << jsonString(r.geometry) << ", \"units\": \"SI (m, rad, N); non-finite values are null\", \"analyses\": [";
-  bool fa = true;
+  using Json = nlohmann::ordered_json;
+  Json analyses = Json::array();
   for (const auto& [name, sections] : r.analyses) {
-    out << (fa ? "" : ", ") << "{\"analysis\": " << jsonString(name) << ", \"sections\": [";
-    fa = false;
-    bool fs = true;
+    Json ss = Json::array();
     for (const Section& s : sections) {
-      out << (fs ? "" : ", ") << "{\"title\": " << jsonString(s.title) << ", \"notes\": [";
-      fs = false;
-      for (std::size_t i = 0; i < s.notes.size(); ++i) out << (i ? ", " : "") << jsonString(s.notes[i]);
-      out << "], \"tables\": [";
-      for (std::size_t ti = 0; ti < s.tables.size(); ++ti) {
-        const Table& t = s.tables[ti];
-        out << (ti ? ", " : "") << "{\"title\": " << jsonString(t.title) << ", \"columns\": [";
-        for (std::size_t c = 0; c < t.columns.size(); ++c) {
-          out << (c ? ", " : "") << "{\"name\": " << jsonString(machineName(t.columns[c]))
-              << ", \"unit\": " << jsonString(t.columns[c].unit) << "}";
+      Json tables = Json::array();
+      for (const Table& t : s.tables) {
+        Json columns = Json::array();
+        for (const Column& c : t.columns) columns.push_back({{"name", machineName(c)}, {"unit", c.unit}});
+        Json rows = Json::array();
+        for (const auto& row : t.rows) {
+          Json cells = Json::array();
+          for (const Cell& cell : row) {
+            if (const auto* str = std::get_if<std::string>(&cell)) cells.push_back(*str);
+            else cells.push_back(std::get<double>(cell));
+          }
+          rows.push_back(std::move(cells));
         }
-        out << "], \"rows\": [";
-        for (std::size_t ri = 0; ri < t.rows.size(); ++ri) {
-          out << (ri ? ", " : "") << "[";
-          for (std::size_t c = 0; c < t.rows[ri].size(); ++c) out << (c ? ", " : "") << jsonCell(t.rows[ri][c]);
-          out << "]";
-        }
-        out << "]}";
+        tables.push_back({{"title", t.title}, {"columns", std::move(columns)}, {"rows", std::move(rows)}});
       }
-      out << "]}";
+      ss.push_back({{"title", s.title}, {"notes", s.notes}, {"tables", std::move(tables)}});
     }
-    out << "]}";
+    analyses.push_back({{"analysis", name}, {"sections", std::move(ss)}});
   }
-  out << "]}\n";
+  const Json doc{{"geometry", r.geometry},
+                 {"units", "SI (m, rad, N); non-finite values are null"},
+                 {"analyses", std::move(analyses)}};
+  out << doc.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
 }
 
 }  // namespace

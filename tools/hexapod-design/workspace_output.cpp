@@ -1,5 +1,7 @@
 #include "workspace_output.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -72,9 +74,7 @@ WrittenFiles writeSliceFiles(const design::Slice& slice, const std::string& plan
   for (const auto& p : slice.points) groups[p.limited ? kindLabel(p.limit.kind) : "not limited"].push_back(&p);
   std::string title = "Workspace " + std::string(xz ? "X-Z at Y = 0" : "X-Y") + " (" + geometry_name + ")";
   if (!xz) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " at Z = home %+.1f mm", slice.options.offset * 1e3);
-    title += buf;
+    title += fmt::format(" at Z = home {:+.1f} mm", slice.options.offset * 1e3);
   }
   const std::string ylabel = xz ? "Z from home [mm]" : "Y from home [mm]";
 

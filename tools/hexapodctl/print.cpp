@@ -1,7 +1,9 @@
 #include "print.hpp"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
-#include <cstdio>
 
 namespace hexapod::ctl {
 
@@ -9,11 +11,9 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-std::string fmt(const char* f, auto... a) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, f, a...);
-  return buf;
-}
+// Key order as documented (ordered_json); the library escapes strings and writes NaN / inf as
+// null, so a script's parser does not choke on a broken sample.
+using Json = nlohmann::ordered_json;
 
 // Below half the last printed digit a value prints as 0, not "-0.0000" (nm-level noise).
 double shown(double v, double half_digit) { return std::abs(v) < half_digit ? 0.0 : v; }
@@ -23,32 +23,12 @@ std::string userPose(const msg::UserPose& p) {
   const auto& r = p.rotation_rad();
   auto mm = [&](int i) { return shown(1e3 * t[i], 5e-5); };
   auto deg = [&](int i) { return shown(kDeg * r[i], 5e-6); };
-  return fmt("x %10.4f y %10.4f z %10.4f mm   rx %9.5f ry %9.5f rz %9.5f deg", mm(0), mm(1), mm(2), deg(0), deg(1),
-             deg(2));
+  return fmt::format("x {:10.4f} y {:10.4f} z {:10.4f} mm   rx {:9.5f} ry {:9.5f} rz {:9.5f} deg", mm(0), mm(1), mm(2),
+                     deg(0), deg(1), deg(2));
 }
 
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += static_cast<char>(c);
-    else if (c < 0x20) o += fmt("\\u%04x", c);
-    else o += static_cast<char>(c);
-  }
-  return o + "\"";
-}
-
-// JSON has no NaN / inf: write null so a script's parser does not choke on a broken sample.
-std::string num(double v) { return std::isfinite(v) ? fmt("%.12g", v) : "null"; }
-
-template <std::size_t N>
-std::string arr(const std::array<double, N>& a) {
-  std::string o = "[";
-  for (std::size_t i = 0; i < N; ++i) o += (i ? "," : "") + num(a[i]);
-  return o + "]";
-}
-
-std::string poseJson(const msg::UserPose& p) {
-  return "{\"translation_m\":" + arr(p.translation_m()) + ",\"rotation_rad\":" + arr(p.rotation_rad()) + "}";
+Json poseJson(const msg::UserPose& p) {
+  return Json{{"translation_m", p.translation_m()}, {"rotation_rad", p.rotation_rad()}};
 }
 
 }  // namespace
@@ -88,67 +68,68 @@ std::string formatStatus(const msg::HexapodStatus& s, std::uint64_t now_ns) {
   const auto& pv = s.pivot_m();
   const double age_s = static_cast<double>(static_cast<std::int64_t>(now_ns - s.header().publish_time_ns())) * 1e-9;
   std::string o;
-  o += fmt("state       %s   in position: %s (tolerance %.3f um, %.3f urad)   status #%llu, %.2f s old\n",
-           stateName(s.state()), s.in_position() ? "yes" : "no", 1e6 * s.in_position_tolerance_m(),
-           1e6 * s.in_position_tolerance_rad(), static_cast<unsigned long long>(s.seq()), age_s);
+  o += fmt::format("state       {}   in position: {} (tolerance {:.3f} um, {:.3f} urad)   status #{}, {:.2f} s old\n",
+                   stateName(s.state()), s.in_position() ? "yes" : "no", 1e6 * s.in_position_tolerance_m(),
+                   1e6 * s.in_position_tolerance_rad(), s.seq(), age_s);
   o += "target      " + userPose(s.target()) + "\n";
   o += "commanded   " + userPose(s.commanded()) + "\n";
   o += "estimated   " + userPose(s.estimated()) + (s.estimate_valid() ? "\n" : "   (NOT VALID)\n");
-  o += fmt("pivot       %.4f %.4f %.4f mm (platform frame)\n", 1e3 * pv[0], 1e3 * pv[1], 1e3 * pv[2]);
-  o += fmt("limits      %.3f mm/s %.3f mm/s^2 %.3f mm/s^3 | %.4f deg/s %.4f deg/s^2 %.4f deg/s^3\n",
-           1e3 * l.translation_velocity_mps(), 1e3 * l.translation_acceleration_mps2(),
-           1e3 * l.translation_jerk_mps3(), kDeg * l.rotation_velocity_radps(),
-           kDeg * l.rotation_acceleration_radps2(), kDeg * l.rotation_jerk_radps3());
-  o += fmt("workspace   x +-%.1f y +-%.1f z +-%.1f mm, rotation %.3f deg\n", 1e3 * l.workspace_translation_m()[0],
-           1e3 * l.workspace_translation_m()[1], 1e3 * l.workspace_translation_m()[2],
-           kDeg * l.workspace_rotation_rad());
+  o += fmt::format("pivot       {:.4f} {:.4f} {:.4f} mm (platform frame)\n", 1e3 * pv[0], 1e3 * pv[1], 1e3 * pv[2]);
+  o += fmt::format("limits      {:.3f} mm/s {:.3f} mm/s^2 {:.3f} mm/s^3 | {:.4f} deg/s {:.4f} deg/s^2 {:.4f} deg/s^3\n",
+                   1e3 * l.translation_velocity_mps(), 1e3 * l.translation_acceleration_mps2(),
+                   1e3 * l.translation_jerk_mps3(), kDeg * l.rotation_velocity_radps(),
+                   kDeg * l.rotation_acceleration_radps2(), kDeg * l.rotation_jerk_radps3());
+  o += fmt::format("workspace   x +-{:.1f} y +-{:.1f} z +-{:.1f} mm, rotation {:.3f} deg\n",
+                   1e3 * l.workspace_translation_m()[0], 1e3 * l.workspace_translation_m()[1],
+                   1e3 * l.workspace_translation_m()[2], kDeg * l.workspace_rotation_rad());
   if (s.active_command_id())
-    o += fmt("active      command %llu from %s\n", static_cast<unsigned long long>(s.active_command_id()),
-             s.active_sender().to_string().c_str());
-  o += s.fault_count() ? fmt("faults      %u: %s\n", s.fault_count(), s.faults().to_string().c_str())
+    o += fmt::format("active      command {} from {}\n", s.active_command_id(), s.active_sender().to_string());
+  o += s.fault_count() ? fmt::format("faults      {}: {}\n", s.fault_count(), s.faults().to_string())
                        : std::string("faults      none\n");
   return o;
 }
 
 std::string formatStatusLine(const msg::HexapodStatus& s) {
-  return fmt("#%-7llu %-12s %s est ", static_cast<unsigned long long>(s.seq()), stateName(s.state()),
-             s.in_position() ? "IN-POS" : "      ") +
+  return fmt::format("#{:<7} {:<12} {} est ", s.seq(), stateName(s.state()), s.in_position() ? "IN-POS" : "      ") +
          userPose(s.estimated()) + (s.estimate_valid() ? "" : " (NOT VALID)") +
          (s.fault_count() ? " | FAULT: " + s.faults().to_string() : std::string());
 }
 
 std::string statusJson(const msg::HexapodStatus& s) {
   const auto& l = s.limits();
-  std::string o = "{";
-  o += fmt("\"seq\":%llu,", static_cast<unsigned long long>(s.seq()));
-  o += fmt("\"publish_time_ns\":%llu,", static_cast<unsigned long long>(s.header().publish_time_ns()));
-  o += "\"state\":" + jsonString(stateName(s.state())) + ",";
-  o += std::string("\"in_position\":") + (s.in_position() ? "true" : "false") + ",";
-  o += "\"in_position_tolerance_m\":" + num(s.in_position_tolerance_m()) + ",";
-  o += "\"in_position_tolerance_rad\":" + num(s.in_position_tolerance_rad()) + ",";
-  o += "\"target\":" + poseJson(s.target()) + ",";
-  o += "\"commanded\":" + poseJson(s.commanded()) + ",";
-  o += "\"estimated\":" + poseJson(s.estimated()) + ",";
-  o += std::string("\"estimate_valid\":") + (s.estimate_valid() ? "true" : "false") + ",";
-  o += "\"pivot_m\":" + arr(s.pivot_m()) + ",";
-  o += "\"limits\":{\"translation_velocity_mps\":" + num(l.translation_velocity_mps()) +
-       ",\"translation_acceleration_mps2\":" + num(l.translation_acceleration_mps2()) +
-       ",\"translation_jerk_mps3\":" + num(l.translation_jerk_mps3()) +
-       ",\"rotation_velocity_radps\":" + num(l.rotation_velocity_radps()) +
-       ",\"rotation_acceleration_radps2\":" + num(l.rotation_acceleration_radps2()) +
-       ",\"rotation_jerk_radps3\":" + num(l.rotation_jerk_radps3()) +
-       ",\"workspace_translation_m\":" + arr(l.workspace_translation_m()) +
-       ",\"workspace_rotation_rad\":" + num(l.workspace_rotation_rad()) + "},";
-  o += fmt("\"active_command_id\":%llu,", static_cast<unsigned long long>(s.active_command_id()));
-  o += "\"active_sender\":" + jsonString(s.active_sender().to_string()) + ",";
-  o += fmt("\"fault_count\":%u,", s.fault_count());
-  o += "\"faults\":" + jsonString(s.faults().to_string()) + "}";
-  return o;
+  const Json o{
+      {"seq", s.seq()},
+      {"publish_time_ns", s.header().publish_time_ns()},
+      {"state", stateName(s.state())},
+      {"in_position", s.in_position()},
+      {"in_position_tolerance_m", s.in_position_tolerance_m()},
+      {"in_position_tolerance_rad", s.in_position_tolerance_rad()},
+      {"target", poseJson(s.target())},
+      {"commanded", poseJson(s.commanded())},
+      {"estimated", poseJson(s.estimated())},
+      {"estimate_valid", s.estimate_valid()},
+      {"pivot_m", s.pivot_m()},
+      {"limits",
+       {{"translation_velocity_mps", l.translation_velocity_mps()},
+        {"translation_acceleration_mps2", l.translation_acceleration_mps2()},
+        {"translation_jerk_mps3", l.translation_jerk_mps3()},
+        {"rotation_velocity_radps", l.rotation_velocity_radps()},
+        {"rotation_acceleration_radps2", l.rotation_acceleration_radps2()},
+        {"rotation_jerk_radps3", l.rotation_jerk_radps3()},
+        {"workspace_translation_m", l.workspace_translation_m()},
+        {"workspace_rotation_rad", l.workspace_rotation_rad()}}},
+      {"active_command_id", s.active_command_id()},
+      {"active_sender", s.active_sender().to_string()},
+      {"fault_count", s.fault_count()},
+      {"faults", s.faults().to_string()},
+  };
+  // replace: a sender or fault text that is not UTF-8 is written with U+FFFD, not thrown.
+  return o.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string formatEvent(const msg::HexapodEvent& e) {
-  return fmt("event: %s -> %s", stateName(e.from_state()), stateName(e.to_state())) +
-         (e.command_id() ? fmt(" (command %llu)", static_cast<unsigned long long>(e.command_id())) : std::string()) +
+  return fmt::format("event: {} -> {}", stateName(e.from_state()), stateName(e.to_state())) +
+         (e.command_id() ? fmt::format(" (command {})", e.command_id()) : std::string()) +
          (e.text().size() ? ": " + e.text().to_string() : std::string());
 }
 

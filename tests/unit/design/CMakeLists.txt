@@ -9,7 +9,7 @@ if(TARGET hexapod-design)
   add_test(NAME design_cli_all_json
     COMMAND hexapod-design ${_geo}/example.pbtxt all --json --out-dir ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   set_tests_properties(design_cli_all_json PROPERTIES LABELS integration TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "\"analysis\": \"workspace\"")
+    PASS_REGULAR_EXPRESSION "\"analysis\": ?\"workspace\"")
   add_test(NAME design_cli_similar_is_singular
     COMMAND hexapod-design ${_geo}/paper_similar.pbtxt conditioning)
   set_tests_properties(design_cli_similar_is_singular PROPERTIES LABELS integration TIMEOUT 60

@@ -2,6 +2,8 @@
 # exists; its libraries are listed next to it.
 add_executable(hexapod-bench main.cpp)
 target_include_directories(hexapod-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Each subcommand prints its figures as one JSON line through printResult() (main.cpp).
+target_link_libraries(hexapod-bench PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 
 function(hexapod_bench_subcommand file define)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})

@@ -1,6 +1,8 @@
 #pragma once
 // hexapod-bench subcommands. Each lives in its own source file and prints, as its last line,
 // one JSON object with its figures. args excludes the program and subcommand names.
+#include <nlohmann/json_fwd.hpp>
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +17,10 @@ inline const std::string& optionValue(const Args& args, std::size_t& i, const st
   if (i + 1 >= args.size()) throw std::invalid_argument(what + args[i] + " needs a value");
   return args[++i];
 }
+
+/// Prints a subcommand's figures as its last line: one JSON object, keys in the order given
+/// (nlohmann-json writes it; NaN and inf become null).
+void printResult(const nlohmann::ordered_json& figures);
 
 int fk(const Args& args);           // fk.cpp
 int closedLoop(const Args& args);   // closed_loop.cpp

@@ -20,6 +20,9 @@
 #include "hexapod/plant/plant.hpp"
 #include "hexapod/trajectory/move.hpp"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -374,19 +377,15 @@ int closedLoop(const Args& args) {
                 s.source.c_str(), s.payload.mass, o.elevation_deg, o.settle, o.window, o.delay);
     std::printf("  %-36s %12s %10s %9s %9s %10s  %s\n", "case", "pose err um", "err urad",
                 "settle s", "max F N", "follow um", "state");
-    char name[64];
     printRow("decoupled, stiff", stiff);
     printRow("decoupled, soft (k/10)", soft);
     printRow("conventional, stiff", cstiff);
     printRow("conventional, soft (k/10)", csoft);
-    std::snprintf(name, sizeof name, "decoupled, stiff, delay %d", d1);
-    printRow(name, dstiff);
-    std::snprintf(name, sizeof name, "decoupled, soft, delay %d", d1);
-    printRow(name, dsoft);
+    printRow(fmt::format("decoupled, stiff, delay {}", d1).c_str(), dstiff);
+    printRow(fmt::format("decoupled, soft, delay {}", d1).c_str(), dsoft);
     printRow("decoupled plain PID, stiff", pstiff);
     printRow("decoupled plain PID, soft", psoft);
-    std::snprintf(name, sizeof name, "decoupled, %.0f nm noise, +-3 um syst.", 1e9 * s.sensor_noise);
-    printRow(name, real);
+    printRow(fmt::format("decoupled, {:.0f} nm noise, +-3 um syst.", 1e9 * s.sensor_noise).c_str(), real);
     std::printf("  static leg deflection F/k moves the platform by %.2f um (stiff) / %.2f um "
                 "(soft) at home\n", stiff.deflection_um, soft.deflection_um);
     std::printf("  decoupled soft - stiff: %+.4f um (target: within 0.1); conventional soft - "
@@ -394,24 +393,31 @@ int closedLoop(const Args& args) {
                 soft.pose_error_um - stiff.pose_error_um, csoft.pose_error_um - cstiff.pose_error_um,
                 soft.deflection_um - stiff.deflection_um);
   }
-  std::printf(
-      "{\"pose_error_um\": %.6f, \"pose_error_urad\": %.6f, \"soft_pose_error_um\": %.6f, "
-      "\"conventional_pose_error_um\": %.4f, \"conventional_soft_pose_error_um\": %.4f, "
-      "\"soft_pose_error_urad\": %.6f, \"pivot_error_um\": %.6f, \"settle_time_s\": %.3f, "
-      "\"soft_settle_time_s\": %.3f, \"max_force_n\": %.1f, \"deflection_um\": %.3f, "
-      "\"soft_deflection_um\": %.3f, \"delay_cycles\": %d, \"delayed_cycles\": %d, "
-      "\"delayed_pose_error_um\": %.6f, \"delayed_pose_error_urad\": %.6f, "
-      "\"delayed_soft_pose_error_um\": %.6f, \"delayed_settle_time_s\": %.3f, "
-      "\"plain_pid_pose_error_um\": %.6f, \"plain_pid_pose_error_urad\": %.6f, "
-      "\"plain_pid_soft_pose_error_um\": %.6f, \"plain_pid_settle_time_s\": %.3f, "
-      "\"real_sensors_pose_error_um\": %.4f, \"real_sensors_pose_error_urad\": %.4f, "
-      "\"faults\": %d}\n",
-      stiff.pose_error_um, stiff.pose_error_urad, soft.pose_error_um, cstiff.pose_error_um,
-      csoft.pose_error_um, soft.pose_error_urad, stiff.pivot_error_um, stiff.settle_time_s,
-      soft.settle_time_s, max_force, stiff.deflection_um, soft.deflection_um, o.delay, d1,
-      dstiff.pose_error_um, dstiff.pose_error_urad, dsoft.pose_error_um, dstiff.settle_time_s,
-      pstiff.pose_error_um, pstiff.pose_error_urad, psoft.pose_error_um, pstiff.settle_time_s,
-      real.pose_error_um, real.pose_error_urad, faults);
+  printResult({{"pose_error_um", stiff.pose_error_um},
+               {"pose_error_urad", stiff.pose_error_urad},
+               {"soft_pose_error_um", soft.pose_error_um},
+               {"conventional_pose_error_um", cstiff.pose_error_um},
+               {"conventional_soft_pose_error_um", csoft.pose_error_um},
+               {"soft_pose_error_urad", soft.pose_error_urad},
+               {"pivot_error_um", stiff.pivot_error_um},
+               {"settle_time_s", stiff.settle_time_s},
+               {"soft_settle_time_s", soft.settle_time_s},
+               {"max_force_n", max_force},
+               {"deflection_um", stiff.deflection_um},
+               {"soft_deflection_um", soft.deflection_um},
+               {"delay_cycles", o.delay},
+               {"delayed_cycles", d1},
+               {"delayed_pose_error_um", dstiff.pose_error_um},
+               {"delayed_pose_error_urad", dstiff.pose_error_urad},
+               {"delayed_soft_pose_error_um", dsoft.pose_error_um},
+               {"delayed_settle_time_s", dstiff.settle_time_s},
+               {"plain_pid_pose_error_um", pstiff.pose_error_um},
+               {"plain_pid_pose_error_urad", pstiff.pose_error_urad},
+               {"plain_pid_soft_pose_error_um", psoft.pose_error_um},
+               {"plain_pid_settle_time_s", pstiff.settle_time_s},
+               {"real_sensors_pose_error_um", real.pose_error_um},
+               {"real_sensors_pose_error_urad", real.pose_error_urad},
+               {"faults", faults}});
   // Exit status: the decoupled law must not fault (the baseline may, e.g. with long delays).
   const bool decoupled_ok = !stiff.faulted && !soft.faulted && !dstiff.faulted && !dsoft.faulted &&
                             !pstiff.faulted && !psoft.faulted && !real.faulted;

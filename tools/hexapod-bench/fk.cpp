@@ -6,7 +6,7 @@
 // similar: SimilarForwardKinematics::track (all closed-form branches, nearest the previous
 // estimate selected, Gauss-Newton polish of the selected one) on the 'similar' sensors of
 // paper_similar.pbtxt, over poses that avoid that layout's singular set (tilt and yaw of at
-// least 20 mrad: at home and pure tilts it cannot be accurate, DESIGN.md point 4).
+// least 20 mrad: at home and pure tilts it cannot be accurate, design point 4, docs/kinematics.md).
 // general: GeneralForwardKinematics::track from the previous estimate on example.pbtxt's
 // sensors over the whole workspace (+-0.2 m, +-10 deg, through home). Timings exclude the
 // condition number (an SVD, reported separately as *_with_condition_median_us).
@@ -14,6 +14,8 @@
 
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/kinematics/forward.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -157,13 +159,18 @@ int fk(const Args& args) {
   std::printf("general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
               "max error %.3g m / %.3g rad, failures %d\n",
               fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
-  std::printf(
-      "{\"poses\": %d, \"repeat\": %d, \"similar_median_us\": %.6g, \"similar_with_condition_median_us\": %.6g, "
-      "\"similar_max_position_error_m\": %.6g, \"similar_max_rotation_error_rad\": %.6g, \"similar_failures\": %d, "
-      "\"general_median_us\": %.6g, \"general_with_condition_median_us\": %.6g, "
-      "\"general_max_position_error_m\": %.6g, \"general_max_rotation_error_rad\": %.6g, \"general_failures\": %d}\n",
-      n, repeat, fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures, fg.median_us,
-      fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
+  printResult({{"poses", n},
+               {"repeat", repeat},
+               {"similar_median_us", fs.median_us},
+               {"similar_with_condition_median_us", fs.median_with_condition_us},
+               {"similar_max_position_error_m", fs.max_pos},
+               {"similar_max_rotation_error_rad", fs.max_rot},
+               {"similar_failures", fs.failures},
+               {"general_median_us", fg.median_us},
+               {"general_with_condition_median_us", fg.median_with_condition_us},
+               {"general_max_position_error_m", fg.max_pos},
+               {"general_max_rotation_error_rad", fg.max_rot},
+               {"general_failures", fg.failures}});
   return fs.failures + fg.failures == 0 ? 0 : 1;
 }
 

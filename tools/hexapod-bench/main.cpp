@@ -1,9 +1,20 @@
 // hexapod-bench: benchmarks (not timed tests). Usage: hexapod-bench <subcommand> [options].
 #include "bench.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <exception>
 #include <map>
+
+namespace hexapod::bench {
+void printResult(const nlohmann::ordered_json& figures) {
+  // stdout is also the human-readable report: flush it first so the JSON is the last line.
+  std::fflush(stdout);
+  std::fputs((figures.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
+  std::fflush(stdout);
+}
+}  // namespace hexapod::bench
 
 namespace {
 

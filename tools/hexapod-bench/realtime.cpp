@@ -39,6 +39,8 @@
 #include "hexapod/dds/service.hpp"
 #include "hexapod/dds/signals.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -171,27 +173,31 @@ int realtime(const Args& args) {
   }
   group.stopAll();
   const double periods = std::floor(stats.window_s * 1000.0);  // 1 kHz
-  std::string by_cpu;  // {"0": 0.004, "1": 0.0002}
-  for (const auto& [cpu, frac] : timer_floor.late_fraction_by_cpu) {
-    char item[64];
-    std::snprintf(item, sizeof item, "%s\"%d\": %.6f", by_cpu.empty() ? "" : ", ", cpu, frac);
-    by_cpu += item;
-  }
+  nlohmann::ordered_json by_cpu = nlohmann::ordered_json::object();  // {"0": 0.004, "1": 0.0002}
+  for (const auto& [cpu, frac] : timer_floor.late_fraction_by_cpu) by_cpu[std::to_string(cpu)] = frac;
   const double in_time = stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles)) : 0.0;
-  std::printf(
-      "{\"cycles\": %llu, \"in_time_fraction\": %.6f, \"latency_us_p50\": %.1f, \"latency_us_p99\": %.1f, "
-      "\"latency_us_max\": %.1f, \"raw_hop_us_p50\": %.1f, \"raw_hop_us_p99\": %.1f, \"commands\": %llu, "
-      "\"brake_commands\": %llu, \"loop_rate_hz\": %.1f, \"seconds\": %.1f, \"in_time_fraction_by_seq\": %.6f, "
-      "\"stalls_50ms\": %llu, \"timer_wake_us_p50\": %.1f, \"timer_wake_us_p99\": %.1f, "
-      "\"timer_wake_us_max\": %.1f, \"timer_late_fraction\": %.6f, \"in_time_fraction_of_periods\": %.6f, "
-      "\"timer_threads\": %d, \"timer_realtime\": %s, \"cpu_plan\": %s, \"timer_late_fraction_by_cpu\": {%s}}\n",
-      static_cast<unsigned long long>(stats.cycles), in_time, stats.latency.p50_us, stats.latency.p99_us,
-      stats.latency.max_us, stats.raw_hop.p50_us, stats.raw_hop.p99_us, static_cast<unsigned long long>(stats.commands),
-      static_cast<unsigned long long>(faults), stats.loop_rate_hz, stats.window_s,
-      seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0,
-      static_cast<unsigned long long>(stalls), timer_floor.wake.p50_us, timer_floor.wake.p99_us, timer_floor.wake.max_us,
-      timer_floor.late_fraction, periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0,
-      timer_floor.threads, timer_floor.realtime ? "true" : "false", cpu_plan ? "true" : "false", by_cpu.c_str());
+  printResult({{"cycles", stats.cycles},
+               {"in_time_fraction", in_time},
+               {"latency_us_p50", stats.latency.p50_us},
+               {"latency_us_p99", stats.latency.p99_us},
+               {"latency_us_max", stats.latency.max_us},
+               {"raw_hop_us_p50", stats.raw_hop.p50_us},
+               {"raw_hop_us_p99", stats.raw_hop.p99_us},
+               {"commands", stats.commands},
+               {"brake_commands", faults},
+               {"loop_rate_hz", stats.loop_rate_hz},
+               {"seconds", stats.window_s},
+               {"in_time_fraction_by_seq", seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0},
+               {"stalls_50ms", stalls},
+               {"timer_wake_us_p50", timer_floor.wake.p50_us},
+               {"timer_wake_us_p99", timer_floor.wake.p99_us},
+               {"timer_wake_us_max", timer_floor.wake.max_us},
+               {"timer_late_fraction", timer_floor.late_fraction},
+               {"in_time_fraction_of_periods", periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0},
+               {"timer_threads", timer_floor.threads},
+               {"timer_realtime", timer_floor.realtime},
+               {"cpu_plan", cpu_plan},
+               {"timer_late_fraction_by_cpu", std::move(by_cpu)}});
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

@@ -16,6 +16,8 @@
 // SensorLengths samples as fast as it can; record rate = recorded / publishing time.
 // Last line: {"writers", "samples", "gaps", "recorder_cpu_fraction", "burst_rate_per_s",
 // "burst_lost", ...}.
+#include <nlohmann/json.hpp>
+
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -449,13 +451,19 @@ int recorder(const Args& args) {
   if (!keep) fs::remove_all(work);
   bool loop_reliable = false;
   for (const auto& [g, w] : L.rec.writers) loop_reliable |= w.topic == "hexapod/SensorLengths" && w.reliable;
-  std::printf("{\"writers\": %zu, \"samples\": %llu, \"gaps\": %llu, \"missing\": %llu, \"head_missed\": %llu, "
-              "\"recorder_cpu_fraction\": %.4f, \"recorder_cpu_fraction_life\": %.4f, \"burst_rate_per_s\": %.0f, "
-              "\"burst_lost\": %llu, \"seconds\": %.1f, \"enabled\": %s, \"load\": \"system\", \"loop_reliable\": %s}\n",
-              L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
-              (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed, cpu_fraction,
-              L.life_s > 0 ? L.life_cpu_s / L.life_s : 0.0, B.seconds > 0 ? B.recorded / B.seconds : 0.0,
-              (unsigned long long)B.lost, L.window_s, L.enabled ? "true" : "false", loop_reliable ? "true" : "false");
+  printResult({{"writers", L.rec.writers.size()},
+               {"samples", L.rec.samples},
+               {"gaps", L.rec.gaps},
+               {"missing", L.rec.missing},
+               {"head_missed", L.rec.head_missed},
+               {"recorder_cpu_fraction", cpu_fraction},
+               {"recorder_cpu_fraction_life", L.life_s > 0 ? L.life_cpu_s / L.life_s : 0.0},
+               {"burst_rate_per_s", B.seconds > 0 ? B.recorded / B.seconds : 0.0},
+               {"burst_lost", B.lost},
+               {"seconds", L.window_s},
+               {"enabled", L.enabled},
+               {"load", "system"},
+               {"loop_reliable", loop_reliable}});
   return (L.recorder_rc == 0 && L.enabled) ? 0 : 1;
 }
 

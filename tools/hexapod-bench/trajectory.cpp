@@ -32,6 +32,8 @@
 #include "hexapod/plant/plant.hpp"
 #include "hexapod/trajectory/planner.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -407,15 +409,21 @@ int trajectory(const Args& args) {
                 stop_ok ? "controlled stop" : "NOT a controlled stop",
                 track_ack ? track_ack->reason.c_str() : "no final ack", sm.violations);
   }
-  std::printf("{\"path_deviation_um\": %.6f, \"path_deviation_urad\": %.6f, \"limit_violations\": %d, "
-              "\"tracking_error_um\": %.6f, \"tracking_error_urad\": %.6f, \"move_completed\": %s, "
-              "\"move_time_s\": %.3f, \"tracking_settle_s\": %.3f, \"stream_stop_ok\": %s, "
-              "\"stop_limit_violations\": %d, \"refused_samples\": %d, \"controller_fault\": %s, "
-              "\"no_coulomb_path_deviation_um\": %.6f, \"no_coulomb_path_deviation_urad\": %.6f, "
-              "\"friction_ff_scale\": %.3f}\n",
-              1e6 * dev_t, 1e6 * dev_r, lm.violations, 1e6 * trk_t, 1e6 * trk_r, move_ok ? "true" : "false", move_time,
-              last_bad - t0, stop_ok ? "true" : "false", sm.violations, refused, fault ? "true" : "false",
-              1e6 * nc.dev_t, 1e6 * nc.dev_r, o.friction_ff_scale);
+  printResult({{"path_deviation_um", 1e6 * dev_t},
+               {"path_deviation_urad", 1e6 * dev_r},
+               {"limit_violations", lm.violations},
+               {"tracking_error_um", 1e6 * trk_t},
+               {"tracking_error_urad", 1e6 * trk_r},
+               {"move_completed", move_ok},
+               {"move_time_s", move_time},
+               {"tracking_settle_s", last_bad - t0},
+               {"stream_stop_ok", stop_ok},
+               {"stop_limit_violations", sm.violations},
+               {"refused_samples", refused},
+               {"controller_fault", fault},
+               {"no_coulomb_path_deviation_um", 1e6 * nc.dev_t},
+               {"no_coulomb_path_deviation_urad", 1e6 * nc.dev_r},
+               {"friction_ff_scale", o.friction_ff_scale}});
   return move_ok && stop_ok && !fault ? 0 : 1;
 }
 

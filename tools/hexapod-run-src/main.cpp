@@ -133,9 +133,13 @@ bool parse(int argc, char** argv, Options& o) {
 constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
 
 /// The machine's floor for about a second, on every CPU this process may use, before any
-/// service runs (so the figure is the machine's, not the loop's load).
+/// service runs (so the figure is the machine's, not the loop's load). At normal scheduling,
+/// not SCHED_FIFO: the planner, this monitor and hexapodctl run so, and a machine busy with
+/// other work starves them first. Measured here with other builds running (load 15-19): a
+/// SCHED_FIFO 90 probe missed 0.0 % of periods, a normal one 7-8 % (p99 3.6-4 ms), and the
+/// real-time demo failed (StaleSensors) in that state.
 probe::TimerFloor measureFloor() {
-  probe::TimerProbe p(std::chrono::microseconds(static_cast<int>(kPeriodUs)), 90, 1.0, dds::allowedCpus());
+  probe::TimerProbe p(std::chrono::microseconds(static_cast<int>(kPeriodUs)), 0, 1.0, dds::allowedCpus());
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the threads start and settle
   p.reset();
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -172,7 +176,6 @@ int runMain(int argc, char** argv) {
   dds::setupLogging("hexapod-run", o.log_dir, o.log_level);
   const probe::TimerFloor floor = measureFloor();
   const auto problem = probe::rateProblem(floor, kPeriodUs);
-  if (!floor.realtime) spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
   const std::string asked = o.clock;
   o.clock = chooseClock(asked, problem);
 
@@ -287,9 +290,8 @@ int runMain(int argc, char** argv) {
     if (asked == "auto" && problem) fmt::print("  clock:               lockstep, because {}\n", *problem);
     if (asked == "realtime" && problem) fmt::print("  clock:               realtime as asked, though {}\n", *problem);
     fmt::print("  machine floor:       {:.2f} % of 1 ms timer periods missed, wake p50 {:.0f} us, p99 {:.0f} us, "
-               "max {:.0f} us ({} wakes on {} CPUs before the start{})\n",
-               100 * floor.late_fraction, floor.wake.p50_us, floor.wake.p99_us, floor.wake.max_us, floor.wakes, floor.threads,
-               floor.realtime ? "" : ", without SCHED_FIFO");
+               "max {:.0f} us ({} wakes on {} CPUs at normal priority, before the start)\n",
+               100 * floor.late_fraction, floor.wake.p50_us, floor.wake.p99_us, floor.wake.max_us, floor.wakes, floor.threads);
     fmt::print("  final pose error:    {:.4f} um, {:.4f} urad (simulator truth vs setpoint)\n", um, urad);
     fmt::print("  loop rate:           {:.1f} Hz over {:.1f} s ({} sensor samples, {} commands)\n", stats.loop_rate_hz,
                stats.window_s, stats.cycles, stats.commands);

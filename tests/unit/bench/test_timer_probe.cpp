@@ -82,3 +82,12 @@ TEST_CASE("limits are the caller's: a stricter late fraction refuses what the de
   CHECK(rateProblem(floorWith(1000, 5, 100), 1000, {0.001, 0.5}).has_value());
   CHECK_FALSE(rateProblem(floorWith(1000, 5, 100), 1000).has_value());
 }
+
+TEST_CASE("priority 0 probes at normal scheduling and says so") {
+  TimerProbe probe(std::chrono::milliseconds(1), 0, 1.0, {});
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto f = probe.finish();
+  CHECK(f.threads == 1);
+  CHECK_FALSE(f.realtime);
+  CHECK(f.wakes >= 1);
+}

@@ -50,7 +50,7 @@ TimerProbe::~TimerProbe() {
 
 void TimerProbe::run(Lane& lane) {
   if (lane.cpu >= 0) lane.pinned = dds::pinCallingThread({lane.cpu});
-  lane.realtime = dds::PeriodicClock::tryRealtimePriority(priority_);
+  lane.realtime = priority_ > 0 && dds::PeriodicClock::tryRealtimePriority(priority_);
   // Deadlines advance by whole periods whatever happened: after a stall of n periods the
   // wakes that follow come n-1, n-2, ... periods late, so every missed period is counted.
   // At least one wake is recorded, however late the thread first ran.

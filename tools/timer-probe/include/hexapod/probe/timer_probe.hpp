@@ -42,9 +42,9 @@ TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us);
 /// late, and a 4 ms gap (the controller's state timeout) brakes the loop. At 2 % missed periods
 /// that is up to ~8 % late cycles: the demo's moves show excursions and the sensor rate check
 /// trips (issue 11: 24 % missed gave 400-520 Hz and a RateExceeded fault), while this VM's
-/// ordinary floor, 0.15-0.66 % over a day (docs/benchmarks.md), completes it. An idle halting
-/// VM has been seen up to 2.5 %: it then runs the demo in lockstep, which is the safe side. A p99 wake beyond half a period leaves less than half the period for the four
-/// hops of the 1 % of cycles that meet one.
+/// ordinary floor, 0.15-0.66 % over a day (docs/benchmarks.md), completes it. A machine near
+/// the limit runs the demo in lockstep, which is the safe side. A p99 wake beyond half a period
+/// leaves less than half the period for the four hops of the 1 % of cycles that meet one.
 struct RateLimits {
   double max_late_fraction = 0.02;
   double max_p99_fraction_of_period = 0.5;
@@ -58,7 +58,7 @@ std::optional<std::string> rateProblem(const TimerFloor& f, double period_us, co
 class TimerProbe {
  public:
   /// Starts one probe thread per CPU of `cpus` now (empty: one unpinned thread); priority:
-  /// SCHED_FIFO priority (1..99).
+  /// SCHED_FIFO priority (1..99), or 0 for normal scheduling (what a SCHED_OTHER process sees).
   TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds, std::vector<int> cpus);
   ~TimerProbe();
   TimerProbe(const TimerProbe&) = delete;

@@ -10,9 +10,13 @@
 # discovery failures). TWO_HOSTS_PCAP=1 also captures the UDP traffic of both namespaces. The
 # namespaces are deleted and every process this script started is stopped (by PID) on every
 # exit path. Exit 77 (ctest SKIP_RETURN_CODE) when not root or `ip netns` is unavailable.
-# Usage: two_hosts.sh BIN_DIR DEPLOY_DIR DOME_EXE [DOMAIN]
+# Usage: [TWO_HOSTS_CLOCK=realtime] two_hosts.sh BIN_DIR DEPLOY_DIR DOME_EXE [DOMAIN]
+# Lockstep by default: what this test asserts (discovery across the link, the loop closes and
+# settles) must not depend on how busy the machine is; the real-time loop is measured by
+# hexapod-bench realtime. TWO_HOSTS_CLOCK=realtime runs it in real time, as it ran before.
 set -u
 BIN=$1 DEPLOY=$2 DOME=$3 DOMAIN=${4:-171}
+CLOCK=${TWO_HOSTS_CLOCK:-lockstep}
 SKIP=77
 PROFILE=$DEPLOY/qos/two_hosts.xml
 TRACKER_IP=10.77.0.1 DOME_IP=10.77.0.2   # as in two_hosts.xml
@@ -90,7 +94,7 @@ start() {  # start NS NAME CMD...   (ip netns exec execs the command: $! is its 
 service() {  # service NS NAME [EXTRA ARGS]
   local ns=$1 name=$2; shift 2
   start "$ns" "$name" "$BIN/$name" --config "$DEPLOY/services/$name.pbtxt" --domain "$DOMAIN" --profile "$PROFILE" \
-    --clock realtime --log-dir "$LOG" --log-level info --cpus any "$@"
+    --clock "$CLOCK" --log-dir "$LOG" --log-level info --cpus any "$@"
 }
 # --cpus any: whatever CPU plan the deploy configs carry (none deployed), this test shares the
 # machine with the other ctest jobs and keeps the placement it was stabilised with.
@@ -121,7 +125,7 @@ for s in hexapod_sim actuator_io controller state_estimator encoder_io; do servi
 # the controller (4 of 4 at load 5-10).
 service "$B" trajectory_planner --rt-priority 25
 
-echo "two hosts: tracker $A ($TRACKER_IP), dome $B ($DOME_IP), domain $DOMAIN, logs $LOG"
+echo "two hosts: tracker $A ($TRACKER_IP), dome $B ($DOME_IP), domain $DOMAIN, $CLOCK clock, logs $LOG"
 ip netns exec "$B" timeout --kill-after=5 150 "$DOME" --domain "$DOMAIN" --profile "$PROFILE" &
 dome=$!
 pids+=($dome)

@@ -119,7 +119,13 @@ int run(int argc, char** argv) {
       const double sg = attempts % 2 == 0 ? 1.0 : -1.0;
       move = sys.command(msg::CMD_MOVE_ABSOLUTE, {sg * target[0], sg * target[1], sg * target[2]}, {0, 0, sg * 0.0005},
                          std::chrono::seconds(30));
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // settle (the law: ~0.5 s)
+      // Settle (the law: ~0.5 s) for 1.5 s of simulated time, counted in simulator steps (1 kHz):
+      // in lockstep a busy machine runs them slower than the wall clock.
+      if (const auto t0 = sys.monitor->truth()) {
+        const auto seq0 = t0->header().source_seq();
+        dds::Monitor::waitUntil([&] { auto t = sys.monitor->truth(); return t && t->header().source_seq() > seq0 + 1500; },
+                                std::chrono::seconds(60));
+      }
       cmd = sys.monitor->command();
       if (move == msg::ACK_COMPLETED && cmd && cmd->mode() == msg::ACTUATOR_FORCE) break;
       std::fprintf(stderr, "note: move ack %d, controller fault %u (a stall?), again\n", static_cast<int>(move),

@@ -31,7 +31,7 @@ include(HexapodHelpers)
 # dds (Fast DDS + generated types) -> services and tools. hexapod_add_subdirectory
 # skips folders that do not exist yet so parts can land independently.
 foreach(dir
-    common/kinematics common/design common/control common/trajectory common/plant common/io
+    common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
     common/config common/telemetry idl common/dds
     services/encoder_io services/state_estimator services/controller services/actuator_io
     services/trajectory_planner services/hexapod_sim services/recorder

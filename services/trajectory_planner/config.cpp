@@ -78,7 +78,7 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   c.initial_limits.workspace.max_rotation = init_r;
 
   w.check(config::OnNewMove_IsValid(m.on_new_move()), "on_new_move", "unknown value");
-  c.on_new_move = m.on_new_move() == config::ON_NEW_MOVE_REJECT ? trajectory::OnNewMove::Reject : trajectory::OnNewMove::Blend;
+  c.on_new_move = m.on_new_move() == config::ON_NEW_MOVE_REJECT ? tcs::OnNewMove::Reject : tcs::OnNewMove::Blend;
   c.tracking.max_extrapolation = orDefault(m.tracking().max_extrapolation_s(), 0.1, w, "tracking.max_extrapolation_s");
   c.tracking.timeout = orDefault(m.tracking().timeout_s(), 0.5, w, "tracking.timeout_s");
   c.tracking.max_lead = orDefault(m.tracking().max_lead_s(), 60, w, "tracking.max_lead_s");
@@ -92,7 +92,7 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   c.estimate_timeout = orDefault(m.estimate_timeout_s(), 0.5, w, "estimate_timeout_s");
   p.controller_timeout = 1e-3 * orDefault(m.controller_timeout_ms(), 1000, w, "controller_timeout_ms");
   try {
-    trajectory::Planner check(c);  // its own checks (and the path checker's) as a config error
+    tcs::Planner check(c);  // its own checks (and the path checker's) as a config error
   } catch (const std::invalid_argument& e) {
     w.fail("geometry_file", e.what());
   }

@@ -5,6 +5,7 @@
 namespace hexapod::services {
 
 namespace tj = hexapod::trajectory;
+namespace tcs = hexapod::tcs;
 
 namespace {
 
@@ -31,7 +32,7 @@ std::string bounded(const std::string& s, std::size_t bound) {
   return s.substr(0, n);
 }
 
-msg::HexapodState toMsg(tj::PlannerState s) { return static_cast<msg::HexapodState>(static_cast<int>(s)); }
+msg::HexapodState toMsg(tcs::PlannerState s) { return static_cast<msg::HexapodState>(static_cast<int>(s)); }
 
 }  // namespace
 
@@ -48,12 +49,12 @@ void toMsg(const Pose& p, msg::PlatformPose& out) {
   out.quaternion({c.rotation.w(), c.rotation.x(), c.rotation.y(), c.rotation.z()});
 }
 
-tj::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner) {
-  tj::Command out;
+tcs::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner) {
+  tcs::Command out;
   out.id = c.command_id();
   out.sender = c.sender().to_string();
   // The IDL enum and CommandKind have the same order; an out-of-range value stays a number.
-  out.kind = static_cast<tj::CommandKind>(static_cast<int>(c.kind()));
+  out.kind = static_cast<tcs::CommandKind>(static_cast<int>(c.kind()));
   if (c.valid_until_ns() != 0) {
     // Map by offset from now; a deadline so old that it maps before the planner's clock
     // started stays in the past.
@@ -70,11 +71,11 @@ tj::Command toCommand(const msg::HexapodCommand& c, const std::function<double(s
   return out;
 }
 
-tj::TrackSample toSample(const msg::TrackTarget& s, double planner_time) {
-  return tj::TrackSample{s.track_id(), s.seq(), planner_time, userOf(s.pose())};
+tcs::TrackSample toSample(const msg::TrackTarget& s, double planner_time) {
+  return tcs::TrackSample{s.track_id(), s.seq(), planner_time, userOf(s.pose())};
 }
 
-msg::CommandAck toMsg(const tj::Ack& a) {
+msg::CommandAck toMsg(const tcs::Ack& a) {
   msg::CommandAck m;
   m.command_id(a.command_id);
   m.sender(bounded(a.sender, 32));
@@ -84,7 +85,7 @@ msg::CommandAck toMsg(const tj::Ack& a) {
   return m;
 }
 
-msg::HexapodEvent toMsg(const tj::Event& e) {
+msg::HexapodEvent toMsg(const tcs::Event& e) {
   msg::HexapodEvent m;
   m.from_state(toMsg(e.from));
   m.to_state(toMsg(e.to));
@@ -93,7 +94,7 @@ msg::HexapodEvent toMsg(const tj::Event& e) {
   return m;
 }
 
-void toMsg(const tj::Status& s, msg::HexapodStatus& out) {
+void toMsg(const tcs::Status& s, msg::HexapodStatus& out) {
   out.state(toMsg(s.state));
   out.in_position(s.in_position);
   out.in_position_tolerance_m(s.tolerance_translation);

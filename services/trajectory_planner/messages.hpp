@@ -3,7 +3,7 @@
 // Bounded strings are cut to their IDL bound; enum values out of range pass through as
 // numbers so the planner can reject them by name.
 #include "hexapod/dds/topics.hpp"
-#include "hexapod/trajectory/planner.hpp"
+#include "hexapod/tcs/planner.hpp"
 
 #include <functional>
 #include <string>
@@ -13,11 +13,11 @@ namespace hexapod::services {
 Pose poseOf(const msg::PlatformPose& p);
 void toMsg(const Pose& p, msg::PlatformPose& out);
 /// wall_to_planner maps a wall-clock ns timestamp to the planner clock (s).
-trajectory::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner);
-trajectory::TrackSample toSample(const msg::TrackTarget& s, double planner_time);
-msg::CommandAck toMsg(const trajectory::Ack& a);
-msg::HexapodEvent toMsg(const trajectory::Event& e);
-void toMsg(const trajectory::Status& s, msg::HexapodStatus& out);
+tcs::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner);
+tcs::TrackSample toSample(const msg::TrackTarget& s, double planner_time);
+msg::CommandAck toMsg(const tcs::Ack& a);
+msg::HexapodEvent toMsg(const tcs::Event& e);
+void toMsg(const tcs::Status& s, msg::HexapodStatus& out);
 std::string fmtAge(const char* what, double seconds);
 
 }  // namespace hexapod::services

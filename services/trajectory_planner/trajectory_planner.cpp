@@ -9,7 +9,7 @@
 
 namespace hexapod::services {
 
-namespace tj = hexapod::trajectory;
+namespace tcs = hexapod::tcs;
 
 namespace {
 constexpr double kClockOffset = 1.0;  // s: the planner clock starts here, so no deadline maps to <= 0
@@ -52,7 +52,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
   spdlog::info("trajectory_planner: {} clock, {} Hz, status {} Hz, limits {} m/s {} m/s^2 {} m/s^3, {} rad/s, on new move {}",
                dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
                l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
-               params.planner.on_new_move == tj::OnNewMove::Blend ? "BLEND" : "REJECT");
+               params.planner.on_new_move == tcs::OnNewMove::Blend ? "BLEND" : "REJECT");
   health_.set(msg::STATE_DISABLED, 0, "disabled");
   publishStatus();  // late joiners see a status before the loop runs
 }
@@ -66,8 +66,8 @@ double TrajectoryPlanner::toPlanner(std::uint64_t wall_ns, double t_now, std::ui
   return t_now + 1e-9 * static_cast<double>(static_cast<std::int64_t>(wall_ns - wall_now));
 }
 
-tj::PlannerInputs TrajectoryPlanner::inputs(double t) {
-  tj::PlannerInputs in;
+tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
+  tcs::PlannerInputs in;
   in.time = t;
   msg::PlatformState s;
   std::chrono::steady_clock::duration age{};
@@ -91,33 +91,33 @@ tj::PlannerInputs TrajectoryPlanner::inputs(double t) {
 }
 
 void TrajectoryPlanner::publishAcks() {
-  for (const tj::Ack& a : planner_.takeAcks()) {
+  for (const tcs::Ack& a : planner_.takeAcks()) {
     msg::CommandAck m = toMsg(a);
     m.publish_time_ns(dds::wallNs());
     ack_out_->write(m);
-    if (a.result == tj::AckResult::Rejected || a.result == tj::AckResult::Failed)
-      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tj::toString(a.result), a.reason);
+    if (a.result == tcs::AckResult::Rejected || a.result == tcs::AckResult::Failed)
+      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tcs::toString(a.result), a.reason);
     else
-      spdlog::info("command {} from {}: {}", a.command_id, a.sender, tj::toString(a.result));
+      spdlog::info("command {} from {}: {}", a.command_id, a.sender, tcs::toString(a.result));
   }
 }
 
 void TrajectoryPlanner::publishEvents() {
   auto events = planner_.takeEvents();
-  for (const tj::Event& e : events) {
+  for (const tcs::Event& e : events) {
     msg::HexapodEvent m = toMsg(e);
     m.seq(++event_seq_);
     m.time_ns(dds::wallNs());
     event_out_->write(m);
-    spdlog::info("state {} -> {} (command {}): {}", tj::toString(e.from), tj::toString(e.to), e.command_id, e.text);
+    spdlog::info("state {} -> {} (command {}): {}", tcs::toString(e.from), tcs::toString(e.to), e.command_id, e.text);
   }
   if (events.empty()) return;
-  const tj::PlannerState s = planner_.state();
+  const tcs::PlannerState s = planner_.state();
   const auto faults = planner_.status().faults;
-  if (s == tj::PlannerState::Fault)
+  if (s == tcs::PlannerState::Fault)
     health_.set(msg::STATE_FAULT, 1, faults.empty() ? "fault" : faults.front());
   else
-    health_.set(s == tj::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, 0, tj::toString(s));
+    health_.set(s == tcs::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, 0, tcs::toString(s));
   publishStatus();  // at once on every state change
 }
 
@@ -137,9 +137,9 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
     cmds.swap(commands_);
     tracks.swap(tracks_);
   }
-  const tj::PlannerInputs in = inputs(t);
+  const tcs::PlannerInputs in = inputs(t);
   // The estimate reaches the planner through step(); ENABLE in the same period needs it first.
-  if (!cmds.empty() && planner_.state() == tj::PlannerState::Disabled) planner_.step(in);
+  if (!cmds.empty() && planner_.state() == tcs::PlannerState::Disabled) planner_.step(in);
   const std::uint64_t wall = dds::wallNs();
   for (const auto& c : cmds) planner_.command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
   for (const auto& s : tracks) {
@@ -147,7 +147,7 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
     if (!why.empty() && (++refused_samples_ < 20 || refused_samples_ % 1000 == 0))
       spdlog::warn("track sample {} of stream {} refused ({} so far): {}", s.seq(), s.track_id(), refused_samples_, why);
   }
-  const tj::SetpointOut out = planner_.step(in);
+  const tcs::SetpointOut out = planner_.step(in);
   publishAcks();
   publishEvents();
 

@@ -1,5 +1,5 @@
 #pragma once
-// trajectory_planner: DDS wiring of hexapod::trajectory::Planner (the TCS interface: commands,
+// trajectory_planner: DDS wiring of hexapod::tcs::Planner (the TCS interface: commands,
 // acks, status, events, tracking) and the setpoint stream at the control rate.
 //   reads:   hexapod/HexapodCommand, hexapod/TrackTarget (command QoS, queued to the loop),
 //            hexapod/PlatformState (latest: the estimate, stale after estimate_max_age_ms),
@@ -14,7 +14,7 @@
 // from now.
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
-#include "hexapod/trajectory/planner.hpp"
+#include "hexapod/tcs/planner.hpp"
 
 #include <deque>
 #include <memory>
@@ -23,7 +23,7 @@
 namespace hexapod::services {
 
 struct TrajectoryPlannerParams {
-  trajectory::PlannerConfig planner;
+  tcs::PlannerConfig planner;
   double rate_hz = 1000;
   double status_rate_hz = 20;
   double estimate_max_age = 0.1;    // s, wall clock
@@ -40,7 +40,7 @@ class TrajectoryPlanner {
 
  private:
   void tick(double t, const msg::SampleHeader& source);
-  trajectory::PlannerInputs inputs(double t);
+  tcs::PlannerInputs inputs(double t);
   void publishAcks();
   void publishEvents();
   void publishStatus();
@@ -49,7 +49,7 @@ class TrajectoryPlanner {
   TrajectoryPlannerParams params_;
   dds::ClockMode clock_;
   dds::ServiceHealth health_;
-  trajectory::Planner planner_;
+  tcs::Planner planner_;
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;

@@ -21,5 +21,5 @@ target_include_directories(hexapod_bench_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(hexapod_bench_probe PUBLIC hexapod::dds)
 target_link_libraries(hexapod-bench PRIVATE hexapod_bench_probe)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
-  hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

@@ -30,7 +30,7 @@
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/inverse.hpp"
 #include "hexapod/plant/plant.hpp"
-#include "hexapod/trajectory/planner.hpp"
+#include "hexapod/tcs/planner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,6 +47,7 @@ namespace hexapod::bench {
 namespace {
 
 namespace tj = hexapod::trajectory;
+namespace tcs = hexapod::tcs;
 
 constexpr double kDt = 1e-3;
 constexpr double kDeg = M_PI / 180;
@@ -130,11 +131,11 @@ control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant&
                                    const plant::ActuatorParams& model, double ff_scale);
 
 struct Sim {
-  Sim(const tj::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g,
+  Sim(const tcs::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g,
       const plant::ActuatorParams& model, double ff_scale)
       : planner(pc), plant(pp), law(lawParams(g, plant, model, ff_scale)), fk(g.sensors, g.workspace),
         sensors(g.sensors) {}
-  tj::Planner planner;
+  tcs::Planner planner;
   plant::Plant plant;
   control::DecoupledController law;
   ForwardKinematics fk;
@@ -143,8 +144,8 @@ struct Sim {
   double t = 0;
   bool law_enabled = false;
   std::uint64_t next_id = 1;
-  tj::SetpointOut last;
-  std::vector<tj::Ack> acks;
+  tcs::SetpointOut last;
+  std::vector<tcs::Ack> acks;
 
   /// One control period; `each` sees the setpoint and the true pose after the plant step.
   void step() {
@@ -152,7 +153,7 @@ struct Sim {
     const FkResult e = fk.solve(r.lengths, estimate, false);
     const bool valid = e.ok() && r.allOk();
     if (valid) estimate = e.pose();
-    tj::PlannerInputs in;
+    tcs::PlannerInputs in;
     in.time = t;
     if (valid) in.estimate = estimate;
     in.controller_fault = law.state() == control::ControllerState::Fault;
@@ -179,7 +180,7 @@ struct Sim {
     plant.step(cmd.force, kDt);
     t += kDt;
   }
-  tj::Ack send(tj::Command c) {
+  tcs::Ack send(tcs::Command c) {
     c.id = next_id++;
     c.sender = "hexapod-bench";
     planner.command(c, t);
@@ -188,9 +189,9 @@ struct Sim {
     for (auto& x : a) acks.push_back(x);
     return a.front();
   }
-  std::optional<tj::Ack> final(std::uint64_t id) const {
+  std::optional<tcs::Ack> final(std::uint64_t id) const {
     for (auto it = acks.rbegin(); it != acks.rend(); ++it)
-      if (it->command_id == id && it->result != tj::AckResult::Accepted && it->result != tj::AckResult::InProgress)
+      if (it->command_id == id && it->result != tcs::AckResult::Accepted && it->result != tcs::AckResult::InProgress)
         return *it;
     return std::nullopt;
   }
@@ -254,7 +255,7 @@ int trajectory(const Args& args) {
   const Options o = parse(args);
   const HexapodGeometry g = loadGeometry(findGeometry(o.geometry));
 
-  tj::PlannerConfig pc;
+  tcs::PlannerConfig pc;
   pc.geometry = g;
   pc.hard_limits.motion.translation = o.translation;
   pc.hard_limits.motion.rotation = o.rotation;
@@ -286,22 +287,22 @@ int trajectory(const Args& args) {
   sim.estimate = start.pose();
 
   sim.step();
-  tj::Command c;
-  c.kind = tj::CommandKind::Enable;
-  if (sim.send(c).result != tj::AckResult::Completed) throw std::runtime_error("enable rejected");
+  tcs::Command c;
+  c.kind = tcs::CommandKind::Enable;
+  if (sim.send(c).result != tcs::AckResult::Completed) throw std::runtime_error("enable rejected");
   for (int i = 0; i < 500; ++i) sim.step();
 
   // (a) the move
   const tj::UserFrame frame(g.home, g.pivot);
   const Pose start_pose = sim.planner.status().commanded_base;
-  tj::Command mv;
-  mv.kind = tj::CommandKind::MoveAbsolute;
+  tcs::Command mv;
+  mv.kind = tcs::CommandKind::MoveAbsolute;
   mv.target.translation = 0.05 * Eigen::Vector3d(3, -2, 1).normalized();
   const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
   const FixedXYZ r = toFixedXYZ(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * kDeg, axis)));
   mv.target.rotation = Eigen::Vector3d(r.rx, r.ry, r.rz);
-  const tj::Ack acc = sim.send(mv);
-  if (acc.result != tj::AckResult::Accepted) throw std::runtime_error("move rejected: " + acc.reason);
+  const tcs::Ack acc = sim.send(mv);
+  if (acc.result != tcs::AckResult::Accepted) throw std::runtime_error("move rejected: " + acc.reason);
   const Pose goal = frame.toBase(mv.target);
   const Eigen::Vector3d c0 = start_pose.toBase(g.pivot), dir = (goal.toBase(g.pivot) - c0).normalized();
   const Eigen::AngleAxisd full(goal.rotation * start_pose.rotation.conjugate());
@@ -322,7 +323,7 @@ int trajectory(const Args& args) {
     dev_r = std::max(dev_r, on_axis.angularDistance(truth.rotation * start_pose.rotation.conjugate()));
   }
   const auto move_ack = sim.final(acc.command_id);
-  f.ok = move_ack && move_ack->result == tj::AckResult::Completed;
+  f.ok = move_ack && move_ack->result == tcs::AckResult::Completed;
   f.time = sim.t - t_move;
   f.dev_t = dev_t;
   f.dev_r = dev_r;
@@ -345,11 +346,11 @@ int trajectory(const Args& args) {
 
   // (b) tracking
   const tj::UserPose u0 = sim.planner.status().target;
-  tj::Command tc;
-  tc.kind = tj::CommandKind::Track;
+  tcs::Command tc;
+  tc.kind = tcs::CommandKind::Track;
   tc.track_id = 1;
-  const tj::Ack tacc = sim.send(tc);
-  if (tacc.result != tj::AckResult::Accepted) throw std::runtime_error("track rejected: " + tacc.reason);
+  const tcs::Ack tacc = sim.send(tc);
+  if (tacc.result != tcs::AckResult::Accepted) throw std::runtime_error("track rejected: " + tacc.reason);
   const double t0 = sim.t, lead = 0.1, rate = 20;
   double next = t0;
   std::uint64_t seq = 0;
@@ -384,8 +385,8 @@ int trajectory(const Args& args) {
     sim.step();
     sm.add(sim.last.sample.pose);
   }
-  const bool stop_ok = track_ack && track_ack->result == tj::AckResult::Completed &&
-                       sim.planner.state() == tj::PlannerState::EnabledIdle && sm.violations == 0 &&
+  const bool stop_ok = track_ack && track_ack->result == tcs::AckResult::Completed &&
+                       sim.planner.state() == tcs::PlannerState::EnabledIdle && sm.violations == 0 &&
                        sim.last.sample.velocity.norm() == 0 && sim.plant.trueTwist().head<3>().norm() < 1e-6;
   const bool fault = sim.law.state() == control::ControllerState::Fault;
 

@@ -1,7 +1,7 @@
 #pragma once
 // The design model (leg sets with their limits, home, pivot) of a loaded geometry file: what
 // the path check and hexapod-design's analyses both check poses against.
-#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/kinematics/hexapod_geometry.hpp"
 #include "hexapod/design/model.hpp"
 
 namespace hexapod::trajectory {

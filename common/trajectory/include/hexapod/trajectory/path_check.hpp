@@ -4,7 +4,7 @@
 // leg-to-leg clearance (design::Feasibility) and the conditioning of the sensor layout
 // (forward kinematics must stay accurate). A violation names the limit and where on the
 // path it is first crossed.
-#include "hexapod/config/geometry_config.hpp"
+#include "hexapod/kinematics/hexapod_geometry.hpp"
 #include "hexapod/design/feasibility.hpp"
 #include "hexapod/trajectory/design_model.hpp"
 #include "hexapod/trajectory/motion.hpp"

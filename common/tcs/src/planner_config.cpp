@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-namespace hexapod::trajectory {
+namespace hexapod::tcs {
 
 const char* toString(PlannerState s) {
   switch (s) {
@@ -136,4 +136,4 @@ void validateConfig(const PlannerConfig& c) {
   need(c.on_new_move == OnNewMove::Blend || c.on_new_move == OnNewMove::Reject, "on_new_move", "unknown value");
 }
 
-}  // namespace hexapod::trajectory
+}  // namespace hexapod::tcs

@@ -1,6 +1,7 @@
 #pragma once
-// The planner of the TCS interface, without DDS: commands in, acknowledgements, setpoints,
-// status and events out. trajectory_planner (services/) wires it to topics;
+// The TCS state machine, without DDS: commands in, acknowledgements, setpoints, status and
+// events out, over the path math of hexapod::trajectory (moves, blends, stops, stream
+// interpolation, the path check). trajectory_planner (services/) wires it to topics;
 // hexapod-bench trajectory runs it in lockstep against the simulated plant.
 //
 // Time is the planner's clock in seconds (wall clock or simulated time); the caller converts
@@ -25,15 +26,15 @@
 #include <string>
 #include <vector>
 
-namespace hexapod::trajectory {
+namespace hexapod::tcs {
 
 enum class PlannerState { Disabled, EnabledIdle, Moving, Tracking, Stopping, Fault };
 const char* toString(PlannerState s);
 
 /// The active limits: profile limits of every motion and the user's workspace.
 struct ActiveLimits {
-  MoveLimits motion;
-  WorkspaceLimits workspace;
+  trajectory::MoveLimits motion;
+  trajectory::WorkspaceLimits workspace;
 };
 
 enum class CommandKind {
@@ -46,10 +47,10 @@ struct Command {
   std::string sender;    ///< not empty
   CommandKind kind = CommandKind::Stop;
   double valid_until = 0;  ///< s, planner clock; <= 0: no deadline
-  UserPose target;         ///< MoveAbsolute / MoveRelative
+  trajectory::UserPose target;         ///< MoveAbsolute / MoveRelative
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< SetPivot, platform frame
   /// SetLimits: a field <= 0 (or a zero vector component) keeps the active value.
-  ActiveLimits limits{MoveLimits{{0, 0, 0}, {0, 0, 0}}, WorkspaceLimits{}};
+  ActiveLimits limits{trajectory::MoveLimits{{0, 0, 0}, {0, 0, 0}}, trajectory::WorkspaceLimits{}};
   std::uint64_t track_id = 0;  ///< Track
 };
 
@@ -67,7 +68,7 @@ struct TrackSample {
   std::uint64_t track_id = 0;
   std::uint64_t seq = 0;
   double time = 0;  ///< s, planner clock: when the platform should be at `pose`
-  UserPose pose;
+  trajectory::UserPose pose;
 };
 
 struct Event {
@@ -92,7 +93,7 @@ struct PlannerInputs {
 
 struct SetpointOut {
   bool enable = false;  ///< false: the controller must hold (safe state)
-  PoseSample sample;    ///< pose, velocity, acceleration (base frame)
+  trajectory::PoseSample sample;    ///< pose, velocity, acceleration (base frame)
   bool in_motion = false;
   std::uint64_t command_id = 0;  ///< the move / track being executed (0: none)
 };
@@ -101,7 +102,7 @@ struct Status {
   PlannerState state = PlannerState::Disabled;
   bool in_position = false;
   double tolerance_translation = 0, tolerance_rotation = 0;  ///< m, rad
-  UserPose target, commanded, estimated;
+  trajectory::UserPose target, commanded, estimated;
   bool estimate_valid = false;
   Pose commanded_base, estimated_base;
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
@@ -119,7 +120,7 @@ struct PlannerConfig {
   ActiveLimits initial_limits;  ///< active after start-up (within hard_limits)
   double max_sensor_condition = 1e3;
   OnNewMove on_new_move = OnNewMove::Blend;
-  TrackConfig tracking;
+  trajectory::TrackConfig tracking;
   double in_position_translation = 1e-6;  ///< m
   double in_position_rotation = 1e-6;     ///< rad
   double estimate_timeout = 0.1;          ///< s without a valid estimate while enabled: fault
@@ -162,4 +163,4 @@ class Planner {
   std::shared_ptr<Impl> impl_;
 };
 
-}  // namespace hexapod::trajectory
+}  // namespace hexapod::tcs

@@ -2,7 +2,7 @@
 // A planner on the example geometry, stepped at 1 kHz against an ideal platform whose
 // estimated pose is the previous setpoint (so "in position" follows from the motion itself).
 #include "hexapod/config/geometry_config.hpp"
-#include "hexapod/trajectory/planner.hpp"
+#include "hexapod/tcs/planner.hpp"
 
 #include <catch2/catch.hpp>
 #include <functional>
@@ -12,6 +12,7 @@
 namespace hexapod::test {
 
 using namespace hexapod::trajectory;
+using namespace hexapod::tcs;
 
 using S = PlannerState;
 using A = AckResult;

@@ -28,8 +28,9 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(HexapodHelpers)
 
 # Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
-# dds (Fast DDS + generated types) -> services and tools. hexapod_add_subdirectory
-# skips folders that do not exist yet so parts can land independently.
+# dds (Fast DDS + generated types) -> services and tools (checked below, after every target
+# exists). hexapod_add_subdirectory skips folders that do not exist yet so parts can land
+# independently.
 foreach(dir
     common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
     common/config common/telemetry idl common/dds
@@ -38,3 +39,11 @@ foreach(dir
     tools tests)
   hexapod_add_subdirectory(${dir})
 endforeach()
+
+include(HexapodLayering)
+hexapod_check_layering(
+  TARGETS hexapod::kinematics hexapod::design hexapod::control hexapod::trajectory hexapod::tcs
+          hexapod::plant hexapod::io
+  FORBIDDEN hexapod::config hexapod::dds hexapod::idl hexapod::telemetry protobuf::libprotobuf
+            protobuf::libprotobuf-lite fastrtps fastcdr
+  FORBIDDEN_REGEX "protobuf|fastrtps|fastcdr")

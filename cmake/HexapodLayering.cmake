@@ -1,0 +1,68 @@
+# Dependencies point one way: the math libraries (Eigen only) know nothing of Protobuf, the
+# configuration loader or DDS. This check makes that a configure error instead of a
+# sentence in the README.
+#
+# hexapod_check_layering(TARGETS t... FORBIDDEN lib... [FORBIDDEN_REGEX re])
+# Walks LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES of every target in TARGETS transitively
+# (aliases resolved, $<LINK_ONLY:..> unwrapped) and stops the configure with the chain that
+# reaches a FORBIDDEN target, or a plain library name or path matching FORBIDDEN_REGEX. A
+# name in TARGETS that is no target is an error too (a check of nothing passes silently).
+
+function(_hexapod_layering_name out item)
+  string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
+  if(TARGET ${item})
+    get_target_property(aliased ${item} ALIASED_TARGET)
+    if(aliased)
+      set(item ${aliased})
+    endif()
+  endif()
+  set(${out} "${item}" PARENT_SCOPE)
+endfunction()
+
+function(hexapod_check_layering)
+  cmake_parse_arguments(L "" "FORBIDDEN_REGEX" "TARGETS;FORBIDDEN" ${ARGN})
+  set(forbidden "")
+  foreach(f ${L_FORBIDDEN})
+    _hexapod_layering_name(f ${f})
+    list(APPEND forbidden ${f})
+  endforeach()
+  foreach(root ${L_TARGETS})
+    if(NOT TARGET ${root})
+      message(FATAL_ERROR "hexapod_check_layering: '${root}' is not a target (renamed or removed? "
+                          "update the list in the top-level CMakeLists.txt)")
+    endif()
+    _hexapod_layering_name(root ${root})
+    set(queue ${root})
+    set(seen ${root})
+    set(chain_${root} ${root})
+    while(queue)
+      list(POP_FRONT queue cur)
+      set(deps "")
+      foreach(prop LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+        get_target_property(d ${cur} ${prop})
+        if(d)
+          list(APPEND deps ${d})
+        endif()
+      endforeach()
+      foreach(dep ${deps})
+        _hexapod_layering_name(dep "${dep}")
+        set(chain "${chain_${cur}} -> ${dep}")
+        set(bad FALSE)
+        if(dep IN_LIST forbidden)
+          set(bad TRUE)
+        elseif(NOT TARGET ${dep} AND L_FORBIDDEN_REGEX AND dep MATCHES "${L_FORBIDDEN_REGEX}")
+          set(bad TRUE)
+        endif()
+        if(bad)
+          message(FATAL_ERROR "layering: ${root} links ${dep} (${chain}); the math libraries "
+                              "stay Eigen only: convert in common/config, depend on the plain struct")
+        endif()
+        if(TARGET ${dep} AND NOT dep IN_LIST seen)
+          list(APPEND seen ${dep})
+          set(chain_${dep} "${chain}")
+          list(APPEND queue ${dep})
+        endif()
+      endforeach()
+    endwhile()
+  endforeach()
+endfunction()

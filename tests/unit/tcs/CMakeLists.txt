@@ -1,3 +1,3 @@
-hexapod_add_test(NAME test_planner SOURCES test_planner.cpp test_planner_track.cpp
+hexapod_add_test(NAME test_planner SOURCES test_planner.cpp test_planner_moves.cpp test_planner_track.cpp
   LIBS hexapod::tcs hexapod::config)
 target_compile_definitions(test_planner PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -73,19 +73,19 @@ std::string Planner::Impl::pushSample(const TrackSample& s, double t) {
 }
 
 Pose TrackState::pose(double t, const UserFrame& frame) const {
-  if (phase == TrackState::Phase::Waiting) return capture_from;
+  if (phase == Phase::Waiting) return capture_from;
   const TrackPoint p = stream.at(t);
   // Before the first sample (a finite difference just after the fade began): still held.
   if (p.status == TrackPoint::Status::NotStarted || !p.pose.finite()) return capture_from;
   const Pose goal = frame.toBase(p.pose);
-  if (phase == TrackState::Phase::Follow) return goal;
+  if (phase == Phase::Follow) return goal;
   const double s = capture.sample(t - capture_t0).position;
   return between(capture_from, goal, frame.pivot(), s);
 }
 
 PoseSample TrackState::sample(double t, const UserFrame& frame, const Pose& held, double max_extrapolation) const {
   PoseSample out;
-  if (phase == TrackState::Phase::Waiting) {
+  if (phase == Phase::Waiting) {
     out.pose = held;
     return out;
   }

@@ -20,5 +20,5 @@ hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapo
 # The machine-floor probe of `realtime` (tools/timer-probe, shared with hexapod-run).
 target_link_libraries(hexapod-bench PRIVATE hexapod::timer_probe)
 hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
-  hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)

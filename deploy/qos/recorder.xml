@@ -83,12 +83,13 @@
     <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
   </data_reader>
 
-  <!-- The recorder's own Health heartbeat: as health.writer in single_host.xml. -->
-  <data_writer profile_name="recorder.health.writer">
+  <!-- The recorder's own Health heartbeat (dds::ServiceHealth): as in single_host.xml. -->
+  <data_writer profile_name="health.writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <deadline><period><nanosec>500000000</nanosec></period></deadline>
       <liveliness>
         <kind>AUTOMATIC</kind>
         <lease_duration><sec>1</sec></lease_duration>

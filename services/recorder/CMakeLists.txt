@@ -1,14 +1,16 @@
 # recorder: records every topic of the domain (README.md).
-add_executable(recorder main.cpp recorder.cpp writer_thread.cpp gettid_cache.cpp recorder_config.proto)
-protobuf_generate(TARGET recorder LANGUAGE cpp APPEND_PATH)
-target_include_directories(recorder PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(recorder PRIVATE hexapod::telemetry hexapod::telemetry_dds hexapod::config
-  fastrtps spdlog::spdlog ${CMAKE_DL_LIBS})
-# gettid_cache.cpp: the executable's syscall() must be in its dynamic symbol table so that it
-# binds before libc's for libfastrtps (see that file).
-target_link_options(recorder PRIVATE "LINKER:--export-dynamic-symbol=syscall")
-# Health is published with the project's generated type when idl/ is part of the build.
-if(TARGET hexapod_idl)
-  target_link_libraries(recorder PRIVATE hexapod::idl)
-  target_compile_definitions(recorder PRIVATE HEXAPOD_RECORDER_HEALTH)
-endif()
+# The config schema and its loader, a library of their own for the unit tests.
+add_library(hexapod_recorder_config STATIC recorder_config.cpp recorder_config.proto)
+add_library(hexapod::recorder_config ALIAS hexapod_recorder_config)
+protobuf_generate(TARGET hexapod_recorder_config LANGUAGE cpp APPEND_PATH IMPORT_DIRS ${HEXAPOD_DDS_PROTO_DIR})
+target_include_directories(hexapod_recorder_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hexapod_recorder_config PUBLIC hexapod::dds hexapod::config hexapod::telemetry)
+# The opt-in gettid cache (gettid_cache.hpp), also for its unit test.
+add_library(hexapod_recorder_gettid STATIC gettid_cache.cpp)
+add_library(hexapod::recorder_gettid ALIAS hexapod_recorder_gettid)
+target_include_directories(hexapod_recorder_gettid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexapod_recorder_gettid PUBLIC ${CMAKE_DL_LIBS})
+
+add_executable(recorder main.cpp recorder.cpp writer_thread.cpp)
+target_link_libraries(recorder PRIVATE hexapod::recorder_config hexapod::recorder_gettid hexapod::telemetry
+  hexapod::telemetry_dds hexapod::dds fastrtps spdlog::spdlog)

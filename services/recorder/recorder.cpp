@@ -1,9 +1,7 @@
 #include "recorder.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <fnmatch.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -11,55 +9,25 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 #include <tuple>
 #include <stdexcept>
 
-#ifdef HEXAPOD_RECORDER_HEALTH
-#include <hexapod/idl/HealthPubSubTypes.h>
-#endif
+#include "gettid_cache.hpp"
 
 namespace hexapod::recorder {
-
-
-namespace {
-// SCHED_FIFO `priority` for the calling thread while it lives (0: no change); back to normal
-// scheduling (the nice value is kept) when it ends.
-class RealtimeScope {
- public:
-  explicit RealtimeScope(int priority) {
-    if (priority <= 0) return;
-    sched_param sp{};
-    sp.sched_priority = priority;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0) {
-      active_ = true;
-    } else {
-      spdlog::warn("recorder: cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): its receive threads run at "
-                   "normal priority, samples may be lost under load", priority);
-    }
-  }
-  ~RealtimeScope() {
-    if (!active_) return;
-    sched_param sp{};
-    pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
-  }
-  RealtimeScope(const RealtimeScope&) = delete;
-  RealtimeScope& operator=(const RealtimeScope&) = delete;
-
- private:
-  bool active_ = false;
-};
-}  // namespace
 
 using telemetry::pb::Event;
 using telemetry::pb::Record;
 using telemetry::wallClockNs;
 
 namespace {
-enum InternalState { kStarting = 0, kRecording = 1, kFault = 2, kStopping = 3 };
-
 std::string reprText(const std::vector<fdds::DataRepresentationId_t>& r) {
   std::string s;
   for (auto id : r) s += (s.empty() ? "" : ",") + std::to_string(static_cast<int>(id));
@@ -80,7 +48,7 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
   void on_publisher_discovery(fdds::DomainParticipant* p,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     const auto& w = info.info;
-    if (w.guid().guidPrefix == p->guid().guidPrefix) return;  // (none today: Health has its own participant)
+    if (w.guid().guidPrefix == p->guid().guidPrefix) return;  // (none today: Health is on the Node's participant)
     Discovery d;
     d.info.set_guid(telemetry::guidBytes(w.guid()));
     d.info.set_topic(w.topicName().to_string());
@@ -167,7 +135,11 @@ void Recorder::TopicReader::on_requested_incompatible_qos(fdds::DataReader*,
 
 // ---------------------------------------------------------------- construction
 
-Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
+Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx, const RecorderSettings& settings)
+    : s_(settings), domain_id_(ctx.node.domain_id), participant_profile_(ctx.node.participant_profile) {
+  // A file size limit must give EFBIG (a clear error, the segment cut back), not kill the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);
   // IDL of the types we know, stored in every segment so the files stay decodable.
   for (const auto& path : s_.idl_paths) {
     telemetry::idl::Registry reg;
@@ -175,71 +147,59 @@ Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
     for (const auto& name : reg.structNames()) type_idl_[name] = reg.sourceFor(name);
     spdlog::info("recorder: {} types from IDL {}", reg.structNames().size(), path);
   }
+  if (s_.gettid_cache) {
+    std::string why_not;
+    const int slots = enableGettidCache(&why_not);
+    if (slots > 0) spdlog::info("recorder: gettid cache on ({} syscall slot(s) of libfastrtps)", slots);
+    else spdlog::warn("recorder: gettid cache not active: {}", why_not);
+  }
+  // Every thread created from here on (the recording participant's, the writer thread, the
+  // heartbeat) inherits this thread's nice value. Linux keeps it per thread.
+  errno = 0;
+  const int current = ::getpriority(PRIO_PROCESS, 0);
+  if (errno == 0 && current != s_.nice && ::setpriority(PRIO_PROCESS, 0, s_.nice) != 0) {
+    spdlog::warn("recorder: cannot set nice {} ({}): running at nice {}, samples may be lost under load",
+                 s_.nice, std::strerror(errno), current);
+  }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  for (const auto& f : s_.profile_files) {
-    if (factory->load_XML_profiles_file(f) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("cannot load Fast DDS XML profiles file " + f +
-                               " (missing, malformed or not valid for Fast DDS 2.9)");
-    }
-  }
-  fdds::DomainParticipantQos pqos;
-  if (factory->get_participant_qos_from_profile(s_.participant_profile, pqos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("participant profile '" + s_.participant_profile + "' not found in the XML files");
-  }
-  pb_header_.set_domain_id(static_cast<std::uint32_t>(s_.domain_id));
+  fdds::DomainParticipantQos pqos;  // the profiles file is loaded: the Node did it
+  if (factory->get_participant_qos_from_profile(participant_profile_, pqos) != ReturnCode_t::RETCODE_OK)
+    throw dds::DdsError("participant profile '" + participant_profile_ + "' not found in " + ctx.node.profile_file);
+  pqos.name(ctx.name + "-data");
+  pb_header_.set_domain_id(static_cast<std::uint32_t>(domain_id_));
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
   pb_header_.set_host(host);
+  plistener_ = std::make_unique<ParticipantListener>(*this);
+  // Fast DDS creates the participant's receive and event threads in create_participant; they
+  // inherit the creating thread's policy. A thread of its own raises the priority, so that only
+  // they run SCHED_FIFO (not this thread, the writer thread or the heartbeat).
+  std::thread([&] {
+    if (s_.realtime_priority > 0 && !dds::PeriodicClock::tryRealtimePriority(s_.realtime_priority))
+      spdlog::warn("recorder: cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): its receive threads run at "
+                   "normal priority, samples may be lost under load", s_.realtime_priority);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), pqos,
+                                               plistener_.get(), fdds::StatusMask::none());
+  }).join();
+  if (participant_ == nullptr)
+    throw dds::DdsError("cannot create the recording participant on domain " + std::to_string(domain_id_));
+  fdds::DataReaderQos check;
+  auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (sub == nullptr) throw dds::DdsError("cannot create DDS subscriber");
+  if (sub->get_datareader_qos_from_profile(s_.reader_profile, check) != ReturnCode_t::RETCODE_OK)
+    throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " + ctx.node.profile_file);
+  subscribers_[""] = sub;
+
+  health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz);
   files_ = std::make_unique<telemetry::SegmentWriter>(s_.files, pb_header_);
   if (!files_->ok()) {
     spdlog::error("recorder: {}", files_->lastError());
-    setState(kFault, kErrorDisk, files_->lastError());
+    setState(msg::STATE_FAULT, kErrorDisk, files_->lastError());
   } else {
     spdlog::info("recorder: recording to {}", files_->currentFile());
-    setState(kRecording, 0, "recording to " + s_.files.directory);
+    setState(msg::STATE_ENABLED, 0, "recording to " + s_.files.directory);
   }
-
-  plistener_ = std::make_unique<ParticipantListener>(*this);
-  {
-    // Fast DDS creates the participant's receive and event threads here; they inherit this
-    // thread's policy, so only they run SCHED_FIFO (the writer thread, created below, does not).
-    RealtimeScope rt(s_.realtime_priority);
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(s_.domain_id), pqos,
-                                               plistener_.get(), fdds::StatusMask::none());
-  }
-  if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(s_.domain_id));
-  }
-  fdds::DataReaderQos check;
-  auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (sub == nullptr) throw std::runtime_error("cannot create DDS subscriber");
-  if (sub->get_datareader_qos_from_profile(s_.reader_profile, check) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("reader profile '" + s_.reader_profile + "' not found in the XML files");
-  }
-  subscribers_[""] = sub;
-
-#ifdef HEXAPOD_RECORDER_HEALTH
-  // Health goes out from a participant of its own: the recording participant registers the
-  // opaque type under every discovered type name, Health's included (a participant holds one
-  // type per name). The recorder thus records its own heartbeat too.
-  pqos.name("recorder-health");
-  health_participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(s_.domain_id), pqos);
-  if (health_participant_ == nullptr) throw std::runtime_error("cannot create the Health participant");
-  publisher_ = health_participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  if (publisher_ == nullptr) throw std::runtime_error("cannot create DDS publisher");
-  fdds::TypeSupport health_type(new hexapod::msg::HealthPubSubType());
-  health_type.register_type(health_participant_);
-  health_topic_ = health_participant_->create_topic(s_.health_topic, health_type.get_type_name(),
-                                                    fdds::TOPIC_QOS_DEFAULT);
-  if (health_topic_ == nullptr) throw std::runtime_error("cannot create topic " + s_.health_topic);
-  health_writer_ = publisher_->create_datawriter_with_profile(health_topic_, s_.health_writer_profile);
-  if (health_writer_ == nullptr) {
-    throw std::runtime_error("cannot create Health writer with profile '" + s_.health_writer_profile + "'");
-  }
-#else
-  spdlog::warn("recorder: built without the project's IDL: no Health topic, status is logged only");
-#endif
   writer_thread_ = std::thread([this] { writerLoop(); });
 }
 
@@ -255,11 +215,9 @@ Recorder::~Recorder() {
   writer_stop_ = true;
   q_cv_.notify_all();
   if (writer_thread_.joinable()) writer_thread_.join();
-  for (auto* p : {participant_, health_participant_}) {
-    if (p != nullptr) {
-      p->delete_contained_entities();
-      fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-    }
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 }
 
@@ -284,7 +242,7 @@ void Recorder::enqueue(const Item& item, const std::uint8_t* payload) {
     queue_.bytes.insert(queue_.bytes.end(), payload, payload + item.size);
     n = queue_.items.size();
   }
-  samples_in_.fetch_add(1, std::memory_order_relaxed);
+  health_->cycle();
   if (n == 8192) q_cv_.notify_one();  // the writer thread wakes on its own every few ms
 }
 
@@ -407,53 +365,10 @@ void Recorder::createReader(const Discovery& d) {
   readers_.emplace(d.key, std::move(tr));
 }
 
-void Recorder::setState(int state, std::uint32_t code, const std::string& text) {
-  std::lock_guard<std::mutex> l(status_mutex_);
-  if (state != state_ || code != error_code_ || text != status_text_) status_changed_ = true;
-  state_ = state;
-  error_code_ = code;
-  status_text_ = text;
-}
-
-void Recorder::publishHealth(bool force) {
-  const std::int64_t now = wallClockNs();
-  std::unique_lock<std::mutex> l(status_mutex_);
-  const bool due = now - last_health_ns_ >= static_cast<std::int64_t>(1e9 / s_.heartbeat_hz);
-  if (!force && !due && !status_changed_) return;
-  const bool changed = status_changed_;
-  status_changed_ = false;
-  const std::uint64_t samples = samples_in_.load();
-  const double dt = last_health_ns_ ? (now - last_health_ns_) * 1e-9 : 0.0;
-  const double rate = dt > 0 ? (samples - last_health_samples_) / dt : 0.0;
-  last_health_ns_ = now;
-  last_health_samples_ = samples;
-  ++health_counter_;
-  const std::string text = status_text_;
-  if (changed) {
-    if (state_ == kFault) spdlog::error("recorder: FAULT (code {}): {}", error_code_, text);
-    else spdlog::info("recorder: state {}: {}", state_, text);
-  }
-#ifdef HEXAPOD_RECORDER_HEALTH
-  hexapod::msg::Health h;
-  h.service("recorder");
-  switch (state_) {
-    case kStarting: h.state(hexapod::msg::STATE_STARTING); break;
-    case kRecording: h.state(hexapod::msg::STATE_ENABLED); break;
-    case kFault: h.state(hexapod::msg::STATE_FAULT); break;
-    default: h.state(hexapod::msg::STATE_STOPPING); break;
-  }
-  h.error_code(error_code_);
-  h.text(text.substr(0, 159).c_str());
-  h.publish_time_ns(static_cast<unsigned long long>(now));
-  h.counter(health_counter_);
-  h.cycles(samples);
-  h.overruns(summary_.dropped + summary_.missing);
-  h.loop_rate_hz(rate);
-  l.unlock();
-  health_writer_->write(&h);
-#else
-  (void)rate;
-#endif
+void Recorder::setState(msg::LifecycleState state, std::uint32_t code, const std::string& text) {
+  if (state == msg::STATE_FAULT && health_->state() != msg::STATE_FAULT)
+    spdlog::error("recorder: FAULT (code {}): {}", code, text);
+  health_->set(state, code, text);
 }
 
 void Recorder::stop() {
@@ -464,18 +379,17 @@ void Recorder::stop() {
   run_cv_.notify_all();
 }
 
-void Recorder::run(double max_seconds) {
+int Recorder::run() {
   const auto t0 = std::chrono::steady_clock::now();
-  publishHealth(true);
   while (true) {
     {
       std::unique_lock<std::mutex> l(run_mutex_);
       run_cv_.wait_for(l, std::chrono::milliseconds(20), [&] { return stop_.load(); });
     }
     if (stop_) break;
-    if (max_seconds > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(max_seconds)) break;
+    if (s_.max_seconds > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(s_.max_seconds))
+      break;
     handleDiscoveries();
-    publishHealth(false);
   }
   handleDiscoveries();
   // No new samples after this; then the writer thread drains the queue and closes the segment.
@@ -488,12 +402,22 @@ void Recorder::run(double max_seconds) {
   writer_stop_ = true;
   q_cv_.notify_all();
   if (writer_thread_.joinable()) writer_thread_.join();
-  setState(kStopping, 0, "stopped");
-  publishHealth(true);
+  setState(msg::STATE_STOPPING, 0, "stopped");
   const RecorderSummary s = summary();
   spdlog::info("recorder: {} samples from {} writers in {} segments; gaps {} ({} samples missing), "
                "DDS lost {}, dropped {}{}", s.samples, s.writers, s.segments, s.gaps, s.missing,
                s.dds_lost, s.dropped, s.error.empty() ? "" : "; last error: " + s.error);
+  const int rc = s.error.empty() ? 0 : 1;
+  // The recording is complete and closed here; what is left is deleting the DDS entities (this
+  // object's, then the Node's), which was seen to lock up once under heavy load (above): do not
+  // hang on it.
+  std::thread([rc] {
+    std::this_thread::sleep_for(std::chrono::seconds(10));
+    std::fprintf(stderr, "recorder: Fast DDS did not shut down within 10 s; exiting (the recording is complete)\n");
+    std::fflush(stderr);
+    std::_Exit(rc);
+  }).detach();
+  return rc;
 }
 
 RecorderSummary Recorder::summary() const {

@@ -1,19 +1,21 @@
 #pragma once
 // Recorder service: records every topic of the DDS domain to framed Protobuf segments
-// (common/telemetry). See README.md.
+// (common/telemetry). See README.md. Started by dds::runService (main.cpp) like every service.
 //
 // Readers:  one per discovered (topic, reliability, durability, ownership, representation)
 //           combination, created at run time from DDS discovery (DomainParticipantListener::
-//           on_publisher_discovery) with the opaque RawPubSubType registered under the writer's
-//           type name; QoS profile `reader_profile` (RELIABLE, KEEP_ALL) with the writer's
-//           reliability/durability/ownership/representation mirrored so every writer matches.
-// Writers:  Health on `health_topic` (hexapod::msg::Health, heartbeat_hz and on every state
-//           change) when built with the project's IDL (HEXAPOD_RECORDER_HEALTH); else logged only.
-// Params:   RecorderSettings below (from RecorderConfig + command line).
+//           on_publisher_discovery) on the recording participant (its own, see below) with the
+//           opaque RawPubSubType registered under the writer's type name; QoS profile
+//           `reader_profile` (RELIABLE, KEEP_ALL) with the writer's reliability/durability/
+//           ownership/representation mirrored so every writer matches.
+// Writers:  Health (dds::ServiceHealth on the service's Node: heartbeat_hz and on every state
+//           change). The Node's participant is not the recording one: that one registers the
+//           opaque type under every discovered type name, Health's included (a participant
+//           holds one type per name); so the recorder records its own heartbeat too.
+// Params:   RecorderSettings (recorder_config.hpp) + the common block (ServiceContext).
 // Threads:  DDS listener threads only copy the sample into the queue; the writer thread owns
 //           the SegmentWriter (disk I/O, gap tracking, rotation, flush, error recovery); the
-//           caller's thread runs run(): creates readers for discovered writers, publishes Health
-//           (from a second participant: see recorder.cpp).
+//           caller's thread runs run(): creates readers for discovered writers.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -36,33 +38,17 @@
 #include <thread>
 #include <vector>
 
+#include "hexapod/dds/service.hpp"
 #include "hexapod/telemetry/gaps.hpp"
 #include "hexapod/telemetry/idl.hpp"
 #include "hexapod/telemetry/raw_type.hpp"
 #include "hexapod/telemetry/writer.hpp"
+#include "recorder_config.hpp"
 #include "recording.pb.h"
 
 namespace hexapod::recorder {
 
 namespace fdds = eprosima::fastdds::dds;
-
-struct RecorderSettings {
-  int domain_id = 0;
-  std::vector<std::string> profile_files;
-  std::string participant_profile = "recorder.participant";
-  std::string reader_profile = "recorder.reader";
-  std::string health_writer_profile = "recorder.health.writer";
-  std::string health_topic = "hexapod/Health";
-  double heartbeat_hz = 10;
-  telemetry::SegmentWriterOptions files;  // directory, prefix, rotation, flush
-  double retry_interval_s = 2;
-  std::size_t queue_max_samples = 500000;
-  int nice = -10;  // applied by main() before the Recorder (and Fast DDS's threads) exist
-  int realtime_priority = 5;  // SCHED_FIFO of the recording participant's threads (0: none)
-  double receive_batch_s = 0.002;  // pause of the receive thread once it has drained its socket (0: none)
-  std::vector<std::string> idl_paths;
-  std::vector<std::string> include_topics, exclude_topics;
-};
 
 // Totals, for the log summary and tests.
 struct RecorderSummary {
@@ -73,14 +59,16 @@ struct RecorderSummary {
 
 class Recorder {
  public:
-  explicit Recorder(RecorderSettings settings);  // throws std::runtime_error on DDS/IDL setup failure
+  // Throws dds::DdsError on DDS setup failure, telemetry::idl errors on a bad IDL file.
+  Recorder(dds::Node& node, const dds::ServiceContext& ctx, const RecorderSettings& settings);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // Until stop(): handles discoveries, publishes Health. Returns after the writer thread has
-  // written and flushed everything queued.
-  void run(double max_seconds = 0);
+  // Until stop() (or settings.max_seconds): handles discoveries. Returns after the writer thread
+  // has written and flushed everything queued: the exit code, 0, or 1 if the recording could not
+  // be (fully) written. From then on the process exits within 10 s whatever Fast DDS does.
+  int run();
   void stop();
   RecorderSummary summary() const;
 
@@ -150,27 +138,25 @@ class Recorder {
   void handleDiscoveries();
   void createReader(const Discovery& d);
   bool topicWanted(const std::string& topic) const;
-  void publishHealth(bool force);
   // Writer thread.
   void writerLoop();
   void writeItem(const Item& item, const Queue& q, std::int64_t now);
   void writeRecord(const telemetry::pb::Record& rec, std::int64_t now);
   void diskError(std::int64_t now);
-  void setState(int state, std::uint32_t code, const std::string& text);
+  void setState(msg::LifecycleState state, std::uint32_t code, const std::string& text);
 
   RecorderSettings s_;
+  int domain_id_;
+  std::string participant_profile_;
   std::map<std::string, std::string> type_idl_;  // type name -> IDL text (from idl_paths)
 
   fdds::DomainParticipant* participant_ = nullptr;         // records (readers only)
-  fdds::DomainParticipant* health_participant_ = nullptr;  // publishes Health
   std::unique_ptr<ParticipantListener> plistener_;
-  fdds::Publisher* publisher_ = nullptr;
   std::map<std::string, fdds::Subscriber*> subscribers_;   // by partition set
   std::map<std::string, fdds::Topic*> topics_;
   std::map<std::string, std::shared_ptr<telemetry::RawPubSubType>> types_;
   std::map<ReaderKey, std::unique_ptr<TopicReader>> readers_;
-  fdds::Topic* health_topic_ = nullptr;
-  fdds::DataWriter* health_writer_ = nullptr;
+  std::unique_ptr<dds::ServiceHealth> health_;  // cycles: samples received; overruns: dropped or missing
 
   // Discoveries, handed from the listener thread to run().
   std::mutex disc_mutex_;
@@ -202,18 +188,10 @@ class Recorder {
   std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event
   std::uint64_t queue_dropped_reported_ = 0;
   std::int64_t last_retry_ns_ = 0;
+  std::uint64_t overruns_reported_ = 0;  // summary dropped + missing already in Health
 
-  // Shared status (Health).
-  mutable std::mutex status_mutex_;
-  int state_ = 0;
-  std::uint32_t error_code_ = 0;
-  std::string status_text_;
-  bool status_changed_ = true;
+  mutable std::mutex status_mutex_;  // guards summary_
   RecorderSummary summary_;
-  std::uint64_t health_counter_ = 0;
-  std::uint64_t last_health_samples_ = 0;
-  std::int64_t last_health_ns_ = 0;
-  std::atomic<std::uint64_t> samples_in_{0};
 };
 
 // Error codes published in Health.error_code.

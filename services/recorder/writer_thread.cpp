@@ -11,10 +11,6 @@ using telemetry::pb::Event;
 using telemetry::pb::Record;
 using telemetry::wallClockNs;
 
-namespace {
-enum InternalState { kStarting = 0, kRecording = 1, kFault = 2, kStopping = 3 };
-}
-
 void Recorder::writeRecord(const Record& rec, std::int64_t now) {
   if (!files_->ok()) {
     if (rec.has_sample()) ++dropped_unreported_, ++dropped_disk_;
@@ -28,7 +24,7 @@ void Recorder::diskError(std::int64_t now) {
   const std::string err = files_->lastError();
   spdlog::error("recorder: {} -- the recording so far is kept intact up to its last whole record; "
                 "retrying every {} s", err, s_.retry_interval_s);
-  setState(kFault, kErrorDisk, err);
+  setState(msg::STATE_FAULT, kErrorDisk, err);
   last_retry_ns_ = now;
 }
 
@@ -141,7 +137,7 @@ void Recorder::writerLoop() {
         ev->set_count(dropped_unreported_);
         ev->set_message("samples lost while the recording could not be written");
         files_->write(r, now);
-        setState(kRecording, 0, "recording to " + files_->currentFile() + " (after a disk error)");
+        setState(msg::STATE_ENABLED, 0, "recording to " + files_->currentFile() + " (after a disk error)");
         dropped_unreported_ = 0;
       }
     }
@@ -155,6 +151,9 @@ void Recorder::writerLoop() {
       summary_.dds_lost = dds_lost_.load();
       summary_.dropped = queue_dropped_.load() + dropped_disk_ + files_->stats().lost_samples;
       if (!files_->lastError().empty()) summary_.error = files_->lastError();
+      const std::uint64_t overruns = summary_.dropped + summary_.missing;
+      if (overruns > overruns_reported_) health_->overrun(overruns - overruns_reported_);
+      overruns_reported_ = overruns;
     }
     if (last_round) break;
   }

@@ -6,6 +6,9 @@
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -99,18 +102,33 @@ std::vector<int> configuredCpus(const std::string& config_file) {
 
 namespace {
 
-void usage(const char* name) {
+void usage(const char* name, const std::vector<ServiceOption>& options) {
+  std::string own;
+  for (const auto& o : options) own += " [" + o.name + " " + o.value_name + "]";
   std::fprintf(stderr,
                "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
-               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n",
-               name);
+               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n%s%s%s",
+               name, own.empty() ? "" : "         ", own.c_str(), own.empty() ? "" : "\n");
 }
 
-bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
+// A whole decimal integer within lo..hi (strtol alone takes "", "5x" and " 5").
+bool parseInt(const std::string& v, long lo, long hi, long& out) {
+  if (v.empty() || !(std::isdigit(static_cast<unsigned char>(v[0])) || v[0] == '-')) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtol(v.c_str(), &end, 10);
+  return errno == 0 && *end == '\0' && out >= lo && out <= hi;
+}
+
+bool parseArgs(const char* name, int argc, char** argv, const std::vector<ServiceOption>& options,
+               ServiceArgs& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto value = [&](std::string& out) {
-      if (i + 1 >= argc) return false;
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s: %s needs a value\n", name, k.c_str());
+        return false;
+      }
       out = argv[++i];
       return true;
     };
@@ -119,9 +137,8 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
       if (!value(a.config_file)) return false;
     } else if (k == "--domain") {
       if (!value(v)) return false;
-      char* end = nullptr;
-      const long d = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || d < 0 || d > 232) {
+      long d = 0;
+      if (!parseInt(v, 0, 232, d)) {
         std::fprintf(stderr, "%s: --domain %s: must be an integer 0..232\n", name, v.c_str());
         return false;
       }
@@ -134,11 +151,12 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
       if (!value(a.log_dir)) return false;
     } else if (k == "--rt-priority") {
       if (!value(v)) return false;
-      a.realtime_priority = std::atoi(v.c_str());
-      if (a.realtime_priority < 0 || a.realtime_priority > 99) {
-        std::fprintf(stderr, "%s: --rt-priority %s: must be 0..99\n", name, v.c_str());
+      long p = 0;
+      if (!parseInt(v, 0, 99, p)) {
+        std::fprintf(stderr, "%s: --rt-priority %s: must be an integer 0..99\n", name, v.c_str());
         return false;
       }
+      a.realtime_priority = static_cast<int>(p);
     } else if (k == "--cpus") {
       if (!value(v)) return false;
       try {
@@ -150,6 +168,8 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
       }
     } else if (k == "--log-level") {
       if (!value(a.log_level)) return false;
+    } else if (std::any_of(options.begin(), options.end(), [&](const ServiceOption& o) { return o.name == k; })) {
+      if (!value(a.options[k])) return false;
     } else {
       std::fprintf(stderr, "%s: unknown argument '%s'\n", name, k.c_str());
       return false;
@@ -165,15 +185,20 @@ bool parseArgs(const char* name, int argc, char** argv, ServiceArgs& a) {
 }  // namespace
 
 int serviceMain(const char* name, int argc, char** argv,
-                const std::function<int(const ServiceArgs&)>& body) {
+                const std::function<int(const ServiceArgs&)>& body,
+                const std::vector<ServiceOption>& options) {
   ServiceArgs args;
-  if (!parseArgs(name, argc, argv, args)) {
-    usage(name);
+  if (!parseArgs(name, argc, argv, options, args)) {
+    usage(name, options);
     return kExitUsage;
   }
   blockStopSignals();
   try {
     return body(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    usage(name, options);
+    return kExitUsage;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: configuration error: %s\n", name, e.what());
     spdlog::error("configuration error: {}", e.what());

@@ -9,10 +9,13 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace hexapod {
@@ -33,9 +36,24 @@ enum ExitCode : int {
   kExitDds = 4,      ///< DDS could not be set up (profiles file, participant, entities)
 };
 
+/// An option of one service only, beside the shared ones: `--name VALUE` (e.g. the recorder's
+/// `--output DIR`). Its value is kept as text in ServiceArgs::options; the service's load()
+/// checks it and throws UsageError naming the option.
+struct ServiceOption {
+  std::string name;        ///< "--output"
+  std::string value_name;  ///< "DIR" (usage line)
+};
+
+/// A bad command-line value found after parsing (a service's own option): exit kExitUsage.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Command line shared by every service:
 ///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
 ///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]
+///             [the service's own options]
 struct ServiceArgs {
   std::string config_file;
   int domain_id = -1;        ///< -1: from the config
@@ -46,6 +64,7 @@ struct ServiceArgs {
   int realtime_priority = -1;  ///< -1: from the config
   bool cpus_given = false;     ///< --cpus: overrides the config's cpus ("any": none, no idle poll)
   std::vector<int> cpus;
+  std::map<std::string, std::string> options;  ///< the service's own options given: name -> value
 };
 
 /// Everything resolved and validated from args + config.
@@ -72,18 +91,22 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
                               const config::ServiceCommon& common, const TextProtoLocations& where,
                               const std::string& field_prefix = "common");
 
-/// main() of every service: parses the command line, blocks SIGINT/SIGTERM (before any DDS
-/// thread exists), runs `body`, and maps exceptions to exit codes with one clear message on
-/// stderr (ConfigError -> kExitConfig, DdsError -> kExitDds).
+/// main() of every service: parses the command line (the shared options and `options`, the
+/// service's own), blocks SIGINT/SIGTERM (before any DDS thread exists), runs `body`, and maps
+/// exceptions to exit codes with one clear message on stderr (UsageError -> kExitUsage,
+/// ConfigError -> kExitConfig, DdsError -> kExitDds).
 int serviceMain(const char* name, int argc, char** argv,
-                const std::function<int(const ServiceArgs&)>& body);
+                const std::function<int(const ServiceArgs&)>& body,
+                const std::vector<ServiceOption>& options = {});
 
-/// The whole main() of a loop service: serviceMain around "load and validate the config (which
+/// The whole main() of a service: serviceMain around "load and validate the config (which
 /// fills the context), start logging, create the participant, construct the service, stop it on
 /// SIGINT/SIGTERM, run it". Service(Node&, const ServiceContext&, const Params&) with run() and
-/// stop(); load(const ServiceArgs&, ServiceContext&) -> Params.
+/// stop(); load(const ServiceArgs&, ServiceContext&) -> Params. A run() that returns an int
+/// gives the exit code (e.g. the recorder's 1 when the recording could not be fully written).
 template <class Service, class LoadConfig>
-int runService(const char* name, int argc, char** argv, LoadConfig load) {
+int runService(const char* name, int argc, char** argv, LoadConfig load,
+               const std::vector<ServiceOption>& options = {}) {
   return serviceMain(name, argc, argv, [&](const ServiceArgs& args) {
     ServiceContext ctx;
     const auto params = load(args, ctx);
@@ -91,9 +114,13 @@ int runService(const char* name, int argc, char** argv, LoadConfig load) {
     Node node(ctx.node);
     Service service(node, ctx, params);
     onStopSignal([&] { service.stop(); });
-    service.run();
-    return 0;
-  });
+    if constexpr (std::is_same_v<decltype(service.run()), int>) {
+      return service.run();
+    } else {
+      service.run();
+      return 0;
+    }
+  }, options);
 }
 
 /// Lifecycle state and loop counters, published on the Health topic at a steady rate and at
@@ -112,6 +139,8 @@ class ServiceHealth {
     cycles_.fetch_add(1, std::memory_order_relaxed);
     if (overrun) overruns_.fetch_add(1, std::memory_order_relaxed);
   }
+  /// Overruns that are not cycles of their own (the recorder: samples dropped or missing).
+  void overrun(std::uint64_t n) noexcept { overruns_.fetch_add(n, std::memory_order_relaxed); }
 
  private:
   void publish();

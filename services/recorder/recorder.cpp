@@ -184,14 +184,21 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx, const Record
   }).join();
   if (participant_ == nullptr)
     throw dds::DdsError("cannot create the recording participant on domain " + std::to_string(domain_id_));
-  fdds::DataReaderQos check;
-  auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (sub == nullptr) throw dds::DdsError("cannot create DDS subscriber");
-  if (sub->get_datareader_qos_from_profile(s_.reader_profile, check) != ReturnCode_t::RETCODE_OK)
-    throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " + ctx.node.profile_file);
-  subscribers_[""] = sub;
-
-  health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz);
+  try {
+    fdds::DataReaderQos check;
+    auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (sub == nullptr) throw dds::DdsError("cannot create DDS subscriber");
+    if (sub->get_datareader_qos_from_profile(s_.reader_profile, check) != ReturnCode_t::RETCODE_OK)
+      throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " + ctx.node.profile_file);
+    subscribers_[""] = sub;
+    health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz);
+  } catch (...) {
+    // No destructor runs after a throwing constructor: the participant (whose listener is about
+    // to go) must not outlive this.
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw;
+  }
   files_ = std::make_unique<telemetry::SegmentWriter>(s_.files, pb_header_);
   if (!files_->ok()) {
     spdlog::error("recorder: {}", files_->lastError());

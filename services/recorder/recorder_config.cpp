@@ -14,8 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Measured with and without (services/recorder/README.md, "CPU").
-constexpr bool kGettidCacheDefault = false;
+// On: measured with and without (services/recorder/README.md, "CPU"), the reliable burst is
+// recorded ~35 % faster with it at less CPU; the best-effort loop load costs the same.
+constexpr bool kGettidCacheDefault = true;
 
 double secondsOption(const std::string& name, const std::string& v) {
   char* end = nullptr;

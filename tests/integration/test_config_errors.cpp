@@ -125,6 +125,38 @@ TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --
   CHECK_THAT(bad.output, Catch::Contains("\"x\" is not a CPU number"));
 }
 
+TEST_CASE("recorder: a bad --domain or --seconds is a usage error naming the option (exit 2)", "[integration]") {
+  const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
+  const std::string dir = test::logDir("recorder-args");
+  const std::string cfg = deploy + "/services/recorder.pbtxt";
+  for (const std::string bad : {"5x", "-1", "", "233"}) {
+    const auto r = runBinary("recorder", {"--config", cfg, "--domain", bad, "--output", dir + "/rec"}, dir + "/domain.out");
+    INFO(r.output);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.output, Catch::Contains("recorder: --domain " + bad + ": must be an integer 0..232"));
+    CHECK_THAT(r.output, Catch::Contains("usage: recorder --config FILE"));
+  }
+  const auto s = runBinary("recorder", {"--config", cfg, "--seconds", "2x", "--output", dir + "/rec"}, dir + "/seconds.out");
+  INFO(s.output);
+  CHECK(s.code == 2);
+  CHECK_THAT(s.output, Catch::Contains("recorder: --seconds 2x: must be a number of seconds > 0"));
+  const auto m = runBinary("recorder", {"--config", cfg, "--domain"}, dir + "/missing.out");
+  INFO(m.output);
+  CHECK(m.code == 2);
+  CHECK_THAT(m.output, Catch::Contains("recorder: --domain needs a value"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/rec"));  // nothing recorded on a usage error
+}
+
+TEST_CASE("recorder: a broken config -> exit 3 naming file, line and field", "[integration]") {
+  const std::string fixture =
+      std::string(HEXAPOD_DEPLOY_DIR_FOR_TESTS) + "/../tests/unit/services/fixtures/recorder_bad_nice.pbtxt";
+  const auto r = runBinary("recorder", {"--config", fixture}, test::logDir("recorder-config") + "/nice.out");
+  INFO(r.output);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.output, Catch::Contains("recorder: configuration error: " + fixture + ":5:"));
+  CHECK_THAT(r.output, Catch::Contains(": nice: must be within -20..19"));
+}
+
 namespace {
 std::string procField(const std::string& status_file, const std::string& key) {
   std::ifstream f(status_file);

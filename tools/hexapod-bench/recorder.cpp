@@ -1,6 +1,7 @@
 // hexapod-bench recorder: the recorder on the running system (1 kHz, real-time clock), then a burst.
 //   hexapod-bench recorder [--seconds N (600)] [--burst-seconds S (10, 0: no burst)]
 //                          [--domain D (158; the burst uses D+1)] [--profile XML] [--keep]
+//                          [--gettid-cache on|off (default: as deployed)]
 // Load: the real system. build/bin/recorder (deploy/services/recorder.pbtxt) is started first,
 // then build/bin/hexapod-run --clock realtime --hold N (every service of the closed loop as its
 // own process, the loop enabled and held, hexapod-run's own monitor participant included), with
@@ -14,8 +15,11 @@
 // out before discovery completed); they are not gaps.
 // Burst: one reliable keep-all writer (deploy/qos/recorder.xml replay.writer) publishing
 // SensorLengths samples as fast as it can; record rate = recorded / publishing time.
+// --gettid-cache: the recorder runs from a copy of its deployed config with gettid_cache set
+// (for the A/B of services/recorder/README.md). The load average before and after goes with
+// the figures: the machine is shared.
 // Last line: {"writers", "samples", "gaps", "recorder_cpu_fraction", "burst_rate_per_s",
-// "burst_lost", ...}.
+// "burst_lost", "gettid_cache", "loadavg_before", "loadavg_after", ...}.
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -259,6 +263,30 @@ Recorded readRecording(const std::string& dir) {
 
 // ------------------------------------------------------------------ parent
 
+double loadAverage() {
+  double one = -1;
+  std::ifstream("/proc/loadavg") >> one;
+  return one;
+}
+
+// The recorder's config: the deployed one, or (gettid "on"/"off") a copy in `work` with its
+// relative paths made absolute and gettid_cache set.
+fs::path recorderConfig(const fs::path& work, const std::string& gettid) {
+  const fs::path deploy = sourceDir() / "deploy";
+  if (gettid.empty()) return deploy / "services" / "recorder.pbtxt";
+  std::ifstream in(deploy / "services" / "recorder.pbtxt");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("gettid_cache:", 0) == 0) continue;
+    for (std::size_t at = line.find("\"../"); at != std::string::npos; at = line.find("\"../", at + 1))
+      line.replace(at, 4, "\"" + deploy.string() + "/");
+    text += line + "\n";
+  }
+  const fs::path copy = work / "recorder.pbtxt";
+  std::ofstream(copy) << text << "gettid_cache: " << (gettid == "on" ? "true" : "false") << "\n";
+  return copy;
+}
+
 struct LoadResult {
   Recorded rec;
   double window_s = 0, window_cpu_s = 0, life_s = 0, life_cpu_s = 0;
@@ -268,13 +296,14 @@ struct LoadResult {
   std::vector<std::pair<std::string, double>> threads;  // name, CPU s in the window (summed by name)
 };
 
-LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std::string& profile) {
+LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std::string& profile,
+                     const fs::path& config) {
   const fs::path src = sourceDir();
   const fs::path bin = selfExe().parent_path();
   fs::create_directories(dir);
   LoadResult res;
   const auto life0 = Clock::now();
-  const pid_t rec = spawn({(bin / "recorder").string(), "--config", (src / "deploy/services/recorder.pbtxt").string(),
+  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(),
                            "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
                           (dir / "recorder.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -344,11 +373,11 @@ struct BurstResult {
   int recorder_rc = -1;
 };
 
-BurstResult runBurst(const fs::path& dir, double seconds, int domain) {
+BurstResult runBurst(const fs::path& dir, double seconds, int domain, const fs::path& config) {
   const fs::path src = sourceDir();
   const fs::path bin = selfExe().parent_path();
   fs::create_directories(dir);
-  const pid_t rec = spawn({(bin / "recorder").string(), "--config", (src / "deploy/services/recorder.pbtxt").string(),
+  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(),
                            "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
                           (dir / "recorder.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -384,13 +413,17 @@ int recorder(const Args& args) {
     else if (args[i] == "--keep") keep = true;
     else if (i + 1 < args.size() && args[i].rfind("--", 0) == 0) a[args[i]] = args[i + 1], ++i;
     else throw std::invalid_argument("bad argument " + args[i] +
-                                     " (--seconds N --burst-seconds S --domain D --profile XML --keep)");
+                                     " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
   }
   if (burst_child) return runBurstPublisher(a);
   for (const auto& [k, v] : a) {
-    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile")
-      throw std::invalid_argument("unknown option " + k + " (--seconds N --burst-seconds S --domain D --profile XML --keep)");
+    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile" && k != "--gettid-cache")
+      throw std::invalid_argument("unknown option " + k +
+                                  " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
   }
+  const std::string gettid = a.count("--gettid-cache") ? a["--gettid-cache"] : "";
+  if (!gettid.empty() && gettid != "on" && gettid != "off")
+    throw std::invalid_argument("--gettid-cache must be on or off, not " + gettid);
   const double seconds = a.count("--seconds") ? std::stod(a["--seconds"]) : 600.0;
   const double burst_s = a.count("--burst-seconds") ? std::stod(a["--burst-seconds"]) : 10.0;
   const int domain = a.count("--domain") ? std::stoi(a["--domain"]) : 158;
@@ -399,12 +432,14 @@ int recorder(const Args& args) {
   if (domain < 0 || domain > 231) throw std::invalid_argument("--domain must be within 0..231 (the burst uses D+1)");
   const fs::path work = fs::temp_directory_path() / ("hexapod-bench-recorder-" + std::to_string(::getpid()));
   fs::create_directories(work);
+  const fs::path config = recorderConfig(work, gettid);
+  const double load_before = loadAverage();
 
   std::printf("recorder bench: the running system (hexapod-run --clock realtime --hold %.0f, QoS %s) + "
               "build/bin/recorder, domain %d; files in %s\n",
               seconds, profile.empty() ? "deploy/qos/single_host.xml" : profile.c_str(), domain, work.c_str());
   std::fflush(stdout);
-  const LoadResult L = runSystem(work / "load", seconds, domain, profile);
+  const LoadResult L = runSystem(work / "load", seconds, domain, profile, config);
   std::printf("%s", L.run_summary.c_str());
   std::map<std::string, std::tuple<int, std::uint64_t, std::uint64_t, std::uint64_t, bool>> topics;  // writers, samples, gaps, head
   for (const auto& [g, w] : L.rec.writers) {
@@ -439,23 +474,26 @@ int recorder(const Args& args) {
 
   BurstResult B;
   if (burst_s > 0) {
-    B = runBurst(work / "burst", burst_s, domain + 1);
+    B = runBurst(work / "burst", burst_s, domain + 1, config);
     std::printf("burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published (%llu refused), "
                 "%llu recorded (%.0f /s), lost %llu, recorder CPU %.1f %%, recorder exit %d\n",
                 B.seconds, (unsigned long long)B.sent, (unsigned long long)B.failed, (unsigned long long)B.recorded,
                 B.seconds > 0 ? B.recorded / B.seconds : 0.0, (unsigned long long)B.lost, 100 * B.cpu_fraction,
                 B.recorder_rc);
   }
+  const double load_after = loadAverage();
   if (!keep) fs::remove_all(work);
   bool loop_reliable = false;
   for (const auto& [g, w] : L.rec.writers) loop_reliable |= w.topic == "hexapod/SensorLengths" && w.reliable;
   std::printf("{\"writers\": %zu, \"samples\": %llu, \"gaps\": %llu, \"missing\": %llu, \"head_missed\": %llu, "
               "\"recorder_cpu_fraction\": %.4f, \"recorder_cpu_fraction_life\": %.4f, \"burst_rate_per_s\": %.0f, "
-              "\"burst_lost\": %llu, \"seconds\": %.1f, \"enabled\": %s, \"load\": \"system\", \"loop_reliable\": %s}\n",
+              "\"burst_lost\": %llu, \"seconds\": %.1f, \"enabled\": %s, \"load\": \"system\", \"loop_reliable\": %s, "
+              "\"gettid_cache\": \"%s\", \"loadavg_before\": %.2f, \"loadavg_after\": %.2f}\n",
               L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
               (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed, cpu_fraction,
               L.life_s > 0 ? L.life_cpu_s / L.life_s : 0.0, B.seconds > 0 ? B.recorded / B.seconds : 0.0,
-              (unsigned long long)B.lost, L.window_s, L.enabled ? "true" : "false", loop_reliable ? "true" : "false");
+              (unsigned long long)B.lost, L.window_s, L.enabled ? "true" : "false", loop_reliable ? "true" : "false",
+              gettid.empty() ? "deployed" : gettid.c_str(), load_before, load_after);
   return (L.recorder_rc == 0 && L.enabled) ? 0 : 1;
 }
 

@@ -47,18 +47,18 @@ def write_config(work, **overrides):
     """A recorder config for this test (absolute paths, test-sized segments)."""
     p = paths()
     fields = {
-        "domain_id": str(ARGS.domain),
-        "qos_profile_files": '"%s"' % p["qos"],
+        "reader_profile": '"recorder.reader"',
         "output_dir": '"%s"' % os.path.join(work, "rec"),
         "flush_interval_s": "0.2",
         "segment_max_mb": "64",
         "retry_interval_s": "0.5",
-        "heartbeat_hz": "10",
     }
     fields.update({k: str(v) for k, v in overrides.items()})
     cfg = os.path.join(work, "recorder.pbtxt")
     with open(cfg, "w") as f:
         f.write("# written by recorder_test.py\n")
+        f.write('common { domain_id: %d qos_profile_file: "%s" participant_profile: "recorder.participant"\n'
+                '         heartbeat_hz: 10 realtime_priority: 5 }\n' % (ARGS.domain, p["qos"]))
         for k, v in fields.items():
             f.write("%s: %s\n" % (k, v))
         f.write('idl_paths: "%s"\n' % p["idl"])
@@ -122,7 +122,7 @@ def topic_stats(info, topic):
 # ------------------------------------------------------------------ scenarios
 
 def roundtrip(work):
-    cfg = write_config(work)
+    cfg = write_config(work, gettid_cache="true")
     rec = start_recorder(work, cfg)
     truth = os.path.join(work, "truth.csv")
     a = publish(work, "rectest/A", 3000, truth=truth, wait=False)
@@ -141,12 +141,15 @@ def roundtrip(work):
         check(st["decodable"], "%s decodable from the IDL stored in the file" % t)
     check(info["gaps"] == 0 and info["sample_lost"] == 0 and info["dropped"] == 0, "no gaps, losses or drops")
     check(all(f["closed"] for f in info["files"]), "every segment closed cleanly")
-    # The gettid cache (services/recorder/gettid_cache.cpp) is bound only if the executable
-    # exports syscall(); a wrong cached id would trip Fast DDS's own WriterProxy asserts
-    # (get_mutex_owner() == get_thread_id()) and abort the recorder in this reliable run.
+    # The gettid cache (services/recorder/gettid_cache.hpp, switched on above) redirects only
+    # libfastrtps's syscall slot: a wrong cached id would trip Fast DDS's own WriterProxy asserts
+    # (get_mutex_owner() == get_thread_id()) and abort the recorder in this reliable run. The
+    # executable replaces no libc symbol.
+    with open(os.path.join(work, "recorder.log")) as f:
+        check("gettid cache on" in f.read(), "the gettid cache was active (recorder log)")
     nm = subprocess.run(["nm", "-D", "--defined-only", paths()["recorder"]], capture_output=True, text=True)
-    check(any(l.split()[-1:] == ["syscall"] for l in nm.stdout.splitlines()),
-          "the recorder exports its own syscall() (gettid cache)")
+    check(nm.returncode == 0 and not any(l.split()[-1:] == ["syscall"] for l in nm.stdout.splitlines()),
+          "the recorder does not export a syscall() of its own")
     # Export round trip: exactly the published values.
     header, rows = export_csv(recdir, "rectest/A", work)
     with open(truth) as f:

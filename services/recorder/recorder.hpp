@@ -194,8 +194,8 @@ class Recorder {
   RecorderSummary summary_;
 };
 
-// Error codes published in Health.error_code.
+// Error code published in Health.error_code with STATE_FAULT. (A full queue is no fault: its
+// drops are logged, recorded as a DROPPED event and counted in Health.overruns.)
 inline constexpr std::uint32_t kErrorDisk = 1;        // cannot write the recording (disk full, unwritable)
-inline constexpr std::uint32_t kErrorQueueFull = 2;   // samples dropped: disk slower than the input
 
 }  // namespace hexapod::recorder

@@ -20,6 +20,8 @@
 // the figures: the machine is shared.
 // Last line: {"writers", "samples", "gaps", "recorder_cpu_fraction", "burst_rate_per_s",
 // "burst_lost", "gettid_cache", "loadavg_before", "loadavg_after", ...}.
+// ~500 lines, one file: the process helpers, the burst child, the read-back and the summary are
+// this subcommand's alone and read top to bottom in the order they run.
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>

@@ -18,7 +18,7 @@
 using hexapod::recorder::enableGettidCache;
 using hexapod::recorder::hexapodCachedSyscall;
 
-TEST_CASE("cached gettid is each thread's own id; other calls pass through", "[recorder]") {
+TEST_CASE("cached gettid is each thread's own id, other calls pass through", "[recorder]") {
   std::atomic<int> wrong{0};
   std::vector<std::thread> threads;
   for (int i = 0; i < 4; ++i) {

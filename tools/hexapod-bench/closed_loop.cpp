@@ -213,7 +213,7 @@ RunResult run(const Setup& s, const Options& o, const RunConfig& rc) {
   // Start-up: global FK without a prior.
   const plant::SensorReading first = sim.readSensors();
   const FkResult start = fk.solve(first.lengths);
-  if (!start.ok()) throw std::runtime_error("start-up FK failed: " + start.error);
+  if (!start.ok()) throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
   Pose estimate = start.pose();
   r.deflection_um = deflectionUm(s, s.home, pp.actuator.stiffness, sim);
 

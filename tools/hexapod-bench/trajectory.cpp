@@ -282,7 +282,7 @@ int trajectory(const Args& args) {
   auto owned = std::make_unique<Sim>(pc, pp, g, model, o.friction_ff_scale);
   Sim& sim = *owned;
   const FkResult start = sim.fk.solve(sim.plant.readSensors().lengths);
-  if (!start.ok()) throw std::runtime_error("start-up FK failed: " + start.error);
+  if (!start.ok()) throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
   sim.estimate = start.pose();
 
   sim.step();

@@ -156,7 +156,7 @@ std::string fk(const json& req) {
     const GeneralForwardKinematics solver(g.legs, ws);
     r = near ? solver.track(l, *near) : solver.solveGlobal(l);
   }
-  if (!r.ok()) return errorLine(r.error);
+  if (!r.ok()) return errorLine(toString(r.error));
   json solutions = json::array();
   for (const auto& s : r.solutions) {
     if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() || !std::isfinite(s.residual)) {

@@ -24,28 +24,58 @@ void validate(const EstimatorParams& p) {
 PoseEstimator::PoseEstimator(const EstimatorParams& p)
     : params_((validate(p), p)), fk_(p.sensors, p.workspace) {}
 
+void PoseEstimator::setReason(EstimateReason code, int channel, int status, FkError fk) {
+  PoseEstimate& o = out_;
+  if (code == o.reason_code && channel == o.channel && status == o.channel_status && fk == o.fk_error) return;
+  o.reason_code = code;
+  o.channel = channel;
+  o.channel_status = status;
+  o.fk_error = fk;
+  // Only here, at a change of reason: the text never carries per-sample figures.
+  switch (code) {
+    case EstimateReason::None: o.reason[0] = '\0'; break;
+    case EstimateReason::ChannelBad:
+      std::snprintf(o.reason, sizeof o.reason, "sensor channel %d status %d", channel, status);
+      break;
+    case EstimateReason::LengthsNotFinite: std::snprintf(o.reason, sizeof o.reason, "sensor lengths not finite"); break;
+    case EstimateReason::ForwardKinematics:
+      std::snprintf(o.reason, sizeof o.reason, "forward kinematics: %.90s", toString(fk));
+      break;
+    case EstimateReason::Residual:
+      std::snprintf(o.reason, sizeof o.reason, "residual > max %.3g m (residual_m has the figure)", params_.max_residual);
+      break;
+    case EstimateReason::IllConditioned:
+      std::snprintf(o.reason, sizeof o.reason,
+                    "sensor layout ill-conditioned here: cond > max %.3g (cannot meet accuracy)", params_.max_condition);
+      break;
+    case EstimateReason::Uncertainty:
+      std::snprintf(o.reason, sizeof o.reason, "pose uncertainty > required %.3g m (sensor layout)",
+                    params_.max_position_uncertainty);
+      break;
+  }
+}
+
 const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths, const std::array<int, 6>& status) {
   PoseEstimate& o = out_;
   o.valid = false;
   o.source = EstimateSource::None;
   o.residual = 0;
   o.condition = 0;
-  o.reason[0] = '\0';
+  o.uncertainty = 0;
   for (int n = 0; n < 6; ++n) {
     if (status[static_cast<std::size_t>(n)] != 0) {
-      std::snprintf(o.reason, sizeof o.reason, "sensor channel %d status %d", n + 1,
-                    status[static_cast<std::size_t>(n)]);
+      setReason(EstimateReason::ChannelBad, n + 1, status[static_cast<std::size_t>(n)]);
       return o;  // keep the prior: a dropped channel does not make the last pose wrong
     }
   }
   if (!lengths.allFinite()) {
-    std::snprintf(o.reason, sizeof o.reason, "sensor lengths not finite");
+    setReason(EstimateReason::LengthsNotFinite);
     return o;
   }
   const bool tracked = prior_.has_value();
   const FkResult r = fk_.solve(lengths, prior_);
   if (!r.ok()) {
-    std::snprintf(o.reason, sizeof o.reason, "forward kinematics: %.90s", r.error.c_str());
+    setReason(EstimateReason::ForwardKinematics, 0, 0, r.error);
     prior_.reset();
     return o;
   }
@@ -55,30 +85,45 @@ const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths, const std::
   o.condition = r.condition;
   o.source = tracked ? EstimateSource::Tracked : EstimateSource::Global;
   if (!(s.residual <= params_.max_residual)) {
-    std::snprintf(o.reason, sizeof o.reason, "residual %.3g m > max %.3g m", s.residual, params_.max_residual);
+    setReason(EstimateReason::Residual);
     prior_.reset();
     return o;
   }
   prior_ = s.pose;
-  if (!(r.condition <= params_.max_condition)) {
+  // FK gives bounds from one LU: cond_2 <= condition <= 6 cond_2 and ||J^-1||_2 <= inverse_norm
+  // <= sqrt(6) ||J^-1||_2. Where the bound alone cannot decide (between limit and 6x or
+  // sqrt(6)x the limit) the SVD is taken, so the decision is the SVD's, as before; on the
+  // crossed layout (cond_2 ~2-3.5, limit 50) it is never needed.
+  std::optional<Eigen::JacobiSVD<Matrix6d>> svd;
+  auto exact = [&]() -> const Eigen::Vector<double, 6>& {
+    if (!svd) svd.emplace(lengthJacobian(params_.sensors.legs, s.pose));
+    return svd->singularValues();
+  };
+  if (!(o.condition <= params_.max_condition) && o.condition <= 6.0 * params_.max_condition) {
+    const auto& sv = exact();
+    // At the pose only: the similar layout's midpoint term (FkResult::condition) matters within
+    // ~1e-6 x scale of its singular set, where the pose's own figure is ~1e7, far above 6x.
+    o.condition = sv(5) > 0 ? sv(0) / sv(5) : INFINITY;
+  }
+  if (!(o.condition <= params_.max_condition)) {
     // The pose is right, but the layout cannot resolve it well enough to control on.
-    std::snprintf(o.reason, sizeof o.reason,
-                  "sensor layout ill-conditioned here: cond %.3g > max %.3g (cannot meet accuracy)",
-                  r.condition, params_.max_condition);
+    setReason(EstimateReason::IllConditioned);
     return o;
   }
   if (params_.max_position_uncertainty > 0) {
-    // sigma_pose ~ noise * ||J^-1|| (largest singular value of the inverse)
-    const Matrix6d J = lengthJacobian(params_.sensors.legs, s.pose);
-    const Eigen::JacobiSVD<Matrix6d> svd(J);
-    const double smin = svd.singularValues()(5);
-    const double u = smin > 0 ? params_.sensor_noise / smin : INFINITY;
+    // sigma_pose ~ noise * ||J^-1||_2 (largest singular value of the inverse)
+    double u = params_.sensor_noise * r.inverse_norm;
+    if (!(u <= params_.max_position_uncertainty) && u <= std::sqrt(6.0) * params_.max_position_uncertainty) {
+      const double smin = exact()(5);
+      u = smin > 0 ? params_.sensor_noise / smin : INFINITY;
+    }
+    o.uncertainty = u;
     if (!(u <= params_.max_position_uncertainty)) {
-      std::snprintf(o.reason, sizeof o.reason, "pose uncertainty %.3g m > required %.3g m (sensor layout)", u,
-                    params_.max_position_uncertainty);
+      setReason(EstimateReason::Uncertainty);
       return o;
     }
   }
+  setReason(EstimateReason::None);
   o.valid = true;
   return o;
 }

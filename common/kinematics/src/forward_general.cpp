@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace hexapod {
 
@@ -47,9 +46,32 @@ WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths) {
   return ws;
 }
 
+const char* toString(FkError e) noexcept {
+  switch (e) {
+    case FkError::None: return "";
+    case FkError::NotFinite: return "lengths or reference pose not finite";
+    case FkError::NotPositive: return "lengths must be finite and positive";
+    case FkError::NoSolutionNearReference: return "no solution near the reference: residual stays above the tolerance";
+    case FkError::NoRealSolution:
+      return "no real solution: the lengths are inconsistent with the geometry (negative squares in the closed form)";
+    case FkError::NoCandidateReaches: return "no real solution: no closed-form candidate reaches the lengths";
+    case FkError::NoneAboveBase: return "no solution with the platform above the base";
+    case FkError::NoneInStartupWorkspace:
+      return "no solution with the platform above the base inside the start-up workspace";
+    case FkError::NoneInsideWorkspace: return "no solution inside the workspace (found only outside it, 189 starts)";
+    case FkError::Ambiguous: return "ambiguous: distinct poses inside the workspace fit the lengths";
+  }
+  return "unknown forward-kinematics error";
+}
+
+struct GeneralForwardKinematics::Impl {
+  detail::LegMatrices legs;
+  explicit Impl(const LegSet& l) : legs(l) {}
+};
+
 GeneralForwardKinematics::GeneralForwardKinematics(const LegSet& legs, const WorkspaceBox& workspace)
-    : legs_(legs), workspace_(workspace) {
-  checkLegSet(legs, "sensor geometry");
+    : legs_((checkLegSet(legs, "sensor geometry"), legs)), workspace_(workspace) {
+  impl_ = std::make_shared<const Impl>(legs_);
 }
 
 namespace {
@@ -63,32 +85,33 @@ FkResult GeneralForwardKinematics::track(const Vector6d& lengths, const Pose& re
   FkResult res;
   if (!lengths.allFinite() || !reference.position.allFinite() ||
       !reference.rotation.coeffs().allFinite() || !(reference.rotation.norm() > 0)) {
-    res.error = "lengths or reference pose not finite";
+    res.error = FkError::NotFinite;
     return res;
   }
-  const detail::LegMatrices legs(legs_);
   Pose p = reference.canonical();
-  const detail::PolishStats st = detail::polish(legs, lengths, p, 50);
+  Matrix6d J;
+  const detail::PolishStats st = detail::polish(impl_->legs, lengths, p, 50, &J);
   res.solutions.push_back({p, st.residual});
   if (!(st.residual <= acceptTolerance(lengths))) {
-    std::ostringstream os;
-    os << "no solution near the reference: residual " << st.residual << " m after "
-       << st.iterations << " iterations";
-    res.error = os.str();
+    res.error = FkError::NoSolutionNearReference;  // the residual is solutions[0].residual
     return res;
   }
   res.selected = 0;
-  if (compute_condition) res.condition = conditionNumber(lengthJacobian(legs_, p));
+  if (compute_condition) {
+    const ConditionBound b = conditionBound(J);  // J of the returned pose, from the polish
+    res.condition = b.condition;
+    res.inverse_norm = b.inverse_norm;
+  }
   return res;
 }
 
 FkResult GeneralForwardKinematics::solveGlobal(const Vector6d& lengths) const {
   FkResult res;
   if (!lengths.allFinite() || !(lengths.minCoeff() > 0)) {
-    res.error = "lengths must be finite and positive";
+    res.error = FkError::NotPositive;
     return res;
   }
-  const detail::LegMatrices legs(legs_);
+  const detail::LegMatrices& legs = impl_->legs;
   const double tol = acceptTolerance(lengths);
   const double same = 1e-7 * legs.scale;
   const Pose home = workspace_.home.canonical();
@@ -98,7 +121,12 @@ FkResult GeneralForwardKinematics::solveGlobal(const Vector6d& lengths) const {
                                   -a * Eigen::Vector3d::UnitX(), a * Eigen::Vector3d::UnitY(),
                                   -a * Eigen::Vector3d::UnitY(), a * Eigen::Vector3d::UnitZ(),
                                   -a * Eigen::Vector3d::UnitZ()};
-  std::vector<bool> inside;
+  // Every distinct converged pose (a general layout can have more than kMaxFkSolutions); the
+  // result keeps those inside the workspace first. Start-up only, but allocation-free anyway.
+  constexpr int kStarts = 7 * 27;
+  std::array<FkSolution, kStarts> found;
+  std::array<bool, kStarts> inside{};
+  int n_found = 0;
   for (const auto& rv : rots) {
     for (int i = -1; i <= 1; ++i) {
       for (int j = -1; j <= 1; ++j) {
@@ -109,37 +137,36 @@ FkResult GeneralForwardKinematics::solveGlobal(const Vector6d& lengths) const {
           const detail::PolishStats st = detail::polish(legs, lengths, p, 60);
           if (!(st.residual <= tol)) continue;
           bool dup = false;
-          for (const auto& s : res.solutions) dup = dup || detail::poseDistance(s.pose, p, legs.scale) < same;
+          for (int f = 0; f < n_found; ++f) {
+            dup = dup || detail::poseDistance(found[static_cast<std::size_t>(f)].pose, p, legs.scale) < same;
+          }
           if (dup) continue;
-          res.solutions.push_back({p, st.residual});
-          inside.push_back(workspace_.contains(p));
+          found[static_cast<std::size_t>(n_found)] = {p, st.residual};
+          inside[static_cast<std::size_t>(n_found++)] = workspace_.contains(p);
         }
       }
     }
   }
   int n_inside = 0;
-  for (std::size_t i = 0; i < inside.size(); ++i) {
-    if (inside[i]) {
-      if (n_inside == 0) res.selected = static_cast<int>(i);
-      ++n_inside;
+  for (int pass = 0; pass < 2; ++pass) {  // inside first, then outside, in the order found
+    for (int f = 0; f < n_found; ++f) {
+      if (inside[static_cast<std::size_t>(f)] != (pass == 0)) continue;
+      if (pass == 0) ++n_inside;
+      res.solutions.push_back(found[static_cast<std::size_t>(f)]);
     }
   }
   if (n_inside == 0) {
-    std::ostringstream os;
-    os << "no solution inside the workspace (" << res.solutions.size()
-       << " found outside it from 189 starts)";
-    res.error = os.str();
-    res.selected = -1;
+    res.error = FkError::NoneInsideWorkspace;
     return res;
   }
   if (n_inside > 1) {
-    std::ostringstream os;
-    os << "ambiguous: " << n_inside << " distinct poses inside the workspace fit the lengths";
-    res.error = os.str();
-    res.selected = -1;
+    res.error = FkError::Ambiguous;  // the n_inside >= 2 poses are solutions[0..]
     return res;
   }
-  res.condition = conditionNumber(lengthJacobian(legs_, res.pose()));
+  res.selected = 0;
+  const ConditionBound b = conditionBound(lengthJacobian(legs_, res.pose()));
+  res.condition = b.condition;
+  res.inverse_norm = b.inverse_norm;
   return res;
 }
 

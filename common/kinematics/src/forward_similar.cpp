@@ -140,13 +140,15 @@ bool aboveBase(const detail::LegMatrices& legs, const Pose& p) {
 // cond(J) at the selected pose, and at the midpoint between it and every other candidate
 // closer than `near_branch`: two solutions that close straddle a singularity (branches of the
 // closed form meet only where J is singular), which the selected pose itself, ~sqrt(error of
-// W) away from it even after the polish, shows only as cond ~1e7-1e8.
+// W) away from it even after the polish, shows only as cond ~1e7-1e8. The figure is the
+// conditionBound() upper bound (no SVD on the 1 kHz path).
 // `pair_with` is the selected candidate as the other candidates are (raw or polished): raw
 // branches are exact sign flips of each other, so their midpoint lies on the singular set.
-double selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, const FkResult& r,
-                         double near_branch, const Pose& pair_with) {
+void selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, FkResult& r,
+                       double near_branch, const Pose& pair_with, const Matrix6d* J_selected) {
   const Pose& sel = pair_with;
-  double c = conditionNumber(lengthJacobian(legs, r.pose()));
+  const ConditionBound b = conditionBound(J_selected ? *J_selected : lengthJacobian(legs, r.pose()));
+  double c = b.condition;
   for (std::size_t i = 0; i < r.solutions.size(); ++i) {
     if (static_cast<int>(i) == r.selected) continue;
     const Pose& o = r.solutions[i].pose;
@@ -156,9 +158,10 @@ double selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, cons
     Eigen::Vector4d q = o.rotation.coeffs();
     if (q.dot(sel.rotation.coeffs()) < 0) q = -q;
     mid.rotation.coeffs() = (0.5 * (q + sel.rotation.coeffs())).normalized();
-    c = std::max(c, conditionNumber(lengthJacobian(legs, mid)));
+    c = std::max(c, conditionBound(lengthJacobian(legs, mid)).condition);
   }
-  return c;
+  r.condition = c;
+  r.inverse_norm = b.inverse_norm;
 }
 
 }  // namespace
@@ -171,7 +174,6 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
   const int nc = candidates(lengths, cand);
   const double tol = 1e-6 * meanLength(lengths);
   const double same = 1e-9 * im.legs.scale;
-  res.solutions.reserve(8);
   for (int i = 0; i < nc; ++i) {
     Pose p = cand[static_cast<std::size_t>(i)];
     const detail::PolishStats st = detail::polish(im.legs, lengths, p, 30);
@@ -181,9 +183,7 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
     if (!dup) res.solutions.push_back({p, st.residual});
   }
   if (res.solutions.empty()) {
-    res.error = nc == 0 ? "no real solution: the lengths are inconsistent with the geometry "
-                          "(negative squares in the closed form)"
-                        : "no real solution: no closed-form candidate reaches the lengths";
+    res.error = nc == 0 ? FkError::NoRealSolution : FkError::NoCandidateReaches;
     return res;
   }
   double best = std::numeric_limits<double>::infinity();
@@ -209,12 +209,11 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
       }
     }
     if (res.selected < 0) {
-      res.error = im.startup ? "no solution with the platform above the base inside the start-up workspace"
-                             : "no solution with the platform above the base";
+      res.error = im.startup ? FkError::NoneInStartupWorkspace : FkError::NoneAboveBase;
       return res;
     }
   }
-  if (compute_condition) res.condition = selectedCondition(geometry_.legs, im.legs, res, im.near_branch, res.pose());
+  if (compute_condition) selectedCondition(geometry_.legs, im.legs, res, im.near_branch, res.pose(), nullptr);
   return res;
 }
 
@@ -225,7 +224,7 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
   std::array<Pose, 8> cand;
   const int nc = candidates(lengths, cand);
   if (nc == 0) {
-    res.error = "no real solution: the lengths are inconsistent with the geometry";
+    res.error = FkError::NoRealSolution;
     return res;
   }
   const Pose ref = near.canonical();
@@ -240,11 +239,12 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
   }
   res.solutions.resize(static_cast<std::size_t>(nc));
   Vector6d r;
+  Matrix6d J;
   for (int i = 0; i < nc; ++i) {
     auto& s = res.solutions[static_cast<std::size_t>(i)];
     s.pose = cand[static_cast<std::size_t>(i)];
     if (i == sel) {
-      s.residual = detail::polish(im.legs, lengths, s.pose, 30).residual;
+      s.residual = detail::polish(im.legs, lengths, s.pose, 30, &J).residual;
     } else {
       detail::residualJacobian(im.legs, s.pose, lengths, r, nullptr);
       s.residual = r.cwiseAbs().maxCoeff();
@@ -253,13 +253,13 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
   }
   const auto& chosen = res.solutions[static_cast<std::size_t>(sel)];
   if (!(chosen.residual <= 1e-6 * meanLength(lengths))) {
-    res.error = "no real solution near the reference: residual stays above 1e-6 x mean length";
+    res.error = FkError::NoSolutionNearReference;
     return res;
   }
   res.selected = sel;
   if (compute_condition) {
-    res.condition = selectedCondition(geometry_.legs, im.legs, res, im.near_branch,
-                                      cand[static_cast<std::size_t>(sel)].canonical());
+    selectedCondition(geometry_.legs, im.legs, res, im.near_branch,
+                      cand[static_cast<std::size_t>(sel)].canonical(), &J);
   }
   return res;
 }

@@ -1,6 +1,8 @@
 #include "hexapod/kinematics/inverse.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 #include <limits>
 
 namespace hexapod {
@@ -37,6 +39,21 @@ double conditionNumber(const Matrix6d& m) {
   const auto& s = svd.singularValues();
   if (!(s(5) > 0)) return std::numeric_limits<double>::infinity();
   return s(0) / s(5);
+}
+
+ConditionBound conditionBound(const Matrix6d& m) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  ConditionBound b{inf, inf};
+  if (!m.allFinite()) return b;
+  const Eigen::PartialPivLU<Matrix6d> lu(m);
+  // An exactly singular m gives a zero pivot: inf/nan in the inverse, reported as inf.
+  const Matrix6d inv = lu.inverse();
+  const double ni = inv.norm();
+  if (!std::isfinite(ni)) return b;
+  b.inverse_norm = ni;
+  b.condition = m.norm() * ni;
+  if (!std::isfinite(b.condition)) b.condition = inf;
+  return b;
 }
 
 }  // namespace hexapod

@@ -33,13 +33,14 @@ void residualJacobian(const LegMatrices& legs, const Pose& pose, const Vector6d&
 }
 
 PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose,
-                   int max_iterations) {
+                   int max_iterations, Matrix6d* J_out) {
   PolishStats st;
   Vector6d r;
   Matrix6d J;
   residualJacobian(legs, pose, measured, r, &J);
   if (!r.allFinite()) {
     st.residual = std::numeric_limits<double>::infinity();
+    if (J_out) *J_out = J;
     return st;
   }
   double cost = r.squaredNorm();
@@ -93,7 +94,8 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
     }
   }
   st.residual = r.cwiseAbs().maxCoeff();
-  pose = pose.canonical();
+  pose = pose.canonical();  // same rotation: J unchanged
+  if (J_out) *J_out = J;
   return st;
 }
 

@@ -28,8 +28,10 @@ struct PolishStats {
 
 /// Gauss-Newton on the six length equations, Levenberg-Marquardt steps where GN does not
 /// reduce the residual (singular or far). Returns the best pose seen; never non-finite.
+/// `J_out`: the length Jacobian at the returned pose (for the conditioning, without a second
+/// evaluation).
 PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose,
-                   int max_iterations = 30);
+                   int max_iterations = 30, Matrix6d* J_out = nullptr);
 
 /// |dP| + scale * angle: the distance used to pick the candidate nearest a reference.
 double poseDistance(const Pose& a, const Pose& b, double scale);

@@ -1,6 +1,8 @@
 hexapod_add_test(NAME test_control_pid SOURCES test_pid.cpp LIBS hexapod::control)
-hexapod_add_test(NAME test_control_laws SOURCES test_controllers.cpp
-  LIBS hexapod::control hexapod::plant)
+# The allocation-counting binary: the laws' update() and the rest of the 1 kHz path.
+hexapod_add_test(NAME test_control_laws
+  SOURCES test_controllers.cpp test_rt_allocations.cpp ../support/allocation_counter.cpp
+  LIBS hexapod::control hexapod::plant hexapod::io hexapod::trajectory)
 hexapod_add_test(NAME test_control_service_logic SOURCES test_supervisor.cpp test_estimator.cpp
   LIBS hexapod::control hexapod::plant)
 hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forward.cpp

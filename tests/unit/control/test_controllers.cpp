@@ -2,6 +2,7 @@
 // idempotence, the wrench equivalence, the feed-forward, no allocation in update(), and a
 // short closed loop against the plant (with and without one cycle of delay).
 #include "example_law.hpp"
+#include "../support/allocation_counter.hpp"
 #include "hexapod/control/conventional.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/kinematics/inverse.hpp"
@@ -11,22 +12,10 @@
 #include "hexapod/plant/plant.hpp"
 
 #include <catch2/catch.hpp>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <deque>
 #include <limits>
-#include <new>
 
-// Counts heap allocations so a test can assert that update() makes none.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace hexapod;
 using namespace hexapod::control;
@@ -216,13 +205,14 @@ TEST_CASE("Decoupled and conventional update() allocate nothing", "[control]") {
   ci.motor_lengths = legLengths(cp.actuators, ci.desired_pose);
   ci.encoders_ok = true;
   c.update(homeInput(0.0, 1e-7));
-  const long before = g_allocations.load();
-  for (int i = 1; i < 100; ++i) {
-    c.update(homeInput(i * 1e-3, 1e-7));
-    ci.now = ci.sample_time = ci.setpoint_time = i * 1e-3;
-    conv.update(ci);
-  }
-  CHECK(g_allocations.load() == before);
+  const long made = test::allocationsDuring([&] {
+    for (int i = 1; i < 100; ++i) {
+      c.update(homeInput(i * 1e-3, 1e-7));
+      ci.now = ci.sample_time = ci.setpoint_time = i * 1e-3;
+      conv.update(ci);
+    }
+  });
+  CHECK(made == 0);
   CHECK(c.state() == ControllerState::Enabled);
   CHECK(conv.state() == ControllerState::Enabled);
 }

@@ -88,7 +88,7 @@ TEST_CASE("general FK global start-up solve", "[fk][general][global]") {
   const GeneralForwardKinematics both(g.legs, huge);
   const FkResult amb = both.solveGlobal(l);
   CHECK_FALSE(amb.ok());
-  CHECK(amb.error.find("ambiguous") != std::string::npos);
+  CHECK(amb.error == FkError::Ambiguous);
   CHECK(amb.solutions.size() >= 2);
   // Inconsistent lengths: no solution, never NaN.
   const GeneralForwardKinematics fk(g.legs, defaultWorkspace(g.legs, l));

@@ -153,7 +153,7 @@ TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[fk][
     const FkResult r = fk.solve(b);
     CHECK(allFinite(r));
     CHECK_FALSE(r.ok());
-    CHECK_FALSE(r.error.empty());
+    CHECK(r.error != FkError::None);
     const FkResult t = fk.track(b, test::exampleHome());
     CHECK(allFinite(t));
     CHECK_FALSE(t.ok());

@@ -22,6 +22,17 @@ struct EstimatorParams {
 /// Throws std::invalid_argument naming the field.
 void validate(const EstimatorParams& p);
 
+/// Why an estimate is not valid (PoseEstimate::reason_code); text: PoseEstimate::reason.
+enum class EstimateReason : std::uint8_t {
+  None = 0,
+  ChannelBad,          ///< channel (1-6) reports status != OK
+  LengthsNotFinite,
+  ForwardKinematics,   ///< FK selected nothing (PoseEstimate::fk_error)
+  Residual,            ///< residual > max_residual
+  IllConditioned,      ///< cond_2(J) > max_condition
+  Uncertainty,         ///< sensor_noise ||J^-1||_2 > max_position_uncertainty
+};
+
 /// Same values and order as msg::EstimateSource (idl/PlatformState.idl).
 enum class EstimateSource : std::uint8_t { None = 0, Tracked = 1, Global = 2 };
 
@@ -30,8 +41,19 @@ struct PoseEstimate {
   bool valid = false;        ///< the controller may close the loop on `pose`
   EstimateSource source = EstimateSource::None;
   double residual = 0;       ///< m
-  double condition = 0;      ///< unitless, 0 when not computed
-  char reason[120] = "";     ///< why invalid (empty when valid)
+  /// Upper bound on cond_2(sensor length Jacobian): ||J||_F ||J^-1||_F (at most 6x the SVD
+  /// figure, FkResult::condition), replaced by the exact SVD figure when the bound alone
+  /// cannot decide against max_condition; so `condition <= max_condition` means exactly
+  /// cond_2 <= max_condition, as before. 0 when not computed.
+  double condition = 0;
+  double uncertainty = 0;    ///< m, bound on sensor_noise ||J^-1||_2 (exact when near the limit); 0: not checked
+  EstimateReason reason_code = EstimateReason::None;
+  int channel = 0;           ///< ChannelBad: the first bad channel (1-6)
+  int channel_status = 0;    ///< ChannelBad: its status
+  FkError fk_error = FkError::None;  ///< ForwardKinematics: why
+  /// Text of reason_code (+ channel, FK error and limits; the per-sample figures are the fields
+  /// above). Rewritten only when the reason changes, never per sample. Empty when valid.
+  char reason[120] = "";
 };
 
 class PoseEstimator {
@@ -45,6 +67,8 @@ class PoseEstimator {
   const PoseEstimate& last() const noexcept { return out_; }
 
  private:
+  void setReason(EstimateReason code, int channel = 0, int status = 0, FkError fk = FkError::None);
+
   EstimatorParams params_;
   ForwardKinematics fk_;
   std::optional<Pose> prior_;

@@ -21,4 +21,17 @@ Matrix6d lengthJacobian(const LegSet& legs, const Pose& pose);
 /// 2-norm condition number of a matrix (ratio of extreme singular values; inf if singular).
 double conditionNumber(const Matrix6d& m);
 
+/// What the 1 kHz path computes instead of conditionNumber() (an SVD, ~8 us): one LU and its
+/// inverse. For a 6x6 matrix ||A||_2 <= ||A||_F <= sqrt(6) ||A||_2, so
+///   conditionNumber(m) <= condition <= 6 conditionNumber(m)   and
+///   ||m^-1||_2 <= inverse_norm <= sqrt(6) ||m^-1||_2.
+/// Both are inf when m is singular (or not finite). The bound is tightest where it matters:
+/// near a singularity one singular value dominates ||m^-1||_F and the ratio tends to
+/// ||m||_F / ||m||_2 (<= sqrt(6)); the factor 6 is reached only by a perfectly round matrix.
+struct ConditionBound {
+  double condition = 0;     ///< ||m||_F ||m^-1||_F (unitless for a unitless m)
+  double inverse_norm = 0;  ///< ||m^-1||_F
+};
+ConditionBound conditionBound(const Matrix6d& m);
+
 }  // namespace hexapod

@@ -9,7 +9,12 @@
 // least 20 mrad: at home and pure tilts it cannot be accurate, DESIGN.md point 4).
 // general: GeneralForwardKinematics::track from the previous estimate on example.pbtxt's
 // sensors over the whole workspace (+-0.2 m, +-10 deg, through home). Timings exclude the
-// condition number (an SVD, reported separately as *_with_condition_median_us).
+// condition number (reported separately as *_with_condition_median_us; since issue 11 the
+// conditionBound() of one LU, no SVD).
+// *_tracking_*: the estimator's real case, servo tracking: the same closed paths walked at
+// 1 kHz at the planner's hard limits (0.02 m/s, 5 mrad/s, deploy/services/
+// trajectory_planner.pbtxt), in 10 windows of 2000 steps spread over the path; each solve
+// starts from the previous estimate, ~20 um / ~5 urad away.
 #include "bench.hpp"
 
 #include "hexapod/config/geometry_config.hpp"
@@ -47,13 +52,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// Smooth closed path through the workspace: translations up to +-half, rotations (fixed
-/// axes) up to +-rot. With `regular`, tilt and yaw stay >= 20 mrad in magnitude.
-std::vector<Pose> sweep(const Pose& home, const Eigen::Vector3d& pivot, int n, double half,
-                        double rot, bool regular) {
-  std::vector<Pose> out;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * M_PI * k / n;
+/// Smooth closed path through the workspace, t in [0, 2 pi): translations up to +-half,
+/// rotations (fixed axes) up to +-rot. With `regular`, tilt and yaw stay >= 20 mrad.
+struct Path {
+  Pose home;
+  Eigen::Vector3d pivot;
+  double half, rot;
+  bool regular;
+  Pose at(double t) const {
     const Eigen::Vector3d dp(half * std::sin(t), half * std::sin(2 * t + 0.3), half * std::sin(3 * t + 0.7));
     Eigen::Quaterniond q;
     if (regular) {
@@ -65,7 +71,37 @@ std::vector<Pose> sweep(const Pose& home, const Eigen::Vector3d& pivot, int n, d
     } else {
       q = fromFixedXYZ({rot * std::sin(2 * t), rot * std::sin(3 * t + 1.0), rot * std::sin(t + 2.0)});
     }
-    out.push_back(poseFromPivotMotion(home, pivot, dp, q));
+    return poseFromPivotMotion(home, pivot, dp, q);
+  }
+};
+
+std::vector<Pose> sweep(const Path& path, int n) {
+  std::vector<Pose> out;
+  for (int k = 0; k < n; ++k) out.push_back(path.at(2 * M_PI * k / n));
+  return out;
+}
+
+/// Servo tracking: `windows` stretches of `steps` consecutive 1 kHz samples, spread evenly
+/// over the path, each step as long as the speed limits allow (the slower of translation
+/// and rotation). Returned as one list; every window starts with one extra lead-in pose.
+std::vector<Pose> servo(const Path& path, int windows, int steps, double v_max, double w_max,
+                        std::vector<char>& timed) {
+  constexpr double dt = 1e-3;  // s, the loop period
+  std::vector<Pose> out;
+  timed.clear();
+  for (int w = 0; w < windows; ++w) {
+    double t = 2 * M_PI * w / windows;
+    for (int k = 0; k <= steps; ++k) {
+      const Pose p = path.at(t);
+      out.push_back(p);
+      timed.push_back(k > 0);  // the lead-in pose only seeds the window
+      // Path speed by a small finite difference, then the parameter step for one period.
+      const double h = 1e-6;
+      const Pose q = path.at(t + h);
+      const double v = (q.position - p.position).norm() / h;
+      const double om = rotationDistance(q, p) / h;
+      t += dt / std::max({v / v_max, om / w_max, 1e-12});
+    }
   }
   return out;
 }
@@ -75,8 +111,11 @@ struct Figures {
   int failures = 0;
 };
 
+/// Each solve starts from the previous estimate (the last pose of the list for the first).
+/// `timed` (optional, one flag per pose): only flagged solves are timed and checked.
 template <class Solve>
-Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solve solve) {
+Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solve solve,
+            const std::vector<char>* timed = nullptr) {
   using clock = std::chrono::steady_clock;
   std::vector<Vector6d> lengths;
   for (const auto& p : poses) lengths.push_back(legLengths(legs, p));
@@ -86,6 +125,10 @@ Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solv
   for (int r = 0; r < repeat; ++r) {
     Pose prev = poses.back();
     for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (timed && !(*timed)[i]) {
+        prev = poses[i];  // a window's lead-in: the estimate there is taken as exact
+        continue;
+      }
       const auto t0 = clock::now();
       const FkResult res = solve(lengths[i], prev, false);
       const auto t1 = clock::now();
@@ -103,6 +146,10 @@ Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solv
   }
   Pose prev = poses.back();
   for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (timed && !(*timed)[i]) {
+      prev = poses[i];
+      continue;
+    }
     const auto t0 = clock::now();
     const FkResult res = solve(lengths[i], prev, true);
     const auto t1 = clock::now();
@@ -137,8 +184,14 @@ int fk(const Args& args) {
 
   const double half = g.workspace.translation_half_range.minCoeff();
   const double rot = g.workspace.max_rotation;
-  const auto poses_general = sweep(g.home, g.pivot, n, half, rot, false);
-  const auto poses_similar = sweep(gs.home, gs.pivot, n, half, rot, true);
+  const Path path_general{g.home, g.pivot, half, rot, false};
+  const Path path_similar{gs.home, gs.pivot, half, rot, true};
+  const auto poses_general = sweep(path_general, n);
+  const auto poses_similar = sweep(path_similar, n);
+  constexpr double kServoVelocity = 0.02, kServoRate = 5e-3;  // m/s, rad/s: the planner's hard limits
+  std::vector<char> timed_general, timed_similar;
+  const auto servo_general = servo(path_general, 10, 2000, kServoVelocity, kServoRate, timed_general);
+  const auto servo_similar = servo(path_similar, 10, 2000, kServoVelocity, kServoRate, timed_similar);
 
   const GeneralForwardKinematics general(g.sensors.legs, g.workspace);
   const SimilarForwardKinematics similar(gs.sensors, gs.workspace);
@@ -147,6 +200,13 @@ int fk(const Args& args) {
                          [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); });
   const Figures fg = run(poses_general, g.sensors.legs, repeat,
                          [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); });
+
+  const Figures ts = run(servo_similar, gs.sensors.legs, repeat,
+                         [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); },
+                         &timed_similar);
+  const Figures tg = run(servo_general, g.sensors.legs, repeat,
+                         [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); },
+                         &timed_general);
 
   std::printf("geometry %s (general sensors), %s (similar sensors, cond(Q) %.3g)\n", geometry_file.c_str(),
               similar_file.c_str(), similar.qCondition());
@@ -157,14 +217,28 @@ int fk(const Args& args) {
   std::printf("general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
               "max error %.3g m / %.3g rad, failures %d\n",
               fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
+  std::printf("servo tracking, 1 kHz at %.3g m/s / %.3g rad/s, 10 x 2000 steps x %d repeats:\n", kServoVelocity,
+              kServoRate, repeat);
+  std::printf("  similar closed form: median %.3f us (%.3f us with condition), max error %.3g m / %.3g rad, failures %d\n",
+              ts.median_us, ts.median_with_condition_us, ts.max_pos, ts.max_rot, ts.failures);
+  std::printf("  general Gauss-Newton: median %.3f us (%.3f us with condition), max error %.3g m / %.3g rad, failures %d\n",
+              tg.median_us, tg.median_with_condition_us, tg.max_pos, tg.max_rot, tg.failures);
   std::printf(
       "{\"poses\": %d, \"repeat\": %d, \"similar_median_us\": %.6g, \"similar_with_condition_median_us\": %.6g, "
       "\"similar_max_position_error_m\": %.6g, \"similar_max_rotation_error_rad\": %.6g, \"similar_failures\": %d, "
       "\"general_median_us\": %.6g, \"general_with_condition_median_us\": %.6g, "
-      "\"general_max_position_error_m\": %.6g, \"general_max_rotation_error_rad\": %.6g, \"general_failures\": %d}\n",
+      "\"general_max_position_error_m\": %.6g, \"general_max_rotation_error_rad\": %.6g, \"general_failures\": %d, "
+      "\"similar_tracking_median_us\": %.6g, \"similar_tracking_with_condition_median_us\": %.6g, "
+      "\"similar_tracking_max_position_error_m\": %.6g, \"similar_tracking_max_rotation_error_rad\": %.6g, "
+      "\"similar_tracking_failures\": %d, "
+      "\"general_tracking_median_us\": %.6g, \"general_tracking_with_condition_median_us\": %.6g, "
+      "\"general_tracking_max_position_error_m\": %.6g, \"general_tracking_max_rotation_error_rad\": %.6g, "
+      "\"general_tracking_failures\": %d}\n",
       n, repeat, fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures, fg.median_us,
-      fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
-  return fs.failures + fg.failures == 0 ? 0 : 1;
+      fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures, ts.median_us, ts.median_with_condition_us,
+      ts.max_pos, ts.max_rot, ts.failures, tg.median_us, tg.median_with_condition_us, tg.max_pos, tg.max_rot,
+      tg.failures);
+  return fs.failures + fg.failures + ts.failures + tg.failures == 0 ? 0 : 1;
 }
 
 }  // namespace hexapod::bench

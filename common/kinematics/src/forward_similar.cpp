@@ -152,6 +152,7 @@ void selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, FkResu
   for (std::size_t i = 0; i < r.solutions.size(); ++i) {
     if (static_cast<int>(i) == r.selected) continue;
     const Pose& o = r.solutions[i].pose;
+    if (!((o.position - sel.position).norm() < near_branch)) continue;  // cheap lower bound first
     if (!(detail::poseDistance(o, sel, lm.scale) < near_branch)) continue;
     Pose mid;
     mid.position = 0.5 * (sel.position + o.position);
@@ -231,7 +232,10 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
   int sel = 0;
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < nc; ++i) {
-    const double dist = detail::poseDistance(cand[static_cast<std::size_t>(i)], ref, im.legs.scale);
+    // |dP| alone bounds the distance from below: the angle (an atan2) only when it can win.
+    const Pose& c = cand[static_cast<std::size_t>(i)];
+    if (!((c.position - ref.position).norm() < best)) continue;
+    const double dist = detail::poseDistance(c, ref, im.legs.scale);
     if (dist < best) {
       best = dist;
       sel = i;

@@ -1,6 +1,6 @@
 #include "hexapod/kinematics/inverse.hpp"
+#include "solver_detail.hpp"
 
-#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -45,10 +45,8 @@ ConditionBound conditionBound(const Matrix6d& m) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   ConditionBound b{inf, inf};
   if (!m.allFinite()) return b;
-  const Eigen::PartialPivLU<Matrix6d> lu(m);
-  // An exactly singular m gives a zero pivot: inf/nan in the inverse, reported as inf.
-  const Matrix6d inv = lu.inverse();
-  const double ni = inv.norm();
+  // An exactly singular m gives a zero pivot: reported as inf.
+  const double ni = detail::Lu6(m).inverseFrobeniusNorm();
   if (!std::isfinite(ni)) return b;
   b.inverse_norm = ni;
   b.condition = m.norm() * ni;

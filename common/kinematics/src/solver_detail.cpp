@@ -1,8 +1,9 @@
 #include "solver_detail.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace hexapod::detail {
 
@@ -14,6 +15,109 @@ LegMatrices::LegMatrices(const LegSet& legs) {
     s2 += legs.platform[n].squaredNorm() + legs.base[n].squaredNorm();
   }
   scale = std::max(std::sqrt(s2 / 12.0), 1e-3);
+}
+
+namespace {
+
+// Column K of the elimination; K a template argument so every loop has fixed bounds and is
+// unrolled (the point of Lu6: a generic loop over K costs as much as Eigen's kernel).
+template <int K>
+inline bool luColumn(double (&a)[6][6], int (&perm)[6]) noexcept {
+  if constexpr (K == 6) {
+    return true;
+  } else {
+    int piv = K;
+    double best = std::abs(a[K][K]);
+#pragma GCC unroll 6
+    for (int i = K + 1; i < 6; ++i) {
+      const double v = std::abs(a[i][K]);
+      if (v > best) {
+        best = v;
+        piv = i;
+      }
+    }
+    if (!(best > 0) || !(best < std::numeric_limits<double>::infinity())) return false;
+    if (piv != K) {
+#pragma GCC unroll 6
+      for (int j = 0; j < 6; ++j) std::swap(a[K][j], a[piv][j]);
+      std::swap(perm[K], perm[piv]);
+    }
+    const double inv = 1.0 / a[K][K];
+#pragma GCC unroll 6
+    for (int i = K + 1; i < 6; ++i) {
+      const double f = a[i][K] * inv;
+      a[i][K] = f;
+#pragma GCC unroll 6
+      for (int j = K + 1; j < 6; ++j) a[i][j] -= f * a[K][j];
+    }
+    return luColumn<K + 1>(a, perm);
+  }
+}
+
+}  // namespace
+
+Lu6::Lu6(const Matrix6d& m) noexcept {
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {
+    perm_[i] = i;
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) a_[i][j] = m(i, j);
+  }
+  ok_ = luColumn<0>(a_, perm_);
+}
+
+Vector6d Lu6::solve(const Vector6d& b) const noexcept {
+  Vector6d y;
+  if (!ok_) {
+    y.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return y;
+  }
+#pragma GCC unroll 6
+  for (int i = 0; i < 6; ++i) {
+    double v = b(perm_[i]);
+#pragma GCC unroll 6
+    for (int j = 0; j < i; ++j) v -= a_[i][j] * y(j);
+    y(i) = v;
+  }
+#pragma GCC unroll 6
+  for (int i = 5; i >= 0; --i) {
+    double v = y(i);
+#pragma GCC unroll 6
+    for (int j = i + 1; j < 6; ++j) v -= a_[i][j] * y(j);
+    y(i) = v / a_[i][i];
+  }
+  return y;
+}
+
+double Lu6::inverseFrobeniusNorm() const noexcept {
+  if (!ok_) return std::numeric_limits<double>::infinity();
+  // ||A^-1||_F = ||U^-1 L^-1||_F (the row permutation does not change it): L^-1 by forward
+  // substitution (unit lower triangular), then U^-1 on it column by column.
+  double x[6][6] = {};
+#pragma GCC unroll 6
+  for (int c = 0; c < 6; ++c) {
+    x[c][c] = 1;
+#pragma GCC unroll 6
+    for (int i = c + 1; i < 6; ++i) {
+      double v = 0;
+#pragma GCC unroll 6
+      for (int j = c; j < i; ++j) v -= a_[i][j] * x[j][c];
+      x[i][c] = v;
+    }
+  }
+  double s = 0;
+#pragma GCC unroll 6
+  for (int c = 0; c < 6; ++c) {
+#pragma GCC unroll 6
+    for (int i = 5; i >= 0; --i) {
+      double v = x[i][c];
+#pragma GCC unroll 6
+      for (int j = i + 1; j < 6; ++j) v -= a_[i][j] * x[j][c];
+      x[i][c] = v / a_[i][i];
+      s += x[i][c] * x[i][c];
+    }
+  }
+  return std::sqrt(s);
 }
 
 void residualJacobian(const LegMatrices& legs, const Pose& pose, const Vector6d& measured,
@@ -45,6 +149,7 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
   }
   double cost = r.squaredNorm();
   const double tiny_step = 1e-10 * legs.scale;
+  double prev_step = 0;  // the last accepted Gauss-Newton step (0: none just before)
   Vector6d rt;
   Matrix6d Jt;
   // Takes the step if it lowers the cost.
@@ -61,8 +166,7 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
   };
   for (; st.iterations < max_iterations && cost > 0; ++st.iterations) {
     // Gauss-Newton step.
-    const Eigen::PartialPivLU<Matrix6d> lu(J);
-    Vector6d delta = lu.solve(-r);
+    Vector6d delta = Lu6(J).solve(-r);
     double step = delta.allFinite()
                       ? delta.head<3>().norm() + legs.scale * delta.tail<3>().norm()
                       : std::numeric_limits<double>::infinity();
@@ -76,8 +180,22 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
         if (accepted) ++st.iterations;
         break;
       }
+      // Two Gauss-Newton steps in a row measure the quadratic rate C = step_k / step_(k-1)^2;
+      // when the next step C step_k^2 would be below 1e-6 tiny_step (~1e-16 m, under the
+      // rounding of the lengths) it cannot change the pose: stop without it. Tracking at
+      // 1 kHz (steps ~20 um) converges here after two steps instead of three.
+      if (accepted && prev_step > 0) {
+        const double rate = step / (prev_step * prev_step);
+        if (rate * step * step < 1e-6 * tiny_step) {
+          st.converged = true;
+          ++st.iterations;
+          break;
+        }
+      }
+      prev_step = accepted ? step : 0;
     }
     if (accepted) continue;
+    prev_step = 0;  // an LM step breaks the Gauss-Newton sequence
     // Levenberg-Marquardt: damped normal equations, increasing damping.
     const Matrix6d JtJ = J.transpose() * J;
     const Vector6d g = J.transpose() * r;

@@ -33,6 +33,24 @@ struct PolishStats {
 PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose,
                    int max_iterations = 30, Matrix6d* J_out = nullptr);
 
+/// LU with partial pivoting of a 6x6 matrix, fully fixed-size: the same algorithm as
+/// Eigen::PartialPivLU, whose unblocked kernel runs on dynamic-size blocks and costs about
+/// twice as much at this size (perf on hexapod-bench fk). `ok` is false when a pivot is zero
+/// or not finite; solve() then gives non-finite values, as Eigen's does.
+class Lu6 {
+ public:
+  explicit Lu6(const Matrix6d& m) noexcept;
+  bool ok() const noexcept { return ok_; }
+  Vector6d solve(const Vector6d& b) const noexcept;
+  /// ||m^-1||_F (inf when !ok()).
+  double inverseFrobeniusNorm() const noexcept;
+
+ private:
+  double a_[6][6];  // L (unit diagonal, below) and U (on and above), rows permuted
+  int perm_[6];
+  bool ok_ = true;
+};
+
 /// |dP| + scale * angle: the distance used to pick the candidate nearest a reference.
 double poseDistance(const Pose& a, const Pose& b, double scale);
 

@@ -146,7 +146,9 @@
     <times><heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod></times>
   </data_writer>
   <data_reader profile_name="health.reader">
-    <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+    <!-- Health is keyed by service: depth 8 per service, room for 32 services. -->
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      <resourceLimitsQos><max_samples>256</max_samples><max_instances>32</max_instances><max_samples_per_instance>8</max_samples_per_instance></resourceLimitsQos></topic>
     <qos><data_sharing><kind>OFF</kind></data_sharing>
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>

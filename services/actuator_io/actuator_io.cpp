@@ -33,7 +33,7 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
   spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
-  health_.set(msg::STATE_STANDBY, 0, "waiting for commands");
+  health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for commands");
   // The reader last: its listener writes to the driver, so everything it uses exists first.
   in_ = node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
                                           [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); });
@@ -66,7 +66,8 @@ void ActuatorIo::apply(const msg::ActuatorCommand& c) {
   last_command_ = std::chrono::steady_clock::now();
   if (!ok) spdlog::warn("non-finite force command: brake");
   health_.cycle(!ok);
-  health_.set(output_.demand().brake ? msg::STATE_DISABLED : msg::STATE_ENABLED);
+  const bool brake = output_.demand().brake;
+  health_.set(brake ? msg::STATE_DISABLED : msg::STATE_ENABLED, brake ? msg::REASON_BRAKED : msg::REASON_NONE);
   publishFeedback();
 }
 
@@ -98,7 +99,7 @@ void ActuatorIo::run() {
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
       if (!output_.watchdog(nowS())) return;
-      health_.set(msg::STATE_STANDBY, 1, "no actuator command: brakes on");
+      health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no actuator command: brakes on");
       publishFeedback();
     });
   }

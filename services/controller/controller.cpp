@@ -129,7 +129,7 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
     spdlog::info("controller: friction feed-forward off");
   spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
                1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
-  health_.set(msg::STATE_DISABLED, 0, "waiting for platform state and setpoint");
+  health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for platform state and setpoint");
   // Readers last: their listeners run the law, so everything it uses exists first (a sample
   // that came during construction would be lost, and in lockstep the simulator waits for it).
   setpoint_in_ = node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
@@ -220,12 +220,14 @@ void Controller::cycle(bool fresh_state) {
   last_publish_ns_ = now_ns;
   if (fresh_state) health_.cycle(false);
   switch (after) {
-    case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED); break;
+    case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED, msg::REASON_NONE); break;
     case control::ControllerState::Disabled:
-      health_.set(msg::STATE_DISABLED, 0, haveState() ? "" : "no platform state");
+      if (haveState()) health_.set(msg::STATE_DISABLED, msg::REASON_NONE);
+      else health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state");
       break;
     case control::ControllerState::Fault:
-      health_.set(msg::STATE_FAULT, static_cast<std::uint32_t>(law_.fault()), control::toString(law_.fault()));
+      health_.set(msg::STATE_FAULT, msg::REASON_CONTROL_FAULT, static_cast<std::uint32_t>(law_.fault()),
+                  control::toString(law_.fault()));
       break;
   }
 }

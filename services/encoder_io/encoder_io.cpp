@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -58,7 +60,7 @@ EncoderIo::EncoderIo(dds::Node& node, const dds::ServiceContext& ctx, const Enco
   spdlog::info("encoder_io: driver {}, range {:.4f}..{:.4f} m, max rate {} m/s, status error mask {:#x}",
                driver_->name(), params_.limits.min_length_m, params_.limits.max_length_m,
                params_.limits.max_rate_m_per_s, params_.limits.status_error_mask);
-  health_.set(msg::STATE_STANDBY, 0, "waiting for readings");
+  health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for readings");
 }
 
 void EncoderIo::stop() {
@@ -73,7 +75,7 @@ void EncoderIo::run() {
   while (!stop_.requested()) {
     const auto r = input.next(timeout);
     if (r == io::EncoderInput::Result::Timeout) {
-      if (!stop_.requested()) health_.set(msg::STATE_STANDBY, 1, "no readings from the driver");
+      if (!stop_.requested()) health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no readings from the driver");
       continue;
     }
     const std::uint64_t t = dds::wallNs();  // the sample's time on this computer's clock
@@ -91,11 +93,17 @@ void EncoderIo::run() {
     if (r != io::EncoderInput::Result::New) continue;
     health_.cycle(!out.all_ok());
     if (out.all_ok()) {
-      health_.set(msg::STATE_ENABLED, 0, "");
+      health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
     } else {
+      // The text only when the bad channel or its status changes: no string per sample.
       const int bad = input.report().firstBad();
-      health_.set(msg::STATE_ENABLED, 2, "channel " + std::to_string(bad + 1) + " " +
-                                             io::toString(input.report().status[bad]));
+      const auto status = input.report().status[bad];
+      if (bad != last_bad_ || status != last_bad_status_) {
+        std::snprintf(bad_text_, sizeof bad_text_, "channel %d %s", bad + 1, io::toString(status));
+        last_bad_ = bad;
+        last_bad_status_ = status;
+      }
+      health_.set(msg::STATE_ENABLED, msg::REASON_SENSOR_CHANNEL, 2, bad_text_);
     }
   }
   spdlog::info("encoder_io: stopping ({} samples with a bad channel)", input.badSamples());

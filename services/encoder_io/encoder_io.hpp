@@ -32,6 +32,10 @@ class EncoderIo {
   std::unique_ptr<io::EncoderDriver> driver_;               // input
   std::unique_ptr<dds::Writer<msg::SensorLengths>> out_;    // output
   dds::StopFlag stop_;
+  // Health text of the first bad channel, rebuilt only when it changes (run() thread).
+  int last_bad_ = -1;
+  io::ChannelStatus last_bad_status_{};
+  char bad_text_[64] = "";
 };
 
 }  // namespace hexapod::services

@@ -83,7 +83,7 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx, const He
   spdlog::info("hexapod_sim: {} clock, {} Hz, payload {} kg, elevation {:.3f} rad, actuator stiffness {:.3g} N/m",
                dds::toString(clock_), params.rate_hz, params.plant.payload.mass, params.plant.elevation,
                params.plant.actuator.stiffness);
-  health_.set(msg::STATE_ENABLED, 0, dds::toString(clock_));
+  health_.set(msg::STATE_ENABLED, msg::REASON_NONE, 0, dds::toString(clock_));
 }
 
 void HexapodSim::stop() {

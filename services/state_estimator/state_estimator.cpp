@@ -52,7 +52,7 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, 
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
-  health_.set(msg::STATE_STANDBY, 0, "waiting for sensor lengths");
+  health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for sensor lengths");
   // The reader last: its listener solves, so everything it uses exists first (a sample that
   // came during construction would be lost, and in lockstep the simulator waits for it).
   in_ = node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
@@ -78,25 +78,31 @@ void StateEstimator::solve(const msg::SensorLengths& in) {
     L(n) = in.length_m()[n];
     status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
   }
-  toPlatformState(in, estimator_.estimate(L, status), out_msg_);
+  const control::PoseEstimate& e = estimator_.estimate(L, status);
+  toPlatformState(in, e, out_msg_);
   out_->write(out_msg_);
   samples_.fetch_add(1, std::memory_order_relaxed);
-  health_.cycle(!out_msg_.valid());
-  const std::string reason = out_msg_.reason().to_string();
-  if (out_msg_.valid()) {
-    health_.set(msg::STATE_ENABLED, 0, "");
+  health_.cycle(!e.valid);
+  // The reason text is the estimator's, rewritten only when the reason changes.
+  if (e.valid) {
+    health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
   } else {
-    health_.set(msg::STATE_DISABLED, 2, reason);
-    if (reason != last_reason_) spdlog::warn("invalid estimate: {}", reason);
+    health_.set(msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason);
+    const bool changed = e.reason_code != last_.reason_code || e.channel != last_.channel ||
+                         e.channel_status != last_.channel_status || e.fk_error != last_.fk_error;
+    if (changed) spdlog::warn("invalid estimate: {}", e.reason);
   }
-  last_reason_ = reason;
+  last_.reason_code = e.reason_code;
+  last_.channel = e.channel;
+  last_.channel_status = e.channel_status;
+  last_.fk_error = e.fk_error;
 }
 
 void StateEstimator::run() {
   std::uint64_t seen = samples_.load();
   while (!stop_.waitFor(std::chrono::milliseconds(100))) {
     const std::uint64_t n = samples_.load();
-    if (n == seen) health_.set(msg::STATE_STANDBY, 1, "no sensor lengths");
+    if (n == seen) health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no sensor lengths");
     seen = n;
   }
 }

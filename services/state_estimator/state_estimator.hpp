@@ -42,7 +42,7 @@ class StateEstimator {
   dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
   msg::PlatformState out_msg_;
-  std::string last_reason_;
+  control::PoseEstimate last_;  // only its reason fields: a warning per change of reason
   std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;    // input
   std::unique_ptr<dds::Writer<msg::PlatformState>> out_;   // output
   dds::StopFlag stop_;

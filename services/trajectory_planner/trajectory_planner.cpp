@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace hexapod::services {
 
@@ -42,7 +43,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
       // The controller's state from its Health (10 Hz and at once on every change).
       health_in_(node.reader<msg::Health>(dds::topic::kHealth, dds::qos::kHealth,
                                           [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
-                                            if (h.service().to_string() == "controller") controller_box_.put(h);
+                                            if (std::strcmp(h.service().c_str(), "controller") == 0) controller_box_.put(h);
                                           })),
       setpoint_out_(node.writer<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop)),
       ack_out_(node.writer<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand)),
@@ -53,7 +54,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
                l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
                params.planner.on_new_move == tj::OnNewMove::Blend ? "BLEND" : "REJECT");
-  health_.set(msg::STATE_DISABLED, 0, "disabled");
+  health_.set(msg::STATE_DISABLED, msg::REASON_NONE, 0, "disabled");
   publishStatus();  // late joiners see a status before the loop runs
 }
 
@@ -84,7 +85,9 @@ tj::PlannerInputs TrajectoryPlanner::inputs(double t) {
     in.controller_text = fmtAge("no controller Health for", std::chrono::duration<double>(age).count());
   } else if (h.state() == msg::STATE_FAULT) {
     in.controller_fault = true;
-    in.controller_text = h.text().to_string() + " (code " + std::to_string(h.error_code()) + ")";
+    // Text only while the controller reports FAULT (the planner latches it on the first tick).
+    in.controller_text = h.text().to_string() + " (" + dds::toString(h.reason()) + ", code " +
+                         std::to_string(h.error_code()) + ")";
     in.controller_report_time = toPlanner(h.publish_time_ns(), t, dds::wallNs());
   }
   return in;
@@ -115,9 +118,10 @@ void TrajectoryPlanner::publishEvents() {
   const tj::PlannerState s = planner_.state();
   const auto faults = planner_.status().faults;
   if (s == tj::PlannerState::Fault)
-    health_.set(msg::STATE_FAULT, 1, faults.empty() ? "fault" : faults.front());
+    health_.set(msg::STATE_FAULT, msg::REASON_PLANNER_FAULT, 1, faults.empty() ? "fault" : faults.front());
   else
-    health_.set(s == tj::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, 0, tj::toString(s));
+    health_.set(s == tj::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, msg::REASON_NONE, 0,
+                tj::toString(s));
   publishStatus();  // at once on every state change
 }
 

@@ -72,6 +72,31 @@ TEST_CASE("state_estimator killed -> controller brakes within 5 ms", "[integrati
   INFO("state " << cmd->state() << ", fault " << cmd->fault_code());
   CHECK(cmd->state() != 1);
   CHECK((cmd->fault_code() == 2 || cmd->fault_code() == 3 || (cmd->state() == 0 && cmd->fault_code() == 0)));
+
+  // Health is keyed by service: the controller's own instance says why it brakes, as a code.
+  dds::Monitor::waitUntil([&] {
+    const auto h = sys.monitor->health();
+    const auto it = h.find("controller");
+    return it != h.end() && it->second.state() != msg::STATE_ENABLED;
+  }, std::chrono::seconds(3));
+  const auto health = sys.monitor->health();
+  REQUIRE(health.count("controller"));
+  const msg::Health& hc = health.at("controller");
+  INFO("controller Health: state " << hc.state() << " reason " << hc.reason() << " code " << hc.error_code()
+                                   << " text " << hc.text().to_string());
+  if (hc.state() == msg::STATE_FAULT) {
+    CHECK(hc.reason() == msg::REASON_CONTROL_FAULT);
+    CHECK(hc.error_code() != 0);
+    CHECK_FALSE(hc.text().to_string().empty());  // control::toString(fault), set at the change
+  } else {
+    CHECK(hc.state() == msg::STATE_DISABLED);
+    CHECK(hc.reason() != msg::REASON_CONTROL_FAULT);
+  }
+  for (const char* s : {"hexapod_sim", "encoder_io", "controller", "actuator_io", "trajectory_planner"}) {
+    INFO(s);
+    REQUIRE(health.count(s));
+    CHECK(health.at(s).service().to_string() == s);  // one instance per service, its own key
+  }
 }
 
 }  // namespace hexapod

@@ -212,18 +212,41 @@ ServiceHealth::~ServiceHealth() {
   publish();
 }
 
-void ServiceHealth::set(msg::LifecycleState state, std::uint32_t code, const std::string& text) {
+const char* toString(msg::HealthReason reason) noexcept {
+  switch (reason) {
+    case msg::REASON_NONE: return "";
+    case msg::REASON_WAITING_FOR_INPUT: return "waiting for input";
+    case msg::REASON_INPUT_MISSING: return "input missing";
+    case msg::REASON_SENSOR_CHANNEL: return "sensor channel bad";
+    case msg::REASON_POSE_INVALID: return "pose estimate invalid";
+    case msg::REASON_CONTROL_FAULT: return "control law fault";
+    case msg::REASON_PLANNER_FAULT: return "planner fault";
+    case msg::REASON_BRAKED: return "brakes on";
+    case msg::REASON_SERVICE_SPECIFIC: return "see error code";
+  }
+  return "unknown reason";
+}
+
+void ServiceHealth::set(msg::LifecycleState state, std::uint32_t code, std::string_view text) {
+  set(state, code == 0 ? msg::REASON_NONE : msg::REASON_SERVICE_SPECIFIC, code, text);
+}
+
+void ServiceHealth::set(msg::LifecycleState state, msg::HealthReason reason, std::uint32_t code,
+                        std::string_view text) {
+  if (text.empty()) text = toString(reason);
+  text = text.substr(0, 160);
   {
     std::lock_guard<std::mutex> l(mutex_);
-    if (state == state_.load() && code == code_ && text == text_) return;
+    if (state == state_.load() && reason == reason_ && code == code_ && text == text_) return;
     static const char* names[] = {"STARTING", "STANDBY", "DISABLED", "ENABLED", "FAULT", "STOPPING"};
     const auto idx = static_cast<unsigned>(state);
     if (state != state_.load())
       spdlog::info("state {} -> {}{}{}", names[static_cast<unsigned>(state_.load()) % 6], names[idx % 6],
                    text.empty() ? "" : ": ", text);
     state_ = state;
+    reason_ = reason;
     code_ = code;
-    text_ = text.substr(0, 160);
+    text_.assign(text);  // only here, at a change
   }
   publish();
 }
@@ -239,6 +262,7 @@ void ServiceHealth::publish() {
     last_time_ = now;
   }
   msg_.state(state_.load());
+  msg_.reason(reason_);
   msg_.error_code(code_);
   msg_.text(text_);
   msg_.counter(msg_.counter() + 1);

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -96,7 +97,10 @@ int runService(const char* name, int argc, char** argv, LoadConfig load) {
   });
 }
 
-/// Lifecycle state and loop counters, published on the Health topic at a steady rate and at
+/// Text of a Health reason code (what Health.text says when the service gives none).
+const char* toString(msg::HealthReason reason) noexcept;
+
+/// Lifecycle state and loop counters, published on the Health topic (keyed by service) at a steady rate and at
 /// once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
 class ServiceHealth {
  public:
@@ -105,8 +109,13 @@ class ServiceHealth {
   ServiceHealth(const ServiceHealth&) = delete;
   ServiceHealth& operator=(const ServiceHealth&) = delete;
 
-  /// Publishes at once if anything changed. Logs transitions.
-  void set(msg::LifecycleState state, std::uint32_t error_code = 0, const std::string& text = {});
+  /// Publishes at once if anything changed; logs transitions. `text` empty: toString(reason).
+  /// When nothing changed it only compares (no allocation): callable every cycle.
+  void set(msg::LifecycleState state, msg::HealthReason reason, std::uint32_t error_code = 0,
+           std::string_view text = {});
+  /// The form before the reason code (kept so callers migrate one by one): reason
+  /// REASON_NONE when error_code is 0, else REASON_SERVICE_SPECIFIC.
+  void set(msg::LifecycleState state, std::uint32_t error_code = 0, std::string_view text = {});
   msg::LifecycleState state() const { return state_.load(); }
   void cycle(bool overrun = false) noexcept {
     cycles_.fetch_add(1, std::memory_order_relaxed);
@@ -122,10 +131,11 @@ class ServiceHealth {
   std::chrono::nanoseconds period_;
   std::atomic<msg::LifecycleState> state_{msg::STATE_STARTING};
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0};
-  std::mutex mutex_;  // guards text_, code_, msg_, writes
+  std::mutex mutex_;  // guards text_, code_, reason_, msg_, writes
   std::condition_variable cv_;
   bool quit_ = false;
   std::uint32_t code_ = 0;
+  msg::HealthReason reason_ = msg::REASON_NONE;
   std::string text_;
   msg::Health msg_;
   std::uint64_t last_cycles_ = 0;

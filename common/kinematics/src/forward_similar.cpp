@@ -242,16 +242,23 @@ FkResult SimilarForwardKinematics::track(const Vector6d& lengths, const Pose& ne
     }
   }
   res.solutions.resize(static_cast<std::size_t>(nc));
-  Vector6d r;
   Matrix6d J;
+  // candidates() writes the two positions of one rotation next to each other: R a_n once.
+  Eigen::Matrix<double, 3, 6> RA;
+  const Eigen::Quaterniond* ra_of = nullptr;
   for (int i = 0; i < nc; ++i) {
     auto& s = res.solutions[static_cast<std::size_t>(i)];
     s.pose = cand[static_cast<std::size_t>(i)];
     if (i == sel) {
       s.residual = detail::polish(im.legs, lengths, s.pose, 30, &J).residual;
     } else {
-      detail::residualJacobian(im.legs, s.pose, lengths, r, nullptr);
-      s.residual = r.cwiseAbs().maxCoeff();
+      const Eigen::Quaterniond& q = cand[static_cast<std::size_t>(i)].rotation;
+      if (ra_of == nullptr || !(ra_of->coeffs() == q.coeffs())) {
+        RA.noalias() = q.toRotationMatrix() * im.legs.platform;
+        ra_of = &q;
+      }
+      const Eigen::Matrix<double, 3, 6> L = (RA - im.legs.base).colwise() + s.pose.position;
+      s.residual = (L.colwise().norm().transpose() - lengths).cwiseAbs().maxCoeff();
       s.pose = s.pose.canonical();
     }
   }

@@ -1,6 +1,8 @@
 #include "hexapod/kinematics/inverse.hpp"
+#include "solver_detail.hpp"
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <limits>
 
 namespace hexapod {
@@ -37,6 +39,19 @@ double conditionNumber(const Matrix6d& m) {
   const auto& s = svd.singularValues();
   if (!(s(5) > 0)) return std::numeric_limits<double>::infinity();
   return s(0) / s(5);
+}
+
+ConditionBound conditionBound(const Matrix6d& m) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  ConditionBound b{inf, inf};
+  if (!m.allFinite()) return b;
+  // An exactly singular m gives a zero pivot: reported as inf.
+  const double ni = detail::Lu6(m).inverseFrobeniusNorm();
+  if (!std::isfinite(ni)) return b;
+  b.inverse_norm = ni;
+  b.condition = m.norm() * ni;
+  if (!std::isfinite(b.condition)) b.condition = inf;
+  return b;
 }
 
 }  // namespace hexapod

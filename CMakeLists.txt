@@ -28,8 +28,8 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(HexapodHelpers)
 
 # Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
-# dds (Fast DDS + generated types) -> services and tools. hexapod_add_subdirectory
-# skips folders that do not exist yet so parts can land independently.
+# dds (Fast DDS + generated types) -> services and tools. Every folder listed must exist
+# (hexapod_add_subdirectory stops the configure otherwise).
 foreach(dir
     common/kinematics common/design common/control common/trajectory common/plant common/io
     common/config common/telemetry idl common/dds

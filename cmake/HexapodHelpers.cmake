@@ -1,11 +1,14 @@
-# Adds a subdirectory only when it has a CMakeLists.txt.
+# Adds a subdirectory of the project; a folder that is listed but missing (or has no
+# CMakeLists.txt) stops the configure: a typo or a half-landed move must not drop a library or
+# its tests silently.
 function(hexapod_add_subdirectory dir)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${PROJECT_SOURCE_DIR}/${dir})
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    message(FATAL_ERROR "hexapod_add_subdirectory: ${dir}/CMakeLists.txt does not exist")
   endif()
+  add_subdirectory(${PROJECT_SOURCE_DIR}/${dir})
 endfunction()
 
-# hexapod_add_unit_test(NAME name SOURCES ... LIBS ... [LABELS ...])
+# hexapod_add_test(NAME name SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
 # A Catch2 test executable whose cases are discovered into ctest.
 function(hexapod_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})

@@ -1,4 +1,4 @@
-# Command-line tools; every executable lands in build/bin/. A folder is built once it has a
+# Command-line tools; every executable lands in build/bin/. Every folder listed must have a
 # CMakeLists.txt. (tools/hexapod-log and tools/hexapod-run, if plain files, are wrapper scripts.)
 foreach(dir hexapod-kin hexapod-design hexapod-bench hexapodctl hexapod-log-src hexapod-run-src)
   hexapod_add_subdirectory(tools/${dir})

@@ -1,14 +1,15 @@
-# One executable, one source file per subcommand. A subcommand is compiled in when its source
-# exists; its libraries are listed next to it.
+# One executable, one source file per subcommand; its libraries are listed next to it. A listed
+# subcommand whose source is missing stops the configure.
 add_executable(hexapod-bench main.cpp)
 target_include_directories(hexapod-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(hexapod_bench_subcommand file define)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
-    target_sources(hexapod-bench PRIVATE ${file})
-    target_compile_definitions(hexapod-bench PRIVATE ${define})
-    target_link_libraries(hexapod-bench PRIVATE ${ARGN})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+    message(FATAL_ERROR "hexapod-bench: subcommand source ${file} does not exist")
   endif()
+  target_sources(hexapod-bench PRIVATE ${file})
+  target_compile_definitions(hexapod-bench PRIVATE ${define})
+  target_link_libraries(hexapod-bench PRIVATE ${ARGN})
 endfunction()
 
 hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::config)

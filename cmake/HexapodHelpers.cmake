@@ -9,9 +9,22 @@ function(hexapod_add_subdirectory dir)
 endfunction()
 
 # hexapod_add_test(NAME name SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
-# A Catch2 test executable whose cases are discovered into ctest.
+# A Catch2 test executable whose cases are discovered into ctest. One naming scheme, checked
+# here: the target is test_<lib> (test_<lib>_<part> when a library has several, test_integration_
+# <part> for tests that start processes), each source is test_<what>.cpp, the first Catch2 tag
+# of a case is its library ([kinematics][fk]; fault paths add [fault]), the ctest label is unit
+# (default) or integration (starts processes).
 function(hexapod_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_NAME MATCHES "^test_[a-z0-9_]+$")
+    message(FATAL_ERROR "hexapod_add_test: target '${T_NAME}' is not named test_<lib>[_<part>]")
+  endif()
+  foreach(src IN LISTS T_SOURCES)
+    get_filename_component(src_name ${src} NAME)
+    if(NOT src_name MATCHES "^test_[a-z0-9_]+\\.cpp$")
+      message(FATAL_ERROR "hexapod_add_test(${T_NAME}): source '${src}' is not named test_<what>.cpp")
+    endif()
+  endforeach()
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()

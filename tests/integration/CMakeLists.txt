@@ -1,26 +1,26 @@
 # Integration tests: the real service processes with real DDS on loopback, each test on its
 # own private domain id (160..169). Label `integration`.
-hexapod_add_test(NAME loop_integration_tests
+hexapod_add_test(NAME test_integration_loop
   SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp
   LIBS hexapod::dds hexapod::kinematics
   LABELS integration
   TIMEOUT 180)
-target_compile_definitions(loop_integration_tests PRIVATE
+target_compile_definitions(test_integration_loop PRIVATE
   HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(loop_integration_tests
+add_dependencies(test_integration_loop
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
 # The TCS interface (issue 4) driven by hexapodctl processes and a fuzzer; domains 190..199.
-hexapod_add_test(NAME tcs_integration_tests
+hexapod_add_test(NAME test_integration_tcs
   SOURCES test_tcs_hexapodctl.cpp test_tcs_track.cpp test_tcs_fuzz.cpp
   LIBS hexapod::dds hexapod::kinematics
   LABELS integration
   TIMEOUT 300)
-target_compile_definitions(tcs_integration_tests PRIVATE
+target_compile_definitions(test_integration_tcs PRIVATE
   HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(tcs_integration_tests hexapodctl
+add_dependencies(test_integration_tcs hexapodctl
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
 # Two hosts: network namespaces joined by a veth pair, deploy/qos/two_hosts.xml (UDP, discovery

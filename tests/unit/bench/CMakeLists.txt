@@ -1,1 +1,1 @@
-hexapod_add_test(NAME test_timer_probe SOURCES test_timer_probe.cpp LIBS hexapod_bench_probe)
+hexapod_add_test(NAME test_bench_probe SOURCES test_timer_probe.cpp LIBS hexapod_bench_probe)

@@ -12,7 +12,7 @@ using hexapod::bench::summarizeLateness;
 using hexapod::bench::TimerProbe;
 using Catch::Matchers::WithinAbs;
 
-TEST_CASE("a wake later than one period counts as a missed period, one exactly a period late does not") {
+TEST_CASE("a wake later than one period counts as a missed period, one exactly a period late does not", "[bench]") {
   // A 3 ms stall seen as deadlines advance by whole periods: 3000, 2000, 1000 us late.
   const auto f = summarizeLateness({10, 20, 3000, 2000, 1000, 5, 1000.5, 40}, 1000);
   CHECK(f.wakes == 8);
@@ -22,14 +22,14 @@ TEST_CASE("a wake later than one period counts as a missed period, one exactly a
   CHECK_THAT(f.wake.p50_us, WithinAbs(40, 1e-12));  // nearest rank: 4th of 8 sorted
 }
 
-TEST_CASE("no wakes: zero fractions, no division by zero") {
+TEST_CASE("no wakes: zero fractions, no division by zero", "[bench]") {
   const auto f = summarizeLateness({}, 1000);
   CHECK(f.wakes == 0);
   CHECK(f.late == 0);
   CHECK(f.late_fraction == 0.0);
 }
 
-TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and finish stops them") {
+TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and finish stops them", "[bench]") {
   TimerProbe probe(std::chrono::milliseconds(1), 1, 1.0, hexapod::dds::allowedCpus());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const auto f = probe.finish();

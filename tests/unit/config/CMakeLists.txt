@@ -1,3 +1,3 @@
-hexapod_add_test(NAME config_test SOURCES config_test.cpp example_in_step_test.cpp LIBS hexapod::config)
-target_compile_definitions(config_test PRIVATE
+hexapod_add_test(NAME test_config SOURCES test_config.cpp test_example_in_step.cpp LIBS hexapod::config)
+target_compile_definitions(test_config PRIVATE
   HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
-hexapod_add_test(NAME design_test
-  SOURCES statics_test.cpp resolution_test.cpp joint_angles_test.cpp workspace_test.cpp
+hexapod_add_test(NAME test_design
+  SOURCES test_statics.cpp test_resolution.cpp test_joint_angles.cpp test_workspace.cpp
   LIBS hexapod::design)
 
 # The hexapod-design command line on the bundled geometries (starts the real executable).

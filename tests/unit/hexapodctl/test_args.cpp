@@ -20,7 +20,7 @@ std::string usageError(std::vector<std::string> a, const char* env = "7") {
 }
 }  // namespace
 
-TEST_CASE("quantities convert to SI", "[unit][hexapodctl]") {
+TEST_CASE("quantities convert to SI", "[hexapodctl]") {
   CHECK(parseQuantity("10mm", Dimension::Length) == Approx(0.010));
   CHECK(parseQuantity("-2.5um", Dimension::Length) == Approx(-2.5e-6));
   CHECK(parseQuantity("+1.5e-3m", Dimension::Length) == Approx(1.5e-3));
@@ -36,7 +36,7 @@ TEST_CASE("quantities convert to SI", "[unit][hexapodctl]") {
   CHECK(parseQuantity("1deg/s^3", Dimension::Angle, 3) == Approx(M_PI / 180));
 }
 
-TEST_CASE("bad quantities are usage errors naming the token", "[unit][hexapodctl]") {
+TEST_CASE("bad quantities are usage errors naming the token", "[hexapodctl]") {
   auto err = [](const char* t, Dimension d, int per_s = 0) {
     try {
       parseQuantity(t, d, per_s, std::string("x=") + t);
@@ -57,7 +57,7 @@ TEST_CASE("bad quantities are usage errors naming the token", "[unit][hexapodctl
   CHECK_THAT(err("5mm/s", Dimension::Length, 2), Contains("/s^2"));
 }
 
-TEST_CASE("move: axes with units, absolute or relative", "[unit][hexapodctl]") {
+TEST_CASE("move: axes with units, absolute or relative", "[hexapodctl]") {
   auto o = parse({"--domain", "12", "move", "x=10mm", "z=-2.5mm", "rx=0.1deg", "rz=36arcsec"});
   CHECK(o.verb == Verb::Move);
   CHECK(o.domain == 12);
@@ -83,7 +83,7 @@ TEST_CASE("move: axes with units, absolute or relative", "[unit][hexapodctl]") {
   CHECK_THAT(usageError({"move", "rx=1mm"}), Contains("'mm' is a length"));
 }
 
-TEST_CASE("pivot, limits, track, status options", "[unit][hexapodctl]") {
+TEST_CASE("pivot, limits, track, status options", "[hexapodctl]") {
   auto o = parse({"pivot", "0", "-10mm", "0.5m"});
   CHECK(o.verb == Verb::Pivot);
   CHECK(o.pivot[1] == Approx(-0.010));
@@ -118,7 +118,7 @@ TEST_CASE("pivot, limits, track, status options", "[unit][hexapodctl]") {
   CHECK_THAT(usageError({"status", "--count", "0"}), Contains("--count"));
 }
 
-TEST_CASE("general usage errors", "[unit][hexapodctl]") {
+TEST_CASE("general usage errors", "[hexapodctl]") {
   CHECK(parse({"--help"}).verb == Verb::Help);
   CHECK(parseArgs({"-h"}, nullptr).verb == Verb::Help);  // help needs no domain
   CHECK_THAT(usageError({}), Contains("no command"));
@@ -135,7 +135,7 @@ TEST_CASE("general usage errors", "[unit][hexapodctl]") {
   CHECK_THAT(usageError({"enable", "--valid-for", "-1"}), Contains("--valid-for"));
 }
 
-TEST_CASE("default sender fits the IDL's 32 characters", "[unit][hexapodctl]") {
+TEST_CASE("default sender fits the IDL's 32 characters", "[hexapodctl]") {
   CHECK(defaultSender("obs", 42) == "hexapodctl@obs:42");
   const auto s = defaultSender(std::string(60, 'h'), 1234567);
   CHECK(s.size() == 32);

@@ -24,7 +24,7 @@ std::string error(const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("track CSV: units from the header, comments, missing axes are 0", "[unit][hexapodctl]") {
+TEST_CASE("track CSV: units from the header, comments, missing axes are 0", "[hexapodctl]") {
   const auto rows = parse(
       "# a sky-like path\n"
       "t_ms, x_mm, rz_deg, ry_arcsec\n"
@@ -44,7 +44,7 @@ TEST_CASE("track CSV: units from the header, comments, missing axes are 0", "[un
   CHECK(si[1].rotation[0] == Approx(1e-4));
 }
 
-TEST_CASE("track CSV errors name file, line and column", "[unit][hexapodctl]") {
+TEST_CASE("track CSV errors name file, line and column", "[hexapodctl]") {
   CHECK_THAT(error(""), Contains("sky.csv:1:1") && Contains("no header"));
   CHECK_THAT(error("t_s,x\n"), Contains("sky.csv:1:5") && Contains("'x' has no unit"));
   CHECK_THAT(error("t_s,x_ft\n"), Contains("sky.csv:1:5") && Contains("unknown unit 'ft'"));
@@ -61,7 +61,7 @@ TEST_CASE("track CSV errors name file, line and column", "[unit][hexapodctl]") {
   CHECK_THAT(error("t_s,x_mm\n0,0\n"), Contains("at least two samples"));
 }
 
-TEST_CASE("track CSV: a missing file is an error naming it", "[unit][hexapodctl]") {
+TEST_CASE("track CSV: a missing file is an error naming it", "[hexapodctl]") {
   try {
     readTrackCsv("/nonexistent/sky.csv");
     FAIL("no error");

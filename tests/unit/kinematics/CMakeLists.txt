@@ -1,5 +1,5 @@
 # Unit tests of common/kinematics and of the hexapod-kin request handlers (no processes).
-hexapod_add_test(NAME kinematics_tests
+hexapod_add_test(NAME test_kinematics
   SOURCES
     test_pose.cpp
     test_inverse.cpp

@@ -32,7 +32,7 @@ std::vector<Pose> testPoses() {
 }
 }  // namespace
 
-TEST_CASE("general FK from home converges to 1e-12 m / rad", "[fk][general]") {
+TEST_CASE("general FK from home converges to 1e-12 m / rad", "[kinematics][fk][general]") {
   const SensorGeometry g = examples::generalSensors();
   WorkspaceBox ws;
   ws.home = test::exampleHome();
@@ -46,7 +46,7 @@ TEST_CASE("general FK from home converges to 1e-12 m / rad", "[fk][general]") {
   }
 }
 
-TEST_CASE("general FK tracks a sweep from the previous pose", "[fk][general]") {
+TEST_CASE("general FK tracks a sweep from the previous pose", "[kinematics][fk][general]") {
   const SensorGeometry g = examples::generalSensors();
   WorkspaceBox ws;
   ws.home = test::exampleHome();
@@ -65,7 +65,7 @@ TEST_CASE("general FK tracks a sweep from the previous pose", "[fk][general]") {
   }
 }
 
-TEST_CASE("general FK global start-up solve", "[fk][general][global]") {
+TEST_CASE("general FK global start-up solve", "[kinematics][fk][general][global]") {
   const SensorGeometry g = examples::generalSensors();
   int checked = 0;
   for (const Pose& truth : testPoses()) {
@@ -99,7 +99,7 @@ TEST_CASE("general FK global start-up solve", "[fk][general][global]") {
   CHECK_FALSE(nan.ok());
 }
 
-TEST_CASE("ForwardKinematics dispatches on the layout", "[fk]") {
+TEST_CASE("ForwardKinematics dispatches on the layout", "[kinematics][fk]") {
   WorkspaceBox ws;
   ws.home = test::exampleHome();
   Pose truth = ws.home;

@@ -26,7 +26,7 @@ Pose regularPose(std::mt19937& rng) {
 }
 }  // namespace
 
-TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e-8", "[fk][similar]") {
+TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e-8", "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   std::mt19937 rng(11);
@@ -53,7 +53,7 @@ TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e
   }
 }
 
-TEST_CASE("similar FK: the dual solution is listed and distinguished by the reference", "[fk][similar]") {
+TEST_CASE("similar FK: the dual solution is listed and distinguished by the reference", "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   Pose truth = test::exampleHome();
@@ -69,7 +69,7 @@ TEST_CASE("similar FK: the dual solution is listed and distinguished by the refe
   CHECK(test::rotationError(r.pose(), truth) < 1e-8);
 }
 
-TEST_CASE("similar FK: singular poses report condition > 1e8", "[fk][similar][singular]") {
+TEST_CASE("similar FK: singular poses report condition > 1e8", "[kinematics][fk][similar][singular]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   std::vector<Pose> poses;
@@ -93,7 +93,7 @@ TEST_CASE("similar FK: singular poses report condition > 1e8", "[fk][similar][si
   }
 }
 
-TEST_CASE("similar geometry checks: conics, mu, coincident joints", "[fk][similar][validate]") {
+TEST_CASE("similar geometry checks: conics, mu, coincident joints", "[kinematics][fk][similar][validate]") {
   auto onConic = [](double ax, double by, double mu) {
     std::array<Eigen::Vector2d, 6> xy;
     for (int n = 0; n < 6; ++n) {
@@ -132,7 +132,7 @@ TEST_CASE("similar geometry checks: conics, mu, coincident joints", "[fk][simila
   CHECK(fk.qCondition() < 1e6);
 }
 
-TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[fk][similar]") {
+TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   const Vector6d l0 = legLengths(g.legs, test::exampleHome());
@@ -169,7 +169,7 @@ TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[fk][
   }
 }
 
-TEST_CASE("similar FK start-up rule: above the base, inside the workspace, nearest home", "[fk][similar]") {
+TEST_CASE("similar FK start-up rule: above the base, inside the workspace, nearest home", "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   WorkspaceBox ws;
   ws.home = test::exampleHome();
@@ -184,7 +184,7 @@ TEST_CASE("similar FK start-up rule: above the base, inside the workspace, neare
   CHECK(r.solutions.size() == 8);
 }
 
-TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses > 1e8", "[fk][similar]") {
+TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses > 1e8", "[kinematics][fk][similar]") {
   std::mt19937 rng(77);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int gi = 0; gi < 8; ++gi) {

@@ -56,7 +56,7 @@ bool isError(const std::string& line) { return json::parse(line).contains("error
 
 }  // namespace
 
-TEST_CASE("hexapod-kin fk general: selected to 1e-12 with and without near", "[tool][fk]") {
+TEST_CASE("hexapod-kin fk general: selected to 1e-12 with and without near", "[kinematics][tool][fk]") {
   const LegSet s = examples::generalSensors().legs;
   std::mt19937 rng(41);
   for (int k = 0; k < 30; ++k) {
@@ -74,7 +74,7 @@ TEST_CASE("hexapod-kin fk general: selected to 1e-12 with and without near", "[t
   }
 }
 
-TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[tool][fk]") {
+TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[kinematics][tool][fk]") {
   const SensorGeometry g = examples::similarSensors();
   Pose truth = test::exampleHome();
   truth.position += Eigen::Vector3d(0.03, -0.02, 0.05);
@@ -111,7 +111,7 @@ TEST_CASE("hexapod-kin fk similar: 8 solutions, singular condition, errors", "[t
   CHECK((bv.contains("error") || bv.at("solutions").empty()));
 }
 
-TEST_CASE("hexapod-kin: malformed requests get an error line", "[tool]") {
+TEST_CASE("hexapod-kin: malformed requests get an error line", "[kinematics][tool]") {
   for (const std::string& line : std::vector<std::string>{"", "{", "[1,2]", "{\"sensors\": 3}", "{\"lengths\": [1,2,3]}",
                                   "{\"sensors\":{\"layout\":\"weird\"},\"lengths\":[1,1,1,1,1,1]}",
                                   "{\"a\":1,\"a\":2}", "{\"x\": NaN}", "{\"x\": 1e999}", "nul",
@@ -124,7 +124,7 @@ TEST_CASE("hexapod-kin: malformed requests get an error line", "[tool]") {
   }
 }
 
-TEST_CASE("hexapod-kin ik and forces", "[tool]") {
+TEST_CASE("hexapod-kin ik and forces", "[kinematics][tool]") {
   const LegSet s = examples::generalSensors().legs;
   const LegSet act = examples::actuators();
   Pose p = test::exampleHome();
@@ -147,7 +147,7 @@ TEST_CASE("hexapod-kin ik and forces", "[tool]") {
   CHECK((got - want).norm() < 1e-9 * want.norm());
 }
 
-TEST_CASE("hexapod-kin resolution reproduces the design paper's Table 1", "[tool][resolution]") {
+TEST_CASE("hexapod-kin resolution reproduces the design paper's Table 1", "[kinematics][tool][resolution]") {
   const LegSet legs = test::paper100mmLegs();
   Pose home;
   home.position = {0, 0, test::paper100mmHomeHeight()};

@@ -4,7 +4,7 @@
 
 using namespace hexapod;
 
-TEST_CASE("example geometry leg lengths at home", "[ik]") {
+TEST_CASE("example geometry leg lengths at home", "[kinematics][ik]") {
   const Pose home = test::exampleHome();
   const Vector6d la = legLengths(examples::actuators(), home);
   const Vector6d ls = legLengths(examples::generalSensors().legs, home);
@@ -19,7 +19,7 @@ TEST_CASE("example geometry leg lengths at home", "[ik]") {
   CHECK(conditionNumber(lengthJacobian(examples::actuators(), home)) == Approx(2.4).epsilon(0.1));
 }
 
-TEST_CASE("length Jacobian matches central finite differences", "[ik][jacobian]") {
+TEST_CASE("length Jacobian matches central finite differences", "[kinematics][ik][jacobian]") {
   std::mt19937 rng(3);
   for (const LegSet& legs : {examples::actuators(), examples::generalSensors().legs,
                              examples::similarSensors().legs}) {

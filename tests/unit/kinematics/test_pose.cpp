@@ -4,7 +4,7 @@
 
 using namespace hexapod;
 
-TEST_CASE("Euler X-Z-Y and fixed-axis round trips", "[pose]") {
+TEST_CASE("Euler X-Z-Y and fixed-axis round trips", "[kinematics][pose]") {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1.4, 1.4);
   for (int k = 0; k < 200; ++k) {
@@ -21,7 +21,7 @@ TEST_CASE("Euler X-Z-Y and fixed-axis round trips", "[pose]") {
   }
 }
 
-TEST_CASE("Euler X-Z-Y matrix is the paper's eq. 15", "[pose]") {
+TEST_CASE("Euler X-Z-Y matrix is the paper's eq. 15", "[kinematics][pose]") {
   const double phi = 0.3, theta = -0.2, psi = 0.5;
   const Eigen::Matrix3d R = fromEulerXZY({phi, theta, psi}).toRotationMatrix();
   using std::cos;
@@ -34,7 +34,7 @@ TEST_CASE("Euler X-Z-Y matrix is the paper's eq. 15", "[pose]") {
   CHECK(R(2, 2) == Approx(-sin(psi) * sin(theta) * sin(phi) + cos(psi) * cos(phi)));
 }
 
-TEST_CASE("fixed-axis convention is R = Rz Ry Rx", "[pose]") {
+TEST_CASE("fixed-axis convention is R = Rz Ry Rx", "[kinematics][pose]") {
   const Eigen::Matrix3d R = fromFixedXYZ({0.1, 0.2, 0.3}).toRotationMatrix();
   const Eigen::Matrix3d E = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
@@ -43,7 +43,7 @@ TEST_CASE("fixed-axis convention is R = Rz Ry Rx", "[pose]") {
   CHECK((R - E).norm() < 1e-15);
 }
 
-TEST_CASE("retract and difference are inverse; pivot stays put", "[pose]") {
+TEST_CASE("retract and difference are inverse; pivot stays put", "[kinematics][pose]") {
   std::mt19937 rng(2);
   for (int k = 0; k < 100; ++k) {
     const Pose a = test::randomPose(rng, 0.2, 0.3);

@@ -5,7 +5,7 @@
 
 using namespace hexapod;
 
-TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[validate]") {
+TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[kinematics][validate]") {
   const LegSet s = examples::similarSensors().legs;
   const double sigma = 5e-9;
   CHECK(poseNoise(s, test::exampleHome(), sigma).condition > 1e8);
@@ -31,7 +31,7 @@ TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[val
   CHECK(n.rotation_noise_rad > 1e-4);
 }
 
-TEST_CASE("the crossed general layout and the actuators are well conditioned", "[validate]") {
+TEST_CASE("the crossed general layout and the actuators are well conditioned", "[kinematics][validate]") {
   WorkspaceBox ws;
   ws.home = test::exampleHome();
   ws.max_rotation = 10 * M_PI / 180;
@@ -44,7 +44,7 @@ TEST_CASE("the crossed general layout and the actuators are well conditioned", "
   CHECK(a.worst_condition < 5);
 }
 
-TEST_CASE("similarQCondition grows without bound on a circle", "[validate]") {
+TEST_CASE("similarQCondition grows without bound on a circle", "[kinematics][validate]") {
   Points6 circle, offset;
   for (int n = 0; n < 6; ++n) {
     circle[n] = examples::polarPoint(1.0, 60.0 * n + 7.0);

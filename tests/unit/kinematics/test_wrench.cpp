@@ -23,7 +23,7 @@ double relErr(const Vector6d& a, const Vector6d& b) {
 }
 }  // namespace
 
-TEST_CASE("actuator forces reproduce the virtual sensor wrench to 1e-9", "[wrench]") {
+TEST_CASE("actuator forces reproduce the virtual sensor wrench to 1e-9", "[kinematics][wrench]") {
   const LegSet act = examples::actuators();
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1e4, 1e4);
@@ -41,7 +41,7 @@ TEST_CASE("actuator forces reproduce the virtual sensor wrench to 1e-9", "[wrenc
   }
 }
 
-TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[wrench]") {
+TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[kinematics][wrench]") {
   // r_s = R A + P - B is parallel to u_s: r_s x u_s = 0 for every sensor (DESIGN.md point 5).
   const LegSet s = examples::generalSensors().legs;
   const Pose p = test::exampleHome();
@@ -56,7 +56,7 @@ TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[wrench
   CHECK(directWrench(s, p, fv).tail<3>().norm() > 1.0);
 }
 
-TEST_CASE("wrench mapping refuses a singular actuator set", "[wrench]") {
+TEST_CASE("wrench mapping refuses a singular actuator set", "[kinematics][wrench]") {
   LegSet act = examples::actuators();
   for (int n = 0; n < 6; ++n) act.platform[n] = Eigen::Vector3d::Zero();  // all legs through one point
   Vector6d fa = Vector6d::Constant(7.0);

@@ -73,7 +73,7 @@ const std::map<CommandKind, std::array<A, 6>>& expected() {
 
 }  // namespace
 
-TEST_CASE("planner: every command kind in every state", "[planner]") {
+TEST_CASE("planner: every command kind in every state", "[trajectory][planner]") {
   for (const auto& [kind, results] : expected()) {
     for (int i = 0; i < 6; ++i) {
       const S s = kStates[i];
@@ -108,7 +108,7 @@ TEST_CASE("planner: every command kind in every state", "[planner]") {
   }
 }
 
-TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason", "[planner]") {
+TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason", "[trajectory][planner]") {
   Rig r;
   r.enable();
   r.run(1.0);  // valid_until <= 0 means "no deadline": let the clock pass 0.5 s
@@ -154,7 +154,7 @@ TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejecte
   CHECK(r.planner.state() == S::Moving);
 }
 
-TEST_CASE("planner: enable needs an estimate and starts where the platform is", "[planner]") {
+TEST_CASE("planner: enable needs an estimate and starts where the platform is", "[trajectory][planner]") {
   Rig r;
   r.estimate_valid = false;
   r.step();
@@ -173,7 +173,7 @@ TEST_CASE("planner: enable needs an estimate and starts where the platform is", 
   CHECK(r.planner.status().target.translation.x() == Approx(0.003));
 }
 
-TEST_CASE("planner: a move completes in position at its goal", "[planner]") {
+TEST_CASE("planner: a move completes in position at its goal", "[trajectory][planner]") {
   Rig r;
   r.enable();
   const UserPose goal = user(10, -5, 3, 0.1, 0, -0.05);
@@ -192,7 +192,7 @@ TEST_CASE("planner: a move completes in position at its goal", "[planner]") {
   CHECK(r.planner.status().target.translation.y() == Approx(-0.004).margin(1e-12));
 }
 
-TEST_CASE("planner: a move that does not come in position fails after settle_timeout", "[planner]") {
+TEST_CASE("planner: a move that does not come in position fails after settle_timeout", "[trajectory][planner]") {
   PlannerConfig c = rigConfig();
   c.settle_timeout = 0.5;
   Rig r(c);
@@ -209,7 +209,7 @@ TEST_CASE("planner: a move that does not come in position fails after settle_tim
   CHECK(contains(r.last(m.id)->reason, "not in position"));
 }
 
-TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[planner]") {
+TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[trajectory][planner]") {
   Rig r;
   r.enable();
   const Pose start = r.cfg.geometry.home;
@@ -258,7 +258,7 @@ double maxVelocityJump(const std::vector<SetpointOut>& sp, const Eigen::Vector3d
 }
 }  // namespace
 
-TEST_CASE("planner: a new move during a move blends without a jump, or is rejected", "[planner]") {
+TEST_CASE("planner: a new move during a move blends without a jump, or is rejected", "[trajectory][planner]") {
   SECTION("blend") {
     Rig r;
     r.enable();
@@ -292,7 +292,7 @@ TEST_CASE("planner: a new move during a move blends without a jump, or is reject
   }
 }
 
-TEST_CASE("planner: disable during a move stops under control first", "[planner]") {
+TEST_CASE("planner: disable during a move stops under control first", "[trajectory][planner]") {
   Rig r;
   r.enable();
   const auto m = r.move(user(30, 0, 0));
@@ -308,7 +308,7 @@ TEST_CASE("planner: disable during a move stops under control first", "[planner]
   CHECK(maxVelocityJump(r.setpoints, r.cfg.geometry.pivot) / kDt < 0.02 * 1.05);
 }
 
-TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[planner]") {
+TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[trajectory][planner]") {
   Rig r;
   r.step();
   const double before_enable = r.t;
@@ -331,7 +331,7 @@ TEST_CASE("planner: a controller FAULT reported before the enable does not fault
   CHECK(q.planner.state() == S::Fault);
 }
 
-TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[planner]") {
+TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[trajectory][planner]") {
   SECTION("abort") {
     Rig r;
     r.enable();
@@ -386,7 +386,7 @@ TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault
   }
 }
 
-TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones", "[planner]") {
+TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones", "[trajectory][planner]") {
   Rig r;
   r.enable();
   r.moveTo(user(10, 0, 0));
@@ -434,7 +434,7 @@ TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, wit
   CHECK(r.sendResult(r.move(user(140, 0, 0))) == A::Accepted);
 }
 
-TEST_CASE("planner: events on every state change, in a consistent chain", "[planner]") {
+TEST_CASE("planner: events on every state change, in a consistent chain", "[trajectory][planner]") {
   Rig r;
   r.enable();
   r.moveTo(user(5, 0, 0));
@@ -455,7 +455,7 @@ TEST_CASE("planner: events on every state change, in a consistent chain", "[plan
   CHECK(r.events.back().to == r.planner.state());
 }
 
-TEST_CASE("planner: the configuration is checked, naming the field", "[planner]") {
+TEST_CASE("planner: the configuration is checked, naming the field", "[trajectory][planner]") {
   auto fails = [](const PlannerConfig& c, const std::string& field) {
     try {
       Planner p(c);

@@ -33,7 +33,7 @@ struct Feeder {
 
 }  // namespace
 
-TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled stop", "[planner][track]") {
+TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled stop", "[trajectory][planner][track]") {
   Rig r;
   r.enable();
   Command c = r.cmd(CommandKind::Track);
@@ -79,7 +79,7 @@ TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled 
   CHECK(sp.back().sample.velocity.norm() < 1e-12);
 }
 
-TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase to the control period", "[planner][track]") {
+TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase to the control period", "[trajectory][planner][track]") {
   // The stream's last sample falls anywhere within a control period.
   for (const double offset : {0.0, 0.0002, 0.0005, 0.0007, 0.00099}) {
     Rig r;
@@ -113,7 +113,7 @@ TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase 
   }
 }
 
-TEST_CASE("planner: the stream fades in from the held pose without a jump", "[planner][track]") {
+TEST_CASE("planner: the stream fades in from the held pose without a jump", "[trajectory][planner][track]") {
   Rig r;
   r.enable();
   r.moveTo(user(3, 0, 0));
@@ -141,7 +141,7 @@ TEST_CASE("planner: the stream fades in from the held pose without a jump", "[pl
   CHECK((r.setpoints.back().sample.pose.toBase(piv) - want.toBase(piv)).norm() < 1e-7);
 }
 
-TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the track", "[planner][track]") {
+TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the track", "[trajectory][planner][track]") {
   Rig r;
   r.enable();
   SECTION("no samples: the track fails after the timeout, nothing moved") {
@@ -188,7 +188,7 @@ TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the t
   }
 }
 
-TEST_CASE("planner: samples sent before their TRACK command are kept", "[planner][track]") {
+TEST_CASE("planner: samples sent before their TRACK command are kept", "[trajectory][planner][track]") {
   Rig r;
   r.enable();
   for (int i = 0; i < 4; ++i) r.planner.track(TrackSample{8, std::uint64_t(i + 1), r.t + 0.05 * i, UserPose{}}, r.t);
@@ -199,7 +199,7 @@ TEST_CASE("planner: samples sent before their TRACK command are kept", "[planner
   CHECK(r.setpoints.back().in_motion);  // following (a zero path), not waiting
 }
 
-TEST_CASE("planner: fuzzed commands never throw, and a rejected one moves nothing", "[planner][fuzz]") {
+TEST_CASE("planner: fuzzed commands never throw, and a rejected one moves nothing", "[trajectory][planner][fuzz]") {
   std::mt19937_64 rng(20261214);
   std::uniform_real_distribution<double> u(-1, 1);
   auto wild = [&]() -> double {

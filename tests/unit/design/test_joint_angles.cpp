@@ -6,7 +6,7 @@
 
 using namespace hexapod;
 
-TEST_CASE("law of cosines on known triangles", "[joint_angles]") {
+TEST_CASE("law of cosines on known triangles", "[design][joint_angles]") {
   CHECK(design::lawOfCosinesAngle(1, 1, std::sqrt(2.0)) == Approx(M_PI / 2));
   CHECK(design::lawOfCosinesAngle(1, 1, 1) == Approx(M_PI / 3));
   CHECK(design::lawOfCosinesAngle(2, 2, 0) == 0);
@@ -15,7 +15,7 @@ TEST_CASE("law of cosines on known triangles", "[joint_angles]") {
   CHECK(design::lawOfCosinesAngle(3, 4, 5) == Approx(M_PI / 2));
 }
 
-TEST_CASE("joint angle by the law of cosines equals the direct vector angle", "[joint_angles]") {
+TEST_CASE("joint angle by the law of cosines equals the direct vector angle", "[design][joint_angles]") {
   const design::DesignModel model = test::exampleModel();
   const Pose from = model.home;
   Vector6d m;
@@ -38,7 +38,7 @@ TEST_CASE("joint angle by the law of cosines equals the direct vector angle", "[
   }
 }
 
-TEST_CASE("joint angles relative to tilted mounting axes", "[joint_angles]") {
+TEST_CASE("joint angles relative to tilted mounting axes", "[design][joint_angles]") {
   design::DesignModel model = test::exampleModel();
   // Base joints mounted vertically: at home the angle is the leg's inclination from vertical.
   for (int n = 0; n < 6; ++n) model.actuators.base_axes[n] = Eigen::Vector3d::UnitZ();

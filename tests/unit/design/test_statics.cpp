@@ -28,13 +28,13 @@ Vector6d gravityWrench(const Pose& pose, const Payload& payload, const Eigen::Ve
 
 }  // namespace
 
-TEST_CASE("gravity at elevation follows the convention", "[statics]") {
+TEST_CASE("gravity at elevation follows the convention", "[design][statics]") {
   CHECK(gravityAtElevation(M_PI / 2).isApprox(Eigen::Vector3d(0, 0, -9.80665)));
   CHECK((gravityAtElevation(0) - Eigen::Vector3d(0, -9.80665, 0)).norm() < 1e-12);
   CHECK(gravityAtElevation(0.3, 2.0).norm() == Approx(2.0));
 }
 
-TEST_CASE("leg forces balance gravity: J^T f = -gravity wrench", "[statics]") {
+TEST_CASE("leg forces balance gravity: J^T f = -gravity wrench", "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   const Payload payload = test::examplePayload();
   for (const Pose& pose : {test::exampleHome(), offsetPose()}) {
@@ -57,7 +57,7 @@ TEST_CASE("leg forces balance gravity: J^T f = -gravity wrench", "[statics]") {
   }
 }
 
-TEST_CASE("at the zenith a centred payload loads the symmetric legs equally, in compression", "[statics]") {
+TEST_CASE("at the zenith a centred payload loads the symmetric legs equally, in compression", "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   const Vector6d f = design::legLoads(legs, test::exampleHome(), test::examplePayload(), M_PI / 2);
   const double uz = 1.0 / 1.1744722763120516;  // vertical component of each unit leg
@@ -67,7 +67,7 @@ TEST_CASE("at the zenith a centred payload loads the symmetric legs equally, in 
   }
 }
 
-TEST_CASE("singular legs throw KinematicsError", "[statics]") {
+TEST_CASE("singular legs throw KinematicsError", "[design][statics]") {
   LegSet legs = test::exampleActuators();
   for (int n = 0; n < 6; ++n) legs.platform[n] = legs.base[n];  // all legs vertical, parallel
   CHECK_THROWS_AS(legForcesHoldingPayload(legs, test::exampleHome(), test::examplePayload(),
@@ -75,7 +75,7 @@ TEST_CASE("singular legs throw KinematicsError", "[statics]") {
                   KinematicsError);
 }
 
-TEST_CASE("series stiffness (paper eq. 4)", "[statics]") {
+TEST_CASE("series stiffness (paper eq. 4)", "[design][statics]") {
   CHECK(seriesStiffness({2e8}) == Approx(2e8));
   CHECK(seriesStiffness({1e8, 1e8}) == Approx(5e7));
   CHECK(seriesStiffness({3e8, 6e8, 6e8}) == Approx(1.5e8));
@@ -83,7 +83,7 @@ TEST_CASE("series stiffness (paper eq. 4)", "[statics]") {
   CHECK_THROWS(seriesStiffness({}));
 }
 
-TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite differences", "[statics]") {
+TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite differences", "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   Vector6d k;
   k << 2e8, 2e8, 1.5e8, 2e8, 2.5e8, 2e8;
@@ -110,7 +110,7 @@ TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite
   }
 }
 
-TEST_CASE("stiffness about the pivot is the same springs in pivot coordinates", "[statics]") {
+TEST_CASE("stiffness about the pivot is the same springs in pivot coordinates", "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   const Vector6d k = Vector6d::Constant(2e8);
   const Pose home = test::exampleHome();

@@ -7,7 +7,7 @@
 using namespace hexapod;
 using Eigen::Vector3d;
 
-TEST_CASE("segment distance", "[clearance]") {
+TEST_CASE("segment distance", "[design][clearance]") {
   using design::segmentDistance;
   // Crossing segments at a known offset.
   CHECK(segmentDistance(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0.3), Vector3d(0, 1, 0.3)) ==
@@ -41,7 +41,7 @@ TEST_CASE("segment distance", "[clearance]") {
   }
 }
 
-TEST_CASE("feasibility: home is feasible, limits are found and described", "[clearance]") {
+TEST_CASE("feasibility: home is feasible, limits are found and described", "[design][clearance]") {
   const design::Feasibility f(test::exampleModel());
   CHECK_FALSE(f.check(f.model().home).has_value());
   // The crossed sensor pairs meet at home: excluded, with a warning each.
@@ -54,7 +54,7 @@ TEST_CASE("feasibility: home is feasible, limits are found and described", "[cle
   CHECK(v->describe().find("length") != std::string::npos);
 }
 
-TEST_CASE("XY slice at home height has the hexapod's 3-fold symmetry", "[workspace]") {
+TEST_CASE("XY slice at home height has the hexapod's 3-fold symmetry", "[design][workspace]") {
   const design::Feasibility f(test::exampleModel());
   design::SliceOptions o;
   o.plane = design::SlicePlane::XY;
@@ -83,7 +83,7 @@ TEST_CASE("XY slice at home height has the hexapod's 3-fold symmetry", "[workspa
   }
 }
 
-TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[workspace]") {
+TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[design][workspace]") {
   const design::Feasibility f(test::exampleModel());
   design::SliceOptions o;
   o.plane = design::SlicePlane::XY;
@@ -99,7 +99,7 @@ TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[
   for (const auto& p : xz.points) CHECK(p.radius > 0.05);
 }
 
-TEST_CASE("thick legs: leg-to-leg clearance limits the envelope", "[workspace][clearance]") {
+TEST_CASE("thick legs: leg-to-leg clearance limits the envelope", "[design][workspace][clearance]") {
   design::DesignModel m = test::exampleModel();
   // Sensors thick enough to come within 5 mm of the nearest actuator at home.
   double dmin = 1e9;

@@ -7,7 +7,7 @@
 
 using namespace hexapod;
 
-TEST_CASE("motion Jacobian matches finite differences of applyMotion", "[resolution]") {
+TEST_CASE("motion Jacobian matches finite differences of applyMotion", "[design][resolution]") {
   const LegSet legs = test::exampleActuators();
   Pose pose = test::exampleHome();
   pose.position += Eigen::Vector3d(0.02, 0.01, -0.03);
@@ -23,7 +23,7 @@ TEST_CASE("motion Jacobian matches finite differences of applyMotion", "[resolut
   }
 }
 
-TEST_CASE("applyMotion rotates about the pivot and then translates it", "[resolution]") {
+TEST_CASE("applyMotion rotates about the pivot and then translates it", "[design][resolution]") {
   const Pose home = test::exampleHome();
   const Eigen::Vector3d pivot(0, 0, 0.5);
   Vector6d m;
@@ -36,7 +36,7 @@ TEST_CASE("applyMotion rotates about the pivot and then translates it", "[resolu
   CHECK(r.rz == Approx(0.3));
 }
 
-TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order = Jacobian", "[resolution]") {
+TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order = Jacobian", "[design][resolution]") {
   const LegSet legs = test::exampleActuators();
   const Pose home = test::exampleHome();
   const Eigen::Vector3d pivot(0, 0, 0.5);
@@ -60,7 +60,7 @@ TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order
   }
 }
 
-TEST_CASE("reverse resolution: general layout fine, paper's similar layout singular near home", "[resolution]") {
+TEST_CASE("reverse resolution: general layout fine, paper's similar layout singular near home", "[design][resolution]") {
   const Pose home = test::exampleHome();
   const Eigen::Vector3d pivot(0, 0, 0.5);
   const double r = 5e-9;
@@ -85,7 +85,7 @@ TEST_CASE("reverse resolution: general layout fine, paper's similar layout singu
   CHECK(s.worst_case.maxCoeff() > 100 * g.worst_case.maxCoeff());
 }
 
-TEST_CASE("resolution table reproduces the design paper's Table 1 (100-mm hexapod)", "[resolution]") {
+TEST_CASE("resolution table reproduces the design paper's Table 1 (100-mm hexapod)", "[design][resolution]") {
   // The reconstruction of deploy/geometry/paper_100mm.pbtxt (and the kinematics tests).
   const double ap = 13.05, ab = 46.95;
   const double t[6] = {90 - ap, -30 + ap, -30 - ap, -150 + ap, -150 - ap, 90 + ap};

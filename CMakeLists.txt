@@ -10,7 +10,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
-add_compile_options(-Wall -Wextra -Wpedantic)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# Warnings, -Werror, sanitizers, debug info, linker, precompiled headers (HEXAPOD_* options).
+include(HexapodBuildOptions)
 
 include(CTest)
 
@@ -24,7 +26,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 include(Catch)
 
-list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(HexapodHelpers)
 
 # Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
@@ -38,3 +39,4 @@ foreach(dir
     tools tests)
   hexapod_add_subdirectory(${dir})
 endforeach()
+hexapod_finish_build_options()

@@ -10,7 +10,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
-add_compile_options(-Wall -Wextra -Wpedantic)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# Warnings, -Werror, sanitizers, debug info, linker, precompiled headers (HEXAPOD_* options).
+include(HexapodBuildOptions)
 
 include(CTest)
 
@@ -24,13 +26,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 include(Catch)
 
-list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(HexapodHelpers)
 
 # Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
 # dds (Fast DDS + generated types) -> services and tools (checked below, after every target
-# exists). hexapod_add_subdirectory skips folders that do not exist yet so parts can land
-# independently.
+# exists). Every folder listed must exist (hexapod_add_subdirectory stops the configure otherwise).
 foreach(dir
     common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
     common/config common/telemetry idl common/dds
@@ -47,3 +47,5 @@ hexapod_check_layering(
   FORBIDDEN hexapod::config hexapod::dds hexapod::idl hexapod::telemetry protobuf::libprotobuf
             protobuf::libprotobuf-lite fastrtps fastcdr
   FORBIDDEN_REGEX "protobuf|fastrtps|fastcdr")
+
+hexapod_finish_build_options()

@@ -73,7 +73,7 @@ const std::map<CommandKind, std::array<A, 6>>& expected() {
 
 }  // namespace
 
-TEST_CASE("planner: every command kind in every state", "[planner]") {
+TEST_CASE("planner: every command kind in every state", "[tcs][planner]") {
   for (const auto& [kind, results] : expected()) {
     for (int i = 0; i < 6; ++i) {
       const S s = kStates[i];
@@ -108,7 +108,7 @@ TEST_CASE("planner: every command kind in every state", "[planner]") {
   }
 }
 
-TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason", "[planner]") {
+TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason", "[tcs][planner]") {
   Rig r;
   r.enable();
   r.run(1.0);  // valid_until <= 0 means "no deadline": let the clock pass 0.5 s
@@ -154,7 +154,7 @@ TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejecte
   CHECK(r.planner.state() == S::Moving);
 }
 
-TEST_CASE("planner: enable needs an estimate and starts where the platform is", "[planner]") {
+TEST_CASE("planner: enable needs an estimate and starts where the platform is", "[tcs][planner]") {
   Rig r;
   r.estimate_valid = false;
   r.step();
@@ -173,7 +173,7 @@ TEST_CASE("planner: enable needs an estimate and starts where the platform is", 
   CHECK(r.planner.status().target.translation.x() == Approx(0.003));
 }
 
-TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[planner]") {
+TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[tcs][planner]") {
   SECTION("abort") {
     Rig r;
     r.enable();
@@ -228,7 +228,7 @@ TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault
   }
 }
 
-TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones", "[planner]") {
+TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones", "[tcs][planner]") {
   Rig r;
   r.enable();
   r.moveTo(user(10, 0, 0));
@@ -276,7 +276,7 @@ TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, wit
   CHECK(r.sendResult(r.move(user(140, 0, 0))) == A::Accepted);
 }
 
-TEST_CASE("planner: events on every state change, in a consistent chain", "[planner]") {
+TEST_CASE("planner: events on every state change, in a consistent chain", "[tcs][planner]") {
   Rig r;
   r.enable();
   r.moveTo(user(5, 0, 0));
@@ -297,7 +297,7 @@ TEST_CASE("planner: events on every state change, in a consistent chain", "[plan
   CHECK(r.events.back().to == r.planner.state());
 }
 
-TEST_CASE("planner: the configuration is checked, naming the field", "[planner]") {
+TEST_CASE("planner: the configuration is checked, naming the field", "[tcs][planner]") {
   auto fails = [](const PlannerConfig& c, const std::string& field) {
     try {
       Planner p(c);

@@ -6,7 +6,7 @@
 using namespace hexapod;
 using namespace hexapod::test;
 
-TEST_CASE("planner: a move completes in position at its goal", "[planner]") {
+TEST_CASE("planner: a move completes in position at its goal", "[tcs][planner]") {
   Rig r;
   r.enable();
   const UserPose goal = user(10, -5, 3, 0.1, 0, -0.05);
@@ -25,7 +25,7 @@ TEST_CASE("planner: a move completes in position at its goal", "[planner]") {
   CHECK(r.planner.status().target.translation.y() == Approx(-0.004).margin(1e-12));
 }
 
-TEST_CASE("planner: a move that does not come in position fails after settle_timeout", "[planner]") {
+TEST_CASE("planner: a move that does not come in position fails after settle_timeout", "[tcs][planner]") {
   PlannerConfig c = rigConfig();
   c.settle_timeout = 0.5;
   Rig r(c);
@@ -42,7 +42,7 @@ TEST_CASE("planner: a move that does not come in position fails after settle_tim
   CHECK(contains(r.last(m.id)->reason, "not in position"));
 }
 
-TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[planner]") {
+TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[tcs][planner]") {
   Rig r;
   r.enable();
   const Pose start = r.cfg.geometry.home;
@@ -91,7 +91,7 @@ double maxVelocityJump(const std::vector<SetpointOut>& sp, const Eigen::Vector3d
 }
 }  // namespace
 
-TEST_CASE("planner: a new move during a move blends without a jump, or is rejected", "[planner]") {
+TEST_CASE("planner: a new move during a move blends without a jump, or is rejected", "[tcs][planner]") {
   SECTION("blend") {
     Rig r;
     r.enable();
@@ -125,7 +125,7 @@ TEST_CASE("planner: a new move during a move blends without a jump, or is reject
   }
 }
 
-TEST_CASE("planner: disable during a move stops under control first", "[planner]") {
+TEST_CASE("planner: disable during a move stops under control first", "[tcs][planner]") {
   Rig r;
   r.enable();
   const auto m = r.move(user(30, 0, 0));
@@ -141,7 +141,7 @@ TEST_CASE("planner: disable during a move stops under control first", "[planner]
   CHECK(maxVelocityJump(r.setpoints, r.cfg.geometry.pivot) / kDt < 0.02 * 1.05);
 }
 
-TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[planner]") {
+TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[tcs][planner]") {
   Rig r;
   r.step();
   const double before_enable = r.t;

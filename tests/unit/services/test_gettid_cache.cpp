@@ -18,7 +18,7 @@
 using hexapod::recorder::enableGettidCache;
 using hexapod::recorder::hexapodCachedSyscall;
 
-TEST_CASE("cached gettid is each thread's own id, other calls pass through", "[recorder]") {
+TEST_CASE("cached gettid is each thread's own id, other calls pass through", "[services][recorder]") {
   std::atomic<int> wrong{0};
   std::vector<std::thread> threads;
   for (int i = 0; i < 4; ++i) {
@@ -34,7 +34,7 @@ TEST_CASE("cached gettid is each thread's own id, other calls pass through", "[r
   CHECK(hexapodCachedSyscall(SYS_getppid) == ::getppid());
 }
 
-TEST_CASE("a forked child gets its own id, not the parent's cached one", "[recorder]") {
+TEST_CASE("a forked child gets its own id, not the parent's cached one", "[services][recorder]") {
   const long parent = hexapodCachedSyscall(SYS_gettid);
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
@@ -45,7 +45,7 @@ TEST_CASE("a forked child gets its own id, not the parent's cached one", "[recor
   CHECK(WEXITSTATUS(status) == 0);
 }
 
-TEST_CASE("enableGettidCache redirects libfastrtps's syscall slot, twice harmlessly", "[recorder]") {
+TEST_CASE("enableGettidCache redirects libfastrtps's syscall slot, twice harmlessly", "[services][recorder]") {
   // Make sure the library is loaded and used by this process.
   REQUIRE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance() != nullptr);
   std::string why;

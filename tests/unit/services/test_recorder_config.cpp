@@ -45,7 +45,7 @@ ConfigError loadError(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("the deployed recorder config gives the documented settings", "[recorder]") {
+TEST_CASE("the deployed recorder config gives the documented settings", "[services][recorder]") {
   const std::string path = kRoot + "/deploy/services/recorder.pbtxt";
   hexapod::dds::ServiceContext ctx;
   const auto s = recorder::loadRecorderConfig(argsFor(path), ctx);
@@ -71,7 +71,7 @@ TEST_CASE("the deployed recorder config gives the documented settings", "[record
   CHECK(s.gettid_cache);
 }
 
-TEST_CASE("recorder options and the shared command line override the file", "[recorder]") {
+TEST_CASE("recorder options and the shared command line override the file", "[services][recorder]") {
   auto a = argsFor(kRoot + "/deploy/services/recorder.pbtxt");
   a.domain_id = 33;
   a.realtime_priority = 0;
@@ -88,7 +88,7 @@ TEST_CASE("recorder options and the shared command line override the file", "[re
   CHECK(recorder::loadRecorderConfig(a, ctx).realtime_priority == 0);
 }
 
-TEST_CASE("bad recorder options are usage errors naming the option", "[recorder]") {
+TEST_CASE("bad recorder options are usage errors naming the option", "[services][recorder]") {
   for (const char* bad : {"5x", "0", "-1", "", "nan", "inf"}) {
     INFO(bad);
     auto a = argsFor(kRoot + "/deploy/services/recorder.pbtxt");
@@ -107,7 +107,7 @@ TEST_CASE("bad recorder options are usage errors naming the option", "[recorder]
   CHECK_THROWS_WITH(recorder::loadRecorderConfig(a, ctx), "--output: needs a directory");
 }
 
-TEST_CASE("broken recorder configs name file, line, field and the exact reason", "[recorder]") {
+TEST_CASE("broken recorder configs name file, line, field and the exact reason", "[services][recorder]") {
   struct Case {
     const char* file;
     const char* field;
@@ -138,7 +138,7 @@ TEST_CASE("broken recorder configs name file, line, field and the exact reason",
   }
 }
 
-TEST_CASE("a recorder config without an output directory says so", "[recorder]") {
+TEST_CASE("a recorder config without an output directory says so", "[services][recorder]") {
   const std::string path = fixture("recorder_no_output.pbtxt");
   const ConfigError e = loadError(path);
   INFO(e.what());

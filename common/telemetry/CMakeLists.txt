@@ -7,6 +7,7 @@ add_library(hexapod_telemetry
   src/reader.cpp
   src/writer.cpp
   src/gaps.cpp
+  src/value.cpp
   src/idl.cpp
   src/cdr.cpp)
 add_library(hexapod::telemetry ALIAS hexapod_telemetry)
@@ -19,8 +20,9 @@ target_include_directories(hexapod_telemetry PUBLIC
 target_link_libraries(hexapod_telemetry PUBLIC protobuf::libprotobuf PRIVATE ZLIB::ZLIB)
 set_target_properties(hexapod_telemetry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# hexapod::telemetry_dds: the opaque DDS type used by the recorder and hexapod-log replay.
-add_library(hexapod_telemetry_dds dds/src/raw_type.cpp)
+# hexapod::telemetry_dds: the DDS side: the opaque DDS type used by the recorder and hexapod-log
+# replay, and types in recordings as Fast DDS TypeObjects decoded through DynamicData.
+add_library(hexapod_telemetry_dds dds/src/raw_type.cpp dds/src/type_objects.cpp dds/src/type_decoder.cpp)
 add_library(hexapod::telemetry_dds ALIAS hexapod_telemetry_dds)
 target_include_directories(hexapod_telemetry_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
 target_link_libraries(hexapod_telemetry_dds PUBLIC hexapod::telemetry fastrtps fastcdr)

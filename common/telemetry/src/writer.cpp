@@ -116,7 +116,7 @@ bool SegmentWriter::openSegment(std::int64_t now_ns) {
   pb::Record rec;
   pb::SegmentHeader* h = rec.mutable_header();
   *h = header_template_;
-  h->set_format_version(1);
+  h->set_format_version(kFormatVersion);
   h->set_segment_index(next_index_);
   h->set_created_ns(now_ns);
   h->set_recording_id(recording_id_);
@@ -185,7 +185,7 @@ bool SegmentWriter::closeSegment(std::int64_t now_ns) {
 
 void SegmentWriter::addType(const pb::TypeDefinition& type, std::int64_t now_ns) {
   auto it = types_.find(type.type_name());
-  if (it != types_.end() && it->second.idl_text() == type.idl_text()) return;
+  if (it != types_.end() && it->second.SerializeAsString() == type.SerializeAsString()) return;
   types_[type.type_name()] = type;
   pb::Record rec;
   *rec.mutable_type() = type;

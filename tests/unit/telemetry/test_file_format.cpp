@@ -78,7 +78,7 @@ TEST_CASE("records round trip through a segment", "[telemetry]") {
     REQUIRE(w.ok());
     pb::TypeDefinition t;
     t.set_type_name("hexapod::msg::SensorLengths");
-    t.set_idl_text("module hexapod { module msg { struct SensorLengths { double l[6]; }; }; };");
+    t.add_type_objects()->set_object("module hexapod { module msg { struct SensorLengths { double l[6]; }; }; };");  // opaque bytes here
     w.addType(t, 0);
     for (std::uint64_t i = 1; i <= 1000; ++i) REQUIRE(w.write(sampleRecord(i), 0));
     CHECK(w.stats().samples == 1000);
@@ -89,7 +89,7 @@ TEST_CASE("records round trip through a segment", "[telemetry]") {
   REQUIRE(r.next(rec));
   REQUIRE(rec.has_header());
   CHECK(rec.header().domain_id() == 151);
-  CHECK(rec.header().format_version() == 1);
+  CHECK(rec.header().format_version() == kFormatVersion);
   REQUIRE(r.next(rec));
   REQUIRE(rec.has_type());
   CHECK(rec.type().type_name() == "hexapod::msg::SensorLengths");
@@ -186,7 +186,7 @@ TEST_CASE("segments rotate by size and by time; headers repeat types", "[telemet
       SegmentWriter w(o, {}, 0);
       pb::TypeDefinition t;
       t.set_type_name("T");
-      t.set_idl_text("struct T { long a; };");
+      t.add_type_objects()->set_object("struct T { long a; };");  // opaque bytes here
       w.addType(t, 0);
       for (std::uint64_t i = 1; i <= 1000; ++i) REQUIRE(w.write(sampleRecord(i), 0));
       CHECK(w.stats().segments > 5);

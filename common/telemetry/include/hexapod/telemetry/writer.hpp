@@ -15,6 +15,9 @@
 
 namespace hexapod::telemetry {
 
+// SegmentHeader.format_version written: 2 stores types as Fast DDS TypeObjects (1: IDL text).
+inline constexpr std::uint32_t kFormatVersion = 2;
+
 std::int64_t wallClockNs();
 // A recording id from the wall clock: YYYYMMDDTHHMMSS-<pid>.
 std::string makeRecordingId(std::int64_t wall_ns);

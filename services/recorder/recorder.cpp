@@ -9,6 +9,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/types/TypeObjectFactory.h>
+#include <hexapod/idl/register_types.hpp>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -98,6 +100,13 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
     d.key.representation = reprText(d.representation);
     for (const auto& name : w.m_qos.m_partition.names()) d.key.partitions += name + ";";
     if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER) return;
+    // A writer whose process registered its TypeObjects announces its type's complete object
+    // (not the types it refers to); known here, describeType() can store it.
+    if (w.has_type() && w.has_type_id() && w.type().m_type_object._d() == eprosima::fastrtps::types::EK_COMPLETE &&
+        w.type_id().m_type_identifier._d() == eprosima::fastrtps::types::EK_COMPLETE) {
+      eprosima::fastrtps::types::TypeObjectFactory::get_instance()->add_type_object(
+          d.info.type_name(), &w.type_id().m_type_identifier, &w.type().m_type_object);
+    }
     r_.onWriterDiscovered(std::move(d));
   }
 
@@ -168,12 +177,11 @@ void Recorder::TopicReader::on_requested_incompatible_qos(fdds::DataReader*,
 // ---------------------------------------------------------------- construction
 
 Recorder::Recorder(RecorderSettings settings) : s_(std::move(settings)) {
-  // IDL of the types we know, stored in every segment so the files stay decodable.
-  for (const auto& path : s_.idl_paths) {
-    telemetry::idl::Registry reg;
-    reg.parseFile(path);  // throws IdlError naming file:line
-    for (const auto& name : reg.structNames()) type_idl_[name] = reg.sourceFor(name);
-    spdlog::info("recorder: {} types from IDL {}", reg.structNames().size(), path);
+  // Types are stored as Fast DDS TypeObjects: those of idl/ (registered here, in the recorder
+  // only: see idl/CMakeLists.txt) and those a writer announces in its discovery data.
+  hexapod::idl::registerAllTypes();
+  if (!s_.idl_paths.empty()) {
+    spdlog::warn("recorder: idl_paths / --idl are no longer used: types are stored as Fast DDS TypeObjects");
   }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();

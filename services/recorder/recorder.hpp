@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "hexapod/telemetry/gaps.hpp"
-#include "hexapod/telemetry/idl.hpp"
+#include "hexapod/telemetry/type_decoder.hpp"
 #include "hexapod/telemetry/raw_type.hpp"
 #include "hexapod/telemetry/writer.hpp"
 #include "recording.pb.h"
@@ -159,7 +159,9 @@ class Recorder {
   void setState(int state, std::uint32_t code, const std::string& text);
 
   RecorderSettings s_;
-  std::map<std::string, std::string> type_idl_;  // type name -> IDL text (from idl_paths)
+  // Writer thread: type name -> its TypeObjects, described once per type when its first writer
+  // is discovered (empty type_objects: Fast DDS does not know the type; samples stay raw).
+  std::map<std::string, telemetry::pb::TypeDefinition> type_defs_;
 
   fdds::DomainParticipant* participant_ = nullptr;         // records (readers only)
   fdds::DomainParticipant* health_participant_ = nullptr;  // publishes Health

@@ -37,13 +37,17 @@ void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
     const Event& ev = q.events[it.offset];
     if (ev.kind() == Event::WRITER_DISCOVERED) {
       files_->addWriter(ev.writer());
-      auto idl = type_idl_.find(ev.writer().type_name());
-      if (idl != type_idl_.end()) {
-        telemetry::pb::TypeDefinition t;
-        t.set_type_name(idl->first);
-        t.set_idl_text(idl->second);
-        if (files_->ok()) files_->addType(t, now);
+      const std::string& type = ev.writer().type_name();
+      auto t = type_defs_.find(type);
+      if (t == type_defs_.end()) {
+        telemetry::pb::TypeDefinition def;
+        std::string why;
+        if (!telemetry::describeType(type, def, &why)) {
+          spdlog::warn("recorder: type {} of topic {} is recorded undecodable: {}", type, ev.writer().topic(), why);
+        }
+        t = type_defs_.emplace(type, std::move(def)).first;
       }
+      if (t->second.type_objects_size() > 0 && files_->ok()) files_->addType(t->second, now);
     } else if (ev.kind() == Event::WRITER_REMOVED) {
       files_->addWriter(ev.writer());
     }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -21,16 +23,26 @@ std::string csvCell(const std::string& s) {
   return o + "\"";
 }
 
-std::string jsonValue(const telemetry::Value& v) {
+using Json = nlohmann::ordered_json;  // keys in the order written: the fields' order
+
+Json jsonValue(const telemetry::Value& v) {
   using K = telemetry::Value::Kind;
   switch (v.kind) {
     case K::String:
-    case K::Enum: return telemetry::jsonQuote(v.s);
+    case K::Enum: return v.s;
     case K::Float32:
-    case K::Float64: return std::isfinite(v.d) ? v.text() : "null";
-    default: return v.text();
+      // The float's own shortest text read back as a double, so 0.1f is written 0.1 and not
+      // 0.10000000149011612; non-finite values become null (the library's rule).
+      return std::isfinite(v.d) ? Json(std::strtod(v.text().c_str(), nullptr)) : Json(nullptr);
+    case K::Float64: return std::isfinite(v.d) ? Json(v.d) : Json(nullptr);
+    case K::Int: return v.i;
+    case K::UInt: return v.u;
+    case K::Bool: return v.u != 0;
   }
+  return nullptr;
 }
+
+std::string dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace); }
 
 std::string hex(const std::string& bytes) {
   static const char* d = "0123456789abcdef";
@@ -53,11 +65,11 @@ std::string seconds(double s) {
 
 int exportTopic(const Options& o) {
   if (o.topic.empty()) {
-    std::fprintf(stderr, "hexapod-log export: --topic is required\n");
+    fmt::print(stderr, "hexapod-log export: --topic is required\n");
     return 2;
   }
   if (o.format != "csv" && o.format != "jsonl") {
-    std::fprintf(stderr, "hexapod-log export: --format must be csv or jsonl\n");
+    fmt::print(stderr, "hexapod-log export: --format must be csv or jsonl\n");
     return 2;
   }
   Recording rec(o.path);
@@ -66,13 +78,13 @@ int exportTopic(const Options& o) {
   if (!o.output.empty() && o.output != "-") {
     file.open(o.output);
     if (!file) {
-      std::fprintf(stderr, "hexapod-log export: cannot write %s\n", o.output.c_str());
+      fmt::print(stderr, "hexapod-log export: cannot write {}\n", o.output);
       return 1;
     }
     out = &file;
   }
   const bool csv = o.format == "csv";
-  const telemetry::CdrDecoder* dec = nullptr;
+  const telemetry::TypeDecoder* dec = nullptr;
   bool have_type = false, header_done = false;
   std::vector<std::string> columns;     // decoded field columns (CSV)
   std::map<std::string, std::size_t> column_index;
@@ -92,8 +104,8 @@ int exportTopic(const Options& o) {
           have_type = true;
           dec = rec.decoder(s.type_name());
           if (!dec) {
-            std::fprintf(stderr, "hexapod-log export: %s: %s; exporting raw payloads (hex)\n", o.topic.c_str(),
-                         rec.why(s.type_name()).c_str());
+            fmt::print(stderr, "hexapod-log export: {}: {}; exporting raw payloads (hex)\n", o.topic,
+                     rec.why(s.type_name()));
           }
         }
         bool ok = true;
@@ -102,7 +114,7 @@ int exportTopic(const Options& o) {
             dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(), values);
           } catch (const std::exception& e) {
             ok = false;
-            if (!decode_errors++) first_decode_error = e.what();
+            if (!decode_errors++) first_decode_error = rec.where() + ": " + e.what();
           }
         }
         if (!header_done) {
@@ -110,7 +122,7 @@ int exportTopic(const Options& o) {
           if (csv) {
             std::string h = "time_s,reception_ns,source_ns,writer,sequence";
             if (dec) {
-              // Columns from the IDL: fixed arrays expanded, a sequence in one cell (values
+              // Columns from the type: fixed arrays expanded, a sequence in one cell (values
               // separated by spaces), so every row has the same columns.
               for (const auto& c : dec->columns()) {
                 if (!fieldSelected(o.fields, c.name)) continue;
@@ -125,17 +137,14 @@ int exportTopic(const Options& o) {
             }
             *out << h << '\n';
           } else if (o.units) {
-            std::string h = "{\"_header\":{\"topic\":" + telemetry::jsonQuote(o.topic) +
-                            ",\"type\":" + telemetry::jsonQuote(s.type_name()) + ",\"units\":{";
-            bool first = true;
+            Json h = {{"topic", o.topic}, {"type", s.type_name()}, {"units", Json::object()}};
             if (dec && ok) {
               for (const auto& v : values) {
                 if (!fieldSelected(o.fields, v.path) || !v.unit || v.unit->empty()) continue;
-                h += (first ? "" : ",") + telemetry::jsonQuote(v.path) + ":" + telemetry::jsonQuote(*v.unit);
-                first = false;
+                h["units"][v.path] = *v.unit;
               }
             }
-            *out << h << "}}}\n";
+            *out << dump(Json{{"_header", h}}) << '\n';
           }
         }
         const std::string writer = telemetry::guidToString(s.writer_guid());
@@ -159,19 +168,18 @@ int exportTopic(const Options& o) {
           }
           *out << '\n';
         } else {
-          *out << "{\"time_s\":" << seconds(t) << ",\"reception_ns\":" << s.reception_ns()
-               << ",\"source_ns\":" << s.source_ns() << ",\"writer\":\"" << writer
-               << "\",\"sequence\":" << s.sequence();
+          Json line = {{"time_s", t}, {"reception_ns", s.reception_ns()}, {"source_ns", s.source_ns()},
+                       {"writer", writer}, {"sequence", s.sequence()}};
           if (dec && ok) {
             for (const auto& v : values) {
-              if (fieldSelected(o.fields, v.path)) *out << ',' << telemetry::jsonQuote(v.path) << ':' << jsonValue(v.value);
+              if (fieldSelected(o.fields, v.path)) line[v.path] = jsonValue(v.value);
             }
           } else if (!dec) {
-            *out << ",\"payload_hex\":\"" << hex(s.payload()) << '"';
+            line["payload_hex"] = hex(s.payload());
           } else {
-            *out << ",\"decode_error\":true";
+            line["decode_error"] = true;
           }
-          *out << "}\n";
+          *out << dump(line) << '\n';
         }
         ++written;
         return true;
@@ -181,19 +189,18 @@ int exportTopic(const Options& o) {
         if (!o.progress || now - start < std::chrono::seconds(1) || now - last_progress < std::chrono::seconds(1)) return;
         last_progress = now;
         progress_shown = true;
-        std::fprintf(stderr, "%sexport: %5.1f %% read, %llu samples written%s", tty ? "\r" : "",
-                     rec.totalBytes() ? 100.0 * done / rec.totalBytes() : 100.0, (unsigned long long)written,
-                     tty ? "" : "\n");
+        fmt::print(stderr, "{}export: {:5.1f} % read, {} samples written{}", tty ? "\r" : "",
+                   rec.totalBytes() ? 100.0 * done / rec.totalBytes() : 100.0, written, tty ? "" : "\n");
       });
   out->flush();
-  if (progress_shown) std::fprintf(stderr, "%sexport: done, %llu samples\n", tty ? "\n" : "", (unsigned long long)written);
-  for (const auto& is : rec.issues()) std::fprintf(stderr, "hexapod-log: %s\n", is.describe().c_str());
+  if (progress_shown) fmt::print(stderr, "{}export: done, {} samples\n", tty ? "\n" : "", written);
+  for (const auto& is : rec.issues()) fmt::print(stderr, "hexapod-log: {}\n", is.describe());
   if (decode_errors) {
-    std::fprintf(stderr, "hexapod-log export: %llu samples did not decode (first: %s)\n",
-                 (unsigned long long)decode_errors, first_decode_error.c_str());
+    fmt::print(stderr, "hexapod-log export: {} samples did not decode (first: {})\n", decode_errors,
+               first_decode_error);
   }
   if (!have_type) {
-    std::fprintf(stderr, "hexapod-log export: no samples of topic '%s' in %s\n", o.topic.c_str(), o.path.c_str());
+    fmt::print(stderr, "hexapod-log export: no samples of topic '{}' in {}\n", o.topic, o.path);
     return 1;
   }
   return 0;

@@ -1,4 +1,8 @@
 // hexapod-log info: what a recording holds, per segment and per topic.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -76,13 +80,10 @@ int info(const Options& o) {
         default: break;
       }
       if (o.events && e.kind() != pb::Event::SEGMENT_CLOSED) {
-        char b[512];
-        std::snprintf(b, sizeof b, "%s %-18s %-28s %s first=%llu count=%llu %s", formatTime(e.time_ns()).c_str(),
-                      pb::Event::Kind_Name(e.kind()).c_str(), e.topic().c_str(),
-                      e.writer_guid().empty() ? "" : telemetry::guidToString(e.writer_guid()).c_str(),
-                      static_cast<unsigned long long>(e.first_missing()),
-                      static_cast<unsigned long long>(e.count()), e.message().c_str());
-        event_lines.push_back(b);
+        event_lines.push_back(fmt::format("{} {:<18} {:<28} {} first={} count={} {}", formatTime(e.time_ns()),
+                                          pb::Event::Kind_Name(e.kind()), e.topic(),
+                                          e.writer_guid().empty() ? "" : telemetry::guidToString(e.writer_guid()),
+                                          e.first_missing(), e.count(), e.message()));
       }
     }
     return true;
@@ -106,56 +107,32 @@ int info(const Options& o) {
   }
 
   if (o.json) {
-    std::string j = "{\"path\":" + telemetry::jsonQuote(o.path) + ",\"files\":[";
+    using Json = nlohmann::ordered_json;
+    Json j = {{"path", o.path}, {"files", Json::array()}, {"topics", Json::array()}, {"issues", Json::array()}};
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& f = files[i];
-      char b[512];
-      std::snprintf(b, sizeof b,
-                    "%s{\"file\":%s,\"bytes\":%llu,\"records\":%llu,\"samples\":%llu,\"first_ns\":%lld,"
-                    "\"last_ns\":%lld,\"closed\":%s,\"issues\":%llu}",
-                    i ? "," : "", telemetry::jsonQuote(rec.files()[i]).c_str(),
-                    (unsigned long long)f.bytes, (unsigned long long)f.records, (unsigned long long)f.samples,
-                    (long long)f.first_ns, (long long)f.last_ns, f.closed ? "true" : "false",
-                    (unsigned long long)f.issues);
-      j += b;
+      j["files"].push_back({{"file", rec.files()[i]}, {"bytes", f.bytes}, {"records", f.records},
+                            {"samples", f.samples}, {"first_ns", f.first_ns}, {"last_ns", f.last_ns},
+                            {"closed", f.closed}, {"issues", f.issues}});
     }
-    j += "],\"topics\":[";
-    bool firstt = true;
     for (auto& [name, t] : topics) {
       if (!t.samples && !t.gap_events && !t.lost) continue;
-      char b[1024];
-      const bool decodable = rec.decoder(t.type) != nullptr;
-      std::snprintf(b, sizeof b,
-                    "%s{\"topic\":%s,\"type\":%s,\"samples\":%llu,\"writers\":%zu,\"first_ns\":%lld,"
-                    "\"last_ns\":%lld,\"rate_hz\":%.3f,\"gaps\":%llu,\"missing\":%llu,\"gap_events\":%llu,"
-                    "\"sample_lost\":%llu,\"decodable\":%s}",
-                    firstt ? "" : ",", telemetry::jsonQuote(name).c_str(), telemetry::jsonQuote(t.type).c_str(),
-                    (unsigned long long)t.samples, t.writers.size(), (long long)t.first_ns, (long long)t.last_ns,
-                    rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
-                    (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.gap_events,
-                    (unsigned long long)t.lost, decodable ? "true" : "false");
-      j += b;
-      firstt = false;
+      j["topics"].push_back({{"topic", name}, {"type", t.type}, {"samples", t.samples},
+                             {"writers", t.writers.size()}, {"first_ns", t.first_ns}, {"last_ns", t.last_ns},
+                             {"rate_hz", std::round(rateHz(t.samples, t.first_ns, t.last_ns) * 1e3) / 1e3},
+                             {"gaps", t.seq.totalGaps()}, {"missing", t.seq.totalMissing()},
+                             {"gap_events", t.gap_events}, {"sample_lost", t.lost},
+                             {"decodable", rec.decoder(t.type) != nullptr}});
     }
-    j += "],\"issues\":[";
-    for (std::size_t i = 0; i < rec.issues().size(); ++i) {
-      const auto& is = rec.issues()[i];
-      j += (i ? "," : "") + std::string("{\"file\":") + telemetry::jsonQuote(is.file) +
-           ",\"offset\":" + std::to_string(is.offset) + ",\"kind\":\"" +
-           (is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated_tail" : "corrupt") +
-           "\",\"message\":" + telemetry::jsonQuote(is.describe()) + "}";
+    for (const auto& is : rec.issues()) {
+      j["issues"].push_back({{"file", is.file}, {"offset", is.offset},
+                             {"kind", is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated_tail" : "corrupt"},
+                             {"message", is.describe()}});
     }
-    char b[512];
-    std::snprintf(b, sizeof b,
-                  "],\"samples\":%llu,\"gaps\":%llu,\"missing\":%llu,\"sample_lost\":%llu,\"dropped\":%llu,"
-                  "\"errors\":%llu,\"incompatible_qos\":%llu,\"corrupt\":%llu,\"truncated_tail\":%llu,"
-                  "\"first_ns\":%lld,\"last_ns\":%lld}",
-                  (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
-                  (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
-                  (unsigned long long)incompatible, (unsigned long long)corrupt, (unsigned long long)truncated,
-                  (long long)first, (long long)last);
-    j += b;
-    std::printf("%s\n", j.c_str());
+    j.update(Json{{"samples", samples}, {"gaps", gaps}, {"missing", missing}, {"sample_lost", lost},
+                  {"dropped", dropped}, {"errors", errors}, {"incompatible_qos", incompatible},
+                  {"corrupt", corrupt}, {"truncated_tail", truncated}, {"first_ns", first}, {"last_ns", last}});
+    fmt::print("{}\n", j.dump(-1, ' ', false, Json::error_handler_t::replace));
   } else {
     std::printf("recording: %s (%zu segment%s, %.2f MiB)\n", o.path.c_str(), files.size(),
                 files.size() == 1 ? "" : "s", rec.totalBytes() / 1048576.0);
@@ -180,7 +157,7 @@ int info(const Options& o) {
       std::printf("%-32s %-34s %9llu %4zu %9.2f %8llu %10llu %6llu %s\n", name.c_str(), t.type.c_str(),
                   (unsigned long long)t.samples, t.writers.size(), rateHz(t.samples, t.first_ns, t.last_ns),
                   (unsigned long long)t.seq.totalGaps(), (unsigned long long)t.seq.totalMissing(),
-                  (unsigned long long)t.lost, rec.decoder(t.type) ? "IDL" : "raw only");
+                  (unsigned long long)t.lost, rec.decoder(t.type) ? "typeobj" : "raw only");
     }
     std::printf("\ntotal: %llu samples; %llu gaps (%llu samples missing), %llu DDS sample-lost, "
                 "%llu dropped by the recorder, %llu errors, %llu incompatible-QoS events\n",
@@ -196,7 +173,14 @@ int info(const Options& o) {
     }
   }
   for (const auto& is : rec.issues()) {
-    if (is.kind == telemetry::ReadIssue::Kind::Corrupt) std::fprintf(stderr, "hexapod-log: %s\n", is.describe().c_str());
+    if (is.kind == telemetry::ReadIssue::Kind::Corrupt) fmt::print(stderr, "hexapod-log: {}\n", is.describe());
+  }
+  // Why a topic is raw only (a malformed stored type names its file and offset).
+  std::set<std::string> told;
+  for (const auto& [name, t] : topics) {
+    if (t.samples && !rec.decoder(t.type) && told.insert(t.type).second) {
+      fmt::print(stderr, "hexapod-log: {}\n", rec.why(t.type));
+    }
   }
   return corrupt ? 3 : 0;
 }

@@ -1,5 +1,6 @@
 // hexapod-log plot: chosen fields of one topic against time, to PNG or SVG, with gnuplot
 // (Debian gnuplot-nox) or matplotlib (/usr/bin/python3, Debian python3-matplotlib).
+#include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -63,12 +64,12 @@ fig.savefig(out)
 
 int plot(const Options& o) {
   if (o.topic.empty() || o.fields.empty() || o.output.empty()) {
-    std::fprintf(stderr, "hexapod-log plot: --topic, --fields and --output (.png or .svg) are required\n");
+    fmt::print(stderr, "hexapod-log plot: --topic, --fields and --output (.png or .svg) are required\n");
     return 2;
   }
   const std::string ext = std::filesystem::path(o.output).extension().string();
   if (ext != ".png" && ext != ".svg") {
-    std::fprintf(stderr, "hexapod-log plot: --output must end in .png or .svg\n");
+    fmt::print(stderr, "hexapod-log plot: --output must end in .png or .svg\n");
     return 2;
   }
   Recording rec(o.path);
@@ -79,7 +80,7 @@ int plot(const Options& o) {
   std::map<std::string, std::size_t> index;
   std::vector<telemetry::FieldValue> values;
   std::vector<std::string> row;
-  const telemetry::CdrDecoder* dec = nullptr;
+  const telemetry::TypeDecoder* dec = nullptr;
   bool have_type = false;
   std::uint64_t n = 0;
   std::string problem;
@@ -117,14 +118,10 @@ int plot(const Options& o) {
     for (const auto& v : values) {
       auto it = index.find(v.path);
       if (it != index.end()) {
-        char num[40];
-        std::snprintf(num, sizeof num, "%.17g", v.value.asDouble());
-        row[it->second] = num;
+        row[it->second] = fmt::format("{:.17g}", v.value.asDouble());
       }
     }
-    char b[32];
-    std::snprintf(b, sizeof b, "%.9f", t);
-    out << b;
+    out << fmt::format("{:.9f}", t);
     for (const auto& c : row) out << '\t' << c;
     out << '\n';
     ++n;
@@ -132,8 +129,7 @@ int plot(const Options& o) {
   });
   out.close();
   if (!problem.empty() || n == 0) {
-    std::fprintf(stderr, "hexapod-log plot: %s\n",
-                 !problem.empty() ? problem.c_str() : ("no samples of " + o.topic + " in range").c_str());
+    fmt::print(stderr, "hexapod-log plot: {}\n", !problem.empty() ? problem : "no samples of " + o.topic + " in range");
     std::filesystem::remove(data);
     return 1;
   }
@@ -159,11 +155,10 @@ int plot(const Options& o) {
   }
   std::filesystem::remove(data);
   if (rc != 0) {
-    std::fprintf(stderr, "hexapod-log plot: %s failed (exit %d)\n", o.plotter.c_str(), rc);
+    fmt::print(stderr, "hexapod-log plot: {} failed (exit {})\n", o.plotter, rc);
     return 1;
   }
-  std::fprintf(stderr, "hexapod-log plot: %llu samples, %zu series -> %s\n", (unsigned long long)n,
-               columns.size(), o.output.c_str());
+  fmt::print(stderr, "hexapod-log plot: {} samples, {} series -> {}\n", n, columns.size(), o.output);
   return 0;
 }
 

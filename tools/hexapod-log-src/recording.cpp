@@ -1,5 +1,9 @@
 #include "recording.hpp"
 
+#include <fmt/format.h>
+
+#include "hexapod/telemetry/writer.hpp"
+
 #include <ctime>
 #include <filesystem>
 
@@ -12,7 +16,9 @@ Recording::Recording(const std::string& file_or_dir) : files_(telemetry::listSeg
     try {
       telemetry::SegmentReader r(f);
       pb::Record rec;
-      if (r.next(rec)) learnTypes(rec);
+      at_file_ = f;
+      at_offset_ = 0;
+      if (r.next(rec, &at_offset_)) learnTypes(rec);
     } catch (const telemetry::FileError&) {
       // Reported again by forEach().
     }
@@ -21,11 +27,23 @@ Recording::Recording(const std::string& file_or_dir) : files_(telemetry::listSeg
 
 void Recording::learnTypes(const pb::Record& r) {
   if (r.has_header()) {
-    for (const auto& t : r.header().types()) type_idl_.emplace(t.type_name(), t.idl_text());
+    at_format_ = r.header().format_version();
+    for (const auto& t : r.header().types()) learnType(t, at_format_);
   } else if (r.has_type()) {
-    type_idl_.emplace(r.type().type_name(), r.type().idl_text());
+    learnType(r.type(), at_format_);
   }
 }
+
+void Recording::learnType(const pb::TypeDefinition& t, std::uint32_t format) {
+  // The first definition seen is kept: every later one of a recording repeats it.
+  auto [it, fresh] = types_.try_emplace(t.type_name());
+  if (!fresh && it->second.definition.type_objects_size() > 0) return;
+  it->second.definition = t;
+  it->second.where = where();
+  it->second.format = format;
+}
+
+std::string Recording::where() const { return fmt::format("{}: offset {}", at_file_, at_offset_); }
 
 void Recording::forEachSample(const TimeRange& range, const std::function<bool(const std::string&)>& keep,
                               const std::function<bool(const pb::Sample&, double)>& fn,
@@ -61,11 +79,12 @@ void Recording::forEach(const std::function<bool(const pb::Record&, std::size_t,
       issues_.push_back(is);
       continue;
     }
-    std::uint64_t offset = 0, n = 0;
+    std::uint64_t n = 0;
     bool stop = false;
-    while (r->next(rec, &offset)) {
+    at_file_ = files_[i];
+    while (r->next(rec, &at_offset_)) {
       if (rec.has_header() || rec.has_type()) learnTypes(rec);
-      if (!fn(rec, i, offset)) {
+      if (!fn(rec, i, at_offset_)) {
         stop = true;
         break;
       }
@@ -78,18 +97,22 @@ void Recording::forEach(const std::function<bool(const pb::Record&, std::size_t,
   }
 }
 
-const telemetry::CdrDecoder* Recording::decoder(const std::string& type_name) {
+const telemetry::TypeDecoder* Recording::decoder(const std::string& type_name) {
   auto it = decoders_.find(type_name);
   if (it != decoders_.end()) return it->second.get();
-  auto idl = type_idl_.find(type_name);
-  std::unique_ptr<telemetry::CdrDecoder> d;
-  if (idl == type_idl_.end()) {
-    decoder_errors_[type_name] = "no IDL for type " + type_name + " in the recording";
+  auto t = types_.find(type_name);
+  std::unique_ptr<telemetry::TypeDecoder> d;
+  if (t == types_.end()) {
+    decoder_errors_[type_name] = "no type definition for " + type_name + " in the recording";
+  } else if (t->second.definition.type_objects_size() == 0 && t->second.format < telemetry::kFormatVersion) {
+    decoder_errors_[type_name] = fmt::format(
+        "{}: type {} is stored as IDL text (recording format {}); this hexapod-log decodes the "
+        "TypeObjects of format {} only", t->second.where, type_name, t->second.format, telemetry::kFormatVersion);
   } else {
     try {
-      d = telemetry::makeDecoder(type_name, idl->second);
+      d = telemetry::TypeDecoder::load(t->second.definition);
     } catch (const std::exception& e) {
-      decoder_errors_[type_name] = e.what();
+      decoder_errors_[type_name] = t->second.where + ": " + e.what();
     }
   }
   return (decoders_[type_name] = std::move(d)).get();
@@ -104,10 +127,8 @@ std::string formatTime(std::int64_t ns) {
   const std::time_t t = static_cast<std::time_t>(ns / 1000000000);
   std::tm tm{};
   ::gmtime_r(&t, &tm);
-  char b[64];
-  std::snprintf(b, sizeof b, "%04d-%02d-%02d %02d:%02d:%02d.%03d UTC", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>((ns / 1000000) % 1000));
-  return b;
+  return fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{:02d}.{:03d} UTC", tm.tm_year + 1900, tm.tm_mon + 1,
+                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>((ns / 1000000) % 1000));
 }
 
 bool fieldSelected(const std::vector<std::string>& sel, const std::string& path) {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "hexapod/telemetry/cdr.hpp"
 #include "hexapod/telemetry/reader.hpp"
+#include "hexapod/telemetry/type_decoder.hpp"
 #include "recording.pb.h"
 
 namespace hexapod::log {
@@ -39,19 +39,29 @@ class Recording {
                      const std::function<bool(const pb::Sample&, double)>& fn,
                      const std::function<void(std::uint64_t)>& progress = {});
 
-  // Types whose IDL is stored anywhere in the recording (segment headers, type records seen).
-  const std::map<std::string, std::string>& typeIdl() const { return type_idl_; }
-  // Decoder for a type (nullptr if its IDL is not in the recording or does not parse; why() says).
-  const telemetry::CdrDecoder* decoder(const std::string& type_name);
+  // Decoder for a type (nullptr if the recording holds no usable type objects for it; why()
+  // says why, naming the file and byte offset of the record that holds the type).
+  const telemetry::TypeDecoder* decoder(const std::string& type_name);
   std::string why(const std::string& type_name) const;
+  // "<file>: offset <n>": the record forEach()/forEachSample() is delivering now.
+  std::string where() const;
 
  private:
   void learnTypes(const pb::Record& r);
   std::vector<std::string> files_;
   std::uint64_t total_bytes_ = 0;
   std::vector<telemetry::ReadIssue> issues_;
-  std::map<std::string, std::string> type_idl_;
-  std::map<std::string, std::unique_ptr<telemetry::CdrDecoder>> decoders_;
+  struct StoredType {
+    pb::TypeDefinition definition;
+    std::string where;         // file: offset of the record it came from
+    std::uint32_t format = 0;  // format_version of the segment it came from
+  };
+  void learnType(const pb::TypeDefinition& t, std::uint32_t format);
+  std::map<std::string, StoredType> types_;
+  std::map<std::string, std::unique_ptr<telemetry::TypeDecoder>> decoders_;
+  std::string at_file_;
+  std::uint64_t at_offset_ = 0;
+  std::uint32_t at_format_ = 0;
   std::map<std::string, std::string> decoder_errors_;
 };
 

@@ -1,20 +1,21 @@
 # Recorder integration tests: the real recorder process and test publishers on private domain
 # ids (150-170), real DDS on loopback. The test type (RecTest.idl) is generated here with
-# fastddsgen; the recorder is not compiled with it.
+# fastddsgen -typeobject (its writer announces the TypeObject); the recorder is not compiled with it.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(rectest_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 add_custom_command(
-  OUTPUT ${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx
+  OUTPUT ${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx ${rectest_gen}/RecTestTypeObject.cxx
          ${rectest_gen}/RecTest.h ${rectest_gen}/RecTestPubSubTypes.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${rectest_gen}
-  COMMAND ${FASTDDSGEN} -replace -d ${rectest_gen} ${CMAKE_CURRENT_SOURCE_DIR}/RecTest.idl
+  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${rectest_gen} ${CMAKE_CURRENT_SOURCE_DIR}/RecTest.idl
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/RecTest.idl
   COMMENT "fastddsgen: RecTest.idl (recorder integration test type)"
   VERBATIM)
-add_executable(rec_test_pub rec_test_pub.cpp ${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx)
+add_executable(rec_test_pub rec_test_pub.cpp ${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx
+  ${rectest_gen}/RecTestTypeObject.cxx)
 target_include_directories(rec_test_pub PRIVATE ${rectest_gen})
 target_link_libraries(rec_test_pub PRIVATE fastrtps fastcdr)
-set_source_files_properties(${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx
+set_source_files_properties(${rectest_gen}/RecTest.cxx ${rectest_gen}/RecTestPubSubTypes.cxx ${rectest_gen}/RecTestTypeObject.cxx
   PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-pedantic")
 set_target_properties(rec_test_pub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 

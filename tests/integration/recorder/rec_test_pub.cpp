@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "RecTestPubSubTypes.h"
+#include "RecTestTypeObject.h"
 
 namespace fdds = eprosima::fastdds::dds;
 
@@ -73,6 +74,9 @@ int main(int argc, char** argv) {
   pqos.name("rec_test_pub");
   auto* participant = factory->create_participant(domain, pqos);
   if (!participant) return 3;
+  // Registered before the type: register_type() copies the TypeObject into the writer's
+  // discovery data, where the recorder finds it.
+  registerRecTestTypes();
   fdds::TypeSupport type(new rectest::RecSamplePubSubType());
   type.register_type(participant);
   auto* topic = participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
@@ -94,7 +98,7 @@ int main(int argc, char** argv) {
   std::ofstream out;
   if (!truth.empty()) {
     out.open(truth);
-    out << "counter,value[0],value[1],value[2],ratio,position.x,position.y,position.z,label,phase,odd\n";
+    out << "counter,value_m[0],value_m[1],value_m[2],ratio,position_m[0],position_m[1],position_m[2],label,phase,odd\n";
   }
   std::uint64_t lcg = 0x9E3779B97F4A7C15ull;
   auto uniform = [&lcg]() {
@@ -111,23 +115,22 @@ int main(int argc, char** argv) {
     s.counter(static_cast<unsigned long long>(n));
     s.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                    std::chrono::system_clock::now().time_since_epoch()).count());
-    s.value({uniform() * 1e3, uniform() * 1e-6, uniform()});
+    s.value_m({uniform() * 1e3, uniform() * 1e-6, uniform()});
     s.ratio(static_cast<float>(n) / 7.0f);
-    s.position().x(uniform());
-    s.position().y(uniform());
-    s.position().z(1.0 + uniform() * 1e-3);
+    s.position_m()[0] = uniform();
+    s.position_m()[1] = uniform();
+    s.position_m()[2] = 1.0 + uniform() * 1e-3;
     std::vector<int32_t> extra;
     for (long long k = 0; k < n % 4; ++k) extra.push_back(static_cast<int32_t>(n * 10 + k));
     s.extra(extra);
     s.label("s" + std::to_string(n));
-    s.phase(n == count ? rectest::PHASE_DONE : rectest::PHASE_RUN);
+    s.phase(n == count ? 2 : 1);
     s.odd(n % 2 == 1);
     if (!writer->write(&s)) ++failed;
     if (out.is_open()) {
-      out << n << ',' << exact(s.value()[0]) << ',' << exact(s.value()[1]) << ',' << exact(s.value()[2])
-          << ',' << exact(s.ratio()) << ',' << exact(s.position().x()) << ',' << exact(s.position().y())
-          << ',' << exact(s.position().z()) << ',' << s.label().to_string() << ','
-          << (n == count ? "PHASE_DONE" : "PHASE_RUN") << ',' << (n % 2 == 1 ? "true" : "false") << '\n';
+      out << n << ',' << exact(s.value_m()[0]) << ',' << exact(s.value_m()[1]) << ',' << exact(s.value_m()[2])
+          << ',' << exact(s.ratio()) << ',' << exact(s.position_m()[0]) << ',' << exact(s.position_m()[1])
+          << ',' << exact(s.position_m()[2]) << ',' << s.label().to_string() << ',' << s.phase() << ',' << (n % 2 == 1 ? "true" : "false") << '\n';
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -38,7 +38,6 @@ def paths():
         "pub": os.path.join(b, "tests", "rec_test_pub"),
         "config": os.path.join(s, "deploy", "services", "recorder.pbtxt"),
         "qos": os.path.join(s, "deploy", "qos", "recorder.xml"),
-        "idl": os.path.join(s, "tests", "integration", "recorder", "RecTest.idl"),
         "pyreader": os.path.join(s, "tools", "hexapod_log_read.py"),
     }
 
@@ -61,7 +60,6 @@ def write_config(work, **overrides):
         f.write("# written by recorder_test.py\n")
         for k, v in fields.items():
             f.write("%s: %s\n" % (k, v))
-        f.write('idl_paths: "%s"\n' % p["idl"])
     return cfg
 
 
@@ -138,7 +136,7 @@ def roundtrip(work):
         st = topic_stats(info, t)
         check(st["samples"] == 3000, "%s: 3000 samples recorded (got %d)" % (t, st["samples"]))
         check(st["gaps"] == 0 and st["missing"] == 0, "%s: zero gaps" % t)
-        check(st["decodable"], "%s decodable from the IDL stored in the file" % t)
+        check(st["decodable"], "%s decodable from the TypeObject stored in the file" % t)
     check(info["gaps"] == 0 and info["sample_lost"] == 0 and info["dropped"] == 0, "no gaps, losses or drops")
     check(all(f["closed"] for f in info["files"]), "every segment closed cleanly")
     # The gettid cache (services/recorder/gettid_cache.cpp) is bound only if the executable
@@ -174,11 +172,11 @@ def roundtrip(work):
     check(rows[0][header.index("sequence")] == "1", "writer sequence numbers start at 1")
     # JSON lines export.
     out = subprocess.run([paths()["log"], "export", recdir, "--topic", "rectest/A", "--format", "jsonl",
-                          "--fields", "counter,value", "--no-progress"], capture_output=True, text=True, timeout=60)
+                          "--fields", "counter,value_m", "--no-progress"], capture_output=True, text=True, timeout=60)
     lines = out.stdout.splitlines()
-    check(json.loads(lines[0])["_header"]["units"]["value[0]"] == "m", "JSON header carries units")
+    check(json.loads(lines[0])["_header"]["units"]["value_m[0]"] == "m", "JSON header carries units")
     first = json.loads(lines[1])
-    check(first["counter"] == 1 and repr(first["value[0]"]) == trows[0][1], "JSON values round trip")
+    check(first["counter"] == 1 and repr(first["value_m[0]"]) == trows[0][1], "JSON values round trip")
     python_reader(recdir, 6000)
 
 

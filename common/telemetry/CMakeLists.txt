@@ -1,15 +1,13 @@
 # hexapod::telemetry: the recording file format (Protobuf records framed with a CRC-32), segment
-# writer with rotation and index, reader with resynchronisation, IDL-driven CDR decoder.
-# Protobuf only: no DDS here (the DDS side is services/recorder and tools/hexapod-log-src).
+# writer with rotation and index, reader with resynchronisation, decoded values and units.
+# Protobuf only: no DDS here (the DDS side, with the TypeObject decoder, is hexapod::telemetry_dds).
 add_library(hexapod_telemetry
   proto/recording.proto
   src/framing.cpp
   src/reader.cpp
   src/writer.cpp
   src/gaps.cpp
-  src/value.cpp
-  src/idl.cpp
-  src/cdr.cpp)
+  src/value.cpp)
 add_library(hexapod::telemetry ALIAS hexapod_telemetry)
 protobuf_generate(TARGET hexapod_telemetry LANGUAGE cpp APPEND_PATH
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})

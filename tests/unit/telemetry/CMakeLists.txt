@@ -1,5 +1,5 @@
 hexapod_add_test(NAME telemetry_unit_tests
-  SOURCES test_file_format.cpp test_gaps.cpp test_decoder.cpp
+  SOURCES test_file_format.cpp test_gaps.cpp
   LIBS hexapod::telemetry fastcdr
   LABELS unit)
 target_compile_definitions(telemetry_unit_tests PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -18,8 +18,14 @@ add_custom_command(
   COMMENT "fastddsgen -typeobject: DecoderTest.idl (decoder tests)"
   VERBATIM)
 set_source_files_properties(${dectest_src} PROPERTIES COMPILE_OPTIONS "-Wno-unused-parameter;-Wno-pedantic")
+# test_fuzz_reader.cpp reads through hexapod-log's own Recording (compiled in) and runs a few
+# cases through the hexapod-log binary.
 hexapod_add_test(NAME telemetry_dds_unit_tests
-  SOURCES test_type_decoder.cpp ${dectest_src}
-  LIBS hexapod::telemetry_dds hexapod::idl_types
-  LABELS unit)
-target_include_directories(telemetry_dds_unit_tests PRIVATE ${dectest_gen})
+  SOURCES test_type_decoder.cpp test_fuzz_reader.cpp ${dectest_src}
+    ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src/recording.cpp
+  LIBS hexapod::telemetry_dds hexapod::idl_types fmt::fmt
+  LABELS unit
+  TIMEOUT 600)
+target_include_directories(telemetry_dds_unit_tests PRIVATE ${dectest_gen} ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)
+target_compile_definitions(telemetry_dds_unit_tests PRIVATE HEXAPOD_LOG_BIN="$<TARGET_FILE:hexapod-log>")
+add_dependencies(telemetry_dds_unit_tests hexapod-log)

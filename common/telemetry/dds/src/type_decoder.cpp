@@ -244,7 +244,19 @@ std::unique_ptr<TypeDecoder> TypeDecoder::load(const pb::TypeDefinition& def) {
   auto* factory = ft::TypeObjectFactory::get_instance();
   // Checked above: every reference is one of these, named by the hash of its bytes, so what
   // the factory resolves while building is exactly what was checked.
-  for (const auto& t : impl->types) factory->add_type_object(t->name, &t->identifier, &t->object);
+  for (const auto& t : impl->types) {
+    factory->add_type_object(t->name, &t->identifier, &t->object);
+    // Fast DDS 2.9 names an array or sequence of a named type (an enum, a struct) through the
+    // element's *minimal* identifier, and dereferences a null one when it has none (a process
+    // that registered only complete types: this one). The same hash under EK_MINIMAL gives it
+    // a name to find; the objects are looked up through the complete identifiers.
+    if (factory->get_type_identifier(t->name, false) == nullptr) {
+      ft::TypeIdentifier alias;
+      alias._d(ft::EK_MINIMAL);
+      std::memcpy(alias.equivalence_hash(), t->identifier.equivalence_hash(), 14);
+      factory->add_type_identifier(t->name, &alias);
+    }
+  }
   const auto& top = *impl->types.back();
   if (top.object.complete()._d() != ft::TK_STRUCTURE) throw DecodeError(impl->name + ": not a struct");
   impl->dyn = factory->build_dynamic_type(impl->name, &top.identifier, &top.object);

@@ -7,7 +7,8 @@ RECORDING is a segment (.hxr) or a directory of segments. Each record on disk is
     b"HXR1" | uint32 LE length | uint32 LE CRC-32 (zlib.crc32) of the payload | payload
 and the payload is a serialized hexapod.telemetry.pb.Record (common/telemetry/proto/recording.proto).
 The Python classes are generated with protoc into a temporary directory at start-up.
-Prints per-topic sample counts (and the first N samples of --topic); with --json one JSON object.
+Prints per-topic sample counts (and the first N samples of --topic); with --json one JSON object
+that also gives, per type, the bytes of its stored definition (type_bytes).
 """
 import argparse
 import importlib
@@ -72,9 +73,10 @@ def main():
     for seg in segments(args.recording):
         for offset, rec in read_records(seg, pb):
             kind = rec.WhichOneof("body")
-            if kind == "header":
-                for t in rec.header.types:
-                    types[t.type_name] = len(t.idl_text)
+            if kind in ("header", "type"):
+                # Format 2: Fast DDS TypeObjects (bytes stored per type); format 1: IDL text.
+                for t in (rec.header.types if kind == "header" else [rec.type]):
+                    types[t.type_name] = sum(len(e.object) for e in t.type_objects) or len(t.idl_text)
             elif kind == "sample":
                 s = rec.sample
                 counts[s.topic] = counts.get(s.topic, 0) + 1
@@ -88,7 +90,7 @@ def main():
                 if e.kind != pb.Event.SEGMENT_CLOSED:
                     print(f"event {pb.Event.Kind.Name(e.kind)} {e.topic} count={e.count} {e.message}")
     if args.json:
-        print(json.dumps({"samples": sum(counts.values()), "topics": counts}))
+        print(json.dumps({"samples": sum(counts.values()), "topics": counts, "type_bytes": types}))
     else:
         for topic, n in sorted(counts.items()):
             print(f"{topic}: {n} samples")

@@ -184,7 +184,9 @@ def python_reader(recdir, expected):
     r = subprocess.run(["/usr/bin/python3", paths()["pyreader"], recdir, "--json"], capture_output=True,
                        text=True, timeout=60)
     check(r.returncode == 0, "python3-protobuf reader runs (%s)" % r.stderr.strip()[-300:])
-    topics = json.loads(r.stdout)["topics"]
+    out = json.loads(r.stdout)
+    topics = out["topics"]
+    check(out["type_bytes"].get("rectest::RecSample", 0) > 0, "python reader sees the stored TypeObject of the test type")
     got = sum(n for t, n in topics.items() if t.startswith("rectest/"))
     check(got == expected, "python reader counts %d test samples (got %d)" % (expected, got))
     check(topics.get("hexapod/Health", 0) > 0, "the recorder's own Health heartbeat is in the recording")

@@ -97,7 +97,11 @@ int replay(const Options& o) {
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   for (auto& [name, t] : topics) {
     if (participant->find_type(t.type).empty()) {
-      fdds::TypeSupport ts(new telemetry::RawPubSubType(t.type, t.keyed, t.max_size));
+      auto* raw = new telemetry::RawPubSubType(t.type, t.keyed, t.max_size);
+      // The recorded type travels with the replayed writers, so a recorder of the replay can
+      // store it (a type it was built with it knows anyway).
+      if (const auto* dec = rec.decoder(t.type)) dec->announceIn(*raw);
+      fdds::TypeSupport ts(raw);
       ts.register_type(participant);
     }
     auto* topic = participant->create_topic(name, t.type, fdds::TOPIC_QOS_DEFAULT);

@@ -1,6 +1,7 @@
 // TypeDecoder: stored TypeObjects -> DynamicType (Fast DDS), recorded CDR -> DynamicData ->
 // named values. The type is flattened once into a plan (paths, units, bounds); decode() walks
 // the plan and the DynamicData together.
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastrtps/rtps/common/SerializedPayload.h>
 #include <fastrtps/types/DynamicData.h>
 #include <fastrtps/types/DynamicDataFactory.h>
@@ -236,6 +237,17 @@ TypeDecoder::TypeDecoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 TypeDecoder::~TypeDecoder() = default;
 const std::string& TypeDecoder::typeName() const { return impl_->name; }
 const std::vector<TypeDecoder::Column>& TypeDecoder::columns() const { return impl_->columns; }
+
+void TypeDecoder::announceIn(eprosima::fastdds::dds::TopicDataType& type) const {
+  const auto& top = *impl_->types.back();
+  eprosima::fastdds::dds::TypeIdV1 id;
+  id.m_type_identifier = top.identifier;
+  eprosima::fastdds::dds::TypeObjectV1 obj;
+  obj.m_type_object = top.object;
+  type.auto_fill_type_object(false);
+  type.type_identifier(id);
+  type.type_object(obj);
+}
 
 std::unique_ptr<TypeDecoder> TypeDecoder::load(const pb::TypeDefinition& def) {
   auto impl = std::make_unique<Impl>();

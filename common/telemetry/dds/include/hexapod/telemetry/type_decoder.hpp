@@ -21,6 +21,10 @@
 #include "hexapod/telemetry/value.hpp"
 #include "recording.pb.h"
 
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}
+
 namespace hexapod::telemetry {
 
 // Bounds on what a recording may claim (larger is corruption, not data).
@@ -55,6 +59,10 @@ class TypeDecoder {
     bool sequence = false;
   };
   const std::vector<Column>& columns() const;
+
+  // Puts the type's complete TypeIdentifier and TypeObject into `type` (with auto-fill off), so
+  // a writer of it announces the type in its discovery data (hexapod-log replay).
+  void announceIn(eprosima::fastdds::dds::TopicDataType& type) const;
 
   struct Impl;
 

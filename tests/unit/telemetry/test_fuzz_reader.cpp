@@ -280,7 +280,11 @@ TEST_CASE("damaged recordings end in errors with file and offset, never a hang o
           switch (variant % 4) {
             case 0: p->resize(rng() % (p->size() + 1)); break;
             case 1: (*p)[4 + rng() % (p->size() - 4)] ^= static_cast<char>(1u << (rng() % 8)); break;
-            case 2: std::memset(p->data() + 4 + rng() % (p->size() - 4), 0xFF, std::min<std::size_t>(4, p->size() - 4)); break;
+            case 2: {  // four 0xFF bytes (an absurd length) inside the body
+              const std::size_t n = std::min<std::size_t>(4, p->size() - 4);
+              std::memset(p->data() + 4 + rng() % (p->size() - 4 - n + 1), 0xFF, n);
+              break;
+            }
             case 3: (*p)[1] = static_cast<char>(rng()); break;  // encapsulation
           }
         } else {

@@ -19,7 +19,12 @@ function(hexapod_add_test)
   if(NOT T_NAME MATCHES "^test_[a-z0-9_]+$")
     message(FATAL_ERROR "hexapod_add_test: target '${T_NAME}' is not named test_<lib>[_<part>]")
   endif()
+  # The test's own sources (plain names in its folder) follow the scheme; generated sources and
+  # code compiled in from elsewhere (given by path) are not test files.
   foreach(src IN LISTS T_SOURCES)
+    if(src MATCHES "/")
+      continue()
+    endif()
     get_filename_component(src_name ${src} NAME)
     if(NOT src_name MATCHES "^test_[a-z0-9_]+\\.cpp$")
       message(FATAL_ERROR "hexapod_add_test(${T_NAME}): source '${src}' is not named test_<what>.cpp")

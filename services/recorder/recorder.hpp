@@ -40,7 +40,7 @@
 
 #include "hexapod/dds/service.hpp"
 #include "hexapod/telemetry/gaps.hpp"
-#include "hexapod/telemetry/idl.hpp"
+#include "hexapod/telemetry/type_decoder.hpp"
 #include "hexapod/telemetry/raw_type.hpp"
 #include "hexapod/telemetry/writer.hpp"
 #include "recorder_config.hpp"
@@ -148,7 +148,9 @@ class Recorder {
   RecorderSettings s_;
   int domain_id_;
   std::string participant_profile_;
-  std::map<std::string, std::string> type_idl_;  // type name -> IDL text (from idl_paths)
+  // Writer thread: type name -> its TypeObjects, described once per type when its first writer
+  // is discovered (empty type_objects: Fast DDS does not know the type; samples stay raw).
+  std::map<std::string, telemetry::pb::TypeDefinition> type_defs_;
 
   fdds::DomainParticipant* participant_ = nullptr;         // records (readers only)
   std::unique_ptr<ParticipantListener> plistener_;

@@ -73,11 +73,6 @@ RecorderSettings loadRecorderConfig(const dds::ServiceArgs& args, dds::ServiceCo
   if (c.has_nice()) s.nice = c.nice();
   where.check(s.nice >= -20 && s.nice <= 19, "nice", "must be within -20..19");
   s.gettid_cache = c.has_gettid_cache() ? c.gettid_cache() : kGettidCacheDefault;
-  for (int i = 0; i < c.idl_paths_size(); ++i) {
-    const std::string p = dds::resolvePath(args.config_file, c.idl_paths(i));
-    where.check(fs::exists(p), "idl_paths[" + std::to_string(i) + "]", "not found: " + p);
-    s.idl_paths.push_back(p);
-  }
   s.include_topics.assign(c.include_topics().begin(), c.include_topics().end());
   s.exclude_topics.assign(c.exclude_topics().begin(), c.exclude_topics().end());
   return s;

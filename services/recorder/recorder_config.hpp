@@ -20,7 +20,6 @@ struct RecorderSettings {
   double receive_batch_s = 0.002;  // pause of the receive thread once it has drained its socket (0: none)
   bool gettid_cache = false;
   double max_seconds = 0;  // --seconds: stop after this long (0: until SIGINT/SIGTERM)
-  std::vector<std::string> idl_paths;
   std::vector<std::string> include_topics, exclude_topics;
 };
 

@@ -65,8 +65,6 @@ TEST_CASE("the deployed recorder config gives the documented settings", "[servic
   CHECK(s.files.flush_interval_s == 0.2);
   CHECK(s.receive_batch_s == Approx(0.002));
   CHECK(s.queue_max_samples == 500000);
-  REQUIRE(s.idl_paths.size() == 1);
-  CHECK(s.idl_paths[0] == std::filesystem::path(kRoot + "/idl").lexically_normal().string());
   CHECK(s.max_seconds == 0);
   CHECK(s.gettid_cache);
 }
@@ -117,8 +115,8 @@ TEST_CASE("broken recorder configs name file, line, field and the exact reason",
       {"recorder_bad_nice.pbtxt", "nice", "must be within -20..19"},
       {"recorder_bad_batch.pbtxt", "receive_batch_ms", "must be within 0..50 ms (0: no pause)"},
       {"recorder_bad_domain.pbtxt", "common.domain_id", "DDS domain id 300 outside 0..232"},
-      {"recorder_missing_idl.pbtxt", "idl_paths[0]",
-       "not found: " + kRoot + "/tests/unit/services/fixtures/no_such_idl_dir"},
+      {"recorder_idl_paths.pbtxt", "idl_paths",
+       "Message type \"hexapod.config.RecorderConfig\" has no field named \"idl_paths\"."},
       {"recorder_old_format.pbtxt", "domain_id",
        "Message type \"hexapod.config.RecorderConfig\" has no field named \"domain_id\"."},
   };

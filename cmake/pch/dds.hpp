@@ -2,6 +2,9 @@
 // (cmake/HexapodBuildOptions.cmake). Third-party headers only, so that a change to an IDL
 // file or a project header does not rebuild the PCH.
 #pragma once
+#include <fastcdr/Cdr.h>
+#include <google/protobuf/message.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -10,9 +13,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastcdr/Cdr.h>
-#include <google/protobuf/message.h>
-#include <spdlog/spdlog.h>
 
 #include <Eigen/Dense>
 

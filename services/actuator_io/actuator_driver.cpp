@@ -8,7 +8,8 @@ SimActuatorDriver::SimActuatorDriver(dds::Node& node)
     : drive_(node.writer<msg::SimActuatorDrive>(dds::topic::kSimActuatorDrive, dds::qos::kLoop)),
       status_(node.reader<msg::SimActuatorStatus>(
           dds::topic::kSimActuatorStatus, dds::qos::kLoop,
-          [this](const msg::SimActuatorStatus& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {}
+          [this](const msg::SimActuatorStatus& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {
+}
 
 void SimActuatorDriver::write(const io::ActuatorDemand& d) {
   msg_.header().source_seq(d.source_seq);

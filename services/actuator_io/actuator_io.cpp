@@ -16,16 +16,19 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
   ctx = dds::resolveContext("actuator_io", args, m.common(), f.where);
   ActuatorIoParams p;
   p.driver = m.driver().empty() ? "sim" : m.driver();
-  f.where.check(p.driver == "sim", "driver", "unknown driver \"" + p.driver + "\" (available: sim)");
+  f.where.check(p.driver == "sim", "driver",
+                "unknown driver \"" + p.driver + "\" (available: sim)");
   p.limits.force_limit_n = m.force_limit_n();
-  f.where.check(p.limits.force_limit_n > 0 && std::isfinite(p.limits.force_limit_n), "force_limit_n", "must be > 0");
+  f.where.check(p.limits.force_limit_n > 0 && std::isfinite(p.limits.force_limit_n),
+                "force_limit_n", "must be > 0");
   f.where.check(m.command_timeout_ms() >= 1 && m.command_timeout_ms() <= 1000, "command_timeout_ms",
                 "must be within 1..1000 ms");
   p.limits.command_timeout_s = 1e-3 * m.command_timeout_ms();
   return p;
 }
 
-ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const ActuatorIoParams& params)
+ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx,
+                       const ActuatorIoParams& params)
     : params_(params),
       health_(node, ctx.name, ctx.heartbeat_hz),
       driver_(makeActuatorDriver(params.driver, node)),
@@ -35,8 +38,9 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx, const Ac
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
   health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for commands");
   // The reader last: its listener writes to the driver, so everything it uses exists first.
-  in_ = node.reader<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop,
-                                          [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); });
+  in_ = node.reader<msg::ActuatorCommand>(
+      dds::topic::kActuatorCommand, dds::qos::kLoop,
+      [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); });
 }
 
 ActuatorIo::~ActuatorIo() { stop(); }
@@ -67,7 +71,8 @@ void ActuatorIo::apply(const msg::ActuatorCommand& c) {
   if (!ok) spdlog::warn("non-finite force command: brake");
   health_.cycle(!ok);
   const bool brake = output_.demand().brake;
-  health_.set(brake ? msg::STATE_DISABLED : msg::STATE_ENABLED, brake ? msg::REASON_BRAKED : msg::REASON_NONE);
+  health_.set(brake ? msg::STATE_DISABLED : msg::STATE_ENABLED,
+              brake ? msg::REASON_BRAKED : msg::REASON_NONE);
   publishFeedback();
 }
 
@@ -87,19 +92,22 @@ void ActuatorIo::publishFeedback() {
 void ActuatorIo::run() {
   // The watchdog must fire without commands: sleep until the newest command is `timeout` old
   // (each command moves that on), then every timeout while none comes.
-  const auto timeout = std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
+  const auto timeout =
+      std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
   while (true) {
     std::chrono::nanoseconds wait = timeout;
     gate_.run([&] {
       if (commands_ == 0) return;
       const auto due = last_command_ + timeout + std::chrono::microseconds(100);
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(due - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          due - std::chrono::steady_clock::now());
       if (left.count() > 0) wait = left;  // else stale already: repeat the brake every timeout
     });
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
       if (!output_.watchdog(nowS())) return;
-      health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no actuator command: brakes on");
+      health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1,
+                  "no actuator command: brakes on");
       publishFeedback();
     });
   }

@@ -36,14 +36,14 @@ class ActuatorIo {
 
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
-  std::unique_ptr<io::ActuatorDriver> driver_;                  // output (hardware)
+  std::unique_ptr<io::ActuatorDriver> driver_;  // output (hardware)
   io::ActuatorOutput output_;
   dds::ListenerGate gate_;  // onCommand and the watchdog, between construction and stop()
   std::uint64_t commands_ = 0;
   std::chrono::steady_clock::time_point last_command_{};
   msg::ActuatorFeedback fb_;
-  std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;       // input
-  std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;     // output
+  std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;    // input
+  std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;  // output
   dds::StopFlag stop_;
 };
 

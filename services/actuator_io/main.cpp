@@ -2,6 +2,6 @@
 #include "actuator_io.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::ActuatorIo>("actuator_io", argc, argv,
-      hexapod::services::loadActuatorIoConfig);
+  return hexapod::dds::runService<hexapod::services::ActuatorIo>(
+      "actuator_io", argc, argv, hexapod::services::loadActuatorIoConfig);
 }

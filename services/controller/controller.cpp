@@ -21,7 +21,8 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   d.sensors = g.sensors.legs;
   d.actuators = g.actuators;
   d.payload = g.payload;
-  w.check(std::isfinite(m.elevation_rad()) && m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9,
+  w.check(std::isfinite(m.elevation_rad()) && m.elevation_rad() >= 0 &&
+              m.elevation_rad() <= M_PI / 2 + 1e-9,
           "elevation_rad", "must be within 0..pi/2");
   d.gravity = gravityAtElevation(m.elevation_rad());
   d.gravity_feed_forward = m.gravity_feed_forward();
@@ -30,21 +31,25 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   d.inertia_weighting = m.inertia_weighting();
   if (d.inertia_weighting) {
     w.check(m.has_weighted_pid(), "weighted_pid", "missing (inertia_weighting: true needs it)");
-    w.check(!m.has_pid(), "pid", "not used with inertia_weighting: true (gains go in weighted_pid)");
+    w.check(!m.has_pid(), "pid",
+            "not used with inertia_weighting: true (gains go in weighted_pid)");
     const auto& g6 = m.weighted_pid();
     w.check(g6.kp_per_s2() > 0, "weighted_pid.kp_per_s2", "must be > 0");
     w.check(g6.ki_per_s3() >= 0, "weighted_pid.ki_per_s3", "must be >= 0");
     w.check(g6.kd_per_s() >= 0, "weighted_pid.kd_per_s", "must be >= 0");
     w.check(g6.output_limit_m_per_s2() > 0, "weighted_pid.output_limit_m_per_s2", "must be > 0");
-    w.check(g6.integral_limit_m_per_s2() > 0, "weighted_pid.integral_limit_m_per_s2", "must be > 0");
-    w.check(g6.derivative_time_constant_s() >= 0, "weighted_pid.derivative_time_constant_s", "must be >= 0");
+    w.check(g6.integral_limit_m_per_s2() > 0, "weighted_pid.integral_limit_m_per_s2",
+            "must be > 0");
+    w.check(g6.derivative_time_constant_s() >= 0, "weighted_pid.derivative_time_constant_s",
+            "must be >= 0");
     w.check(g6.tracking_time_s() >= 0, "weighted_pid.tracking_time_s", "must be >= 0");
     d.pid.kp.setConstant(g6.kp_per_s2());
     d.pid.ki.setConstant(g6.ki_per_s3());
     d.pid.kd.setConstant(g6.kd_per_s());
     d.pid.output_limit.setConstant(g6.output_limit_m_per_s2());
     d.pid.integral_limit.setConstant(g6.integral_limit_m_per_s2());
-    if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
+    if (g6.derivative_time_constant_s() > 0)
+      d.pid.derivative_time_constant = g6.derivative_time_constant_s();
     if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
   } else {
     w.check(m.has_pid(), "pid", "missing (the plain law needs it)");
@@ -60,16 +65,20 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
     d.pid.kd.setConstant(g6.kd_n_s_per_m());
     d.pid.output_limit.setConstant(g6.output_limit_n());
     d.pid.integral_limit.setConstant(g6.integral_limit_n());
-    if (g6.derivative_time_constant_s() > 0) d.pid.derivative_time_constant = g6.derivative_time_constant_s();
+    if (g6.derivative_time_constant_s() > 0)
+      d.pid.derivative_time_constant = g6.derivative_time_constant_s();
     if (g6.tracking_time_s() > 0) d.pid.tracking_time = g6.tracking_time_s();
   }
   d.pid.anti_windup = control::AntiWindup::BackCalculation;
   w.check(m.force_limit_n() > 0, "force_limit_n", "must be > 0");
   d.force_limit.setConstant(m.force_limit_n());
   const bool lockstep = ctx.clock == dds::ClockMode::Lockstep;
-  w.check(m.state_timeout_ms() >= 1 && m.state_timeout_ms() <= 1000, "state_timeout_ms", "must be within 1..1000 ms");
-  w.check(m.setpoint_timeout_ms() >= 1 && m.setpoint_timeout_ms() <= 1000, "setpoint_timeout_ms", "must be within 1..1000 ms");
-  if (lockstep) w.check(m.lockstep_timeout_ms() >= 1, "lockstep_timeout_ms", "must be >= 1 ms in lockstep");
+  w.check(m.state_timeout_ms() >= 1 && m.state_timeout_ms() <= 1000, "state_timeout_ms",
+          "must be within 1..1000 ms");
+  w.check(m.setpoint_timeout_ms() >= 1 && m.setpoint_timeout_ms() <= 1000, "setpoint_timeout_ms",
+          "must be within 1..1000 ms");
+  if (lockstep)
+    w.check(m.lockstep_timeout_ms() >= 1, "lockstep_timeout_ms", "must be >= 1 ms in lockstep");
   d.sensor_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.state_timeout_ms());
   d.setpoint_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.setpoint_timeout_ms());
   p.supervisor.state_timeout = d.sensor_timeout;
@@ -77,11 +86,13 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   w.check(m.max_following_error_m() > 0, "max_following_error_m", "must be > 0");
   d.max_following_error = m.max_following_error_m();
   p.check_period_ms = m.check_period_ms() == 0 ? 0.5 : m.check_period_ms();
-  w.check(p.check_period_ms >= 0.05 && p.check_period_ms <= 10, "check_period_ms", "must be within 0.05..10 ms");
+  w.check(p.check_period_ms >= 0.05 && p.check_period_ms <= 10, "check_period_ms",
+          "must be within 0.05..10 ms");
   p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
-  p.supervisor.stale_fault_after = 1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
-  w.check(p.supervisor.stale_fault_after >= 1e-3 && p.supervisor.stale_fault_after <= 10.0, "stale_fault_after_ms",
-          "must be within 1..10000 ms");
+  p.supervisor.stale_fault_after =
+      1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
+  w.check(p.supervisor.stale_fault_after >= 1e-3 && p.supervisor.stale_fault_after <= 10.0,
+          "stale_fault_after_ms", "must be within 1..10000 ms");
   if (m.has_friction_feed_forward()) {
     const auto& ff = m.friction_feed_forward();
     auto& o = d.friction_feed_forward;
@@ -111,7 +122,8 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   return p;
 }
 
-Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const ControllerParams& params)
+Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
+                       const ControllerParams& params)
     : params_(params),
       law_(params.law),
       supervisor_(params.supervisor),
@@ -119,23 +131,28 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx, const Co
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
       t0_(dds::wallNs()),
       lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
-  spdlog::info("controller: {} law, kd {:g}", params.law.inertia_weighting ? "inertia-weighted" : "plain",
-               params.law.pid.kd(0));
+  spdlog::info("controller: {} law, kd {:g}",
+               params.law.inertia_weighting ? "inertia-weighted" : "plain", params.law.pid.kd(0));
   const auto& ff = params.law.friction_feed_forward;
   if (ff.enabled)
-    spdlog::info("controller: friction feed-forward viscous {:g} N s/m, Coulomb {:g} N over {:g} m/s", ff.viscous,
-                 ff.coulomb, ff.coulomb_velocity);
+    spdlog::info(
+        "controller: friction feed-forward viscous {:g} N s/m, Coulomb {:g} N over {:g} m/s",
+        ff.viscous, ff.coulomb, ff.coulomb_velocity);
   else
     spdlog::info("controller: friction feed-forward off");
-  spdlog::info("controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
-               1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
-  health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for platform state and setpoint");
+  spdlog::info(
+      "controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
+      1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
+  health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0,
+              "waiting for platform state and setpoint");
   // Readers last: their listeners run the law, so everything it uses exists first (a sample
   // that came during construction would be lost, and in lockstep the simulator waits for it).
-  setpoint_in_ = node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
-                                            [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); });
-  state_in_ = node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
-                                              [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); });
+  setpoint_in_ = node.reader<msg::Setpoint>(
+      dds::topic::kSetpoint, dds::qos::kLoop,
+      [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); });
+  state_in_ = node.reader<msg::PlatformState>(
+      dds::topic::kPlatformState, dds::qos::kLoop,
+      [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); });
 }
 
 Controller::~Controller() { stop(); }
@@ -160,10 +177,13 @@ void Controller::cycle(bool fresh_state) {
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
   const auto state_before_edge = law_.state();
   const bool edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
-  if (edge) spdlog::info("{} -> {}", control::toString(state_before_edge), control::toString(law_.state()));
+  if (edge)
+    spdlog::info("{} -> {}", control::toString(state_before_edge), control::toString(law_.state()));
 
   // Staleness on the wall clock, judged on every wake (arrival or timer).
-  auto age = [&](std::uint64_t t) { return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9; };
+  auto age = [&](std::uint64_t t) {
+    return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9;
+  };
   const double state_age = haveState() ? age(state_.header().source_time_ns()) : INFINITY;
   const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
   const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
@@ -210,8 +230,9 @@ void Controller::cycle(bool fresh_state) {
     spdlog::warn("safe state: {}", control::toString(law_.fault()));
   cmd_.header().source_time_ns(haveState() ? state_.header().source_time_ns() : 0);
   cmd_.header().source_seq(haveState() ? state_.header().source_seq() : 0);
-  cmd_.mode(control::outputMode(c, after, decision.action) == control::ActuatorMode::Force ? msg::ACTUATOR_FORCE
-                                                                                          : msg::ACTUATOR_BRAKE);
+  cmd_.mode(control::outputMode(c, after, decision.action) == control::ActuatorMode::Force
+                ? msg::ACTUATOR_FORCE
+                : msg::ACTUATOR_BRAKE);
   for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
   cmd_.state(static_cast<std::uint32_t>(after));
   cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
@@ -220,14 +241,18 @@ void Controller::cycle(bool fresh_state) {
   last_publish_ns_ = now_ns;
   if (fresh_state) health_.cycle(false);
   switch (after) {
-    case control::ControllerState::Enabled: health_.set(msg::STATE_ENABLED, msg::REASON_NONE); break;
+    case control::ControllerState::Enabled:
+      health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
+      break;
     case control::ControllerState::Disabled:
-      if (haveState()) health_.set(msg::STATE_DISABLED, msg::REASON_NONE);
-      else health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state");
+      if (haveState())
+        health_.set(msg::STATE_DISABLED, msg::REASON_NONE);
+      else
+        health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state");
       break;
     case control::ControllerState::Fault:
-      health_.set(msg::STATE_FAULT, msg::REASON_CONTROL_FAULT, static_cast<std::uint32_t>(law_.fault()),
-                  control::toString(law_.fault()));
+      health_.set(msg::STATE_FAULT, msg::REASON_CONTROL_FAULT,
+                  static_cast<std::uint32_t>(law_.fault()), control::toString(law_.fault()));
       break;
   }
 }
@@ -237,14 +262,17 @@ std::chrono::nanoseconds Controller::nextCheck(std::chrono::nanoseconds check) c
   // Wall-clock instants at which the state or the setpoint turns stale, or a keep-alive is due.
   const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
   const std::int64_t now = static_cast<std::int64_t>(dds::wallNs());
-  std::int64_t due = static_cast<std::int64_t>(state_.header().source_time_ns()) + ns(params_.law.sensor_timeout);
-  due = std::min(due, static_cast<std::int64_t>(setpoint_.header().publish_time_ns()) + ns(params_.law.setpoint_timeout));
+  std::int64_t due =
+      static_cast<std::int64_t>(state_.header().source_time_ns()) + ns(params_.law.sensor_timeout);
+  due = std::min(due, static_cast<std::int64_t>(setpoint_.header().publish_time_ns()) +
+                          ns(params_.law.setpoint_timeout));
   if (!lockstep_) due = std::min(due, static_cast<std::int64_t>(last_publish_ns_) + 10'000'000);
   return std::max(check, std::chrono::nanoseconds(due - now));
 }
 
 void Controller::run() {
-  const auto check = std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
+  const auto check =
+      std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
   while (true) {
     // Sleep until something can next go stale: while the loop runs every cycle happens on the
     // listener thread and this timer wakes about once per state_timeout (each arrival moves

@@ -6,9 +6,9 @@
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
-// setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once and latch after
-// stale_fault_after_ms (control::InputSupervisor); invalid pose, following error, bad
-// conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
+// setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once
+// and latch after stale_fault_after_ms (control::InputSupervisor); invalid pose, following error,
+// bad conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
 // enables again (control::followEnable). The decisions live in common/control.
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/control/decoupled.hpp"
@@ -48,13 +48,13 @@ class Controller {
   control::DecoupledController law_;
   control::InputSupervisor supervisor_;
   dds::ServiceHealth health_;
-  dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
+  dds::ListenerGate gate_;    // onState and the timer, between construction and stop()
   std::uint64_t states_ = 0;  // platform states received
   bool haveState() const { return states_ > 0; }
   dds::Mailbox<msg::Setpoint> setpoint_box_;
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (trigger)
-  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;     // input (latest)
-  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;      // output
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;  // input (trigger)
+  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;    // input (latest)
+  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;     // output
   dds::StopFlag stop_;
   std::uint64_t t0_ = 0;
   bool lockstep_ = false;

@@ -2,6 +2,6 @@
 #include "controller.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::Controller>("controller", argc, argv,
-      hexapod::services::loadControllerConfig);
+  return hexapod::dds::runService<hexapod::services::Controller>(
+      "controller", argc, argv, hexapod::services::loadControllerConfig);
 }

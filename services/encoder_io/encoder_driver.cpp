@@ -7,7 +7,8 @@ namespace hexapod::services {
 SimEncoderDriver::SimEncoderDriver(dds::Node& node)
     : reader_(node.reader<msg::SimSensorReadings>(
           dds::topic::kSimSensorReadings, dds::qos::kLoop,
-          [this](const msg::SimSensorReadings& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {}
+          [this](const msg::SimSensorReadings& s, const dds::fdds::SampleInfo&) { box_.put(s); })) {
+}
 
 bool SimEncoderDriver::read(io::EncoderSample& out, std::chrono::nanoseconds timeout) {
   if (!box_.waitNewer(seen_, last_, std::chrono::steady_clock::now() + timeout)) return false;

@@ -23,14 +23,14 @@ EncoderIoParams loadEncoderIoConfig(const dds::ServiceArgs& args, dds::ServiceCo
 class EncoderIo {
  public:
   EncoderIo(dds::Node& node, const dds::ServiceContext& ctx, const EncoderIoParams& params);
-  void run();   ///< until stop()
+  void run();  ///< until stop()
   void stop();
 
  private:
   EncoderIoParams params_;
   dds::ServiceHealth health_;
-  std::unique_ptr<io::EncoderDriver> driver_;               // input
-  std::unique_ptr<dds::Writer<msg::SensorLengths>> out_;    // output
+  std::unique_ptr<io::EncoderDriver> driver_;             // input
+  std::unique_ptr<dds::Writer<msg::SensorLengths>> out_;  // output
   dds::StopFlag stop_;
   // Health text of the first bad channel, rebuilt only when it changes (run() thread).
   int last_bad_ = -1;

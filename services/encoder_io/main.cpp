@@ -2,6 +2,6 @@
 #include "encoder_io.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::EncoderIo>("encoder_io", argc, argv,
-      hexapod::services::loadEncoderIoConfig);
+  return hexapod::dds::runService<hexapod::services::EncoderIo>(
+      "encoder_io", argc, argv, hexapod::services::loadEncoderIoConfig);
 }

@@ -22,7 +22,8 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   pp.sensors = g.sensors.legs;
   pp.payload = g.payload;
   pp.initial_pose = g.home;
-  w.check(m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9, "elevation_rad", "must be within 0..pi/2");
+  w.check(m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9, "elevation_rad",
+          "must be within 0..pi/2");
   pp.elevation = m.elevation_rad();
   const auto& a = m.actuator();
   const double k = a.stiffness_n_per_m() > 0 ? a.stiffness_n_per_m() : g.actuator_axial_stiffness;
@@ -31,13 +32,14 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   pp.actuator.stiffness = k * (a.stiffness_scale() > 0 ? a.stiffness_scale() : 1.0);
   if (a.damping_n_s_per_m() > 0) pp.actuator.damping = a.damping_n_s_per_m();
   if (a.reflected_mass_kg() > 0) pp.actuator.reflected_mass = a.reflected_mass_kg();
-  if (a.viscous_friction_n_s_per_m() > 0) pp.actuator.viscous_friction = a.viscous_friction_n_s_per_m();
+  if (a.viscous_friction_n_s_per_m() > 0)
+    pp.actuator.viscous_friction = a.viscous_friction_n_s_per_m();
   if (a.coulomb_friction_n() > 0) pp.actuator.coulomb_friction = a.coulomb_friction_n();
   if (a.force_limit_n() > 0) pp.actuator.force_limit = a.force_limit_n();
   if (a.servo_time_constant_s() > 0) pp.actuator.servo_time_constant = a.servo_time_constant_s();
   const auto& s = m.sensors();
-  w.check(s.resolution_m() >= 0 && s.noise_sigma_m() >= 0 && s.systematic_half_range_m() >= 0, "sensors",
-          "values must be >= 0");
+  w.check(s.resolution_m() >= 0 && s.noise_sigma_m() >= 0 && s.systematic_half_range_m() >= 0,
+          "sensors", "values must be >= 0");
   if (s.resolution_m() > 0) pp.sensor.resolution = s.resolution_m();
   pp.sensor.noise_sigma = s.noise_sigma_m();
   pp.sensor.systematic_half_range = s.systematic_half_range_m();
@@ -56,33 +58,40 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   return p;
 }
 
-HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx, const HexapodSimParams& params)
+HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
+                       const HexapodSimParams& params)
     : params_(params),
       clock_(ctx.clock),
       plant_(params.plant),
       dt_(1.0 / params.rate_hz),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      drive_in_(node.reader<msg::SimActuatorDrive>(dds::topic::kSimActuatorDrive, dds::qos::kLoop,
-                                                   [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) {
-                                                     // Lockstep: only the answer to the current step may
-                                                     // wake the loop (an older drive, e.g. an actuator_io
-                                                     // watchdog brake, must not overwrite it).
-                                                     if (clock_ != dds::ClockMode::Lockstep ||
-                                                         d.header().source_seq() == expected_step_.load())
-                                                       drive_box_.put(d);
-                                                   })),
-      fault_in_(node.reader<msg::SimFault>(dds::topic::kSimFault, dds::qos::kCommand,
-                                           [this](const msg::SimFault& f, const dds::fdds::SampleInfo&) {
-                                             std::lock_guard<std::mutex> l(fault_mutex_);
-                                             faults_.push_back(f);
-                                           })),
-      readings_out_(node.writer<msg::SimSensorReadings>(dds::topic::kSimSensorReadings, dds::qos::kLoop)),
-      status_out_(node.writer<msg::SimActuatorStatus>(dds::topic::kSimActuatorStatus, dds::qos::kLoop)),
+      drive_in_(node.reader<msg::SimActuatorDrive>(
+          dds::topic::kSimActuatorDrive, dds::qos::kLoop,
+          [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) {
+            // Lockstep: only the answer to the current step may
+            // wake the loop (an older drive, e.g. an actuator_io
+            // watchdog brake, must not overwrite it).
+            if (clock_ != dds::ClockMode::Lockstep ||
+                d.header().source_seq() == expected_step_.load())
+              drive_box_.put(d);
+          })),
+      fault_in_(
+          node.reader<msg::SimFault>(dds::topic::kSimFault, dds::qos::kCommand,
+                                     [this](const msg::SimFault& f, const dds::fdds::SampleInfo&) {
+                                       std::lock_guard<std::mutex> l(fault_mutex_);
+                                       faults_.push_back(f);
+                                     })),
+      readings_out_(
+          node.writer<msg::SimSensorReadings>(dds::topic::kSimSensorReadings, dds::qos::kLoop)),
+      status_out_(
+          node.writer<msg::SimActuatorStatus>(dds::topic::kSimActuatorStatus, dds::qos::kLoop)),
       truth_out_(node.writer<msg::SimTruth>(dds::topic::kSimTruth, dds::qos::kLoop)) {
   plant_.setBrake(true);
-  spdlog::info("hexapod_sim: {} clock, {} Hz, payload {} kg, elevation {:.3f} rad, actuator stiffness {:.3g} N/m",
-               dds::toString(clock_), params.rate_hz, params.plant.payload.mass, params.plant.elevation,
-               params.plant.actuator.stiffness);
+  spdlog::info(
+      "hexapod_sim: {} clock, {} Hz, payload {} kg, elevation {:.3f} rad, actuator stiffness "
+      "{:.3g} N/m",
+      dds::toString(clock_), params.rate_hz, params.plant.payload.mass, params.plant.elevation,
+      params.plant.actuator.stiffness);
   health_.set(msg::STATE_ENABLED, msg::REASON_NONE, 0, dds::toString(clock_));
 }
 
@@ -100,13 +109,24 @@ void HexapodSim::applyFaults() {
   for (const auto& f : todo) {
     const int ch = static_cast<int>(f.channel());
     if (ch < 0 || ch > 5) continue;
-    spdlog::warn("fault injection: kind {} channel {} value {}", static_cast<int>(f.kind()), ch + 1, f.value());
+    spdlog::warn("fault injection: kind {} channel {} value {}", static_cast<int>(f.kind()), ch + 1,
+                 f.value());
     switch (f.kind()) {
-      case msg::FAULT_NONE: plant_.clearFaults(); break;
-      case msg::FAULT_SENSOR_STUCK: plant_.injectSensorFault(ch, plant::SensorFault::Stuck); break;
-      case msg::FAULT_SENSOR_DROP: plant_.injectSensorFault(ch, plant::SensorFault::Dropped); break;
-      case msg::FAULT_SENSOR_JUMP: plant_.injectSensorFault(ch, plant::SensorFault::Jump, f.value()); break;
-      case msg::FAULT_ACTUATOR_DEAD: plant_.injectActuatorFault(ch, plant::ActuatorFault::Dead); break;
+      case msg::FAULT_NONE:
+        plant_.clearFaults();
+        break;
+      case msg::FAULT_SENSOR_STUCK:
+        plant_.injectSensorFault(ch, plant::SensorFault::Stuck);
+        break;
+      case msg::FAULT_SENSOR_DROP:
+        plant_.injectSensorFault(ch, plant::SensorFault::Dropped);
+        break;
+      case msg::FAULT_SENSOR_JUMP:
+        plant_.injectSensorFault(ch, plant::SensorFault::Jump, f.value());
+        break;
+      case msg::FAULT_ACTUATOR_DEAD:
+        plant_.injectActuatorFault(ch, plant::ActuatorFault::Dead);
+        break;
       case msg::FAULT_ACTUATOR_SATURATED:
         plant_.injectActuatorFault(ch, plant::ActuatorFault::Saturated, f.value() < 0 ? -1 : 1);
         break;
@@ -167,11 +187,13 @@ void HexapodSim::runRealTime() {
   msg::SimActuatorDrive drive;
   drive.brake(true);
   std::chrono::steady_clock::duration age{};
-  const auto timeout = std::chrono::microseconds(static_cast<long long>(params_.drive_timeout_ms * 1e3));
+  const auto timeout =
+      std::chrono::microseconds(static_cast<long long>(params_.drive_timeout_ms * 1e3));
   publishOutputs();
   while (!stop_.requested()) {
     const bool in_time = clock.wait();
-    if (!drive_box_.latest(drive, &age) || age > timeout) drive.brake(true);  // amplifiers' own watchdog
+    if (!drive_box_.latest(drive, &age) || age > timeout)
+      drive.brake(true);  // amplifiers' own watchdog
     stepWith(drive);
     if (!in_time) health_.cycle(true);
     publishOutputs();
@@ -181,7 +203,8 @@ void HexapodSim::runRealTime() {
 void HexapodSim::runLockstep() {
   std::uint64_t seen = 0;
   msg::SimActuatorDrive drive;
-  const auto resend = std::chrono::microseconds(static_cast<long long>(params_.lockstep_resend_ms * 1e3));
+  const auto resend =
+      std::chrono::microseconds(static_cast<long long>(params_.lockstep_resend_ms * 1e3));
   publishOutputs();
   auto deadline = std::chrono::steady_clock::now() + resend;
   while (!stop_.requested()) {

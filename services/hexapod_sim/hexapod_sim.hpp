@@ -49,11 +49,11 @@ class HexapodSim {
   dds::Mailbox<msg::SimActuatorDrive> drive_box_;
   std::mutex fault_mutex_;
   std::vector<msg::SimFault> faults_;
-  std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;      // input
-  std::unique_ptr<dds::Reader<msg::SimFault>> fault_in_;              // input
-  std::unique_ptr<dds::Writer<msg::SimSensorReadings>> readings_out_; // output
-  std::unique_ptr<dds::Writer<msg::SimActuatorStatus>> status_out_;   // output
-  std::unique_ptr<dds::Writer<msg::SimTruth>> truth_out_;             // output
+  std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;       // input
+  std::unique_ptr<dds::Reader<msg::SimFault>> fault_in_;               // input
+  std::unique_ptr<dds::Writer<msg::SimSensorReadings>> readings_out_;  // output
+  std::unique_ptr<dds::Writer<msg::SimActuatorStatus>> status_out_;    // output
+  std::unique_ptr<dds::Writer<msg::SimTruth>> truth_out_;              // output
   msg::SimSensorReadings readings_;
   msg::SimActuatorStatus status_;
   msg::SimTruth truth_;

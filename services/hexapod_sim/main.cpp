@@ -2,6 +2,6 @@
 #include "hexapod_sim.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::HexapodSim>("hexapod_sim", argc, argv,
-      hexapod::services::loadHexapodSimConfig);
+  return hexapod::dds::runService<hexapod::services::HexapodSim>(
+      "hexapod_sim", argc, argv, hexapod::services::loadHexapodSimConfig);
 }

@@ -24,7 +24,9 @@ namespace {
 thread_local long t_tid = 0;
 
 struct ForkReset {
-  ForkReset() { ::pthread_atfork(nullptr, nullptr, [] { t_tid = 0; }); }
+  ForkReset() {
+    ::pthread_atfork(nullptr, nullptr, [] { t_tid = 0; });
+  }
 } g_fork_reset;
 
 #if defined(__x86_64__)
@@ -50,8 +52,10 @@ bool isFastRtps(const char* path) {
 // Writes `fn` into the GOT slot at `slot`; false (errno set) when the page cannot be made writable.
 bool redirect(void** slot, void* fn, bool read_only) {
   const long page = ::sysconf(_SC_PAGESIZE);
-  auto* start = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(slot) & ~static_cast<std::uintptr_t>(page - 1));
-  if (read_only && ::mprotect(start, static_cast<std::size_t>(page), PROT_READ | PROT_WRITE) != 0) return false;
+  auto* start = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(slot) &
+                                        ~static_cast<std::uintptr_t>(page - 1));
+  if (read_only && ::mprotect(start, static_cast<std::size_t>(page), PROT_READ | PROT_WRITE) != 0)
+    return false;
   // Threads calling through the slot meanwhile see the old or the new address, both correct.
   __atomic_store_n(slot, fn, __ATOMIC_RELEASE);
   if (read_only) ::mprotect(start, static_cast<std::size_t>(page), PROT_READ);
@@ -68,7 +72,8 @@ int onObject(dl_phdr_info* info, std::size_t, void* data) {
   for (int i = 0; i < info->dlpi_phnum; ++i) {
     const ElfW(Phdr)& ph = info->dlpi_phdr[i];
     if (ph.p_type == PT_DYNAMIC) dyn = reinterpret_cast<const ElfW(Dyn)*>(base + ph.p_vaddr);
-    if (ph.p_type == PT_GNU_RELRO) relro_begin = base + ph.p_vaddr, relro_end = relro_begin + ph.p_memsz;
+    if (ph.p_type == PT_GNU_RELRO)
+      relro_begin = base + ph.p_vaddr, relro_end = relro_begin + ph.p_memsz;
   }
   if (dyn == nullptr) {
     search.error = "libfastrtps has no dynamic section";
@@ -78,19 +83,34 @@ int onObject(dl_phdr_info* info, std::size_t, void* data) {
   auto address = [&](ElfW(Addr) v) { return v < base ? v + base : v; };
   const ElfW(Sym)* symtab = nullptr;
   const char* strtab = nullptr;
-  const ElfW(Rela)* tables[2] = {nullptr, nullptr};
+  const ElfW(Rela) * tables[2] = {nullptr, nullptr};
   std::size_t sizes[2] = {0, 0};
   bool plt_rela = true;
   for (const ElfW(Dyn)* d = dyn; d->d_tag != DT_NULL; ++d) {
     switch (d->d_tag) {
-      case DT_SYMTAB: symtab = reinterpret_cast<const ElfW(Sym)*>(address(d->d_un.d_ptr)); break;
-      case DT_STRTAB: strtab = reinterpret_cast<const char*>(address(d->d_un.d_ptr)); break;
-      case DT_JMPREL: tables[0] = reinterpret_cast<const ElfW(Rela)*>(address(d->d_un.d_ptr)); break;
-      case DT_PLTRELSZ: sizes[0] = d->d_un.d_val; break;
-      case DT_PLTREL: plt_rela = d->d_un.d_val == DT_RELA; break;
-      case DT_RELA: tables[1] = reinterpret_cast<const ElfW(Rela)*>(address(d->d_un.d_ptr)); break;
-      case DT_RELASZ: sizes[1] = d->d_un.d_val; break;
-      default: break;
+      case DT_SYMTAB:
+        symtab = reinterpret_cast<const ElfW(Sym)*>(address(d->d_un.d_ptr));
+        break;
+      case DT_STRTAB:
+        strtab = reinterpret_cast<const char*>(address(d->d_un.d_ptr));
+        break;
+      case DT_JMPREL:
+        tables[0] = reinterpret_cast<const ElfW(Rela)*>(address(d->d_un.d_ptr));
+        break;
+      case DT_PLTRELSZ:
+        sizes[0] = d->d_un.d_val;
+        break;
+      case DT_PLTREL:
+        plt_rela = d->d_un.d_val == DT_RELA;
+        break;
+      case DT_RELA:
+        tables[1] = reinterpret_cast<const ElfW(Rela)*>(address(d->d_un.d_ptr));
+        break;
+      case DT_RELASZ:
+        sizes[1] = d->d_un.d_val;
+        break;
+      default:
+        break;
     }
   }
   if (symtab == nullptr || strtab == nullptr || !plt_rela) {
@@ -108,7 +128,8 @@ int onObject(dl_phdr_info* info, std::size_t, void* data) {
       auto** slot = reinterpret_cast<void**>(base + r.r_offset);
       const auto at = reinterpret_cast<ElfW(Addr)>(slot);
       if (*slot != fn && !redirect(slot, fn, at >= relro_begin && at < relro_end)) {
-        search.error = std::string("cannot write libfastrtps's syscall slot: ") + std::strerror(errno);
+        search.error =
+            std::string("cannot write libfastrtps's syscall slot: ") + std::strerror(errno);
         continue;
       }
       ++search.slots;
@@ -139,10 +160,14 @@ int enableGettidCache(std::string* why_not) {
   Search search;
   ::dl_iterate_phdr(&onObject, &search);
   if (why_not != nullptr) {
-    if (!search.found_library) *why_not = "libfastrtps is not loaded in this process";
-    else if (!search.error.empty()) *why_not = search.error;
-    else if (search.slots == 0) *why_not = "libfastrtps does not call syscall() through a GOT slot";
-    else why_not->clear();
+    if (!search.found_library)
+      *why_not = "libfastrtps is not loaded in this process";
+    else if (!search.error.empty())
+      *why_not = search.error;
+    else if (search.slots == 0)
+      *why_not = "libfastrtps does not call syscall() through a GOT slot";
+    else
+      why_not->clear();
   }
   return search.slots;
 }

@@ -6,5 +6,6 @@
 
 int main(int argc, char** argv) {
   using namespace hexapod::recorder;
-  return hexapod::dds::runService<Recorder>("recorder", argc, argv, loadRecorderConfig, recorderOptions());
+  return hexapod::dds::runService<Recorder>("recorder", argc, argv, loadRecorderConfig,
+                                            recorderOptions());
 }

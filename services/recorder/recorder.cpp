@@ -4,12 +4,12 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <fastrtps/types/TypeObjectFactory.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastrtps/types/TypeObjectFactory.h>
 #include <hexapod/idl/register_types.hpp>
-#include <spdlog/spdlog.h>
 
 #include <cerrno>
 #include <chrono>
@@ -17,17 +17,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <thread>
 #include <tuple>
-#include <stdexcept>
 
 #include "gettid_cache.hpp"
 
 namespace hexapod::recorder {
 
+using telemetry::wallClockNs;
 using telemetry::pb::Event;
 using telemetry::pb::Record;
-using telemetry::wallClockNs;
 
 namespace {
 std::string reprText(const std::vector<fdds::DataRepresentationId_t>& r) {
@@ -39,7 +39,8 @@ std::string reprText(const std::vector<fdds::DataRepresentationId_t>& r) {
 
 bool Recorder::ReaderKey::operator<(const ReaderKey& o) const {
   return std::tie(topic, reliable, transient_local, exclusive, representation, partitions) <
-         std::tie(o.topic, o.reliable, o.transient_local, o.exclusive, o.representation, o.partitions);
+         std::tie(o.topic, o.reliable, o.transient_local, o.exclusive, o.representation,
+                  o.partitions);
 }
 
 // ---------------------------------------------------------------- DDS listeners
@@ -50,7 +51,8 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
   void on_publisher_discovery(fdds::DomainParticipant* p,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     const auto& w = info.info;
-    if (w.guid().guidPrefix == p->guid().guidPrefix) return;  // (none today: Health is on the Node's participant)
+    if (w.guid().guidPrefix == p->guid().guidPrefix)
+      return;  // (none today: Health is on the Node's participant)
     Discovery d;
     d.info.set_guid(telemetry::guidBytes(w.guid()));
     d.info.set_topic(w.topicName().to_string());
@@ -58,7 +60,8 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
     d.info.set_reliable(w.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS);
     d.info.set_keyed(w.topicKind() == eprosima::fastrtps::rtps::WITH_KEY);
     d.info.set_discovered_ns(wallClockNs());
-    d.info.set_removed(info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER);
+    d.info.set_removed(info.status ==
+                       eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER);
     d.max_size = w.typeMaxSerialized();
     d.representation = w.m_qos.representation.m_value;
     d.key.topic = d.info.topic();
@@ -70,7 +73,8 @@ class Recorder::ParticipantListener : public fdds::DomainParticipantListener {
     if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER) return;
     // A writer whose process registered its TypeObjects announces its type's complete object
     // (not the types it refers to); known here, describeType() can store it.
-    if (w.has_type() && w.has_type_id() && w.type().m_type_object._d() == eprosima::fastrtps::types::EK_COMPLETE &&
+    if (w.has_type() && w.has_type_id() &&
+        w.type().m_type_object._d() == eprosima::fastrtps::types::EK_COMPLETE &&
         w.type_id().m_type_identifier._d() == eprosima::fastrtps::types::EK_COMPLETE) {
       eprosima::fastrtps::types::TypeObjectFactory::get_instance()->add_type_object(
           d.info.type_name(), &w.type_id().m_type_identifier, &w.type().m_type_object);
@@ -116,7 +120,8 @@ void Recorder::TopicReader::paceReceive(std::int64_t newest_source_ns) {
   const double pause = owner->s_.receive_batch_s;
   if (pause <= 0 || newest_source_ns <= 0) return;
   const std::int64_t age = wallClockNs() - newest_source_ns;
-  if (age > -500'000 && age < 500'000) std::this_thread::sleep_for(std::chrono::duration<double>(pause));
+  if (age > -500'000 && age < 500'000)
+    std::this_thread::sleep_for(std::chrono::duration<double>(pause));
 }
 
 void Recorder::TopicReader::on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) {
@@ -130,8 +135,8 @@ void Recorder::TopicReader::on_sample_lost(fdds::DataReader*, const fdds::Sample
   owner->enqueueEvent(std::move(ev));
 }
 
-void Recorder::TopicReader::on_requested_incompatible_qos(fdds::DataReader*,
-                                                       const fdds::RequestedIncompatibleQosStatus& s) {
+void Recorder::TopicReader::on_requested_incompatible_qos(
+    fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) {
   Event ev;
   ev.set_kind(Event::INCOMPATIBLE_QOS);
   ev.set_time_ns(wallClockNs());
@@ -141,11 +146,13 @@ void Recorder::TopicReader::on_requested_incompatible_qos(fdds::DataReader*,
   owner->enqueueEvent(std::move(ev));
 }
 
-
 // ---------------------------------------------------------------- construction
 
-Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx, const RecorderSettings& settings)
-    : s_(settings), domain_id_(ctx.node.domain_id), participant_profile_(ctx.node.participant_profile) {
+Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx,
+                   const RecorderSettings& settings)
+    : s_(settings),
+      domain_id_(ctx.node.domain_id),
+      participant_profile_(ctx.node.participant_profile) {
   // A file size limit must give EFBIG (a clear error, the segment cut back), not kill the process.
   std::signal(SIGXFSZ, SIG_IGN);
   std::signal(SIGPIPE, SIG_IGN);
@@ -155,22 +162,27 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx, const Record
   if (s_.gettid_cache) {
     std::string why_not;
     const int slots = enableGettidCache(&why_not);
-    if (slots > 0) spdlog::info("recorder: gettid cache on ({} syscall slot(s) of libfastrtps)", slots);
-    else spdlog::warn("recorder: gettid cache not active: {}", why_not);
+    if (slots > 0)
+      spdlog::info("recorder: gettid cache on ({} syscall slot(s) of libfastrtps)", slots);
+    else
+      spdlog::warn("recorder: gettid cache not active: {}", why_not);
   }
   // Every thread created from here on (the recording participant's, the writer thread, the
   // heartbeat) inherits this thread's nice value. Linux keeps it per thread.
   errno = 0;
   const int current = ::getpriority(PRIO_PROCESS, 0);
   if (errno == 0 && current != s_.nice && ::setpriority(PRIO_PROCESS, 0, s_.nice) != 0) {
-    spdlog::warn("recorder: cannot set nice {} ({}): running at nice {}, samples may be lost under load",
-                 s_.nice, std::strerror(errno), current);
+    spdlog::warn(
+        "recorder: cannot set nice {} ({}): running at nice {}, samples may be lost under load",
+        s_.nice, std::strerror(errno), current);
   }
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;  // the profiles file is loaded: the Node did it
-  if (factory->get_participant_qos_from_profile(participant_profile_, pqos) != ReturnCode_t::RETCODE_OK)
-    throw dds::DdsError("participant profile '" + participant_profile_ + "' not found in " + ctx.node.profile_file);
+  if (factory->get_participant_qos_from_profile(participant_profile_, pqos) !=
+      ReturnCode_t::RETCODE_OK)
+    throw dds::DdsError("participant profile '" + participant_profile_ + "' not found in " +
+                        ctx.node.profile_file);
   pqos.name(ctx.name + "-data");
   pb_header_.set_domain_id(static_cast<std::uint32_t>(domain_id_));
   char host[256] = {0};
@@ -182,19 +194,24 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx, const Record
   // they run SCHED_FIFO (not this thread, the writer thread or the heartbeat).
   std::thread([&] {
     if (s_.realtime_priority > 0 && !dds::PeriodicClock::tryRealtimePriority(s_.realtime_priority))
-      spdlog::warn("recorder: cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): its receive threads run at "
-                   "normal priority, samples may be lost under load", s_.realtime_priority);
+      spdlog::warn(
+          "recorder: cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): its receive threads run "
+          "at "
+          "normal priority, samples may be lost under load",
+          s_.realtime_priority);
     participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), pqos,
                                                plistener_.get(), fdds::StatusMask::none());
   }).join();
   if (participant_ == nullptr)
-    throw dds::DdsError("cannot create the recording participant on domain " + std::to_string(domain_id_));
+    throw dds::DdsError("cannot create the recording participant on domain " +
+                        std::to_string(domain_id_));
   try {
     fdds::DataReaderQos check;
     auto* sub = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (sub == nullptr) throw dds::DdsError("cannot create DDS subscriber");
     if (sub->get_datareader_qos_from_profile(s_.reader_profile, check) != ReturnCode_t::RETCODE_OK)
-      throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " + ctx.node.profile_file);
+      throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " +
+                          ctx.node.profile_file);
     subscribers_[""] = sub;
     health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz);
   } catch (...) {
@@ -328,7 +345,8 @@ void Recorder::createReader(const Discovery& d) {
     throw std::runtime_error("type name " + type_name + " is already registered with another type");
   }
   if (tt == types_.end()) {
-    auto* raw = new telemetry::RawPubSubType(type_name, d.info.keyed(), d.max_size ? d.max_size : 1024);
+    auto* raw =
+        new telemetry::RawPubSubType(type_name, d.info.keyed(), d.max_size ? d.max_size : 1024);
     fdds::TypeSupport ts(raw);
     if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot register type " + type_name);
@@ -352,12 +370,15 @@ void Recorder::createReader(const Discovery& d) {
       sq.partition().push_back(p.substr(0, pos).c_str());
     }
     sub = participant_->create_subscriber(sq);
-    if (sub == nullptr) throw std::runtime_error("cannot create subscriber for partitions " + d.key.partitions);
+    if (sub == nullptr)
+      throw std::runtime_error("cannot create subscriber for partitions " + d.key.partitions);
   }
   fdds::DataReaderQos q;
   sub->get_datareader_qos_from_profile(s_.reader_profile, q);
-  q.reliability().kind = d.key.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = d.key.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.reliability().kind =
+      d.key.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind =
+      d.key.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   q.ownership().kind = d.key.exclusive ? fdds::EXCLUSIVE_OWNERSHIP_QOS : fdds::SHARED_OWNERSHIP_QOS;
   if (!d.representation.empty()) q.type_consistency().representation.m_value = d.representation;
 
@@ -399,7 +420,8 @@ int Recorder::run() {
       run_cv_.wait_for(l, std::chrono::milliseconds(20), [&] { return stop_.load(); });
     }
     if (stop_) break;
-    if (s_.max_seconds > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(s_.max_seconds))
+    if (s_.max_seconds > 0 &&
+        std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(s_.max_seconds))
       break;
     handleDiscoveries();
   }
@@ -416,16 +438,20 @@ int Recorder::run() {
   if (writer_thread_.joinable()) writer_thread_.join();
   setState(msg::STATE_STOPPING, 0, "stopped");
   const RecorderSummary s = summary();
-  spdlog::info("recorder: {} samples from {} writers in {} segments; gaps {} ({} samples missing), "
-               "DDS lost {}, dropped {}{}", s.samples, s.writers, s.segments, s.gaps, s.missing,
-               s.dds_lost, s.dropped, s.error.empty() ? "" : "; last error: " + s.error);
+  spdlog::info(
+      "recorder: {} samples from {} writers in {} segments; gaps {} ({} samples missing), "
+      "DDS lost {}, dropped {}{}",
+      s.samples, s.writers, s.segments, s.gaps, s.missing, s.dds_lost, s.dropped,
+      s.error.empty() ? "" : "; last error: " + s.error);
   const int rc = s.error.empty() ? 0 : 1;
   // The recording is complete and closed here; what is left is deleting the DDS entities (this
   // object's, then the Node's), which was seen to lock up once under heavy load (above): do not
   // hang on it.
   std::thread([rc] {
     std::this_thread::sleep_for(std::chrono::seconds(10));
-    std::fprintf(stderr, "recorder: Fast DDS did not shut down within 10 s; exiting (the recording is complete)\n");
+    std::fprintf(
+        stderr,
+        "recorder: Fast DDS did not shut down within 10 s; exiting (the recording is complete)\n");
     std::fflush(stderr);
     std::_Exit(rc);
   }).detach();

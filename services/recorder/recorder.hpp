@@ -40,8 +40,8 @@
 
 #include "hexapod/dds/service.hpp"
 #include "hexapod/telemetry/gaps.hpp"
-#include "hexapod/telemetry/type_decoder.hpp"
 #include "hexapod/telemetry/raw_type.hpp"
+#include "hexapod/telemetry/type_decoder.hpp"
 #include "hexapod/telemetry/writer.hpp"
 #include "recorder_config.hpp"
 #include "recording.pb.h"
@@ -98,11 +98,12 @@ class Recorder {
     void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
     void on_requested_incompatible_qos(fdds::DataReader*,
                                        const fdds::RequestedIncompatibleQosStatus& s) override;
-    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    void on_subscription_matched(fdds::DataReader*,
+                                 const fdds::SubscriptionMatchedStatus& s) override {
       matched = s.current_count;
     }
   };
-  struct Item {        // one entry of the DDS -> disk queue (trivially copyable: no allocation)
+  struct Item {  // one entry of the DDS -> disk queue (trivially copyable: no allocation)
     TopicReader* reader = nullptr;  // nullptr: an event (events_[offset])
     std::array<char, 16> guid{};
     std::uint64_t seq = 0;
@@ -152,13 +153,14 @@ class Recorder {
   // is discovered (empty type_objects: Fast DDS does not know the type; samples stay raw).
   std::map<std::string, telemetry::pb::TypeDefinition> type_defs_;
 
-  fdds::DomainParticipant* participant_ = nullptr;         // records (readers only)
+  fdds::DomainParticipant* participant_ = nullptr;  // records (readers only)
   std::unique_ptr<ParticipantListener> plistener_;
-  std::map<std::string, fdds::Subscriber*> subscribers_;   // by partition set
+  std::map<std::string, fdds::Subscriber*> subscribers_;  // by partition set
   std::map<std::string, fdds::Topic*> topics_;
   std::map<std::string, std::shared_ptr<telemetry::RawPubSubType>> types_;
   std::map<ReaderKey, std::unique_ptr<TopicReader>> readers_;
-  std::unique_ptr<dds::ServiceHealth> health_;  // cycles: samples received; overruns: dropped or missing
+  std::unique_ptr<dds::ServiceHealth>
+      health_;  // cycles: samples received; overruns: dropped or missing
 
   // Discoveries, handed from the listener thread to run().
   std::mutex disc_mutex_;
@@ -184,7 +186,7 @@ class Recorder {
   std::unique_ptr<telemetry::SegmentWriter> files_;
   telemetry::GapTracker gaps_;
   telemetry::pb::Record scratch_;
-  std::string guid_scratch_;  // 16 bytes: beyond std::string's small buffer, so reused
+  std::string guid_scratch_;              // 16 bytes: beyond std::string's small buffer, so reused
   std::uint64_t dropped_unreported_ = 0;  // samples lost while the disk failed, not yet in an event
   std::uint64_t dropped_disk_ = 0;        // all samples lost to disk errors
   std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event
@@ -198,6 +200,7 @@ class Recorder {
 
 // Error code published in Health.error_code with STATE_FAULT. (A full queue is no fault: its
 // drops are logged, recorded as a DROPPED event and counted in Health.overruns.)
-inline constexpr std::uint32_t kErrorDisk = 1;        // cannot write the recording (disk full, unwritable)
+inline constexpr std::uint32_t kErrorDisk =
+    1;  // cannot write the recording (disk full, unwritable)
 
 }  // namespace hexapod::recorder

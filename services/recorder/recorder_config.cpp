@@ -60,7 +60,8 @@ RecorderSettings loadRecorderConfig(const dds::ServiceArgs& args, dds::ServiceCo
     s.files.max_segment_bytes = static_cast<std::uint64_t>(c.segment_max_mb() * 1048576.0);
   }
   if (c.has_segment_max_s()) s.files.max_segment_seconds = c.segment_max_s();
-  where.check(s.files.max_segment_seconds >= 0, "segment_max_s", "must be >= 0 (0: no time rotation)");
+  where.check(s.files.max_segment_seconds >= 0, "segment_max_s",
+              "must be >= 0 (0: no time rotation)");
   if (c.flush_interval_s() != 0) s.files.flush_interval_s = c.flush_interval_s();
   where.check(s.files.flush_interval_s > 0 && s.files.flush_interval_s <= 10, "flush_interval_s",
               "must be within (0, 10] s");
@@ -68,8 +69,9 @@ RecorderSettings loadRecorderConfig(const dds::ServiceArgs& args, dds::ServiceCo
   where.check(s.retry_interval_s > 0, "retry_interval_s", "must be > 0 s");
   if (c.queue_max_samples() != 0) s.queue_max_samples = c.queue_max_samples();
   if (c.has_receive_batch_ms()) s.receive_batch_s = 1e-3 * c.receive_batch_ms();
-  where.check(std::isfinite(s.receive_batch_s) && s.receive_batch_s >= 0 && s.receive_batch_s <= 0.05,
-              "receive_batch_ms", "must be within 0..50 ms (0: no pause)");
+  where.check(
+      std::isfinite(s.receive_batch_s) && s.receive_batch_s >= 0 && s.receive_batch_s <= 0.05,
+      "receive_batch_ms", "must be within 0..50 ms (0: no pause)");
   if (c.has_nice()) s.nice = c.nice();
   where.check(s.nice >= -20 && s.nice <= 19, "nice", "must be within -20..19");
   s.gettid_cache = c.has_gettid_cache() ? c.gettid_cache() : kGettidCacheDefault;

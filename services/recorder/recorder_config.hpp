@@ -17,7 +17,8 @@ struct RecorderSettings {
   std::size_t queue_max_samples = 500000;
   int nice = -10;             // every recorder thread (set before the recording participant exists)
   int realtime_priority = 0;  // SCHED_FIFO of the recording participant's threads (0: none)
-  double receive_batch_s = 0.002;  // pause of the receive thread once it has drained its socket (0: none)
+  double receive_batch_s =
+      0.002;  // pause of the receive thread once it has drained its socket (0: none)
   bool gettid_cache = false;
   double max_seconds = 0;  // --seconds: stop after this long (0: until SIGINT/SIGTERM)
   std::vector<std::string> include_topics, exclude_topics;

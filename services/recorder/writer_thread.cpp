@@ -7,9 +7,9 @@
 
 namespace hexapod::recorder {
 
+using telemetry::wallClockNs;
 using telemetry::pb::Event;
 using telemetry::pb::Record;
-using telemetry::wallClockNs;
 
 void Recorder::writeRecord(const Record& rec, std::int64_t now) {
   if (!files_->ok()) {
@@ -22,8 +22,10 @@ void Recorder::writeRecord(const Record& rec, std::int64_t now) {
 
 void Recorder::diskError(std::int64_t now) {
   const std::string err = files_->lastError();
-  spdlog::error("recorder: {} -- the recording so far is kept intact up to its last whole record; "
-                "retrying every {} s", err, s_.retry_interval_s);
+  spdlog::error(
+      "recorder: {} -- the recording so far is kept intact up to its last whole record; "
+      "retrying every {} s",
+      err, s_.retry_interval_s);
   setState(msg::STATE_FAULT, kErrorDisk, err);
   last_retry_ns_ = now;
 }
@@ -39,7 +41,8 @@ void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
         telemetry::pb::TypeDefinition def;
         std::string why;
         if (!telemetry::describeType(type, def, &why)) {
-          spdlog::warn("recorder: type {} of topic {} is recorded undecodable: {}", type, ev.writer().topic(), why);
+          spdlog::warn("recorder: type {} of topic {} is recorded undecodable: {}", type,
+                       ev.writer().topic(), why);
         }
         t = type_defs_.emplace(type, std::move(def)).first;
       }
@@ -59,7 +62,8 @@ void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
     // reader made for its QoS only, so a sample is never recorded twice.
     std::lock_guard<std::mutex> l(disc_mutex_);
     auto k = writer_keys_.find(guid);
-    if (k != writer_keys_.end() && (k->second < it.reader->key || it.reader->key < k->second)) return;
+    if (k != writer_keys_.end() && (k->second < it.reader->key || it.reader->key < k->second))
+      return;
   }
   const telemetry::SequenceObservation obs = gaps_.observe(guid, it.seq);
   if (obs.missing > 0) {
@@ -73,7 +77,8 @@ void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
     ev->set_count(obs.missing);
     writeRecord(gap, now);
     spdlog::warn("recorder: gap on {} writer {}: {} samples missing from sequence {}",
-                 it.reader->key.topic, telemetry::guidToString(guid), obs.missing, obs.missing_from);
+                 it.reader->key.topic, telemetry::guidToString(guid), obs.missing,
+                 obs.missing_from);
   }
   if (!files_->ok()) {
     ++dropped_unreported_, ++dropped_disk_;
@@ -120,7 +125,8 @@ void Recorder::writerLoop() {
     }
     if (files_->ok()) {
       if (!files_->flush(now, last_round)) diskError(now);
-    } else if (now - last_retry_ns_ >= static_cast<std::int64_t>(s_.retry_interval_s * 1e9) || last_round) {
+    } else if (now - last_retry_ns_ >= static_cast<std::int64_t>(s_.retry_interval_s * 1e9) ||
+               last_round) {
       last_retry_ns_ = now;
       const std::string old_error = files_->lastError();
       if (files_->reopen(now)) {
@@ -141,7 +147,8 @@ void Recorder::writerLoop() {
         ev->set_count(dropped_unreported_);
         ev->set_message("samples lost while the recording could not be written");
         files_->write(r, now);
-        setState(msg::STATE_ENABLED, 0, "recording to " + files_->currentFile() + " (after a disk error)");
+        setState(msg::STATE_ENABLED, 0,
+                 "recording to " + files_->currentFile() + " (after a disk error)");
         dropped_unreported_ = 0;
       }
     }

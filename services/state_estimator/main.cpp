@@ -2,6 +2,6 @@
 #include "state_estimator.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::StateEstimator>("state_estimator", argc, argv,
-      hexapod::services::loadStateEstimatorConfig);
+  return hexapod::dds::runService<hexapod::services::StateEstimator>(
+      "state_estimator", argc, argv, hexapod::services::loadStateEstimatorConfig);
 }

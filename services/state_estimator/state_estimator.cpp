@@ -9,7 +9,8 @@
 
 namespace hexapod::services {
 
-StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
+StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
+                                              dds::ServiceContext& ctx) {
   auto f = loadTextProtoFile<config::StateEstimatorConfig>(args.config_file);
   const auto& m = f.message;
   ctx = dds::resolveContext("state_estimator", args, m.common(), f.where);
@@ -22,16 +23,19 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args, dds:
   e.workspace = g.workspace;
   e.sensor_noise = g.sensor_noise;
   e.max_residual = m.max_residual_m();
-  f.where.check(e.max_residual > 0 && std::isfinite(e.max_residual), "max_residual_m", "must be > 0");
+  f.where.check(e.max_residual > 0 && std::isfinite(e.max_residual), "max_residual_m",
+                "must be > 0");
   e.max_condition = m.max_condition();
-  f.where.check(e.max_condition > 1 && std::isfinite(e.max_condition), "max_condition", "must be > 1");
+  f.where.check(e.max_condition > 1 && std::isfinite(e.max_condition), "max_condition",
+                "must be > 1");
   e.max_position_uncertainty = m.max_position_uncertainty_m();
   f.where.check(e.max_position_uncertainty >= 0 && std::isfinite(e.max_position_uncertainty),
                 "max_position_uncertainty_m", "must be >= 0");
   return p;
 }
 
-void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e, msg::PlatformState& out) {
+void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
+                     msg::PlatformState& out) {
   out.header().source_time_ns(in.header().source_time_ns());
   out.header().source_seq(in.header().source_seq());
   out.sensor_lengths_m(in.length_m());
@@ -41,12 +45,14 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
   out.condition(e.condition);
   if (e.source != control::EstimateSource::None) {
     out.pose().position_m({e.pose.position.x(), e.pose.position.y(), e.pose.position.z()});
-    out.pose().quaternion({e.pose.rotation.w(), e.pose.rotation.x(), e.pose.rotation.y(), e.pose.rotation.z()});
+    out.pose().quaternion(
+        {e.pose.rotation.w(), e.pose.rotation.x(), e.pose.rotation.y(), e.pose.rotation.z()});
   }
   out.reason(e.reason);
 }
 
-StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, const StateEstimatorParams& params)
+StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
+                               const StateEstimatorParams& params)
     : estimator_(params.estimator),
       health_(node, ctx.name, ctx.heartbeat_hz),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
@@ -55,8 +61,9 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, 
   health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for sensor lengths");
   // The reader last: its listener solves, so everything it uses exists first (a sample that
   // came during construction would be lost, and in lockstep the simulator waits for it).
-  in_ = node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
-                                        [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); });
+  in_ = node.reader<msg::SensorLengths>(
+      dds::topic::kSensorLengths, dds::qos::kLoop,
+      [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); });
 }
 
 StateEstimator::~StateEstimator() { stop(); }
@@ -102,7 +109,8 @@ void StateEstimator::run() {
   std::uint64_t seen = samples_.load();
   while (!stop_.waitFor(std::chrono::milliseconds(100))) {
     const std::uint64_t n = samples_.load();
-    if (n == seen) health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no sensor lengths");
+    if (n == seen)
+      health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no sensor lengths");
     seen = n;
   }
 }

@@ -21,14 +21,17 @@ struct StateEstimatorParams {
   control::EstimatorParams estimator;  ///< FK + trust limits (common/control)
 };
 
-StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
+                                              dds::ServiceContext& ctx);
 
 /// control::PoseEstimator on the wire types: one sample in, one state out.
-void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e, msg::PlatformState& out);
+void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
+                     msg::PlatformState& out);
 
 class StateEstimator {
  public:
-  StateEstimator(dds::Node& node, const dds::ServiceContext& ctx, const StateEstimatorParams& params);
+  StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
+                 const StateEstimatorParams& params);
   ~StateEstimator();
   void run();  ///< watches for missing input until stop()
   void stop();
@@ -43,8 +46,8 @@ class StateEstimator {
   std::atomic<std::uint64_t> samples_{0};
   msg::PlatformState out_msg_;
   control::PoseEstimate last_;  // only its reason fields: a warning per change of reason
-  std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;    // input
-  std::unique_ptr<dds::Writer<msg::PlatformState>> out_;   // output
+  std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;   // input
+  std::unique_ptr<dds::Writer<msg::PlatformState>> out_;  // output
   dds::StopFlag stop_;
 };
 

@@ -19,7 +19,8 @@ double orDefault(double v, double fallback, const TextProtoLocations& w, const s
   return v == 0 ? fallback : v;
 }
 
-trajectory::Limits profile(const config::ProfileLimits& l, const std::string& name, const TextProtoLocations& w) {
+trajectory::Limits profile(const config::ProfileLimits& l, const std::string& name,
+                           const TextProtoLocations& w) {
   w.check(positive(l.velocity()), name + ".velocity", "must be finite and > 0");
   w.check(positive(l.acceleration()), name + ".acceleration", "must be finite and > 0");
   w.check(positive(l.jerk()), name + ".jerk", "must be finite and > 0");
@@ -29,13 +30,15 @@ trajectory::Limits profile(const config::ProfileLimits& l, const std::string& na
 void within(const trajectory::Limits& l, const trajectory::Limits& hard, const std::string& name,
             const std::string& hard_name, const TextProtoLocations& w) {
   w.check(l.velocity <= hard.velocity, name + ".velocity", "exceeds " + hard_name + ".velocity");
-  w.check(l.acceleration <= hard.acceleration, name + ".acceleration", "exceeds " + hard_name + ".acceleration");
+  w.check(l.acceleration <= hard.acceleration, name + ".acceleration",
+          "exceeds " + hard_name + ".acceleration");
   w.check(l.jerk <= hard.jerk, name + ".jerk", "exceeds " + hard_name + ".jerk");
 }
 
 }  // namespace
 
-TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
+TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args,
+                                                    dds::ServiceContext& ctx) {
   auto f = loadTextProtoFile<config::TrajectoryPlannerConfig>(args.config_file);
   const auto& m = f.message;
   const auto& w = f.where;
@@ -49,14 +52,19 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   p.rate_hz = orDefault(m.rate_hz(), 1000, w, "rate_hz");
   w.check(p.rate_hz >= 10 && p.rate_hz <= 10000, "rate_hz", "must be within 10..10000 Hz");
   p.status_rate_hz = orDefault(m.status_rate_hz(), 20, w, "status_rate_hz");
-  w.check(p.status_rate_hz >= 0.1 && p.status_rate_hz <= 1000, "status_rate_hz", "must be within 0.1..1000 Hz");
+  w.check(p.status_rate_hz >= 0.1 && p.status_rate_hz <= 1000, "status_rate_hz",
+          "must be within 0.1..1000 Hz");
 
-  w.check(m.has_hard_translation(), "hard_translation", "missing (velocity, acceleration, jerk of the pivot)");
-  w.check(m.has_hard_rotation(), "hard_rotation", "missing (velocity, acceleration, jerk of the rotation)");
+  w.check(m.has_hard_translation(), "hard_translation",
+          "missing (velocity, acceleration, jerk of the pivot)");
+  w.check(m.has_hard_rotation(), "hard_rotation",
+          "missing (velocity, acceleration, jerk of the rotation)");
   c.hard_limits.motion.translation = profile(m.hard_translation(), "hard_translation", w);
   c.hard_limits.motion.rotation = profile(m.hard_rotation(), "hard_rotation", w);
-  const double hard_t = orDefault(m.hard_max_translation_m(), gws.translation_half_range.minCoeff(), w, "hard_max_translation_m");
-  const double hard_r = orDefault(m.hard_max_rotation_rad(), gws.max_rotation, w, "hard_max_rotation_rad");
+  const double hard_t = orDefault(m.hard_max_translation_m(), gws.translation_half_range.minCoeff(),
+                                  w, "hard_max_translation_m");
+  const double hard_r =
+      orDefault(m.hard_max_rotation_rad(), gws.max_rotation, w, "hard_max_rotation_rad");
   w.check(hard_t <= gws.translation_half_range.minCoeff() + 1e-12, "hard_max_translation_m",
           "exceeds the geometry's workspace (" + c.geometry.source + ")");
   w.check(hard_r <= gws.max_rotation + 1e-12, "hard_max_rotation_rad",
@@ -64,12 +72,16 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   c.hard_limits.workspace.translation_half_range = Eigen::Vector3d::Constant(hard_t);
   c.hard_limits.workspace.max_rotation = hard_r;
 
-  w.check(m.has_translation(), "translation", "missing (initial velocity, acceleration, jerk of the pivot)");
-  w.check(m.has_rotation(), "rotation", "missing (initial velocity, acceleration, jerk of the rotation)");
+  w.check(m.has_translation(), "translation",
+          "missing (initial velocity, acceleration, jerk of the pivot)");
+  w.check(m.has_rotation(), "rotation",
+          "missing (initial velocity, acceleration, jerk of the rotation)");
   c.initial_limits.motion.translation = profile(m.translation(), "translation", w);
   c.initial_limits.motion.rotation = profile(m.rotation(), "rotation", w);
-  within(c.initial_limits.motion.translation, c.hard_limits.motion.translation, "translation", "hard_translation", w);
-  within(c.initial_limits.motion.rotation, c.hard_limits.motion.rotation, "rotation", "hard_rotation", w);
+  within(c.initial_limits.motion.translation, c.hard_limits.motion.translation, "translation",
+         "hard_translation", w);
+  within(c.initial_limits.motion.rotation, c.hard_limits.motion.rotation, "rotation",
+         "hard_rotation", w);
   const double init_t = orDefault(m.max_translation_m(), hard_t, w, "max_translation_m");
   const double init_r = orDefault(m.max_rotation_rad(), hard_r, w, "max_rotation_rad");
   w.check(init_t <= hard_t, "max_translation_m", "exceeds hard_max_translation_m");
@@ -78,19 +90,25 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   c.initial_limits.workspace.max_rotation = init_r;
 
   w.check(config::OnNewMove_IsValid(m.on_new_move()), "on_new_move", "unknown value");
-  c.on_new_move = m.on_new_move() == config::ON_NEW_MOVE_REJECT ? tcs::OnNewMove::Reject : tcs::OnNewMove::Blend;
-  c.tracking.max_extrapolation = orDefault(m.tracking().max_extrapolation_s(), 0.1, w, "tracking.max_extrapolation_s");
+  c.on_new_move = m.on_new_move() == config::ON_NEW_MOVE_REJECT ? tcs::OnNewMove::Reject
+                                                                : tcs::OnNewMove::Blend;
+  c.tracking.max_extrapolation =
+      orDefault(m.tracking().max_extrapolation_s(), 0.1, w, "tracking.max_extrapolation_s");
   c.tracking.timeout = orDefault(m.tracking().timeout_s(), 0.5, w, "tracking.timeout_s");
   c.tracking.max_lead = orDefault(m.tracking().max_lead_s(), 60, w, "tracking.max_lead_s");
-  w.check(c.tracking.max_extrapolation <= c.tracking.timeout, "tracking.max_extrapolation_s", "exceeds tracking.timeout_s");
-  c.in_position_translation = orDefault(m.in_position_tolerance_m(), 1e-6, w, "in_position_tolerance_m");
-  c.in_position_rotation = orDefault(m.in_position_tolerance_rad(), 1e-6, w, "in_position_tolerance_rad");
+  w.check(c.tracking.max_extrapolation <= c.tracking.timeout, "tracking.max_extrapolation_s",
+          "exceeds tracking.timeout_s");
+  c.in_position_translation =
+      orDefault(m.in_position_tolerance_m(), 1e-6, w, "in_position_tolerance_m");
+  c.in_position_rotation =
+      orDefault(m.in_position_tolerance_rad(), 1e-6, w, "in_position_tolerance_rad");
   c.settle_timeout = orDefault(m.settle_timeout_s(), 5, w, "settle_timeout_s");
   c.max_sensor_condition = orDefault(m.max_sensor_condition(), 100, w, "max_sensor_condition");
   w.check(c.max_sensor_condition >= 1, "max_sensor_condition", "must be >= 1");
   p.estimate_max_age = 1e-3 * orDefault(m.estimate_max_age_ms(), 100, w, "estimate_max_age_ms");
   c.estimate_timeout = orDefault(m.estimate_timeout_s(), 0.5, w, "estimate_timeout_s");
-  p.controller_timeout = 1e-3 * orDefault(m.controller_timeout_ms(), 1000, w, "controller_timeout_ms");
+  p.controller_timeout =
+      1e-3 * orDefault(m.controller_timeout_ms(), 1000, w, "controller_timeout_ms");
   try {
     tcs::Planner check(c);  // its own checks (and the path checker's) as a config error
   } catch (const std::invalid_argument& e) {

@@ -2,6 +2,6 @@
 #include "trajectory_planner.hpp"
 
 int main(int argc, char** argv) {
-  return hexapod::dds::runService<hexapod::services::TrajectoryPlanner>("trajectory_planner", argc, argv,
-      hexapod::services::loadTrajectoryPlannerConfig);
+  return hexapod::dds::runService<hexapod::services::TrajectoryPlanner>(
+      "trajectory_planner", argc, argv, hexapod::services::loadTrajectoryPlannerConfig);
 }

@@ -32,14 +32,17 @@ std::string bounded(const std::string& s, std::size_t bound) {
   return s.substr(0, n);
 }
 
-msg::HexapodState toMsg(tcs::PlannerState s) { return static_cast<msg::HexapodState>(static_cast<int>(s)); }
+msg::HexapodState toMsg(tcs::PlannerState s) {
+  return static_cast<msg::HexapodState>(static_cast<int>(s));
+}
 
 }  // namespace
 
 Pose poseOf(const msg::PlatformPose& p) {
   Pose out;
   out.position = vec(p.position_m());
-  out.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
+  out.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
+                                    p.quaternion()[3]);
   return out;
 }
 
@@ -49,7 +52,8 @@ void toMsg(const Pose& p, msg::PlatformPose& out) {
   out.quaternion({c.rotation.w(), c.rotation.x(), c.rotation.y(), c.rotation.z()});
 }
 
-tcs::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner) {
+tcs::Command toCommand(const msg::HexapodCommand& c,
+                       const std::function<double(std::uint64_t)>& wall_to_planner) {
   tcs::Command out;
   out.id = c.command_id();
   out.sender = c.sender().to_string();
@@ -63,8 +67,10 @@ tcs::Command toCommand(const msg::HexapodCommand& c, const std::function<double(
   out.target = userOf(c.target());
   out.pivot = vec(c.pivot_m());
   const auto& l = c.limits();
-  out.limits.motion.translation = {l.translation_velocity_mps(), l.translation_acceleration_mps2(), l.translation_jerk_mps3()};
-  out.limits.motion.rotation = {l.rotation_velocity_radps(), l.rotation_acceleration_radps2(), l.rotation_jerk_radps3()};
+  out.limits.motion.translation = {l.translation_velocity_mps(), l.translation_acceleration_mps2(),
+                                   l.translation_jerk_mps3()};
+  out.limits.motion.rotation = {l.rotation_velocity_radps(), l.rotation_acceleration_radps2(),
+                                l.rotation_jerk_radps3()};
   out.limits.workspace.translation_half_range = vec(l.workspace_translation_m());
   out.limits.workspace.max_rotation = l.workspace_rotation_rad();
   out.track_id = c.track_id();

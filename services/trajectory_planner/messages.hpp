@@ -13,7 +13,8 @@ namespace hexapod::services {
 Pose poseOf(const msg::PlatformPose& p);
 void toMsg(const Pose& p, msg::PlatformPose& out);
 /// wall_to_planner maps a wall-clock ns timestamp to the planner clock (s).
-tcs::Command toCommand(const msg::HexapodCommand& c, const std::function<double(std::uint64_t)>& wall_to_planner);
+tcs::Command toCommand(const msg::HexapodCommand& c,
+                       const std::function<double(std::uint64_t)>& wall_to_planner);
 tcs::TrackSample toSample(const msg::TrackTarget& s, double planner_time);
 msg::CommandAck toMsg(const tcs::Ack& a);
 msg::HexapodEvent toMsg(const tcs::Event& e);

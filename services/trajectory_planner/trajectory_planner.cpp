@@ -13,7 +13,8 @@ namespace hexapod::services {
 namespace tcs = hexapod::tcs;
 
 namespace {
-constexpr double kClockOffset = 1.0;  // s: the planner clock starts here, so no deadline maps to <= 0
+constexpr double kClockOffset =
+    1.0;  // s: the planner clock starts here, so no deadline maps to <= 0
 }
 
 TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext& ctx,
@@ -23,37 +24,49 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
       health_(node, ctx.name, ctx.heartbeat_hz),
       planner_(params.planner),
       // DDS callbacks only hand data over; the loop thread does the work.
-      cmd_in_(node.reader<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand,
-                                               [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
-                                                 std::lock_guard<std::mutex> l(in_mutex_);
-                                                 if (commands_.size() < 1024) commands_.push_back(c);
-                                               })),
-      track_in_(node.reader<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand,
-                                              [this](const msg::TrackTarget& s, const dds::fdds::SampleInfo&) {
-                                                std::lock_guard<std::mutex> l(in_mutex_);
-                                                if (tracks_.size() < 1024) tracks_.push_back(s);
-                                              })),
-      state_in_(node.reader<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop,
-                                                [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { state_box_.put(s); })),
+      cmd_in_(node.reader<msg::HexapodCommand>(
+          dds::topic::kHexapodCommand, dds::qos::kCommand,
+          [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
+            std::lock_guard<std::mutex> l(in_mutex_);
+            if (commands_.size() < 1024) commands_.push_back(c);
+          })),
+      track_in_(node.reader<msg::TrackTarget>(
+          dds::topic::kTrackTarget, dds::qos::kCommand,
+          [this](const msg::TrackTarget& s, const dds::fdds::SampleInfo&) {
+            std::lock_guard<std::mutex> l(in_mutex_);
+            if (tracks_.size() < 1024) tracks_.push_back(s);
+          })),
+      state_in_(node.reader<msg::PlatformState>(
+          dds::topic::kPlatformState, dds::qos::kLoop,
+          [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) {
+            state_box_.put(s);
+          })),
       // The sensor samples are this planner's clock in lockstep only (not needed otherwise).
       sensor_in_(ctx.clock != dds::ClockMode::Lockstep
                      ? nullptr
-                     : node.reader<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop,
-                                                       [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { sensor_box_.put(s); })),
+                     : node.reader<msg::SensorLengths>(
+                           dds::topic::kSensorLengths, dds::qos::kLoop,
+                           [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) {
+                             sensor_box_.put(s);
+                           })),
       // The controller's state from its Health (10 Hz and at once on every change).
-      health_in_(node.reader<msg::Health>(dds::topic::kHealth, dds::qos::kHealth,
-                                          [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
-                                            if (std::strcmp(h.service().c_str(), "controller") == 0) controller_box_.put(h);
-                                          })),
+      health_in_(
+          node.reader<msg::Health>(dds::topic::kHealth, dds::qos::kHealth,
+                                   [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
+                                     if (std::strcmp(h.service().c_str(), "controller") == 0)
+                                       controller_box_.put(h);
+                                   })),
       setpoint_out_(node.writer<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop)),
       ack_out_(node.writer<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand)),
       status_out_(node.writer<msg::HexapodStatus>(dds::topic::kHexapodStatus, dds::qos::kStatus)),
       event_out_(node.writer<msg::HexapodEvent>(dds::topic::kHexapodEvent, dds::qos::kEvent)) {
   const auto& l = params.planner.initial_limits.motion;
-  spdlog::info("trajectory_planner: {} clock, {} Hz, status {} Hz, limits {} m/s {} m/s^2 {} m/s^3, {} rad/s, on new move {}",
-               dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
-               l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
-               params.planner.on_new_move == tcs::OnNewMove::Blend ? "BLEND" : "REJECT");
+  spdlog::info(
+      "trajectory_planner: {} clock, {} Hz, status {} Hz, limits {} m/s {} m/s^2 {} m/s^3, {} "
+      "rad/s, on new move {}",
+      dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
+      l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
+      params.planner.on_new_move == tcs::OnNewMove::Blend ? "BLEND" : "REJECT");
   health_.set(msg::STATE_DISABLED, msg::REASON_NONE, 0, "disabled");
   publishStatus();  // late joiners see a status before the loop runs
 }
@@ -63,7 +76,8 @@ void TrajectoryPlanner::stop() {
   sensor_box_.interrupt();
 }
 
-double TrajectoryPlanner::toPlanner(std::uint64_t wall_ns, double t_now, std::uint64_t wall_now) const {
+double TrajectoryPlanner::toPlanner(std::uint64_t wall_ns, double t_now,
+                                    std::uint64_t wall_now) const {
   return t_now + 1e-9 * static_cast<double>(static_cast<std::int64_t>(wall_ns - wall_now));
 }
 
@@ -74,7 +88,8 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
   std::chrono::steady_clock::duration age{};
   if (state_box_.latest(s, &age)) {
     last_state_header_ = s.header();
-    if (s.valid() && std::chrono::duration<double>(age).count() <= params_.estimate_max_age) in.estimate = poseOf(s.pose());
+    if (s.valid() && std::chrono::duration<double>(age).count() <= params_.estimate_max_age)
+      in.estimate = poseOf(s.pose());
   }
   msg::Health h;
   if (!controller_box_.latest(h, &age)) {
@@ -82,7 +97,8 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
     in.controller_text = "no controller Health received";
   } else if (std::chrono::duration<double>(age).count() > params_.controller_timeout) {
     in.controller_fault = true;
-    in.controller_text = fmtAge("no controller Health for", std::chrono::duration<double>(age).count());
+    in.controller_text =
+        fmtAge("no controller Health for", std::chrono::duration<double>(age).count());
   } else if (h.state() == msg::STATE_FAULT) {
     in.controller_fault = true;
     // Text only while the controller reports FAULT (the planner latches it on the first tick).
@@ -99,7 +115,8 @@ void TrajectoryPlanner::publishAcks() {
     m.publish_time_ns(dds::wallNs());
     ack_out_->write(m);
     if (a.result == tcs::AckResult::Rejected || a.result == tcs::AckResult::Failed)
-      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tcs::toString(a.result), a.reason);
+      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tcs::toString(a.result),
+                   a.reason);
     else
       spdlog::info("command {} from {}: {}", a.command_id, a.sender, tcs::toString(a.result));
   }
@@ -112,16 +129,18 @@ void TrajectoryPlanner::publishEvents() {
     m.seq(++event_seq_);
     m.time_ns(dds::wallNs());
     event_out_->write(m);
-    spdlog::info("state {} -> {} (command {}): {}", tcs::toString(e.from), tcs::toString(e.to), e.command_id, e.text);
+    spdlog::info("state {} -> {} (command {}): {}", tcs::toString(e.from), tcs::toString(e.to),
+                 e.command_id, e.text);
   }
   if (events.empty()) return;
   const tcs::PlannerState s = planner_.state();
   const auto faults = planner_.status().faults;
   if (s == tcs::PlannerState::Fault)
-    health_.set(msg::STATE_FAULT, msg::REASON_PLANNER_FAULT, 1, faults.empty() ? "fault" : faults.front());
+    health_.set(msg::STATE_FAULT, msg::REASON_PLANNER_FAULT, 1,
+                faults.empty() ? "fault" : faults.front());
   else
-    health_.set(s == tcs::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED, msg::REASON_NONE, 0,
-                tcs::toString(s));
+    health_.set(s == tcs::PlannerState::Disabled ? msg::STATE_DISABLED : msg::STATE_ENABLED,
+                msg::REASON_NONE, 0, tcs::toString(s));
   publishStatus();  // at once on every state change
 }
 
@@ -145,11 +164,13 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
   // The estimate reaches the planner through step(); ENABLE in the same period needs it first.
   if (!cmds.empty() && planner_.state() == tcs::PlannerState::Disabled) planner_.step(in);
   const std::uint64_t wall = dds::wallNs();
-  for (const auto& c : cmds) planner_.command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
+  for (const auto& c : cmds)
+    planner_.command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
   for (const auto& s : tracks) {
     const std::string why = planner_.track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);
     if (!why.empty() && (++refused_samples_ < 20 || refused_samples_ % 1000 == 0))
-      spdlog::warn("track sample {} of stream {} refused ({} so far): {}", s.seq(), s.track_id(), refused_samples_, why);
+      spdlog::warn("track sample {} of stream {} refused ({} so far): {}", s.seq(), s.track_id(),
+                   refused_samples_, why);
   }
   const tcs::SetpointOut out = planner_.step(in);
   publishAcks();
@@ -175,7 +196,8 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
   const auto now = std::chrono::steady_clock::now();
   if (now >= next_status_) {
     publishStatus();
-    next_status_ = now + std::chrono::nanoseconds(static_cast<long long>(1e9 / params_.status_rate_hz));
+    next_status_ =
+        now + std::chrono::nanoseconds(static_cast<long long>(1e9 / params_.status_rate_hz));
   }
 }
 
@@ -187,12 +209,14 @@ void TrajectoryPlanner::run() {
     std::uint64_t seen = 0;
     double last_t = kClockOffset;
     while (!stop_.requested()) {
-      if (!sensor_box_.waitNewer(seen, s, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) {
+      if (!sensor_box_.waitNewer(
+              seen, s, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) {
         // No sensor samples: keep the setpoint stream alive (the controller checks its age).
         if (!stop_.requested()) tick(last_t, s.header());  // time stands still in lockstep
         continue;
       }
-      last_t = std::max(last_t, kClockOffset + static_cast<double>(s.header().source_seq()) * period);
+      last_t =
+          std::max(last_t, kClockOffset + static_cast<double>(s.header().source_seq()) * period);
       tick(last_t, s.header());
     }
     return;
@@ -203,7 +227,9 @@ void TrajectoryPlanner::run() {
     clock.wait();
     msg::SampleHeader h;  // no sensor sample behind a real-time setpoint
     h.source_time_ns(dds::wallNs());
-    tick(kClockOffset + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), h);
+    tick(
+        kClockOffset + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+        h);
   }
 }
 

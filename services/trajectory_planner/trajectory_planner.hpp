@@ -30,11 +30,13 @@ struct TrajectoryPlannerParams {
   double controller_timeout = 1.0;  // s, wall clock
 };
 
-TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args,
+                                                    dds::ServiceContext& ctx);
 
 class TrajectoryPlanner {
  public:
-  TrajectoryPlanner(dds::Node& node, const dds::ServiceContext& ctx, const TrajectoryPlannerParams& params);
+  TrajectoryPlanner(dds::Node& node, const dds::ServiceContext& ctx,
+                    const TrajectoryPlannerParams& params);
   void run();
   void stop();
 
@@ -56,15 +58,15 @@ class TrajectoryPlanner {
   std::mutex in_mutex_;  // guards commands_, tracks_ (filled by DDS callbacks)
   std::deque<msg::HexapodCommand> commands_;
   std::deque<msg::TrackTarget> tracks_;
-  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;    // input
-  std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;     // input
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;   // input (latest)
-  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;  // input (lockstep clock)
-  std::unique_ptr<dds::Reader<msg::Health>> health_in_;         // input (controller state)
-  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;    // output
-  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;       // output
-  std::unique_ptr<dds::Writer<msg::HexapodStatus>> status_out_; // output
-  std::unique_ptr<dds::Writer<msg::HexapodEvent>> event_out_;   // output
+  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;     // input
+  std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;      // input
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;    // input (latest)
+  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;   // input (lockstep clock)
+  std::unique_ptr<dds::Reader<msg::Health>> health_in_;          // input (controller state)
+  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;     // output
+  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;        // output
+  std::unique_ptr<dds::Writer<msg::HexapodStatus>> status_out_;  // output
+  std::unique_ptr<dds::Writer<msg::HexapodEvent>> event_out_;    // output
   dds::StopFlag stop_;
 
   msg::Setpoint sp_;

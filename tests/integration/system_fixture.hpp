@@ -14,7 +14,8 @@
 namespace hexapod::test {
 
 inline std::string logDir(const std::string& test) {
-  const auto d = std::filesystem::temp_directory_path() / ("hexapod-it-" + test + "-" + std::to_string(getpid()));
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("hexapod-it-" + test + "-" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return d.string();
 }
@@ -40,15 +41,21 @@ struct System {
   }
   void start() {
     dds::startSystem(group, options);
-    node = std::make_unique<dds::Node>(dds::NodeOptions{options.domain_id, options.deploy_dir + "/qos/single_host.xml",
-                                                        "hexapod.participant", "integration-test", 0});
+    node = std::make_unique<dds::Node>(
+        dds::NodeOptions{options.domain_id, options.deploy_dir + "/qos/single_host.xml",
+                         "hexapod.participant", "integration-test", 0});
     monitor = std::make_unique<dds::Monitor>(*node);
   }
   bool ready() {
-    return monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-                               "trajectory_planner"},
+    return monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller",
+                               "actuator_io", "trajectory_planner"},
                               std::chrono::seconds(30)) &&
-           dds::Monitor::waitUntil([&] { auto s = monitor->state(); return s && s->valid(); }, std::chrono::seconds(10)) &&
+           dds::Monitor::waitUntil(
+               [&] {
+                 auto s = monitor->state();
+                 return s && s->valid();
+               },
+               std::chrono::seconds(10)) &&
            settle();
   }
   /// Discovery (this participant joining matches every endpoint again) briefly stalls the
@@ -58,7 +65,8 @@ struct System {
     return true;
   }
   /// Sends a command, waits for its final ack; returns the ack result.
-  msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0}, std::array<double, 3> r = {0, 0, 0},
+  msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0},
+                         std::array<double, 3> r = {0, 0, 0},
                          std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
     msg::HexapodCommand c;
     c.kind(kind);
@@ -66,7 +74,8 @@ struct System {
     c.target().rotation_rad(r);
     const auto id = monitor->send(c);
     msg::CommandAck ack;
-    if (!monitor->waitAck(id, {msg::ACK_COMPLETED}, timeout, &ack)) return msg::ACK_IN_PROGRESS;  // timed out
+    if (!monitor->waitAck(id, {msg::ACK_COMPLETED}, timeout, &ack))
+      return msg::ACK_IN_PROGRESS;  // timed out
     return ack.result();
   }
   ~System() {
@@ -79,7 +88,8 @@ struct System {
 inline Pose toPose(const msg::PlatformPose& p) {
   Pose o;
   o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
+  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
+                                  p.quaternion()[3]);
   return o;
 }
 

@@ -21,8 +21,9 @@ struct CtlResult {
 
 /// Runs build/bin/hexapodctl on `domain` with `args` and waits for it.
 inline CtlResult hexapodctl(int domain, const std::string& args) {
-  const std::string cmd = std::string(HEXAPOD_BIN_DIR) + "/hexapodctl --domain " + std::to_string(domain) +
-                          " --profile " + HEXAPOD_DEPLOY_DIR_FOR_TESTS + "/qos/single_host.xml " + args + " 2>&1";
+  const std::string cmd = std::string(HEXAPOD_BIN_DIR) + "/hexapodctl --domain " +
+                          std::to_string(domain) + " --profile " + HEXAPOD_DEPLOY_DIR_FOR_TESTS +
+                          "/qos/single_host.xml " + args + " 2>&1";
   CtlResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -59,11 +60,16 @@ inline std::string jsonField(const std::string& json, const std::string& key) {
   auto e = b;
   for (; e < json.size(); ++e) {
     const char c = json[e];
-    if (c == '[' || c == '{') ++depth;
+    if (c == '[' || c == '{')
+      ++depth;
     else if (c == ']' || c == '}') {
       if (depth == 0) break;
-      if (--depth == 0) { ++e; break; }
-    } else if (c == ',' && depth == 0) break;
+      if (--depth == 0) {
+        ++e;
+        break;
+      }
+    } else if (c == ',' && depth == 0)
+      break;
   }
   return json.substr(b, e - b);
 }
@@ -81,11 +87,12 @@ struct StatusWatch {
   std::vector<msg::HexapodStatus> seen;
   std::unique_ptr<dds::Reader<msg::HexapodStatus>> reader;
   explicit StatusWatch(dds::Node& node, const char* qos_kind = dds::qos::kStatus)
-      : reader(node.reader<msg::HexapodStatus>(dds::topic::kHexapodStatus, qos_kind,
-                                               [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
-                                                 std::lock_guard<std::mutex> l(m);
-                                                 seen.push_back(s);
-                                               })) {}
+      : reader(node.reader<msg::HexapodStatus>(
+            dds::topic::kHexapodStatus, qos_kind,
+            [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
+              std::lock_guard<std::mutex> l(m);
+              seen.push_back(s);
+            })) {}
   std::optional<msg::HexapodStatus> latest() {
     std::lock_guard<std::mutex> l(m);
     if (seen.empty()) return std::nullopt;

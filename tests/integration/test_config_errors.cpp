@@ -4,14 +4,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <thread>
-#include <unistd.h>
-#include <vector>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 namespace hexapod {
 
@@ -23,7 +23,8 @@ struct Result {
 };
 
 // Runs a service binary directly with `args` until it exits; its exit code and output.
-Result runBinary(const std::string& service, std::vector<std::string> args, const std::string& out) {
+Result runBinary(const std::string& service, std::vector<std::string> args,
+                 const std::string& out) {
   args.insert(args.begin(), std::string(HEXAPOD_BIN_DIR) + "/" + service);
   dds::ProcessGroup g;
   g.spawn(service, args, out);
@@ -36,7 +37,8 @@ Result runBinary(const std::string& service, std::vector<std::string> args, cons
   return r;
 }
 
-Result runService(const std::string& service, const std::string& config, int domain, const std::string& name) {
+Result runService(const std::string& service, const std::string& config, int domain,
+                  const std::string& name) {
   dds::SystemOptions o;
   o.cpu_plan = false;
   o.domain_id = domain;
@@ -65,8 +67,8 @@ TEST_CASE("bad config: out-of-range field -> exit 3 naming file, line and field"
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("config");
   const auto path = writeFile(dir, "controller_bad.pbtxt",
-                              common(deploy) + "geometry_file: \"" + deploy + "/geometry/example.pbtxt\"\n" +
-                                  "pid { kp_n_per_m: -5 }\n");
+                              common(deploy) + "geometry_file: \"" + deploy +
+                                  "/geometry/example.pbtxt\"\n" + "pid { kp_n_per_m: -5 }\n");
   const auto r = runService("controller", path, 162, "config-range");
   INFO(r.output);
   CHECK(r.code == 3);
@@ -77,7 +79,8 @@ TEST_CASE("bad config: out-of-range field -> exit 3 naming file, line and field"
 TEST_CASE("bad config: unknown field and missing domain id", "[integration]") {
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("config2");
-  const auto unknown = writeFile(dir, "encoder_unknown.pbtxt", common(deploy) + "max_rate_m_per_s: 0.05\nmax_speed: 3\n");
+  const auto unknown = writeFile(dir, "encoder_unknown.pbtxt",
+                                 common(deploy) + "max_rate_m_per_s: 0.05\nmax_speed: 3\n");
   auto r = runService("encoder_io", unknown, 162, "config-unknown");
   INFO(r.output);
   CHECK(r.code == 3);
@@ -87,8 +90,9 @@ TEST_CASE("bad config: unknown field and missing domain id", "[integration]") {
   // No domain id in the file and none on the command line: the launcher always passes one,
   // so call the binary directly.
   const auto nodomain = writeFile(dir, "actuator_nodomain.pbtxt",
-                                  "common { qos_profile_file: \"" + deploy + "/qos/single_host.xml\" }\n"
-                                  "force_limit_n: 30000\ncommand_timeout_ms: 20\n");
+                                  "common { qos_profile_file: \"" + deploy +
+                                      "/qos/single_host.xml\" }\n"
+                                      "force_limit_n: 30000\ncommand_timeout_ms: 20\n");
   const auto n = runBinary("actuator_io", {"--config", nodomain}, dir + "/nodomain.out");
   INFO(n.output);
   CHECK(n.code == 3);
@@ -98,45 +102,56 @@ TEST_CASE("bad config: unknown field and missing domain id", "[integration]") {
 TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults", "[integration]") {
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("qos");
-  const auto xml = writeFile(dir, "broken.xml", "<profiles><participant profile_name=\"hexapod.participant\">\n");
+  const auto xml = writeFile(dir, "broken.xml",
+                             "<profiles><participant profile_name=\"hexapod.participant\">\n");
   const auto cfg = writeFile(dir, "actuator.pbtxt",
-                             "common { domain_id: 1 qos_profile_file: \"" + xml + "\" }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
+                             "common { domain_id: 1 qos_profile_file: \"" + xml +
+                                 "\" }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
   const auto r = runBinary("actuator_io", {"--config", cfg}, dir + "/qos.out");
   INFO(r.output);
   CHECK(r.code == 4);
   CHECK_THAT(r.output, Catch::Contains(xml));
 }
 
-TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --cpus -> exit 2", "[integration]") {
+TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --cpus -> exit 2",
+          "[integration]") {
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("cpuplan");
   const auto cfg = writeFile(dir, "actuator_poll.pbtxt",
                              "common { domain_id: 1 qos_profile_file: \"" + deploy +
-                                 "/qos/single_host.xml\" idle_poll: true }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
+                                 "/qos/single_host.xml\" idle_poll: true }\nforce_limit_n: "
+                                 "30000\ncommand_timeout_ms: 20\n");
   auto r = runService("actuator_io", cfg, 163, "cpuplan-poll");
   INFO(r.output);
   CHECK(r.code == 3);
   CHECK_THAT(r.output, Catch::Contains("common.idle_poll"));
 
-  const auto bad = runBinary("actuator_io", {"--config", deploy + "/services/actuator_io.pbtxt", "--cpus", "1,x"},
+  const auto bad = runBinary("actuator_io",
+                             {"--config", deploy + "/services/actuator_io.pbtxt", "--cpus", "1,x"},
                              dir + "/cpus.out");
   INFO(bad.output);
   CHECK(bad.code == 2);
   CHECK_THAT(bad.output, Catch::Contains("\"x\" is not a CPU number"));
 }
 
-TEST_CASE("recorder: a bad --domain or --seconds is a usage error naming the option (exit 2)", "[integration]") {
+TEST_CASE("recorder: a bad --domain or --seconds is a usage error naming the option (exit 2)",
+          "[integration]") {
   const std::string deploy = HEXAPOD_DEPLOY_DIR_FOR_TESTS;
   const std::string dir = test::logDir("recorder-args");
   const std::string cfg = deploy + "/services/recorder.pbtxt";
   for (const std::string bad : {"5x", "-1", "", "233"}) {
-    const auto r = runBinary("recorder", {"--config", cfg, "--domain", bad, "--output", dir + "/rec"}, dir + "/domain.out");
+    const auto r =
+        runBinary("recorder", {"--config", cfg, "--domain", bad, "--output", dir + "/rec"},
+                  dir + "/domain.out");
     INFO(r.output);
     CHECK(r.code == 2);
-    CHECK_THAT(r.output, Catch::Contains("recorder: --domain " + bad + ": must be an integer 0..232"));
+    CHECK_THAT(r.output,
+               Catch::Contains("recorder: --domain " + bad + ": must be an integer 0..232"));
     CHECK_THAT(r.output, Catch::Contains("usage: recorder --config FILE"));
   }
-  const auto s = runBinary("recorder", {"--config", cfg, "--seconds", "2x", "--output", dir + "/rec"}, dir + "/seconds.out");
+  const auto s =
+      runBinary("recorder", {"--config", cfg, "--seconds", "2x", "--output", dir + "/rec"},
+                dir + "/seconds.out");
   INFO(s.output);
   CHECK(s.code == 2);
   CHECK_THAT(s.output, Catch::Contains("recorder: --seconds 2x: must be a number of seconds > 0"));
@@ -148,9 +163,10 @@ TEST_CASE("recorder: a bad --domain or --seconds is a usage error naming the opt
 }
 
 TEST_CASE("recorder: a broken config -> exit 3 naming file, line and field", "[integration]") {
-  const std::string fixture =
-      std::string(HEXAPOD_DEPLOY_DIR_FOR_TESTS) + "/../tests/unit/services/fixtures/recorder_bad_nice.pbtxt";
-  const auto r = runBinary("recorder", {"--config", fixture}, test::logDir("recorder-config") + "/nice.out");
+  const std::string fixture = std::string(HEXAPOD_DEPLOY_DIR_FOR_TESTS) +
+                              "/../tests/unit/services/fixtures/recorder_bad_nice.pbtxt";
+  const auto r =
+      runBinary("recorder", {"--config", fixture}, test::logDir("recorder-config") + "/nice.out");
   INFO(r.output);
   CHECK(r.code == 3);
   CHECK_THAT(r.output, Catch::Contains("recorder: configuration error: " + fixture + ":5:"));
@@ -170,8 +186,10 @@ std::string procField(const std::string& status_file, const std::string& key) {
 }
 }  // namespace
 
-TEST_CASE("CPU plan: a controller with cpus 1 and idle_poll runs on CPU 1 with one SCHED_IDLE poller there",
-          "[integration]") {
+TEST_CASE(
+    "CPU plan: a controller with cpus 1 and idle_poll runs on CPU 1 with one SCHED_IDLE poller "
+    "there",
+    "[integration]") {
   if (sysconf(_SC_NPROCESSORS_ONLN) < 2) {
     WARN("needs 2 CPUs: the plan under test puts the controller on CPU 1");
     return;
@@ -182,15 +200,17 @@ TEST_CASE("CPU plan: a controller with cpus 1 and idle_poll runs on CPU 1 with o
   std::ifstream in(deploy + "/services/controller.pbtxt");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto replaceAll = [&](const std::string& from, const std::string& to) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    for (std::size_t at = text.find(from); at != std::string::npos;
+         at = text.find(from, at + to.size()))
       text.replace(at, from.size(), to);
   };
   replaceAll("\"../", "\"" + deploy + "/");
   replaceAll("common {", "common {\n  cpus: 1\n  idle_poll: true");
   const auto cfg = writeFile(dir, "controller_plan.pbtxt", text);
   dds::ProcessGroup g;
-  const pid_t pid = g.spawn("controller", {std::string(HEXAPOD_BIN_DIR) + "/controller", "--config", cfg,
-                                           "--domain", "164", "--clock", "realtime", "--log-dir", dir},
+  const pid_t pid = g.spawn("controller",
+                            {std::string(HEXAPOD_BIN_DIR) + "/controller", "--config", cfg,
+                             "--domain", "164", "--clock", "realtime", "--log-dir", dir},
                             dir + "/controller.out");
   // The poller starts with the participant; give the process time to get there.
   int pollers = 0, on_cpu1 = 0, threads = 0;

@@ -26,45 +26,56 @@ struct Fuzzer {
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; }
   int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); }
   double wild() {
-    static const double v[] = {kNaN, kInf, -kInf, 1e308, -1e308, 4.9e-324, -0.0, 1e6, -1e6, 3.0, 0.0};
-    return chance(0.7) ? v[pick(std::size(v))] : std::uniform_real_distribution<double>(-10, 10)(rng);
+    static const double v[] = {kNaN, kInf, -kInf, 1e308, -1e308, 4.9e-324,
+                               -0.0, 1e6,  -1e6,  3.0,   0.0};
+    return chance(0.7) ? v[pick(std::size(v))]
+                       : std::uniform_real_distribution<double>(-10, 10)(rng);
   }
   double nonFinite() { return std::array<double, 3>{kNaN, kInf, -kInf}[pick(3)]; }
   std::string sender() {
     switch (pick(4)) {
-      case 0: return "";
-      case 1: return std::string(32, 'z');
-      case 2: return "fuzz\xff\x01";
-      default: return "fuzz";
+      case 0:
+        return "";
+      case 1:
+        return std::string(32, 'z');
+      case 2:
+        return "fuzz\xff\x01";
+      default:
+        return "fuzz";
     }
   }
 };
 
 }  // namespace
 
-TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves", "[integration][tcs]") {
+TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves",
+          "[integration][tcs]") {
   constexpr int kDomain = 193;
   const std::uint64_t seed = 4242;
   test::System sys(kDomain, dds::ClockMode::Lockstep, "tcs-fuzz");
   sys.start();
   REQUIRE(sys.ready());
-  REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) == msg::ACK_COMPLETED);
+  REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==
+          msg::ACK_COMPLETED);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const auto truth0 = sys.monitor->truth();
   REQUIRE(truth0);
 
-  auto cmd_out = sys.node->writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
+  auto cmd_out =
+      sys.node->writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
   auto track_out = sys.node->writer<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand);
   std::mutex m;
   std::vector<msg::CommandAck> acks;
-  auto ack_in = sys.node->reader<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand,
+  auto ack_in = sys.node->reader<msg::CommandAck>(
+      dds::topic::kCommandAck, dds::qos::kCommand,
       [&](const msg::CommandAck& a, const dds::fdds::SampleInfo&) {
         if (a.sender().to_string() != "fuzz-content") return;
         std::lock_guard<std::mutex> l(m);
         acks.push_back(a);
       });
-  REQUIRE(dds::Monitor::waitUntil([&] { return cmd_out->matched() > 0 && track_out->matched() > 0; },
-                                  std::chrono::seconds(10)));
+  REQUIRE(
+      dds::Monitor::waitUntil([&] { return cmd_out->matched() > 0 && track_out->matched() > 0; },
+                              std::chrono::seconds(10)));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
   Fuzzer fz(seed);
@@ -77,7 +88,8 @@ TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves"
       t.track_id(fz.chance(0.3) ? 0 : fz.rng());
       t.sender(fz.sender());
       t.seq(fz.rng());
-      const std::uint64_t times[] = {0, ~0ull, dds::wallNs(), dds::wallNs() + 100'000'000, fz.rng()};
+      const std::uint64_t times[] = {0, ~0ull, dds::wallNs(), dds::wallNs() + 100'000'000,
+                                     fz.rng()};
       t.target_time_ns(times[fz.pick(5)]);
       t.pose().translation_m({fz.wild(), fz.wild(), fz.wild()});
       t.pose().rotation_rad({fz.wild(), fz.wild(), fz.wild()});
@@ -111,18 +123,29 @@ TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves"
         c.sender("fuzz-content");
         c.command_id(1000000 + static_cast<std::uint64_t>(i));
         const double bad = fz.nonFinite();
-        if (kind == msg::CMD_SET_PIVOT) c.pivot_m()[fz.pick(3)] = bad;
-        else if (kind == msg::CMD_SET_LIMITS) c.limits().translation_velocity_mps(bad);
-        else if (fz.chance(0.5)) c.target().translation_m()[fz.pick(3)] = bad;
-        else c.target().rotation_rad()[fz.pick(3)] = bad;
+        if (kind == msg::CMD_SET_PIVOT)
+          c.pivot_m()[fz.pick(3)] = bad;
+        else if (kind == msg::CMD_SET_LIMITS)
+          c.limits().translation_velocity_mps(bad);
+        else if (fz.chance(0.5))
+          c.target().translation_m()[fz.pick(3)] = bad;
+        else
+          c.target().rotation_rad()[fz.pick(3)] = bad;
         content_ids.insert(c.command_id());
       } else {
         // Malformed envelope (any kind, even ABORT): no id, no sender, expired, or no such kind.
         switch (fz.pick(4)) {
-          case 0: c.command_id(0); break;
-          case 1: c.sender(""); break;
-          case 2: c.valid_until_ns(fz.chance(0.5) ? 1 : dds::wallNs() - 1'000'000'000); break;
-          default: c.kind(static_cast<msg::CommandKind>(kinds[fz.pick(5)]));
+          case 0:
+            c.command_id(0);
+            break;
+          case 1:
+            c.sender("");
+            break;
+          case 2:
+            c.valid_until_ns(fz.chance(0.5) ? 1 : dds::wallNs() - 1'000'000'000);
+            break;
+          default:
+            c.kind(static_cast<msg::CommandKind>(kinds[fz.pick(5)]));
         }
         if (c.sender().to_string() == "fuzz-content") c.sender("fuzz");
       }
@@ -155,7 +178,8 @@ TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves"
       CHECK(a.result() == msg::ACK_REJECTED);
       rejected += a.result() == msg::ACK_REJECTED;
     }
-    WARN(content_ids.size() << " well-addressed malformed commands, " << rejected << " rejections received");
+    WARN(content_ids.size() << " well-addressed malformed commands, " << rejected
+                            << " rejections received");
     CHECK(rejected > 0);
   }
   // The platform did not move (simulator truth), the loop is still closed.
@@ -189,18 +213,28 @@ TEST_CASE("fuzzed commands and track samples: no crash, no fault, nothing moves"
       t.pose().translation_m({0, 0, 0});
       t.pose().rotation_rad({0, 0, 0});
       switch (fz.pick(5)) {
-        case 0: t.pose().translation_m()[fz.pick(3)] = fz.nonFinite(); break;
-        case 1: t.pose().rotation_rad()[fz.pick(3)] = fz.chance(0.5) ? fz.nonFinite() : 1e6; break;
-        case 2: t.target_time_ns(dds::wallNs() - 10'000'000'000ull); break;  // 10 s ago
-        case 3: t.target_time_ns(dds::wallNs() + 7'200'000'000'000ull); break;  // 2 h ahead
-        default: t.target_time_ns(fz.chance(0.5) ? 0 : ~0ull);
+        case 0:
+          t.pose().translation_m()[fz.pick(3)] = fz.nonFinite();
+          break;
+        case 1:
+          t.pose().rotation_rad()[fz.pick(3)] = fz.chance(0.5) ? fz.nonFinite() : 1e6;
+          break;
+        case 2:
+          t.target_time_ns(dds::wallNs() - 10'000'000'000ull);
+          break;  // 10 s ago
+        case 3:
+          t.target_time_ns(dds::wallNs() + 7'200'000'000'000ull);
+          break;  // 2 h ahead
+        default:
+          t.target_time_ns(fz.chance(0.5) ? 0 : ~0ull);
       }
       track_out->write(t);
       if (i % 4 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     msg::CommandAck end;
     REQUIRE(sys.monitor->waitAck(id, {msg::ACK_COMPLETED}, std::chrono::seconds(20), &end));
-    WARN("500 malformed samples on the active stream; the track ended " << (end.result() == msg::ACK_FAILED ? "FAILED: " : "") << end.reason().to_string());
+    WARN("500 malformed samples on the active stream; the track ended "
+         << (end.result() == msg::ACK_FAILED ? "FAILED: " : "") << end.reason().to_string());
     CHECK(end.result() == msg::ACK_FAILED);
     const auto after = sys.monitor->truth();
     REQUIRE(after);

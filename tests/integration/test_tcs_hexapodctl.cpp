@@ -24,7 +24,8 @@ namespace {
 constexpr int kDomain = 190;
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -46,7 +47,8 @@ void requireUnmoved(test::System& sys, const msg::PlatformState& before) {
 
 }  // namespace
 
-TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", "[integration][tcs]") {
+TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
+          "[integration][tcs]") {
   test::System sys(kDomain, dds::ClockMode::Lockstep, "tcs-hexapodctl");
   sys.start();
   REQUIRE(sys.ready());
@@ -127,7 +129,8 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", 
     const auto r = hexapodctlEnabled(kDomain, "move --relative x=1mm --valid-for 0");
     INFO(r.out);
     CHECK(r.code == 1);
-    CHECK_THAT(lower(r.out), Contains("late") || Contains("expired") || Contains("deadline") || Contains("valid"));
+    CHECK_THAT(lower(r.out), Contains("late") || Contains("expired") || Contains("deadline") ||
+                                 Contains("valid"));
     requireUnmoved(sys, *before);
   }
 
@@ -147,7 +150,11 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", 
     INFO(s.out);
     CHECK(s.code == 0);
     REQUIRE(dds::Monitor::waitUntil(
-        [&] { const auto sp = sys.monitor->setpoint(); return sp && !sp->in_motion(); }, std::chrono::seconds(30)));
+        [&] {
+          const auto sp = sys.monitor->setpoint();
+          return sp && !sp->in_motion();
+        },
+        std::chrono::seconds(30)));
     const auto js = statusJson();
     INFO(js);
     CHECK(jsonField(js, "state") == "ENABLED_IDLE");
@@ -163,7 +170,8 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", 
     INFO(r.out);
     CHECK(r.code == 0);
     auto js = statusJson();
-    CHECK(std::stod(jsonField(jsonField(js, "limits"), "translation_velocity_mps")) == Approx(0.005));
+    CHECK(std::stod(jsonField(jsonField(js, "limits"), "translation_velocity_mps")) ==
+          Approx(0.005));
     r = hexapodctlEnabled(kDomain, "limits vel=10m/s");
     INFO(r.out);
     CHECK(r.code == 1);
@@ -182,7 +190,8 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", 
     const auto js = statusJson();
     INFO(js);
     CHECK(jsonField(js, "in_position") == "true");
-    CHECK(jsonIndex(jsonField(jsonField(js, "estimated"), "translation_m"), 0) == Approx(0).margin(2e-6));
+    CHECK(jsonIndex(jsonField(jsonField(js, "estimated"), "translation_m"), 0) ==
+          Approx(0).margin(2e-6));
   }
 
   // Abort: safe state at once (the controller brakes).
@@ -191,7 +200,10 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home", 
     INFO(r.out);
     CHECK(r.code == 0);
     CHECK(dds::Monitor::waitUntil(
-        [&] { const auto c = sys.monitor->command(); return c && c->mode() == msg::ACTUATOR_BRAKE; },
+        [&] {
+          const auto c = sys.monitor->command();
+          return c && c->mode() == msg::ACTUATOR_BRAKE;
+        },
         std::chrono::seconds(5)));
   }
 }
@@ -205,7 +217,8 @@ TEST_CASE("hexapodctl without a planner times out with exit code 3", "[integrati
   CHECK(s.code == 3);
 }
 
-TEST_CASE("late joiner gets the durable HexapodStatus published before it joined", "[integration][tcs]") {
+TEST_CASE("late joiner gets the durable HexapodStatus published before it joined",
+          "[integration][tcs]") {
   test::System sys(191, dds::ClockMode::Lockstep, "tcs-late-joiner");
   // The planner's own config, but status every 5 s: a sample seen within 2 s of joining that
   // was published before the join can only come from the durable (transient-local) history.
@@ -215,7 +228,8 @@ TEST_CASE("late joiner gets the durable HexapodStatus published before it joined
     std::stringstream text;
     text << in.rdbuf();
     std::string s = text.str();
-    for (std::size_t p; (p = s.find("\"../")) != std::string::npos;) s.replace(p, 4, "\"" + sys.options.deploy_dir + "/");
+    for (std::size_t p; (p = s.find("\"../")) != std::string::npos;)
+      s.replace(p, 4, "\"" + sys.options.deploy_dir + "/");
     const auto r = s.find("status_rate_hz: 20");
     REQUIRE(r != std::string::npos);
     s.replace(r, 18, "status_rate_hz: 0.2");
@@ -224,8 +238,8 @@ TEST_CASE("late joiner gets the durable HexapodStatus published before it joined
   sys.options.configs = {{"trajectory_planner", cfg}};
   sys.start();
   REQUIRE(sys.ready());
-  dds::Node late(dds::NodeOptions{191, sys.options.deploy_dir + "/qos/single_host.xml", "hexapod.participant",
-                                  "late-joiner", 0});
+  dds::Node late(dds::NodeOptions{191, sys.options.deploy_dir + "/qos/single_host.xml",
+                                  "hexapod.participant", "late-joiner", 0});
   const std::uint64_t created = dds::wallNs();
   test::StatusWatch w(late);
   REQUIRE(dds::Monitor::waitUntil([&] { return w.latest().has_value(); }, std::chrono::seconds(2)));

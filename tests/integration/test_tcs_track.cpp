@@ -14,7 +14,8 @@ namespace hexapod {
 
 using Catch::Matchers::Contains;
 
-TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its end", "[integration][tcs]") {
+TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its end",
+          "[integration][tcs]") {
   constexpr int kDomain = 192;
   test::System sys(kDomain, dds::ClockMode::Lockstep, "tcs-track");
   sys.start();
@@ -46,10 +47,17 @@ TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its
 
   // After the stream: a controlled stop near the last sample, then at rest.
   REQUIRE(dds::Monitor::waitUntil(
-      [&] { const auto s = watch.latest(); return s && s->state() == msg::HEXAPOD_ENABLED_IDLE; },
+      [&] {
+        const auto s = watch.latest();
+        return s && s->state() == msg::HEXAPOD_ENABLED_IDLE;
+      },
       std::chrono::seconds(10)));
   REQUIRE(dds::Monitor::waitUntil(
-      [&] { const auto sp = sys.monitor->setpoint(); return sp && !sp->in_motion(); }, std::chrono::seconds(10)));
+      [&] {
+        const auto sp = sys.monitor->setpoint();
+        return sp && !sp->in_motion();
+      },
+      std::chrono::seconds(10)));
   const auto s = watch.latest();
   REQUIRE(s);
   CHECK(s->commanded().translation_m()[0] == Approx(1.5e-3).margin(0.3e-3));

@@ -43,7 +43,8 @@ std::string ipv4Interfaces(bool& non_loopback_running) {
     char a[INET_ADDRSTRLEN] = {};
     inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, a, sizeof a);
     if ((i->ifa_flags & IFF_RUNNING) && !(i->ifa_flags & IFF_LOOPBACK)) non_loopback_running = true;
-    out += std::string(out.empty() ? "" : ", ") + i->ifa_name + " " + a + ((i->ifa_flags & IFF_UP) ? " UP" : " down") +
+    out += std::string(out.empty() ? "" : ", ") + i->ifa_name + " " + a +
+           ((i->ifa_flags & IFF_UP) ? " UP" : " down") +
            ((i->ifa_flags & IFF_RUNNING) ? " RUNNING" : " not-RUNNING");
   }
   freeifaddrs(ifa);
@@ -56,8 +57,10 @@ int run(int argc, char** argv) {
   std::string profile;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--domain") domain = std::stoi(argv[i + 1]);
-    else if (a == "--profile") profile = argv[i + 1];
+    if (a == "--domain")
+      domain = std::stoi(argv[i + 1]);
+    else if (a == "--profile")
+      profile = argv[i + 1];
   }
   if (domain < 0 || profile.empty()) {
     std::fprintf(stderr, "usage: two_hosts_dome --domain N --profile FILE\n");
@@ -67,13 +70,16 @@ int run(int argc, char** argv) {
     test::System sys(domain, dds::ClockMode::RealTime, "two-hosts-dome");  // starts nothing here
     bool reachable = false;
     const std::string ifs = ipv4Interfaces(reachable);
-    check(reachable, "an IPv4 interface other than loopback is RUNNING before the participant is created (" + ifs + ")");
+    check(reachable,
+          "an IPv4 interface other than loopback is RUNNING before the participant is created (" +
+              ifs + ")");
     if (!reachable) return 1;
     // SCHED_FIFO 20 like the bench's observer: the checking receiver must not be the bottleneck.
-    sys.node = std::make_unique<dds::Node>(dds::NodeOptions{domain, profile, "hexapod.participant", "two-hosts-dome", 20});
+    sys.node = std::make_unique<dds::Node>(
+        dds::NodeOptions{domain, profile, "hexapod.participant", "two-hosts-dome", 20});
     sys.monitor = std::make_unique<dds::Monitor>(*sys.node);
-    const bool ready = sys.monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-                                               "trajectory_planner"},
+    const bool ready = sys.monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator",
+                                               "controller", "actuator_io", "trajectory_planner"},
                                               std::chrono::seconds(90));
     check(ready, "Health of all six services (tracker and dome) received on the dome host");
     if (!ready) {
@@ -81,12 +87,17 @@ int run(int argc, char** argv) {
       std::string got;
       for (const auto& [name, h] : sys.monitor->health()) got += " " + name;
       std::fprintf(stderr, "  Health received from:%s\n", got.empty() ? " (none)" : got.c_str());
-      std::fprintf(stderr, "  PlatformState %s, Setpoint %s, ActuatorCommand %s\n", sys.monitor->state() ? "yes" : "no",
-                   sys.monitor->setpoint() ? "yes" : "no", sys.monitor->command() ? "yes" : "no");
+      std::fprintf(stderr, "  PlatformState %s, Setpoint %s, ActuatorCommand %s\n",
+                   sys.monitor->state() ? "yes" : "no", sys.monitor->setpoint() ? "yes" : "no",
+                   sys.monitor->command() ? "yes" : "no");
       return 1;
     }
-    const bool state = dds::Monitor::waitUntil([&] { auto s = sys.monitor->state(); return s && s->valid(); },
-                                               std::chrono::seconds(20));
+    const bool state = dds::Monitor::waitUntil(
+        [&] {
+          auto s = sys.monitor->state();
+          return s && s->valid();
+        },
+        std::chrono::seconds(20));
     check(state, "a valid PlatformState from the tracker host received on the dome host");
     if (!state) return 1;
     test::System::settle();
@@ -105,31 +116,42 @@ int run(int argc, char** argv) {
     for (; attempts < 3; ++attempts) {
       sys.command(msg::CMD_CLEAR_FAULT, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
       sys.command(msg::CMD_DISABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
-      if (sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5)) != msg::ACK_COMPLETED) continue;
-      dds::Monitor::waitUntil([&] { auto c = sys.monitor->command(); return c && c->mode() == msg::ACTUATOR_FORCE; },
-                              std::chrono::seconds(2));
+      if (sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5)) !=
+          msg::ACK_COMPLETED)
+        continue;
+      dds::Monitor::waitUntil(
+          [&] {
+            auto c = sys.monitor->command();
+            return c && c->mode() == msg::ACTUATOR_FORCE;
+          },
+          std::chrono::seconds(2));
       cmd = sys.monitor->command();
       if (!cmd || cmd->mode() != msg::ACTUATOR_FORCE) {
-        std::fprintf(stderr, "note: controller not in FORCE after enable (fault %u), again\n", cmd ? cmd->fault_code() : 0u);
+        std::fprintf(stderr, "note: controller not in FORCE after enable (fault %u), again\n",
+                     cmd ? cmd->fault_code() : 0u);
         continue;
       }
       enabled = true;
       sp0 = sys.monitor->setpoint();
       // Alternate the sign so a retry moves by >= 2.4 mm wherever the last attempt stopped.
       const double sg = attempts % 2 == 0 ? 1.0 : -1.0;
-      move = sys.command(msg::CMD_MOVE_ABSOLUTE, {sg * target[0], sg * target[1], sg * target[2]}, {0, 0, sg * 0.0005},
-                         std::chrono::seconds(30));
+      move = sys.command(msg::CMD_MOVE_ABSOLUTE, {sg * target[0], sg * target[1], sg * target[2]},
+                         {0, 0, sg * 0.0005}, std::chrono::seconds(30));
       // Settle (the law: ~0.5 s) for 1.5 s of simulated time, counted in simulator steps (1 kHz):
       // in lockstep a busy machine runs them slower than the wall clock.
       if (const auto t0 = sys.monitor->truth()) {
         const auto seq0 = t0->header().source_seq();
-        dds::Monitor::waitUntil([&] { auto t = sys.monitor->truth(); return t && t->header().source_seq() > seq0 + 1500; },
-                                std::chrono::seconds(60));
+        dds::Monitor::waitUntil(
+            [&] {
+              auto t = sys.monitor->truth();
+              return t && t->header().source_seq() > seq0 + 1500;
+            },
+            std::chrono::seconds(60));
       }
       cmd = sys.monitor->command();
       if (move == msg::ACK_COMPLETED && cmd && cmd->mode() == msg::ACTUATOR_FORCE) break;
-      std::fprintf(stderr, "note: move ack %d, controller fault %u (a stall?), again\n", static_cast<int>(move),
-                   cmd ? cmd->fault_code() : 0u);
+      std::fprintf(stderr, "note: move ack %d, controller fault %u (a stall?), again\n",
+                   static_cast<int>(move), cmd ? cmd->fault_code() : 0u);
     }
     check(enabled, "setpoints from the dome host enabled the controller on the tracker host");
     check(move == msg::ACK_COMPLETED, "move planned on the dome host completed");
@@ -140,19 +162,24 @@ int run(int argc, char** argv) {
       const Vector6d e = difference(test::toPose(truth->pose()), test::toPose(sp->pose()));
       err_um = 1e6 * e.head<3>().norm();
       err_urad = 1e6 * e.tail<3>().norm();
-      if (sp0) moved_mm = 1e3 * difference(test::toPose(sp->pose()), test::toPose(sp0->pose())).head<3>().norm();
+      if (sp0)
+        moved_mm =
+            1e3 * difference(test::toPose(sp->pose()), test::toPose(sp0->pose())).head<3>().norm();
     }
     check(truth && sp, "SimTruth (tracker) and Setpoint (dome) received");
-    check(moved_mm > 1.0, "the setpoint moved (by " + std::to_string(moved_mm) + " mm; target 2.4 mm)");
+    check(moved_mm > 1.0,
+          "the setpoint moved (by " + std::to_string(moved_mm) + " mm; target 2.4 mm)");
     check(err_um >= 0 && err_um < 1.0 && err_urad < 1.0,
           "the platform settled on the setpoint across the two hosts (< 1 um, < 1 urad)");
     check(cmd && cmd->mode() == msg::ACTUATOR_FORCE, "the controller still commands FORCE");
     std::fprintf(stderr, "attempts: %d\n", attempts + 1);
     const auto stats = sys.monitor->loopStats();
-    std::printf("{\"pose_error_um\": %.4f, \"pose_error_urad\": %.4f, \"setpoint_moved_mm\": %.3f, \"cycles\": %llu, \"loop_rate_hz\": %.1f, "
-                "\"latency_to_dome_us_p50\": %.1f, \"latency_to_dome_us_p99\": %.1f, \"failures\": %d}\n",
-                err_um, err_urad, moved_mm, static_cast<unsigned long long>(stats.cycles), stats.loop_rate_hz, stats.latency.p50_us,
-                stats.latency.p99_us, failures);
+    std::printf(
+        "{\"pose_error_um\": %.4f, \"pose_error_urad\": %.4f, \"setpoint_moved_mm\": %.3f, "
+        "\"cycles\": %llu, \"loop_rate_hz\": %.1f, "
+        "\"latency_to_dome_us_p50\": %.1f, \"latency_to_dome_us_p99\": %.1f, \"failures\": %d}\n",
+        err_um, err_urad, moved_mm, static_cast<unsigned long long>(stats.cycles),
+        stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us, failures);
     // Leave the loop braked before the services are stopped.
     sys.command(msg::CMD_DISABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
   } catch (const std::exception& e) {

@@ -13,7 +13,8 @@ using Args = std::vector<std::string>;
 
 /// The value after option args[i] (advancing i past it); `what` prefixes the error, e.g.
 /// "trajectory: --settle needs a value".
-inline const std::string& optionValue(const Args& args, std::size_t& i, const std::string& what = {}) {
+inline const std::string& optionValue(const Args& args, std::size_t& i,
+                                      const std::string& what = {}) {
   if (i + 1 >= args.size()) throw std::invalid_argument(what + args[i] + " needs a value");
   return args[++i];
 }
@@ -22,10 +23,10 @@ inline const std::string& optionValue(const Args& args, std::size_t& i, const st
 /// (nlohmann-json writes it; NaN and inf become null).
 void printResult(const nlohmann::ordered_json& figures);
 
-int fk(const Args& args);           // fk.cpp
-int closedLoop(const Args& args);   // closed_loop.cpp
-int realtime(const Args& args);     // realtime.cpp
-int trajectory(const Args& args);   // trajectory.cpp
-int recorder(const Args& args);     // recorder.cpp
+int fk(const Args& args);          // fk.cpp
+int closedLoop(const Args& args);  // closed_loop.cpp
+int realtime(const Args& args);    // realtime.cpp
+int trajectory(const Args& args);  // trajectory.cpp
+int recorder(const Args& args);    // recorder.cpp
 
 }  // namespace hexapod::bench

@@ -108,9 +108,9 @@ std::vector<Pose> targets(const Setup& s) {
   struct T {
     double x, y, z, rx, ry, rz;  // mm, deg
   };
-  const T t[6] = {{50, 0, 0, 0, 0, 0},         {0, -50, 30, 0.5, 0, 0},
-                  {-30, 40, -50, 0, -0.5, 0},  {20, 20, 20, 0, 0, 0.5},
-                  {-50, -50, 50, -0.3, 0.4, -0.5}, {10, -20, -10, 0.5, 0.5, 0.5}};
+  const T t[6] = {
+      {50, 0, 0, 0, 0, 0},     {0, -50, 30, 0.5, 0, 0},         {-30, 40, -50, 0, -0.5, 0},
+      {20, 20, 20, 0, 0, 0.5}, {-50, -50, 50, -0.3, 0.4, -0.5}, {10, -20, -10, 0.5, 0.5, 0.5}};
   std::vector<Pose> out;
   for (const T& p : t) {
     const Eigen::Quaterniond q = fromFixedXYZ({p.rx * kDeg, p.ry * kDeg, p.rz * kDeg});
@@ -150,7 +150,7 @@ struct RunResult {
   double pose_error_um = 0;    // max over targets of the window-mean origin position error
   double pose_error_urad = 0;  // same for the rotation error
   double pivot_error_um = 0;
-  double settle_time_s = 0;    // max over targets: move end -> error < 0.1 um for good
+  double settle_time_s = 0;  // max over targets: move end -> error < 0.1 um for good
   double max_force_n = 0;
   double max_following_um = 0;  // max |desired - measured| (sensor or motor) during moves
   double deflection_um = 0;     // pose change the static spring deflection alone causes
@@ -209,14 +209,15 @@ RunResult run(const Setup& s, const Options& o, const RunConfig& rc) {
 
   const ForwardKinematics fk(s.sensors, s.workspace);
   trajectory::MoveLimits limits;
-  limits.translation = {0.02, 0.05, 0.5};   // m/s, m/s^2, m/s^3 (pivot)
+  limits.translation = {0.02, 0.05, 0.5};    // m/s, m/s^2, m/s^3 (pivot)
   limits.rotation = {5e-3, 1.25e-2, 0.125};  // rad/s, rad/s^2, rad/s^3
 
   RunResult r;
   // Start-up: global FK without a prior.
   const plant::SensorReading first = sim.readSensors();
   const FkResult start = fk.solve(first.lengths);
-  if (!start.ok()) throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
+  if (!start.ok())
+    throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
   Pose estimate = start.pose();
   r.deflection_um = deflectionUm(s, s.home, pp.actuator.stiffness, sim);
 
@@ -321,14 +322,22 @@ Options parse(const Args& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string { return optionValue(args, i, "closed-loop: "); };
-    if (a == "--geometry") o.geometry = value();
-    else if (a == "--delay") o.delay = std::stoi(value());
-    else if (a == "--settle") o.settle = std::stod(value());
-    else if (a == "--window") o.window = std::stod(value());
-    else if (a == "--elevation") o.elevation_deg = std::stod(value());
-    else if (a == "--mass-error") o.mass_error = std::stod(value());
-    else if (a == "--quiet") o.quiet = true;
-    else throw std::invalid_argument("closed-loop: unknown option " + a);
+    if (a == "--geometry")
+      o.geometry = value();
+    else if (a == "--delay")
+      o.delay = std::stoi(value());
+    else if (a == "--settle")
+      o.settle = std::stod(value());
+    else if (a == "--window")
+      o.window = std::stod(value());
+    else if (a == "--elevation")
+      o.elevation_deg = std::stod(value());
+    else if (a == "--mass-error")
+      o.mass_error = std::stod(value());
+    else if (a == "--quiet")
+      o.quiet = true;
+    else
+      throw std::invalid_argument("closed-loop: unknown option " + a);
   }
   if (o.delay < 0 || o.delay > 10) throw std::invalid_argument("closed-loop: --delay 0..10");
   if (!(o.settle > o.window) || !(o.window > 0))
@@ -360,8 +369,8 @@ int closedLoop(const Args& args) {
   const RunResult psoft = run(s, o, {Law::Decoupled, false, 0.1, o.delay});
   // Real sensors: noise and the +-3 um accuracy grade, uncalibrated.
   const RunResult real = run(s, o, {Law::Decoupled, true, 1.0, o.delay, true});
-  const RunResult* all[] = {&stiff, &soft, &cstiff, &csoft, &dstiff, &dsoft, &pstiff, &psoft,
-                            &real};
+  const RunResult* all[] = {&stiff, &soft,   &cstiff, &csoft, &dstiff,
+                            &dsoft, &pstiff, &psoft,  &real};
   int faults = 0;
   double max_force = 0;
   for (const RunResult* r : all) {
@@ -370,11 +379,12 @@ int closedLoop(const Args& args) {
   }
 
   if (!o.quiet) {
-    std::printf("closed-loop: lockstep 1 kHz, geometry %s, payload %.0f kg, elevation %.1f deg,\n"
-                "  6 moves within +-50 mm / +-0.5 deg, hold %.2f s after each, error of the true\n"
-                "  pose vs the command = mean over the last %.2f s, worst move; ideal sensors (5 nm\n"
-                "  quantisation); transport delay %d cycle(s) unless noted\n",
-                s.source.c_str(), s.payload.mass, o.elevation_deg, o.settle, o.window, o.delay);
+    std::printf(
+        "closed-loop: lockstep 1 kHz, geometry %s, payload %.0f kg, elevation %.1f deg,\n"
+        "  6 moves within +-50 mm / +-0.5 deg, hold %.2f s after each, error of the true\n"
+        "  pose vs the command = mean over the last %.2f s, worst move; ideal sensors (5 nm\n"
+        "  quantisation); transport delay %d cycle(s) unless noted\n",
+        s.source.c_str(), s.payload.mass, o.elevation_deg, o.settle, o.window, o.delay);
     std::printf("  %-36s %12s %10s %9s %9s %10s  %s\n", "case", "pose err um", "err urad",
                 "settle s", "max F N", "follow um", "state");
     printRow("decoupled, stiff", stiff);
@@ -385,13 +395,17 @@ int closedLoop(const Args& args) {
     printRow(fmt::format("decoupled, soft, delay {}", d1).c_str(), dsoft);
     printRow("decoupled plain PID, stiff", pstiff);
     printRow("decoupled plain PID, soft", psoft);
-    printRow(fmt::format("decoupled, {:.0f} nm noise, +-3 um syst.", 1e9 * s.sensor_noise).c_str(), real);
-    std::printf("  static leg deflection F/k moves the platform by %.2f um (stiff) / %.2f um "
-                "(soft) at home\n", stiff.deflection_um, soft.deflection_um);
-    std::printf("  decoupled soft - stiff: %+.4f um (target: within 0.1); conventional soft - "
-                "stiff: %+.2f um (target: >= the deflection difference, %.2f)\n",
-                soft.pose_error_um - stiff.pose_error_um, csoft.pose_error_um - cstiff.pose_error_um,
-                soft.deflection_um - stiff.deflection_um);
+    printRow(fmt::format("decoupled, {:.0f} nm noise, +-3 um syst.", 1e9 * s.sensor_noise).c_str(),
+             real);
+    std::printf(
+        "  static leg deflection F/k moves the platform by %.2f um (stiff) / %.2f um "
+        "(soft) at home\n",
+        stiff.deflection_um, soft.deflection_um);
+    std::printf(
+        "  decoupled soft - stiff: %+.4f um (target: within 0.1); conventional soft - "
+        "stiff: %+.2f um (target: >= the deflection difference, %.2f)\n",
+        soft.pose_error_um - stiff.pose_error_um, csoft.pose_error_um - cstiff.pose_error_um,
+        soft.deflection_um - stiff.deflection_um);
   }
   printResult({{"pose_error_um", stiff.pose_error_um},
                {"pose_error_urad", stiff.pose_error_urad},

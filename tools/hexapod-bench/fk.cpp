@@ -22,13 +22,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace hexapod::bench {
 namespace {
@@ -45,7 +45,8 @@ std::string findGeometry(const std::string& name) {
   for (const auto& p : tries) {
     if (fs::exists(p)) return p.string();
   }
-  throw std::runtime_error("cannot find deploy/geometry/" + name + " (run from the repository root or pass --geometry)");
+  throw std::runtime_error("cannot find deploy/geometry/" + name +
+                           " (run from the repository root or pass --geometry)");
 }
 
 double median(std::vector<double> v) {
@@ -62,16 +63,19 @@ struct Path {
   double half, rot;
   bool regular;
   Pose at(double t) const {
-    const Eigen::Vector3d dp(half * std::sin(t), half * std::sin(2 * t + 0.3), half * std::sin(3 * t + 0.7));
+    const Eigen::Vector3d dp(half * std::sin(t), half * std::sin(2 * t + 0.3),
+                             half * std::sin(3 * t + 0.7));
     Eigen::Quaterniond q;
     if (regular) {
       const double tilt = 0.02 + (rot - 0.02) * 0.5 * (1 + std::sin(5 * t));
       const double yaw = 0.02 + (rot - 0.02) * 0.5 * (1 + std::cos(3 * t));  // no jump through 0
       const double az = 2 * t;
       q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
-          Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+          Eigen::Quaterniond(
+              Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
     } else {
-      q = fromFixedXYZ({rot * std::sin(2 * t), rot * std::sin(3 * t + 1.0), rot * std::sin(t + 2.0)});
+      q = fromFixedXYZ(
+          {rot * std::sin(2 * t), rot * std::sin(3 * t + 1.0), rot * std::sin(t + 2.0)});
     }
     return poseFromPivotMotion(home, pivot, dp, q);
   }
@@ -170,19 +174,27 @@ int fk(const Args& args) {
   int n = 2000, repeat = 5;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> std::string { return optionValue(args, i); };
-    if (args[i] == "--geometry") geometry_file = value();
-    else if (args[i] == "--similar-geometry") similar_file = value();
-    else if (args[i] == "--poses") n = std::max(10, std::stoi(value()));
-    else if (args[i] == "--repeat") repeat = std::max(1, std::stoi(value()));
-    else throw std::runtime_error("unknown option " + args[i] +
-                                  " (options: --geometry FILE --similar-geometry FILE --poses N --repeat R)");
+    if (args[i] == "--geometry")
+      geometry_file = value();
+    else if (args[i] == "--similar-geometry")
+      similar_file = value();
+    else if (args[i] == "--poses")
+      n = std::max(10, std::stoi(value()));
+    else if (args[i] == "--repeat")
+      repeat = std::max(1, std::stoi(value()));
+    else
+      throw std::runtime_error(
+          "unknown option " + args[i] +
+          " (options: --geometry FILE --similar-geometry FILE --poses N --repeat R)");
   }
   if (geometry_file.empty()) geometry_file = findGeometry("example.pbtxt");
   if (similar_file.empty()) similar_file = findGeometry("paper_similar.pbtxt");
   const HexapodGeometry g = loadGeometry(geometry_file);
   const HexapodGeometry gs = loadGeometry(similar_file);
-  if (g.sensors.layout != SensorLayout::General) throw std::runtime_error(geometry_file + ": sensors are not 'general'");
-  if (gs.sensors.layout != SensorLayout::Similar) throw std::runtime_error(similar_file + ": sensors are not 'similar'");
+  if (g.sensors.layout != SensorLayout::General)
+    throw std::runtime_error(geometry_file + ": sensors are not 'general'");
+  if (gs.sensors.layout != SensorLayout::Similar)
+    throw std::runtime_error(similar_file + ": sensors are not 'similar'");
 
   const double half = g.workspace.translation_half_range.minCoeff();
   const double rot = g.workspace.max_rotation;
@@ -190,41 +202,54 @@ int fk(const Args& args) {
   const Path path_similar{gs.home, gs.pivot, half, rot, true};
   const auto poses_general = sweep(path_general, n);
   const auto poses_similar = sweep(path_similar, n);
-  constexpr double kServoVelocity = 0.02, kServoRate = 5e-3;  // m/s, rad/s: the planner's hard limits
+  constexpr double kServoVelocity = 0.02,
+                   kServoRate = 5e-3;  // m/s, rad/s: the planner's hard limits
   std::vector<char> timed_general, timed_similar;
-  const auto servo_general = servo(path_general, 10, 2000, kServoVelocity, kServoRate, timed_general);
-  const auto servo_similar = servo(path_similar, 10, 2000, kServoVelocity, kServoRate, timed_similar);
+  const auto servo_general =
+      servo(path_general, 10, 2000, kServoVelocity, kServoRate, timed_general);
+  const auto servo_similar =
+      servo(path_similar, 10, 2000, kServoVelocity, kServoRate, timed_similar);
 
   const GeneralForwardKinematics general(g.sensors.legs, g.workspace);
   const SimilarForwardKinematics similar(gs.sensors, gs.workspace);
 
-  const Figures fs = run(poses_similar, gs.sensors.legs, repeat,
-                         [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); });
-  const Figures fg = run(poses_general, g.sensors.legs, repeat,
-                         [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); });
+  const Figures fs =
+      run(poses_similar, gs.sensors.legs, repeat,
+          [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); });
+  const Figures fg =
+      run(poses_general, g.sensors.legs, repeat,
+          [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); });
 
-  const Figures ts = run(servo_similar, gs.sensors.legs, repeat,
-                         [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); },
-                         &timed_similar);
-  const Figures tg = run(servo_general, g.sensors.legs, repeat,
-                         [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); },
-                         &timed_general);
+  const Figures ts = run(
+      servo_similar, gs.sensors.legs, repeat,
+      [&](const Vector6d& l, const Pose& prev, bool c) { return similar.track(l, prev, c); },
+      &timed_similar);
+  const Figures tg = run(
+      servo_general, g.sensors.legs, repeat,
+      [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); },
+      &timed_general);
 
-  std::printf("geometry %s (general sensors), %s (similar sensors, cond(Q) %.3g)\n", geometry_file.c_str(),
-              similar_file.c_str(), similar.qCondition());
+  std::printf("geometry %s (general sensors), %s (similar sensors, cond(Q) %.3g)\n",
+              geometry_file.c_str(), similar_file.c_str(), similar.qCondition());
   std::printf("%d poses x %d repeats, +-%.3g m, +-%.3g rad\n", n, repeat, half, rot);
-  std::printf("similar closed form (8 branches, select, polish): median %.3f us (%.3f us with condition), "
-              "max error %.3g m / %.3g rad, failures %d\n",
-              fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures);
-  std::printf("general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
-              "max error %.3g m / %.3g rad, failures %d\n",
-              fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
-  std::printf("servo tracking, 1 kHz at %.3g m/s / %.3g rad/s, 10 x 2000 steps x %d repeats:\n", kServoVelocity,
-              kServoRate, repeat);
-  std::printf("  similar closed form: median %.3f us (%.3f us with condition), max error %.3g m / %.3g rad, failures %d\n",
-              ts.median_us, ts.median_with_condition_us, ts.max_pos, ts.max_rot, ts.failures);
-  std::printf("  general Gauss-Newton: median %.3f us (%.3f us with condition), max error %.3g m / %.3g rad, failures %d\n",
-              tg.median_us, tg.median_with_condition_us, tg.max_pos, tg.max_rot, tg.failures);
+  std::printf(
+      "similar closed form (8 branches, select, polish): median %.3f us (%.3f us with condition), "
+      "max error %.3g m / %.3g rad, failures %d\n",
+      fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures);
+  std::printf(
+      "general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
+      "max error %.3g m / %.3g rad, failures %d\n",
+      fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
+  std::printf("servo tracking, 1 kHz at %.3g m/s / %.3g rad/s, 10 x 2000 steps x %d repeats:\n",
+              kServoVelocity, kServoRate, repeat);
+  std::printf(
+      "  similar closed form: median %.3f us (%.3f us with condition), max error %.3g m / %.3g "
+      "rad, failures %d\n",
+      ts.median_us, ts.median_with_condition_us, ts.max_pos, ts.max_rot, ts.failures);
+  std::printf(
+      "  general Gauss-Newton: median %.3f us (%.3f us with condition), max error %.3g m / %.3g "
+      "rad, failures %d\n",
+      tg.median_us, tg.median_with_condition_us, tg.max_pos, tg.max_rot, tg.failures);
   printResult({{"poses", n},
                {"repeat", repeat},
                {"similar_median_us", fs.median_us},

@@ -11,7 +11,9 @@ namespace hexapod::bench {
 void printResult(const nlohmann::ordered_json& figures) {
   // stdout is also the human-readable report: flush it first so the JSON is the last line.
   std::fflush(stdout);
-  std::fputs((figures.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n").c_str(), stdout);
+  std::fputs((figures.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n")
+                 .c_str(),
+             stdout);
   std::fflush(stdout);
 }
 }  // namespace hexapod::bench

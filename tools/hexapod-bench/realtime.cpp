@@ -32,20 +32,20 @@
 //                     actuator_io's CPUs, whose receive of the command it stands in for
 // Last line: one JSON object.
 #include "bench.hpp"
-#include "hexapod/probe/timer_probe.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/dds/service.hpp"
 #include "hexapod/dds/signals.hpp"
+#include "hexapod/probe/timer_probe.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -58,7 +58,7 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 using probe::TimerFloor;
 using probe::TimerProbe;
-}
+}  // namespace
 
 int realtime(const Args& args) {
   double seconds = 60, warmup = 2;
@@ -67,16 +67,25 @@ int realtime(const Args& args) {
   bool timer_probe = true, cpu_plan = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> const std::string& { return optionValue(args, i); };
-    if (args[i] == "--seconds") seconds = std::stod(next());
-    else if (args[i] == "--domain") domain = std::stoi(next());
-    else if (args[i] == "--log-dir") log_dir = next();
-    else if (args[i] == "--warmup") warmup = std::stod(next());
-    else if (args[i] == "--dump") dump = next();
-    else if (args[i] == "--no-timer-probe") timer_probe = false;
-    else if (args[i] == "--no-cpu-plan") cpu_plan = false;
-    else throw std::invalid_argument("unknown option " + args[i] +
-                                     " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe"
-                                     " --no-cpu-plan)");
+    if (args[i] == "--seconds")
+      seconds = std::stod(next());
+    else if (args[i] == "--domain")
+      domain = std::stoi(next());
+    else if (args[i] == "--log-dir")
+      log_dir = next();
+    else if (args[i] == "--warmup")
+      warmup = std::stod(next());
+    else if (args[i] == "--dump")
+      dump = next();
+    else if (args[i] == "--no-timer-probe")
+      timer_probe = false;
+    else if (args[i] == "--no-cpu-plan")
+      cpu_plan = false;
+    else
+      throw std::invalid_argument(
+          "unknown option " + args[i] +
+          " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe"
+          " --no-cpu-plan)");
   }
   if (log_dir.empty()) log_dir = "/tmp/hexapod-bench-realtime-" + std::to_string(getpid());
   std::filesystem::create_directories(log_dir);
@@ -91,7 +100,8 @@ int realtime(const Args& args) {
   so.log_dir = log_dir;
   so.clock = dds::ClockMode::RealTime;
   so.cpu_plan = cpu_plan;
-  so.services = {"hexapod_sim", "actuator_io", "controller", "state_estimator", "encoder_io", "trajectory_planner"};
+  so.services = {"hexapod_sim",     "actuator_io", "controller",
+                 "state_estimator", "encoder_io",  "trajectory_planner"};
   const std::string profile = dds::defaultDeployDir() + "/qos/single_host.xml";
   dds::ProcessGroup group;
   dds::startSystem(group, so);
@@ -104,23 +114,34 @@ int realtime(const Args& args) {
     // SCHED_FIFO like the loop services: the measuring receiver must not be the bottleneck
     // (at normal priority, next to compilers, its own receive delays dominated: hop p99 0.5 s).
     // On actuator_io's CPUs: this participant stands in for its receive of the command.
-    const std::vector<int> cpus = cpu_plan ? dds::configuredCpus(dds::serviceConfig(so, "actuator_io")) : std::vector<int>{};
-    dds::Node node(dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20, cpus});
+    const std::vector<int> cpus =
+        cpu_plan ? dds::configuredCpus(dds::serviceConfig(so, "actuator_io")) : std::vector<int>{};
+    dds::Node node(
+        dds::NodeOptions{domain, profile, "hexapod.participant", "hexapod-bench", 20, cpus});
     dds::Monitor mon(node);
-    if (!mon.waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"},
+    if (!mon.waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+                        "trajectory_planner"},
                        std::chrono::seconds(30)))
       throw std::runtime_error("the system did not come up within 30 s (logs in " + log_dir + ")");
-    dds::Monitor::waitUntil([&] { auto s = mon.state(); return s && s->valid(); }, std::chrono::seconds(10));
+    dds::Monitor::waitUntil(
+        [&] {
+          auto s = mon.state();
+          return s && s->valid();
+        },
+        std::chrono::seconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // discovery settles
     msg::HexapodCommand enable;
     enable.kind(msg::CMD_ENABLE);
     msg::CommandAck ack;
     const auto id = mon.send(enable);
-    enabled = mon.waitAck(id, {msg::ACK_COMPLETED}, std::chrono::seconds(5), &ack) && ack.result() == msg::ACK_COMPLETED;
+    enabled = mon.waitAck(id, {msg::ACK_COMPLETED}, std::chrono::seconds(5), &ack) &&
+              ack.result() == msg::ACK_COMPLETED;
     if (!enabled) spdlog::warn("enable was not acknowledged: measuring the loop in brake mode");
     // Above the loop (10-30) so that it measures the machine, not the loop's own work.
     std::unique_ptr<TimerProbe> probe;
-    if (timer_probe) probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup, machine_cpus);
+    if (timer_probe)
+      probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup,
+                                           machine_cpus);
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
     mon.resetStats();
     if (probe) probe->reset();
@@ -132,8 +153,11 @@ int realtime(const Args& args) {
       if (t >= seconds) break;
       if (t >= next_report) {
         const auto s = mon.loopStats();
-        std::fprintf(stderr, "realtime: %4.0f s  %7llu cycles  p50 %5.0f us  p99 %5.0f us  hop p50 %4.0f us\n", t,
-                     static_cast<unsigned long long>(s.cycles), s.latency.p50_us, s.latency.p99_us, s.raw_hop.p50_us);
+        std::fprintf(
+            stderr,
+            "realtime: %4.0f s  %7llu cycles  p50 %5.0f us  p99 %5.0f us  hop p50 %4.0f us\n", t,
+            static_cast<unsigned long long>(s.cycles), s.latency.p50_us, s.latency.p99_us,
+            s.raw_hop.p50_us);
         next_report += 5;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -141,13 +165,15 @@ int realtime(const Args& args) {
     stats = mon.loopStats();
     if (probe) {
       timer_floor = probe->finish();
-      if (!timer_floor.realtime) spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
+      if (!timer_floor.realtime)
+        spdlog::warn("timer probe: SCHED_FIFO refused, its figures include normal scheduling");
       if (!timer_floor.pinned) spdlog::warn("timer probe: a thread could not be pinned to its CPU");
     }
     const auto records = mon.commands();
     for (const auto& c : records) faults += c.force_mode ? 0 : 1;
     if (!records.empty()) {
-      std::uint64_t first = records.front().source_seq, last = first, prev_recv = records.front().recv_ns;
+      std::uint64_t first = records.front().source_seq, last = first,
+                    prev_recv = records.front().recv_ns;
       for (const auto& c : records) {
         first = std::min(first, c.source_seq);
         last = std::max(last, c.source_seq);
@@ -156,7 +182,8 @@ int realtime(const Args& args) {
       }
       std::vector<bool> ok(last - first + 1, false);
       for (const auto& c : records)
-        if (c.recv_ns >= c.source_ns && c.recv_ns - c.source_ns <= 1'000'000) ok[c.source_seq - first] = true;
+        if (c.recv_ns >= c.source_ns && c.recv_ns - c.source_ns <= 1'000'000)
+          ok[c.source_seq - first] = true;
       seq_cycles = ok.size();
       seq_in_time = static_cast<std::uint64_t>(std::count(ok.begin(), ok.end(), true));
     }
@@ -165,39 +192,47 @@ int realtime(const Args& args) {
         std::fprintf(f, "recv_ns,source_ns,source_seq,force,fault\n");
         for (const auto& c : records)
           std::fprintf(f, "%llu,%llu,%llu,%d,%u\n", static_cast<unsigned long long>(c.recv_ns),
-                       static_cast<unsigned long long>(c.source_ns), static_cast<unsigned long long>(c.source_seq),
-                       c.force_mode ? 1 : 0, c.fault_code);
+                       static_cast<unsigned long long>(c.source_ns),
+                       static_cast<unsigned long long>(c.source_seq), c.force_mode ? 1 : 0,
+                       c.fault_code);
         std::fclose(f);
       }
     }
   }
   group.stopAll();
-  const double periods = std::floor(stats.window_s * 1000.0);  // 1 kHz
+  const double periods = std::floor(stats.window_s * 1000.0);        // 1 kHz
   nlohmann::ordered_json by_cpu = nlohmann::ordered_json::object();  // {"0": 0.004, "1": 0.0002}
-  for (const auto& [cpu, frac] : timer_floor.late_fraction_by_cpu) by_cpu[std::to_string(cpu)] = frac;
-  const double in_time = stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles)) : 0.0;
-  printResult({{"cycles", stats.cycles},
-               {"in_time_fraction", in_time},
-               {"latency_us_p50", stats.latency.p50_us},
-               {"latency_us_p99", stats.latency.p99_us},
-               {"latency_us_max", stats.latency.max_us},
-               {"raw_hop_us_p50", stats.raw_hop.p50_us},
-               {"raw_hop_us_p99", stats.raw_hop.p99_us},
-               {"commands", stats.commands},
-               {"brake_commands", faults},
-               {"loop_rate_hz", stats.loop_rate_hz},
-               {"seconds", stats.window_s},
-               {"in_time_fraction_by_seq", seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0},
-               {"stalls_50ms", stalls},
-               {"timer_wake_us_p50", timer_floor.wake.p50_us},
-               {"timer_wake_us_p99", timer_floor.wake.p99_us},
-               {"timer_wake_us_max", timer_floor.wake.max_us},
-               {"timer_late_fraction", timer_floor.late_fraction},
-               {"in_time_fraction_of_periods", periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0},
-               {"timer_threads", timer_floor.threads},
-               {"timer_realtime", timer_floor.realtime},
-               {"cpu_plan", cpu_plan},
-               {"timer_late_fraction_by_cpu", std::move(by_cpu)}});
+  for (const auto& [cpu, frac] : timer_floor.late_fraction_by_cpu)
+    by_cpu[std::to_string(cpu)] = frac;
+  const double in_time =
+      stats.cycles
+          ? std::min(1.0, static_cast<double>(stats.in_time) / static_cast<double>(stats.cycles))
+          : 0.0;
+  printResult(
+      {{"cycles", stats.cycles},
+       {"in_time_fraction", in_time},
+       {"latency_us_p50", stats.latency.p50_us},
+       {"latency_us_p99", stats.latency.p99_us},
+       {"latency_us_max", stats.latency.max_us},
+       {"raw_hop_us_p50", stats.raw_hop.p50_us},
+       {"raw_hop_us_p99", stats.raw_hop.p99_us},
+       {"commands", stats.commands},
+       {"brake_commands", faults},
+       {"loop_rate_hz", stats.loop_rate_hz},
+       {"seconds", stats.window_s},
+       {"in_time_fraction_by_seq",
+        seq_cycles ? static_cast<double>(seq_in_time) / static_cast<double>(seq_cycles) : 0.0},
+       {"stalls_50ms", stalls},
+       {"timer_wake_us_p50", timer_floor.wake.p50_us},
+       {"timer_wake_us_p99", timer_floor.wake.p99_us},
+       {"timer_wake_us_max", timer_floor.wake.max_us},
+       {"timer_late_fraction", timer_floor.late_fraction},
+       {"in_time_fraction_of_periods",
+        periods > 0 ? std::min(1.0, static_cast<double>(seq_in_time) / periods) : 0.0},
+       {"timer_threads", timer_floor.threads},
+       {"timer_realtime", timer_floor.realtime},
+       {"cpu_plan", cpu_plan},
+       {"timer_late_fraction_by_cpu", std::move(by_cpu)}});
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 

@@ -1,4 +1,5 @@
-// hexapod-bench recorder: the recorder on the running system (1 kHz, real-time clock), then a burst.
+// hexapod-bench recorder: the recorder on the running system (1 kHz, real-time clock), then a
+// burst.
 //   hexapod-bench recorder [--seconds N (600)] [--burst-seconds S (10, 0: no burst)]
 //                          [--domain D (158; the burst uses D+1)] [--profile XML] [--keep]
 //                          [--gettid-cache on|off (default: as deployed)]
@@ -30,13 +31,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <hexapod/idl/SensorLengthsPubSubTypes.h>
 
 #include <algorithm>
 #include <atomic>
@@ -66,17 +67,20 @@ using Clock = std::chrono::steady_clock;
 
 std::uint64_t wallNs() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::system_clock::now().time_since_epoch()).count());
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
 }
 
 fs::path selfExe() { return fs::read_symlink("/proc/self/exe"); }
 
 // The source tree: the first parent of the executable holding deploy/qos/recorder.xml.
 fs::path sourceDir() {
-  for (fs::path p = selfExe().parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+  for (fs::path p = selfExe().parent_path(); !p.empty() && p != p.root_path();
+       p = p.parent_path()) {
     if (fs::exists(p / "deploy" / "qos" / "recorder.xml")) return p;
   }
-  throw std::runtime_error("cannot find the source tree (deploy/qos/recorder.xml) above " + selfExe().string());
+  throw std::runtime_error("cannot find the source tree (deploy/qos/recorder.xml) above " +
+                           selfExe().string());
 }
 
 // fork/exec with stdout+stderr to `log`; the child gets SIGTERM if the bench dies.
@@ -110,7 +114,8 @@ int waitFor(pid_t pid, double* cpu_s = nullptr, double timeout_s = 60) {
   const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
   while (::wait4(pid, &status, WNOHANG, &ru) == 0) {
     if (Clock::now() > until) {
-      std::fprintf(stderr, "bench recorder: pid %d did not exit within %.0f s: SIGKILL\n", static_cast<int>(pid), timeout_s);
+      std::fprintf(stderr, "bench recorder: pid %d did not exit within %.0f s: SIGKILL\n",
+                   static_cast<int>(pid), timeout_s);
       ::kill(pid, SIGKILL);
       ::wait4(pid, &status, 0, &ru);
       break;
@@ -182,7 +187,8 @@ int runBurstPublisher(const std::map<std::string, std::string>& a) {
   const fs::path src = sourceDir();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   const std::string xml = (src / "deploy/qos/recorder.xml").string();
-  if (factory->load_XML_profiles_file(xml) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot load " + xml);
+  if (factory->load_XML_profiles_file(xml) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot load " + xml);
   fdds::DomainParticipantQos pq;
   factory->get_participant_qos_from_profile("recorder.participant", pq);
   pq.name("bench-burst");
@@ -191,25 +197,32 @@ int runBurstPublisher(const std::map<std::string, std::string>& a) {
   auto* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   fdds::TypeSupport ts(new hexapod::msg::SensorLengthsPubSubType());
   ts.register_type(participant);
-  auto* topic = participant->create_topic("bench/Burst", ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* topic =
+      participant->create_topic("bench/Burst", ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   BurstWriter listener;
-  auto* writer = topic ? publisher->create_datawriter_with_profile(topic, "replay.writer", &listener) : nullptr;
+  auto* writer = topic
+                     ? publisher->create_datawriter_with_profile(topic, "replay.writer", &listener)
+                     : nullptr;
   if (!writer) throw std::runtime_error("cannot create the burst writer (replay.writer)");
   const auto wait_end = Clock::now() + std::chrono::seconds(30);
-  while (listener.matched == 0 && Clock::now() < wait_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (listener.matched == 0) throw std::runtime_error("burst: the recorder did not match within 30 s");
+  while (listener.matched == 0 && Clock::now() < wait_end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (listener.matched == 0)
+    throw std::runtime_error("burst: the recorder did not match within 30 s");
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   hexapod::msg::SensorLengths sample;
   std::uint64_t n = 0, sent = 0, failed = 0;
   const auto t0 = Clock::now();
-  const auto end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   while (Clock::now() < end) {
     ++n;
     const std::uint64_t now = wallNs();
     sample.header().source_seq(n);
     sample.header().source_time_ns(now);
     sample.header().publish_time_ns(now);
-    for (int i = 0; i < 6; ++i) sample.length_m()[i] = 1.37 + 1e-6 * std::sin(1e-3 * static_cast<double>(n) + i);
+    for (int i = 0; i < 6; ++i)
+      sample.length_m()[i] = 1.37 + 1e-6 * std::sin(1e-3 * static_cast<double>(n) + i);
     writer->write(&sample) ? ++sent : ++failed;
   }
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -253,7 +266,8 @@ Recorded readRecording(const std::string& dir) {
         if (e.kind() == telemetry::pb::Event::GAP) r.ev_gap += e.count();
         if (e.kind() == telemetry::pb::Event::SAMPLE_LOST) r.ev_lost += e.count();
         if (e.kind() == telemetry::pb::Event::DROPPED) r.ev_dropped += e.count();
-        if (e.kind() == telemetry::pb::Event::WRITER_DISCOVERED) reliable[e.writer().guid()] = e.writer().reliable();
+        if (e.kind() == telemetry::pb::Event::WRITER_DISCOVERED)
+          reliable[e.writer().guid()] = e.writer().reliable();
       }
     }
     r.read_issues += rd.issues().size();
@@ -282,7 +296,8 @@ fs::path recorderConfig(const fs::path& work, const std::string& gettid) {
   std::string text, line;
   while (std::getline(in, line)) {
     if (line.rfind("gettid_cache:", 0) == 0) continue;
-    for (std::size_t at = line.find("\"../"); at != std::string::npos; at = line.find("\"../", at + 1))
+    for (std::size_t at = line.find("\"../"); at != std::string::npos;
+         at = line.find("\"../", at + 1))
       line.replace(at, 4, "\"" + deploy.string() + "/");
     text += line + "\n";
   }
@@ -297,7 +312,8 @@ struct LoadResult {
   int recorder_rc = -1, run_rc = -1;
   bool enabled = false;
   std::string run_summary;
-  std::vector<std::pair<std::string, double>> threads;  // name, CPU s in the window (summed by name)
+  std::vector<std::pair<std::string, double>>
+      threads;  // name, CPU s in the window (summed by name)
 };
 
 LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std::string& profile,
@@ -307,12 +323,18 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
   fs::create_directories(dir);
   LoadResult res;
   const auto life0 = Clock::now();
-  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(),
-                           "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
+  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(), "--domain",
+                           std::to_string(domain), "--output", (dir / "rec").string()},
                           (dir / "recorder.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  std::vector<std::string> run_cmd = {(bin / "hexapod-run").string(), "--domain", std::to_string(domain), "--clock",
-                                      "realtime", "--hold", std::to_string(seconds), "--log-dir",
+  std::vector<std::string> run_cmd = {(bin / "hexapod-run").string(),
+                                      "--domain",
+                                      std::to_string(domain),
+                                      "--clock",
+                                      "realtime",
+                                      "--hold",
+                                      std::to_string(seconds),
+                                      "--log-dir",
                                       (dir / "system").string()};
   if (!profile.empty()) run_cmd.insert(run_cmd.end(), {"--profile", profile});
   const fs::path run_out = dir / "hexapod-run.out";
@@ -333,7 +355,8 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
       cpu0 = cpuSeconds(rec);
       w0 = Clock::now();
       phase = kHolding;
-      std::printf("recorder bench: loop %s, holding %.0f s\n", res.enabled ? "enabled" : "NOT enabled (brake mode)", seconds);
+      std::printf("recorder bench: loop %s, holding %.0f s\n",
+                  res.enabled ? "enabled" : "NOT enabled (brake mode)", seconds);
       std::fflush(stdout);
     }
     const bool summary = out.find("hexapod-run summary") != std::string::npos;
@@ -349,13 +372,15 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
   }
   if (res.run_rc < 0) {
     const auto until = Clock::now() + std::chrono::seconds(30);
-    while (!exited(run, &res.run_rc) && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    while (!exited(run, &res.run_rc) && Clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (res.run_rc < 0) {
       ::kill(run, SIGTERM);
       res.run_rc = waitFor(run);
     }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // last samples and writer removals reach the disk
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(1000));  // last samples and writer removals reach the disk
   ::kill(rec, SIGTERM);
   res.recorder_rc = waitFor(rec, &res.life_cpu_s);
   res.life_s = std::chrono::duration<double>(Clock::now() - life0).count();
@@ -363,9 +388,11 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
     res.window_s = std::chrono::duration<double>(w1 - w0).count();
     res.window_cpu_s = cpu1 - cpu0;
     std::map<std::string, double> by_name;
-    for (const auto& [tid, t] : th1) by_name[t.first] += t.second - (th0.count(tid) ? th0[tid].second : 0.0);
+    for (const auto& [tid, t] : th1)
+      by_name[t.first] += t.second - (th0.count(tid) ? th0[tid].second : 0.0);
     for (const auto& [name, s] : by_name) res.threads.emplace_back(name, s);
-    std::sort(res.threads.begin(), res.threads.end(), [](auto& x, auto& y) { return x.second > y.second; });
+    std::sort(res.threads.begin(), res.threads.end(),
+              [](auto& x, auto& y) { return x.second > y.second; });
   }
   res.rec = readRecording((dir / "rec").string());
   return res;
@@ -381,17 +408,20 @@ BurstResult runBurst(const fs::path& dir, double seconds, int domain, const fs::
   const fs::path src = sourceDir();
   const fs::path bin = selfExe().parent_path();
   fs::create_directories(dir);
-  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(),
-                           "--domain", std::to_string(domain), "--output", (dir / "rec").string()},
+  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(), "--domain",
+                           std::to_string(domain), "--output", (dir / "rec").string()},
                           (dir / "recorder.log").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto t0 = Clock::now();
   const double cpu0 = cpuSeconds(rec);
-  const pid_t pub = spawn({selfExe().string(), "recorder", "--child-burst", "--domain", std::to_string(domain),
-                           "--seconds", std::to_string(seconds), "--result", (dir / "burst.result").string()},
-                          (dir / "burst.log").string());
+  const pid_t pub =
+      spawn({selfExe().string(), "recorder", "--child-burst", "--domain", std::to_string(domain),
+             "--seconds", std::to_string(seconds), "--result", (dir / "burst.result").string()},
+            (dir / "burst.log").string());
   const int prc = waitFor(pub);
-  if (prc != 0) std::fprintf(stderr, "bench recorder: burst publisher exited %d (see %s)\n", prc, (dir / "burst.log").c_str());
+  if (prc != 0)
+    std::fprintf(stderr, "bench recorder: burst publisher exited %d (see %s)\n", prc,
+                 (dir / "burst.log").c_str());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   BurstResult b;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -413,17 +443,24 @@ int recorder(const Args& args) {
   std::map<std::string, std::string> a;
   bool burst_child = false, keep = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--child-burst") burst_child = true;
-    else if (args[i] == "--keep") keep = true;
-    else if (i + 1 < args.size() && args[i].rfind("--", 0) == 0) a[args[i]] = args[i + 1], ++i;
-    else throw std::invalid_argument("bad argument " + args[i] +
-                                     " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
+    if (args[i] == "--child-burst")
+      burst_child = true;
+    else if (args[i] == "--keep")
+      keep = true;
+    else if (i + 1 < args.size() && args[i].rfind("--", 0) == 0)
+      a[args[i]] = args[i + 1], ++i;
+    else
+      throw std::invalid_argument(
+          "bad argument " + args[i] +
+          " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
   }
   if (burst_child) return runBurstPublisher(a);
   for (const auto& [k, v] : a) {
-    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile" && k != "--gettid-cache")
-      throw std::invalid_argument("unknown option " + k +
-                                  " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
+    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile" &&
+        k != "--gettid-cache")
+      throw std::invalid_argument(
+          "unknown option " + k +
+          " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
   }
   const std::string gettid = a.count("--gettid-cache") ? a["--gettid-cache"] : "";
   if (!gettid.empty() && gettid != "on" && gettid != "off")
@@ -433,19 +470,24 @@ int recorder(const Args& args) {
   const int domain = a.count("--domain") ? std::stoi(a["--domain"]) : 158;
   const std::string profile = a.count("--profile") ? fs::absolute(a["--profile"]).string() : "";
   if (!(seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
-  if (domain < 0 || domain > 231) throw std::invalid_argument("--domain must be within 0..231 (the burst uses D+1)");
-  const fs::path work = fs::temp_directory_path() / ("hexapod-bench-recorder-" + std::to_string(::getpid()));
+  if (domain < 0 || domain > 231)
+    throw std::invalid_argument("--domain must be within 0..231 (the burst uses D+1)");
+  const fs::path work =
+      fs::temp_directory_path() / ("hexapod-bench-recorder-" + std::to_string(::getpid()));
   fs::create_directories(work);
   const fs::path config = recorderConfig(work, gettid);
   const double load_before = loadAverage();
 
-  std::printf("recorder bench: the running system (hexapod-run --clock realtime --hold %.0f, QoS %s) + "
-              "build/bin/recorder, domain %d; files in %s\n",
-              seconds, profile.empty() ? "deploy/qos/single_host.xml" : profile.c_str(), domain, work.c_str());
+  std::printf(
+      "recorder bench: the running system (hexapod-run --clock realtime --hold %.0f, QoS %s) + "
+      "build/bin/recorder, domain %d; files in %s\n",
+      seconds, profile.empty() ? "deploy/qos/single_host.xml" : profile.c_str(), domain,
+      work.c_str());
   std::fflush(stdout);
   const LoadResult L = runSystem(work / "load", seconds, domain, profile, config);
   std::printf("%s", L.run_summary.c_str());
-  std::map<std::string, std::tuple<int, std::uint64_t, std::uint64_t, std::uint64_t, bool>> topics;  // writers, samples, gaps, head
+  std::map<std::string, std::tuple<int, std::uint64_t, std::uint64_t, std::uint64_t, bool>>
+      topics;  // writers, samples, gaps, head
   for (const auto& [g, w] : L.rec.writers) {
     const auto& st = L.rec.seq.writers().at(g);
     auto& t = topics[w.topic];
@@ -455,7 +497,8 @@ int recorder(const Args& args) {
     std::get<3>(t) += st.first > 1 ? st.first - 1 : 0;
     std::get<4>(t) = std::get<4>(t) || w.reliable;
   }
-  std::printf("  %-28s %7s %10s %6s %11s %s\n", "topic", "writers", "samples", "gaps", "head_missed", "writer QoS");
+  std::printf("  %-28s %7s %10s %6s %11s %s\n", "topic", "writers", "samples", "gaps",
+              "head_missed", "writer QoS");
   for (const auto& [name, t] : topics) {
     std::printf("  %-28s %7d %10llu %6llu %11llu %s\n", name.c_str(), std::get<0>(t),
                 (unsigned long long)std::get<1>(t), (unsigned long long)std::get<2>(t),
@@ -466,29 +509,36 @@ int recorder(const Args& args) {
   for (const auto& [name, s] : L.threads) {
     if (s > 0.005 * L.window_s) std::printf(" %s %.1f", name.c_str(), 100 * s / L.window_s);
   }
-  std::printf("\nload: %zu writers, %llu samples, %llu gaps (%llu missing), head missed %llu; recorder events: "
-              "GAP %llu, SAMPLE_LOST %llu, DROPPED %llu; read issues %llu; recorder CPU %.1f s over %.1f s = %.1f %% "
-              "of one core (whole life %.1f s / %.1f s = %.1f %%); recorder exit %d, hexapod-run exit %d\n",
-              L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
-              (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed,
-              (unsigned long long)L.rec.ev_gap, (unsigned long long)L.rec.ev_lost, (unsigned long long)L.rec.ev_dropped,
-              (unsigned long long)L.rec.read_issues, L.window_cpu_s, L.window_s, 100 * cpu_fraction, L.life_cpu_s,
-              L.life_s, L.life_s > 0 ? 100 * L.life_cpu_s / L.life_s : 0.0, L.recorder_rc, L.run_rc);
+  std::printf(
+      "\nload: %zu writers, %llu samples, %llu gaps (%llu missing), head missed %llu; recorder "
+      "events: "
+      "GAP %llu, SAMPLE_LOST %llu, DROPPED %llu; read issues %llu; recorder CPU %.1f s over %.1f s "
+      "= %.1f %% "
+      "of one core (whole life %.1f s / %.1f s = %.1f %%); recorder exit %d, hexapod-run exit %d\n",
+      L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
+      (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed,
+      (unsigned long long)L.rec.ev_gap, (unsigned long long)L.rec.ev_lost,
+      (unsigned long long)L.rec.ev_dropped, (unsigned long long)L.rec.read_issues, L.window_cpu_s,
+      L.window_s, 100 * cpu_fraction, L.life_cpu_s, L.life_s,
+      L.life_s > 0 ? 100 * L.life_cpu_s / L.life_s : 0.0, L.recorder_rc, L.run_rc);
   std::fflush(stdout);
 
   BurstResult B;
   if (burst_s > 0) {
     B = runBurst(work / "burst", burst_s, domain + 1, config);
-    std::printf("burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published (%llu refused), "
-                "%llu recorded (%.0f /s), lost %llu, recorder CPU %.1f %%, recorder exit %d\n",
-                B.seconds, (unsigned long long)B.sent, (unsigned long long)B.failed, (unsigned long long)B.recorded,
-                B.seconds > 0 ? B.recorded / B.seconds : 0.0, (unsigned long long)B.lost, 100 * B.cpu_fraction,
-                B.recorder_rc);
+    std::printf(
+        "burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published (%llu "
+        "refused), "
+        "%llu recorded (%.0f /s), lost %llu, recorder CPU %.1f %%, recorder exit %d\n",
+        B.seconds, (unsigned long long)B.sent, (unsigned long long)B.failed,
+        (unsigned long long)B.recorded, B.seconds > 0 ? B.recorded / B.seconds : 0.0,
+        (unsigned long long)B.lost, 100 * B.cpu_fraction, B.recorder_rc);
   }
   const double load_after = loadAverage();
   if (!keep) fs::remove_all(work);
   bool loop_reliable = false;
-  for (const auto& [g, w] : L.rec.writers) loop_reliable |= w.topic == "hexapod/SensorLengths" && w.reliable;
+  for (const auto& [g, w] : L.rec.writers)
+    loop_reliable |= w.topic == "hexapod/SensorLengths" && w.reliable;
   printResult({{"writers", L.rec.writers.size()},
                {"samples", L.rec.samples},
                {"gaps", L.rec.gaps},

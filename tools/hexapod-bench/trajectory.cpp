@@ -20,7 +20,8 @@
 // has no Coulomb term either, so that run still shows the loop and the path alone).
 // --ff-inertia adds the feed-forward's inertial term (the plant's reflected mass x the planned
 // actuator acceleration).
-// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2), --friction-ff-scale F,
+// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2),
+// --friction-ff-scale F,
 // --translation V,A,J and --rotation V,A,J (default: the deployed planner's initial limits,
 // 0.01,0.02,0.1 and 0.005,0.01,0.05), --quiet.
 #include "bench.hpp"
@@ -74,15 +75,18 @@ std::string findGeometry(const std::string& given) {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec && fs::exists(exe.parent_path() / ".." / ".." / rel))
     return (exe.parent_path() / ".." / ".." / rel).lexically_normal().string();
-  throw std::runtime_error("trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
+  throw std::runtime_error(
+      "trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
 }
 
 /// The sky-like path: user pose at s since the stream started, from `u0`.
 tj::UserPose skyPath(const tj::UserPose& u0, double s) {
   const double w = 2 * M_PI;
   tj::UserPose u = u0;
-  u.translation += Eigen::Vector3d(3e-3 * std::sin(w * s / 60), 2e-3 * (1 - std::cos(w * s / 40)), 1e-3 * std::sin(w * s / 30));
-  u.rotation += Eigen::Vector3d(1e-4 * std::sin(w * s / 50), 1e-4 * (1 - std::cos(w * s / 45)), 5e-5 * std::sin(w * s / 35));
+  u.translation += Eigen::Vector3d(3e-3 * std::sin(w * s / 60), 2e-3 * (1 - std::cos(w * s / 40)),
+                                   1e-3 * std::sin(w * s / 30));
+  u.rotation += Eigen::Vector3d(1e-4 * std::sin(w * s / 50), 1e-4 * (1 - std::cos(w * s / 45)),
+                                5e-5 * std::sin(w * s / 35));
   return u;
 }
 
@@ -92,7 +96,8 @@ struct LimitMonitor {
   Eigen::Vector3d pivot;
   int n = 0;
   Pose prev{};
-  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero(), a_prev = v_prev, w_prev = v_prev, al_prev = v_prev;
+  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero(), a_prev = v_prev, w_prev = v_prev,
+                  al_prev = v_prev;
   int violations = 0;
   double ratio[6] = {0, 0, 0, 0, 0, 0};  // max |x| / limit: v, a, j, w, alpha, jerk_r
 
@@ -112,14 +117,16 @@ struct LimitMonitor {
     prev = p;
     ++n;
   }
-  void check(const Eigen::Vector3d& v, const Eigen::Vector3d& a, const Eigen::Vector3d& j, const Eigen::Vector3d& w,
-             const Eigen::Vector3d& al, const Eigen::Vector3d& jr, const Pose& p) {
+  void check(const Eigen::Vector3d& v, const Eigen::Vector3d& a, const Eigen::Vector3d& j,
+             const Eigen::Vector3d& w, const Eigen::Vector3d& al, const Eigen::Vector3d& jr,
+             const Pose& p) {
     const double m = std::max(1.0, p.toBase(pivot).cwiseAbs().maxCoeff());
     const double ulp = std::nextafter(m, 2 * m) - m;
     const double floor_[3] = {2 * ulp / kDt, 4 * ulp / (kDt * kDt), 8 * ulp / (kDt * kDt * kDt)};
     const double value[6] = {v.norm(), a.norm(), j.norm(), w.norm(), al.norm(), jr.norm()};
-    const double lim[6] = {limits.translation.velocity, limits.translation.acceleration, limits.translation.jerk,
-                           limits.rotation.velocity,    limits.rotation.acceleration,    limits.rotation.jerk};
+    const double lim[6] = {limits.translation.velocity,  limits.translation.acceleration,
+                           limits.translation.jerk,      limits.rotation.velocity,
+                           limits.rotation.acceleration, limits.rotation.jerk};
     bool bad = false;
     for (int i = 0; i < 6; ++i) {
       ratio[i] = std::max(ratio[i], value[i] / lim[i]);
@@ -135,7 +142,10 @@ control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant&
 struct Sim {
   Sim(const tcs::PlannerConfig& pc, const plant::PlantParams& pp, const HexapodGeometry& g,
       const plant::ActuatorParams& model, double ff_scale)
-      : planner(pc), plant(pp), law(lawParams(g, plant, model, ff_scale)), fk(g.sensors, g.workspace),
+      : planner(pc),
+        plant(pp),
+        law(lawParams(g, plant, model, ff_scale)),
+        fk(g.sensors, g.workspace),
         sensors(g.sensors) {}
   tcs::Planner planner;
   plant::Plant plant;
@@ -193,7 +203,8 @@ struct Sim {
   }
   std::optional<tcs::Ack> final(std::uint64_t id) const {
     for (auto it = acks.rbegin(); it != acks.rend(); ++it)
-      if (it->command_id == id && it->result != tcs::AckResult::Accepted && it->result != tcs::AckResult::InProgress)
+      if (it->command_id == id && it->result != tcs::AckResult::Accepted &&
+          it->result != tcs::AckResult::InProgress)
         return *it;
     return std::nullopt;
   }
@@ -223,9 +234,11 @@ control::DecoupledParams lawParams(const HexapodGeometry& g, const plant::Plant&
 
 tj::Limits limits(const std::string& v) {
   tj::Limits l;
-  if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &l.velocity, &l.acceleration, &l.jerk) != 3 || !(l.velocity > 0) ||
-      !(l.acceleration > 0) || !(l.jerk > 0) || !std::isfinite(l.velocity + l.acceleration + l.jerk))
-    throw std::invalid_argument("trajectory: limits are VELOCITY,ACCELERATION,JERK, all > 0 (got '" + v + "')");
+  if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &l.velocity, &l.acceleration, &l.jerk) != 3 ||
+      !(l.velocity > 0) || !(l.acceleration > 0) || !(l.jerk > 0) ||
+      !std::isfinite(l.velocity + l.acceleration + l.jerk))
+    throw std::invalid_argument(
+        "trajectory: limits are VELOCITY,ACCELERATION,JERK, all > 0 (got '" + v + "')");
   return l;
 }
 
@@ -234,15 +247,24 @@ Options parse(const Args& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string { return optionValue(args, i, "trajectory: "); };
-    if (a == "--geometry") o.geometry = value();
-    else if (a == "--track-seconds") o.track_seconds = std::stod(value());
-    else if (a == "--settle") o.settle = std::stod(value());
-    else if (a == "--friction-ff-scale") o.friction_ff_scale = std::stod(value());
-    else if (a == "--ff-inertia") o.ff_inertia = true;
-    else if (a == "--quiet") o.quiet = true;
-    else if (a == "--translation") o.translation = limits(value());
-    else if (a == "--rotation") o.rotation = limits(value());
-    else throw std::invalid_argument("trajectory: unknown option " + a);
+    if (a == "--geometry")
+      o.geometry = value();
+    else if (a == "--track-seconds")
+      o.track_seconds = std::stod(value());
+    else if (a == "--settle")
+      o.settle = std::stod(value());
+    else if (a == "--friction-ff-scale")
+      o.friction_ff_scale = std::stod(value());
+    else if (a == "--ff-inertia")
+      o.ff_inertia = true;
+    else if (a == "--quiet")
+      o.quiet = true;
+    else if (a == "--translation")
+      o.translation = limits(value());
+    else if (a == "--rotation")
+      o.rotation = limits(value());
+    else
+      throw std::invalid_argument("trajectory: unknown option " + a);
   }
   if (!(o.friction_ff_scale >= 0) || !std::isfinite(o.friction_ff_scale))
     throw std::invalid_argument("trajectory: --friction-ff-scale must be finite and >= 0");
@@ -280,58 +302,63 @@ int trajectory(const Args& args) {
   };
   // Enable, hold 0.5 s, move; returns the figures and the simulation (tracking goes on in it).
   auto moveRun = [&](const plant::PlantParams& pp, MoveFigures& f) {
-  plant::ActuatorParams model = pp.actuator;
-  if (!o.ff_inertia) model.reflected_mass = 0;
-  auto owned = std::make_unique<Sim>(pc, pp, g, model, o.friction_ff_scale);
-  Sim& sim = *owned;
-  const FkResult start = sim.fk.solve(sim.plant.readSensors().lengths);
-  if (!start.ok()) throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
-  sim.estimate = start.pose();
+    plant::ActuatorParams model = pp.actuator;
+    if (!o.ff_inertia) model.reflected_mass = 0;
+    auto owned = std::make_unique<Sim>(pc, pp, g, model, o.friction_ff_scale);
+    Sim& sim = *owned;
+    const FkResult start = sim.fk.solve(sim.plant.readSensors().lengths);
+    if (!start.ok())
+      throw std::runtime_error(std::string("start-up FK failed: ") + toString(start.error));
+    sim.estimate = start.pose();
 
-  sim.step();
-  tcs::Command c;
-  c.kind = tcs::CommandKind::Enable;
-  if (sim.send(c).result != tcs::AckResult::Completed) throw std::runtime_error("enable rejected");
-  for (int i = 0; i < 500; ++i) sim.step();
-
-  // (a) the move
-  const tj::UserFrame frame(g.home, g.pivot);
-  const Pose start_pose = sim.planner.status().commanded_base;
-  tcs::Command mv;
-  mv.kind = tcs::CommandKind::MoveAbsolute;
-  mv.target.translation = 0.05 * Eigen::Vector3d(3, -2, 1).normalized();
-  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
-  const FixedXYZ r = toFixedXYZ(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * kDeg, axis)));
-  mv.target.rotation = Eigen::Vector3d(r.rx, r.ry, r.rz);
-  const tcs::Ack acc = sim.send(mv);
-  if (acc.result != tcs::AckResult::Accepted) throw std::runtime_error("move rejected: " + acc.reason);
-  const Pose goal = frame.toBase(mv.target);
-  const Eigen::Vector3d c0 = start_pose.toBase(g.pivot), dir = (goal.toBase(g.pivot) - c0).normalized();
-  const Eigen::AngleAxisd full(goal.rotation * start_pose.rotation.conjugate());
-  LimitMonitor lm;
-  lm.limits = pc.initial_limits.motion;
-  lm.pivot = g.pivot;
-  double dev_t = 0, dev_r = 0;
-  const double t_move = sim.t;
-  while (!sim.final(acc.command_id) && sim.t < t_move + 60) {
     sim.step();
-    lm.add(sim.last.sample.pose);
-    const Pose truth = sim.plant.truePose();
-    const Eigen::Vector3d d = truth.toBase(g.pivot) - c0;
-    dev_t = std::max(dev_t, (d - d.dot(dir) * dir).norm());
-    const Eigen::AngleAxisd rel(truth.rotation * start_pose.rotation.conjugate());
-    const double along = (rel.angle() * rel.axis()).dot(full.axis());
-    const Eigen::Quaterniond on_axis(Eigen::AngleAxisd(along, full.axis()));
-    dev_r = std::max(dev_r, on_axis.angularDistance(truth.rotation * start_pose.rotation.conjugate()));
-  }
-  const auto move_ack = sim.final(acc.command_id);
-  f.ok = move_ack && move_ack->result == tcs::AckResult::Completed;
-  f.time = sim.t - t_move;
-  f.dev_t = dev_t;
-  f.dev_r = dev_r;
-  f.lm = lm;
-  for (int i = 0; i < 1000; ++i) sim.step();
-  return owned;
+    tcs::Command c;
+    c.kind = tcs::CommandKind::Enable;
+    if (sim.send(c).result != tcs::AckResult::Completed)
+      throw std::runtime_error("enable rejected");
+    for (int i = 0; i < 500; ++i) sim.step();
+
+    // (a) the move
+    const tj::UserFrame frame(g.home, g.pivot);
+    const Pose start_pose = sim.planner.status().commanded_base;
+    tcs::Command mv;
+    mv.kind = tcs::CommandKind::MoveAbsolute;
+    mv.target.translation = 0.05 * Eigen::Vector3d(3, -2, 1).normalized();
+    const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -1).normalized();
+    const FixedXYZ r = toFixedXYZ(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * kDeg, axis)));
+    mv.target.rotation = Eigen::Vector3d(r.rx, r.ry, r.rz);
+    const tcs::Ack acc = sim.send(mv);
+    if (acc.result != tcs::AckResult::Accepted)
+      throw std::runtime_error("move rejected: " + acc.reason);
+    const Pose goal = frame.toBase(mv.target);
+    const Eigen::Vector3d c0 = start_pose.toBase(g.pivot),
+                          dir = (goal.toBase(g.pivot) - c0).normalized();
+    const Eigen::AngleAxisd full(goal.rotation * start_pose.rotation.conjugate());
+    LimitMonitor lm;
+    lm.limits = pc.initial_limits.motion;
+    lm.pivot = g.pivot;
+    double dev_t = 0, dev_r = 0;
+    const double t_move = sim.t;
+    while (!sim.final(acc.command_id) && sim.t < t_move + 60) {
+      sim.step();
+      lm.add(sim.last.sample.pose);
+      const Pose truth = sim.plant.truePose();
+      const Eigen::Vector3d d = truth.toBase(g.pivot) - c0;
+      dev_t = std::max(dev_t, (d - d.dot(dir) * dir).norm());
+      const Eigen::AngleAxisd rel(truth.rotation * start_pose.rotation.conjugate());
+      const double along = (rel.angle() * rel.axis()).dot(full.axis());
+      const Eigen::Quaterniond on_axis(Eigen::AngleAxisd(along, full.axis()));
+      dev_r = std::max(dev_r,
+                       on_axis.angularDistance(truth.rotation * start_pose.rotation.conjugate()));
+    }
+    const auto move_ack = sim.final(acc.command_id);
+    f.ok = move_ack && move_ack->result == tcs::AckResult::Completed;
+    f.time = sim.t - t_move;
+    f.dev_t = dev_t;
+    f.dev_r = dev_r;
+    f.lm = lm;
+    for (int i = 0; i < 1000; ++i) sim.step();
+    return owned;
   };
   MoveFigures mf, nc;
   const auto owned = moveRun(pp, mf);
@@ -352,7 +379,8 @@ int trajectory(const Args& args) {
   tc.kind = tcs::CommandKind::Track;
   tc.track_id = 1;
   const tcs::Ack tacc = sim.send(tc);
-  if (tacc.result != tcs::AckResult::Accepted) throw std::runtime_error("track rejected: " + tacc.reason);
+  if (tacc.result != tcs::AckResult::Accepted)
+    throw std::runtime_error("track rejected: " + tacc.reason);
   const double t0 = sim.t, lead = 0.1, rate = 20;
   double next = t0;
   std::uint64_t seq = 0;
@@ -366,7 +394,8 @@ int trajectory(const Args& args) {
     sim.step();
     const Pose want = frame.toBase(skyPath(u0, sim.t - t0));  // the plant is now at sim.t
     const Pose truth = sim.plant.truePose();
-    const double et = (truth.toBase(g.pivot) - want.toBase(g.pivot)).norm(), er = rotationDistance(truth, want);
+    const double et = (truth.toBase(g.pivot) - want.toBase(g.pivot)).norm(),
+                 er = rotationDistance(truth, want);
     if (et > 2e-6 || er > 2e-6) last_bad = sim.t;
     if (sim.t > t0 + o.settle) {
       trk_t = std::max(trk_t, et);
@@ -388,27 +417,37 @@ int trajectory(const Args& args) {
     sm.add(sim.last.sample.pose);
   }
   const bool stop_ok = track_ack && track_ack->result == tcs::AckResult::Completed &&
-                       sim.planner.state() == tcs::PlannerState::EnabledIdle && sm.violations == 0 &&
-                       sim.last.sample.velocity.norm() == 0 && sim.plant.trueTwist().head<3>().norm() < 1e-6;
+                       sim.planner.state() == tcs::PlannerState::EnabledIdle &&
+                       sm.violations == 0 && sim.last.sample.velocity.norm() == 0 &&
+                       sim.plant.trueTwist().head<3>().norm() < 1e-6;
   const bool fault = sim.law.state() == control::ControllerState::Fault;
 
   if (!o.quiet) {
-    std::printf("trajectory: lockstep 1 kHz, geometry %s, payload %.0f kg, decoupled law (inertia-weighted), "
-                "friction feed-forward x%.2f of the plant's constants, ideal sensors (5 nm)\n", g.source.c_str(),
-                g.payload.mass, o.friction_ff_scale);
-    std::printf("  (a) move 50 mm / 0.5 deg: %s in %.3f s; true pivot off the line max %.4f um, rotation off "
-                "the axis max %.4f urad; setpoint limit violations %d (max ratio v %.6f a %.6f j %.6f, w %.6f "
-                "alpha %.6f jerk %.6f)\n",
-                move_ok ? "completed" : "NOT completed", move_time, 1e6 * dev_t, 1e6 * dev_r, lm.violations,
-                lm.ratio[0], lm.ratio[1], lm.ratio[2], lm.ratio[3], lm.ratio[4], lm.ratio[5]);
-    std::printf("      without the actuators' Coulomb friction (%.0f N): %.4f um / %.4f urad off the line / axis\n",
-                pp.actuator.coulomb_friction, 1e6 * nc.dev_t, 1e6 * nc.dev_r);
-    std::printf("  (b) 20 Hz stream for %.0f s (%d samples refused): true pose vs path after %.1f s max %.4f um / "
-                "%.4f urad, within 2 um / 2 urad from %.3f s; stream stopped at t+%.1f s: %s (%s), stop "
-                "violations %d\n",
-                o.track_seconds, refused, o.settle, 1e6 * trk_t, 1e6 * trk_r, last_bad - t0, t_last - t0,
-                stop_ok ? "controlled stop" : "NOT a controlled stop",
-                track_ack ? track_ack->reason.c_str() : "no final ack", sm.violations);
+    std::printf(
+        "trajectory: lockstep 1 kHz, geometry %s, payload %.0f kg, decoupled law "
+        "(inertia-weighted), "
+        "friction feed-forward x%.2f of the plant's constants, ideal sensors (5 nm)\n",
+        g.source.c_str(), g.payload.mass, o.friction_ff_scale);
+    std::printf(
+        "  (a) move 50 mm / 0.5 deg: %s in %.3f s; true pivot off the line max %.4f um, rotation "
+        "off "
+        "the axis max %.4f urad; setpoint limit violations %d (max ratio v %.6f a %.6f j %.6f, w "
+        "%.6f "
+        "alpha %.6f jerk %.6f)\n",
+        move_ok ? "completed" : "NOT completed", move_time, 1e6 * dev_t, 1e6 * dev_r, lm.violations,
+        lm.ratio[0], lm.ratio[1], lm.ratio[2], lm.ratio[3], lm.ratio[4], lm.ratio[5]);
+    std::printf(
+        "      without the actuators' Coulomb friction (%.0f N): %.4f um / %.4f urad off the line "
+        "/ axis\n",
+        pp.actuator.coulomb_friction, 1e6 * nc.dev_t, 1e6 * nc.dev_r);
+    std::printf(
+        "  (b) 20 Hz stream for %.0f s (%d samples refused): true pose vs path after %.1f s max "
+        "%.4f um / "
+        "%.4f urad, within 2 um / 2 urad from %.3f s; stream stopped at t+%.1f s: %s (%s), stop "
+        "violations %d\n",
+        o.track_seconds, refused, o.settle, 1e6 * trk_t, 1e6 * trk_r, last_bad - t0, t_last - t0,
+        stop_ok ? "controlled stop" : "NOT a controlled stop",
+        track_ack ? track_ack->reason.c_str() : "no final ack", sm.violations);
   }
   printResult({{"path_deviation_um", 1e6 * dev_t},
                {"path_deviation_urad", 1e6 * dev_r},

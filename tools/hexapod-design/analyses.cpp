@@ -12,17 +12,17 @@
 #define HEXAPOD_DESIGN_HAVE_VALIDATE 1
 #endif
 
+#include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <fmt/format.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <sstream>
-#include <unistd.h>
 
 namespace hexapod::design_tool {
 namespace {
@@ -30,8 +30,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 std::string motionText(const Vector6d& m) {
-  return fmt::format("x {:.4g} mm, y {:.4g} mm, z {:.4g} mm, rx {:.4g} deg, ry {:.4g} deg, rz {:.4g} deg", m(0) * 1e3,
-                     m(1) * 1e3, m(2) * 1e3, m(3) / kDeg, m(4) / kDeg, m(5) / kDeg);
+  return fmt::format(
+      "x {:.4g} mm, y {:.4g} mm, z {:.4g} mm, rx {:.4g} deg, ry {:.4g} deg, rz {:.4g} deg",
+      m(0) * 1e3, m(1) * 1e3, m(2) * 1e3, m(3) / kDeg, m(4) / kDeg, m(5) / kDeg);
 }
 
 std::string legLabel(int n) { return "leg " + std::to_string(n + 1); }
@@ -48,9 +49,10 @@ Pose poseAt(const Context& c, const std::optional<Vector6d>& m) {
 void noteLimits(const Context& c, const Pose& pose, Section& s) {
   const design::Feasibility f(c.model);
   if (const auto v = f.check(pose)) {
-    s.notes.push_back(std::string("WARNING: this pose is outside the motion limits: ") + design::limitKindName(v->kind) +
-                      std::string(", ") + v->set + " " + std::to_string(v->leg) + " (value " +
-                      fmt::format("{:.6g}", v->value) + ", limit " + fmt::format("{:.6g}", v->bound) + ")");
+    s.notes.push_back(std::string("WARNING: this pose is outside the motion limits: ") +
+                      design::limitKindName(v->kind) + std::string(", ") + v->set + " " +
+                      std::to_string(v->leg) + " (value " + fmt::format("{:.6g}", v->value) +
+                      ", limit " + fmt::format("{:.6g}", v->bound) + ")");
   }
 }
 
@@ -81,9 +83,9 @@ std::vector<LabelledPose> sensitivityPoses(const Context& c) {
       {"max tilt rx", m(0, 0, 0, w.max_rotation, 0, 0)},
       {"corner +x +y +z", m(w.translation_half_range.x(), w.translation_half_range.y(),
                             w.translation_half_range.z(), 0, 0, 0)},
-      {"corner + max tilt/yaw", m(w.translation_half_range.x(), -w.translation_half_range.y(),
-                                  w.translation_half_range.z(), w.max_rotation / 2, 0,
-                                  w.max_rotation / 2)},
+      {"corner + max tilt/yaw",
+       m(w.translation_half_range.x(), -w.translation_half_range.y(), w.translation_half_range.z(),
+         w.max_rotation / 2, 0, w.max_rotation / 2)},
   };
   if (c.options.at) p.insert(p.begin(), {"--at", *c.options.at});
   return p;
@@ -91,22 +93,23 @@ std::vector<LabelledPose> sensitivityPoses(const Context& c) {
 
 }  // namespace
 
-Options::Options() {
-  steps << 1e-4, 1e-4, 1e-4, 0.1 * kDeg, 0.1 * kDeg, 0.1 * kDeg;
-}
+Options::Options() { steps << 1e-4, 1e-4, 1e-4, 0.1 * kDeg, 0.1 * kDeg, 0.1 * kDeg; }
 
 // ---------------------------------------------------------------------------------- legs
 std::vector<Section> analyseLegs(const Context& c) {
   Section s;
   s.title = "Nominal leg lengths at home";
   s.notes.push_back("home: position (" + fmt::format("{:.4f}", c.model.home.position.x()) + ", " +
-                    fmt::format("{:.4f}", c.model.home.position.y()) + ", " + fmt::format("{:.4f}", c.model.home.position.z()) +
-                    ") m; pivot (platform frame) (" + fmt::format("{:.4f}", c.model.pivot.x()) + ", " +
-                    fmt::format("{:.4f}", c.model.pivot.y()) + ", " + fmt::format("{:.4f}", c.model.pivot.z()) + ") m");
-  s.notes.push_back(std::string("sensor layout: ") +
-                    (c.geometry.sensors.layout == SensorLayout::Similar
-                         ? "similar (the paper's; mu = " + fmt::format("{:.4g}", c.geometry.sensors.mu) + ")"
-                         : "general"));
+                    fmt::format("{:.4f}", c.model.home.position.y()) + ", " +
+                    fmt::format("{:.4f}", c.model.home.position.z()) +
+                    ") m; pivot (platform frame) (" + fmt::format("{:.4f}", c.model.pivot.x()) +
+                    ", " + fmt::format("{:.4f}", c.model.pivot.y()) + ", " +
+                    fmt::format("{:.4f}", c.model.pivot.z()) + ") m");
+  s.notes.push_back(
+      std::string("sensor layout: ") +
+      (c.geometry.sensors.layout == SensorLayout::Similar
+           ? "similar (the paper's; mu = " + fmt::format("{:.4g}", c.geometry.sensors.mu) + ")"
+           : "general"));
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
     const Vector6d len = legLengths(set.legs, c.model.home);
@@ -137,12 +140,15 @@ std::vector<Section> analyseLegs(const Context& c) {
 std::vector<Section> analyseResolution(const Context& c) {
   Section s;
   s.title = "Resolution table (design paper Table 1): leg-length changes for single steps";
-  s.notes.push_back("steps: " + motionText(c.options.steps) +
-                    " (rotations about fixed base axes through the pivot); exact inverse kinematics");
-  s.notes.push_back("second-order effects show where the first-order change is ~0 (the paper's 0.0001 entries)");
+  s.notes.push_back(
+      "steps: " + motionText(c.options.steps) +
+      " (rotations about fixed base axes through the pivot); exact inverse kinematics");
+  s.notes.push_back(
+      "second-order effects show where the first-order change is ~0 (the paper's 0.0001 entries)");
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
-    const Matrix6d T = design::resolutionTable(set.legs, c.model.home, c.model.pivot, c.options.steps);
+    const Matrix6d T =
+        design::resolutionTable(set.legs, c.model.home, c.model.pivot, c.options.steps);
     Table t;
     t.title = set.name + " length changes";
     t.columns = {Column::label("leg")};
@@ -168,10 +174,16 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
     const design::LegSetModel& set = legSet(c, k);
     const double r = k == 0 ? c.options.actuator_resolution : c.options.sensor_resolution;
     Section s;
-    s.title = "Platform resolution from one " + set.name + " resolution step of " + fmt::format("{:.4g}", r * 1e9) + " nm";
-    s.notes.push_back("worst case: every leg off by up to one step with the worst signs, r * sum_n |J^-1(k,n)|;");
-    s.notes.push_back("1-sigma: independent leg errors of 1-sigma r, r * |row k of J^-1|. J = d lengths / d motion");
-    s.notes.push_back("(translations of the pivot, rotations about it). inf: the legs are singular there (cond > 1e10).");
+    s.title = "Platform resolution from one " + set.name + " resolution step of " +
+              fmt::format("{:.4g}", r * 1e9) + " nm";
+    s.notes.push_back(
+        "worst case: every leg off by up to one step with the worst signs, r * sum_n |J^-1(k,n)|;");
+    s.notes.push_back(
+        "1-sigma: independent leg errors of 1-sigma r, r * |row k of J^-1|. J = d lengths / d "
+        "motion");
+    s.notes.push_back(
+        "(translations of the pivot, rotations about it). inf: the legs are singular there (cond > "
+        "1e10).");
     Table worst, sigma;
     worst.title = set.name + "s: worst case";
     sigma.title = set.name + "s: 1-sigma";
@@ -184,8 +196,8 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
     }
     int singular = 0;
     for (const auto& p : poses) {
-      const auto res = design::platformResolution(set.legs, design::applyMotion(c.model.home, c.model.pivot, p.motion),
-                                                  c.model.pivot, r);
+      const auto res = design::platformResolution(
+          set.legs, design::applyMotion(c.model.home, c.model.pivot, p.motion), c.model.pivot, r);
       singular += res.singular;
       std::vector<Cell> rw = {p.label, res.condition}, rs = {p.label, res.condition};
       for (int i = 0; i < 6; ++i) {
@@ -196,8 +208,9 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
       sigma.add(rs);
     }
     if (singular > 0) {
-      s.notes.push_back("WARNING: the " + set.name + "s are singular at " + std::to_string(singular) + " of " +
-                        std::to_string(poses.size()) + " poses: they cannot resolve the platform pose there.");
+      s.notes.push_back("WARNING: the " + set.name + "s are singular at " +
+                        std::to_string(singular) + " of " + std::to_string(poses.size()) +
+                        " poses: they cannot resolve the platform pose there.");
     }
     s.tables = {worst, sigma};
     out.push_back(s);
@@ -211,8 +224,8 @@ std::vector<Section> analyseJointAngles(const Context& c) {
   // largest rotation about each axis.
   const WorkspaceBox& w = c.geometry.workspace;
   Vector6d to;
-  to << w.translation_half_range.x() / 2, w.translation_half_range.y() / 4, w.translation_half_range.z() / 4,
-      w.max_rotation / 4, w.max_rotation / 4, w.max_rotation / 4;
+  to << w.translation_half_range.x() / 2, w.translation_half_range.y() / 4,
+      w.translation_half_range.z() / 4, w.max_rotation / 4, w.max_rotation / 4, w.max_rotation / 4;
   if (c.options.to) to = *c.options.to;
   const Vector6d from = c.options.from.value_or(Vector6d::Zero());
   const Pose p0 = design::applyMotion(c.model.home, c.model.pivot, from);
@@ -221,8 +234,11 @@ std::vector<Section> analyseJointAngles(const Context& c) {
   s.title = "Joint angles over a move";
   s.notes.push_back("from: " + motionText(from) + " (relative to home)");
   s.notes.push_back("to:   " + motionText(to));
-  s.notes.push_back("swing = acos((Lf^2 + L0^2 - D^2) / (2 Lf L0)) (paper eq. 2 with the division it lacks);");
-  s.notes.push_back("from axis = angle between the leg at 'to' and the joint's mounting axis (what the limit applies to)");
+  s.notes.push_back(
+      "swing = acos((Lf^2 + L0^2 - D^2) / (2 Lf L0)) (paper eq. 2 with the division it lacks);");
+  s.notes.push_back(
+      "from axis = angle between the leg at 'to' and the joint's mounting axis (what the limit "
+      "applies to)");
   noteLimits(c, pf, s);
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
@@ -230,7 +246,8 @@ std::vector<Section> analyseJointAngles(const Context& c) {
     const Vector6d l0 = legLengths(set.legs, p0);
     const Vector6d lf = legLengths(set.legs, pf);
     Table t;
-    t.title = set.name + "s (limits: base " + fmt::format("{:.2f}", set.max_base_joint_angle / kDeg) + " deg, platform " +
+    t.title = set.name + "s (limits: base " +
+              fmt::format("{:.2f}", set.max_base_joint_angle / kDeg) + " deg, platform " +
               fmt::format("{:.2f}", set.max_platform_joint_angle / kDeg) + " deg)";
     t.columns = {Column::label("leg"),
                  Column::number("length_from", "m", 1e3, "mm", 3),
@@ -261,19 +278,25 @@ std::vector<Section> analyseLoads(const Context& c) {
   const Payload& payload = c.geometry.payload;
   Section s;
   s.title = "Actuator loads holding the payload";
-  s.notes.push_back("payload " + fmt::format("{:.6g}", payload.mass) + " kg, COM (platform frame) (" +
-                    fmt::format("{:.4g}", payload.com_platform.x()) + ", " + fmt::format("{:.4g}", payload.com_platform.y()) + ", " +
+  s.notes.push_back("payload " + fmt::format("{:.6g}", payload.mass) +
+                    " kg, COM (platform frame) (" +
+                    fmt::format("{:.4g}", payload.com_platform.x()) + ", " +
+                    fmt::format("{:.4g}", payload.com_platform.y()) + ", " +
                     fmt::format("{:.4g}", payload.com_platform.z()) + ") m; weight " +
                     fmt::format("{:.4g}", payload.mass * 9.80665 / 1e3) + " kN");
-  s.notes.push_back(c.options.at ? "pose: " + motionText(*c.options.at) + " from home" : "pose: home");
-  s.notes.push_back("+ = compression (the leg pushes the platform away from the base); elevation 90 deg = zenith");
+  s.notes.push_back(c.options.at ? "pose: " + motionText(*c.options.at) + " from home"
+                                 : "pose: home");
+  s.notes.push_back(
+      "+ = compression (the leg pushes the platform away from the base); elevation 90 deg = "
+      "zenith");
   noteLimits(c, pose, s);
   Table t;
   t.title = "leg forces";
   t.columns = {Column::label("leg")};
   std::vector<Vector6d> forces;
   for (double e : elevations) {
-    t.columns.push_back(Column::number("force_at_" + fmt::format("{:.4g}", e / kDeg) + "deg", "N", 1e-3, "kN", 3));
+    t.columns.push_back(
+        Column::number("force_at_" + fmt::format("{:.4g}", e / kDeg) + "deg", "N", 1e-3, "kN", 3));
     forces.push_back(design::legLoads(c.model.actuators.legs, pose, payload, e));
   }
   for (int n = 0; n < 6; ++n) {
@@ -282,7 +305,8 @@ std::vector<Section> analyseLoads(const Context& c) {
     t.add(row);
   }
   for (std::size_t i = 0; i < elevations.size(); ++i) {
-    s.notes.push_back("elevation " + fmt::format("{:.4g}", elevations[i] / kDeg) + " deg: max |force| " +
+    s.notes.push_back("elevation " + fmt::format("{:.4g}", elevations[i] / kDeg) +
+                      " deg: max |force| " +
                       fmt::format("{:.4g}", forces[i].cwiseAbs().maxCoeff() / 1e3) + " kN");
   }
   s.tables.push_back(t);
@@ -297,16 +321,19 @@ std::vector<Section> analyseStiffness(const Context& c) {
   const Matrix6d Kp = design::stiffnessAboutPivot(c.model.actuators.legs, pose, c.model.pivot, k);
   Section s;
   s.title = "Actuator stiffness (legs as ideal struts, paper section 3.3)";
-  s.notes.push_back("axial stiffness per actuator " + fmt::format("{:.4g}", c.geometry.actuator_axial_stiffness) +
-                    " N/m (series combination, paper eq. 4); " +
-                    (c.options.at ? "pose: " + motionText(*c.options.at) : std::string("pose: home")));
-  s.notes.push_back("K = J^T diag(k) J; blocks [N/m, N/rad; N m/m, N m/rad]; symmetric positive definite");
+  s.notes.push_back(
+      "axial stiffness per actuator " + fmt::format("{:.4g}", c.geometry.actuator_axial_stiffness) +
+      " N/m (series combination, paper eq. 4); " +
+      (c.options.at ? "pose: " + motionText(*c.options.at) : std::string("pose: home")));
+  s.notes.push_back(
+      "K = J^T diag(k) J; blocks [N/m, N/rad; N m/m, N m/rad]; symmetric positive definite");
   noteLimits(c, pose, s);
   auto matrixTable = [](const std::string& title, const Matrix6d& M) {
     Table t;
     t.title = title;
     t.columns = {Column::label("row")};
-    for (int j = 0; j < 6; ++j) t.columns.push_back(Column::number(design::axisName(j), "", 1, "SI", 0));
+    for (int j = 0; j < 6; ++j)
+      t.columns.push_back(Column::number(design::axisName(j), "", 1, "SI", 0));
     const double tiny = 1e-12 * M.cwiseAbs().maxCoeff();  // rounding noise shows as 0
     for (int i = 0; i < 6; ++i) {
       std::vector<Cell> row = {std::string(design::axisName(i))};
@@ -315,11 +342,15 @@ std::vector<Section> analyseStiffness(const Context& c) {
     }
     return t;
   };
-  s.tables.push_back(matrixTable("6x6 stiffness, displacements of the platform origin (retract coordinates)", K));
-  s.tables.push_back(matrixTable("6x6 stiffness, translations of the pivot and rotations about it", Kp));
+  s.tables.push_back(
+      matrixTable("6x6 stiffness, displacements of the platform origin (retract coordinates)", K));
+  s.tables.push_back(
+      matrixTable("6x6 stiffness, translations of the pivot and rotations about it", Kp));
   const Vector6d ax = design::axisStiffness(Kp);
   Table a;
-  a.title = "stiffness about the pivot, one axis loaded alone: 1/(K^-1)_kk (machine output: N/m, N m/rad)";
+  a.title =
+      "stiffness about the pivot, one axis loaded alone: 1/(K^-1)_kk (machine output: N/m, N "
+      "m/rad)";
   a.columns = {Column::label("axis"), Column::number("stiffness", "", 1e-6, "N/um | N m/urad", 3)};
   for (int i = 0; i < 6; ++i) a.add({std::string(design::axisName(i)), ax(i)});
   s.tables.push_back(a);
@@ -327,9 +358,12 @@ std::vector<Section> analyseStiffness(const Context& c) {
   Table sag;
   sag.title = "deflection of the pivot under the payload weight (elastic legs only)";
   sag.columns = {Column::label("elevation"),
-                 Column::number("dx", "m", 1e6, "um", 3), Column::number("dy", "m", 1e6, "um", 3),
-                 Column::number("dz", "m", 1e6, "um", 3), Column::number("drx", "rad", 1e6, "urad", 3),
-                 Column::number("dry", "rad", 1e6, "urad", 3), Column::number("drz", "rad", 1e6, "urad", 3)};
+                 Column::number("dx", "m", 1e6, "um", 3),
+                 Column::number("dy", "m", 1e6, "um", 3),
+                 Column::number("dz", "m", 1e6, "um", 3),
+                 Column::number("drx", "rad", 1e6, "urad", 3),
+                 Column::number("dry", "rad", 1e6, "urad", 3),
+                 Column::number("drz", "rad", 1e6, "urad", 3)};
   const Matrix6d Kinv = K.fullPivLu().inverse();
   for (double e : {90 * kDeg, 0.0}) {
     const Eigen::Vector3d F = c.geometry.payload.mass * gravityAtElevation(e);
@@ -364,37 +398,52 @@ std::vector<Section> analyseWorkspace(const Context& c) {
     const bool tty = isatty(STDERR_FILENO) != 0;
     double last = -1;
     o.progress = [&](int done, int total) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const bool final = done == total;
       if ((t > 1.0 && t - last >= 0.5) || (final && last >= 0)) {
-        std::fprintf(stderr, "%sworkspace %s: %d/%d rays (%.1f s)%s", tty ? "\r" : "", plane.c_str(), done, total,
-                     t, tty && !final ? "" : "\n");
+        std::fprintf(stderr, "%sworkspace %s: %d/%d rays (%.1f s)%s", tty ? "\r" : "",
+                     plane.c_str(), done, total, t, tty && !final ? "" : "\n");
         last = t;
       }
     };
     const design::Slice slice = design::workspaceSlice(feasibility, o);
     Section s;
-    s.title = o.plane == design::SlicePlane::XZ ? "Workspace slice X-Z at Y = 0 (paper Figure 4)"
-                                                : "Workspace slice X-Y at Z = home " + fmt::format("{:+.4g}", o.offset * 1e3) +
-                                                      " mm (paper Figure 5)";
-    s.notes.push_back("translations of the platform from home without rotation; limits: strokes, joint angles "
-                      "(from the mounting axes), leg-to-leg clearance (actuators, sensors, actuator-sensor)");
-    s.notes.push_back(std::to_string(o.rays) + " rays, boundary by march (" + std::to_string(o.march_steps) +
-                      " steps to " + fmt::format("{:.3g}", o.max_radius) + " m) and bisection to " +
+    s.title = o.plane == design::SlicePlane::XZ
+                  ? "Workspace slice X-Z at Y = 0 (paper Figure 4)"
+                  : "Workspace slice X-Y at Z = home " + fmt::format("{:+.4g}", o.offset * 1e3) +
+                        " mm (paper Figure 5)";
+    s.notes.push_back(
+        "translations of the platform from home without rotation; limits: strokes, joint angles "
+        "(from the mounting axes), leg-to-leg clearance (actuators, sensors, actuator-sensor)");
+    s.notes.push_back(std::to_string(o.rays) + " rays, boundary by march (" +
+                      std::to_string(o.march_steps) + " steps to " +
+                      fmt::format("{:.3g}", o.max_radius) + " m) and bisection to " +
                       fmt::format("{:.2g}", o.tolerance * 1e6) + " um");
     for (const auto& w : feasibility.warnings()) s.notes.push_back("note: " + w);
     if (!slice.centre_feasible) {
-      s.notes.push_back("the slice centre is outside the workspace: " + slice.centre_limit.describe());
+      s.notes.push_back("the slice centre is outside the workspace: " +
+                        slice.centre_limit.describe());
     } else {
       double rmin = 1e9, rmax = 0, amin = 0, amax = 0;
       std::map<std::string, int> kinds;
       for (const auto& p : slice.points) {
-        if (p.radius < rmin) { rmin = p.radius; amin = p.angle; }
-        if (p.radius > rmax) { rmax = p.radius; amax = p.angle; }
-        kinds[p.limited ? std::string(design::limitKindName(p.limit.kind)) + " (" + p.limit.set + ")" : "none"]++;
+        if (p.radius < rmin) {
+          rmin = p.radius;
+          amin = p.angle;
+        }
+        if (p.radius > rmax) {
+          rmax = p.radius;
+          amax = p.angle;
+        }
+        kinds[p.limited
+                  ? std::string(design::limitKindName(p.limit.kind)) + " (" + p.limit.set + ")"
+                  : "none"]++;
       }
-      s.notes.push_back("boundary radius: min " + fmt::format("{:.2f}", rmin * 1e3) + " mm at " + fmt::format("{:.1f}", amin / kDeg) +
-                        " deg, max " + fmt::format("{:.2f}", rmax * 1e3) + " mm at " + fmt::format("{:.1f}", amax / kDeg) + " deg");
+      s.notes.push_back("boundary radius: min " + fmt::format("{:.2f}", rmin * 1e3) + " mm at " +
+                        fmt::format("{:.1f}", amin / kDeg) + " deg, max " +
+                        fmt::format("{:.2f}", rmax * 1e3) + " mm at " +
+                        fmt::format("{:.1f}", amax / kDeg) + " deg");
       std::string lim = "limiting constraint (rays):";
       for (const auto& [k, n] : kinds) lim += " " + k + " " + std::to_string(n) + ";";
       s.notes.push_back(lim);
@@ -406,14 +455,19 @@ std::vector<Section> analyseWorkspace(const Context& c) {
     }
     const char* second = o.plane == design::SlicePlane::XZ ? "z" : "y";
     Table t;
-    t.title = c.options.full_tables ? "boundary" : "boundary (every 15 deg; --csv/--json or --out-dir for every ray)";
-    t.columns = {Column::number("angle", "rad", 1 / kDeg, "deg", 1), Column::number("radius", "m", 1e3, "mm", 2),
+    t.title = c.options.full_tables
+                  ? "boundary"
+                  : "boundary (every 15 deg; --csv/--json or --out-dir for every ray)";
+    t.columns = {Column::number("angle", "rad", 1 / kDeg, "deg", 1),
+                 Column::number("radius", "m", 1e3, "mm", 2),
                  Column::number("x", "m", 1e3, "mm", 2), Column::number(second, "m", 1e3, "mm", 2),
                  Column::label("limited_by")};
-    const int every = c.options.full_tables ? 1 : std::max(1, static_cast<int>(std::lround(o.rays / 24.0)));
+    const int every =
+        c.options.full_tables ? 1 : std::max(1, static_cast<int>(std::lround(o.rays / 24.0)));
     for (std::size_t i = 0; i < slice.points.size(); i += every) {
       const auto& p = slice.points[i];
-      t.add({p.angle, p.radius, p.u, p.v, p.limited ? p.limit.describe() : std::string("(none within max radius)")});
+      t.add({p.angle, p.radius, p.u, p.v,
+             p.limited ? p.limit.describe() : std::string("(none within max radius)")});
     }
     s.tables.push_back(t);
     out.push_back(s);
@@ -442,8 +496,12 @@ Noise poseNoiseOf(const LegSet& legs, const Pose& pose, double sigma) {
     return {cond, inf, inf};
   }
   const Matrix6d C = (J.transpose() * J).inverse();
-  const double p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.topLeftCorner<3, 3>()).eigenvalues().maxCoeff();
-  const double r = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.bottomRightCorner<3, 3>()).eigenvalues().maxCoeff();
+  const double p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.topLeftCorner<3, 3>())
+                       .eigenvalues()
+                       .maxCoeff();
+  const double r = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C.bottomRightCorner<3, 3>())
+                       .eigenvalues()
+                       .maxCoeff();
   return {cond, sigma * std::sqrt(p), sigma * std::sqrt(r)};
 #endif
 }
@@ -454,16 +512,19 @@ std::vector<Section> analyseConditioning(const Context& c) {
   const double sigma = c.geometry.sensor_noise;
   Section s;
   s.title = "Conditioning: pose uncertainty for the configured sensor noise";
-  s.notes.push_back("sensor noise " + fmt::format("{:.4g}", sigma * 1e9) + " nm (1 sigma, independent); pose noise = 1-sigma "
+  s.notes.push_back("sensor noise " + fmt::format("{:.4g}", sigma * 1e9) +
+                    " nm (1 sigma, independent); pose noise = 1-sigma "
                     "along the worst direction of sigma^2 (J^T J)^-1 (platform origin, rotation)");
-  s.notes.push_back(std::string("sensor layout: ") +
-                    (c.geometry.sensors.layout == SensorLayout::Similar ? "similar (the paper's)" : "general"));
+  s.notes.push_back(
+      std::string("sensor layout: ") +
+      (c.geometry.sensors.layout == SensorLayout::Similar ? "similar (the paper's)" : "general"));
 #ifdef HEXAPOD_DESIGN_HAVE_VALIDATE
   try {
     validateSensorGeometry(c.geometry.sensors);
     if (c.geometry.sensors.layout == SensorLayout::Similar) {
       s.notes.push_back("cond(Q) of the similar closed form = " +
-                        fmt::format("{:.4g}", similarQCondition(c.geometry.sensors.mu, c.geometry.sensors.legs.base)));
+                        fmt::format("{:.4g}", similarQCondition(c.geometry.sensors.mu,
+                                                                c.geometry.sensors.legs.base)));
     }
   } catch (const GeometryError& e) {
     s.notes.push_back(std::string("GEOMETRY REJECTED by the kinematics validation: ") + e.what());
@@ -494,19 +555,21 @@ std::vector<Section> analyseConditioning(const Context& c) {
   }
   s.tables.push_back(t);
   if (singular > 0) {
-    s.notes.push_back("WARNING: the sensor layout is singular at " + std::to_string(singular) +
-                      " of the listed poses (home and pure tilts/yaw for the paper's similar layout): the "
-                      "sensors cannot measure the pose there and the loop must not be enabled there.");
+    s.notes.push_back(
+        "WARNING: the sensor layout is singular at " + std::to_string(singular) +
+        " of the listed poses (home and pure tilts/yaw for the paper's similar layout): the "
+        "sensors cannot measure the pose there and the loop must not be enabled there.");
   }
 #ifdef HEXAPOD_DESIGN_HAVE_VALIDATE
   {
     const Conditioning w = evaluateConditioning(c.model.sensors.legs, c.geometry.workspace, sigma);
-    const Conditioning wa = evaluateConditioning(c.model.actuators.legs, c.geometry.workspace, sigma);
+    const Conditioning wa =
+        evaluateConditioning(c.model.actuators.legs, c.geometry.workspace, sigma);
     s.notes.push_back("over the kinematics library's workspace grid (" + std::to_string(w.poses) +
-                      " poses): sensors worst cond " + fmt::format("{:.4g}", w.worst_condition) + ", position noise " +
-                      fmt::format("{:.4g}", w.position_noise_m * 1e9) + " nm, rotation noise " +
-                      fmt::format("{:.4g}", w.rotation_noise_rad * 1e9) + " nrad; actuators worst cond " +
-                      fmt::format("{:.4g}", wa.worst_condition));
+                      " poses): sensors worst cond " + fmt::format("{:.4g}", w.worst_condition) +
+                      ", position noise " + fmt::format("{:.4g}", w.position_noise_m * 1e9) +
+                      " nm, rotation noise " + fmt::format("{:.4g}", w.rotation_noise_rad * 1e9) +
+                      " nrad; actuators worst cond " + fmt::format("{:.4g}", wa.worst_condition));
   }
 #endif
   return {s};

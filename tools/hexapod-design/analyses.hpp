@@ -22,8 +22,8 @@ struct Options {
   std::vector<std::string> slices;    ///< workspace: "xz", "xy"
   double z = 0;                       ///< workspace xy: z offset from home (m)
   int rays = 360;
-  std::string out_dir;                ///< workspace: where CSV and plots go ("" = none)
-  bool full_tables = false;           ///< machine output: every workspace ray
+  std::string out_dir;       ///< workspace: where CSV and plots go ("" = none)
+  bool full_tables = false;  ///< machine output: every workspace ray
   Options();
 };
 
@@ -34,7 +34,9 @@ struct Context {
 };
 
 /// The planner's path check uses the same model: one definition, in common/trajectory.
-inline design::DesignModel toDesignModel(const HexapodGeometry& g) { return trajectory::designModelOf(g); }
+inline design::DesignModel toDesignModel(const HexapodGeometry& g) {
+  return trajectory::designModelOf(g);
+}
 
 std::vector<Section> analyseLegs(const Context& c);
 std::vector<Section> analyseResolution(const Context& c);

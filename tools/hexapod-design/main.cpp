@@ -72,7 +72,8 @@ Vector6d parseMotion(const std::string& text, const std::string& what) {
   std::string p;
   while (std::getline(ss, p, ',')) parts.push_back(p);
   if (parts.size() != 6 || (!text.empty() && text.back() == ',')) {
-    throw UsageError(what + ": expected 6 comma-separated numbers x,y,z,rx,ry,rz (m, rad), got '" + text + "'");
+    throw UsageError(what + ": expected 6 comma-separated numbers x,y,z,rx,ry,rz (m, rad), got '" +
+                     text + "'");
   }
   Vector6d v;
   for (int i = 0; i < 6; ++i) v(i) = parseNumber(parts[i], what);
@@ -122,7 +123,8 @@ int run(int argc, char** argv) {
   const std::string file = args[0];
   const std::string analysis = args[1];
   const bool all = analysis == "all";
-  if (!all && !allowedOptions().count(analysis)) throw UsageError("unknown analysis '" + analysis + "'");
+  if (!all && !allowedOptions().count(analysis))
+    throw UsageError("unknown analysis '" + analysis + "'");
 
   Options options;
   Format format = Format::Text;
@@ -141,9 +143,17 @@ int run(int argc, char** argv) {
       format = name == "--json" ? Format::Json : Format::Csv;
       continue;
     }
-    static const std::set<std::string> known = {"--steps", "--sensor-resolution", "--actuator-resolution",
-                                                "--from", "--to", "--at", "--elevation", "--slice", "--z",
-                                                "--rays", "--out-dir"};
+    static const std::set<std::string> known = {"--steps",
+                                                "--sensor-resolution",
+                                                "--actuator-resolution",
+                                                "--from",
+                                                "--to",
+                                                "--at",
+                                                "--elevation",
+                                                "--slice",
+                                                "--z",
+                                                "--rays",
+                                                "--out-dir"};
     if (!known.count(name)) throw UsageError("unknown option '" + name + "'");
     if (!all && !allowedOptions().at(analysis).count(name)) {
       throw UsageError("option " + name + " does not apply to '" + analysis + "'");
@@ -168,20 +178,23 @@ int run(int argc, char** argv) {
     } else if (name == "--elevation") {
       options.elevation = parseNumber(value, name);
     } else if (name == "--slice") {
-      if (value != "xz" && value != "xy") throw UsageError("--slice must be xz or xy, got '" + value + "'");
+      if (value != "xz" && value != "xy")
+        throw UsageError("--slice must be xz or xy, got '" + value + "'");
       options.slices = {value};
     } else if (name == "--z") {
       options.z = parseNumber(value, name);
     } else if (name == "--rays") {
       const double n = parseNumber(value, name);
-      if (n < 4 || n > 100000 || n != std::floor(n)) throw UsageError("--rays must be an integer in [4, 100000]");
+      if (n < 4 || n > 100000 || n != std::floor(n))
+        throw UsageError("--rays must be an integer in [4, 100000]");
       options.rays = static_cast<int>(n);
     } else if (name == "--out-dir") {
       if (value.empty()) throw UsageError("--out-dir needs a directory");
       options.out_dir = value;
     }
   }
-  if (options.slices.empty()) options.slices = all ? std::vector<std::string>{"xz", "xy"} : std::vector<std::string>{"xz"};
+  if (options.slices.empty())
+    options.slices = all ? std::vector<std::string>{"xz", "xy"} : std::vector<std::string>{"xz"};
   if (all && options.out_dir.empty()) options.out_dir = "hexapod-design-out";
   options.full_tables = format != Format::Text;
 

@@ -14,8 +14,10 @@ std::string displayNumber(double v, const Column& c) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   const double d = v * c.scale;
-  std::string out = std::abs(d) >= 1e7 ? fmt::format("{:.4g}", d) : fmt::format("{:.{}f}", d, c.precision);
-  if (out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos) out = out.substr(1);  // "-0.000"
+  std::string out =
+      std::abs(d) >= 1e7 ? fmt::format("{:.4g}", d) : fmt::format("{:.{}f}", d, c.precision);
+  if (out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos)
+    out = out.substr(1);  // "-0.000"
   return out;
 }
 
@@ -25,7 +27,9 @@ std::string siNumber(double v) {
   return fmt::format("{:.12g}", v);
 }
 
-std::string machineName(const Column& c) { return c.unit.empty() || c.text ? c.name : c.name + "_" + c.unit; }
+std::string machineName(const Column& c) {
+  return c.unit.empty() || c.text ? c.name : c.name + "_" + c.unit;
+}
 
 std::string header(const Column& c) {
   if (c.text || c.display_unit.empty()) return c.name;
@@ -73,7 +77,8 @@ void writeText(const Report& r, std::ostream& out) {
         line(h);
         for (const auto& row : t.rows) {
           std::vector<std::string> cells;
-          for (std::size_t c = 0; c < row.size(); ++c) cells.push_back(cellText(row[c], t.columns[c]));
+          for (std::size_t c = 0; c < row.size(); ++c)
+            cells.push_back(cellText(row[c], t.columns[c]));
           line(cells);
         }
       }
@@ -91,7 +96,8 @@ void writeCsv(const Report& r, std::ostream& out) {
         if (!first) out << "\n";
         first = false;
         out << "# " << name << ": " << s.title << (t.title.empty() ? "" : ": " + t.title) << "\n";
-        for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << machineName(t.columns[c]);
+        for (std::size_t c = 0; c < t.columns.size(); ++c)
+          out << (c ? "," : "") << machineName(t.columns[c]);
         out << "\n";
         for (const auto& row : t.rows) {
           for (std::size_t c = 0; c < row.size(); ++c) {
@@ -120,17 +126,21 @@ void writeJson(const Report& r, std::ostream& out) {
       Json tables = Json::array();
       for (const Table& t : s.tables) {
         Json columns = Json::array();
-        for (const Column& c : t.columns) columns.push_back({{"name", machineName(c)}, {"unit", c.unit}});
+        for (const Column& c : t.columns)
+          columns.push_back({{"name", machineName(c)}, {"unit", c.unit}});
         Json rows = Json::array();
         for (const auto& row : t.rows) {
           Json cells = Json::array();
           for (const Cell& cell : row) {
-            if (const auto* str = std::get_if<std::string>(&cell)) cells.push_back(*str);
-            else cells.push_back(std::get<double>(cell));
+            if (const auto* str = std::get_if<std::string>(&cell))
+              cells.push_back(*str);
+            else
+              cells.push_back(std::get<double>(cell));
           }
           rows.push_back(std::move(cells));
         }
-        tables.push_back({{"title", t.title}, {"columns", std::move(columns)}, {"rows", std::move(rows)}});
+        tables.push_back(
+            {{"title", t.title}, {"columns", std::move(columns)}, {"rows", std::move(rows)}});
       }
       ss.push_back({{"title", s.title}, {"notes", s.notes}, {"tables", std::move(tables)}});
     }
@@ -146,9 +156,15 @@ void writeJson(const Report& r, std::ostream& out) {
 
 void write(const Report& report, Format format, std::ostream& out) {
   switch (format) {
-    case Format::Text: writeText(report, out); break;
-    case Format::Csv: writeCsv(report, out); break;
-    case Format::Json: writeJson(report, out); break;
+    case Format::Text:
+      writeText(report, out);
+      break;
+    case Format::Csv:
+      writeCsv(report, out);
+      break;
+    case Format::Json:
+      writeJson(report, out);
+      break;
   }
 }
 

@@ -50,7 +50,7 @@ struct Section {
 };
 
 struct Report {
-  std::string geometry;  ///< file
+  std::string geometry;                                                ///< file
   std::vector<std::pair<std::string, std::vector<Section>>> analyses;  ///< name, sections
 };
 

@@ -8,7 +8,7 @@ namespace hexapod::design_tool {
 /// Writes <dir>/workspace_<plane>.csv, <dir>/workspace_<plane>.gp (the gnuplot script) and
 /// the plots <dir>/workspace_<plane>.png and .svg. Creates `dir`. Throws std::runtime_error
 /// when a file cannot be written; a missing plotting tool is a note, not an error.
-WrittenFiles writeSliceFiles(const design::Slice& slice, const std::string& plane, const std::string& dir,
-                             const std::string& geometry_name);
+WrittenFiles writeSliceFiles(const design::Slice& slice, const std::string& plane,
+                             const std::string& dir, const std::string& geometry_name);
 
 }  // namespace hexapod::design_tool

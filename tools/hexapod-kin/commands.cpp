@@ -33,9 +33,11 @@ double number(const json& v, const std::string& where) {
 }
 
 std::vector<double> numbers(const json& v, std::size_t n, const std::string& where) {
-  if (!v.is_array() || v.size() != n) bad(where + ": expected an array of " + std::to_string(n) + " numbers");
+  if (!v.is_array() || v.size() != n)
+    bad(where + ": expected an array of " + std::to_string(n) + " numbers");
   std::vector<double> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(number(v[i], where + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -60,7 +62,9 @@ Points6 points(const json& v, int dims, const std::string& where) {
     const std::string w = where + "[" + std::to_string(n) + "]";
     const std::size_t k = p.is_array() ? p.size() : 0;
     if ((dims == 2 && k != 2) || (dims == 3 && k != 3) || (dims == 0 && k != 2 && k != 3)) {
-      bad(w + (dims == 2 ? ": expected [x, y]" : dims == 3 ? ": expected [x, y, z]" : ": expected [x, y] or [x, y, z]"));
+      bad(w + (dims == 2   ? ": expected [x, y]"
+               : dims == 3 ? ": expected [x, y, z]"
+                           : ": expected [x, y] or [x, y, z]"));
     }
     const auto c = numbers(p, k, w);
     out[n] = Eigen::Vector3d(c[0], c[1], k == 3 ? c[2] : 0.0);
@@ -99,7 +103,9 @@ SensorGeometry sensorGeometry(const json& v, const std::string& where) {
     const Points6 b = points(member(v, "base_joints", where), 0, where + ".base_joints");
     std::array<Eigen::Vector2d, 6> xy;
     for (int n = 0; n < 6; ++n) {
-      if (b[n].z() != 0.0) bad(where + ".base_joints[" + std::to_string(n) + "]: the similar layout is planar (z must be 0)");
+      if (b[n].z() != 0.0)
+        bad(where + ".base_joints[" + std::to_string(n) +
+            "]: the similar layout is planar (z must be 0)");
       xy[n] = b[n].head<2>();
     }
     SensorGeometry g = makeSimilarGeometry(mu, xy);
@@ -159,14 +165,17 @@ std::string fk(const json& req) {
   if (!r.ok()) return errorLine(toString(r.error));
   json solutions = json::array();
   for (const auto& s : r.solutions) {
-    if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() || !std::isfinite(s.residual)) {
+    if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() ||
+        !std::isfinite(s.residual)) {
       return errorLine("internal: non-finite solution");
     }
     json one = poseJson(s.pose);
     one["residual"] = s.residual;
     solutions.push_back(std::move(one));
   }
-  return line({{"solutions", std::move(solutions)}, {"selected", r.selected}, {"condition", finiteOrMax(r.condition)}});
+  return line({{"solutions", std::move(solutions)},
+               {"selected", r.selected},
+               {"condition", finiteOrMax(r.condition)}});
 }
 
 std::string ik(const json& req) {
@@ -174,7 +183,8 @@ std::string ik(const json& req) {
   if (s == req.end()) s = req.find("legs");
   if (s == req.end()) bad("request: missing \"sensors\"");
   const bool has_layout = s->is_object() && s->contains("layout");
-  const SensorGeometry g = has_layout ? sensorGeometry(*s, "sensors") : makeGeneralGeometry(legSet(*s, "legs"));
+  const SensorGeometry g =
+      has_layout ? sensorGeometry(*s, "sensors") : makeGeneralGeometry(legSet(*s, "legs"));
   const Pose p = pose(member(req, "pose", "request"), "pose");
   const Vector6d l = legLengths(g.legs, p);
   requireFinite(l, "lengths");
@@ -189,7 +199,8 @@ std::string forces(const json& req) {
   Vector6d fa;
   if (!actuatorForcesFromVirtual(act, g.legs, p, fv, fa, 1e12)) {
     const double c = conditionNumber(lengthJacobian(act, p));
-    return errorLine("the actuator Jacobian is singular at this pose (condition " + json(finiteOrMax(c)).dump() + ")");
+    return errorLine("the actuator Jacobian is singular at this pose (condition " +
+                     json(finiteOrMax(c)).dump() + ")");
   }
   return line({{"actuator_forces", vectorJson(fa.data(), 6)}});
 }
@@ -223,7 +234,9 @@ std::string resolution(const json& req) {
 /// Parses one request; a syntax error or a too deep document names the byte where it is.
 json parseRequest(const std::string& text) {
   const json::parser_callback_t depth_limit = [](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxDepth) throw std::invalid_argument("request nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (depth > kMaxDepth)
+      throw std::invalid_argument("request nested deeper than " + std::to_string(kMaxDepth) +
+                                  " levels");
     return true;
   };
   try {
@@ -232,7 +245,8 @@ json parseRequest(const std::string& text) {
     // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 7: ..."
     const std::string what = e.what();
     const auto k = what.find("] ");
-    throw std::invalid_argument("malformed JSON: " + (k == std::string::npos ? what : what.substr(k + 2)));
+    throw std::invalid_argument("malformed JSON: " +
+                                (k == std::string::npos ? what : what.substr(k + 2)));
   }
 }
 

@@ -9,17 +9,17 @@ namespace hexapod::log {
 
 struct Options {
   std::string command;
-  std::string path;                 // recording: a segment file or a directory
+  std::string path;  // recording: a segment file or a directory
   // info
   bool json = false;
-  bool events = false;              // list every event
+  bool events = false;  // list every event
   // export / plot
   std::string topic;
   std::string format = "csv";       // csv | jsonl
   std::string output;               // file ("" or "-": stdout); plot: .png or .svg
   std::vector<std::string> fields;  // selection (empty: all)
   TimeRange range;
-  bool units = true;                // units in the CSV header / JSON header line
+  bool units = true;  // units in the CSV header / JSON header line
   bool progress = true;
   std::string plotter = "gnuplot";  // gnuplot | matplotlib
   std::string title;

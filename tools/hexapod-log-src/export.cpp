@@ -1,13 +1,13 @@
 // hexapod-log export: one topic to CSV or JSON lines with decoded fields.
+#include <fmt/format.h>
+#include <unistd.h>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "hexapod/telemetry/gaps.hpp"
@@ -29,15 +29,20 @@ Json jsonValue(const telemetry::Value& v) {
   using K = telemetry::Value::Kind;
   switch (v.kind) {
     case K::String:
-    case K::Enum: return v.s;
+    case K::Enum:
+      return v.s;
     case K::Float32:
       // The float's own shortest text read back as a double, so 0.1f is written 0.1 and not
       // 0.10000000149011612; non-finite values become null (the library's rule).
       return std::isfinite(v.d) ? Json(std::strtod(v.text().c_str(), nullptr)) : Json(nullptr);
-    case K::Float64: return std::isfinite(v.d) ? Json(v.d) : Json(nullptr);
-    case K::Int: return v.i;
-    case K::UInt: return v.u;
-    case K::Bool: return v.u != 0;
+    case K::Float64:
+      return std::isfinite(v.d) ? Json(v.d) : Json(nullptr);
+    case K::Int:
+      return v.i;
+    case K::UInt:
+      return v.u;
+    case K::Bool:
+      return v.u != 0;
   }
   return nullptr;
 }
@@ -86,7 +91,7 @@ int exportTopic(const Options& o) {
   const bool csv = o.format == "csv";
   const telemetry::TypeDecoder* dec = nullptr;
   bool have_type = false, header_done = false;
-  std::vector<std::string> columns;     // decoded field columns (CSV)
+  std::vector<std::string> columns;  // decoded field columns (CSV)
   std::map<std::string, std::size_t> column_index;
   std::vector<telemetry::FieldValue> values;
   std::vector<std::string> row;
@@ -104,14 +109,15 @@ int exportTopic(const Options& o) {
           have_type = true;
           dec = rec.decoder(s.type_name());
           if (!dec) {
-            fmt::print(stderr, "hexapod-log export: {}: {}; exporting raw payloads (hex)\n", o.topic,
-                     rec.why(s.type_name()));
+            fmt::print(stderr, "hexapod-log export: {}: {}; exporting raw payloads (hex)\n",
+                       o.topic, rec.why(s.type_name()));
           }
         }
         bool ok = true;
         if (dec) {
           try {
-            dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(), values);
+            dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()),
+                        s.payload().size(), values);
           } catch (const std::exception& e) {
             ok = false;
             if (!decode_errors++) first_decode_error = rec.where() + ": " + e.what();
@@ -149,8 +155,8 @@ int exportTopic(const Options& o) {
         }
         const std::string writer = telemetry::guidToString(s.writer_guid());
         if (csv) {
-          *out << seconds(t) << ',' << s.reception_ns() << ',' << s.source_ns() << ',' << writer << ','
-               << s.sequence();
+          *out << seconds(t) << ',' << s.reception_ns() << ',' << s.source_ns() << ',' << writer
+               << ',' << s.sequence();
           if (dec) {
             row.assign(columns.size(), std::string());
             if (ok) {
@@ -158,7 +164,8 @@ int exportTopic(const Options& o) {
                 auto it = column_index.find(v.column);
                 if (it == column_index.end()) continue;
                 std::string& cell = row[it->second];
-                if (v.column.size() != v.path.size() && !cell.empty()) cell += ' ';  // sequence element
+                if (v.column.size() != v.path.size() && !cell.empty())
+                  cell += ' ';  // sequence element
                 cell += v.value.text();
               }
             }
@@ -168,8 +175,11 @@ int exportTopic(const Options& o) {
           }
           *out << '\n';
         } else {
-          Json line = {{"time_s", t}, {"reception_ns", s.reception_ns()}, {"source_ns", s.source_ns()},
-                       {"writer", writer}, {"sequence", s.sequence()}};
+          Json line = {{"time_s", t},
+                       {"reception_ns", s.reception_ns()},
+                       {"source_ns", s.source_ns()},
+                       {"writer", writer},
+                       {"sequence", s.sequence()}};
           if (dec && ok) {
             for (const auto& v : values) {
               if (fieldSelected(o.fields, v.path)) line[v.path] = jsonValue(v.value);
@@ -186,11 +196,14 @@ int exportTopic(const Options& o) {
       },
       [&](std::uint64_t done) {
         const auto now = std::chrono::steady_clock::now();
-        if (!o.progress || now - start < std::chrono::seconds(1) || now - last_progress < std::chrono::seconds(1)) return;
+        if (!o.progress || now - start < std::chrono::seconds(1) ||
+            now - last_progress < std::chrono::seconds(1))
+          return;
         last_progress = now;
         progress_shown = true;
         fmt::print(stderr, "{}export: {:5.1f} % read, {} samples written{}", tty ? "\r" : "",
-                   rec.totalBytes() ? 100.0 * done / rec.totalBytes() : 100.0, written, tty ? "" : "\n");
+                   rec.totalBytes() ? 100.0 * done / rec.totalBytes() : 100.0, written,
+                   tty ? "" : "\n");
       });
   out->flush();
   if (progress_shown) fmt::print(stderr, "{}export: done, {} samples\n", tty ? "\n" : "", written);

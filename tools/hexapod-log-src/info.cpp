@@ -70,25 +70,34 @@ int info(const Options& o) {
           topics[e.topic()].lost += e.count();
           lost += e.count();
           break;
-        case pb::Event::DROPPED: dropped += e.count(); break;
+        case pb::Event::DROPPED:
+          dropped += e.count();
+          break;
         case pb::Event::ERROR:
           ++errors;
           error_texts.push_back(formatTime(e.time_ns()) + " " + e.topic() + " " + e.message());
           break;
-        case pb::Event::INCOMPATIBLE_QOS: ++incompatible; break;
-        case pb::Event::SEGMENT_CLOSED: f.closed = true; break;
-        default: break;
+        case pb::Event::INCOMPATIBLE_QOS:
+          ++incompatible;
+          break;
+        case pb::Event::SEGMENT_CLOSED:
+          f.closed = true;
+          break;
+        default:
+          break;
       }
       if (o.events && e.kind() != pb::Event::SEGMENT_CLOSED) {
-        event_lines.push_back(fmt::format("{} {:<18} {:<28} {} first={} count={} {}", formatTime(e.time_ns()),
-                                          pb::Event::Kind_Name(e.kind()), e.topic(),
-                                          e.writer_guid().empty() ? "" : telemetry::guidToString(e.writer_guid()),
-                                          e.first_missing(), e.count(), e.message()));
+        event_lines.push_back(
+            fmt::format("{} {:<18} {:<28} {} first={} count={} {}", formatTime(e.time_ns()),
+                        pb::Event::Kind_Name(e.kind()), e.topic(),
+                        e.writer_guid().empty() ? "" : telemetry::guidToString(e.writer_guid()),
+                        e.first_missing(), e.count(), e.message()));
       }
     }
     return true;
   });
-  for (std::size_t i = 0; i < files.size(); ++i) files[i].bytes = std::filesystem::file_size(rec.files()[i]);
+  for (std::size_t i = 0; i < files.size(); ++i)
+    files[i].bytes = std::filesystem::file_size(rec.files()[i]);
   std::uint64_t corrupt = 0, truncated = 0;
   for (const auto& is : rec.issues()) {
     (is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? truncated : corrupt)++;
@@ -108,72 +117,105 @@ int info(const Options& o) {
 
   if (o.json) {
     using Json = nlohmann::ordered_json;
-    Json j = {{"path", o.path}, {"files", Json::array()}, {"topics", Json::array()}, {"issues", Json::array()}};
+    Json j = {{"path", o.path},
+              {"files", Json::array()},
+              {"topics", Json::array()},
+              {"issues", Json::array()}};
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& f = files[i];
-      j["files"].push_back({{"file", rec.files()[i]}, {"bytes", f.bytes}, {"records", f.records},
-                            {"samples", f.samples}, {"first_ns", f.first_ns}, {"last_ns", f.last_ns},
-                            {"closed", f.closed}, {"issues", f.issues}});
+      j["files"].push_back({{"file", rec.files()[i]},
+                            {"bytes", f.bytes},
+                            {"records", f.records},
+                            {"samples", f.samples},
+                            {"first_ns", f.first_ns},
+                            {"last_ns", f.last_ns},
+                            {"closed", f.closed},
+                            {"issues", f.issues}});
     }
     for (auto& [name, t] : topics) {
       if (!t.samples && !t.gap_events && !t.lost) continue;
-      j["topics"].push_back({{"topic", name}, {"type", t.type}, {"samples", t.samples},
-                             {"writers", t.writers.size()}, {"first_ns", t.first_ns}, {"last_ns", t.last_ns},
-                             {"rate_hz", std::round(rateHz(t.samples, t.first_ns, t.last_ns) * 1e3) / 1e3},
-                             {"gaps", t.seq.totalGaps()}, {"missing", t.seq.totalMissing()},
-                             {"gap_events", t.gap_events}, {"sample_lost", t.lost},
-                             {"decodable", rec.decoder(t.type) != nullptr}});
+      j["topics"].push_back(
+          {{"topic", name},
+           {"type", t.type},
+           {"samples", t.samples},
+           {"writers", t.writers.size()},
+           {"first_ns", t.first_ns},
+           {"last_ns", t.last_ns},
+           {"rate_hz", std::round(rateHz(t.samples, t.first_ns, t.last_ns) * 1e3) / 1e3},
+           {"gaps", t.seq.totalGaps()},
+           {"missing", t.seq.totalMissing()},
+           {"gap_events", t.gap_events},
+           {"sample_lost", t.lost},
+           {"decodable", rec.decoder(t.type) != nullptr}});
     }
     for (const auto& is : rec.issues()) {
-      j["issues"].push_back({{"file", is.file}, {"offset", is.offset},
-                             {"kind", is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated_tail" : "corrupt"},
-                             {"message", is.describe()}});
+      j["issues"].push_back(
+          {{"file", is.file},
+           {"offset", is.offset},
+           {"kind",
+            is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated_tail" : "corrupt"},
+           {"message", is.describe()}});
     }
-    j.update(Json{{"samples", samples}, {"gaps", gaps}, {"missing", missing}, {"sample_lost", lost},
-                  {"dropped", dropped}, {"errors", errors}, {"incompatible_qos", incompatible},
-                  {"corrupt", corrupt}, {"truncated_tail", truncated}, {"first_ns", first}, {"last_ns", last}});
+    j.update(Json{{"samples", samples},
+                  {"gaps", gaps},
+                  {"missing", missing},
+                  {"sample_lost", lost},
+                  {"dropped", dropped},
+                  {"errors", errors},
+                  {"incompatible_qos", incompatible},
+                  {"corrupt", corrupt},
+                  {"truncated_tail", truncated},
+                  {"first_ns", first},
+                  {"last_ns", last}});
     fmt::print("{}\n", j.dump(-1, ' ', false, Json::error_handler_t::replace));
   } else {
     std::printf("recording: %s (%zu segment%s, %.2f MiB)\n", o.path.c_str(), files.size(),
                 files.size() == 1 ? "" : "s", rec.totalBytes() / 1048576.0);
     if (samples) {
-      std::printf("time span: %s .. %s (%.3f s)\n", formatTime(first).c_str(), formatTime(last).c_str(),
-                  (last - first) * 1e-9);
+      std::printf("time span: %s .. %s (%.3f s)\n", formatTime(first).c_str(),
+                  formatTime(last).c_str(), (last - first) * 1e-9);
     }
-    std::printf("\n%-44s %10s %9s %9s %9s  %s\n", "segment", "bytes", "records", "samples", "span s", "state");
+    std::printf("\n%-44s %10s %9s %9s %9s  %s\n", "segment", "bytes", "records", "samples",
+                "span s", "state");
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& f = files[i];
-      const std::string state = f.closed ? "closed" : "not closed (recorder running, killed, or write error)";
+      const std::string state =
+          f.closed ? "closed" : "not closed (recorder running, killed, or write error)";
       std::printf("%-44s %10llu %9llu %9llu %9.3f  %s%s\n",
-                  std::filesystem::path(rec.files()[i]).filename().string().c_str(), (unsigned long long)f.bytes,
-                  (unsigned long long)f.records, (unsigned long long)f.samples,
-                  f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0, state.c_str(),
+                  std::filesystem::path(rec.files()[i]).filename().string().c_str(),
+                  (unsigned long long)f.bytes, (unsigned long long)f.records,
+                  (unsigned long long)f.samples, f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0,
+                  state.c_str(),
                   f.issues ? (", " + std::to_string(f.issues) + " read issue(s)").c_str() : "");
     }
-    std::printf("\n%-32s %-34s %9s %4s %9s %8s %10s %6s %s\n", "topic", "type", "samples", "wrtr", "rate Hz",
-                "gaps", "missing", "lost", "decode");
+    std::printf("\n%-32s %-34s %9s %4s %9s %8s %10s %6s %s\n", "topic", "type", "samples", "wrtr",
+                "rate Hz", "gaps", "missing", "lost", "decode");
     for (auto& [name, t] : topics) {
       if (!t.samples && !t.gap_events && !t.lost) continue;
-      std::printf("%-32s %-34s %9llu %4zu %9.2f %8llu %10llu %6llu %s\n", name.c_str(), t.type.c_str(),
-                  (unsigned long long)t.samples, t.writers.size(), rateHz(t.samples, t.first_ns, t.last_ns),
-                  (unsigned long long)t.seq.totalGaps(), (unsigned long long)t.seq.totalMissing(),
-                  (unsigned long long)t.lost, rec.decoder(t.type) ? "typeobj" : "raw only");
+      std::printf("%-32s %-34s %9llu %4zu %9.2f %8llu %10llu %6llu %s\n", name.c_str(),
+                  t.type.c_str(), (unsigned long long)t.samples, t.writers.size(),
+                  rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
+                  (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.lost,
+                  rec.decoder(t.type) ? "typeobj" : "raw only");
     }
-    std::printf("\ntotal: %llu samples; %llu gaps (%llu samples missing), %llu DDS sample-lost, "
-                "%llu dropped by the recorder, %llu errors, %llu incompatible-QoS events\n",
-                (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
-                (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
-                (unsigned long long)incompatible);
+    std::printf(
+        "\ntotal: %llu samples; %llu gaps (%llu samples missing), %llu DDS sample-lost, "
+        "%llu dropped by the recorder, %llu errors, %llu incompatible-QoS events\n",
+        (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
+        (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
+        (unsigned long long)incompatible);
     for (const auto& e : error_texts) std::printf("error: %s\n", e.c_str());
     for (const auto& l : event_lines) std::printf("event: %s\n", l.c_str());
     if (!rec.issues().empty()) std::printf("\n");
     for (const auto& is : rec.issues()) {
-      std::printf("%s: %s\n", is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated" : "CORRUPT",
+      std::printf("%s: %s\n",
+                  is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated" : "CORRUPT",
                   is.describe().c_str());
     }
   }
   for (const auto& is : rec.issues()) {
-    if (is.kind == telemetry::ReadIssue::Kind::Corrupt) fmt::print(stderr, "hexapod-log: {}\n", is.describe());
+    if (is.kind == telemetry::ReadIssue::Kind::Corrupt)
+      fmt::print(stderr, "hexapod-log: {}\n", is.describe());
   }
   // Why a topic is raw only (a malformed stored type names its file and offset).
   std::set<std::string> told;

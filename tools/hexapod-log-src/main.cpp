@@ -10,12 +10,15 @@
 namespace {
 
 void usage() {
-  std::fprintf(stderr,
-      "usage: hexapod-log <command> RECORDING [options]   (RECORDING: a .hxr segment or a directory)\n"
+  std::fprintf(
+      stderr,
+      "usage: hexapod-log <command> RECORDING [options]   (RECORDING: a .hxr segment or a "
+      "directory)\n"
       "  info    [--json] [--events]\n"
       "          topics, types, counts, rates, time span, gaps and read problems per segment\n"
       "  export  --topic T [--format csv|jsonl] [--fields a,b.c] [--from S] [--to S] [-o FILE]\n"
-      "          [--no-units] [--no-progress]      decoded fields (times: s since the first sample)\n"
+      "          [--no-units] [--no-progress]      decoded fields (times: s since the first "
+      "sample)\n"
       "  plot    --topic T --fields a,b -o OUT.png|OUT.svg [--from S] [--to S]\n"
       "          [--plotter gnuplot|matplotlib] [--title TEXT]\n"
       "  replay  --domain N [--profile XML]... [--speed X (0: max)] [--topics GLOB,...]\n"
@@ -41,24 +44,42 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw std::invalid_argument("missing value after " + k);
         return argv[++i];
       };
-      if (k == "--json") o.json = true;
-      else if (k == "--events") o.events = true;
-      else if (k == "--topic") o.topic = val();
-      else if (k == "--format") o.format = val();
-      else if (k == "-o" || k == "--output") o.output = val();
-      else if (k == "--fields") o.fields = hexapod::log::splitList(val());
-      else if (k == "--from") o.range.from_s = std::stod(val());
-      else if (k == "--to") o.range.to_s = std::stod(val());
-      else if (k == "--no-units") o.units = false;
-      else if (k == "--no-progress") o.progress = false;
-      else if (k == "--plotter") o.plotter = val();
-      else if (k == "--title") o.title = val();
-      else if (k == "--domain") o.domain = std::stoi(val());
-      else if (k == "--profile") o.profiles.push_back(val());
-      else if (k == "--speed") o.speed = std::stod(val());
-      else if (k == "--topics") o.topics = hexapod::log::splitList(val());
-      else if (k == "--wait-match") o.wait_match_s = std::stod(val());
-      else throw std::invalid_argument("unknown option " + k);
+      if (k == "--json")
+        o.json = true;
+      else if (k == "--events")
+        o.events = true;
+      else if (k == "--topic")
+        o.topic = val();
+      else if (k == "--format")
+        o.format = val();
+      else if (k == "-o" || k == "--output")
+        o.output = val();
+      else if (k == "--fields")
+        o.fields = hexapod::log::splitList(val());
+      else if (k == "--from")
+        o.range.from_s = std::stod(val());
+      else if (k == "--to")
+        o.range.to_s = std::stod(val());
+      else if (k == "--no-units")
+        o.units = false;
+      else if (k == "--no-progress")
+        o.progress = false;
+      else if (k == "--plotter")
+        o.plotter = val();
+      else if (k == "--title")
+        o.title = val();
+      else if (k == "--domain")
+        o.domain = std::stoi(val());
+      else if (k == "--profile")
+        o.profiles.push_back(val());
+      else if (k == "--speed")
+        o.speed = std::stod(val());
+      else if (k == "--topics")
+        o.topics = hexapod::log::splitList(val());
+      else if (k == "--wait-match")
+        o.wait_match_s = std::stod(val());
+      else
+        throw std::invalid_argument("unknown option " + k);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapod-log: %s\n", e.what());

@@ -64,7 +64,8 @@ fig.savefig(out)
 
 int plot(const Options& o) {
   if (o.topic.empty() || o.fields.empty() || o.output.empty()) {
-    fmt::print(stderr, "hexapod-log plot: --topic, --fields and --output (.png or .svg) are required\n");
+    fmt::print(stderr,
+               "hexapod-log plot: --topic, --fields and --output (.png or .svg) are required\n");
     return 2;
   }
   const std::string ext = std::filesystem::path(o.output).extension().string();
@@ -74,7 +75,8 @@ int plot(const Options& o) {
   }
   Recording rec(o.path);
   const std::string data = (std::filesystem::temp_directory_path() /
-                            ("hexapod-log-plot-" + std::to_string(::getpid()) + ".tsv")).string();
+                            ("hexapod-log-plot-" + std::to_string(::getpid()) + ".tsv"))
+                               .string();
   std::ofstream out(data);
   std::vector<std::string> columns, labels;
   std::map<std::string, std::size_t> index;
@@ -84,52 +86,55 @@ int plot(const Options& o) {
   bool have_type = false;
   std::uint64_t n = 0;
   std::string problem;
-  rec.forEachSample(o.range, [&](const std::string& topic) { return topic == o.topic; },
-                    [&](const pb::Sample& s, double t) {
-    if (!have_type) {
-      have_type = true;
-      dec = rec.decoder(s.type_name());
-      if (!dec) {
-        problem = rec.why(s.type_name());
-        return false;
-      }
-    }
-    try {
-      dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(), values);
-    } catch (const std::exception&) {
-      return true;
-    }
-    if (columns.empty()) {
-      for (const auto& v : values) {
-        if (!fieldSelected(o.fields, v.path) || !v.value.isNumeric()) continue;
-        index[v.path] = columns.size();
-        columns.push_back(v.path);
-        labels.push_back(v.unit && !v.unit->empty() ? v.path + " (" + *v.unit + ")" : v.path);
-      }
-      if (columns.empty()) {
-        problem = "no numeric field of " + s.type_name() + " matches --fields";
-        return false;
-      }
-      out << "time_s";
-      for (const auto& l : labels) out << '\t' << l;
-      out << '\n';
-    }
-    row.assign(columns.size(), std::string());
-    for (const auto& v : values) {
-      auto it = index.find(v.path);
-      if (it != index.end()) {
-        row[it->second] = fmt::format("{:.17g}", v.value.asDouble());
-      }
-    }
-    out << fmt::format("{:.9f}", t);
-    for (const auto& c : row) out << '\t' << c;
-    out << '\n';
-    ++n;
-    return true;
-  });
+  rec.forEachSample(
+      o.range, [&](const std::string& topic) { return topic == o.topic; },
+      [&](const pb::Sample& s, double t) {
+        if (!have_type) {
+          have_type = true;
+          dec = rec.decoder(s.type_name());
+          if (!dec) {
+            problem = rec.why(s.type_name());
+            return false;
+          }
+        }
+        try {
+          dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(),
+                      values);
+        } catch (const std::exception&) {
+          return true;
+        }
+        if (columns.empty()) {
+          for (const auto& v : values) {
+            if (!fieldSelected(o.fields, v.path) || !v.value.isNumeric()) continue;
+            index[v.path] = columns.size();
+            columns.push_back(v.path);
+            labels.push_back(v.unit && !v.unit->empty() ? v.path + " (" + *v.unit + ")" : v.path);
+          }
+          if (columns.empty()) {
+            problem = "no numeric field of " + s.type_name() + " matches --fields";
+            return false;
+          }
+          out << "time_s";
+          for (const auto& l : labels) out << '\t' << l;
+          out << '\n';
+        }
+        row.assign(columns.size(), std::string());
+        for (const auto& v : values) {
+          auto it = index.find(v.path);
+          if (it != index.end()) {
+            row[it->second] = fmt::format("{:.17g}", v.value.asDouble());
+          }
+        }
+        out << fmt::format("{:.9f}", t);
+        for (const auto& c : row) out << '\t' << c;
+        out << '\n';
+        ++n;
+        return true;
+      });
   out.close();
   if (!problem.empty() || n == 0) {
-    fmt::print(stderr, "hexapod-log plot: {}\n", !problem.empty() ? problem : "no samples of " + o.topic + " in range");
+    fmt::print(stderr, "hexapod-log plot: {}\n",
+               !problem.empty() ? problem : "no samples of " + o.topic + " in range");
     std::filesystem::remove(data);
     return 1;
   }
@@ -141,7 +146,8 @@ int plot(const Options& o) {
     std::string script = ext == ".png" ? "set terminal pngcairo size 1200,650 noenhanced\n"
                                        : "set terminal svg size 1200,650 dynamic noenhanced\n";
     script += "set output " + gpQuote(o.output) + "\nset title " + gpQuote(title) +
-              "\nset xlabel \"time [s]\"\nset grid\nset key outside right\nset datafile separator \"\\t\"\n"
+              "\nset xlabel \"time [s]\"\nset grid\nset key outside right\nset datafile separator "
+              "\"\\t\"\n"
               "set datafile missing \"\"\nplot ";
     for (std::size_t i = 0; i < labels.size(); ++i) {
       script += (i ? ", " : "") + gpQuote(data) + " using 1:" + std::to_string(i + 2) +
@@ -158,7 +164,8 @@ int plot(const Options& o) {
     fmt::print(stderr, "hexapod-log plot: {} failed (exit {})\n", o.plotter, rc);
     return 1;
   }
-  fmt::print(stderr, "hexapod-log plot: {} samples, {} series -> {}\n", n, columns.size(), o.output);
+  fmt::print(stderr, "hexapod-log plot: {} samples, {} series -> {}\n", n, columns.size(),
+             o.output);
   return 0;
 }
 

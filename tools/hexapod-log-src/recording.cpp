@@ -9,7 +9,8 @@
 
 namespace hexapod::log {
 
-Recording::Recording(const std::string& file_or_dir) : files_(telemetry::listSegments(file_or_dir)) {
+Recording::Recording(const std::string& file_or_dir)
+    : files_(telemetry::listSegments(file_or_dir)) {
   for (const auto& f : files_) total_bytes_ += std::filesystem::file_size(f);
   // Headers of every segment first: each repeats the types known when it was opened.
   for (const auto& f : files_) {
@@ -45,7 +46,8 @@ void Recording::learnType(const pb::TypeDefinition& t, std::uint32_t format) {
 
 std::string Recording::where() const { return fmt::format("{}: offset {}", at_file_, at_offset_); }
 
-void Recording::forEachSample(const TimeRange& range, const std::function<bool(const std::string&)>& keep,
+void Recording::forEachSample(const TimeRange& range,
+                              const std::function<bool(const std::string&)>& keep,
                               const std::function<bool(const pb::Sample&, double)>& fn,
                               const std::function<void(std::uint64_t)>& progress) {
   std::int64_t t0 = 0;
@@ -63,8 +65,9 @@ void Recording::forEachSample(const TimeRange& range, const std::function<bool(c
       progress);
 }
 
-void Recording::forEach(const std::function<bool(const pb::Record&, std::size_t, std::uint64_t)>& fn,
-                        const std::function<void(std::uint64_t)>& progress) {
+void Recording::forEach(
+    const std::function<bool(const pb::Record&, std::size_t, std::uint64_t)>& fn,
+    const std::function<void(std::uint64_t)>& progress) {
   issues_.clear();
   std::uint64_t done = 0;
   pb::Record rec;
@@ -104,10 +107,12 @@ const telemetry::TypeDecoder* Recording::decoder(const std::string& type_name) {
   std::unique_ptr<telemetry::TypeDecoder> d;
   if (t == types_.end()) {
     decoder_errors_[type_name] = "no type definition for " + type_name + " in the recording";
-  } else if (t->second.definition.type_objects_size() == 0 && t->second.format < telemetry::kFormatVersion) {
+  } else if (t->second.definition.type_objects_size() == 0 &&
+             t->second.format < telemetry::kFormatVersion) {
     decoder_errors_[type_name] = fmt::format(
         "{}: type {} is stored as IDL text (recording format {}); this hexapod-log decodes the "
-        "TypeObjects of format {} only", t->second.where, type_name, t->second.format, telemetry::kFormatVersion);
+        "TypeObjects of format {} only",
+        t->second.where, type_name, t->second.format, telemetry::kFormatVersion);
   } else {
     try {
       d = telemetry::TypeDecoder::load(t->second.definition);
@@ -127,8 +132,9 @@ std::string formatTime(std::int64_t ns) {
   const std::time_t t = static_cast<std::time_t>(ns / 1000000000);
   std::tm tm{};
   ::gmtime_r(&t, &tm);
-  return fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{:02d}.{:03d} UTC", tm.tm_year + 1900, tm.tm_mon + 1,
-                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>((ns / 1000000) % 1000));
+  return fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{:02d}.{:03d} UTC", tm.tm_year + 1900,
+                     tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                     static_cast<int>((ns / 1000000) % 1000));
 }
 
 bool fieldSelected(const std::vector<std::string>& sel, const std::string& path) {

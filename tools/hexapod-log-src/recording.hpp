@@ -35,7 +35,8 @@ class Recording {
   // The samples of the topics `keep` selects whose time t (s since the recording's first sample
   // of any topic) lies in `range`, in order: fn(sample, t); return false to stop. Reading stops
   // at the first sample past the range.
-  void forEachSample(const TimeRange& range, const std::function<bool(const std::string& topic)>& keep,
+  void forEachSample(const TimeRange& range,
+                     const std::function<bool(const std::string& topic)>& keep,
                      const std::function<bool(const pb::Sample&, double)>& fn,
                      const std::function<void(std::uint64_t)>& progress = {});
 

@@ -71,7 +71,8 @@ int replay(const Options& o) {
         auto wr = writer_reliable.find(s.writer_guid());
         t.reliable = wr == writer_reliable.end() ? true : wr->second;
       }
-      t.max_size = std::max<std::uint32_t>(t.max_size, static_cast<std::uint32_t>(s.payload().size()));
+      t.max_size =
+          std::max<std::uint32_t>(t.max_size, static_cast<std::uint32_t>(s.payload().size()));
     }
     return true;
   });
@@ -87,8 +88,11 @@ int replay(const Options& o) {
     }
   }
   fdds::DomainParticipantQos pqos;
-  if (factory->get_participant_qos_from_profile("recorder.participant", pqos) != ReturnCode_t::RETCODE_OK) {
-    std::fprintf(stderr, "hexapod-log replay: profile recorder.participant not found (give --profile deploy/qos/recorder.xml)\n");
+  if (factory->get_participant_qos_from_profile("recorder.participant", pqos) !=
+      ReturnCode_t::RETCODE_OK) {
+    std::fprintf(stderr,
+                 "hexapod-log replay: profile recorder.participant not found (give --profile "
+                 "deploy/qos/recorder.xml)\n");
     return 4;
   }
   pqos.name("hexapod-log-replay");
@@ -108,45 +112,56 @@ int replay(const Options& o) {
     const std::string profile = t.reliable ? "replay.writer" : "replay.best_effort.writer";
     t.writer = topic ? pub->create_datawriter_with_profile(topic, profile, &t) : nullptr;
     if (!t.writer) {
-      std::fprintf(stderr, "hexapod-log replay: cannot create writer for %s (%s)\n", name.c_str(), t.type.c_str());
+      std::fprintf(stderr, "hexapod-log replay: cannot create writer for %s (%s)\n", name.c_str(),
+                   t.type.c_str());
       factory->delete_participant(participant);
       return 4;
     }
   }
   // Give subscribers a chance to match before the first sample.
-  const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_match_s);
+  const auto wait_end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_match_s);
   auto all_matched = [&] {
-    for (auto& [n, t] : topics) if (t.matched == 0) return false;
+    for (auto& [n, t] : topics)
+      if (t.matched == 0) return false;
     return true;
   };
   while (!all_matched() && std::chrono::steady_clock::now() < wait_end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   for (auto& [n, t] : topics) {
-    if (t.matched == 0) std::fprintf(stderr, "hexapod-log replay: no subscriber on %s (publishing anyway)\n", n.c_str());
+    if (t.matched == 0)
+      std::fprintf(stderr, "hexapod-log replay: no subscriber on %s (publishing anyway)\n",
+                   n.c_str());
   }
   // Pass 2: publish.
   const auto start = std::chrono::steady_clock::now();
   telemetry::RawSample sample;
   std::uint64_t total = 0;
-  rec.forEachSample(o.range, [&](const std::string& topic) { return topics.count(topic) > 0; },
-                    [&](const pb::Sample& s, double t) {
-    auto it = topics.find(s.topic());
-    if (o.speed > 0) {
-      const double from = o.range.from_s > 0 ? o.range.from_s : 0.0;
-      std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                std::chrono::duration<double>((t - from) / o.speed)));
-    }
-    sample.bytes.assign(s.payload().begin(), s.payload().end());
-    if (it->second.writer->write(&sample)) ++it->second.sent;
-    else ++it->second.failed;
-    ++total;
-    return true;
-  });
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rec.forEachSample(
+      o.range, [&](const std::string& topic) { return topics.count(topic) > 0; },
+      [&](const pb::Sample& s, double t) {
+        auto it = topics.find(s.topic());
+        if (o.speed > 0) {
+          const double from = o.range.from_s > 0 ? o.range.from_s : 0.0;
+          std::this_thread::sleep_until(
+              start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>((t - from) / o.speed)));
+        }
+        sample.bytes.assign(s.payload().begin(), s.payload().end());
+        if (it->second.writer->write(&sample))
+          ++it->second.sent;
+        else
+          ++it->second.failed;
+        ++total;
+        return true;
+      });
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (auto& [n, t] : topics) {
     if (t.reliable) t.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-    std::printf("replayed %-32s %-34s %10llu samples%s\n", n.c_str(), t.type.c_str(), (unsigned long long)t.sent,
+    std::printf("replayed %-32s %-34s %10llu samples%s\n", n.c_str(), t.type.c_str(),
+                (unsigned long long)t.sent,
                 t.failed ? (" (" + std::to_string(t.failed) + " write failures)").c_str() : "");
   }
   std::printf("replay: %llu samples in %.3f s (speed %s)\n", (unsigned long long)total, secs,

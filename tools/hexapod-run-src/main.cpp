@@ -26,8 +26,8 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <optional>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -52,7 +52,8 @@ struct Step {
 Pose toPose(const msg::PlatformPose& p) {
   Pose o;
   o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2], p.quaternion()[3]);
+  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
+                                  p.quaternion()[3]);
   return o;
 }
 
@@ -76,16 +77,19 @@ void statusLine(const dds::Monitor& m, const char* phase, double t) {
   const auto stats = m.loopStats();
   const auto h = m.health();
   std::string states;
-  for (const char* s : {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io", "trajectory_planner"}) {
+  for (const char* s : {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+                        "trajectory_planner"}) {
     auto it = h.find(s);
     states += it == h.end() ? '?' : stateName(it->second.state())[0];
   }
   double um = NAN, urad = NAN;
   poseError(m, um, urad);
   const auto cmd = m.command();
-  fmt::print(stderr, "\r{:6.1f}s {:<14} [{}] err {:9.3f} um {:8.3f} urad | {:6.0f} Hz | lat p50 {:5.0f} us p99 {:5.0f} us | {}   ",
-             t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
-             cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
+  fmt::print(stderr,
+             "\r{:6.1f}s {:<14} [{}] err {:9.3f} um {:8.3f} urad | {:6.0f} Hz | lat p50 {:5.0f} us "
+             "p99 {:5.0f} us | {}   ",
+             t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us,
+             stats.latency.p99_us, cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
   std::fflush(stderr);
 }
 
@@ -94,7 +98,8 @@ void statusLine(const dds::Monitor& m, const char* phase, double t) {
 int hexapodctl(const Options& o, const std::string& profile, const std::string& args) {
   const std::string exe = dds::executableDir() + "/hexapodctl";
   if (access(exe.c_str(), X_OK) != 0) return -1;
-  const std::string cmd = exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile + "' " + args;
+  const std::string cmd =
+      exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile + "' " + args;
   std::fprintf(stderr, "$ hexapodctl %s\n", args.c_str());
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return -1;
@@ -109,22 +114,31 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string k = argv[i];
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     const char* v = nullptr;
-    if (k == "--domain" && (v = next())) o.domain = std::atoi(v);
-    else if (k == "--log-dir" && (v = next())) o.log_dir = v;
-    else if (k == "--clock" && (v = next())) o.clock = v;
-    else if (k == "--profile" && (v = next())) o.profile = v;
-    else if (k == "--hold" && (v = next())) o.hold_s = std::atof(v);
-    else if (k == "--log-level" && (v = next())) o.log_level = v;
-    else if (k == "--no-cpu-plan") o.cpu_plan = false;
+    if (k == "--domain" && (v = next()))
+      o.domain = std::atoi(v);
+    else if (k == "--log-dir" && (v = next()))
+      o.log_dir = v;
+    else if (k == "--clock" && (v = next()))
+      o.clock = v;
+    else if (k == "--profile" && (v = next()))
+      o.profile = v;
+    else if (k == "--hold" && (v = next()))
+      o.hold_s = std::atof(v);
+    else if (k == "--log-level" && (v = next()))
+      o.log_level = v;
+    else if (k == "--no-cpu-plan")
+      o.cpu_plan = false;
     else {
       std::fprintf(stderr,
-                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]\n"
+                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
+                   "auto|realtime|lockstep] [--profile FILE]\n"
                    "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
       return false;
     }
   }
   if (o.clock != "auto" && o.clock != "realtime" && o.clock != "lockstep") {
-    std::fprintf(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"%s\"\n", o.clock.c_str());
+    std::fprintf(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"%s\"\n",
+                 o.clock.c_str());
     return false;
   }
   return true;
@@ -139,7 +153,8 @@ constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
 /// SCHED_FIFO 90 probe missed 0.0 % of periods, a normal one 7-8 % (p99 3.6-4 ms), and the
 /// real-time demo failed (StaleSensors) in that state.
 probe::TimerFloor measureFloor() {
-  probe::TimerProbe p(std::chrono::microseconds(static_cast<int>(kPeriodUs)), 0, 1.0, dds::allowedCpus());
+  probe::TimerProbe p(std::chrono::microseconds(static_cast<int>(kPeriodUs)), 0, 1.0,
+                      dds::allowedCpus());
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the threads start and settle
   p.reset();
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -151,12 +166,17 @@ probe::TimerFloor measureFloor() {
 std::string chooseClock(const std::string& asked, const std::optional<std::string>& problem) {
   if (asked == "lockstep" || !problem) return asked == "auto" ? "realtime" : asked;
   if (asked == "realtime") {
-    fmt::print(stderr, "hexapod-run: {}; running in real time as asked (--clock realtime): expect a slow loop, "
-                       "excursions and perhaps a safe-state stop.\n", *problem);
+    fmt::print(
+        stderr,
+        "hexapod-run: {}; running in real time as asked (--clock realtime): expect a slow loop, "
+        "excursions and perhaps a safe-state stop.\n",
+        *problem);
     return "realtime";
   }
-  fmt::print(stderr, "hexapod-run: {}, so the demo runs in lockstep (the simulator paces the loop); "
-                     "--clock realtime runs it in real time anyway.\n", *problem);
+  fmt::print(stderr,
+             "hexapod-run: {}, so the demo runs in lockstep (the simulator paces the loop); "
+             "--clock realtime runs it in real time anyway.\n",
+             *problem);
   return "lockstep";
 }
 
@@ -186,7 +206,8 @@ int runMain(int argc, char** argv) {
   so.log_level = o.log_level;
   so.cpu_plan = o.cpu_plan;
   if (!o.profile.empty()) so.profile_file = std::filesystem::absolute(o.profile).string();
-  const std::string profile = so.profile_file.empty() ? dds::defaultDeployDir() + "/qos/single_host.xml" : so.profile_file;
+  const std::string profile =
+      so.profile_file.empty() ? dds::defaultDeployDir() + "/qos/single_host.xml" : so.profile_file;
   spdlog::info("domain {}, {} clock, logs in {}", o.domain, o.clock, o.log_dir);
 
   dds::ProcessGroup group;
@@ -196,16 +217,19 @@ int runMain(int argc, char** argv) {
     dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
     dds::Monitor mon(node);
     const auto t_start = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    };
     auto failed = [&] {
       for (const auto& name : group.poll()) {
-        spdlog::error("{} exited with code {} (see {}/{}.out)", name, group.exitCode(name), o.log_dir, name);
+        spdlog::error("{} exited with code {} (see {}/{}.out)", name, group.exitCode(name),
+                      o.log_dir, name);
         return true;
       }
       return false;
     };
-    const std::vector<std::string> services = {"hexapod_sim", "encoder_io", "state_estimator",
-                                               "controller", "actuator_io", "trajectory_planner"};
+    const std::vector<std::string> services = {"hexapod_sim", "encoder_io",  "state_estimator",
+                                               "controller",  "actuator_io", "trajectory_planner"};
     if (!mon.waitReady(services, std::chrono::seconds(20)) || failed()) {
       spdlog::error("the system did not come up within 20 s (logs in {})", o.log_dir);
       return 1;
@@ -215,7 +239,12 @@ int runMain(int argc, char** argv) {
     // machine: let it finish before closing the loop.
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     // wait for a valid estimate (start-up solve)
-    dds::Monitor::waitUntil([&] { auto s = mon.state(); return (s && s->valid()) || g_stop; }, std::chrono::seconds(10));
+    dds::Monitor::waitUntil(
+        [&] {
+          auto s = mon.state();
+          return (s && s->valid()) || g_stop;
+        },
+        std::chrono::seconds(10));
 
     auto command = [&](const Step& s, double timeout_s) {
       msg::HexapodCommand c;
@@ -225,7 +254,8 @@ int runMain(int argc, char** argv) {
       c.target().rotation_rad({s.rx_deg * d, s.ry_deg * d, s.rz_deg * d});
       const auto id = mon.send(c);
       msg::CommandAck ack;
-      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+      const auto until =
+          std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
       bool done = false;
       while (!g_stop && std::chrono::steady_clock::now() < until) {
         if (mon.waitAck(id, {msg::ACK_COMPLETED}, std::chrono::milliseconds(200), &ack)) {
@@ -241,7 +271,9 @@ int runMain(int argc, char** argv) {
         return false;
       }
       if (ack.result() != msg::ACK_COMPLETED) {
-        spdlog::error("{}: {} ({})", s.label, ack.result() == msg::ACK_REJECTED ? "rejected" : "failed", ack.reason().to_string());
+        spdlog::error("{}: {} ({})", s.label,
+                      ack.result() == msg::ACK_REJECTED ? "rejected" : "failed",
+                      ack.reason().to_string());
         return false;
       }
       spdlog::info("{}: completed", s.label);
@@ -266,46 +298,61 @@ int runMain(int argc, char** argv) {
     bool ok = command(steps[0], 5);
     mon.resetStats();
     if (o.hold_s > 0) {
-      spdlog::info("holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
-                   "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
-                   o.hold_s, o.domain);
+      spdlog::info(
+          "holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
+          "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
+          o.hold_s, o.domain);
       settle("hold", o.hold_s);
     } else {
-      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i) ok = command(steps[i], 60);
+      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i)
+        ok = command(steps[i], 60);
       if (ok && !g_stop) settle("settle", 2.0);
       // The same over the TCS interface, from the command-line client (when it was built).
       if (ok && !g_stop && access((dds::executableDir() + "/hexapodctl").c_str(), X_OK) == 0) {
-        std::fprintf(stderr, "hexapodctl round trip (the TCS interface; exit codes 0 completed, 1 rejected):\n");
+        std::fprintf(
+            stderr,
+            "hexapodctl round trip (the TCS interface; exit codes 0 completed, 1 rejected):\n");
         ok = hexapodctl(o, profile, "move --relative x=2mm rz=0.02deg") == 0 &&
-             hexapodctl(o, profile, "move x=500mm") == 1 &&  // outside the workspace: rejected, nothing moves
-             hexapodctl(o, profile, "home") == 0 && hexapodctl(o, profile, "status") == 0;
+             hexapodctl(o, profile, "move x=500mm") ==
+                 1 &&  // outside the workspace: rejected, nothing moves
+             hexapodctl(o, profile, "home") == 0 &&
+             hexapodctl(o, profile, "status") == 0;
         if (!ok) spdlog::error("hexapodctl round trip failed (see above)");
       }
     }
     const auto stats = mon.loopStats();
     double um = NAN, urad = NAN;
     poseError(mon, um, urad);
-    fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock, o.log_dir);
+    fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock,
+               o.log_dir);
     fmt::print("  demo:                {}\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
-    if (asked == "auto" && problem) fmt::print("  clock:               lockstep, because {}\n", *problem);
-    if (asked == "realtime" && problem) fmt::print("  clock:               realtime as asked, though {}\n", *problem);
-    fmt::print("  machine floor:       {:.2f} % of 1 ms timer periods missed, wake p50 {:.0f} us, p99 {:.0f} us, "
-               "max {:.0f} us ({} wakes on {} CPUs at normal priority, before the start)\n",
-               100 * floor.late_fraction, floor.wake.p50_us, floor.wake.p99_us, floor.wake.max_us, floor.wakes, floor.threads);
-    fmt::print("  final pose error:    {:.4f} um, {:.4f} urad (simulator truth vs setpoint)\n", um, urad);
-    fmt::print("  loop rate:           {:.1f} Hz over {:.1f} s ({} sensor samples, {} commands)\n", stats.loop_rate_hz,
-               stats.window_s, stats.cycles, stats.commands);
+    if (asked == "auto" && problem)
+      fmt::print("  clock:               lockstep, because {}\n", *problem);
+    if (asked == "realtime" && problem)
+      fmt::print("  clock:               realtime as asked, though {}\n", *problem);
+    fmt::print(
+        "  machine floor:       {:.2f} % of 1 ms timer periods missed, wake p50 {:.0f} us, p99 "
+        "{:.0f} us, "
+        "max {:.0f} us ({} wakes on {} CPUs at normal priority, before the start)\n",
+        100 * floor.late_fraction, floor.wake.p50_us, floor.wake.p99_us, floor.wake.max_us,
+        floor.wakes, floor.threads);
+    fmt::print("  final pose error:    {:.4f} um, {:.4f} urad (simulator truth vs setpoint)\n", um,
+               urad);
+    fmt::print("  loop rate:           {:.1f} Hz over {:.1f} s ({} sensor samples, {} commands)\n",
+               stats.loop_rate_hz, stats.window_s, stats.cycles, stats.commands);
     fmt::print("  in time (< 1 ms):    {:.4f}\n",
-               stats.latency.count ? static_cast<double>(stats.in_time) / static_cast<double>(stats.latency.count) : 0.0);
-    fmt::print("  latency sensor->cmd: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us\n", stats.latency.p50_us, stats.latency.p99_us,
-               stats.latency.max_us);
-    fmt::print("  raw DDS hop:         p50 {:.0f} us, p99 {:.0f} us\n", stats.raw_hop.p50_us, stats.raw_hop.p99_us);
+               stats.latency.count
+                   ? static_cast<double>(stats.in_time) / static_cast<double>(stats.latency.count)
+                   : 0.0);
+    fmt::print("  latency sensor->cmd: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us\n",
+               stats.latency.p50_us, stats.latency.p99_us, stats.latency.max_us);
+    fmt::print("  raw DDS hop:         p50 {:.0f} us, p99 {:.0f} us\n", stats.raw_hop.p50_us,
+               stats.raw_hop.p99_us);
     std::fflush(stdout);
     rc = (ok || g_stop) ? 0 : 1;
   }
   group.stopAll();
-  for (const auto& c : group.children())
-    spdlog::info("{} exit {}", c.name, group.exitCode(c.name));
+  for (const auto& c : group.children()) spdlog::info("{} exit {}", c.name, group.exitCode(c.name));
   return rc;
 }
 

@@ -11,9 +11,10 @@ constexpr std::size_t kMaxSender = 32;  // HexapodCommand.sender is string<32>
 
 const std::map<std::string, Verb>& verbs() {
   static const std::map<std::string, Verb> m = {
-      {"help", Verb::Help},     {"status", Verb::Status}, {"enable", Verb::Enable}, {"disable", Verb::Disable},
-      {"move", Verb::Move},     {"home", Verb::Home},     {"pivot", Verb::Pivot},   {"limits", Verb::Limits},
-      {"track", Verb::Track},   {"stop", Verb::Stop},     {"abort", Verb::Abort},   {"clear", Verb::Clear},
+      {"help", Verb::Help},       {"status", Verb::Status}, {"enable", Verb::Enable},
+      {"disable", Verb::Disable}, {"move", Verb::Move},     {"home", Verb::Home},
+      {"pivot", Verb::Pivot},     {"limits", Verb::Limits}, {"track", Verb::Track},
+      {"stop", Verb::Stop},       {"abort", Verb::Abort},   {"clear", Verb::Clear},
   };
   return m;
 }
@@ -27,8 +28,7 @@ double number(const std::string& opt, const std::string& v) {
 // Splits "key=value"; throws when there is no '='.
 std::pair<std::string, std::string> keyValue(const std::string& tok, const char* what) {
   const auto eq = tok.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw UsageError("'" + tok + "': expected " + what);
+  if (eq == std::string::npos || eq == 0) throw UsageError("'" + tok + "': expected " + what);
   return {tok.substr(0, eq), tok.substr(eq + 1)};
 }
 
@@ -36,17 +36,21 @@ void parseMove(const std::vector<std::string>& pos, Options& o) {
   static const char* axes[] = {"x", "y", "z", "rx", "ry", "rz"};
   bool seen[6] = {};
   for (const auto& tok : pos) {
-    const auto [k, v] = keyValue(tok, "an axis value like x=10mm or rx=0.1deg (axes x y z rx ry rz)");
+    const auto [k, v] =
+        keyValue(tok, "an axis value like x=10mm or rx=0.1deg (axes x y z rx ry rz)");
     int i = 0;
     while (i < 6 && k != axes[i]) ++i;
     if (i == 6) throw UsageError("'" + tok + "': unknown axis '" + k + "' (axes: x y z rx ry rz)");
     if (seen[i]) throw UsageError("'" + tok + "': axis " + k + " given twice");
     seen[i] = true;
-    if (i < 3) o.translation[i] = parseQuantity(v, Dimension::Length, 0, tok);
-    else o.rotation[i - 3] = parseQuantity(v, Dimension::Angle, 0, tok);
+    if (i < 3)
+      o.translation[i] = parseQuantity(v, Dimension::Length, 0, tok);
+    else
+      o.rotation[i - 3] = parseQuantity(v, Dimension::Angle, 0, tok);
   }
   if (pos.empty())
-    throw UsageError("move: give at least one axis, e.g. move x=10mm rz=0.1deg (use 'home' for the origin)");
+    throw UsageError(
+        "move: give at least one axis, e.g. move x=10mm rz=0.1deg (use 'home' for the origin)");
 }
 
 void parseLimits(const std::vector<std::string>& pos, Options& o) {
@@ -58,14 +62,20 @@ void parseLimits(const std::vector<std::string>& pos, Options& o) {
   };
   auto& l = o.limits;
   const Key keys[] = {
-      {"vel", Dimension::Length, 1, &l.velocity},       {"acc", Dimension::Length, 2, &l.acceleration},
-      {"jerk", Dimension::Length, 3, &l.jerk},          {"rvel", Dimension::Angle, 1, &l.rot_velocity},
-      {"racc", Dimension::Angle, 2, &l.rot_acceleration}, {"rjerk", Dimension::Angle, 3, &l.rot_jerk},
-      {"wx", Dimension::Length, 0, &l.workspace[0]},    {"wy", Dimension::Length, 0, &l.workspace[1]},
-      {"wz", Dimension::Length, 0, &l.workspace[2]},    {"wrot", Dimension::Angle, 0, &l.workspace_rotation},
+      {"vel", Dimension::Length, 1, &l.velocity},
+      {"acc", Dimension::Length, 2, &l.acceleration},
+      {"jerk", Dimension::Length, 3, &l.jerk},
+      {"rvel", Dimension::Angle, 1, &l.rot_velocity},
+      {"racc", Dimension::Angle, 2, &l.rot_acceleration},
+      {"rjerk", Dimension::Angle, 3, &l.rot_jerk},
+      {"wx", Dimension::Length, 0, &l.workspace[0]},
+      {"wy", Dimension::Length, 0, &l.workspace[1]},
+      {"wz", Dimension::Length, 0, &l.workspace[2]},
+      {"wrot", Dimension::Angle, 0, &l.workspace_rotation},
   };
   if (pos.empty())
-    throw UsageError("limits: give at least one of vel= acc= jerk= rvel= racc= rjerk= wx= wy= wz= wrot=");
+    throw UsageError(
+        "limits: give at least one of vel= acc= jerk= rvel= racc= rjerk= wx= wy= wz= wrot=");
   for (const auto& tok : pos) {
     const auto [k, v] = keyValue(tok, "a limit like vel=5mm/s or wrot=2deg");
     const Key* key = nullptr;
@@ -75,7 +85,8 @@ void parseLimits(const std::vector<std::string>& pos, Options& o) {
       throw UsageError("'" + tok + "': unknown limit '" + k +
                        "' (vel acc jerk rvel racc rjerk wx wy wz wrot)");
     const double x = parseQuantity(v, key->dim, key->per_s, tok);
-    if (x < 0) throw UsageError("'" + tok + "': a limit cannot be negative (0 keeps the active value)");
+    if (x < 0)
+      throw UsageError("'" + tok + "': a limit cannot be negative (0 keeps the active value)");
     *key->out = x;
   }
 }
@@ -103,7 +114,8 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
       return o;
     } else if (a == "--domain") {
       const double d = number(a, value());
-      if (d != std::floor(d) || d < 0 || d > 232) throw UsageError("--domain " + args[i] + ": expected 0..232");
+      if (d != std::floor(d) || d < 0 || d > 232)
+        throw UsageError("--domain " + args[i] + ": expected 0..232");
       o.domain = static_cast<int>(d);
     } else if (a == "--profile") {
       o.profile = value();
@@ -117,14 +129,16 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
         throw UsageError("--sender '" + o.sender + "': 1..32 characters");
     } else if (a == "--valid-for") {
       o.valid_for_s = number(a, value());
-      if (*o.valid_for_s < 0) throw UsageError("--valid-for " + args[i] + ": must be >= 0 (seconds)");
+      if (*o.valid_for_s < 0)
+        throw UsageError("--valid-for " + args[i] + ": must be >= 0 (seconds)");
     } else if (a == "--lead") {
       o.lead_s = number(a, value());
       if (o.lead_s < 0 || o.lead_s > 10) throw UsageError("--lead " + args[i] + ": 0..10 seconds");
       o.lead_given = true;
     } else if (a == "--count") {
       const double c = number(a, value());
-      if (c < 1 || c != std::floor(c)) throw UsageError("--count " + args[i] + ": a whole number >= 1");
+      if (c < 1 || c != std::floor(c))
+        throw UsageError("--count " + args[i] + ": a whole number >= 1");
       o.count = static_cast<int>(c);
     } else if (a == "--no-wait") {
       o.no_wait = true;
@@ -138,7 +152,8 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
       throw UsageError("unknown option " + a + " (see hexapodctl --help)");
     } else if (!have_verb) {
       const auto it = verbs().find(a);
-      if (it == verbs().end()) throw UsageError("unknown command '" + a + "' (see hexapodctl --help)");
+      if (it == verbs().end())
+        throw UsageError("unknown command '" + a + "' (see hexapodctl --help)");
       o.verb = it->second;
       have_verb = true;
     } else {
@@ -160,14 +175,19 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
   only(o.relative, "--relative", {Verb::Move});
   only(o.lead_given, "--lead", {Verb::Track});
   only(o.valid_for_s.has_value(), "--valid-for",
-       {Verb::Enable, Verb::Disable, Verb::Move, Verb::Home, Verb::Pivot, Verb::Limits, Verb::Track, Verb::Stop,
-        Verb::Abort, Verb::Clear});
+       {Verb::Enable, Verb::Disable, Verb::Move, Verb::Home, Verb::Pivot, Verb::Limits, Verb::Track,
+        Verb::Stop, Verb::Abort, Verb::Clear});
 
   switch (o.verb) {
-    case Verb::Move: parseMove(pos, o); break;
-    case Verb::Limits: parseLimits(pos, o); break;
+    case Verb::Move:
+      parseMove(pos, o);
+      break;
+    case Verb::Limits:
+      parseLimits(pos, o);
+      break;
     case Verb::Pivot:
-      if (pos.size() != 3) throw UsageError("pivot: expected X Y Z with units (platform frame), e.g. pivot 0 0 500mm");
+      if (pos.size() != 3)
+        throw UsageError("pivot: expected X Y Z with units (platform frame), e.g. pivot 0 0 500mm");
       for (int k = 0; k < 3; ++k) o.pivot[k] = parseQuantity(pos[k], Dimension::Length, 0, pos[k]);
       break;
     case Verb::Track:
@@ -180,7 +200,8 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
   }
   if (o.domain < 0) {
     if (!env_domain)
-      throw UsageError("no DDS domain: give --domain N or set HEXAPOD_DOMAIN (hexapod-run prints its domain)");
+      throw UsageError(
+          "no DDS domain: give --domain N or set HEXAPOD_DOMAIN (hexapod-run prints its domain)");
     double d = 0;
     if (!parseNumber(env_domain, d) || d != std::floor(d) || d < 0 || d > 232)
       throw UsageError(std::string("HEXAPOD_DOMAIN='") + env_domain + "': expected 0..232");
@@ -192,7 +213,8 @@ Options parseArgs(const std::vector<std::string>& args, const char* env_domain) 
 
 std::string defaultSender(const std::string& host, long pid) {
   const std::string head = "hexapodctl@", tail = ":" + std::to_string(pid);
-  const std::size_t room = kMaxSender > head.size() + tail.size() ? kMaxSender - head.size() - tail.size() : 0;
+  const std::size_t room =
+      kMaxSender > head.size() + tail.size() ? kMaxSender - head.size() - tail.size() : 0;
   return head + host.substr(0, room) + tail;
 }
 

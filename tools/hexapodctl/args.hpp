@@ -19,34 +19,47 @@ enum ExitCode : int {
   kExitUsage = 64,
 };
 
-enum class Verb { Help, Status, Enable, Disable, Move, Home, Pivot, Limits, Track, Stop, Abort, Clear };
+enum class Verb {
+  Help,
+  Status,
+  Enable,
+  Disable,
+  Move,
+  Home,
+  Pivot,
+  Limits,
+  Track,
+  Stop,
+  Abort,
+  Clear
+};
 const char* toString(Verb v);
 
 /// SET_LIMITS values, SI; 0 keeps the active value (as the IDL defines).
 struct LimitValues {
-  double velocity = 0, acceleration = 0, jerk = 0;                  ///< m/s, m/s^2, m/s^3
-  double rot_velocity = 0, rot_acceleration = 0, rot_jerk = 0;      ///< rad/s, rad/s^2, rad/s^3
-  std::array<double, 3> workspace = {0, 0, 0};                      ///< m, half range per axis
-  double workspace_rotation = 0;                                    ///< rad
+  double velocity = 0, acceleration = 0, jerk = 0;              ///< m/s, m/s^2, m/s^3
+  double rot_velocity = 0, rot_acceleration = 0, rot_jerk = 0;  ///< rad/s, rad/s^2, rad/s^3
+  std::array<double, 3> workspace = {0, 0, 0};                  ///< m, half range per axis
+  double workspace_rotation = 0;                                ///< rad
 };
 
 struct Options {
   Verb verb = Verb::Help;
   int domain = -1;
-  std::string profile;   ///< empty: deploy/qos/single_host.xml
-  double timeout_s = 60; ///< for the final acknowledgement (status: for the first sample)
+  std::string profile;    ///< empty: deploy/qos/single_host.xml
+  double timeout_s = 60;  ///< for the final acknowledgement (status: for the first sample)
   bool timeout_given = false;
   std::string sender;    ///< empty: hexapodctl@host:pid
   bool no_wait = false;  ///< return after the first acknowledgement
   bool watch = false, json = false;
-  std::optional<int> count;            ///< status --watch: stop after N samples
-  std::optional<double> valid_for_s;   ///< deadline: valid_until = send time + this
+  std::optional<int> count;           ///< status --watch: stop after N samples
+  std::optional<double> valid_for_s;  ///< deadline: valid_until = send time + this
   // move
   bool relative = false;
   std::array<double, 3> translation = {0, 0, 0};  ///< m
   std::array<double, 3> rotation = {0, 0, 0};     ///< rad, rx ry rz (fixed axes, R = Rz Ry Rx)
   // pivot
-  std::array<double, 3> pivot = {0, 0, 0};        ///< m, platform frame
+  std::array<double, 3> pivot = {0, 0, 0};  ///< m, platform frame
   LimitValues limits;
   // track
   std::string track_file;

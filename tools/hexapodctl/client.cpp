@@ -21,7 +21,8 @@ std::string defaultProfile() {
   namespace fs = std::filesystem;
   if (!std::getenv("HEXAPOD_DEPLOY_DIR")) {
     // build*/bin/hexapodctl -> <repo>/deploy
-    const fs::path p = fs::path(dds::executableDir()) / ".." / ".." / "deploy" / "qos" / "single_host.xml";
+    const fs::path p =
+        fs::path(dds::executableDir()) / ".." / ".." / "deploy" / "qos" / "single_host.xml";
     std::error_code ec;
     if (fs::exists(p, ec)) return fs::weakly_canonical(p, ec).string();
   }
@@ -33,20 +34,24 @@ Client::Client(int domain, const std::string& profile_file, std::string sender)
       node_(dds::NodeOptions{domain, profile_file, "hexapod.participant", "hexapodctl", 0}) {
   cmd_out_ = node_.writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
   track_out_ = node_.writer<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand);
-  ack_in_ = node_.reader<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand,
-      [this](const msg::CommandAck& a, const dds::fdds::SampleInfo&) {
-        if (a.sender().to_string() != sender_) return;  // someone else's
-        std::lock_guard<std::mutex> l(m_);
-        pushBounded(acks_, a);
-        cv_.notify_all();
-      });
-  status_in_ = node_.reader<msg::HexapodStatus>(dds::topic::kHexapodStatus, dds::qos::kStatus,
+  ack_in_ =
+      node_.reader<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand,
+                                    [this](const msg::CommandAck& a, const dds::fdds::SampleInfo&) {
+                                      if (a.sender().to_string() != sender_)
+                                        return;  // someone else's
+                                      std::lock_guard<std::mutex> l(m_);
+                                      pushBounded(acks_, a);
+                                      cv_.notify_all();
+                                    });
+  status_in_ = node_.reader<msg::HexapodStatus>(
+      dds::topic::kHexapodStatus, dds::qos::kStatus,
       [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> l(m_);
         pushBounded(statuses_, s);
         cv_.notify_all();
       });
-  event_in_ = node_.reader<msg::HexapodEvent>(dds::topic::kHexapodEvent, dds::qos::kEvent,
+  event_in_ = node_.reader<msg::HexapodEvent>(
+      dds::topic::kHexapodEvent, dds::qos::kEvent,
       [this](const msg::HexapodEvent& e, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> l(m_);
         pushBounded(events_, e);
@@ -94,7 +99,8 @@ void Client::sendTrack(msg::TrackTarget& t) {
   if (!track_out_->write(t)) throw dds::DdsError("TrackTarget write failed");
 }
 
-std::optional<msg::CommandAck> Client::nextAck(std::uint64_t id, std::chrono::steady_clock::time_point deadline) {
+std::optional<msg::CommandAck> Client::nextAck(std::uint64_t id,
+                                               std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> l(m_);
   std::optional<msg::CommandAck> out;
   cv_.wait_until(l, deadline, [&] {
@@ -109,18 +115,22 @@ std::optional<msg::CommandAck> Client::nextAck(std::uint64_t id, std::chrono::st
   return out;
 }
 
-std::optional<msg::HexapodStatus> Client::latestStatus(std::chrono::steady_clock::time_point deadline) {
+std::optional<msg::HexapodStatus> Client::latestStatus(
+    std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> l(m_);
-  if (!cv_.wait_until(l, deadline, [&] { return !statuses_.empty() || interrupted_; }) || statuses_.empty())
+  if (!cv_.wait_until(l, deadline, [&] { return !statuses_.empty() || interrupted_; }) ||
+      statuses_.empty())
     return std::nullopt;
   msg::HexapodStatus s = statuses_.back();
   statuses_.clear();
   return s;
 }
 
-std::optional<msg::HexapodStatus> Client::nextStatus(std::chrono::steady_clock::time_point deadline) {
+std::optional<msg::HexapodStatus> Client::nextStatus(
+    std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> l(m_);
-  if (!cv_.wait_until(l, deadline, [&] { return !statuses_.empty() || interrupted_; }) || statuses_.empty())
+  if (!cv_.wait_until(l, deadline, [&] { return !statuses_.empty() || interrupted_; }) ||
+      statuses_.empty())
     return std::nullopt;
   msg::HexapodStatus s = statuses_.front();
   statuses_.pop_front();

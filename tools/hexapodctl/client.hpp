@@ -29,7 +29,8 @@ class Client {
   const std::string& sender() const { return sender_; }
 
   /// The next acknowledgement of command `id` (in arrival order), or nullopt at `deadline`.
-  std::optional<msg::CommandAck> nextAck(std::uint64_t id, std::chrono::steady_clock::time_point deadline);
+  std::optional<msg::CommandAck> nextAck(std::uint64_t id,
+                                         std::chrono::steady_clock::time_point deadline);
   /// The newest status sample (drops older ones not yet taken), or nullopt at `deadline`.
   std::optional<msg::HexapodStatus> latestStatus(std::chrono::steady_clock::time_point deadline);
   /// The next status sample not yet taken, or nullopt at `deadline`.

@@ -23,20 +23,27 @@ std::atomic<Client*> g_client{nullptr};
 std::atomic<bool> g_interrupted{false};
 
 Clock::time_point after(double s) {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
 msg::HexapodCommand commandFor(const Options& o) {
   msg::HexapodCommand c;
   switch (o.verb) {
-    case Verb::Enable: c.kind(msg::CMD_ENABLE); break;
-    case Verb::Disable: c.kind(msg::CMD_DISABLE); break;
+    case Verb::Enable:
+      c.kind(msg::CMD_ENABLE);
+      break;
+    case Verb::Disable:
+      c.kind(msg::CMD_DISABLE);
+      break;
     case Verb::Move:
       c.kind(o.relative ? msg::CMD_MOVE_RELATIVE : msg::CMD_MOVE_ABSOLUTE);
       c.target().translation_m(o.translation);
       c.target().rotation_rad(o.rotation);
       break;
-    case Verb::Home: c.kind(msg::CMD_HOME); break;
+    case Verb::Home:
+      c.kind(msg::CMD_HOME);
+      break;
     case Verb::Pivot:
       c.kind(msg::CMD_SET_PIVOT);
       c.pivot_m(o.pivot);
@@ -54,11 +61,20 @@ msg::HexapodCommand commandFor(const Options& o) {
       l.workspace_rotation_rad(o.limits.workspace_rotation);
       break;
     }
-    case Verb::Track: c.kind(msg::CMD_TRACK); break;
-    case Verb::Stop: c.kind(msg::CMD_STOP); break;
-    case Verb::Abort: c.kind(msg::CMD_ABORT); break;
-    case Verb::Clear: c.kind(msg::CMD_CLEAR_FAULT); break;
-    default: break;
+    case Verb::Track:
+      c.kind(msg::CMD_TRACK);
+      break;
+    case Verb::Stop:
+      c.kind(msg::CMD_STOP);
+      break;
+    case Verb::Abort:
+      c.kind(msg::CMD_ABORT);
+      break;
+    case Verb::Clear:
+      c.kind(msg::CMD_CLEAR_FAULT);
+      break;
+    default:
+      break;
   }
   c.send_time_ns(dds::wallNs());
   if (o.valid_for_s)  // 0 in the IDL means "no deadline", so --valid-for 0 is the send time itself
@@ -73,8 +89,8 @@ std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_
   switch (a.result()) {
     case msg::ACK_ACCEPTED:
     case msg::ACK_IN_PROGRESS:
-      std::printf("hexapodctl: %s %llu: %s%s%s\n", what, id, resultName(a.result()), reason.empty() ? "" : ": ",
-                  reason.c_str());
+      std::printf("hexapodctl: %s %llu: %s%s%s\n", what, id, resultName(a.result()),
+                  reason.empty() ? "" : ": ", reason.c_str());
       std::fflush(stdout);
       if (stop_at_accept) return kExitCompleted;
       return std::nullopt;
@@ -93,14 +109,16 @@ std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_
   return kExitFailed;
 }
 
-int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point deadline, bool stop_at_accept,
-              double timeout_s) {
+int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point deadline,
+              bool stop_at_accept, double timeout_s) {
   bool acked = false;
   while (true) {
     const auto a = c.nextAck(id, deadline);
     if (!a) {
       if (g_interrupted) {
-        std::fprintf(stderr, "hexapodctl: %s %llu: interrupted; the command goes on (hexapodctl stop stops a move)\n",
+        std::fprintf(stderr,
+                     "hexapodctl: %s %llu: interrupted; the command goes on (hexapodctl stop stops "
+                     "a move)\n",
                      what, static_cast<unsigned long long>(id));
         return kExitInterrupted;
       }
@@ -117,10 +135,11 @@ int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point d
 bool connect(Client& c, const Options& o) {
   if (c.waitPlanner(after(std::min(o.timeout_s, 10.0)))) return true;
   if (!g_interrupted)
-    std::fprintf(stderr,
-                 "hexapodctl: no trajectory_planner answers on DDS domain %d (is the system running on that "
-                 "domain? hexapod-run prints its domain)\n",
-                 o.domain);
+    std::fprintf(
+        stderr,
+        "hexapodctl: no trajectory_planner answers on DDS domain %d (is the system running on that "
+        "domain? hexapod-run prints its domain)\n",
+        o.domain);
   return false;
 }
 
@@ -128,11 +147,14 @@ int runStatus(Client& c, const Options& o) {
   if (!o.watch) {
     const auto s = c.latestStatus(after(o.timeout_s));
     if (!s) {
-      std::fprintf(stderr, "hexapodctl: no HexapodStatus within %.1f s on DDS domain %d (is trajectory_planner running?)\n",
+      std::fprintf(stderr,
+                   "hexapodctl: no HexapodStatus within %.1f s on DDS domain %d (is "
+                   "trajectory_planner running?)\n",
                    o.timeout_s, o.domain);
       return g_interrupted ? kExitInterrupted : kExitTimedOut;
     }
-    std::fputs(o.json ? (statusJson(*s) + "\n").c_str() : formatStatus(*s, dds::wallNs()).c_str(), stdout);
+    std::fputs(o.json ? (statusJson(*s) + "\n").c_str() : formatStatus(*s, dds::wallNs()).c_str(),
+               stdout);
     return kExitCompleted;
   }
   int n = 0;
@@ -154,7 +176,8 @@ int runStatus(Client& c, const Options& o) {
 int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
   if (!connect(c, o)) return g_interrupted ? kExitInterrupted : kExitTimedOut;
   if (!c.waitTrackReader(after(std::min(o.timeout_s, 10.0)))) {
-    std::fprintf(stderr, "hexapodctl: nobody reads hexapod/TrackTarget on DDS domain %d\n", o.domain);
+    std::fprintf(stderr, "hexapodctl: nobody reads hexapod/TrackTarget on DDS domain %d\n",
+                 o.domain);
     return g_interrupted ? kExitInterrupted : kExitTimedOut;
   }
   msg::HexapodCommand cmd = commandFor(o);
@@ -177,10 +200,14 @@ int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
   const auto start = Clock::now();
   std::uint64_t seq = 0;
   for (const auto& r : rows) {
-    std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.t)));
+    std::this_thread::sleep_until(
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.t)));
     if (g_interrupted) {
-      std::fprintf(stderr, "hexapodctl: track %llu: interrupted after %llu samples; the planner stops when the stream "
-                           "times out\n", static_cast<unsigned long long>(id), static_cast<unsigned long long>(seq));
+      std::fprintf(stderr,
+                   "hexapodctl: track %llu: interrupted after %llu samples; the planner stops when "
+                   "the stream "
+                   "times out\n",
+                   static_cast<unsigned long long>(id), static_cast<unsigned long long>(seq));
       return kExitInterrupted;
     }
     while (const auto a = c.nextAck(id, Clock::now()))
@@ -193,8 +220,9 @@ int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
     t.pose().rotation_rad(r.rotation);
     c.sendTrack(t);
   }
-  std::printf("hexapodctl: track %llu: %llu samples sent over %.2f s\n", static_cast<unsigned long long>(id),
-              static_cast<unsigned long long>(seq), rows.back().t - rows.front().t);
+  std::printf("hexapodctl: track %llu: %llu samples sent over %.2f s\n",
+              static_cast<unsigned long long>(id), static_cast<unsigned long long>(seq),
+              rows.back().t - rows.front().t);
   std::fflush(stdout);
   if (o.no_wait) return kExitCompleted;
   return waitFinal(c, id, "track", after(o.timeout_s), false, o.timeout_s);
@@ -213,7 +241,8 @@ int run(int argc, char** argv) {
     if (o.verb == Verb::Track) rows = readTrackCsv(o.track_file);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapodctl: %s\n", e.what());
-    if (dynamic_cast<const UsageError*>(&e)) std::fprintf(stderr, "(hexapodctl --help for usage)\n");
+    if (dynamic_cast<const UsageError*>(&e))
+      std::fprintf(stderr, "(hexapodctl --help for usage)\n");
     return kExitUsage;
   }
   if (o.sender.empty()) {
@@ -229,7 +258,8 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<Client> client;
   try {
-    client = std::make_unique<Client>(o.domain, o.profile.empty() ? defaultProfile() : o.profile, o.sender);
+    client = std::make_unique<Client>(o.domain, o.profile.empty() ? defaultProfile() : o.profile,
+                                      o.sender);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapodctl: DDS setup failed: %s\n", e.what());
     return kExitDds;

@@ -39,23 +39,29 @@ struct Column {
 Column headerColumn(const Field& f, const std::string& where) {
   const auto us = f.text.rfind('_');
   if (us == std::string::npos || us == 0)
-    throw TrackFileError(where + "column '" + f.text + "' has no unit (write e.g. t_s, x_mm, rz_deg)");
+    throw TrackFileError(where + "column '" + f.text +
+                         "' has no unit (write e.g. t_s, x_mm, rz_deg)");
   const std::string axis = f.text.substr(0, us), unit = f.text.substr(us + 1);
   static const char* names[] = {"t", "x", "y", "z", "rx", "ry", "rz"};
   int slot = -1;
   for (int i = 0; i < 7; ++i)
     if (axis == names[i]) slot = i;
   if (slot < 0)
-    throw TrackFileError(where + "unknown column '" + f.text + "' (columns: t x y z rx ry rz, each _unit)");
+    throw TrackFileError(where + "unknown column '" + f.text +
+                         "' (columns: t x y z rx ry rz, each _unit)");
   double factor = 0;
   if (slot == 0) {
-    if (unit == "s") factor = 1;
-    else if (unit == "ms") factor = 1e-3;
-    else throw TrackFileError(where + "column '" + f.text + "': time unit must be s or ms");
+    if (unit == "s")
+      factor = 1;
+    else if (unit == "ms")
+      factor = 1e-3;
+    else
+      throw TrackFileError(where + "column '" + f.text + "': time unit must be s or ms");
   } else {
     const Dimension dim = slot <= 3 ? Dimension::Length : Dimension::Angle;
     if (!unitFactor(unit, dim, factor))
-      throw TrackFileError(where + "column '" + f.text + "': unknown unit '" + unit + "' (" + unitList(dim) + ")");
+      throw TrackFileError(where + "column '" + f.text + "': unknown unit '" + unit + "' (" +
+                           unitList(dim) + ")");
   }
   return {slot, factor};
 }
@@ -68,7 +74,9 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
   std::vector<TrackRow> rows;
   std::string line;
   std::size_t line_no = 0;
-  auto at = [&](std::size_t col) { return name + ":" + std::to_string(line_no) + ":" + std::to_string(col) + ": "; };
+  auto at = [&](std::size_t col) {
+    return name + ":" + std::to_string(line_no) + ":" + std::to_string(col) + ": ";
+  };
   while (std::getline(in, line)) {
     ++line_no;
     const auto first = line.find_first_not_of(" \t\r");
@@ -78,7 +86,8 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
       bool seen[7] = {};
       for (const auto& f : fields) {
         const Column c = headerColumn(f, at(f.column));
-        if (seen[c.slot]) throw TrackFileError(at(f.column) + "column '" + f.text + "': that axis is given twice");
+        if (seen[c.slot])
+          throw TrackFileError(at(f.column) + "column '" + f.text + "': that axis is given twice");
         seen[c.slot] = true;
         columns.push_back(c);
         column_names.push_back(f.text);
@@ -87,20 +96,24 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
       continue;
     }
     if (fields.size() != columns.size())
-      throw TrackFileError(at(fields.size() > columns.size() ? fields[columns.size()].column : line.size() + 1) +
-                           std::to_string(fields.size()) + " fields, the header has " +
-                           std::to_string(columns.size()));
+      throw TrackFileError(
+          at(fields.size() > columns.size() ? fields[columns.size()].column : line.size() + 1) +
+          std::to_string(fields.size()) + " fields, the header has " +
+          std::to_string(columns.size()));
     TrackRow r;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double v = 0;
       if (!parseNumber(fields[i].text, v))
-        throw TrackFileError(at(fields[i].column) + "'" + fields[i].text + "' is not a finite number (column " +
-                             column_names[i] + ")");
+        throw TrackFileError(at(fields[i].column) + "'" + fields[i].text +
+                             "' is not a finite number (column " + column_names[i] + ")");
       v *= columns[i].factor;
       const int s = columns[i].slot;
-      if (s == 0) r.t = v;
-      else if (s <= 3) r.translation[s - 1] = v;
-      else r.rotation[s - 4] = v;
+      if (s == 0)
+        r.t = v;
+      else if (s <= 3)
+        r.translation[s - 1] = v;
+      else
+        r.rotation[s - 4] = v;
     }
     const std::size_t tcol = [&] {
       for (std::size_t i = 0; i < columns.size(); ++i)
@@ -109,13 +122,14 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
     }();
     if (r.t < 0) throw TrackFileError(at(tcol) + "negative time");
     if (!rows.empty() && r.t <= rows.back().t)
-      throw TrackFileError(at(tcol) + "time does not increase (previous sample at " + std::to_string(rows.back().t) +
-                           " s)");
+      throw TrackFileError(at(tcol) + "time does not increase (previous sample at " +
+                           std::to_string(rows.back().t) + " s)");
     rows.push_back(r);
   }
   if (columns.empty()) throw TrackFileError(name + ":1:1: empty file: no header line");
   if (rows.size() < 2)
-    throw TrackFileError(name + ":" + std::to_string(line_no) + ":1: a track needs at least two samples");
+    throw TrackFileError(name + ":" + std::to_string(line_no) +
+                         ":1: a track needs at least two samples");
   return rows;
 }
 

@@ -12,14 +12,10 @@ struct Unit {
   double factor;
 };
 constexpr Unit kUnits[] = {
-    {"m", Dimension::Length, 1.0},
-    {"mm", Dimension::Length, 1e-3},
-    {"um", Dimension::Length, 1e-6},
-    {"rad", Dimension::Angle, 1.0},
-    {"mrad", Dimension::Angle, 1e-3},
-    {"urad", Dimension::Angle, 1e-6},
-    {"deg", Dimension::Angle, M_PI / 180.0},
-    {"arcsec", Dimension::Angle, M_PI / (180.0 * 3600.0)},
+    {"m", Dimension::Length, 1.0},           {"mm", Dimension::Length, 1e-3},
+    {"um", Dimension::Length, 1e-6},         {"rad", Dimension::Angle, 1.0},
+    {"mrad", Dimension::Angle, 1e-3},        {"urad", Dimension::Angle, 1e-6},
+    {"deg", Dimension::Angle, M_PI / 180.0}, {"arcsec", Dimension::Angle, M_PI / (180.0 * 3600.0)},
 };
 
 // Longest prefix of `s` that std::from_chars reads as a number ("+" allowed in front).
@@ -84,7 +80,8 @@ double parseQuantity(std::string_view text, Dimension dim, int per_s, std::strin
     double g = 0;
     if (unitFactor(unit, other, g))
       throw UsageError(who + ": '" + std::string(unit) + "' is " +
-                       (other == Dimension::Angle ? "an angle" : "a length") + ", expected a " + want);
+                       (other == Dimension::Angle ? "an angle" : "a length") + ", expected a " +
+                       want);
     throw UsageError(who + ": unknown unit '" + std::string(unit) + "', expected a " + want);
   }
   return v * f;

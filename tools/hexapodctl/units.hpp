@@ -26,7 +26,8 @@ const char* unitList(Dimension dim);
 /// must end in "/s" (n = 1), "/s^2" or "/s2" (n = 2), "/s^3" or "/s3" (n = 3).
 /// Throws UsageError naming `token` (missing / unknown / wrong-dimension unit, not a finite
 /// number). `token` is what the user typed, for the message; `text` the value part of it.
-double parseQuantity(std::string_view text, Dimension dim, int per_s = 0, std::string_view token = {});
+double parseQuantity(std::string_view text, Dimension dim, int per_s = 0,
+                     std::string_view token = {});
 
 /// Parses a plain finite number (the whole of `text`); false if it is not one.
 bool parseNumber(std::string_view text, double& value);

@@ -105,10 +105,11 @@ LegLimits legLimits(const Checker& c, const pbc::LegLimits& m, const std::string
     c.check(v > 0 && v < M_PI, p, "must be in (0, pi) rad, got " + num(v));
     return v;
   };
-  l.max_base_joint_angle =
-      angle(m.has_base_joint_max_angle_rad(), m.base_joint_max_angle_rad(), path + ".base_joint_max_angle_rad");
-  l.max_platform_joint_angle = angle(m.has_platform_joint_max_angle_rad(),
-                                     m.platform_joint_max_angle_rad(), path + ".platform_joint_max_angle_rad");
+  l.max_base_joint_angle = angle(m.has_base_joint_max_angle_rad(), m.base_joint_max_angle_rad(),
+                                 path + ".base_joint_max_angle_rad");
+  l.max_platform_joint_angle =
+      angle(m.has_platform_joint_max_angle_rad(), m.platform_joint_max_angle_rad(),
+            path + ".platform_joint_max_angle_rad");
   c.require(m.has_leg_diameter_m(), path + ".leg_diameter_m");
   l.leg_diameter = c.positive(m.leg_diameter_m(), path + ".leg_diameter_m");
   return l;
@@ -119,14 +120,14 @@ void checkHomeLengths(const Checker& c, const LegSet& legs, const Pose& home, co
   const Vector6d len = legLengths(legs, home);
   for (int n = 0; n < 6; ++n) {
     if (len(n) < l.min_length) {
-      c.fail(limits_path + ".min_length_m", what + " leg " + std::to_string(n + 1) +
-                                                " is " + num(len(n)) + " m long at home, below min_length_m " +
-                                                num(l.min_length));
+      c.fail(limits_path + ".min_length_m",
+             what + " leg " + std::to_string(n + 1) + " is " + num(len(n)) +
+                 " m long at home, below min_length_m " + num(l.min_length));
     }
     if (len(n) > l.max_length) {
-      c.fail(limits_path + ".max_length_m", what + " leg " + std::to_string(n + 1) +
-                                                " is " + num(len(n)) + " m long at home, above max_length_m " +
-                                                num(l.max_length));
+      c.fail(limits_path + ".max_length_m",
+             what + " leg " + std::to_string(n + 1) + " is " + num(len(n)) +
+                 " m long at home, above max_length_m " + num(l.max_length));
     }
   }
 }
@@ -145,15 +146,17 @@ Pose pose(const Checker& c, const pbc::Pose& m, const std::string& path) {
   } else if (m.has_fixed_axes()) {
     const auto& r = m.fixed_axes();
     const std::string rp = path + ".fixed_axes";
-    p.rotation = fromFixedXYZ({c.finite(r.rx_rad(), rp + ".rx_rad"), c.finite(r.ry_rad(), rp + ".ry_rad"),
-                               c.finite(r.rz_rad(), rp + ".rz_rad")});
+    p.rotation =
+        fromFixedXYZ({c.finite(r.rx_rad(), rp + ".rx_rad"), c.finite(r.ry_rad(), rp + ".ry_rad"),
+                      c.finite(r.rz_rad(), rp + ".rz_rad")});
   }
   return p.canonical();
 }
 
 }  // namespace
 
-HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m, const TextProtoLocations& where) {
+HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m,
+                                    const TextProtoLocations& where) {
   const Checker c(where);
   HexapodGeometry g;
   g.name = m.name();
@@ -194,7 +197,8 @@ HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m, const TextPro
     std::array<Eigen::Vector2d, 6> xy;
     for (int n = 0; n < 6; ++n) {
       const std::string jp = idx(sp + ".base_joints", n);
-      xy[n] = {c.finite(s.base_joints(n).x(), jp + ".x"), c.finite(s.base_joints(n).y(), jp + ".y")};
+      xy[n] = {c.finite(s.base_joints(n).x(), jp + ".x"),
+               c.finite(s.base_joints(n).y(), jp + ".y")};
     }
     g.sensors = makeSimilarGeometry(mu, xy);
     g.sensor_axes = axes(c, {}, {}, sp, g.sensors.legs, g.home);
@@ -226,9 +230,9 @@ HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m, const TextPro
     const auto& in = m.payload().inertia_kg_m2();
     const std::string ip = "payload.inertia_kg_m2";
     Eigen::Matrix3d I;
-    I << c.finite(in.xx(), ip + ".xx"), c.finite(in.xy(), ip + ".xy"), c.finite(in.xz(), ip + ".xz"),
-        in.xy(), c.finite(in.yy(), ip + ".yy"), c.finite(in.yz(), ip + ".yz"),
-        in.xz(), in.yz(), c.finite(in.zz(), ip + ".zz");
+    I << c.finite(in.xx(), ip + ".xx"), c.finite(in.xy(), ip + ".xy"),
+        c.finite(in.xz(), ip + ".xz"), in.xy(), c.finite(in.yy(), ip + ".yy"),
+        c.finite(in.yz(), ip + ".yz"), in.xz(), in.yz(), c.finite(in.zz(), ip + ".zz");
     const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
     const double tol = 1e-9 * std::max(1.0, ev.cwiseAbs().maxCoeff());
     c.check(ev.minCoeff() >= -tol, ip,
@@ -253,19 +257,22 @@ HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m, const TextPro
     const std::string wp = "workspace.translation_half_range_m";
     c.require(m.workspace().has_translation_half_range_m(), wp);
     const auto& h = m.workspace().translation_half_range_m();
-    g.workspace.translation_half_range = {c.positive(h.x(), wp + ".x"), c.positive(h.y(), wp + ".y"),
-                                          c.positive(h.z(), wp + ".z")};
+    g.workspace.translation_half_range = {
+        c.positive(h.x(), wp + ".x"), c.positive(h.y(), wp + ".y"), c.positive(h.z(), wp + ".z")};
     const std::string rp = "workspace.max_rotation_rad";
     c.require(m.workspace().has_max_rotation_rad(), rp);
     g.workspace.max_rotation = c.positive(m.workspace().max_rotation_rad(), rp);
-    c.check(g.workspace.max_rotation < M_PI, rp, "must be < pi rad, got " + num(g.workspace.max_rotation));
+    c.check(g.workspace.max_rotation < M_PI, rp,
+            "must be < pi rad, got " + num(g.workspace.max_rotation));
   }
 
   c.require(m.has_stiffness(), "stiffness");
   c.require(m.stiffness().has_actuator_axial_n_per_m(), "stiffness.actuator_axial_n_per_m");
-  g.actuator_axial_stiffness = c.positive(m.stiffness().actuator_axial_n_per_m(), "stiffness.actuator_axial_n_per_m");
+  g.actuator_axial_stiffness =
+      c.positive(m.stiffness().actuator_axial_n_per_m(), "stiffness.actuator_axial_n_per_m");
   if (m.stiffness().has_sensor_axial_n_per_m()) {
-    g.sensor_axial_stiffness = c.positive(m.stiffness().sensor_axial_n_per_m(), "stiffness.sensor_axial_n_per_m");
+    g.sensor_axial_stiffness =
+        c.positive(m.stiffness().sensor_axial_n_per_m(), "stiffness.sensor_axial_n_per_m");
   }
 
   c.require(m.has_sensor_noise_m(), "sensor_noise_m");

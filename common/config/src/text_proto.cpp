@@ -77,14 +77,13 @@ std::string join(const std::string& parent, const std::string& child) {
 // The dotted field path the text at (line, column) (0-based) belongs to, reconstructed by
 // following field names and braces up to that point. Used for syntax errors, where the
 // parser reports a position but not the field.
-std::string fieldPathAt(const std::string& text, const pb::Descriptor* root, int line,
-                        int column) {
+std::string fieldPathAt(const std::string& text, const pb::Descriptor* root, int line, int column) {
   struct Frame {
     const pb::Descriptor* type = nullptr;
     std::string path;
     std::map<std::string, int> counts;
-    bool list = false;              // inside "name: [ ... ]"
-    std::string list_name;          // the repeated field's name (list frames)
+    bool list = false;      // inside "name: [ ... ]"
+    std::string list_name;  // the repeated field's name (list frames)
     const pb::Descriptor* list_type = nullptr;
   };
   const std::vector<Token> tokens = tokenize(text);
@@ -210,7 +209,9 @@ ConfigError::ConfigError(std::string file, std::string reason)
     : ConfigError(std::move(file), 0, 0, "", std::move(reason)) {}
 
 TextProtoLocations::TextProtoLocations(std::string path, const pb::Descriptor* root)
-    : path_(std::move(path)), root_(root), tree_(std::make_unique<pb::TextFormat::ParseInfoTree>()) {}
+    : path_(std::move(path)),
+      root_(root),
+      tree_(std::make_unique<pb::TextFormat::ParseInfoTree>()) {}
 TextProtoLocations::TextProtoLocations(TextProtoLocations&&) noexcept = default;
 TextProtoLocations& TextProtoLocations::operator=(TextProtoLocations&&) noexcept = default;
 TextProtoLocations::~TextProtoLocations() = default;
@@ -220,14 +221,16 @@ TextProtoLocations::Position TextProtoLocations::locate(const std::string& field
   const pb::TextFormat::ParseInfoTree* tree = tree_.get();
   const pb::Descriptor* type = root_;
   for (const PathComponent& c : splitPath(field_path)) {
-    if (type == nullptr) throw std::invalid_argument("field path '" + field_path + "' goes through a scalar");
+    if (type == nullptr)
+      throw std::invalid_argument("field path '" + field_path + "' goes through a scalar");
     const pb::FieldDescriptor* f = type->FindFieldByName(c.name);
     if (f == nullptr) {
       throw std::invalid_argument("field path '" + field_path + "': " + type->full_name() +
                                   " has no field '" + c.name + "'");
     }
     if (c.index >= 0 && !f->is_repeated()) {
-      throw std::invalid_argument("field path '" + field_path + "': '" + c.name + "' is not repeated");
+      throw std::invalid_argument("field path '" + field_path + "': '" + c.name +
+                                  "' is not repeated");
     }
     const int idx = f->is_repeated() ? std::max(c.index, 0) : -1;
     if (tree != nullptr) {

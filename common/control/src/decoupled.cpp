@@ -25,12 +25,16 @@ void validate(const DecoupledParams& p) {
     throw std::invalid_argument("DecoupledParams.max_condition must be >= 1");
   const FrictionFeedForward& f = p.friction_feed_forward;
   if (!(f.viscous >= 0) || !std::isfinite(f.viscous))
-    throw std::invalid_argument("DecoupledParams.friction_feed_forward.viscous (N s/m) must be finite and >= 0");
+    throw std::invalid_argument(
+        "DecoupledParams.friction_feed_forward.viscous (N s/m) must be finite and >= 0");
   if (!(f.coulomb >= 0) || !std::isfinite(f.coulomb))
-    throw std::invalid_argument("DecoupledParams.friction_feed_forward.coulomb (N) must be finite and >= 0");
-  detail::requirePositive(f.coulomb_velocity, "DecoupledParams.friction_feed_forward.coulomb_velocity (m/s)");
+    throw std::invalid_argument(
+        "DecoupledParams.friction_feed_forward.coulomb (N) must be finite and >= 0");
+  detail::requirePositive(f.coulomb_velocity,
+                          "DecoupledParams.friction_feed_forward.coulomb_velocity (m/s)");
   if (!(f.reflected_mass >= 0) || !std::isfinite(f.reflected_mass))
-    throw std::invalid_argument("DecoupledParams.friction_feed_forward.reflected_mass (kg) must be finite and >= 0");
+    throw std::invalid_argument(
+        "DecoupledParams.friction_feed_forward.reflected_mass (kg) must be finite and >= 0");
 }
 
 DecoupledController::DecoupledController(const DecoupledParams& params)
@@ -57,7 +61,8 @@ bool DecoupledController::frictionAt(const DecoupledInput& in, Vector6d& out) co
   const Vector6d v = ja * js.solve(in.desired_rates);
   const Vector6d a = ja * in.desired_acceleration;
   for (int n = 0; n < 6; ++n)
-    out(n) = m.viscous * v(n) + m.coulomb * std::tanh(v(n) / m.coulomb_velocity) + m.reflected_mass * a(n);
+    out(n) = m.viscous * v(n) + m.coulomb * std::tanh(v(n) / m.coulomb_velocity) +
+             m.reflected_mass * a(n);
   return out.allFinite();
 }
 

@@ -26,27 +26,35 @@ PoseEstimator::PoseEstimator(const EstimatorParams& p)
 
 void PoseEstimator::setReason(EstimateReason code, int channel, int status, FkError fk) {
   PoseEstimate& o = out_;
-  if (code == o.reason_code && channel == o.channel && status == o.channel_status && fk == o.fk_error) return;
+  if (code == o.reason_code && channel == o.channel && status == o.channel_status &&
+      fk == o.fk_error)
+    return;
   o.reason_code = code;
   o.channel = channel;
   o.channel_status = status;
   o.fk_error = fk;
   // Only here, at a change of reason: the text never carries per-sample figures.
   switch (code) {
-    case EstimateReason::None: o.reason[0] = '\0'; break;
+    case EstimateReason::None:
+      o.reason[0] = '\0';
+      break;
     case EstimateReason::ChannelBad:
       std::snprintf(o.reason, sizeof o.reason, "sensor channel %d status %d", channel, status);
       break;
-    case EstimateReason::LengthsNotFinite: std::snprintf(o.reason, sizeof o.reason, "sensor lengths not finite"); break;
+    case EstimateReason::LengthsNotFinite:
+      std::snprintf(o.reason, sizeof o.reason, "sensor lengths not finite");
+      break;
     case EstimateReason::ForwardKinematics:
       std::snprintf(o.reason, sizeof o.reason, "forward kinematics: %.90s", toString(fk));
       break;
     case EstimateReason::Residual:
-      std::snprintf(o.reason, sizeof o.reason, "residual > max %.3g m (residual_m has the figure)", params_.max_residual);
+      std::snprintf(o.reason, sizeof o.reason, "residual > max %.3g m (residual_m has the figure)",
+                    params_.max_residual);
       break;
     case EstimateReason::IllConditioned:
       std::snprintf(o.reason, sizeof o.reason,
-                    "sensor layout ill-conditioned here: cond > max %.3g (cannot meet accuracy)", params_.max_condition);
+                    "sensor layout ill-conditioned here: cond > max %.3g (cannot meet accuracy)",
+                    params_.max_condition);
       break;
     case EstimateReason::Uncertainty:
       std::snprintf(o.reason, sizeof o.reason, "pose uncertainty > required %.3g m (sensor layout)",
@@ -55,7 +63,8 @@ void PoseEstimator::setReason(EstimateReason code, int channel, int status, FkEr
   }
 }
 
-const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths, const std::array<int, 6>& status) {
+const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths,
+                                            const std::array<int, 6>& status) {
   PoseEstimate& o = out_;
   o.valid = false;
   o.source = EstimateSource::None;
@@ -113,7 +122,8 @@ const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths, const std::
   if (params_.max_position_uncertainty > 0) {
     // sigma_pose ~ noise * ||J^-1||_2 (largest singular value of the inverse)
     double u = params_.sensor_noise * r.inverse_norm;
-    if (!(u <= params_.max_position_uncertainty) && u <= std::sqrt(6.0) * params_.max_position_uncertainty) {
+    if (!(u <= params_.max_position_uncertainty) &&
+        u <= std::sqrt(6.0) * params_.max_position_uncertainty) {
       const double smin = exact()(5);
       u = smin > 0 ? params_.sensor_noise / smin : INFINITY;
     }

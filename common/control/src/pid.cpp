@@ -50,8 +50,8 @@ Pid6::Pid6(const Pid6Params& params) : params_(params) { validate(params_); }
 
 void Pid6::reset() noexcept { state_ = Pid6State{}; }
 
-bool Pid6::update(const Vector6d& desired, const Vector6d& measured,
-                  const Vector6d& desired_rate, double dt, bool freeze_integrator) noexcept {
+bool Pid6::update(const Vector6d& desired, const Vector6d& measured, const Vector6d& desired_rate,
+                  double dt, bool freeze_integrator) noexcept {
   if (!desired.allFinite() || !measured.allFinite() || !desired_rate.allFinite() ||
       !std::isfinite(dt))
     return false;

@@ -14,7 +14,9 @@ ClockMode parseClockMode(const std::string& s) {
   throw std::invalid_argument("clock must be \"realtime\" or \"lockstep\", not \"" + s + "\"");
 }
 
-const char* toString(ClockMode m) noexcept { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
+const char* toString(ClockMode m) noexcept {
+  return m == ClockMode::Lockstep ? "lockstep" : "realtime";
+}
 
 PeriodicClock::PeriodicClock(std::chrono::nanoseconds period)
     : period_(period), next_(std::chrono::steady_clock::now() + period) {}

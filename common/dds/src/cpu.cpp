@@ -41,8 +41,9 @@ std::vector<int> parseCpuList(const std::string& s) {
       used = 0;
     }
     if (tok.empty() || used != tok.size() || c < 0 || c >= CPU_SETSIZE)
-      throw std::invalid_argument("CPU list \"" + s + "\": \"" + tok + "\" is not a CPU number 0.." +
-                                  std::to_string(CPU_SETSIZE - 1) + " (or the whole list \"any\")");
+      throw std::invalid_argument("CPU list \"" + s + "\": \"" + tok +
+                                  "\" is not a CPU number 0.." + std::to_string(CPU_SETSIZE - 1) +
+                                  " (or the whole list \"any\")");
     cpus.push_back(c);
     pos = comma + 1;
   }

@@ -116,7 +116,8 @@ void ProcessGroup::stopAll(std::chrono::milliseconds grace) {
   for (auto it = children_.rbegin(); it != children_.rend(); ++it)
     if (it->running) ::kill(it->pid, SIGTERM);
   const auto until = std::chrono::steady_clock::now() + grace;
-  while (std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running; })) {
+  while (
+      std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running; })) {
     if (std::chrono::steady_clock::now() > until) {
       for (auto& c : children_)
         if (c.running) ::kill(c.pid, SIGKILL);
@@ -140,11 +141,21 @@ std::string serviceConfig(const SystemOptions& o, const std::string& service) {
 std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service) {
   const std::string bin = o.bin_dir.empty() ? executableDir() : o.bin_dir;
   const std::string deploy = o.deploy_dir.empty() ? defaultDeployDir() : o.deploy_dir;
-  const std::string profile = o.profile_file.empty() ? deploy + "/qos/single_host.xml" : o.profile_file;
-  std::vector<std::string> cmd{bin + "/" + service, "--config", serviceConfig(o, service),
-                               "--domain", std::to_string(o.domain_id), "--profile", profile,
-                               "--clock", toString(o.clock), "--log-dir", o.log_dir,
-                               "--log-level", o.log_level};
+  const std::string profile =
+      o.profile_file.empty() ? deploy + "/qos/single_host.xml" : o.profile_file;
+  std::vector<std::string> cmd{bin + "/" + service,
+                               "--config",
+                               serviceConfig(o, service),
+                               "--domain",
+                               std::to_string(o.domain_id),
+                               "--profile",
+                               profile,
+                               "--clock",
+                               toString(o.clock),
+                               "--log-dir",
+                               o.log_dir,
+                               "--log-level",
+                               o.log_level};
   if (!o.cpu_plan) cmd.insert(cmd.end(), {"--cpus", "any"});
   return cmd;
 }

@@ -1,10 +1,10 @@
 #include "hexapod/dds/monitor.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <thread>
-#include <unistd.h>
 
 namespace hexapod::dds {
 
@@ -14,7 +14,7 @@ LatencySummary summarize(std::vector<double> v) {
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
   auto rank = [&](double q) {
-    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) ;
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
     return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
   };
   s.p50_us = rank(0.5);
@@ -57,27 +57,32 @@ struct Monitor::Impl {
     hop_us.reserve(1 << 17);
     sender = node.options().name + "-" + std::to_string(getpid());
     window_start = wallNs();
-    r_sensors = node.reader<msg::SensorLengths>(topic::kSensorLengths, qos::kMonitor,
+    r_sensors = node.reader<msg::SensorLengths>(
+        topic::kSensorLengths, qos::kMonitor,
         [this](const msg::SensorLengths& s, const fdds::SampleInfo&) {
           const auto now = wallNs();
           std::lock_guard<std::mutex> l(m);
           sensors = s;
           ++cycles;
-          hop_us.push_back(static_cast<double>(static_cast<std::int64_t>(now - s.header().publish_time_ns())) * 1e-3);
+          hop_us.push_back(
+              static_cast<double>(static_cast<std::int64_t>(now - s.header().publish_time_ns())) *
+              1e-3);
         });
-    r_state = node.reader<msg::PlatformState>(topic::kPlatformState, qos::kMonitor,
+    r_state = node.reader<msg::PlatformState>(
+        topic::kPlatformState, qos::kMonitor,
         [this](const msg::PlatformState& s, const fdds::SampleInfo&) {
           const auto now = wallNs();
           std::lock_guard<std::mutex> l(m);
           state = s;
           last_state_recv = now;
         });
-    r_setpoint = node.reader<msg::Setpoint>(topic::kSetpoint, qos::kMonitor,
-        [this](const msg::Setpoint& s, const fdds::SampleInfo&) {
+    r_setpoint = node.reader<msg::Setpoint>(
+        topic::kSetpoint, qos::kMonitor, [this](const msg::Setpoint& s, const fdds::SampleInfo&) {
           std::lock_guard<std::mutex> l(m);
           setpoint = s;
         });
-    r_command = node.reader<msg::ActuatorCommand>(topic::kActuatorCommand, qos::kMonitor,
+    r_command = node.reader<msg::ActuatorCommand>(
+        topic::kActuatorCommand, qos::kMonitor,
         [this](const msg::ActuatorCommand& c, const fdds::SampleInfo&) {
           const auto now = wallNs();
           std::lock_guard<std::mutex> l(m);
@@ -90,29 +95,31 @@ struct Monitor::Impl {
             if (lat_ns <= static_cast<double>(period.count())) ++in_time;
           }
           if (record)
-            records.push_back(CommandRecord{now, c.header().publish_time_ns(), src, c.header().source_seq(),
+            records.push_back(CommandRecord{now, c.header().publish_time_ns(), src,
+                                            c.header().source_seq(),
                                             c.mode() == msg::ACTUATOR_FORCE, c.fault_code()});
         });
     r_truth = node.reader<msg::SimTruth>(topic::kSimTruth, qos::kMonitor,
-        [this](const msg::SimTruth& t, const fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> l(m);
-          truth = t;
-        });
+                                         [this](const msg::SimTruth& t, const fdds::SampleInfo&) {
+                                           std::lock_guard<std::mutex> l(m);
+                                           truth = t;
+                                         });
     r_health = node.reader<msg::Health>(topic::kHealth, qos::kHealth,
-        [this](const msg::Health& h, const fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> l(m);
-          health[h.service().to_string()] = h;
-        });
+                                        [this](const msg::Health& h, const fdds::SampleInfo&) {
+                                          std::lock_guard<std::mutex> l(m);
+                                          health[h.service().to_string()] = h;
+                                        });
     r_ack = node.reader<msg::CommandAck>(topic::kCommandAck, qos::kCommand,
-        [this](const msg::CommandAck& a, const fdds::SampleInfo&) {
-          std::lock_guard<std::mutex> l(m);
-          if (a.sender().to_string() == sender) acks.push_back(a);
-        });
+                                         [this](const msg::CommandAck& a, const fdds::SampleInfo&) {
+                                           std::lock_guard<std::mutex> l(m);
+                                           if (a.sender().to_string() == sender) acks.push_back(a);
+                                         });
     w_move = node.writer<msg::HexapodCommand>(topic::kHexapodCommand, qos::kCommand);
   }
 };
 
-Monitor::Monitor(Node& node, std::chrono::nanoseconds period) : impl_(std::make_unique<Impl>(node, period)) {}
+Monitor::Monitor(Node& node, std::chrono::nanoseconds period)
+    : impl_(std::make_unique<Impl>(node, period)) {}
 Monitor::~Monitor() = default;
 
 void Monitor::resetStats() {
@@ -150,10 +157,10 @@ std::vector<CommandRecord> Monitor::commands() const {
   return impl_->records;
 }
 
-#define HEXAPOD_MONITOR_GET(T, name) \
-  std::optional<T> Monitor::name() const { \
+#define HEXAPOD_MONITOR_GET(T, name)         \
+  std::optional<T> Monitor::name() const {   \
     std::lock_guard<std::mutex> l(impl_->m); \
-    return impl_->name; \
+    return impl_->name;                      \
   }
 HEXAPOD_MONITOR_GET(msg::SensorLengths, sensors)
 HEXAPOD_MONITOR_GET(msg::PlatformState, state)
@@ -186,32 +193,37 @@ std::uint64_t Monitor::send(msg::HexapodCommand cmd) {
 
 bool Monitor::waitAck(std::uint64_t id, std::initializer_list<msg::AckResult> results,
                       std::chrono::milliseconds timeout, msg::CommandAck* out) {
-  return waitUntil([&] {
-    std::lock_guard<std::mutex> l(impl_->m);
-    for (const auto& a : impl_->acks) {
-      if (a.command_id() != id) continue;
-      for (auto r : results)
-        if (a.result() == r) {
-          if (out) *out = a;
-          return true;
+  return waitUntil(
+      [&] {
+        std::lock_guard<std::mutex> l(impl_->m);
+        for (const auto& a : impl_->acks) {
+          if (a.command_id() != id) continue;
+          for (auto r : results)
+            if (a.result() == r) {
+              if (out) *out = a;
+              return true;
+            }
+          if (a.result() == msg::ACK_REJECTED || a.result() == msg::ACK_FAILED) {
+            if (out) *out = a;
+            return true;  // final, whatever was asked for
+          }
         }
-      if (a.result() == msg::ACK_REJECTED || a.result() == msg::ACK_FAILED) {
-        if (out) *out = a;
-        return true;  // final, whatever was asked for
-      }
-    }
-    return false;
-  }, timeout);
+        return false;
+      },
+      timeout);
 }
 
-bool Monitor::waitReady(const std::vector<std::string>& services, std::chrono::milliseconds timeout) {
-  return waitUntil([&] {
-    std::lock_guard<std::mutex> l(impl_->m);
-    for (const auto& s : services)
-      if (!impl_->health.count(s)) return false;
-    return impl_->state.has_value() && impl_->setpoint.has_value() && impl_->command.has_value() &&
-           impl_->w_move->matched() > 0;
-  }, timeout);
+bool Monitor::waitReady(const std::vector<std::string>& services,
+                        std::chrono::milliseconds timeout) {
+  return waitUntil(
+      [&] {
+        std::lock_guard<std::mutex> l(impl_->m);
+        for (const auto& s : services)
+          if (!impl_->health.count(s)) return false;
+        return impl_->state.has_value() && impl_->setpoint.has_value() &&
+               impl_->command.has_value() && impl_->w_move->matched() > 0;
+      },
+      timeout);
 }
 
 }  // namespace hexapod::dds

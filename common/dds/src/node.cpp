@@ -2,8 +2,8 @@
 
 #include "hexapod/dds/clock.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <spdlog/spdlog.h>
 
@@ -15,7 +15,8 @@ namespace hexapod::dds {
 std::uint64_t wallNs() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
 void loadProfiles(const std::string& file) {
@@ -27,7 +28,8 @@ void loadProfiles(const std::string& file) {
   // A malformed file only logs "XMLPARSER Error" and keeps the defaults: fail loudly instead.
   const auto rc = fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file);
   if (rc != ReturnCode_t::RETCODE_OK)
-    throw DdsError("cannot load Fast DDS XML profiles file " + file + " (malformed XML or schema error)");
+    throw DdsError("cannot load Fast DDS XML profiles file " + file +
+                   " (malformed XML or schema error)");
 }
 
 Node::Node(const NodeOptions& options) : options_(options) {
@@ -43,7 +45,8 @@ Node::Node(const NodeOptions& options) : options_(options) {
     idle_poller_ = std::make_unique<IdlePoller>(options_.cpus);
     spdlog::info("idle poll on CPU {}", formatCpuList(options_.cpus));
   }
-  if (options_.realtime_priority > 0 && !PeriodicClock::tryRealtimePriority(options_.realtime_priority))
+  if (options_.realtime_priority > 0 &&
+      !PeriodicClock::tryRealtimePriority(options_.realtime_priority))
     spdlog::warn("cannot set SCHED_FIFO priority {} (no CAP_SYS_NICE?): normal scheduling",
                  options_.realtime_priority);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -53,8 +56,10 @@ Node::Node(const NodeOptions& options) : options_(options) {
     throw DdsError("participant profile '" + options_.participant_profile + "' not found in " +
                    options_.profile_file);
   if (!options_.name.empty()) pqos.name(options_.name);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos);
-  if (!participant_) throw DdsError("cannot create DDS participant on domain " + std::to_string(options_.domain_id));
+  participant_ =
+      factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos);
+  if (!participant_)
+    throw DdsError("cannot create DDS participant on domain " + std::to_string(options_.domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {

@@ -41,15 +41,17 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
     ctx.node.domain_id = static_cast<int>(common.domain_id());
   }
   if (!args.profile_file.empty()) {
-    ctx.node.profile_file = std::filesystem::absolute(args.profile_file).lexically_normal().string();
+    ctx.node.profile_file =
+        std::filesystem::absolute(args.profile_file).lexically_normal().string();
   } else {
     where.check(!common.qos_profile_file().empty(), prefix + ".qos_profile_file",
                 "missing (Fast DDS XML profiles file)");
     ctx.node.profile_file = resolvePath(args.config_file, common.qos_profile_file());
-    where.check(std::filesystem::is_regular_file(ctx.node.profile_file), prefix + ".qos_profile_file",
-                "file not found: " + ctx.node.profile_file);
+    where.check(std::filesystem::is_regular_file(ctx.node.profile_file),
+                prefix + ".qos_profile_file", "file not found: " + ctx.node.profile_file);
   }
-  if (!common.participant_profile().empty()) ctx.node.participant_profile = common.participant_profile();
+  if (!common.participant_profile().empty())
+    ctx.node.participant_profile = common.participant_profile();
   ctx.heartbeat_hz = common.heartbeat_hz() == 0 ? 10.0 : common.heartbeat_hz();
   where.check(ctx.heartbeat_hz >= 0.1 && ctx.heartbeat_hz <= 1000, prefix + ".heartbeat_hz",
               "must be within 0.1..1000 Hz");
@@ -59,11 +61,14 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   } catch (const std::invalid_argument& e) {
     where.fail(prefix + ".clock", e.what());
   }
-  where.check(common.realtime_priority() <= 99, prefix + ".realtime_priority", "must be within 0..99");
-  ctx.node.realtime_priority = args.realtime_priority >= 0 ? args.realtime_priority
-                                                           : static_cast<int>(common.realtime_priority());
+  where.check(common.realtime_priority() <= 99, prefix + ".realtime_priority",
+              "must be within 0..99");
+  ctx.node.realtime_priority = args.realtime_priority >= 0
+                                   ? args.realtime_priority
+                                   : static_cast<int>(common.realtime_priority());
   for (int i = 0; i < common.cpus_size(); ++i)
-    where.check(common.cpus(i) < 1024, prefix + ".cpus", "CPU " + std::to_string(common.cpus(i)) + " is not a CPU number 0..1023");
+    where.check(common.cpus(i) < 1024, prefix + ".cpus",
+                "CPU " + std::to_string(common.cpus(i)) + " is not a CPU number 0..1023");
   where.check(!common.idle_poll() || common.cpus_size() > 0, prefix + ".idle_poll",
               "needs cpus (it polls those CPUs; polling every CPU would take the whole machine)");
   if (args.cpus_given) {
@@ -81,10 +86,12 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
     ctx.node.idle_poll = false;
   }
   ctx.log_dir = args.log_dir;
-  ctx.log_level = !args.log_level.empty() ? args.log_level
-                  : common.log_level().empty() ? "info" : common.log_level();
-  where.check(spdlog::level::from_str(ctx.log_level) != spdlog::level::off || ctx.log_level == "off",
-              prefix + ".log_level", "unknown level \"" + ctx.log_level + "\"");
+  ctx.log_level = !args.log_level.empty()      ? args.log_level
+                  : common.log_level().empty() ? "info"
+                                               : common.log_level();
+  where.check(
+      spdlog::level::from_str(ctx.log_level) != spdlog::level::off || ctx.log_level == "off",
+      prefix + ".log_level", "unknown level \"" + ctx.log_level + "\"");
   return ctx;
 }
 
@@ -96,7 +103,8 @@ std::vector<int> configuredCpus(const std::string& config_file) {
   config::ServiceCommonOnly m;
   google::protobuf::TextFormat::Parser parser;
   parser.AllowUnknownField(true);  // the service's own fields
-  if (!parser.ParseFromString(text.str(), &m)) throw std::runtime_error("cannot parse " + config_file);
+  if (!parser.ParseFromString(text.str(), &m))
+    throw std::runtime_error("cannot parse " + config_file);
   return {m.common().cpus().begin(), m.common().cpus().end()};
 }
 
@@ -105,10 +113,11 @@ namespace {
 void usage(const char* name, const std::vector<ServiceOption>& options) {
   std::string own;
   for (const auto& o : options) own += " [" + o.name + " " + o.value_name + "]";
-  std::fprintf(stderr,
-               "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
-               "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n%s%s%s",
-               name, own.empty() ? "" : "         ", own.c_str(), own.empty() ? "" : "\n");
+  std::fprintf(
+      stderr,
+      "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
+      "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n%s%s%s",
+      name, own.empty() ? "" : "         ", own.c_str(), own.empty() ? "" : "\n");
 }
 
 // A whole decimal integer within lo..hi (strtol alone takes "", "5x" and " 5").
@@ -168,7 +177,8 @@ bool parseArgs(const char* name, int argc, char** argv, const std::vector<Servic
       }
     } else if (k == "--log-level") {
       if (!value(a.log_level)) return false;
-    } else if (std::any_of(options.begin(), options.end(), [&](const ServiceOption& o) { return o.name == k; })) {
+    } else if (std::any_of(options.begin(), options.end(),
+                           [&](const ServiceOption& o) { return o.name == k; })) {
       if (!value(a.options[k])) return false;
     } else {
       std::fprintf(stderr, "%s: unknown argument '%s'\n", name, k.c_str());
@@ -239,15 +249,24 @@ ServiceHealth::~ServiceHealth() {
 
 const char* toString(msg::HealthReason reason) noexcept {
   switch (reason) {
-    case msg::REASON_NONE: return "";
-    case msg::REASON_WAITING_FOR_INPUT: return "waiting for input";
-    case msg::REASON_INPUT_MISSING: return "input missing";
-    case msg::REASON_SENSOR_CHANNEL: return "sensor channel bad";
-    case msg::REASON_POSE_INVALID: return "pose estimate invalid";
-    case msg::REASON_CONTROL_FAULT: return "control law fault";
-    case msg::REASON_PLANNER_FAULT: return "planner fault";
-    case msg::REASON_BRAKED: return "brakes on";
-    case msg::REASON_SERVICE_SPECIFIC: return "see error code";
+    case msg::REASON_NONE:
+      return "";
+    case msg::REASON_WAITING_FOR_INPUT:
+      return "waiting for input";
+    case msg::REASON_INPUT_MISSING:
+      return "input missing";
+    case msg::REASON_SENSOR_CHANNEL:
+      return "sensor channel bad";
+    case msg::REASON_POSE_INVALID:
+      return "pose estimate invalid";
+    case msg::REASON_CONTROL_FAULT:
+      return "control law fault";
+    case msg::REASON_PLANNER_FAULT:
+      return "planner fault";
+    case msg::REASON_BRAKED:
+      return "brakes on";
+    case msg::REASON_SERVICE_SPECIFIC:
+      return "see error code";
   }
   return "unknown reason";
 }
@@ -263,11 +282,12 @@ void ServiceHealth::set(msg::LifecycleState state, msg::HealthReason reason, std
   {
     std::lock_guard<std::mutex> l(mutex_);
     if (state == state_.load() && reason == reason_ && code == code_ && text == text_) return;
-    static const char* names[] = {"STARTING", "STANDBY", "DISABLED", "ENABLED", "FAULT", "STOPPING"};
+    static const char* names[] = {"STARTING", "STANDBY", "DISABLED",
+                                  "ENABLED",  "FAULT",   "STOPPING"};
     const auto idx = static_cast<unsigned>(state);
     if (state != state_.load())
-      spdlog::info("state {} -> {}{}{}", names[static_cast<unsigned>(state_.load()) % 6], names[idx % 6],
-                   text.empty() ? "" : ": ", text);
+      spdlog::info("state {} -> {}{}{}", names[static_cast<unsigned>(state_.load()) % 6],
+                   names[idx % 6], text.empty() ? "" : ": ", text);
     state_ = state;
     reason_ = reason;
     code_ = code;

@@ -48,11 +48,16 @@ double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
 
 const char* limitKindName(LimitKind k) {
   switch (k) {
-    case LimitKind::StrokeMin: return "stroke_min";
-    case LimitKind::StrokeMax: return "stroke_max";
-    case LimitKind::BaseJointAngle: return "base_joint_angle";
-    case LimitKind::PlatformJointAngle: return "platform_joint_angle";
-    case LimitKind::Clearance: return "clearance";
+    case LimitKind::StrokeMin:
+      return "stroke_min";
+    case LimitKind::StrokeMax:
+      return "stroke_max";
+    case LimitKind::BaseJointAngle:
+      return "base_joint_angle";
+    case LimitKind::PlatformJointAngle:
+      return "platform_joint_angle";
+    case LimitKind::Clearance:
+      return "clearance";
   }
   return "?";
 }
@@ -63,14 +68,21 @@ std::string Violation::describe() const {
   os.precision(6);
   os << set << ' ' << leg << ' ';
   switch (kind) {
-    case LimitKind::StrokeMin: os << "length at min " << bound << " m"; break;
-    case LimitKind::StrokeMax: os << "length at max " << bound << " m"; break;
-    case LimitKind::BaseJointAngle: os << "base joint angle at limit " << bound * 180 / M_PI << " deg"; break;
+    case LimitKind::StrokeMin:
+      os << "length at min " << bound << " m";
+      break;
+    case LimitKind::StrokeMax:
+      os << "length at max " << bound << " m";
+      break;
+    case LimitKind::BaseJointAngle:
+      os << "base joint angle at limit " << bound * 180 / M_PI << " deg";
+      break;
     case LimitKind::PlatformJointAngle:
       os << "platform joint angle at limit " << bound * 180 / M_PI << " deg";
       break;
     case LimitKind::Clearance:
-      os << "clearance to " << other_set << ' ' << other_leg << " at " << bound * 1e3 << " mm (sum of radii)";
+      os << "clearance to " << other_set << ' ' << other_leg << " at " << bound * 1e3
+         << " mm (sum of radii)";
       break;
   }
   return os.str();
@@ -84,8 +96,8 @@ const LegSetModel& setOf(const DesignModel& m, int s) { return s == 0 ? m.actuat
 
 Feasibility::Feasibility(const DesignModel& model) : model_(model) {
   auto add = [&](int sa, int la, int sb, int lb) {
-    pairs_.push_back({sa, la, sb, lb,
-                      0.5 * (setOf(model_, sa).leg_diameter + setOf(model_, sb).leg_diameter)});
+    pairs_.push_back(
+        {sa, la, sb, lb, 0.5 * (setOf(model_, sa).leg_diameter + setOf(model_, sb).leg_diameter)});
   };
   for (int s = 0; s < 2; ++s) {
     for (int i = 0; i < 6; ++i) {
@@ -106,8 +118,8 @@ Feasibility::Feasibility(const DesignModel& model) : model_(model) {
     if (d < p.radii) {
       std::ostringstream os;
       os << std::fixed << std::setprecision(1);
-      os << A.name << ' ' << p.leg_a + 1 << " and " << B.name << ' ' << p.leg_b + 1
-         << " are " << d * 1e3 << " mm apart at home (< " << p.radii * 1e3
+      os << A.name << ' ' << p.leg_a + 1 << " and " << B.name << ' ' << p.leg_b + 1 << " are "
+         << d * 1e3 << " mm apart at home (< " << p.radii * 1e3
          << " mm, the sum of their radii): excluded from the clearance limit";
       warnings_.push_back(os.str());
     } else {

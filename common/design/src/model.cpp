@@ -17,7 +17,8 @@ Pose applyMotion(const Pose& from, const Eigen::Vector3d& pivot_platform, const 
   return poseFromPivotMotion(from, pivot_platform, m.head<3>(), fromFixedXYZ({m(3), m(4), m(5)}));
 }
 
-Matrix6d motionJacobian(const LegSet& legs, const Pose& pose, const Eigen::Vector3d& pivot_platform) {
+Matrix6d motionJacobian(const LegSet& legs, const Pose& pose,
+                        const Eigen::Vector3d& pivot_platform) {
   // A small rotation theta about the pivot c moves the origin by theta x (P - c); retract()
   // rotates about the origin, so delta = [t + theta x (P - c); theta].
   const Eigen::Vector3d r = pose.position - pose.toBase(pivot_platform);

@@ -11,7 +11,8 @@ Slice workspaceSlice(const Feasibility& feasibility, const SliceOptions& options
   const bool xz = options.plane == SlicePlane::XZ;
   auto poseAt = [&](double u, double v) {
     Pose p = home;
-    p.position += xz ? Eigen::Vector3d(u, options.offset, v) : Eigen::Vector3d(u, v, options.offset);
+    p.position +=
+        xz ? Eigen::Vector3d(u, options.offset, v) : Eigen::Vector3d(u, v, options.offset);
     return p;
   };
   if (auto v = feasibility.check(poseAt(0, 0))) {

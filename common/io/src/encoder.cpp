@@ -8,12 +8,18 @@ namespace hexapod::io {
 
 const char* toString(ChannelStatus s) noexcept {
   switch (s) {
-    case ChannelStatus::Ok: return "ok";
-    case ChannelStatus::OutOfRange: return "out of range";
-    case ChannelStatus::RateExceeded: return "rate exceeded";
-    case ChannelStatus::DeviceError: return "device error";
-    case ChannelStatus::Stale: return "stale";
-    case ChannelStatus::NotFinite: return "not finite";
+    case ChannelStatus::Ok:
+      return "ok";
+    case ChannelStatus::OutOfRange:
+      return "out of range";
+    case ChannelStatus::RateExceeded:
+      return "rate exceeded";
+    case ChannelStatus::DeviceError:
+      return "device error";
+    case ChannelStatus::Stale:
+      return "stale";
+    case ChannelStatus::NotFinite:
+      return "not finite";
   }
   return "?";
 }
@@ -34,7 +40,9 @@ int ChannelReport::firstBad() const noexcept {
   return -1;
 }
 
-EncoderValidator::EncoderValidator(const EncoderLimits& limits) : limits_(limits) { validate(limits_); }
+EncoderValidator::EncoderValidator(const EncoderLimits& limits) : limits_(limits) {
+  validate(limits_);
+}
 
 void EncoderValidator::reset() noexcept {
   have_last_ = false;
@@ -58,7 +66,8 @@ ChannelReport EncoderValidator::check(const EncoderSample& s) noexcept {
       st = ChannelStatus::OutOfRange;
     } else if (have_ref_[n]) {
       const double dt = static_cast<double>(s.sequence - ref_sequence_[n]) * limits_.period_s;
-      if (std::abs(L - ref_length_[n]) > limits_.max_rate_m_per_s * dt) st = ChannelStatus::RateExceeded;
+      if (std::abs(L - ref_length_[n]) > limits_.max_rate_m_per_s * dt)
+        st = ChannelStatus::RateExceeded;
     }
     if (st == ChannelStatus::Ok) {
       have_ref_[n] = true;
@@ -82,7 +91,8 @@ EncoderInput::Result EncoderInput::next(std::chrono::nanoseconds timeout) {
   if (!driver_.read(sample_, timeout)) return Result::Timeout;
   // Bitwise: a resent sample with a NaN channel is still the same sample.
   if (have_previous_ && sample_.sequence == previous_.sequence &&
-      std::memcmp(sample_.length_m.data(), previous_.length_m.data(), sizeof sample_.length_m) == 0 &&
+      std::memcmp(sample_.length_m.data(), previous_.length_m.data(), sizeof sample_.length_m) ==
+          0 &&
       sample_.status == previous_.status)
     return Result::Repeat;  // the same sample again: not judged against itself, report unchanged
   report_ = validator_.check(sample_);

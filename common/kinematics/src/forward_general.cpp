@@ -1,5 +1,6 @@
 // Numeric forward kinematics for any sensor layout: Gauss-Newton / Levenberg-Marquardt from a
-// reference, and the global start-up solve (design point 4, docs/kinematics.md). See docs/kinematics.md.
+// reference, and the global start-up solve (design point 4, docs/kinematics.md). See
+// docs/kinematics.md.
 #include "hexapod/kinematics/forward.hpp"
 #include "solver_detail.hpp"
 
@@ -11,7 +12,8 @@ namespace hexapod {
 bool WorkspaceBox::contains(const Pose& p) const {
   const Eigen::Vector3d d = (p.position - home.position).cwiseAbs();
   if (!(d.array() <= translation_half_range.array()).all()) return false;
-  return detail::quaternionAngle(p.rotation.normalized(), home.rotation.normalized()) <= max_rotation;
+  return detail::quaternionAngle(p.rotation.normalized(), home.rotation.normalized()) <=
+         max_rotation;
 }
 
 Pose nominalHome(const LegSet& legs, const Vector6d& lengths) {
@@ -48,18 +50,27 @@ WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths) {
 
 const char* toString(FkError e) noexcept {
   switch (e) {
-    case FkError::None: return "";
-    case FkError::NotFinite: return "lengths or reference pose not finite";
-    case FkError::NotPositive: return "lengths must be finite and positive";
-    case FkError::NoSolutionNearReference: return "no solution near the reference: residual stays above the tolerance";
+    case FkError::None:
+      return "";
+    case FkError::NotFinite:
+      return "lengths or reference pose not finite";
+    case FkError::NotPositive:
+      return "lengths must be finite and positive";
+    case FkError::NoSolutionNearReference:
+      return "no solution near the reference: residual stays above the tolerance";
     case FkError::NoRealSolution:
-      return "no real solution: the lengths are inconsistent with the geometry (negative squares in the closed form)";
-    case FkError::NoCandidateReaches: return "no real solution: no closed-form candidate reaches the lengths";
-    case FkError::NoneAboveBase: return "no solution with the platform above the base";
+      return "no real solution: the lengths are inconsistent with the geometry (negative squares "
+             "in the closed form)";
+    case FkError::NoCandidateReaches:
+      return "no real solution: no closed-form candidate reaches the lengths";
+    case FkError::NoneAboveBase:
+      return "no solution with the platform above the base";
     case FkError::NoneInStartupWorkspace:
       return "no solution with the platform above the base inside the start-up workspace";
-    case FkError::NoneInsideWorkspace: return "no solution inside the workspace (found only outside it, 189 starts)";
-    case FkError::Ambiguous: return "ambiguous: distinct poses inside the workspace fit the lengths";
+    case FkError::NoneInsideWorkspace:
+      return "no solution inside the workspace (found only outside it, 189 starts)";
+    case FkError::Ambiguous:
+      return "ambiguous: distinct poses inside the workspace fit the lengths";
   }
   return "unknown forward-kinematics error";
 }
@@ -69,7 +80,8 @@ struct GeneralForwardKinematics::Impl {
   explicit Impl(const LegSet& l) : legs(l) {}
 };
 
-GeneralForwardKinematics::GeneralForwardKinematics(const LegSet& legs, const WorkspaceBox& workspace)
+GeneralForwardKinematics::GeneralForwardKinematics(const LegSet& legs,
+                                                   const WorkspaceBox& workspace)
     : legs_((checkLegSet(legs, "sensor geometry"), legs)), workspace_(workspace) {
   impl_ = std::make_shared<const Impl>(legs_);
 }
@@ -117,7 +129,7 @@ FkResult GeneralForwardKinematics::solveGlobal(const Vector6d& lengths) const {
   const Pose home = workspace_.home.canonical();
   const Eigen::Vector3d h = 0.5 * workspace_.translation_half_range;
   const double a = 0.5 * workspace_.max_rotation;
-  const Eigen::Vector3d rots[] = {Eigen::Vector3d::Zero(),  a * Eigen::Vector3d::UnitX(),
+  const Eigen::Vector3d rots[] = {Eigen::Vector3d::Zero(),       a * Eigen::Vector3d::UnitX(),
                                   -a * Eigen::Vector3d::UnitX(), a * Eigen::Vector3d::UnitY(),
                                   -a * Eigen::Vector3d::UnitY(), a * Eigen::Vector3d::UnitZ(),
                                   -a * Eigen::Vector3d::UnitZ()};
@@ -138,7 +150,8 @@ FkResult GeneralForwardKinematics::solveGlobal(const Vector6d& lengths) const {
           if (!(st.residual <= tol)) continue;
           bool dup = false;
           for (int f = 0; f < n_found; ++f) {
-            dup = dup || detail::poseDistance(found[static_cast<std::size_t>(f)].pose, p, legs.scale) < same;
+            dup = dup || detail::poseDistance(found[static_cast<std::size_t>(f)].pose, p,
+                                              legs.scale) < same;
           }
           if (dup) continue;
           found[static_cast<std::size_t>(n_found)] = {p, st.residual};

@@ -1,5 +1,6 @@
 // The paper's closed form for the 'similar' sensor layout (seed 000 sections 3.2-3.3), with
-// the rotation by quaternion branches (design points 1-3, docs/kinematics.md). See docs/kinematics.md.
+// the rotation by quaternion branches (design points 1-3, docs/kinematics.md). See
+// docs/kinematics.md.
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/validate.hpp"
 #include "solver_detail.hpp"
@@ -19,8 +20,8 @@ constexpr double kClampTol = 1e-3;
 struct SimilarForwardKinematics::Impl {
   detail::LegMatrices legs;
   double mu = 0;
-  Matrix6d M;        // W = M d (Q factored once, column-scaled by the joint radius)
-  Vector6d offset;   // (1 + mu^2) |B_n|^2
+  Matrix6d M;       // W = M d (Q factored once, column-scaled by the joint radius)
+  Vector6d offset;  // (1 + mu^2) |B_n|^2
   double mean_length_hint = 1;
   std::optional<WorkspaceBox> startup;
   // Candidates closer than this are branches meeting at a singularity: rounding of W (~cond(Q)
@@ -49,7 +50,8 @@ SimilarForwardKinematics::SimilarForwardKinematics(const SensorGeometry& geometr
   S << 1.0, 1.0 / r, 1.0 / r, 1.0 / (r * r), 1.0 / (r * r), 1.0 / (r * r);
   impl->M = S.asDiagonal() * Qs.inverse();  // Q = Qs diag(S), so W = diag(S) Qs^-1 d
   impl->near_branch =
-      impl->legs.scale * std::max(1e-6, 10.0 * std::sqrt(q_condition_ * std::numeric_limits<double>::epsilon()));
+      impl->legs.scale *
+      std::max(1e-6, 10.0 * std::sqrt(q_condition_ * std::numeric_limits<double>::epsilon()));
   impl_ = impl;
 }
 
@@ -82,8 +84,7 @@ int SimilarForwardKinematics::candidates(const Vector6d& lengths, std::array<Pos
   }
   double Z = 0.5 * ((a - Y) + (b - X));
   double Wq = 1.0 - X - Y - Z;
-  if (!(Z >= -kClampTol) || !(Wq >= -kClampTol) || !(X <= 1 + kClampTol) ||
-      !(Y <= 1 + kClampTol)) {
+  if (!(Z >= -kClampTol) || !(Wq >= -kClampTol) || !(X <= 1 + kClampTol) || !(Y <= 1 + kClampTol)) {
     return 0;
   }
   Z = std::max(Z, 0.0);
@@ -147,7 +148,8 @@ bool aboveBase(const detail::LegMatrices& legs, const Pose& p) {
 void selectedCondition(const LegSet& legs, const detail::LegMatrices& lm, FkResult& r,
                        double near_branch, const Pose& pair_with, const Matrix6d* J_selected) {
   const Pose& sel = pair_with;
-  const ConditionBound b = conditionBound(J_selected ? *J_selected : lengthJacobian(legs, r.pose()));
+  const ConditionBound b =
+      conditionBound(J_selected ? *J_selected : lengthJacobian(legs, r.pose()));
   double c = b.condition;
   for (std::size_t i = 0; i < r.solutions.size(); ++i) {
     if (static_cast<int>(i) == r.selected) continue;
@@ -180,7 +182,8 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
     const detail::PolishStats st = detail::polish(im.legs, lengths, p, 30);
     if (!(st.residual <= tol) || !p.position.allFinite()) continue;
     bool dup = false;
-    for (const auto& s : res.solutions) dup = dup || detail::poseDistance(s.pose, p, im.legs.scale) < same;
+    for (const auto& s : res.solutions)
+      dup = dup || detail::poseDistance(s.pose, p, im.legs.scale) < same;
     if (!dup) res.solutions.push_back({p, st.residual});
   }
   if (res.solutions.empty()) {
@@ -198,7 +201,8 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
       }
     }
   } else {
-    const Pose home = im.startup ? im.startup->home.canonical() : nominalHome(geometry_.legs, lengths);
+    const Pose home =
+        im.startup ? im.startup->home.canonical() : nominalHome(geometry_.legs, lengths);
     for (std::size_t i = 0; i < res.solutions.size(); ++i) {
       const Pose& p = res.solutions[i].pose;
       if (!aboveBase(im.legs, p)) continue;
@@ -214,7 +218,8 @@ FkResult SimilarForwardKinematics::solve(const Vector6d& lengths, const std::opt
       return res;
     }
   }
-  if (compute_condition) selectedCondition(geometry_.legs, im.legs, res, im.near_branch, res.pose(), nullptr);
+  if (compute_condition)
+    selectedCondition(geometry_.legs, im.legs, res, im.near_branch, res.pose(), nullptr);
   return res;
 }
 

@@ -167,9 +167,8 @@ PolishStats polish(const LegMatrices& legs, const Vector6d& measured, Pose& pose
   for (; st.iterations < max_iterations && cost > 0; ++st.iterations) {
     // Gauss-Newton step.
     Vector6d delta = Lu6(J).solve(-r);
-    double step = delta.allFinite()
-                      ? delta.head<3>().norm() + legs.scale * delta.tail<3>().norm()
-                      : std::numeric_limits<double>::infinity();
+    double step = delta.allFinite() ? delta.head<3>().norm() + legs.scale * delta.tail<3>().norm()
+                                    : std::numeric_limits<double>::infinity();
     bool accepted = false;
     if (std::isfinite(step)) {
       accepted = tryStep(delta);

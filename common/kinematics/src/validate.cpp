@@ -34,7 +34,8 @@ double similarQCondition(double mu, const Points6& base) {
 void validateSimilarGeometry(const SensorGeometry& g, double max_q_condition) {
   std::ostringstream os;
   os.precision(6);
-  if (g.layout != SensorLayout::Similar) throw GeometryError("sensor geometry: layout is not 'similar'");
+  if (g.layout != SensorLayout::Similar)
+    throw GeometryError("sensor geometry: layout is not 'similar'");
   const double mu = g.mu;
   if (!std::isfinite(mu) || mu <= 0) {
     os << "similar sensor geometry: mu = " << mu << " must be > 0";
@@ -85,7 +86,8 @@ PoseNoise poseNoise(const LegSet& legs, const Pose& pose, double sigma) {
   out.condition = s(0) / s(5);
   // (J^T J)^-1 = V diag(1/s^2) V^T
   const Matrix6d V = svd.matrixV();
-  const Matrix6d cov = sigma * sigma * V * s.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
+  const Matrix6d cov =
+      sigma * sigma * V * s.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ep(cov.block<3, 3>(0, 0),
                                                           Eigen::EigenvaluesOnly);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> er(cov.block<3, 3>(3, 3),

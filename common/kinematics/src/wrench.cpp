@@ -1,5 +1,5 @@
-// Wrench equivalence (seed 000 section 3.4, design point 5, docs/kinematics.md): moments about a point on each
-// line of action. C = J_a^T, D = J_s^T F_v, both about the platform origin.
+// Wrench equivalence (seed 000 section 3.4, design point 5, docs/kinematics.md): moments about a
+// point on each line of action. C = J_a^T, D = J_s^T F_v, both about the platform origin.
 #include "hexapod/kinematics/wrench.hpp"
 
 #include <Eigen/SVD>

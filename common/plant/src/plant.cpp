@@ -40,7 +40,8 @@ void validate(const PlantParams& p) {
     throw std::invalid_argument("PlantParams.payload: COM / inertia not finite");
   const Eigen::LLT<Eigen::Matrix3d> llt(p.payload.inertia_com);
   if (llt.info() != Eigen::Success)
-    throw std::invalid_argument("PlantParams.payload.inertia_com (kg m^2) must be positive definite");
+    throw std::invalid_argument(
+        "PlantParams.payload.inertia_com (kg m^2) must be positive definite");
   if (!std::isfinite(p.elevation)) throw std::invalid_argument("PlantParams.elevation not finite");
   requirePositive(p.g0, "g0 (m/s^2)");
   const ActuatorParams& a = p.actuator;
@@ -60,15 +61,18 @@ void validate(const PlantParams& p) {
   // Explicit RK4 on the stiffest mode (motor mass on the spring) needs h * omega < ~2.8.
   const double omega = std::sqrt(a.stiffness / a.reflected_mass);
   if (p.substep * omega > 1.0)
-    throw std::invalid_argument("PlantParams.substep (s) too long for the actuator mode: "
-                                "substep * sqrt(stiffness / reflected_mass) = " +
-                                std::to_string(p.substep * omega) + " > 1");
+    throw std::invalid_argument(
+        "PlantParams.substep (s) too long for the actuator mode: "
+        "substep * sqrt(stiffness / reflected_mass) = " +
+        std::to_string(p.substep * omega) + " > 1");
   if (!p.initial_pose.position.allFinite() || !p.initial_pose.rotation.coeffs().allFinite())
     throw std::invalid_argument("PlantParams.initial_pose not finite");
 }
 
 Plant::Plant(const PlantParams& params)
-    : params_(params), gravity_(gravityAtElevation(params.elevation, params.g0)), rng_(params.sensor.seed) {
+    : params_(params),
+      gravity_(gravityAtElevation(params.elevation, params.g0)),
+      rng_(params.sensor.seed) {
   validate(params_);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n = 0; n < 6; ++n) systematic_(n) = params_.sensor.systematic_half_range * u(rng_);
@@ -244,12 +248,15 @@ SensorReading Plant::readSensors() {
     v = quantise(v + jump_(n), params_.sensor.resolution);
     r.status[n] = kStatusOk;
     switch (sensor_fault_[n]) {
-      case SensorFault::Stuck: v = stuck_value_(n); break;
+      case SensorFault::Stuck:
+        v = stuck_value_(n);
+        break;
       case SensorFault::Dropped:
         v = std::numeric_limits<double>::quiet_NaN();
         r.status[n] = kStatusNoSignal;
         break;
-      default: break;
+      default:
+        break;
     }
     r.lengths(n) = v;
   }

@@ -35,10 +35,12 @@ void CommandLog::ack(const CommandRef& r, AckResult res, const std::string& reas
 }
 
 void CommandLog::reject(const Command& c, const std::string& reason) {
-  acks_.push_back(Ack{c.id, c.sender, AckResult::Rejected, std::string(toString(c.kind)) + " rejected: " + reason});
+  acks_.push_back(Ack{c.id, c.sender, AckResult::Rejected,
+                      std::string(toString(c.kind)) + " rejected: " + reason});
 }
 
-void CommandLog::event(PlannerState from, PlannerState to, std::uint64_t cmd, const std::string& text, double now) {
+void CommandLog::event(PlannerState from, PlannerState to, std::uint64_t cmd,
+                       const std::string& text, double now) {
   events_.push_back(Event{from, to, cmd, text, now});
 }
 

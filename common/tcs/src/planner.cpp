@@ -33,7 +33,8 @@ bool Planner::Impl::enabled() const {
 }
 
 bool Planner::Impl::moving() const {
-  return state == PlannerState::Moving || state == PlannerState::Tracking || state == PlannerState::Stopping;
+  return state == PlannerState::Moving || state == PlannerState::Tracking ||
+         state == PlannerState::Stopping;
 }
 
 void Planner::Impl::setState(PlannerState to, std::uint64_t cmd, const std::string& text) {
@@ -50,30 +51,35 @@ void Planner::Impl::endActive(AckResult res, const std::string& reason) {
 
 void Planner::Impl::endSettling(const std::string& superseded_by) {
   if (!owed.settling.active()) return;
-  if (inPosition()) ack(owed.settling, AckResult::Completed);
-  else ack(owed.settling, AckResult::Failed, "not in position when " + superseded_by + ": " + positionError());
+  if (inPosition())
+    ack(owed.settling, AckResult::Completed);
+  else
+    ack(owed.settling, AckResult::Failed,
+        "not in position when " + superseded_by + ": " + positionError());
   owed.settling = {};
 }
 
 bool Planner::Impl::inPosition() const {
   if (!seen.estimate || !enabled() || moving()) return false;
   const double dt = (seen.estimate->toBase(frame.pivot()) - sp.target.toBase(frame.pivot())).norm();
-  return dt <= cfg.in_position_translation && rotationDistance(*seen.estimate, sp.target) <= cfg.in_position_rotation;
+  return dt <= cfg.in_position_translation &&
+         rotationDistance(*seen.estimate, sp.target) <= cfg.in_position_rotation;
 }
 
 std::string Planner::Impl::positionError() const {
   if (!seen.estimate) return "no valid pose estimate";
   const double dt = (seen.estimate->toBase(frame.pivot()) - sp.target.toBase(frame.pivot())).norm();
-  return fmt("pivot %.3f um / rotation %.3f urad from the target (tolerance %.3f um / %.3f urad)", 1e6 * dt,
-             1e6 * rotationDistance(*seen.estimate, sp.target), 1e6 * cfg.in_position_translation,
-             1e6 * cfg.in_position_rotation);
+  return fmt("pivot %.3f um / rotation %.3f urad from the target (tolerance %.3f um / %.3f urad)",
+             1e6 * dt, 1e6 * rotationDistance(*seen.estimate, sp.target),
+             1e6 * cfg.in_position_translation, 1e6 * cfg.in_position_rotation);
 }
 
 void Planner::Impl::startStop(bool then_disable, const std::string& why, std::uint64_t cmd) {
   owed.disable_after_stop = owed.disable_after_stop || then_disable;
   if (state == PlannerState::Stopping) return;
-  const PoseSample from =
-      state == PlannerState::Tracking ? trackingSample(now) : sp.motion ? sp.motion->sample(now - sp.motion_t0) : sp.current;
+  const PoseSample from = state == PlannerState::Tracking ? trackingSample(now)
+                          : sp.motion                     ? sp.motion->sample(now - sp.motion_t0)
+                                                          : sp.current;
   try {
     sp.motion = makeStop(from, frame.pivot(), limits.motion);
   } catch (const std::exception& e) {
@@ -94,7 +100,8 @@ void Planner::Impl::finishStop() {
   owed.stop_end_reason.clear();
   const bool off = owed.disable_after_stop;
   owed.disable_after_stop = false;
-  setState(off ? PlannerState::Disabled : PlannerState::EnabledIdle, 0, off ? "stopped, disabled" : "stopped");
+  setState(off ? PlannerState::Disabled : PlannerState::EnabledIdle, 0,
+           off ? "stopped, disabled" : "stopped");
   for (const auto& w : owed.stop_waiters) ack(w, AckResult::Completed);
   owed.stop_waiters.clear();
 }
@@ -116,7 +123,8 @@ void Planner::Impl::enterFault(const std::string& fault) {
 
 // ---------------------------------------------------------------- the public face
 
-Planner::Planner(const PlannerConfig& config) : config_(config), impl_(std::make_shared<Impl>(config)) {}
+Planner::Planner(const PlannerConfig& config)
+    : config_(config), impl_(std::make_shared<Impl>(config)) {}
 
 void Planner::command(const Command& c, double now) {
   impl_->command(c, now);

@@ -19,19 +19,29 @@ void Planner::Impl::command(const Command& c, double t) {
   if (std::isfinite(t)) now = std::max(now, t);
   if (const std::string why = log.admit(c, now); !why.empty()) return reject(c, why);
   switch (c.kind) {
-    case CommandKind::Enable: return enable(c);
-    case CommandKind::Disable: return disable(c);
+    case CommandKind::Enable:
+      return enable(c);
+    case CommandKind::Disable:
+      return disable(c);
     case CommandKind::MoveAbsolute:
     case CommandKind::MoveRelative:
-    case CommandKind::Home: return move(c);
-    case CommandKind::Stop: return stop(c);
-    case CommandKind::Abort: return abort(c);
-    case CommandKind::ClearFault: return clearFault(c);
-    case CommandKind::SetPivot: return setPivot(c);
-    case CommandKind::SetLimits: return setLimits(c);
-    case CommandKind::Track: return startTrack(c);
+    case CommandKind::Home:
+      return move(c);
+    case CommandKind::Stop:
+      return stop(c);
+    case CommandKind::Abort:
+      return abort(c);
+    case CommandKind::ClearFault:
+      return clearFault(c);
+    case CommandKind::SetPivot:
+      return setPivot(c);
+    case CommandKind::SetLimits:
+      return setLimits(c);
+    case CommandKind::Track:
+      return startTrack(c);
   }
-  ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Rejected, fmt("unknown command kind %d", static_cast<int>(c.kind)));
+  ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Rejected,
+      fmt("unknown command kind %d", static_cast<int>(c.kind)));
 }
 
 void Planner::Impl::enable(const Command& c) {
@@ -40,7 +50,8 @@ void Planner::Impl::enable(const Command& c) {
     return reject(c, "in FAULT (" + (faults.empty() ? std::string("?") : faults.front()) +
                          "): send CLEAR_FAULT first");
   if (enabled()) return ack(r, AckResult::Completed);  // already enabled: nothing to do
-  if (!seen.estimate) return reject(c, "no valid pose estimate: cannot enable (check state_estimator)");
+  if (!seen.estimate)
+    return reject(c, "no valid pose estimate: cannot enable (check state_estimator)");
   holdAt(*seen.estimate);  // the setpoint starts where the platform is: no jump
   seen.enabled_at = seen.last_estimate_time = now;
   setState(PlannerState::EnabledIdle, c.id, "enabled by " + c.sender);
@@ -49,7 +60,8 @@ void Planner::Impl::enable(const Command& c) {
 
 void Planner::Impl::disable(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
-  if (state == PlannerState::Fault) return reject(c, "in FAULT: already in the safe state; send CLEAR_FAULT");
+  if (state == PlannerState::Fault)
+    return reject(c, "in FAULT: already in the safe state; send CLEAR_FAULT");
   if (state == PlannerState::Disabled) return ack(r, AckResult::Completed);
   if (state == PlannerState::EnabledIdle) {
     endSettling("disabled");
@@ -58,8 +70,8 @@ void Planner::Impl::disable(const Command& c) {
   }
   // Moving: a controlled stop first, then the safe state.
   if (state != PlannerState::Stopping)
-    endActive(AckResult::Failed, fmt("disabled by command %llu from %s", static_cast<unsigned long long>(c.id),
-                                     c.sender.c_str()));
+    endActive(AckResult::Failed, fmt("disabled by command %llu from %s",
+                                     static_cast<unsigned long long>(c.id), c.sender.c_str()));
   ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(true, "stopping to disable (" + c.sender + ")", c.id);
@@ -69,8 +81,8 @@ void Planner::Impl::stop(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
   if (!moving()) return ack(r, AckResult::Completed);  // nothing moves
   if (state != PlannerState::Stopping)
-    endActive(AckResult::Failed, fmt("stopped by command %llu from %s", static_cast<unsigned long long>(c.id),
-                                     c.sender.c_str()));
+    endActive(AckResult::Failed, fmt("stopped by command %llu from %s",
+                                     static_cast<unsigned long long>(c.id), c.sender.c_str()));
   ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(false, "stop by " + c.sender, c.id);
@@ -78,8 +90,8 @@ void Planner::Impl::stop(const Command& c) {
 
 void Planner::Impl::abort(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
-  const std::string why =
-      fmt("aborted by command %llu from %s", static_cast<unsigned long long>(c.id), c.sender.c_str());
+  const std::string why = fmt("aborted by command %llu from %s",
+                              static_cast<unsigned long long>(c.id), c.sender.c_str());
   endActive(AckResult::Failed, why);
   if (owed.settling.active()) ack(owed.settling, AckResult::Failed, why);
   owed.settling = {};
@@ -87,50 +99,61 @@ void Planner::Impl::abort(const Command& c) {
     ack(w, w.kind == CommandKind::Disable ? AckResult::Completed : AckResult::Failed, why);
   owed.stop_waiters.clear();
   owed.disable_after_stop = false;
-  if (sp.motion || state == PlannerState::Tracking) holdAt(sp.current.pose);  // what the setpoint was, at rest
+  if (sp.motion || state == PlannerState::Tracking)
+    holdAt(sp.current.pose);  // what the setpoint was, at rest
   sp.motion.reset();
   if (state != PlannerState::Fault) setState(PlannerState::Disabled, c.id, why);
   ack(r, AckResult::Completed);
 }
 
 void Planner::Impl::clearFault(const Command& c) {
-  if (state != PlannerState::Fault) return reject(c, std::string("not in FAULT (state ") + toString(state) + "): nothing to clear");
-  if (!seen.estimate) return reject(c, "the cause is still present: no valid pose estimate (check state_estimator)");
+  if (state != PlannerState::Fault)
+    return reject(c, std::string("not in FAULT (state ") + toString(state) + "): nothing to clear");
+  if (!seen.estimate)
+    return reject(c, "the cause is still present: no valid pose estimate (check state_estimator)");
   faults.clear();
   setState(PlannerState::Disabled, c.id, "fault cleared by " + c.sender);
   ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Completed);
 }
 
 void Planner::Impl::move(const Command& c) {
-  if (state == PlannerState::Disabled) return reject(c, "not enabled (state DISABLED): send ENABLE first");
+  if (state == PlannerState::Disabled)
+    return reject(c, "not enabled (state DISABLED): send ENABLE first");
   if (state == PlannerState::Fault) return reject(c, "in FAULT: send CLEAR_FAULT, then ENABLE");
   if (state == PlannerState::Tracking)
-    return reject(c, fmt("tracking stream %llu: send STOP first", static_cast<unsigned long long>(tracking.id)));
+    return reject(c, fmt("tracking stream %llu: send STOP first",
+                         static_cast<unsigned long long>(tracking.id)));
   if (state == PlannerState::Stopping) return reject(c, "stopping: wait until the stop ends");
   if (state == PlannerState::Moving && cfg.on_new_move == OnNewMove::Reject)
-    return reject(c, fmt("busy: move %llu from %s in progress (on_new_move REJECT): wait for it or send STOP",
-                         static_cast<unsigned long long>(owed.active.id), owed.active.sender.c_str()));
+    return reject(
+        c, fmt("busy: move %llu from %s in progress (on_new_move REJECT): wait for it or send STOP",
+               static_cast<unsigned long long>(owed.active.id), owed.active.sender.c_str()));
   if (c.kind != CommandKind::Home && !c.target.finite())
     return reject(c, "malformed target: translation or rotation is not finite");
   UserPose goal_u;  // HOME: the user-frame origin
   if (c.kind == CommandKind::MoveAbsolute) goal_u = c.target;
   if (c.kind == CommandKind::MoveRelative) goal_u = frame.offset(sp.target_user, c.target);
   // Angles beyond a turn are a typo, not a pose (and would wrap silently).
-  if (goal_u.translation.cwiseAbs().maxCoeff() > 1e3 || goal_u.rotation.cwiseAbs().maxCoeff() > 2 * M_PI)
+  if (goal_u.translation.cwiseAbs().maxCoeff() > 1e3 ||
+      goal_u.rotation.cwiseAbs().maxCoeff() > 2 * M_PI)
     return reject(c, "target " + formatUser(goal_u) + " is outside the workspace (absurd value)");
   const Pose goal = frame.toBase(goal_u);
   if (const auto v = checker.checkPose(goal, frame, limits.workspace))
     return reject(c, "target " + formatUser(goal_u) + ": " + v->limit);
   std::shared_ptr<const Motion> m;
   try {
-    if (state == PlannerState::Moving) m = makeBlend(sp.motion, now - sp.motion_t0, goal, frame.pivot(), limits.motion);
-    else m = makeMove(sp.current.pose, goal, frame.pivot(), limits.motion);
+    if (state == PlannerState::Moving)
+      m = makeBlend(sp.motion, now - sp.motion_t0, goal, frame.pivot(), limits.motion);
+    else
+      m = makeMove(sp.current.pose, goal, frame.pivot(), limits.motion);
   } catch (const std::exception& e) {
     return reject(c, std::string("cannot plan the move: ") + e.what());
   }
-  if (const auto v = checker.checkMotion(*m, frame, limits.workspace)) return reject(c, v->describe());
+  if (const auto v = checker.checkMotion(*m, frame, limits.workspace))
+    return reject(c, v->describe());
 
-  const std::string by = fmt("command %llu from %s", static_cast<unsigned long long>(c.id), c.sender.c_str());
+  const std::string by =
+      fmt("command %llu from %s", static_cast<unsigned long long>(c.id), c.sender.c_str());
   endActive(AckResult::Failed, "superseded by " + by + " (blended into it)");
   endSettling("superseded by " + by);
   sp.motion = m;
@@ -139,14 +162,16 @@ void Planner::Impl::move(const Command& c) {
   sp.target_user = goal_u;
   owed.active = CommandRef{c.id, c.sender, c.kind};
   ack(owed.active, AckResult::Accepted);
-  setState(PlannerState::Moving, c.id, fmt("move %llu (%.3f s)", static_cast<unsigned long long>(c.id), m->duration()));
+  setState(PlannerState::Moving, c.id,
+           fmt("move %llu (%.3f s)", static_cast<unsigned long long>(c.id), m->duration()));
 }
 
 void Planner::Impl::setPivot(const Command& c) {
   if (moving()) return reject(c, std::string("not while moving (state ") + toString(state) + ")");
   if (!c.pivot.allFinite()) return reject(c, "malformed pivot: not finite");
   if (c.pivot.norm() > kMaxPivot)
-    return reject(c, fmt("pivot %.3f m from the platform origin exceeds %.0f m", c.pivot.norm(), kMaxPivot));
+    return reject(
+        c, fmt("pivot %.3f m from the platform origin exceeds %.0f m", c.pivot.norm(), kMaxPivot));
   const UserFrame next(frame.home(), c.pivot);
   if (enabled())
     if (const auto v = checker.checkPose(sp.target, next, limits.workspace))
@@ -164,20 +189,27 @@ void Planner::Impl::setLimits(const Command& c) {
   std::string bad;
   auto field = [&](double v, double hard_v, double& out, const char* name, const char* unit) {
     if (!bad.empty()) return;
-    if (!std::isfinite(v)) bad = fmt("malformed: %s is not finite", name);
-    else if (v > hard_v * (1 + 1e-12)) bad = fmt("%s %g %s exceeds the hard limit %g %s", name, v, unit, hard_v, unit);
-    else if (v > 0) out = v;  // <= 0 keeps the active value
+    if (!std::isfinite(v))
+      bad = fmt("malformed: %s is not finite", name);
+    else if (v > hard_v * (1 + 1e-12))
+      bad = fmt("%s %g %s exceeds the hard limit %g %s", name, v, unit, hard_v, unit);
+    else if (v > 0)
+      out = v;  // <= 0 keeps the active value
   };
   const auto &in = c.limits.motion, &h = hard.motion;
-  field(in.translation.velocity, h.translation.velocity, next.motion.translation.velocity, "translation velocity", "m/s");
-  field(in.translation.acceleration, h.translation.acceleration, next.motion.translation.acceleration,
-        "translation acceleration", "m/s^2");
-  field(in.translation.jerk, h.translation.jerk, next.motion.translation.jerk, "translation jerk", "m/s^3");
-  field(in.rotation.velocity, h.rotation.velocity, next.motion.rotation.velocity, "rotation velocity", "rad/s");
-  field(in.rotation.acceleration, h.rotation.acceleration, next.motion.rotation.acceleration, "rotation acceleration",
-        "rad/s^2");
+  field(in.translation.velocity, h.translation.velocity, next.motion.translation.velocity,
+        "translation velocity", "m/s");
+  field(in.translation.acceleration, h.translation.acceleration,
+        next.motion.translation.acceleration, "translation acceleration", "m/s^2");
+  field(in.translation.jerk, h.translation.jerk, next.motion.translation.jerk, "translation jerk",
+        "m/s^3");
+  field(in.rotation.velocity, h.rotation.velocity, next.motion.rotation.velocity,
+        "rotation velocity", "rad/s");
+  field(in.rotation.acceleration, h.rotation.acceleration, next.motion.rotation.acceleration,
+        "rotation acceleration", "rad/s^2");
   field(in.rotation.jerk, h.rotation.jerk, next.motion.rotation.jerk, "rotation jerk", "rad/s^3");
-  const char* axes[] = {"workspace x half range", "workspace y half range", "workspace z half range"};
+  const char* axes[] = {"workspace x half range", "workspace y half range",
+                        "workspace z half range"};
   for (int i = 0; i < 3; ++i)
     field(c.limits.workspace.translation_half_range(i), hard.workspace.translation_half_range(i),
           next.workspace.translation_half_range(i), axes[i], "m");
@@ -186,18 +218,22 @@ void Planner::Impl::setLimits(const Command& c) {
   if (!bad.empty()) return reject(c, bad);
   if (enabled())
     if (const auto v = checker.checkPose(sp.target, frame, next.workspace))
-      return reject(c, "the current pose " + formatUser(sp.target_user) + " lies outside the new workspace: " + v->limit);
+      return reject(c, "the current pose " + formatUser(sp.target_user) +
+                           " lies outside the new workspace: " + v->limit);
   limits = next;
   ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Completed);
 }
 
 void Planner::Impl::startTrack(const Command& c) {
-  if (state == PlannerState::Disabled) return reject(c, "not enabled (state DISABLED): send ENABLE first");
+  if (state == PlannerState::Disabled)
+    return reject(c, "not enabled (state DISABLED): send ENABLE first");
   if (state == PlannerState::Fault) return reject(c, "in FAULT: send CLEAR_FAULT, then ENABLE");
   if (state == PlannerState::Tracking)
-    return reject(c, fmt("already tracking stream %llu: send STOP first", static_cast<unsigned long long>(tracking.id)));
+    return reject(c, fmt("already tracking stream %llu: send STOP first",
+                         static_cast<unsigned long long>(tracking.id)));
   if (state == PlannerState::Moving)
-    return reject(c, fmt("move %llu in progress: wait for it or send STOP", static_cast<unsigned long long>(owed.active.id)));
+    return reject(c, fmt("move %llu in progress: wait for it or send STOP",
+                         static_cast<unsigned long long>(owed.active.id)));
   if (state == PlannerState::Stopping) return reject(c, "stopping: wait until the stop ends");
   if (c.track_id == 0) return reject(c, "track_id 0 is invalid (must be > 0)");
   endSettling(fmt("tracking started (command %llu)", static_cast<unsigned long long>(c.id)));
@@ -207,7 +243,8 @@ void Planner::Impl::startTrack(const Command& c) {
   tracking.start = now;
   owed.active = CommandRef{c.id, c.sender, c.kind};
   ack(owed.active, AckResult::Accepted);
-  setState(PlannerState::Tracking, c.id, fmt("tracking stream %llu", static_cast<unsigned long long>(tracking.id)));
+  setState(PlannerState::Tracking, c.id,
+           fmt("tracking stream %llu", static_cast<unsigned long long>(tracking.id)));
   // Samples that arrived before the command (another topic, no ordering between them).
   std::deque<TrackSample> early_samples;
   early_samples.swap(tracking.early);

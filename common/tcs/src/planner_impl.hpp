@@ -48,7 +48,8 @@ class CommandLog {
   void ack(const CommandRef& r, AckResult res, const std::string& reason = {});
   /// Rejects with "<KIND> rejected: <reason>".
   void reject(const Command& c, const std::string& reason);
-  void event(PlannerState from, PlannerState to, std::uint64_t cmd, const std::string& text, double now);
+  void event(PlannerState from, PlannerState to, std::uint64_t cmd, const std::string& text,
+             double now);
   std::vector<Ack> takeAcks();
   std::vector<Event> takeEvents();
 
@@ -59,8 +60,8 @@ class CommandLog {
 };
 
 struct Setpoint {
-  PoseSample current;      // the last setpoint
-  Pose target;             // where the current command ends (the held pose when idle)
+  PoseSample current;  // the last setpoint
+  Pose target;         // where the current command ends (the held pose when idle)
   UserPose target_user;
   std::shared_ptr<const Motion> motion;  // Moving / Stopping
   double motion_t0 = 0;
@@ -70,8 +71,8 @@ struct Setpoint {
 };
 
 struct OwedAcks {
-  CommandRef active;          // the move / track being executed
-  CommandRef settling;        // move whose profile ended, waiting to come in position
+  CommandRef active;    // the move / track being executed
+  CommandRef settling;  // move whose profile ended, waiting to come in position
   double settle_deadline = 0;
   std::vector<CommandRef> stop_waiters;  // STOP / DISABLE waiting for the stop to end
   bool disable_after_stop = false;
@@ -94,7 +95,8 @@ struct TrackState {
   Pose pose(double t, const UserFrame& frame) const;
   /// The setpoint at `t`, its velocity and acceleration by finite differences; `held` while
   /// Waiting.
-  PoseSample sample(double t, const UserFrame& frame, const Pose& held, double max_extrapolation) const;
+  PoseSample sample(double t, const UserFrame& frame, const Pose& held,
+                    double max_extrapolation) const;
 };
 
 struct Observed {
@@ -121,7 +123,9 @@ struct Planner::Impl {
   void startTrack(const Command& c);
 
   // --- states and transitions (planner.cpp)
-  void ack(const CommandRef& r, AckResult res, const std::string& reason = {}) { log.ack(r, res, reason); }
+  void ack(const CommandRef& r, AckResult res, const std::string& reason = {}) {
+    log.ack(r, res, reason);
+  }
   void reject(const Command& c, const std::string& reason) { log.reject(c, reason); }
   void setState(PlannerState to, std::uint64_t cmd, const std::string& text);
   bool enabled() const;

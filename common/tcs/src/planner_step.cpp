@@ -10,7 +10,8 @@ namespace hexapod::tcs {
 namespace {
 
 bool validPose(const Pose& p) {
-  return p.position.allFinite() && p.rotation.coeffs().allFinite() && std::abs(p.rotation.norm() - 1) < 1e-6;
+  return p.position.allFinite() && p.rotation.coeffs().allFinite() &&
+         std::abs(p.rotation.norm() - 1) < 1e-6;
 }
 
 }  // namespace
@@ -28,13 +29,16 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   seen.controller_fault = in.controller_fault;
   seen.controller_text = in.controller_text;
   const bool fault_since_enable =
-      seen.controller_fault && (!in.controller_report_time || *in.controller_report_time >= seen.enabled_at);
+      seen.controller_fault &&
+      (!in.controller_report_time || *in.controller_report_time >= seen.enabled_at);
 
   if (enabled()) {
     if (!seen.estimate && now - seen.last_estimate_time > cfg.estimate_timeout)
-      enterFault(fmt("no valid pose estimate for %.3f s (check state_estimator)", now - seen.last_estimate_time));
+      enterFault(fmt("no valid pose estimate for %.3f s (check state_estimator)",
+                     now - seen.last_estimate_time));
     else if (fault_since_enable && now - seen.enabled_at > cfg.controller_grace)
-      enterFault("controller: " + (seen.controller_text.empty() ? std::string("in FAULT") : seen.controller_text));
+      enterFault("controller: " +
+                 (seen.controller_text.empty() ? std::string("in FAULT") : seen.controller_text));
   }
 
   switch (state) {
@@ -82,7 +86,8 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   SetpointOut out;
   out.enable = enabled();
   out.sample = sp.current;
-  out.in_motion = moving() && !(state == PlannerState::Tracking && tracking.phase == TrackState::Phase::Waiting);
+  out.in_motion = moving() && !(state == PlannerState::Tracking &&
+                                tracking.phase == TrackState::Phase::Waiting);
   out.command_id = owed.active.id;
   return out;
 }

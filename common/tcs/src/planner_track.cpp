@@ -12,8 +12,8 @@ namespace hexapod::tcs {
 
 namespace {
 
-constexpr double kFd = 1e-3;          // s, finite-difference step of the tracking velocity
-constexpr double kMinCapture = 0.2;   // s, shortest fade into a stream
+constexpr double kFd = 1e-3;         // s, finite-difference step of the tracking velocity
+constexpr double kMinCapture = 0.2;  // s, shortest fade into a stream
 constexpr std::size_t kEarlySamples = 64;
 
 /// Pivot point on the straight line and rotation by slerp, `s` of the way from a to b.
@@ -45,7 +45,8 @@ std::string Planner::Impl::track(const TrackSample& s, double t) {
 
 std::string Planner::Impl::pushSample(const TrackSample& s, double t) {
   if (!std::isfinite(s.time) || !s.pose.finite()) return "malformed: non-finite time or pose";
-  if (s.pose.translation.cwiseAbs().maxCoeff() > 1e3 || s.pose.rotation.cwiseAbs().maxCoeff() > 2 * M_PI)
+  if (s.pose.translation.cwiseAbs().maxCoeff() > 1e3 ||
+      s.pose.rotation.cwiseAbs().maxCoeff() > 2 * M_PI)
     return "malformed: absurd pose";
   const double prev = tracking.stream.empty() ? s.time : tracking.stream.lastTime();
   TrackInterpolator next = tracking.stream;
@@ -58,11 +59,12 @@ std::string Planner::Impl::pushSample(const TrackSample& s, double t) {
   for (int i = 0; i <= n; ++i) {
     const double tt = prev + (end - prev) * i / n;
     const TrackPoint p = next.at(tt);
-    if (p.status == TrackPoint::Status::Lost || p.status == TrackPoint::Status::NotStarted) continue;
+    if (p.status == TrackPoint::Status::Lost || p.status == TrackPoint::Status::NotStarted)
+      continue;
     if (const auto v = checker.checkPose(frame.toBase(p.pose), frame, limits.workspace)) {
       const std::string r = fmt("stream %llu sample %llu (t = %.3f s): path at t = %.3f s, ",
-                                static_cast<unsigned long long>(s.track_id), static_cast<unsigned long long>(s.seq),
-                                s.time, tt) +
+                                static_cast<unsigned long long>(s.track_id),
+                                static_cast<unsigned long long>(s.seq), s.time, tt) +
                             formatUser(p.pose) + ", outside the workspace: " + v->limit;
       endTrack(AckResult::Failed, r);
       return r;
@@ -83,7 +85,8 @@ Pose TrackState::pose(double t, const UserFrame& frame) const {
   return between(capture_from, goal, frame.pivot(), s);
 }
 
-PoseSample TrackState::sample(double t, const UserFrame& frame, const Pose& held, double max_extrapolation) const {
+PoseSample TrackState::sample(double t, const UserFrame& frame, const Pose& held,
+                              double max_extrapolation) const {
   PoseSample out;
   if (phase == Phase::Waiting) {
     out.pose = held;
@@ -97,7 +100,8 @@ PoseSample TrackState::sample(double t, const UserFrame& frame, const Pose& held
   out.pose = at_bound ? c : b;
   const Vector6d d1 = difference(c, b), d0 = difference(b, a);
   out.acceleration = (d1 - d0) / (kFd * kFd);
-  out.velocity = at_bound ? (d1 / kFd + 0.5 * kFd * out.acceleration).eval() : ((d1 + d0) / (2 * kFd)).eval();
+  out.velocity =
+      at_bound ? (d1 / kFd + 0.5 * kFd * out.acceleration).eval() : ((d1 + d0) / (2 * kFd)).eval();
   return out;
 }
 
@@ -128,7 +132,8 @@ void Planner::Impl::startCapture(const TrackPoint& p) {
   };
   trajectory::Limits s;
   s.velocity = scaled(L.translation.velocity, d, L.rotation.velocity, a, 2 / tmin);
-  s.acceleration = scaled(L.translation.acceleration, d, L.rotation.acceleration, a, 8 / (tmin * tmin));
+  s.acceleration =
+      scaled(L.translation.acceleration, d, L.rotation.acceleration, a, 8 / (tmin * tmin));
   s.jerk = scaled(L.translation.jerk, d, L.rotation.jerk, a, 32 / (tmin * tmin * tmin));
   tracking.capture = ScurveProfile(1.0, s);
   tracking.phase = TrackState::Phase::Capture;
@@ -153,20 +158,26 @@ void Planner::Impl::trackStep() {
     if (p.status == TrackPoint::Status::Interpolated) {
       startCapture(p);
     } else if (tracking.stream.empty() && now - tracking.start > cfg.tracking.timeout) {
-      return endTrack(AckResult::Failed, fmt("no sample of stream %llu within %.3f s",
-                                             static_cast<unsigned long long>(tracking.id), cfg.tracking.timeout));
-    } else if (!tracking.stream.empty() && now > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
-      return endTrack(AckResult::Failed, fmt("stream %llu ended before it could be followed (last sample t = %.3f s)",
-                                             static_cast<unsigned long long>(tracking.id), tracking.stream.lastTime()));
+      return endTrack(AckResult::Failed,
+                      fmt("no sample of stream %llu within %.3f s",
+                          static_cast<unsigned long long>(tracking.id), cfg.tracking.timeout));
+    } else if (!tracking.stream.empty() &&
+               now > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
+      return endTrack(
+          AckResult::Failed,
+          fmt("stream %llu ended before it could be followed (last sample t = %.3f s)",
+              static_cast<unsigned long long>(tracking.id), tracking.stream.lastTime()));
     }
     if (tracking.phase == TrackState::Phase::Waiting) return;
   }
-  if (tracking.phase == TrackState::Phase::Capture && now - tracking.capture_t0 >= tracking.capture.duration())
+  if (tracking.phase == TrackState::Phase::Capture &&
+      now - tracking.capture_t0 >= tracking.capture.duration())
     tracking.phase = TrackState::Phase::Follow;
   // Past the extrapolation bound the stream has ended (or is lost): stop under control from
   // the extrapolated motion rather than hold still abruptly. One finite-difference step
   // early, so that the stop's start velocity and acceleration do not see the hold beyond.
-  if (p.status == TrackPoint::Status::Lost || now + kFd > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
+  if (p.status == TrackPoint::Status::Lost ||
+      now + kFd > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
     sp.current = trackingSample(now);
     return endTrack(AckResult::Completed,
                     fmt("stream %llu ended: no sample after t = %.3f s, controlled stop",

@@ -122,7 +122,8 @@ bool FrameReader::next(std::string_view& payload, std::uint64_t& offset) {
     issue.offset = pos_;
     issue.skipped_bytes = next - pos_;
     // A cut-off record with nothing valid behind it is the normal result of a crash.
-    issue.kind = (truncated && next == size_) ? ReadIssue::Kind::TruncatedTail : ReadIssue::Kind::Corrupt;
+    issue.kind =
+        (truncated && next == size_) ? ReadIssue::Kind::TruncatedTail : ReadIssue::Kind::Corrupt;
     issue.message = why;
     issues_.push_back(std::move(issue));
     pos_ = next;

@@ -206,8 +206,9 @@ bool SegmentWriter::write(const pb::Record& record, std::int64_t now_ns) {
     if (record.has_sample()) ++stats_.lost_samples;
     return false;
   }
-  const bool too_old = opt_.max_segment_seconds > 0 &&
-                       now_ns - segment_opened_ns_ > static_cast<std::int64_t>(opt_.max_segment_seconds * 1e9);
+  const bool too_old =
+      opt_.max_segment_seconds > 0 &&
+      now_ns - segment_opened_ns_ > static_cast<std::int64_t>(opt_.max_segment_seconds * 1e9);
   if ((segment_bytes_ >= opt_.max_segment_bytes || too_old) && segment_records_ > 1) {
     if (!closeSegment(now_ns) || !openSegment(now_ns)) {
       ++stats_.failed_records;

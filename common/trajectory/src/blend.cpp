@@ -42,8 +42,9 @@ MoveLimits scaled(const MoveLimits& l, double velocity, double share, double rot
 
 class BlendMotion final : public Motion {
  public:
-  BlendMotion(std::shared_ptr<const Motion> current, double t_now, const Pose& goal, const Eigen::Vector3d& pivot,
-              const MoveLimits& l, double share, double velocity_share)
+  BlendMotion(std::shared_ptr<const Motion> current, double t_now, const Pose& goal,
+              const Eigen::Vector3d& pivot, const MoveLimits& l, double share,
+              double velocity_share)
       : current_(std::move(current)), t_now_(t_now), pivot_(pivot), goal_(goal.canonical()) {
     // While the running motion still speeds up, a stop would first have to take that
     // acceleration out on a smaller jerk budget than it was planned with, and overshoot the
@@ -65,10 +66,11 @@ class BlendMotion final : public Motion {
     tau0_ = t - t_now;
     // Composing two rotations adds cross terms (w_corr x w_stop and its derivatives) to the
     // angular acceleration and jerk; the rotation budget is shrunk by their bound.
-    const double Vr = l.rotation.velocity, Ar = l.rotation.acceleration, Jr = l.rotation.jerk, f = share,
-                 fv = velocity_share;
-    const double k = std::min(Ar / (Ar + fv * Vr * Vr),
-                              Jr / (Jr + f * Ar * Vr + fv * fv * Vr * Vr * Vr + 2 * fv * (1 - f) * Vr * Ar));
+    const double Vr = l.rotation.velocity, Ar = l.rotation.acceleration, Jr = l.rotation.jerk,
+                 f = share, fv = velocity_share;
+    const double k =
+        std::min(Ar / (Ar + fv * Vr * Vr),
+                 Jr / (Jr + f * Ar * Vr + fv * fv * Vr * Vr * Vr + 2 * fv * (1 - f) * Vr * Ar));
     stop_ = makeStop(current_->sample(t), pivot, scaled(l, 1 - f, 1 - f, k));
     end_of_stop_ = detail::pivotState(stop_->sample(stop_->duration()), pivot);
     correction_ = PointToPointMove(stop_->goal(), goal_, pivot, scaled(l, fv, f, k));
@@ -121,7 +123,8 @@ class BlendMotion final : public Motion {
       const PivotState p = detail::pivotState(sample(tau0_ + i * h), pivot_);
       // Between samples a maximum of the speed exceeds the samples by at most
       // (|j| + |a|^2 / |v|) h^2 / 8: ~1e-8 of the limit near it.
-      if (p.dc.norm() > l.translation.velocity * (1 + 1e-7) || p.w.norm() > l.rotation.velocity * (1 + 1e-7))
+      if (p.dc.norm() > l.translation.velocity * (1 + 1e-7) ||
+          p.w.norm() > l.rotation.velocity * (1 + 1e-7))
         return false;
     }
     return true;
@@ -140,15 +143,18 @@ class BlendMotion final : public Motion {
 };
 
 bool validPose(const Pose& p) {
-  return p.position.allFinite() && p.rotation.coeffs().allFinite() && std::abs(p.rotation.norm() - 1) < 1e-6;
+  return p.position.allFinite() && p.rotation.coeffs().allFinite() &&
+         std::abs(p.rotation.norm() - 1) < 1e-6;
 }
 
 }  // namespace
 
-std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now, const Pose& goal,
-                                  const Eigen::Vector3d& pivot_platform, const MoveLimits& limits) {
+std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now,
+                                  const Pose& goal, const Eigen::Vector3d& pivot_platform,
+                                  const MoveLimits& limits) {
   if (!current) throw std::invalid_argument("makeBlend: no running motion");
-  if (!std::isfinite(t_now)) throw std::invalid_argument("makeBlend: the switch time is not finite");
+  if (!std::isfinite(t_now))
+    throw std::invalid_argument("makeBlend: the switch time is not finite");
   if (!validPose(goal) || !pivot_platform.allFinite())
     throw std::invalid_argument("makeBlend: goal and pivot must be finite (unit quaternion)");
   const double t = std::max(t_now, 0.0);
@@ -158,7 +164,10 @@ std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double 
     return makeMove(now.pose, goal, pivot_platform, limits);
   // The correction first tries the full velocity limit (it cruises at full speed once the
   // stop is over); if the two speeds add up beyond the limit while the stop runs, less.
-  const double tries[][2] = {{kShare, 1.0}, {kShare, 0.75}, {kShare, kShare}, {kShare / 2, kShare / 2},
+  const double tries[][2] = {{kShare, 1.0},
+                             {kShare, 0.75},
+                             {kShare, kShare},
+                             {kShare / 2, kShare / 2},
                              {kShare / 4, kShare / 4}};
   for (const auto& s : tries) {
     auto b = std::make_unique<BlendMotion>(current, t, goal, pivot_platform, limits, s[0], s[1]);

@@ -6,8 +6,8 @@ design::DesignModel designModelOf(const HexapodGeometry& g) {
   design::DesignModel m;
   m.home = g.home;
   m.pivot = g.pivot;
-  auto fill = [](design::LegSetModel& s, const char* name, const LegSet& legs, const JointAxes& axes,
-                 const LegLimits& l) {
+  auto fill = [](design::LegSetModel& s, const char* name, const LegSet& legs,
+                 const JointAxes& axes, const LegLimits& l) {
     s.name = name;
     s.legs = legs;
     s.base_axes = axes.base;

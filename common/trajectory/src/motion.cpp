@@ -17,9 +17,12 @@ using detail::PivotState;
 
 class MoveMotion final : public Motion {
  public:
-  MoveMotion(const Pose& start, const Pose& goal, const Eigen::Vector3d& pivot, const MoveLimits& limits)
+  MoveMotion(const Pose& start, const Pose& goal, const Eigen::Vector3d& pivot,
+             const MoveLimits& limits)
       : move_(start, goal, pivot, limits) {}
-  PoseSample sample(double t) const override { return move_.sample(std::clamp(t, 0.0, duration())); }
+  PoseSample sample(double t) const override {
+    return move_.sample(std::clamp(t, 0.0, duration()));
+  }
   double duration() const override { return move_.duration(); }
   Pose goal() const override { return move_.goal(); }
 
@@ -39,8 +42,11 @@ void checkLimits(const Limits& l, const char* what) {
 Limits scalarLimits(const Vector6d& dir, const MoveLimits& l, double share) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nt = dir.head<3>().norm(), nr = dir.tail<3>().norm();
-  auto one = [&](double lt, double lr) { return share * std::min(nt > 0 ? lt / nt : inf, nr > 0 ? lr / nr : inf); };
-  return {one(l.translation.velocity, l.rotation.velocity), one(l.translation.acceleration, l.rotation.acceleration),
+  auto one = [&](double lt, double lr) {
+    return share * std::min(nt > 0 ? lt / nt : inf, nr > 0 ? lr / nr : inf);
+  };
+  return {one(l.translation.velocity, l.rotation.velocity),
+          one(l.translation.acceleration, l.rotation.acceleration),
           one(l.translation.jerk, l.rotation.jerk)};
 }
 
@@ -55,12 +61,15 @@ double limitNorm(const Vector6d& x, double lt, double lr) {
 // (rho' = 0, rho'' = 1 there). On a straight-line move e = 0 and the stop stays on the line.
 class StopMotion final : public Motion {
  public:
-  StopMotion(const PoseSample& now, const Eigen::Vector3d& pivot, const MoveLimits& l) : pivot_(pivot) {
+  StopMotion(const PoseSample& now, const Eigen::Vector3d& pivot, const MoveLimits& l)
+      : pivot_(pivot) {
     checkLimits(l.translation, "translation");
     checkLimits(l.rotation, "rotation");
-    if (!now.pose.position.allFinite() || !now.pose.rotation.coeffs().allFinite() || !now.velocity.allFinite() ||
-        !now.acceleration.allFinite() || !pivot.allFinite() || std::abs(now.pose.rotation.norm() - 1) > 1e-6)
-      throw std::invalid_argument("makeStop: the current sample and the pivot must be finite (unit quaternion)");
+    if (!now.pose.position.allFinite() || !now.pose.rotation.coeffs().allFinite() ||
+        !now.velocity.allFinite() || !now.acceleration.allFinite() || !pivot.allFinite() ||
+        std::abs(now.pose.rotation.norm() - 1) > 1e-6)
+      throw std::invalid_argument(
+          "makeStop: the current sample and the pivot must be finite (unit quaternion)");
     start_ = detail::pivotState(now, pivot);
     Vector6d v, a;
     v << start_.dc, start_.w;
@@ -78,7 +87,9 @@ class StopMotion final : public Motion {
     const bool sideways = n_perp > 1e-9;
     // Each part gets the share of the limits its acceleration has now, so the sum stays
     // within them (triangle inequality); a straight-line stop keeps the whole budget.
-    const double f = !moving ? 1.0 : !sideways ? 0.0 : std::clamp(n_perp / (n_perp + n_par), 0.05, 0.95);
+    const double f = !moving     ? 1.0
+                     : !sideways ? 0.0
+                                 : std::clamp(n_perp / (n_perp + n_par), 0.05, 0.95);
     if (moving) {
       d_ = v;
       along_ = ScalarStop(1.0, a_par, scalarLimits(v, l, 1 - f));
@@ -144,8 +155,8 @@ class StopMotion final : public Motion {
 
 }  // namespace
 
-std::unique_ptr<Motion> makeMove(const Pose& start, const Pose& goal, const Eigen::Vector3d& pivot_platform,
-                                 const MoveLimits& limits) {
+std::unique_ptr<Motion> makeMove(const Pose& start, const Pose& goal,
+                                 const Eigen::Vector3d& pivot_platform, const MoveLimits& limits) {
   return std::make_unique<MoveMotion>(start, goal, pivot_platform, limits);
 }
 

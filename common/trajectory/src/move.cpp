@@ -29,7 +29,8 @@ PointToPointMove::PointToPointMove(const Pose& start, const Pose& goal,
   checkLimits(limits.translation, "translation");
   checkLimits(limits.rotation, "rotation");
   if (!finite(start) || !finite(goal) || !pivot_platform.allFinite())
-    throw std::invalid_argument("PointToPointMove: start, goal and pivot must be finite unit poses");
+    throw std::invalid_argument(
+        "PointToPointMove: start, goal and pivot must be finite unit poses");
   pivot_start_ = start_.toBase(pivot_);
   pivot_delta_ = goal_.toBase(pivot_) - pivot_start_;
   const Eigen::AngleAxisd aa(goal_.rotation * start_.rotation.conjugate());

@@ -35,15 +35,19 @@ std::string userText(const UserPose& u) {
 std::string violationText(const design::Violation& v) {
   const std::string who = v.set + " " + std::to_string(v.leg);
   const bool at_bound = std::abs(v.value - v.bound) < 1e-6;  // m or rad
-  auto text = [&](const char* what, const char* over, const char* unit, double scale, const char* f) {
+  auto text = [&](const char* what, const char* over, const char* unit, double scale,
+                  const char* f) {
     const std::string b = fmt(f, v.bound * scale) + " " + unit;
     if (at_bound)
-      return who + " " + what + " reaches its " + (v.kind == design::LimitKind::StrokeMin ? "min " : "max ") + b;
+      return who + " " + what + " reaches its " +
+             (v.kind == design::LimitKind::StrokeMin ? "min " : "max ") + b;
     return who + " " + what + " " + fmt(f, v.value * scale) + " " + unit + " " + over + " " + b;
   };
   switch (v.kind) {
-    case design::LimitKind::StrokeMin: return text("length", "below its min", "m", 1, "%.4f");
-    case design::LimitKind::StrokeMax: return text("length", "above its max", "m", 1, "%.4f");
+    case design::LimitKind::StrokeMin:
+      return text("length", "below its min", "m", 1, "%.4f");
+    case design::LimitKind::StrokeMax:
+      return text("length", "above its max", "m", 1, "%.4f");
     case design::LimitKind::BaseJointAngle:
       return text("base joint angle", "above its max", "deg", 1 / kDeg, "%.2f");
     case design::LimitKind::PlatformJointAngle:
@@ -56,19 +60,23 @@ std::string violationText(const design::Violation& v) {
 }
 
 bool validPose(const Pose& p) {
-  return p.position.allFinite() && p.rotation.coeffs().allFinite() && std::abs(p.rotation.norm() - 1) < 1e-6;
+  return p.position.allFinite() && p.rotation.coeffs().allFinite() &&
+         std::abs(p.rotation.norm() - 1) < 1e-6;
 }
 
 }  // namespace
 
 std::string PathViolation::describe() const {
   if (!on_path) return "outside the workspace at " + userText(where) + ": " + limit;
-  return "outside the workspace at " + fmt("%.0f %% of the path (t = %.3f s, ", fraction * 100, time) +
-         userText(where) + "): " + limit;
+  return "outside the workspace at " +
+         fmt("%.0f %% of the path (t = %.3f s, ", fraction * 100, time) + userText(where) +
+         "): " + limit;
 }
 
 PathChecker::PathChecker(const HexapodGeometry& geometry, double max_sensor_condition)
-    : feasibility_(designModelOf(geometry)), sensors_(geometry.sensors), max_condition_(max_sensor_condition) {
+    : feasibility_(designModelOf(geometry)),
+      sensors_(geometry.sensors),
+      max_condition_(max_sensor_condition) {
   // +inf is allowed: no conditioning check (a test rig without an accuracy requirement).
   if (!(max_sensor_condition >= 1))
     throw std::invalid_argument("PathChecker: max_sensor_condition must be >= 1 (got " +
@@ -82,7 +90,8 @@ std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const User
     out.limit = std::move(limit);
     return std::optional<PathViolation>(out);
   };
-  if (!validPose(pose)) return violation("the pose is not finite (or its quaternion not a unit one)");
+  if (!validPose(pose))
+    return violation("the pose is not finite (or its quaternion not a unit one)");
   out.where = frame.fromBase(pose);
   if (!ws.translation_half_range.allFinite() || !(ws.translation_half_range.minCoeff() > 0) ||
       !std::isfinite(ws.max_rotation) || !(ws.max_rotation > 0))
@@ -91,14 +100,15 @@ std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const User
   for (int i = 0; i < 3; ++i) {
     const double t = out.where.translation(i);
     if (std::abs(t) > ws.translation_half_range(i))
-      return violation(std::string("workspace: pivot ") + axis[i] +
-                       fmt(" %.3f mm outside +-%.3f mm", t * 1e3, ws.translation_half_range(i) * 1e3));
+      return violation(
+          std::string("workspace: pivot ") + axis[i] +
+          fmt(" %.3f mm outside +-%.3f mm", t * 1e3, ws.translation_half_range(i) * 1e3));
   }
   // The rotation from home about the pivot, whatever its axis.
   const double angle = rotationDistance(pose, frame.home());
   if (angle > ws.max_rotation)
-    return violation(fmt("workspace: rotation %.4f deg from home above its max %.4f deg", angle / kDeg,
-                         ws.max_rotation / kDeg));
+    return violation(fmt("workspace: rotation %.4f deg from home above its max %.4f deg",
+                         angle / kDeg, ws.max_rotation / kDeg));
   if (const auto v = feasibility_.check(pose)) return violation(violationText(*v));
   if (std::isfinite(max_condition_)) {
     // The estimator's pose error is the sensor error times this number (FK is the inverse of
@@ -106,13 +116,14 @@ std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const User
     const double cond = conditionNumber(lengthJacobian(sensors_.legs, pose));
     if (!(cond <= max_condition_))
       // Beyond ~1e12 the SVD only sees rounding: the layout is singular at this pose.
-      return violation(cond < 1e12
-                           ? fmt("sensor conditioning: condition number %.4g above its max %.4g (the sensors "
-                                 "cannot resolve the pose accurately here)",
-                                 cond, max_condition_)
-                           : fmt("sensor conditioning: the sensor layout is singular here (condition number "
-                                 "%.3g, max %.4g): the sensors cannot resolve the pose",
-                                 cond, max_condition_));
+      return violation(
+          cond < 1e12
+              ? fmt("sensor conditioning: condition number %.4g above its max %.4g (the sensors "
+                    "cannot resolve the pose accurately here)",
+                    cond, max_condition_)
+              : fmt("sensor conditioning: the sensor layout is singular here (condition number "
+                    "%.3g, max %.4g): the sensors cannot resolve the pose",
+                    cond, max_condition_));
   }
   return std::nullopt;
 }

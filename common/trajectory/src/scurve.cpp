@@ -39,7 +39,8 @@ ScurveProfile::ScurveProfile(double distance, const Limits& l) : distance_(dista
   a_peak_ = J * tj_;
   v_peak_ = J * tj_ * (ta_ - tj_);
   if (!std::isfinite(duration()) || !std::isfinite(v_peak_))
-    throw std::invalid_argument("ScurveProfile: the distance is too large for the limits (the profile overflows)");
+    throw std::invalid_argument(
+        "ScurveProfile: the distance is too large for the limits (the profile overflows)");
 }
 
 ScalarSample ScurveProfile::accelerationPhase(double t) const {
@@ -77,7 +78,8 @@ ScalarSample ScurveProfile::sample(double t) const {
 ScalarStop::ScalarStop(double v0, double a0, const Limits& l) : v0_(v0), a0_(a0) {
   if (!std::isfinite(v0) || !std::isfinite(a0))
     throw std::invalid_argument("ScalarStop: start velocity and acceleration must be finite");
-  if (!(l.acceleration > 0) || !(l.jerk > 0) || !std::isfinite(l.acceleration) || !std::isfinite(l.jerk))
+  if (!(l.acceleration > 0) || !(l.jerk > 0) || !std::isfinite(l.acceleration) ||
+      !std::isfinite(l.jerk))
     throw std::invalid_argument("ScalarStop: acceleration and jerk limits must be finite and > 0");
   const double A = l.acceleration, J = l.jerk;
   // Velocity left if the acceleration went to zero at full jerk right now: its sign says
@@ -122,8 +124,10 @@ ScalarStop::ScalarStop(double v0, double a0, const Limits& l) : v0_(v0), a0_(a0)
   }
   distance_ = p;
   // Extreme states against tiny limits overflow; refuse them rather than return inf or NaN.
-  if (!std::isfinite(duration()) || !std::isfinite(distance_) || !std::isfinite(vv) || !std::isfinite(aa))
-    throw std::invalid_argument("ScalarStop: the state is too large for the limits (the stop overflows)");
+  if (!std::isfinite(duration()) || !std::isfinite(distance_) || !std::isfinite(vv) ||
+      !std::isfinite(aa))
+    throw std::invalid_argument(
+        "ScalarStop: the state is too large for the limits (the stop overflows)");
 }
 
 ScalarSample ScalarStop::sample(double t) const {
@@ -136,7 +140,8 @@ ScalarSample ScalarStop::sample(double t) const {
     const double d = std::min(t - start, t_[i]);
     const double j = jerk_[i];
     if (t - start <= t_[i]) {
-      return {p + v * d + a * d * d / 2 + j * d * d * d / 6, v + a * d + j * d * d / 2, a + j * d, d > 0 ? j : 0};
+      return {p + v * d + a * d * d / 2 + j * d * d * d / 6, v + a * d + j * d * d / 2, a + j * d,
+              d > 0 ? j : 0};
     }
     p += v * d + a * d * d / 2 + j * d * d * d / 6;
     v += a * d + j * d * d / 2;

@@ -46,12 +46,16 @@ std::string TrackInterpolator::push(double time, const UserPose& pose, double no
   if (!std::isfinite(time) || !std::isfinite(now)) return "sample time is not finite";
   if (!pose.finite()) return "sample pose is not finite";
   if (!samples_.empty() && !(time > samples_.back().time))
-    return fmt("sample time %.6f s is not after the previous sample's %.6f s", time, samples_.back().time);
+    return fmt("sample time %.6f s is not after the previous sample's %.6f s", time,
+               samples_.back().time);
   if (time < now - config_.max_extrapolation)
-    return fmt("sample is stale: its time is %.3f s in the past (more than the %.3f s extrapolation bound)",
-               now - time, config_.max_extrapolation);
+    return fmt(
+        "sample is stale: its time is %.3f s in the past (more than the %.3f s extrapolation "
+        "bound)",
+        now - time, config_.max_extrapolation);
   if (time > now + config_.max_lead)
-    return fmt("sample is %.3f s ahead, more than the %.3f s allowed", time - now, config_.max_lead);
+    return fmt("sample is %.3f s ahead, more than the %.3f s allowed", time - now,
+               config_.max_lead);
   Sample s{time, pose};
   // Keep rotation angles continuous with the previous sample, so that interpolation never
   // goes the long way round across +-pi.
@@ -64,16 +68,19 @@ std::string TrackInterpolator::push(double time, const UserPose& pose, double no
   // The interval around `now` needs one sample before it for its tangent; older ones (by
   // more than the timeout, for a margin) are no longer needed.
   std::size_t unneeded = 0;
-  while (samples_.size() - unneeded > 3 && samples_[unneeded + 2].time < now - config_.timeout) ++unneeded;
+  while (samples_.size() - unneeded > 3 && samples_[unneeded + 2].time < now - config_.timeout)
+    ++unneeded;
   if (samples_.size() - unneeded >= config_.max_samples)
-    return fmt("too many samples queued: %.0f ahead of now, at most %.0f kept", double(samples_.size() - unneeded),
-               double(config_.max_samples));
+    return fmt("too many samples queued: %.0f ahead of now, at most %.0f kept",
+               double(samples_.size() - unneeded), double(config_.max_samples));
   samples_.erase(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(unneeded));
   samples_.push_back(s);
   return "";
 }
 
-double TrackInterpolator::firstTime() const { return samples_.empty() ? NAN : samples_.front().time; }
+double TrackInterpolator::firstTime() const {
+  return samples_.empty() ? NAN : samples_.front().time;
+}
 double TrackInterpolator::lastTime() const { return samples_.empty() ? NAN : samples_.back().time; }
 
 TrackPoint TrackInterpolator::at(double t) const {
@@ -111,7 +118,8 @@ TrackPoint TrackInterpolator::at(double t) const {
       out.pose = samples_.back().pose;
       return out;
     }
-    out.status = n >= 2 && late == 0 ? TrackPoint::Status::Interpolated : TrackPoint::Status::Extrapolated;
+    out.status =
+        n >= 2 && late == 0 ? TrackPoint::Status::Interpolated : TrackPoint::Status::Extrapolated;
     const Vec6 m = tangent(n - 1);
     const double dt = std::min(late, config_.max_extrapolation);
     out.pose = unpack(p(n - 1) + m * dt);
@@ -127,8 +135,10 @@ TrackPoint TrackInterpolator::at(double t) const {
   const Vec6 p0 = p(k), p1 = p(k + 1), m0 = tangent(k) * h, m1 = tangent(k + 1) * h;
   // Cubic Hermite basis and its derivatives in s.
   const double s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
+               d11 = 3 * s2 - 2 * s;
   const double a00 = 12 * s - 6, a10 = 6 * s - 4, a01 = -12 * s + 6, a11 = 6 * s - 2;
   out.status = TrackPoint::Status::Interpolated;
   out.pose = unpack(h00 * p0 + h10 * m0 + h01 * p1 + h11 * m1);

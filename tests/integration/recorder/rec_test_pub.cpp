@@ -48,20 +48,29 @@ int main(int argc, char** argv) {
   std::string topic_name = "rectest/Samples", profile_file, writer_profile = "replay.writer", truth;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--domain") domain = std::stoi(v);
-    else if (k == "--topic") topic_name = v;
-    else if (k == "--count") count = std::stoll(v);
-    else if (k == "--rate") rate = std::stod(v);
-    else if (k == "--profile") profile_file = v;
-    else if (k == "--writer-profile") writer_profile = v;
-    else if (k == "--truth") truth = v;
+    if (k == "--domain")
+      domain = std::stoi(v);
+    else if (k == "--topic")
+      topic_name = v;
+    else if (k == "--count")
+      count = std::stoll(v);
+    else if (k == "--rate")
+      rate = std::stod(v);
+    else if (k == "--profile")
+      profile_file = v;
+    else if (k == "--writer-profile")
+      writer_profile = v;
+    else if (k == "--truth")
+      truth = v;
     else {
       std::fprintf(stderr, "rec_test_pub: unknown option %s\n", k.c_str());
       return 2;
     }
   }
   if (domain < 0 || profile_file.empty()) {
-    std::fprintf(stderr, "usage: rec_test_pub --domain N --profile XML [--topic T] [--count N] [--rate HZ] [--truth CSV]\n");
+    std::fprintf(stderr,
+                 "usage: rec_test_pub --domain N --profile XML [--topic T] [--count N] [--rate HZ] "
+                 "[--truth CSV]\n");
     return 2;
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -79,16 +88,19 @@ int main(int argc, char** argv) {
   registerRecTestTypes();
   fdds::TypeSupport type(new rectest::RecSamplePubSubType());
   type.register_type(participant);
-  auto* topic = participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* topic =
+      participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   Listener listener;
   auto* writer = pub->create_datawriter_with_profile(topic, writer_profile, &listener);
   if (!topic || !pub || !writer) {
-    std::fprintf(stderr, "rec_test_pub: cannot create writer (profile %s)\n", writer_profile.c_str());
+    std::fprintf(stderr, "rec_test_pub: cannot create writer (profile %s)\n",
+                 writer_profile.c_str());
     return 3;
   }
   const auto t_wait = std::chrono::steady_clock::now();
-  while (listener.matched == 0 && std::chrono::steady_clock::now() - t_wait < std::chrono::seconds(20)) {
+  while (listener.matched == 0 &&
+         std::chrono::steady_clock::now() - t_wait < std::chrono::seconds(20)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (listener.matched == 0) {
@@ -98,7 +110,8 @@ int main(int argc, char** argv) {
   std::ofstream out;
   if (!truth.empty()) {
     out.open(truth);
-    out << "counter,value_m[0],value_m[1],value_m[2],ratio,position_m[0],position_m[1],position_m[2],label,phase,odd\n";
+    out << "counter,value_m[0],value_m[1],value_m[2],ratio,position_m[0],position_m[1],position_m["
+           "2],label,phase,odd\n";
   }
   std::uint64_t lcg = 0x9E3779B97F4A7C15ull;
   auto uniform = [&lcg]() {
@@ -110,11 +123,13 @@ int main(int argc, char** argv) {
   long long failed = 0;
   for (long long n = 1; n <= count; ++n) {
     if (rate > 0) {
-      std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(static_cast<long long>((n - 1) * 1e9 / rate)));
+      std::this_thread::sleep_until(
+          t0 + std::chrono::nanoseconds(static_cast<long long>((n - 1) * 1e9 / rate)));
     }
     s.counter(static_cast<unsigned long long>(n));
     s.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                   std::chrono::system_clock::now().time_since_epoch()).count());
+                   std::chrono::system_clock::now().time_since_epoch())
+                   .count());
     s.value_m({uniform() * 1e3, uniform() * 1e-6, uniform()});
     s.ratio(static_cast<float>(n) / 7.0f);
     s.position_m()[0] = uniform();
@@ -128,9 +143,11 @@ int main(int argc, char** argv) {
     s.odd(n % 2 == 1);
     if (!writer->write(&s)) ++failed;
     if (out.is_open()) {
-      out << n << ',' << exact(s.value_m()[0]) << ',' << exact(s.value_m()[1]) << ',' << exact(s.value_m()[2])
-          << ',' << exact(s.ratio()) << ',' << exact(s.position_m()[0]) << ',' << exact(s.position_m()[1])
-          << ',' << exact(s.position_m()[2]) << ',' << s.label().to_string() << ',' << s.phase() << ',' << (n % 2 == 1 ? "true" : "false") << '\n';
+      out << n << ',' << exact(s.value_m()[0]) << ',' << exact(s.value_m()[1]) << ','
+          << exact(s.value_m()[2]) << ',' << exact(s.ratio()) << ',' << exact(s.position_m()[0])
+          << ',' << exact(s.position_m()[1]) << ',' << exact(s.position_m()[2]) << ','
+          << s.label().to_string() << ',' << s.phase() << ',' << (n % 2 == 1 ? "true" : "false")
+          << '\n';
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

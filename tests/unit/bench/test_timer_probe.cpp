@@ -1,5 +1,6 @@
 // The realtime benchmark's machine-floor probe: how it counts missed periods, and that the
-// threads record and stop, and when a floor is judged too slow for the loop. Nothing here asserts on how late this machine is.
+// threads record and stop, and when a floor is judged too slow for the loop. Nothing here asserts
+// on how late this machine is.
 #include "hexapod/probe/timer_probe.hpp"
 
 #include "hexapod/dds/cpu.hpp"
@@ -8,13 +9,15 @@
 
 #include <thread>
 
+using Catch::Matchers::WithinAbs;
 using hexapod::probe::rateProblem;
 using hexapod::probe::summarizeLateness;
 using hexapod::probe::TimerFloor;
 using hexapod::probe::TimerProbe;
-using Catch::Matchers::WithinAbs;
 
-TEST_CASE("a wake later than one period counts as a missed period, one exactly a period late does not", "[bench]") {
+TEST_CASE(
+    "a wake later than one period counts as a missed period, one exactly a period late does not",
+    "[bench]") {
   // A 3 ms stall seen as deadlines advance by whole periods: 3000, 2000, 1000 us late.
   const auto f = summarizeLateness({10, 20, 3000, 2000, 1000, 5, 1000.5, 40}, 1000);
   CHECK(f.wakes == 8);
@@ -31,7 +34,8 @@ TEST_CASE("no wakes: zero fractions, no division by zero", "[bench]") {
   CHECK(f.late_fraction == 0.0);
 }
 
-TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and finish stops them", "[bench]") {
+TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and finish stops them",
+          "[bench]") {
   TimerProbe probe(std::chrono::milliseconds(1), 1, 1.0, hexapod::dds::allowedCpus());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const auto f = probe.finish();
@@ -40,7 +44,7 @@ TEST_CASE("the probe runs one pinned thread per CPU asked for, each records, and
   // Every thread records at least its first wake, however late it ran (no timing assumed).
   CHECK(f.wakes >= static_cast<std::uint64_t>(f.threads));
   CHECK(f.late <= f.wakes);
-  CHECK(f.wake.p50_us >= 0.0);  // absolute deadlines: never woken early
+  CHECK(f.wake.p50_us >= 0.0);       // absolute deadlines: never woken early
   CHECK(probe.finish().wakes == 0);  // a second finish has nothing left
 }
 
@@ -56,8 +60,9 @@ TimerFloor floorWith(std::uint64_t wakes, std::uint64_t late, double p99_us) {
 }  // namespace
 
 TEST_CASE("a floor holds 1 kHz up to 2 % missed periods and a p99 wake of half a period") {
-  CHECK_FALSE(rateProblem(floorWith(1000, 20, 500), 1000).has_value());  // both exactly at the limit
-  CHECK_FALSE(rateProblem(floorWith(2000, 5, 80), 1000).has_value());     // this VM on a good day
+  CHECK_FALSE(
+      rateProblem(floorWith(1000, 20, 500), 1000).has_value());        // both exactly at the limit
+  CHECK_FALSE(rateProblem(floorWith(2000, 5, 80), 1000).has_value());  // this VM on a good day
 }
 
 TEST_CASE("a floor that misses periods gets one sentence with the figure") {
@@ -70,7 +75,8 @@ TEST_CASE("a floor that misses periods gets one sentence with the figure") {
 TEST_CASE("a floor with few missed periods but a late p99 does not hold the rate either") {
   const auto why = rateProblem(floorWith(2000, 10, 700), 1000);
   REQUIRE(why.has_value());
-  CHECK_THAT(*why, Catch::Matchers::Contains("700 us") && Catch::Matchers::Contains("under 500 us"));
+  CHECK_THAT(*why,
+             Catch::Matchers::Contains("700 us") && Catch::Matchers::Contains("under 500 us"));
 }
 
 TEST_CASE("no wakes recorded: the rate is not taken as held") {

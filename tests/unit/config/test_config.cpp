@@ -1,7 +1,7 @@
 // Geometry files and the text-format loader: the bundled files load; broken ones give
 // "<file>:<line>:<col>: <field>: <what>" errors pointing at the right line.
-#include "hexapod/config/geometry_config.hpp"
 #include "hexapod/config/geometry.pb.h"
+#include "hexapod/config/geometry_config.hpp"
 #include "hexapod/kinematics/inverse.hpp"
 
 #include <catch2/catch.hpp>
@@ -14,7 +14,9 @@ using namespace hexapod;
 namespace {
 
 const std::string kRoot = HEXAPOD_SOURCE_DIR;
-std::string fixture(const std::string& name) { return kRoot + "/tests/unit/config/fixtures/" + name; }
+std::string fixture(const std::string& name) {
+  return kRoot + "/tests/unit/config/fixtures/" + name;
+}
 
 // 1-based line of the first line containing `marker`.
 int lineOf(const std::string& path, const std::string& marker) {
@@ -180,12 +182,13 @@ TEST_CASE("generic loader: paths with indices and lists", "[config]") {
   CHECK(where.locate("actuators.base_joints[1]").line == 3);
   CHECK(where.locate("payload.mass_kg").line == 7);
   CHECK(where.locate("payload.mass_kg").column == 11);
-  CHECK(where.locate("payload.com_m.x").line == 7);  // not written: the enclosing message
+  CHECK(where.locate("payload.com_m.x").line == 7);   // not written: the enclosing message
   CHECK(where.locate("limits.actuators").line == 0);  // nothing on the path written
   CHECK_THROWS_AS(where.locate("payload.nope"), std::invalid_argument);
 }
 
-TEST_CASE("a similar layout with its base joints on one circle is rejected with cond(Q)", "[config]") {
+TEST_CASE("a similar layout with its base joints on one circle is rejected with cond(Q)",
+          "[config]") {
   const std::string path = fixture("similar_on_circle.pbtxt");
   const ConfigError e = loadError(path);
   INFO(e.what());
@@ -208,7 +211,8 @@ TEST_CASE("home pose as a quaternion; a non-unit quaternion is an error on its l
   };
   {
     // 10 mrad about X: w = cos(0.005), x = sin(0.005).
-    const std::string text = withHome("  quaternion { w: 0.999987500026 x: 0.004999979167 y: 0 z: 0 }\n");
+    const std::string text =
+        withHome("  quaternion { w: 0.999987500026 x: 0.004999979167 y: 0 z: 0 }\n");
     config::HexapodGeometry msg;
     auto where = parseTextProto(text, "q.pbtxt", msg);
     const HexapodGeometry g = geometryFromMessage(msg, where);

@@ -1,8 +1,8 @@
 // Decoupled and conventional laws: lifecycle, safe state on stale / invalid input and its
 // idempotence, the wrench equivalence, the feed-forward, no allocation in update(), and a
 // short closed loop against the plant (with and without one cycle of delay).
-#include "example_law.hpp"
 #include "../support/allocation_counter.hpp"
+#include "example_law.hpp"
 #include "hexapod/control/conventional.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/kinematics/inverse.hpp"
@@ -15,7 +15,6 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-
 
 using namespace hexapod;
 using namespace hexapod::control;
@@ -55,8 +54,9 @@ TEST_CASE("Decoupled: Disabled brakes with the holding forces, Enabled commands 
           "[control]") {
   DecoupledController c(decoupledParams());
   CHECK(c.state() == ControllerState::Disabled);
-  const Vector6d hold = legForcesHoldingPayload(plant::example::actuators(), plant::example::home(),
-                                                plant::example::payload(), gravityAtElevation(M_PI / 2));
+  const Vector6d hold =
+      legForcesHoldingPayload(plant::example::actuators(), plant::example::home(),
+                              plant::example::payload(), gravityAtElevation(M_PI / 2));
   ActuatorCommand cmd = c.update(homeInput(0.0));
   CHECK(cmd.mode == ActuatorMode::Brake);
   CHECK((cmd.force - hold).norm() < 1e-6);
@@ -111,13 +111,18 @@ TEST_CASE("Decoupled: safe state on stale, invalid or ill-conditioned input; ide
   };
   const Case cases[] = {
       {"stale sensors", FaultCode::StaleSensors, [](DecoupledInput& in) { in.sensor_time -= 0.1; }},
-      {"stale setpoint", FaultCode::StaleSetpoint, [](DecoupledInput& in) { in.setpoint_time -= 0.1; }},
-      {"bad channel status", FaultCode::SensorStatus, [](DecoupledInput& in) { in.sensors_ok = false; }},
+      {"stale setpoint", FaultCode::StaleSetpoint,
+       [](DecoupledInput& in) { in.setpoint_time -= 0.1; }},
+      {"bad channel status", FaultCode::SensorStatus,
+       [](DecoupledInput& in) { in.sensors_ok = false; }},
       {"FK invalid", FaultCode::InvalidPose, [](DecoupledInput& in) { in.pose_valid = false; }},
-      {"NaN length", FaultCode::NonFiniteInput, [](DecoupledInput& in) { in.measured_lengths(2) = kNaN; }},
-      {"NaN pose", FaultCode::NonFiniteInput, [](DecoupledInput& in) { in.pose.position.x() = kNaN; }},
+      {"NaN length", FaultCode::NonFiniteInput,
+       [](DecoupledInput& in) { in.measured_lengths(2) = kNaN; }},
+      {"NaN pose", FaultCode::NonFiniteInput,
+       [](DecoupledInput& in) { in.pose.position.x() = kNaN; }},
       {"NaN time", FaultCode::NonFiniteInput, [](DecoupledInput& in) { in.now = kNaN; }},
-      {"following error", FaultCode::FollowingError, [](DecoupledInput& in) { in.desired_lengths(5) += 0.01; }},
+      {"following error", FaultCode::FollowingError,
+       [](DecoupledInput& in) { in.desired_lengths(5) += 0.01; }},
   };
   for (const Case& k : cases) {
     SECTION(k.name) {
@@ -240,9 +245,10 @@ TEST_CASE("Conventional: safe state on stale encoders, error is the motor-side e
   CHECK(c.fault() == FaultCode::StaleSensors);
 }
 
-TEST_CASE("Closed loop: the decoupled law holds a step with stiff and soft legs, with and "
-          "without one cycle of delay",
-          "[control][closed-loop]") {
+TEST_CASE(
+    "Closed loop: the decoupled law holds a step with stiff and soft legs, with and "
+    "without one cycle of delay",
+    "[control][closed-loop]") {
   for (double k : {2e8, 2e7}) {
     for (int delay : {0, 1}) {
       plant::PlantParams pp;

@@ -38,11 +38,14 @@ EstimatorParams params(const SensorGeometry& g) {
 
 const std::array<int, 6> kAllOk{};
 
-Pose offHome() { return retract(home(), (Vector6d() << 0.01, -0.02, 0.005, 0.002, -0.001, 0.003).finished()); }
+Pose offHome() {
+  return retract(home(), (Vector6d() << 0.01, -0.02, 0.005, 0.002, -0.001, 0.003).finished());
+}
 
 }  // namespace
 
-TEST_CASE("estimator: the crossed layout gives a trusted pose, global then tracked", "[control][estimator]") {
+TEST_CASE("estimator: the crossed layout gives a trusted pose, global then tracked",
+          "[control][estimator]") {
   const auto g = examples::generalSensors();
   PoseEstimator e(params(g));
   const Pose truth = offHome();
@@ -60,7 +63,8 @@ TEST_CASE("estimator: the crossed layout gives a trusted pose, global then track
   CHECK(r.source == EstimateSource::Tracked);
 }
 
-TEST_CASE("estimator: a bad channel is never a valid pose, and keeps the prior", "[control][estimator]") {
+TEST_CASE("estimator: a bad channel is never a valid pose, and keeps the prior",
+          "[control][estimator]") {
   const auto g = examples::generalSensors();
   PoseEstimator e(params(g));
   const Vector6d L = legLengths(g.legs, offHome());
@@ -75,7 +79,8 @@ TEST_CASE("estimator: a bad channel is never a valid pose, and keeps the prior",
   CHECK(e.estimate(L, kAllOk).source == EstimateSource::Tracked);
 }
 
-TEST_CASE("estimator: lengths no pose fits are refused and drop the prior", "[control][estimator]") {
+TEST_CASE("estimator: lengths no pose fits are refused and drop the prior",
+          "[control][estimator]") {
   const auto g = examples::generalSensors();
   PoseEstimator e(params(g));
   REQUIRE(e.estimate(legLengths(g.legs, offHome()), kAllOk).valid);
@@ -88,8 +93,9 @@ TEST_CASE("estimator: lengths no pose fits are refused and drop the prior", "[co
   CHECK_FALSE(e.hasPrior());  // the next sample starts from a global solve
 }
 
-TEST_CASE("estimator: the paper's similar layout at home is not trusted; the law refuses to enable on it",
-          "[control][estimator][fault]") {
+TEST_CASE(
+    "estimator: the paper's similar layout at home is not trusted; the law refuses to enable on it",
+    "[control][estimator][fault]") {
   const auto g = examples::similarSensors();
   PoseEstimator e(params(g));
   const Vector6d L = legLengths(g.legs, home());
@@ -97,7 +103,8 @@ TEST_CASE("estimator: the paper's similar layout at home is not trusted; the law
   INFO(r.reason);
   CHECK_FALSE(r.valid);
   const std::string why = r.reason;
-  CHECK((why.find("ill-conditioned") != std::string::npos || why.find("uncertainty") != std::string::npos ||
+  CHECK((why.find("ill-conditioned") != std::string::npos ||
+         why.find("uncertainty") != std::string::npos ||
          why.find("forward kinematics") != std::string::npos));
 
   // The controller given that estimate: enable() is accepted (Disabled -> Enabled), but the
@@ -131,11 +138,12 @@ TEST_CASE("estimator: the paper's similar layout at home is not trusted; the law
   CHECK(rc.valid);
 }
 
-TEST_CASE("estimator: a required accuracy the layout cannot meet is refused", "[control][estimator]") {
+TEST_CASE("estimator: a required accuracy the layout cannot meet is refused",
+          "[control][estimator]") {
   const auto g = examples::generalSensors();
   EstimatorParams p = params(g);
-  p.sensor_noise = 1e-6;               // a coarse sensor
-  p.max_position_uncertainty = 1e-7;   // asked for 0.1 um
+  p.sensor_noise = 1e-6;              // a coarse sensor
+  p.max_position_uncertainty = 1e-7;  // asked for 0.1 um
   PoseEstimator e(p);
   const auto& r = e.estimate(legLengths(g.legs, offHome()), kAllOk);
   CHECK_FALSE(r.valid);

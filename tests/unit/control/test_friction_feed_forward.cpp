@@ -28,7 +28,8 @@ DecoupledParams lawParams(double scale) {
   return p;
 }
 
-const Vector6d kTwist = (Vector6d() << 6e-3, -4e-3, 2e-3, 1e-3, -2e-3, 5e-4).finished();  // m/s, rad/s
+const Vector6d kTwist =
+    (Vector6d() << 6e-3, -4e-3, 2e-3, 1e-3, -2e-3, 5e-4).finished();  // m/s, rad/s
 
 // At `pose`, measured = desired lengths, the setpoint moving with `twist`.
 DecoupledInput movingInput(double t, const Pose& pose, const Vector6d& twist) {
@@ -45,7 +46,8 @@ DecoupledInput movingInput(double t, const Pose& pose, const Vector6d& twist) {
 
 TEST_CASE("Friction feed-forward: the plant's friction for the planned actuator velocities",
           "[control][friction]") {
-  const Pose pose = retract(plant::example::home(), (Vector6d() << 0.02, -0.01, 0.01, 0.004, -0.003, 0.002).finished());
+  const Pose pose = retract(plant::example::home(),
+                            (Vector6d() << 0.02, -0.01, 0.01, 0.004, -0.003, 0.002).finished());
   DecoupledController c(lawParams(1.0));
   REQUIRE(c.enable());
   const ActuatorCommand cmd = c.update(movingInput(0.0, pose, kTwist));
@@ -54,7 +56,8 @@ TEST_CASE("Friction feed-forward: the plant's friction for the planned actuator 
   // the twist (not through either Jacobian).
   const double h = 1e-4;
   const Vector6d va = (legLengths(plant::example::actuators(), retract(pose, h * kTwist)) -
-                       legLengths(plant::example::actuators(), retract(pose, -h * kTwist))) / (2 * h);
+                       legLengths(plant::example::actuators(), retract(pose, -h * kTwist))) /
+                      (2 * h);
   const plant::ActuatorParams a;
   // Both regimes of the smoothed Coulomb term: some actuators below, some above v_c.
   CHECK(va.cwiseAbs().minCoeff() < a.coulomb_velocity);
@@ -62,7 +65,8 @@ TEST_CASE("Friction feed-forward: the plant's friction for the planned actuator 
   for (int n = 0; n < 6; ++n) {
     INFO("actuator " << n + 1 << " v " << va(n));
     // The plant's friction on a motor moving at va(n) (plant.cpp: c v + Fc tanh(v / v_c)).
-    const double plant_friction = a.viscous_friction * va(n) + a.coulomb_friction * std::tanh(va(n) / a.coulomb_velocity);
+    const double plant_friction =
+        a.viscous_friction * va(n) + a.coulomb_friction * std::tanh(va(n) / a.coulomb_velocity);
     CHECK(c.frictionFeedForward()(n) == Approx(plant_friction).epsilon(1e-6));
   }
   // It is in the command: the same input with the feed-forward off differs by exactly it.
@@ -72,7 +76,8 @@ TEST_CASE("Friction feed-forward: the plant's friction for the planned actuator 
   CHECK((cmd.force - plain.force - c.frictionFeedForward()).norm() < 1e-6);
 }
 
-TEST_CASE("Friction feed-forward: zero at rest, the law unchanged when disabled", "[control][friction]") {
+TEST_CASE("Friction feed-forward: zero at rest, the law unchanged when disabled",
+          "[control][friction]") {
   const Pose home = plant::example::home();
   DecoupledController on(lawParams(1.0)), off(lawParams(0.0)), defaults(lawParams(0.0));
   DecoupledParams d = lawParams(0.0);
@@ -114,7 +119,8 @@ TEST_CASE("Friction feed-forward: the optional inertial term is m J_a a", "[cont
   DecoupledInput in = movingInput(0.0, plant::example::home(), Vector6d::Zero());
   in.desired_acceleration << 0.02, 0, -0.01, 0, 0.01, 0;
   c.update(in);
-  const Vector6d want = 50 * lengthJacobian(plant::example::actuators(), in.pose) * in.desired_acceleration;
+  const Vector6d want =
+      50 * lengthJacobian(plant::example::actuators(), in.pose) * in.desired_acceleration;
   CHECK(want.norm() > 0.5);
   CHECK((c.frictionFeedForward() - want).norm() < 1e-9 * want.norm());
 }
@@ -132,8 +138,10 @@ TEST_CASE("Friction feed-forward: bad constants are rejected by name", "[control
   };
   rejects([](FrictionFeedForward& f) { f.viscous = -1; }, "friction_feed_forward.viscous");
   rejects([](FrictionFeedForward& f) { f.coulomb = NAN; }, "friction_feed_forward.coulomb");
-  rejects([](FrictionFeedForward& f) { f.coulomb_velocity = 0; }, "friction_feed_forward.coulomb_velocity");
-  rejects([](FrictionFeedForward& f) { f.reflected_mass = -5; }, "friction_feed_forward.reflected_mass");
+  rejects([](FrictionFeedForward& f) { f.coulomb_velocity = 0; },
+          "friction_feed_forward.coulomb_velocity");
+  rejects([](FrictionFeedForward& f) { f.reflected_mass = -5; },
+          "friction_feed_forward.reflected_mass");
 }
 
 TEST_CASE("Friction feed-forward: closed loop on a moving setpoint, exact and 30 % off beat none",
@@ -152,7 +160,8 @@ TEST_CASE("Friction feed-forward: closed loop on a moving setpoint, exact and 30
     double e_max = 0;
     for (int i = 0; i < 800; ++i) {
       const double t = std::min(i * dt, T) / T;
-      const double s = T * (t - std::sin(2 * M_PI * t) / (2 * M_PI));  // distance in "kTwist seconds"
+      const double s =
+          T * (t - std::sin(2 * M_PI * t) / (2 * M_PI));  // distance in "kTwist seconds"
       const double sdot = 1 - std::cos(2 * M_PI * t);
       const double sddot = (i * dt < T) ? 2 * M_PI / T * std::sin(2 * M_PI * t) : 0.0;
       const Pose want = retract(pp.initial_pose, s * kTwist);
@@ -169,7 +178,8 @@ TEST_CASE("Friction feed-forward: closed loop on a moving setpoint, exact and 30
     return e_max;
   };
   const double none = worst(0.0), exact = worst(1.0), low = worst(0.7), high = worst(1.3);
-  INFO("worst position error m: none " << none << " exact " << exact << " x0.7 " << low << " x1.3 " << high);
+  INFO("worst position error m: none " << none << " exact " << exact << " x0.7 " << low << " x1.3 "
+                                       << high);
   CHECK(none > 1e-7);  // the friction is visible without the feed-forward
   CHECK(exact < 0.5 * none);
   CHECK(low < none);

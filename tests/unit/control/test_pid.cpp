@@ -30,7 +30,8 @@ TEST_CASE("Pid6 proportional and integral terms per channel", "[control][pid]") 
   Vector6d desired;
   desired << 1, -1, 0.5, 0, 2, -2;
   pid.update(desired, kZero, kZero, 1e-3);
-  for (int n = 0; n < 6; ++n) CHECK(pid.output()(n) == Approx(2.0 * desired(n) + 10.0 * desired(n) * 1e-3));
+  for (int n = 0; n < 6; ++n)
+    CHECK(pid.output()(n) == Approx(2.0 * desired(n) + 10.0 * desired(n) * 1e-3));
   for (int i = 1; i < 100; ++i) pid.update(desired, kZero, kZero, 1e-3);
   // After 0.1 s of constant error e: u = kp e + ki e 0.1
   for (int n = 0; n < 6; ++n) CHECK(pid.output()(n) == Approx(2.0 * desired(n) + 1.0 * desired(n)));

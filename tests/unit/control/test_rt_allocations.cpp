@@ -52,7 +52,8 @@ TEST_CASE("1 kHz path: encoder validation allocates nothing", "[alloc][io]") {
   const long made = test::allocationsDuring([&] {
     for (int k = 1; k <= 200; ++k) {
       s.sequence = static_cast<std::uint64_t>(k);
-      for (int n = 0; n < 6; ++n) s.length_m[static_cast<std::size_t>(n)] = 1.4 + 1e-6 * k * (n + 1);
+      for (int n = 0; n < 6; ++n)
+        s.length_m[static_cast<std::size_t>(n)] = 1.4 + 1e-6 * k * (n + 1);
       if (k % 50 == 0) s.length_m[2] = NAN;  // the refusal path too
       if (!v.check(s).all_ok) ++bad;
     }

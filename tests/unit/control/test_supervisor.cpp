@@ -26,9 +26,7 @@ SupervisorParams params() {
   return p;
 }
 
-DecoupledController makeLaw() {
-  return DecoupledController(test::exampleWeightedLaw());
-}
+DecoupledController makeLaw() { return DecoupledController(test::exampleWeightedLaw()); }
 
 DecoupledInput homeSample(double t) {
   DecoupledInput in;
@@ -42,7 +40,8 @@ DecoupledInput homeSample(double t) {
 
 }  // namespace
 
-TEST_CASE("supervisor: fresh inputs run; a stale state holds at once and latches later", "[control][fault]") {
+TEST_CASE("supervisor: fresh inputs run; a stale state holds at once and latches later",
+          "[control][fault]") {
   InputSupervisor s(params());
   CHECK(s.decide(0.0, 1e-3, 1e-3, true).action == InputAction::Run);
   auto d = s.decide(1.0, 4.1e-3, 1e-3, true);
@@ -54,10 +53,12 @@ TEST_CASE("supervisor: fresh inputs run; a stale state holds at once and latches
   CHECK(d.reason == FaultCode::StaleSensors);
 }
 
-TEST_CASE("supervisor: a stall shorter than stale_fault_after resumes without a fault", "[control][fault]") {
+TEST_CASE("supervisor: a stall shorter than stale_fault_after resumes without a fault",
+          "[control][fault]") {
   InputSupervisor s(params());
   CHECK(s.decide(0.0, 0.0, 0.0, true).action == InputAction::Run);
-  for (double t = 0.005; t < 0.2; t += 0.0005) REQUIRE(s.decide(t, t, t, true).action == InputAction::Hold);
+  for (double t = 0.005; t < 0.2; t += 0.0005)
+    REQUIRE(s.decide(t, t, t, true).action == InputAction::Hold);
   CHECK(s.decide(0.2, 0.0, 0.0, true).action == InputAction::Run);
   // The stale clock restarts: a new gap needs its own 250 ms to latch.
   CHECK(s.decide(0.3, 0.01, 0.0, true).action == InputAction::Hold);
@@ -65,7 +66,8 @@ TEST_CASE("supervisor: a stall shorter than stale_fault_after resumes without a 
   CHECK(s.decide(0.55, 0.26, 0.0, true).action == InputAction::Latch);
 }
 
-TEST_CASE("supervisor: stale setpoint, never-received and NaN ages, disabled law", "[control][fault]") {
+TEST_CASE("supervisor: stale setpoint, never-received and NaN ages, disabled law",
+          "[control][fault]") {
   InputSupervisor s(params());
   auto d = s.decide(0.0, 0.0, 0.051, true);
   CHECK(d.action == InputAction::Hold);
@@ -81,7 +83,8 @@ TEST_CASE("supervisor: stale setpoint, never-received and NaN ages, disabled law
   CHECK_THROWS_WITH(InputSupervisor(bad), Catch::Contains("stale_fault_after"));
 }
 
-TEST_CASE("outputMode: force only when the law commands force, is enabled and inputs run", "[control]") {
+TEST_CASE("outputMode: force only when the law commands force, is enabled and inputs run",
+          "[control]") {
   const ActuatorCommand force{Vector6d::Zero(), ActuatorMode::Force};
   const ActuatorCommand brake{Vector6d::Zero(), ActuatorMode::Brake};
   CHECK(outputMode(force, ControllerState::Enabled, InputAction::Run) == ActuatorMode::Force);
@@ -91,7 +94,8 @@ TEST_CASE("outputMode: force only when the law commands force, is enabled and in
   CHECK(outputMode(brake, ControllerState::Enabled, InputAction::Run) == ActuatorMode::Brake);
 }
 
-TEST_CASE("followEnable: rising edge clears a latched fault and enables, falling disables", "[control]") {
+TEST_CASE("followEnable: rising edge clears a latched fault and enables, falling disables",
+          "[control]") {
   DecoupledController law = makeLaw();
   bool last = false;
   CHECK_FALSE(followEnable(law, false, last));
@@ -111,8 +115,9 @@ TEST_CASE("followEnable: rising edge clears a latched fault and enables, falling
   CHECK(law.state() == ControllerState::Disabled);
 }
 
-TEST_CASE("estimator dies: the service logic brakes on the first check past 4 ms, latches at 250 ms",
-          "[control][fault]") {
+TEST_CASE(
+    "estimator dies: the service logic brakes on the first check past 4 ms, latches at 250 ms",
+    "[control][fault]") {
   // What the controller service does on every wake (sample or 0.5 ms timer), without DDS.
   DecoupledController law = makeLaw();
   InputSupervisor sup(params());

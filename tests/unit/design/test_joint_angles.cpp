@@ -15,7 +15,8 @@ TEST_CASE("law of cosines on known triangles", "[design][joint_angles]") {
   CHECK(design::lawOfCosinesAngle(3, 4, 5) == Approx(M_PI / 2));
 }
 
-TEST_CASE("joint angle by the law of cosines equals the direct vector angle", "[design][joint_angles]") {
+TEST_CASE("joint angle by the law of cosines equals the direct vector angle",
+          "[design][joint_angles]") {
   const design::DesignModel model = test::exampleModel();
   const Pose from = model.home;
   Vector6d m;

@@ -18,7 +18,8 @@ TEST_CASE("motion Jacobian matches finite differences of applyMotion", "[design]
     Vector6d m = Vector6d::Zero();
     m(i) = 1e-6;
     const Vector6d fd = (legLengths(legs, design::applyMotion(pose, pivot, m)) -
-                         legLengths(legs, design::applyMotion(pose, pivot, -m))) / 2e-6;
+                         legLengths(legs, design::applyMotion(pose, pivot, -m))) /
+                        2e-6;
     CHECK((fd - J.col(i)).norm() < 1e-8);
   }
 }
@@ -36,7 +37,8 @@ TEST_CASE("applyMotion rotates about the pivot and then translates it", "[design
   CHECK(r.rz == Approx(0.3));
 }
 
-TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order = Jacobian", "[design][resolution]") {
+TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order = Jacobian",
+          "[design][resolution]") {
   const LegSet legs = test::exampleActuators();
   const Pose home = test::exampleHome();
   const Eigen::Vector3d pivot(0, 0, 0.5);
@@ -60,7 +62,8 @@ TEST_CASE("resolution table: Z column equal for a symmetric hexapod, first order
   }
 }
 
-TEST_CASE("reverse resolution: general layout fine, paper's similar layout singular near home", "[design][resolution]") {
+TEST_CASE("reverse resolution: general layout fine, paper's similar layout singular near home",
+          "[design][resolution]") {
   const Pose home = test::exampleHome();
   const Eigen::Vector3d pivot(0, 0, 0.5);
   const double r = 5e-9;
@@ -85,15 +88,18 @@ TEST_CASE("reverse resolution: general layout fine, paper's similar layout singu
   CHECK(s.worst_case.maxCoeff() > 100 * g.worst_case.maxCoeff());
 }
 
-TEST_CASE("resolution table reproduces the design paper's Table 1 (100-mm hexapod)", "[design][resolution]") {
+TEST_CASE("resolution table reproduces the design paper's Table 1 (100-mm hexapod)",
+          "[design][resolution]") {
   // The reconstruction of deploy/geometry/paper_100mm.pbtxt (and the kinematics tests).
   const double ap = 13.05, ab = 46.95;
   const double t[6] = {90 - ap, -30 + ap, -30 - ap, -150 + ap, -150 - ap, 90 + ap};
   const double b[6] = {90 - ab, -30 + ab, -30 - ab, -150 + ab, -150 - ab, 90 + ab};
   LegSet legs;
   for (int n = 0; n < 6; ++n) {
-    legs.base[n] = Eigen::Vector3d(0.0906 * std::cos(b[n] * M_PI / 180), 0.0906 * std::sin(b[n] * M_PI / 180), 0);
-    legs.platform[n] = Eigen::Vector3d(0.0635 * std::cos(t[n] * M_PI / 180), 0.0635 * std::sin(t[n] * M_PI / 180), 0);
+    legs.base[n] = Eigen::Vector3d(0.0906 * std::cos(b[n] * M_PI / 180),
+                                   0.0906 * std::sin(b[n] * M_PI / 180), 0);
+    legs.platform[n] = Eigen::Vector3d(0.0635 * std::cos(t[n] * M_PI / 180),
+                                       0.0635 * std::sin(t[n] * M_PI / 180), 0);
   }
   Pose home;
   home.position = Eigen::Vector3d(0, 0, 0.08549665113186782);

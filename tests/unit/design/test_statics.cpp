@@ -41,7 +41,8 @@ TEST_CASE("leg forces balance gravity: J^T f = -gravity wrench", "[design][stati
     for (double elevation : {M_PI / 2, 1.0, 0.3, 0.0}) {
       const Eigen::Vector3d g = gravityAtElevation(elevation);
       const Vector6d f = legForcesHoldingPayload(legs, pose, payload, g);
-      const Vector6d residual = lengthJacobian(legs, pose).transpose() * f + gravityWrench(pose, payload, g);
+      const Vector6d residual =
+          lengthJacobian(legs, pose).transpose() * f + gravityWrench(pose, payload, g);
       CHECK(residual.norm() < 1e-9 * payload.mass * 9.80665);
       // Independently: sum of forces along the legs and their moments about the base origin.
       Eigen::Vector3d F = payload.mass * g;
@@ -57,7 +58,8 @@ TEST_CASE("leg forces balance gravity: J^T f = -gravity wrench", "[design][stati
   }
 }
 
-TEST_CASE("at the zenith a centred payload loads the symmetric legs equally, in compression", "[design][statics]") {
+TEST_CASE("at the zenith a centred payload loads the symmetric legs equally, in compression",
+          "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   const Vector6d f = design::legLoads(legs, test::exampleHome(), test::examplePayload(), M_PI / 2);
   const double uz = 1.0 / 1.1744722763120516;  // vertical component of each unit leg
@@ -83,7 +85,8 @@ TEST_CASE("series stiffness (paper eq. 4)", "[design][statics]") {
   CHECK_THROWS(seriesStiffness({}));
 }
 
-TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite differences", "[design][statics]") {
+TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite differences",
+          "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   Vector6d k;
   k << 2e8, 2e8, 1.5e8, 2e8, 2.5e8, 2e8;
@@ -110,7 +113,8 @@ TEST_CASE("Cartesian stiffness is symmetric positive definite and matches finite
   }
 }
 
-TEST_CASE("stiffness about the pivot is the same springs in pivot coordinates", "[design][statics]") {
+TEST_CASE("stiffness about the pivot is the same springs in pivot coordinates",
+          "[design][statics]") {
   const LegSet legs = test::exampleActuators();
   const Vector6d k = Vector6d::Constant(2e8);
   const Pose home = test::exampleHome();

@@ -10,25 +10,28 @@ using Eigen::Vector3d;
 TEST_CASE("segment distance", "[design][clearance]") {
   using design::segmentDistance;
   // Crossing segments at a known offset.
-  CHECK(segmentDistance(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0.3), Vector3d(0, 1, 0.3)) ==
-        Approx(0.3));
+  CHECK(segmentDistance(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0.3),
+                        Vector3d(0, 1, 0.3)) == Approx(0.3));
   // Intersecting.
-  CHECK(segmentDistance(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0), Vector3d(0, 1, 0)) ==
-        Approx(0).margin(1e-15));
+  CHECK(segmentDistance(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0),
+                        Vector3d(0, 1, 0)) == Approx(0).margin(1e-15));
   // Parallel, overlapping and not.
-  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0.5, 0.2, 0), Vector3d(2, 0.2, 0)) ==
-        Approx(0.2));
-  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(2, 0, 0), Vector3d(3, 0, 0)) == Approx(1));
+  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0.5, 0.2, 0),
+                        Vector3d(2, 0.2, 0)) == Approx(0.2));
+  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(2, 0, 0),
+                        Vector3d(3, 0, 0)) == Approx(1));
   // Closest points at end points.
-  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(2, 1, 0), Vector3d(2, 2, 0)) ==
-        Approx(std::sqrt(2.0)));
+  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(2, 1, 0),
+                        Vector3d(2, 2, 0)) == Approx(std::sqrt(2.0)));
   // Degenerate (points).
-  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(0, 3, 4), Vector3d(0, 3, 4)) == Approx(5));
+  CHECK(segmentDistance(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(0, 3, 4),
+                        Vector3d(0, 3, 4)) == Approx(5));
   // Against brute force on random segments.
   std::srand(7);
   auto rnd = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
   for (int k = 0; k < 200; ++k) {
-    const Vector3d a(rnd(), rnd(), rnd()), b(rnd(), rnd(), rnd()), c(rnd(), rnd(), rnd()), d(rnd(), rnd(), rnd());
+    const Vector3d a(rnd(), rnd(), rnd()), b(rnd(), rnd(), rnd()), c(rnd(), rnd(), rnd()),
+        d(rnd(), rnd(), rnd());
     double best = 1e9;
     for (int i = 0; i <= 200; ++i) {
       for (int j = 0; j <= 200; ++j) {
@@ -83,7 +86,8 @@ TEST_CASE("XY slice at home height has the hexapod's 3-fold symmetry", "[design]
   }
 }
 
-TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[design][workspace]") {
+TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason",
+          "[design][workspace]") {
   const design::Feasibility f(test::exampleModel());
   design::SliceOptions o;
   o.plane = design::SlicePlane::XY;
@@ -99,7 +103,8 @@ TEST_CASE("XZ slice: infeasible centre gives an empty slice with the reason", "[
   for (const auto& p : xz.points) CHECK(p.radius > 0.05);
 }
 
-TEST_CASE("thick legs: leg-to-leg clearance limits the envelope", "[design][workspace][clearance]") {
+TEST_CASE("thick legs: leg-to-leg clearance limits the envelope",
+          "[design][workspace][clearance]") {
   design::DesignModel m = test::exampleModel();
   // Sensors thick enough to come within 5 mm of the nearest actuator at home.
   double dmin = 1e9;
@@ -107,8 +112,8 @@ TEST_CASE("thick legs: leg-to-leg clearance limits the envelope", "[design][work
   const LegSet& se = m.sensors.legs;
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) {
-      dmin = std::min(dmin, design::segmentDistance(a.base[i], m.home.toBase(a.platform[i]), se.base[j],
-                                                    m.home.toBase(se.platform[j])));
+      dmin = std::min(dmin, design::segmentDistance(a.base[i], m.home.toBase(a.platform[i]),
+                                                    se.base[j], m.home.toBase(se.platform[j])));
     }
   }
   m.sensors.leg_diameter = 2 * (dmin - 0.005) - m.actuators.leg_diameter;

@@ -39,7 +39,8 @@ TEST_CASE("track CSV: units from the header, comments, missing axes are 0", "[he
   CHECK(rows[2].rotation[2] == Approx(0.02 * M_PI / 180));
   CHECK(rows[2].rotation[1] == Approx(72 * M_PI / (180 * 3600)));
 
-  const auto si = parse("t_s,x_m,y_m,z_m,rx_rad,ry_rad,rz_rad\n0,0,0,0,0,0,0\n0.1,1e-3,2e-3,3e-3,1e-4,2e-4,3e-4\n");
+  const auto si = parse(
+      "t_s,x_m,y_m,z_m,rx_rad,ry_rad,rz_rad\n0,0,0,0,0,0,0\n0.1,1e-3,2e-3,3e-3,1e-4,2e-4,3e-4\n");
   CHECK(si[1].translation[2] == Approx(3e-3));
   CHECK(si[1].rotation[0] == Approx(1e-4));
 }
@@ -52,11 +53,15 @@ TEST_CASE("track CSV errors name file, line and column", "[hexapodctl]") {
   CHECK_THAT(error("t_h,x_mm\n"), Contains("time unit"));
   CHECK_THAT(error("x_mm,y_mm\n0,0\n"), Contains("no time column"));
   CHECK_THAT(error("t_s,x_mm,x_um\n"), Contains("given twice"));
-  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,abc\n"), Contains("sky.csv:3:5") && Contains("'abc'") && Contains("x_mm"));
-  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,nan\n"), Contains("sky.csv:3:5") && Contains("not a finite number"));
-  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1\n"), Contains("sky.csv:3:") && Contains("1 fields, the header has 2"));
+  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,abc\n"),
+             Contains("sky.csv:3:5") && Contains("'abc'") && Contains("x_mm"));
+  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,nan\n"),
+             Contains("sky.csv:3:5") && Contains("not a finite number"));
+  CHECK_THAT(error("t_s,x_mm\n0,0\n0.1\n"),
+             Contains("sky.csv:3:") && Contains("1 fields, the header has 2"));
   CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,1,2\n"), Contains("sky.csv:3:7") && Contains("3 fields"));
-  CHECK_THAT(error("t_s,x_mm\n0,0\n0,1\n"), Contains("sky.csv:3:1") && Contains("does not increase"));
+  CHECK_THAT(error("t_s,x_mm\n0,0\n0,1\n"),
+             Contains("sky.csv:3:1") && Contains("does not increase"));
   CHECK_THAT(error("t_s,x_mm\n-1,0\n0,1\n"), Contains("sky.csv:2:1") && Contains("negative time"));
   CHECK_THAT(error("t_s,x_mm\n0,0\n"), Contains("at least two samples"));
 }

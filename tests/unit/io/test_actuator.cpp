@@ -66,7 +66,8 @@ TEST_CASE("actuator demand: a non-finite force brakes", "[io]") {
   CHECK(d.force_n[2] == 1000);
 }
 
-TEST_CASE("actuator output: every command goes to the driver; the watchdog brakes when stale", "[io]") {
+TEST_CASE("actuator output: every command goes to the driver; the watchdog brakes when stale",
+          "[io]") {
   FakeActuatorDriver amp;
   ActuatorOutput out(amp, limits());
   CHECK(out.stale());

@@ -58,12 +58,12 @@ TEST_CASE("encoder validation: each check flags only its own channel", "[io]") {
   EncoderValidator v(limits());
   REQUIRE(v.check(sample(1)).all_ok);
   EncoderSample s = sample(2);
-  s.status[0] = 1;                                            // alarm bit
-  s.length_m[1] = std::numeric_limits<double>::quiet_NaN();   // dropped
-  s.length_m[2] = 1.61;                                       // above the stroke
-  s.length_m[3] = 1.19;                                       // below
-  s.length_m[4] = 1.4 + 60e-6;                                // 60 um in 1 ms > 50 um
-  s.length_m[5] = 1.4 + 40e-6;                                // 40 um: fine
+  s.status[0] = 1;                                           // alarm bit
+  s.length_m[1] = std::numeric_limits<double>::quiet_NaN();  // dropped
+  s.length_m[2] = 1.61;                                      // above the stroke
+  s.length_m[3] = 1.19;                                      // below
+  s.length_m[4] = 1.4 + 60e-6;                               // 60 um in 1 ms > 50 um
+  s.length_m[5] = 1.4 + 40e-6;                               // 40 um: fine
   const ChannelReport r = v.check(s);
   CHECK_FALSE(r.all_ok);
   CHECK(r.status[0] == ChannelStatus::DeviceError);
@@ -145,7 +145,8 @@ TEST_CASE("encoder limits are validated naming the field", "[io]") {
   CHECK_THROWS_WITH(EncoderValidator(l), Catch::Contains("period_s"));
 }
 
-TEST_CASE("encoder input: timeout, new samples judged, a resent sample forwarded unjudged", "[io]") {
+TEST_CASE("encoder input: timeout, new samples judged, a resent sample forwarded unjudged",
+          "[io]") {
   FakeEncoderDriver bus;
   EncoderInput in(bus, limits());
   CHECK(in.next(std::chrono::milliseconds(1)) == EncoderInput::Result::Timeout);

@@ -24,7 +24,9 @@ inline Pose randomPose(std::mt19937& rng, double dp, double rot) {
   return p;
 }
 
-inline double positionError(const Pose& a, const Pose& b) { return (a.position - b.position).norm(); }
+inline double positionError(const Pose& a, const Pose& b) {
+  return (a.position - b.position).norm();
+}
 inline double rotationError(const Pose& a, const Pose& b) { return rotationDistance(a, b); }
 
 /// A 100-mm hexapod (legs 100 mm at home) built to reproduce the design paper's Table 1:

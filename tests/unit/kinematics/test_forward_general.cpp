@@ -1,5 +1,5 @@
-#include "hexapod/kinematics/forward.hpp"
 #include "fixtures.hpp"
+#include "hexapod/kinematics/forward.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -55,7 +55,8 @@ TEST_CASE("general FK tracks a sweep from the previous pose", "[kinematics][fk][
   for (int k = 0; k <= 400; ++k) {
     const double t = k / 400.0;
     Pose truth = ws.home;
-    truth.position += Eigen::Vector3d(0.2 * std::sin(2 * M_PI * t), 0.1 * std::cos(6 * t), 0.05 * t);
+    truth.position +=
+        Eigen::Vector3d(0.2 * std::sin(2 * M_PI * t), 0.1 * std::cos(6 * t), 0.05 * t);
     truth.rotation = fromFixedXYZ({0.17 * std::sin(4 * t), -0.1 * t, 0.17 * std::cos(3 * t) - 0.1});
     const FkResult r = fk.track(legLengths(g.legs, truth), prev, false);
     REQUIRE(r.ok());

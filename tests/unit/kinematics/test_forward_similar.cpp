@@ -1,6 +1,6 @@
+#include "fixtures.hpp"
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/validate.hpp"
-#include "fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -9,24 +9,30 @@ using namespace hexapod;
 namespace {
 bool allFinite(const FkResult& r) {
   for (const auto& s : r.solutions) {
-    if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() || !std::isfinite(s.residual)) return false;
+    if (!s.pose.position.allFinite() || !s.pose.rotation.coeffs().allFinite() ||
+        !std::isfinite(s.residual))
+      return false;
   }
   return !std::isnan(r.condition);
 }
-// Regular poses: the rotation axis neither horizontal nor vertical (design point 4, docs/kinematics.md).
+// Regular poses: the rotation axis neither horizontal nor vertical (design point 4,
+// docs/kinematics.md).
 Pose regularPose(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Pose p = test::exampleHome();
   p.position += Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.2;
-  const double tilt = 0.02 + 0.15 * std::abs(u(rng)), yaw = (0.02 + 0.15 * std::abs(u(rng))) * (u(rng) > 0 ? 1 : -1);
+  const double tilt = 0.02 + 0.15 * std::abs(u(rng)),
+               yaw = (0.02 + 0.15 * std::abs(u(rng))) * (u(rng) > 0 ? 1 : -1);
   const double az = M_PI * u(rng);
-  p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
-               Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+  p.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
+      Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
   return p;
 }
 }  // namespace
 
-TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e-8", "[kinematics][fk][similar]") {
+TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e-8",
+          "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   std::mt19937 rng(11);
@@ -53,7 +59,8 @@ TEST_CASE("similar FK: 8 real solutions at regular poses, nearest selected to 1e
   }
 }
 
-TEST_CASE("similar FK: the dual solution is listed and distinguished by the reference", "[kinematics][fk][similar]") {
+TEST_CASE("similar FK: the dual solution is listed and distinguished by the reference",
+          "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   Pose truth = test::exampleHome();
@@ -63,19 +70,22 @@ TEST_CASE("similar FK: the dual solution is listed and distinguished by the refe
   // Same tilt, opposite yaw, platform above the base: a few mm / mrad away.
   int close = 0;
   for (const auto& s : r.solutions) {
-    if (test::positionError(s.pose, truth) < 0.05 && test::rotationError(s.pose, truth) < 0.05) ++close;
+    if (test::positionError(s.pose, truth) < 0.05 && test::rotationError(s.pose, truth) < 0.05)
+      ++close;
   }
   CHECK(close >= 2);
   CHECK(test::rotationError(r.pose(), truth) < 1e-8);
 }
 
-TEST_CASE("similar FK: singular poses report condition > 1e8", "[kinematics][fk][similar][singular]") {
+TEST_CASE("similar FK: singular poses report condition > 1e8",
+          "[kinematics][fk][similar][singular]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   std::vector<Pose> poses;
   poses.push_back(test::exampleHome());
   for (double a : {1e-6, 1e-3, 0.05}) {
-    for (const Eigen::Vector3d& ax : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.6, 0.8, 0)}) {
+    for (const Eigen::Vector3d& ax :
+         {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.6, 0.8, 0)}) {
       Pose p = test::exampleHome();
       p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, ax));
       p.position += Eigen::Vector3d(0.01, -0.02, 0.03);
@@ -93,7 +103,8 @@ TEST_CASE("similar FK: singular poses report condition > 1e8", "[kinematics][fk]
   }
 }
 
-TEST_CASE("similar geometry checks: conics, mu, coincident joints", "[kinematics][fk][similar][validate]") {
+TEST_CASE("similar geometry checks: conics, mu, coincident joints",
+          "[kinematics][fk][similar][validate]") {
   auto onConic = [](double ax, double by, double mu) {
     std::array<Eigen::Vector2d, 6> xy;
     for (int n = 0; n < 6; ++n) {
@@ -114,25 +125,29 @@ TEST_CASE("similar geometry checks: conics, mu, coincident joints", "[kinematics
   {
     std::array<Eigen::Vector2d, 6> xy;
     const double s[6] = {-1.0, -0.5, 0.3, 0.7, 1.1, 1.6};
-    for (int n = 0; n < 6; ++n) xy[n] = Eigen::Vector2d(std::cosh(s[n]) * (n % 2 ? 1 : -1), std::sinh(s[n]));
+    for (int n = 0; n < 6; ++n)
+      xy[n] = Eigen::Vector2d(std::cosh(s[n]) * (n % 2 ? 1 : -1), std::sinh(s[n]));
     CHECK_THROWS_AS(SimilarForwardKinematics(makeSimilarGeometry(0.7, xy)), GeometryError);
   }
   const SensorGeometry ok = examples::similarSensors();
   std::array<Eigen::Vector2d, 6> xy;
   for (int n = 0; n < 6; ++n) xy[n] = ok.legs.base[n].head<2>();
   CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(1.0, xy)), Catch::Contains("mu"));
-  CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(1.0005, xy)), Catch::Contains("mu"));
+  CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(1.0005, xy)),
+                    Catch::Contains("mu"));
   CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(0.0, xy)), Catch::Contains("mu"));
   CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(-0.5, xy)), Catch::Contains("mu"));
   auto same = xy;
   same[3] = same[1];
-  CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(0.7, same)), Catch::Contains("coincide"));
+  CHECK_THROWS_WITH(SimilarForwardKinematics(makeSimilarGeometry(0.7, same)),
+                    Catch::Contains("coincide"));
   const SimilarForwardKinematics fk(ok);
   CHECK(fk.qCondition() > 10);
   CHECK(fk.qCondition() < 1e6);
 }
 
-TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[kinematics][fk][similar]") {
+TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN",
+          "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   const SimilarForwardKinematics fk(g);
   const Vector6d l0 = legLengths(g.legs, test::exampleHome());
@@ -169,14 +184,16 @@ TEST_CASE("similar FK: inconsistent lengths give no solution, never NaN", "[kine
   }
 }
 
-TEST_CASE("similar FK start-up rule: above the base, inside the workspace, nearest home", "[kinematics][fk][similar]") {
+TEST_CASE("similar FK start-up rule: above the base, inside the workspace, nearest home",
+          "[kinematics][fk][similar]") {
   const SensorGeometry g = examples::similarSensors();
   WorkspaceBox ws;
   ws.home = test::exampleHome();
   const SimilarForwardKinematics fk(g, ws);
   Pose truth = test::exampleHome();
   truth.position += Eigen::Vector3d(0.0, 0.0, 0.05);
-  truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 1, 1).normalized()));
+  truth.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 1, 1).normalized()));
   const FkResult r = fk.solve(legLengths(g.legs, truth));
   REQUIRE(r.ok());
   CHECK(r.pose().position.z() > 0);
@@ -184,7 +201,8 @@ TEST_CASE("similar FK start-up rule: above the base, inside the workspace, neare
   CHECK(r.solutions.size() == 8);
 }
 
-TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses > 1e8", "[kinematics][fk][similar]") {
+TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses > 1e8",
+          "[kinematics][fk][similar]") {
   std::mt19937 rng(77);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int gi = 0; gi < 8; ++gi) {
@@ -206,11 +224,14 @@ TEST_CASE("similar FK over varied layouts: regular poses to 1e-8, singular poses
       const double a = std::pow(10.0, -6 + 5 * std::abs(u(rng)));
       const double az = M_PI * u(rng);
       if (kind == 0 || kind == 4) {
-        truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)), Eigen::Vector3d::UnitZ())) *
-                         Eigen::Quaterniond(Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)),
-                                                              Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+        truth.rotation =
+            Eigen::Quaterniond(
+                Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)), Eigen::Vector3d::UnitZ())) *
+            Eigen::Quaterniond(Eigen::AngleAxisd(0.02 + 0.15 * std::abs(u(rng)),
+                                                 Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
       } else if (kind == 2) {
-        truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
+        truth.rotation = Eigen::Quaterniond(
+            Eigen::AngleAxisd(a, Eigen::Vector3d(std::cos(az), std::sin(az), 0)));
       } else if (kind == 3) {
         truth.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
       }

@@ -24,8 +24,8 @@ TEST_CASE("example geometry leg lengths at home", "[kinematics][ik]") {
 
 TEST_CASE("length Jacobian matches central finite differences", "[kinematics][ik][jacobian]") {
   std::mt19937 rng(3);
-  for (const LegSet& legs : {examples::actuators(), examples::generalSensors().legs,
-                             examples::similarSensors().legs}) {
+  for (const LegSet& legs :
+       {examples::actuators(), examples::generalSensors().legs, examples::similarSensors().legs}) {
     for (int k = 0; k < 20; ++k) {
       const Pose p = test::randomPose(rng, 0.2, 0.17);
       const Matrix6d J = lengthJacobian(legs, p);
@@ -33,7 +33,8 @@ TEST_CASE("length Jacobian matches central finite differences", "[kinematics][ik
       for (int i = 0; i < 6; ++i) {
         Vector6d d = Vector6d::Zero();
         d(i) = h;
-        const Vector6d fd = (legLengths(legs, retract(p, d)) - legLengths(legs, retract(p, -d))) / (2 * h);
+        const Vector6d fd =
+            (legLengths(legs, retract(p, d)) - legLengths(legs, retract(p, -d))) / (2 * h);
         CHECK((fd - J.col(i)).cwiseAbs().maxCoeff() < 1e-8);
       }
     }
@@ -48,8 +49,8 @@ TEST_CASE("length Jacobian matches central finite differences", "[kinematics][ik
 TEST_CASE("conditionBound brackets the SVD condition over the workspace", "[ik][condition]") {
   std::mt19937 rng(11);
   double worst_general = 0;
-  for (const LegSet& legs : {examples::actuators(), examples::generalSensors().legs,
-                             examples::similarSensors().legs}) {
+  for (const LegSet& legs :
+       {examples::actuators(), examples::generalSensors().legs, examples::similarSensors().legs}) {
     for (int k = 0; k < 300; ++k) {
       const Pose p = test::randomPose(rng, 0.2, 0.17);
       const Matrix6d J = lengthJacobian(legs, p);

@@ -55,5 +55,6 @@ TEST_CASE("retract and difference are inverse; pivot stays put", "[kinematics][p
     const Pose r = rotateAboutPivot(a, fromFixedXYZ({0.01, -0.02, 0.03}), pivot);
     CHECK((r.toBase(pivot) - a.toBase(pivot)).norm() < 1e-14);
   }
-  CHECK(Pose{Eigen::Vector3d::Zero(), Eigen::Quaterniond(-1, 0, 0, 0)}.canonical().rotation.w() == 1.0);
+  CHECK(Pose{Eigen::Vector3d::Zero(), Eigen::Quaterniond(-1, 0, 0, 0)}.canonical().rotation.w() ==
+        1.0);
 }

@@ -1,15 +1,17 @@
-#include "hexapod/kinematics/validate.hpp"
 #include "fixtures.hpp"
+#include "hexapod/kinematics/validate.hpp"
 
 #include <catch2/catch.hpp>
 
 using namespace hexapod;
 
-TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[kinematics][validate]") {
+TEST_CASE("the paper's similar layout is singular at home and pure tilts",
+          "[kinematics][validate]") {
   const LegSet s = examples::similarSensors().legs;
   const double sigma = 5e-9;
   CHECK(poseNoise(s, test::exampleHome(), sigma).condition > 1e8);
-  for (const Eigen::Vector3d& ax : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(1, 1, 0).normalized()}) {
+  for (const Eigen::Vector3d& ax : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
+                                    Eigen::Vector3d(1, 1, 0).normalized()}) {
     for (double a : {1e-3, 0.1}) {
       Pose p = test::exampleHome();
       p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(a, ax));
@@ -31,7 +33,8 @@ TEST_CASE("the paper's similar layout is singular at home and pure tilts", "[kin
   CHECK(n.rotation_noise_rad > 1e-4);
 }
 
-TEST_CASE("the crossed general layout and the actuators are well conditioned", "[kinematics][validate]") {
+TEST_CASE("the crossed general layout and the actuators are well conditioned",
+          "[kinematics][validate]") {
   WorkspaceBox ws;
   ws.home = test::exampleHome();
   ws.max_rotation = 10 * M_PI / 180;

@@ -1,5 +1,5 @@
-#include "hexapod/kinematics/wrench.hpp"
 #include "fixtures.hpp"
+#include "hexapod/kinematics/wrench.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -42,7 +42,8 @@ TEST_CASE("actuator forces reproduce the virtual sensor wrench to 1e-9", "[kinem
 }
 
 TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[kinematics][wrench]") {
-  // r_s = R A + P - B is parallel to u_s: r_s x u_s = 0 for every sensor (design point 5, docs/kinematics.md).
+  // r_s = R A + P - B is parallel to u_s: r_s x u_s = 0 for every sensor (design point 5,
+  // docs/kinematics.md).
   const LegSet s = examples::generalSensors().legs;
   const Pose p = test::exampleHome();
   Vector6d fv;
@@ -58,7 +59,8 @@ TEST_CASE("the paper's r_s (leg vector) would lose the sensor moments", "[kinema
 
 TEST_CASE("wrench mapping refuses a singular actuator set", "[kinematics][wrench]") {
   LegSet act = examples::actuators();
-  for (int n = 0; n < 6; ++n) act.platform[n] = Eigen::Vector3d::Zero();  // all legs through one point
+  for (int n = 0; n < 6; ++n)
+    act.platform[n] = Eigen::Vector3d::Zero();  // all legs through one point
   Vector6d fa = Vector6d::Constant(7.0);
   CHECK_FALSE(actuatorForcesFromVirtual(act, examples::generalSensors().legs, test::exampleHome(),
                                         Vector6d::Ones(), fa));

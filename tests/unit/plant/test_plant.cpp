@@ -27,7 +27,8 @@ TEST_CASE("Plant at rest with the holding forces stays still", "[plant]") {
   for (double elevation_deg : {90.0, 30.0, 0.0}) {
     PlantParams p = exampleParams();
     p.elevation = elevation_deg * M_PI / 180;
-    p.initial_pose = retract(example::home(), (Vector6d() << 0.03, -0.02, 0.01, 0.004, -0.003, 0.002).finished());
+    p.initial_pose = retract(example::home(),
+                             (Vector6d() << 0.03, -0.02, 0.01, 0.004, -0.003, 0.002).finished());
     Plant sim(p);
     const Vector6d hold = sim.holdingForces(p.initial_pose);
     // Cross-check against the kinematics library's statics.
@@ -152,9 +153,9 @@ TEST_CASE("Sensor faults: stuck, dropped, jump", "[plant][fault]") {
   for (int i = 0; i < 50; ++i) sim.step(push, 1e-3);
   const SensorReading after = sim.readSensors();
   const Vector6d truth = sim.trueSensorLengths();
-  CHECK(after.lengths(1) == before.lengths(1));        // stuck
+  CHECK(after.lengths(1) == before.lengths(1));         // stuck
   CHECK(std::abs(truth(1) - after.lengths(1)) > 1e-7);  // although the sensor moved
-  CHECK(after.status[1] == kStatusOk);                 // silently
+  CHECK(after.status[1] == kStatusOk);                  // silently
   CHECK(std::isnan(after.lengths(2)));
   CHECK(after.status[2] == kStatusNoSignal);
   CHECK_FALSE(after.allOk());

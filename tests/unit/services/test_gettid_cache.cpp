@@ -18,7 +18,8 @@
 using hexapod::recorder::enableGettidCache;
 using hexapod::recorder::hexapodCachedSyscall;
 
-TEST_CASE("cached gettid is each thread's own id, other calls pass through", "[services][recorder]") {
+TEST_CASE("cached gettid is each thread's own id, other calls pass through",
+          "[services][recorder]") {
   std::atomic<int> wrong{0};
   std::vector<std::thread> threads;
   for (int i = 0; i < 4; ++i) {
@@ -38,14 +39,16 @@ TEST_CASE("a forked child gets its own id, not the parent's cached one", "[servi
   const long parent = hexapodCachedSyscall(SYS_gettid);
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
-  if (pid == 0) ::_exit(hexapodCachedSyscall(SYS_gettid) == ::gettid() && ::gettid() != parent ? 0 : 1);
+  if (pid == 0)
+    ::_exit(hexapodCachedSyscall(SYS_gettid) == ::gettid() && ::gettid() != parent ? 0 : 1);
   int status = 0;
   ::waitpid(pid, &status, 0);
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
 }
 
-TEST_CASE("enableGettidCache redirects libfastrtps's syscall slot, twice harmlessly", "[services][recorder]") {
+TEST_CASE("enableGettidCache redirects libfastrtps's syscall slot, twice harmlessly",
+          "[services][recorder]") {
   // Make sure the library is loaded and used by this process.
   REQUIRE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance() != nullptr);
   std::string why;
@@ -56,5 +59,6 @@ TEST_CASE("enableGettidCache redirects libfastrtps's syscall slot, twice harmles
   CHECK(enableGettidCache(&why) == slots);
   // Nothing process-wide is replaced: the global `syscall` is still libc's.
   CHECK(::dlsym(RTLD_DEFAULT, "syscall") != reinterpret_cast<void*>(&hexapodCachedSyscall));
-  CHECK(::dlsym(RTLD_DEFAULT, "syscall") == ::dlsym(::dlopen("libc.so.6", RTLD_NOW | RTLD_NOLOAD), "syscall"));
+  CHECK(::dlsym(RTLD_DEFAULT, "syscall") ==
+        ::dlsym(::dlopen("libc.so.6", RTLD_NOW | RTLD_NOLOAD), "syscall"));
 }

@@ -15,7 +15,9 @@ using namespace hexapod;
 namespace {
 
 const std::string kRoot = HEXAPOD_SOURCE_DIR;
-std::string fixture(const std::string& name) { return kRoot + "/tests/unit/services/fixtures/" + name; }
+std::string fixture(const std::string& name) {
+  return kRoot + "/tests/unit/services/fixtures/" + name;
+}
 
 int lineOf(const std::string& path, const std::string& marker) {
   std::ifstream in(path);
@@ -52,7 +54,8 @@ TEST_CASE("the deployed recorder config gives the documented settings", "[servic
   CHECK(ctx.name == "recorder");
   CHECK(ctx.node.domain_id == 0);
   CHECK(ctx.node.participant_profile == "recorder.participant");
-  CHECK(ctx.node.profile_file == std::filesystem::path(kRoot + "/deploy/qos/recorder.xml").lexically_normal().string());
+  CHECK(ctx.node.profile_file ==
+        std::filesystem::path(kRoot + "/deploy/qos/recorder.xml").lexically_normal().string());
   CHECK(ctx.heartbeat_hz == 10);
   // The priority is the recording participant's, not the main thread's or Health's.
   CHECK(ctx.node.realtime_priority == 0);
@@ -69,7 +72,8 @@ TEST_CASE("the deployed recorder config gives the documented settings", "[servic
   CHECK(s.gettid_cache);
 }
 
-TEST_CASE("recorder options and the shared command line override the file", "[services][recorder]") {
+TEST_CASE("recorder options and the shared command line override the file",
+          "[services][recorder]") {
   auto a = argsFor(kRoot + "/deploy/services/recorder.pbtxt");
   a.domain_id = 33;
   a.realtime_priority = 0;
@@ -96,7 +100,8 @@ TEST_CASE("bad recorder options are usage errors naming the option", "[services]
       recorder::loadRecorderConfig(a, ctx);
       FAIL("no UsageError");
     } catch (const hexapod::dds::UsageError& e) {
-      CHECK(std::string(e.what()) == std::string("--seconds ") + bad + ": must be a number of seconds > 0");
+      CHECK(std::string(e.what()) ==
+            std::string("--seconds ") + bad + ": must be a number of seconds > 0");
     }
   }
   auto a = argsFor(kRoot + "/deploy/services/recorder.pbtxt");
@@ -105,7 +110,8 @@ TEST_CASE("bad recorder options are usage errors naming the option", "[services]
   CHECK_THROWS_WITH(recorder::loadRecorderConfig(a, ctx), "--output: needs a directory");
 }
 
-TEST_CASE("broken recorder configs name file, line, field and the exact reason", "[services][recorder]") {
+TEST_CASE("broken recorder configs name file, line, field and the exact reason",
+          "[services][recorder]") {
   struct Case {
     const char* file;
     const char* field;
@@ -130,8 +136,8 @@ TEST_CASE("broken recorder configs name file, line, field and the exact reason",
     CHECK(e.line() == lineOf(path, "<- broken"));
     CHECK(e.column() > 0);
     CHECK(e.reason() == c.reason);
-    const std::string prefix = path + ":" + std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " +
-                               c.field + ": ";
+    const std::string prefix = path + ":" + std::to_string(e.line()) + ":" +
+                               std::to_string(e.column()) + ": " + c.field + ": ";
     CHECK(std::string(e.what()) == prefix + c.reason);
   }
 }

@@ -18,4 +18,6 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-long hexapod::test::allocationCount() noexcept { return g_allocations.load(std::memory_order_relaxed); }
+long hexapod::test::allocationCount() noexcept {
+  return g_allocations.load(std::memory_order_relaxed);
+}

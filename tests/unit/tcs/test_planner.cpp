@@ -51,22 +51,34 @@ Command example(Rig& r, CommandKind k) {
   return c;
 }
 
-constexpr S kStates[] = {S::Disabled, S::EnabledIdle, S::Moving, S::Tracking, S::Stopping, S::Fault};
+constexpr S kStates[] = {S::Disabled, S::EnabledIdle, S::Moving,
+                         S::Tracking, S::Stopping,    S::Fault};
 
 // First ack of each command kind in each state (order of kStates).
 const std::map<CommandKind, std::array<A, 6>>& expected() {
   static const std::map<CommandKind, std::array<A, 6>> m = {
-      {CommandKind::Enable, {A::Completed, A::Completed, A::Completed, A::Completed, A::Completed, A::Rejected}},
-      {CommandKind::Disable, {A::Completed, A::Completed, A::Accepted, A::Accepted, A::Accepted, A::Rejected}},
-      {CommandKind::MoveAbsolute, {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
-      {CommandKind::MoveRelative, {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
-      {CommandKind::Home, {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
-      {CommandKind::Stop, {A::Completed, A::Completed, A::Accepted, A::Accepted, A::Accepted, A::Completed}},
-      {CommandKind::Abort, {A::Completed, A::Completed, A::Completed, A::Completed, A::Completed, A::Completed}},
-      {CommandKind::ClearFault, {A::Rejected, A::Rejected, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
-      {CommandKind::SetPivot, {A::Completed, A::Completed, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
-      {CommandKind::SetLimits, {A::Completed, A::Completed, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
-      {CommandKind::Track, {A::Rejected, A::Accepted, A::Rejected, A::Rejected, A::Rejected, A::Rejected}},
+      {CommandKind::Enable,
+       {A::Completed, A::Completed, A::Completed, A::Completed, A::Completed, A::Rejected}},
+      {CommandKind::Disable,
+       {A::Completed, A::Completed, A::Accepted, A::Accepted, A::Accepted, A::Rejected}},
+      {CommandKind::MoveAbsolute,
+       {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
+      {CommandKind::MoveRelative,
+       {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
+      {CommandKind::Home,
+       {A::Rejected, A::Accepted, A::Accepted, A::Rejected, A::Rejected, A::Rejected}},
+      {CommandKind::Stop,
+       {A::Completed, A::Completed, A::Accepted, A::Accepted, A::Accepted, A::Completed}},
+      {CommandKind::Abort,
+       {A::Completed, A::Completed, A::Completed, A::Completed, A::Completed, A::Completed}},
+      {CommandKind::ClearFault,
+       {A::Rejected, A::Rejected, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
+      {CommandKind::SetPivot,
+       {A::Completed, A::Completed, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
+      {CommandKind::SetLimits,
+       {A::Completed, A::Completed, A::Rejected, A::Rejected, A::Rejected, A::Completed}},
+      {CommandKind::Track,
+       {A::Rejected, A::Accepted, A::Rejected, A::Rejected, A::Rejected, A::Rejected}},
   };
   return m;
 }
@@ -96,10 +108,13 @@ TEST_CASE("planner: every command kind in every state", "[tcs][planner]") {
           const Status after = r.planner.status();
           CHECK(after.target.translation == before.target.translation);
           CHECK(after.pivot == before.pivot);
-          CHECK(after.limits.motion.translation.velocity == before.limits.motion.translation.velocity);
+          CHECK(after.limits.motion.translation.velocity ==
+                before.limits.motion.translation.velocity);
         }
-        if (kind == CommandKind::Abort) CHECK(r.planner.state() == (s == S::Fault ? S::Fault : S::Disabled));
-        if (kind == CommandKind::Abort) CHECK_FALSE(r.planner.step(PlannerInputs{r.t, r.estimate, false, ""}).enable);
+        if (kind == CommandKind::Abort)
+          CHECK(r.planner.state() == (s == S::Fault ? S::Fault : S::Disabled));
+        if (kind == CommandKind::Abort)
+          CHECK_FALSE(r.planner.step(PlannerInputs{r.t, r.estimate, false, ""}).enable);
         // Whatever was accepted ends: every command gets a final ack within 30 s.
         r.runUntil([&] { return r.finalAck(acks.front().command_id); }, 30);
         CHECK(r.finalAck(acks.front().command_id));
@@ -108,7 +123,8 @@ TEST_CASE("planner: every command kind in every state", "[tcs][planner]") {
   }
 }
 
-TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason", "[tcs][planner]") {
+TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejected with a reason",
+          "[tcs][planner]") {
   Rig r;
   r.enable();
   r.run(1.0);  // valid_until <= 0 means "no deadline": let the clock pass 0.5 s
@@ -173,7 +189,8 @@ TEST_CASE("planner: enable needs an estimate and starts where the platform is", 
   CHECK(r.planner.status().target.translation.x() == Approx(0.003));
 }
 
-TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT", "[tcs][planner]") {
+TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault is a FAULT",
+          "[tcs][planner]") {
   SECTION("abort") {
     Rig r;
     r.enable();
@@ -228,7 +245,8 @@ TEST_CASE("planner: abort lets go at once; a lost estimate or a controller fault
   }
 }
 
-TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones", "[tcs][planner]") {
+TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, within the hard ones",
+          "[tcs][planner]") {
   Rig r;
   r.enable();
   r.moveTo(user(10, 0, 0));
@@ -270,7 +288,8 @@ TEST_CASE("planner: SET_PIVOT changes the user frame, SET_LIMITS the limits, wit
   REQUIRE(r.sendResult(l) == A::Completed);
   const auto lim = r.planner.status().limits;
   CHECK(lim.motion.translation.velocity == 0.02);
-  CHECK(lim.motion.translation.acceleration == r.cfg.initial_limits.motion.translation.acceleration);  // 0 kept
+  CHECK(lim.motion.translation.acceleration ==
+        r.cfg.initial_limits.motion.translation.acceleration);  // 0 kept
   CHECK(lim.workspace.translation_half_range.x() == 0.15);
   CHECK(lim.workspace.translation_half_range.y() == 0.1);
   CHECK(r.sendResult(r.move(user(140, 0, 0))) == A::Accepted);

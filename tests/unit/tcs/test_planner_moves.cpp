@@ -25,7 +25,8 @@ TEST_CASE("planner: a move completes in position at its goal", "[tcs][planner]")
   CHECK(r.planner.status().target.translation.y() == Approx(-0.004).margin(1e-12));
 }
 
-TEST_CASE("planner: a move that does not come in position fails after settle_timeout", "[tcs][planner]") {
+TEST_CASE("planner: a move that does not come in position fails after settle_timeout",
+          "[tcs][planner]") {
   PlannerConfig c = rigConfig();
   c.settle_timeout = 0.5;
   Rig r(c);
@@ -59,7 +60,8 @@ TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[tcs][pla
   CHECK(r.last(stop.id)->result == A::Completed);
   CHECK(r.planner.state() == S::EnabledIdle);
   const Pose goal = UserFrame(start, r.cfg.geometry.pivot).toBase(goal_u);
-  const Eigen::Vector3d piv = r.cfg.geometry.pivot, c0 = start.toBase(piv), dir = (goal.toBase(piv) - c0).normalized();
+  const Eigen::Vector3d piv = r.cfg.geometry.pivot, c0 = start.toBase(piv),
+                        dir = (goal.toBase(piv) - c0).normalized();
   const Eigen::AngleAxisd full(goal.rotation * start.rotation.conjugate());
   double off_line = 0, off_axis = 0;
   for (std::size_t i = from; i < r.setpoints.size(); ++i) {
@@ -67,7 +69,8 @@ TEST_CASE("planner: stop mid-move ends at rest on the straight line", "[tcs][pla
     const Eigen::Vector3d d = p.toBase(piv) - c0;
     off_line = std::max(off_line, (d - d.dot(dir) * dir).norm());
     const Eigen::AngleAxisd aa(p.rotation * start.rotation.conjugate());
-    if (aa.angle() > 1e-9) off_axis = std::max(off_axis, aa.axis().cross(full.axis()).norm() * aa.angle());
+    if (aa.angle() > 1e-9)
+      off_axis = std::max(off_axis, aa.axis().cross(full.axis()).norm() * aa.angle());
   }
   CHECK(off_line < 1e-9);
   CHECK(off_axis < 1e-9);
@@ -83,7 +86,8 @@ namespace {
 double maxVelocityJump(const std::vector<SetpointOut>& sp, const Eigen::Vector3d& pivot) {
   double worst = 0;
   for (std::size_t i = 2; i < sp.size(); ++i) {
-    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(pivot), b = sp[i - 1].sample.pose.toBase(pivot),
+    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(pivot),
+                          b = sp[i - 1].sample.pose.toBase(pivot),
                           c = sp[i].sample.pose.toBase(pivot);
     worst = std::max(worst, ((c - b) - (b - a)).norm() / kDt);
   }
@@ -91,7 +95,8 @@ double maxVelocityJump(const std::vector<SetpointOut>& sp, const Eigen::Vector3d
 }
 }  // namespace
 
-TEST_CASE("planner: a new move during a move blends without a jump, or is rejected", "[tcs][planner]") {
+TEST_CASE("planner: a new move during a move blends without a jump, or is rejected",
+          "[tcs][planner]") {
   SECTION("blend") {
     Rig r;
     r.enable();
@@ -141,7 +146,8 @@ TEST_CASE("planner: disable during a move stops under control first", "[tcs][pla
   CHECK(maxVelocityJump(r.setpoints, r.cfg.geometry.pivot) / kDt < 0.02 * 1.05);
 }
 
-TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable", "[tcs][planner]") {
+TEST_CASE("planner: a controller FAULT reported before the enable does not fault the new enable",
+          "[tcs][planner]") {
   Rig r;
   r.step();
   const double before_enable = r.t;

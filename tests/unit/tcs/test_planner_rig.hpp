@@ -35,7 +35,8 @@ inline PlannerConfig rigConfig() {
   return c;
 }
 
-inline UserPose user(double x_mm, double y_mm, double z_mm, double rx_deg = 0, double ry_deg = 0, double rz_deg = 0) {
+inline UserPose user(double x_mm, double y_mm, double z_mm, double rx_deg = 0, double ry_deg = 0,
+                     double rz_deg = 0) {
   UserPose u;
   u.translation = 1e-3 * Eigen::Vector3d(x_mm, y_mm, z_mm);
   u.rotation = kDeg * Eigen::Vector3d(rx_deg, ry_deg, rz_deg);
@@ -43,7 +44,9 @@ inline UserPose user(double x_mm, double y_mm, double z_mm, double rx_deg = 0, d
 }
 
 struct Rig {
-  explicit Rig(const PlannerConfig& c = rigConfig()) : cfg(c), planner(c) { estimate = c.geometry.home; }
+  explicit Rig(const PlannerConfig& c = rigConfig()) : cfg(c), planner(c) {
+    estimate = c.geometry.home;
+  }
 
   PlannerConfig cfg;
   Planner planner;
@@ -133,6 +136,8 @@ struct Rig {
   }
 };
 
-inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace hexapod::test

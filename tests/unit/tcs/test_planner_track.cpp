@@ -12,8 +12,10 @@ namespace {
 /// A slow sky-like path in the user frame: a few mm of drift, ~1e-4 rad of tilt.
 UserPose skyPath(double t) {
   UserPose u;
-  u.translation = Eigen::Vector3d(2e-3 * std::sin(0.1 * t), 1.5e-3 * (1 - std::cos(0.07 * t)), 1e-3 * std::sin(0.05 * t));
-  u.rotation = Eigen::Vector3d(1e-4 * std::sin(0.08 * t), -8e-5 * std::sin(0.06 * t), 5e-5 * (1 - std::cos(0.1 * t)));
+  u.translation = Eigen::Vector3d(2e-3 * std::sin(0.1 * t), 1.5e-3 * (1 - std::cos(0.07 * t)),
+                                  1e-3 * std::sin(0.05 * t));
+  u.rotation = Eigen::Vector3d(1e-4 * std::sin(0.08 * t), -8e-5 * std::sin(0.06 * t),
+                               5e-5 * (1 - std::cos(0.1 * t)));
   return u;
 }
 
@@ -33,7 +35,8 @@ struct Feeder {
 
 }  // namespace
 
-TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled stop", "[tcs][planner][track]") {
+TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled stop",
+          "[tcs][planner][track]") {
   Rig r;
   r.enable();
   Command c = r.cmd(CommandKind::Track);
@@ -57,7 +60,8 @@ TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled 
   }
   INFO("state " << toString(r.planner.state()) << " t " << r.t << " stream end " << f.t_end);
   std::string ev;
-  for (const auto& e : r.events) ev += std::string(toString(e.to)) + " at " + std::to_string(e.time) + ": " + e.text + "\n";
+  for (const auto& e : r.events)
+    ev += std::string(toString(e.to)) + " at " + std::to_string(e.time) + ": " + e.text + "\n";
   INFO(ev);
   CHECK(f.refused.empty());
   CHECK(t_following > 19);
@@ -71,7 +75,8 @@ TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled 
   double jump = 0;
   const auto& sp = r.setpoints;
   for (std::size_t i = 2; i < sp.size(); ++i) {
-    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(frame.pivot()), b = sp[i - 1].sample.pose.toBase(frame.pivot()),
+    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(frame.pivot()),
+                          b = sp[i - 1].sample.pose.toBase(frame.pivot()),
                           d = sp[i].sample.pose.toBase(frame.pivot());
     jump = std::max(jump, ((d - b) - (b - a)).norm() / (kDt * kDt));
   }
@@ -79,7 +84,9 @@ TEST_CASE("planner: tracking follows a 20 Hz stream and its end is a controlled 
   CHECK(sp.back().sample.velocity.norm() < 1e-12);
 }
 
-TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase to the control period", "[tcs][planner][track]") {
+TEST_CASE(
+    "planner: the end of a stream is a controlled stop whatever its phase to the control period",
+    "[tcs][planner][track]") {
   // The stream's last sample falls anywhere within a control period.
   for (const double offset : {0.0, 0.0002, 0.0005, 0.0007, 0.00099}) {
     Rig r;
@@ -102,7 +109,8 @@ TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase 
     const auto& sp = r.setpoints;
     const Eigen::Vector3d piv = r.cfg.geometry.pivot;
     for (std::size_t i = 2; i < sp.size(); ++i) {
-      const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(piv), b = sp[i - 1].sample.pose.toBase(piv),
+      const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(piv),
+                            b = sp[i - 1].sample.pose.toBase(piv),
                             d = sp[i].sample.pose.toBase(piv);
       jump = std::max(jump, ((d - b) - (b - a)).norm() / (kDt * kDt));
     }
@@ -113,7 +121,8 @@ TEST_CASE("planner: the end of a stream is a controlled stop whatever its phase 
   }
 }
 
-TEST_CASE("planner: the stream fades in from the held pose without a jump", "[tcs][planner][track]") {
+TEST_CASE("planner: the stream fades in from the held pose without a jump",
+          "[tcs][planner][track]") {
   Rig r;
   r.enable();
   r.moveTo(user(3, 0, 0));
@@ -132,8 +141,8 @@ TEST_CASE("planner: the stream fades in from the held pose without a jump", "[tc
   const Eigen::Vector3d piv = r.cfg.geometry.pivot;
   for (std::size_t i = from + 2; i < r.setpoints.size(); ++i) {
     const auto& sp = r.setpoints;
-    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(piv), b = sp[i - 1].sample.pose.toBase(piv),
-                          d = sp[i].sample.pose.toBase(piv);
+    const Eigen::Vector3d a = sp[i - 2].sample.pose.toBase(piv),
+                          b = sp[i - 1].sample.pose.toBase(piv), d = sp[i].sample.pose.toBase(piv);
     worst = std::max(worst, ((d - b) - (b - a)).norm() / (kDt * kDt));
   }
   CHECK(worst < 0.02);
@@ -141,7 +150,8 @@ TEST_CASE("planner: the stream fades in from the held pose without a jump", "[tc
   CHECK((r.setpoints.back().sample.pose.toBase(piv) - want.toBase(piv)).norm() < 1e-7);
 }
 
-TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the track", "[tcs][planner][track]") {
+TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the track",
+          "[tcs][planner][track]") {
   Rig r;
   r.enable();
   SECTION("no samples: the track fails after the timeout, nothing moved") {
@@ -191,7 +201,8 @@ TEST_CASE("planner: bad streams are refused, an out-of-workspace one fails the t
 TEST_CASE("planner: samples sent before their TRACK command are kept", "[tcs][planner][track]") {
   Rig r;
   r.enable();
-  for (int i = 0; i < 4; ++i) r.planner.track(TrackSample{8, std::uint64_t(i + 1), r.t + 0.05 * i, UserPose{}}, r.t);
+  for (int i = 0; i < 4; ++i)
+    r.planner.track(TrackSample{8, std::uint64_t(i + 1), r.t + 0.05 * i, UserPose{}}, r.t);
   Command c = r.cmd(CommandKind::Track);
   c.track_id = 8;
   REQUIRE(r.sendResult(c) == A::Accepted);
@@ -199,17 +210,24 @@ TEST_CASE("planner: samples sent before their TRACK command are kept", "[tcs][pl
   CHECK(r.setpoints.back().in_motion);  // following (a zero path), not waiting
 }
 
-TEST_CASE("planner: fuzzed commands never throw, and a rejected one moves nothing", "[tcs][planner][fuzz]") {
+TEST_CASE("planner: fuzzed commands never throw, and a rejected one moves nothing",
+          "[tcs][planner][fuzz]") {
   std::mt19937_64 rng(20261214);
   std::uniform_real_distribution<double> u(-1, 1);
   auto wild = [&]() -> double {
     switch (rng() % 8) {
-      case 0: return std::nan("");
-      case 1: return std::numeric_limits<double>::infinity();
-      case 2: return -1e300;
-      case 3: return 0;
-      case 4: return 1e-3 * u(rng);
-      default: return 0.05 * u(rng);
+      case 0:
+        return std::nan("");
+      case 1:
+        return std::numeric_limits<double>::infinity();
+      case 2:
+        return -1e300;
+      case 3:
+        return 0;
+      case 4:
+        return 1e-3 * u(rng);
+      default:
+        return 0.05 * u(rng);
     }
   };
   Rig r;

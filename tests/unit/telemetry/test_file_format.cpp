@@ -24,7 +24,8 @@ pb::Record sampleRecord(std::uint64_t seq) {
   s->set_sequence(seq);
   s->set_source_ns(1'000'000'000LL + static_cast<std::int64_t>(seq) * 1'000'000);
   s->set_reception_ns(s->source_ns() + 50'000);
-  s->set_payload(std::string("\x00\x01\x00\x00", 4) + std::string(40, static_cast<char>(seq & 0xFF)));
+  s->set_payload(std::string("\x00\x01\x00\x00", 4) +
+                 std::string(40, static_cast<char>(seq & 0xFF)));
   return r;
 }
 
@@ -78,7 +79,10 @@ TEST_CASE("records round trip through a segment", "[telemetry]") {
     REQUIRE(w.ok());
     pb::TypeDefinition t;
     t.set_type_name("hexapod::msg::SensorLengths");
-    t.add_type_objects()->set_object("module hexapod { module msg { struct SensorLengths { double l[6]; }; }; };");  // opaque bytes here
+    t.add_type_objects()->set_object(
+        "module hexapod { module msg { struct SensorLengths { double l[6]; }; }; };");  // opaque
+                                                                                        // bytes
+                                                                                        // here
     w.addType(t, 0);
     for (std::uint64_t i = 1; i <= 1000; ++i) REQUIRE(w.write(sampleRecord(i), 0));
     CHECK(w.stats().samples == 1000);
@@ -204,7 +208,7 @@ TEST_CASE("segments rotate by size and by time; headers repeat types", "[telemet
         REQUIRE(r.next(rec));
         REQUIRE(rec.has_type());
         CHECK(rec.type().type_name() == "T");
-      } else {       // repeated in every later header
+      } else {  // repeated in every later header
         REQUIRE(rec.header().types_size() == 1);
         CHECK(rec.header().types(0).type_name() == "T");
       }

@@ -18,9 +18,9 @@
 #include <random>
 #include <thread>
 
+#include <hexapod/idl/HealthPubSubTypes.h>
 #include <hexapod/idl/PlatformStatePubSubTypes.h>
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
-#include <hexapod/idl/HealthPubSubTypes.h>
 #include <hexapod/idl/register_types.hpp>
 
 #include "hexapod/telemetry/framing.hpp"
@@ -74,7 +74,8 @@ std::string payloadOf(T& x) {
   return std::string(reinterpret_cast<const char*>(p.data), p.length);
 }
 
-pb::Record sample(const std::string& topic, const std::string& type, const std::string& payload, std::uint64_t seq) {
+pb::Record sample(const std::string& topic, const std::string& type, const std::string& payload,
+                  std::uint64_t seq) {
   pb::Record r;
   auto* s = r.mutable_sample();
   s->set_topic(topic);
@@ -97,7 +98,8 @@ std::string makeRecording(const fs::path& dir) {
   {
     SegmentWriter w(o, {}, 0);
     REQUIRE(w.ok());
-    for (const char* t : {"hexapod::msg::SensorLengths", "hexapod::msg::PlatformState", "hexapod::msg::Health"}) {
+    for (const char* t :
+         {"hexapod::msg::SensorLengths", "hexapod::msg::PlatformState", "hexapod::msg::Health"}) {
       pb::TypeDefinition def;
       REQUIRE(describeType(t, def));
       w.addType(def, 0);
@@ -108,15 +110,19 @@ std::string makeRecording(const fs::path& dir) {
       a.length_m()[2] = 0.5 + i * 1e-6;
       a.status()[3] = hexapod::msg::CHANNEL_STALE;
       REQUIRE(w.write(sample("hexapod/SensorLengths", "hexapod::msg::SensorLengths",
-                             payloadOf<hexapod::msg::SensorLengthsPubSubType>(a), i), 0));
+                             payloadOf<hexapod::msg::SensorLengthsPubSubType>(a), i),
+                      0));
       hexapod::msg::PlatformState b;
       b.reason("reason " + std::to_string(i));
       REQUIRE(w.write(sample("hexapod/PlatformState", "hexapod::msg::PlatformState",
-                             payloadOf<hexapod::msg::PlatformStatePubSubType>(b), i), 0));
+                             payloadOf<hexapod::msg::PlatformStatePubSubType>(b), i),
+                      0));
       hexapod::msg::Health h;
       h.service("svc");
       h.text(std::string(i * 10, 'x'));
-      REQUIRE(w.write(sample("hexapod/Health", "hexapod::msg::Health", payloadOf<hexapod::msg::HealthPubSubType>(h), i), 0));
+      REQUIRE(w.write(sample("hexapod/Health", "hexapod::msg::Health",
+                             payloadOf<hexapod::msg::HealthPubSubType>(h), i),
+                      0));
     }
     seg = w.currentFile();
   }
@@ -149,13 +155,15 @@ Outcome readThrough(const std::string& file) {
             const std::string why = rec.why(s.type_name());
             INFO(why);
             // Either no definition survived, or the one found names where it was read.
-            CHECK((why.find("no type definition") != std::string::npos ||
-                   (why.find(file) != std::string::npos && why.find("offset") != std::string::npos)));
+            CHECK(
+                (why.find("no type definition") != std::string::npos ||
+                 (why.find(file) != std::string::npos && why.find("offset") != std::string::npos)));
           }
           return true;
         }
         try {
-          dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(), values);
+          dec->decode(reinterpret_cast<const std::uint8_t*>(s.payload().data()), s.payload().size(),
+                      values);
           ++out.decoded;
         } catch (const DecodeError& e) {
           ++out.decode_errors;
@@ -174,7 +182,8 @@ Outcome readThrough(const std::string& file) {
 }
 
 void writeFile(const fs::path& p, const std::string& bytes) {
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(p, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 // The frames of a segment: (offset, payload length) of each.
@@ -200,7 +209,8 @@ std::string replaceRecord(const std::string& bytes, std::size_t k, const std::st
 }
 
 int runLog(const std::vector<std::string>& args, std::string& err) {
-  const std::string errf = (fs::temp_directory_path() / ("hexapod-fuzz-err-" + std::to_string(::getpid()))).string();
+  const std::string errf =
+      (fs::temp_directory_path() / ("hexapod-fuzz-err-" + std::to_string(::getpid()))).string();
   std::string cmd = "timeout -s KILL 20 " + std::string(HEXAPOD_LOG_BIN);
   for (const auto& a : args) cmd += " '" + a + "'";
   cmd += " >/dev/null 2>" + errf;
@@ -213,7 +223,8 @@ int runLog(const std::vector<std::string>& args, std::string& err) {
 
 }  // namespace
 
-TEST_CASE("damaged recordings end in errors with file and offset, never a hang or crash", "[telemetry][fuzz]") {
+TEST_CASE("damaged recordings end in errors with file and offset, never a hang or crash",
+          "[telemetry][fuzz]") {
   TempDir dir("fuzz");
   const fs::path work = dir.path / "rec";
   fs::create_directories(work);
@@ -269,23 +280,40 @@ TEST_CASE("damaged recordings end in errors with file and offset, never a hang o
           auto* e = t->mutable_type_objects(static_cast<int>(rng() % t->type_objects_size()));
           std::string* field = (variant % 2) ? e->mutable_object() : e->mutable_identifier();
           switch (variant % 5) {
-            case 0: field->resize(field->size() * (rng() % 100) / 100); break;  // cut short
-            case 1: (*field)[rng() % field->size()] ^= static_cast<char>(1u << (rng() % 8)); break;
-            case 2: std::memset(field->data() + rng() % field->size(), 0xFF, 1); break;  // absurd length bytes
-            case 3: t->mutable_type_objects()->DeleteSubrange(static_cast<int>(rng() % t->type_objects_size()), 1); break;
-            case 4: field->assign(std::string(70'000, '\x7f')); break;  // over the size bound
+            case 0:
+              field->resize(field->size() * (rng() % 100) / 100);
+              break;  // cut short
+            case 1:
+              (*field)[rng() % field->size()] ^= static_cast<char>(1u << (rng() % 8));
+              break;
+            case 2:
+              std::memset(field->data() + rng() % field->size(), 0xFF, 1);
+              break;  // absurd length bytes
+            case 3:
+              t->mutable_type_objects()->DeleteSubrange(
+                  static_cast<int>(rng() % t->type_objects_size()), 1);
+              break;
+            case 4:
+              field->assign(std::string(70'000, '\x7f'));
+              break;  // over the size bound
           }
         } else if (m.has_sample()) {
           std::string* p = m.mutable_sample()->mutable_payload();
           switch (variant % 4) {
-            case 0: p->resize(rng() % (p->size() + 1)); break;
-            case 1: (*p)[4 + rng() % (p->size() - 4)] ^= static_cast<char>(1u << (rng() % 8)); break;
+            case 0:
+              p->resize(rng() % (p->size() + 1));
+              break;
+            case 1:
+              (*p)[4 + rng() % (p->size() - 4)] ^= static_cast<char>(1u << (rng() % 8));
+              break;
             case 2: {  // four 0xFF bytes (an absurd length) inside the body
               const std::size_t n = std::min<std::size_t>(4, p->size() - 4);
               std::memset(p->data() + 4 + rng() % (p->size() - 4 - n + 1), 0xFF, n);
               break;
             }
-            case 3: (*p)[1] = static_cast<char>(rng()); break;  // encapsulation
+            case 3:
+              (*p)[1] = static_cast<char>(rng());
+              break;  // encapsulation
           }
         } else {
           continue;
@@ -320,7 +348,8 @@ TEST_CASE("damaged recordings end in errors with file and offset, never a hang o
     REQUIRE(files.size() == 3);
     // Which commands must report the damage: the cut type (info, and exporting its topic); the
     // damaged Health payload (exporting Health). The cut file only loses its tail.
-    const std::vector<std::vector<bool>> reports = {{true, true, false}, {false, false, true}, {false, false, false}};
+    const std::vector<std::vector<bool>> reports = {
+        {true, true, false}, {false, false, true}, {false, false, false}};
     for (std::size_t k = 0; k < files.size(); ++k) {
       dog.start("binary case " + std::to_string(k));
       writeFile(file, files[k]);
@@ -330,14 +359,17 @@ TEST_CASE("damaged recordings end in errors with file and offset, never a hang o
                       fs::copy_options::overwrite_existing);
       }
       std::size_t c = 0;
-      for (const auto& cmd : {std::vector<std::string>{"info", file.string()},
-                              std::vector<std::string>{"export", file.string(), "--topic", "hexapod/SensorLengths",
-                                                       "--no-progress"},
-                              std::vector<std::string>{"export", file.string(), "--topic", "hexapod/Health",
-                                                       "--format", "jsonl", "--no-progress"}}) {
+      for (const auto& cmd :
+           {std::vector<std::string>{"info", file.string()},
+            std::vector<std::string>{"export", file.string(), "--topic", "hexapod/SensorLengths",
+                                     "--no-progress"},
+            std::vector<std::string>{"export", file.string(), "--topic", "hexapod/Health",
+                                     "--format", "jsonl", "--no-progress"}}) {
         std::string err;
         const int rc = runLog(cmd, err);
-        INFO("case " << k << ": hexapod-log " << cmd[0] << " " << cmd.back() << " exit " << rc << "\n" << err);
+        INFO("case " << k << ": hexapod-log " << cmd[0] << " " << cmd.back() << " exit " << rc
+                     << "\n"
+                     << err);
         CHECK(rc < 128);  // neither killed by `timeout` nor by a signal
         if (reports[k][c++]) {
           CHECK(err.find(file.string()) != std::string::npos);

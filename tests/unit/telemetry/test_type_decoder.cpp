@@ -44,17 +44,50 @@ struct Filler {
     auto r = std::to_chars(b, b + sizeof b, v);
     return std::string(b, r.ptr);
   }
-  void set(const std::string& p, double& v) { v = std::uniform_real_distribution<double>(-10, 10)(rng) * 1e-3; want[p] = exact(v); }
-  void set(const std::string& p, float& v) { v = static_cast<float>(std::uniform_real_distribution<double>(-10, 10)(rng)); want[p] = exact(v); }
-  void set(const std::string& p, bool& v) { v = rng() & 1; want[p] = v ? "true" : "false"; }
-  void set(const std::string& p, std::uint64_t& v) { v = rng(); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::int64_t& v) { v = static_cast<std::int64_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::uint32_t& v) { v = static_cast<std::uint32_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::int32_t& v) { v = static_cast<std::int32_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::int16_t& v) { v = static_cast<std::int16_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::uint16_t& v) { v = static_cast<std::uint16_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, std::uint8_t& v) { v = static_cast<std::uint8_t>(rng()); want[p] = std::to_string(v); }
-  void set(const std::string& p, char& v) { v = static_cast<char>('a' + rng() % 26); want[p] = std::string(1, v); }
+  void set(const std::string& p, double& v) {
+    v = std::uniform_real_distribution<double>(-10, 10)(rng) * 1e-3;
+    want[p] = exact(v);
+  }
+  void set(const std::string& p, float& v) {
+    v = static_cast<float>(std::uniform_real_distribution<double>(-10, 10)(rng));
+    want[p] = exact(v);
+  }
+  void set(const std::string& p, bool& v) {
+    v = rng() & 1;
+    want[p] = v ? "true" : "false";
+  }
+  void set(const std::string& p, std::uint64_t& v) {
+    v = rng();
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::int64_t& v) {
+    v = static_cast<std::int64_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::uint32_t& v) {
+    v = static_cast<std::uint32_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::int32_t& v) {
+    v = static_cast<std::int32_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::int16_t& v) {
+    v = static_cast<std::int16_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::uint16_t& v) {
+    v = static_cast<std::uint16_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, std::uint8_t& v) {
+    v = static_cast<std::uint8_t>(rng());
+    want[p] = std::to_string(v);
+  }
+  void set(const std::string& p, char& v) {
+    v = static_cast<char>('a' + rng() % 26);
+    want[p] = std::string(1, v);
+  }
   std::string text(std::size_t n) {
     static const char kChars[] = "abc XYZ \"quoted\" back\\slash,;\t";
     std::string s;
@@ -67,7 +100,10 @@ struct Filler {
     v = s;
     want[p] = s;
   }
-  void set(const std::string& p, std::string& v) { v = text(40); want[p] = v; }
+  void set(const std::string& p, std::string& v) {
+    v = text(40);
+    want[p] = v;
+  }
   template <class E, std::size_t N>
   void pick(const std::string& p, E& v, const char* const (&names)[N]) {
     const auto k = rng() % N;
@@ -82,7 +118,7 @@ struct Filler {
 
 const char* const kActuatorMode[] = {"ACTUATOR_BRAKE", "ACTUATOR_FORCE"};
 const char* const kHexState[] = {"HEXAPOD_DISABLED", "HEXAPOD_ENABLED_IDLE", "HEXAPOD_MOVING",
-                                 "HEXAPOD_TRACKING", "HEXAPOD_STOPPING", "HEXAPOD_FAULT"};
+                                 "HEXAPOD_TRACKING", "HEXAPOD_STOPPING",     "HEXAPOD_FAULT"};
 
 void fill(Filler& f, const std::string& p, msg::SampleHeader& h) {
   f.set(p + ".source_time_ns", h.source_time_ns());
@@ -169,8 +205,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     msg::SensorLengths x;
     fill(f, "header", x.header());
     f.set("length_m", x.length_m());
-    const char* const names[] = {"CHANNEL_OK", "CHANNEL_OUT_OF_RANGE", "CHANNEL_RATE_EXCEEDED",
-                                 "CHANNEL_DEVICE_ERROR", "CHANNEL_STALE", "CHANNEL_NOT_FINITE"};
+    const char* const names[] = {
+        "CHANNEL_OK",           "CHANNEL_OUT_OF_RANGE", "CHANNEL_RATE_EXCEEDED",
+        "CHANNEL_DEVICE_ERROR", "CHANNEL_STALE",        "CHANNEL_NOT_FINITE"};
     for (int k = 0; k < 6; ++k) f.pick("status[" + std::to_string(k) + "]", x.status()[k], names);
     f.set("all_ok", x.all_ok());
     roundTrip<msg::SensorLengthsPubSubType>("hexapod::msg::SensorLengths", x, f);
@@ -223,7 +260,7 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     msg::Health x;
     f.set("service", x.service());
     const char* const names[] = {"STATE_STARTING", "STATE_STANDBY", "STATE_DISABLED",
-                                 "STATE_ENABLED", "STATE_FAULT", "STATE_STOPPING"};
+                                 "STATE_ENABLED",  "STATE_FAULT",   "STATE_STOPPING"};
     f.pick("state", x.state(), names);
     f.set("error_code", x.error_code());
     f.set("text", x.text());
@@ -238,9 +275,10 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     msg::HexapodCommand x;
     f.set("command_id", x.command_id());
     f.set("sender", x.sender());
-    const char* const names[] = {"CMD_ENABLE", "CMD_DISABLE", "CMD_MOVE_ABSOLUTE", "CMD_MOVE_RELATIVE",
-                                 "CMD_HOME", "CMD_STOP", "CMD_ABORT", "CMD_CLEAR_FAULT",
-                                 "CMD_SET_PIVOT", "CMD_SET_LIMITS", "CMD_TRACK"};
+    const char* const names[] = {"CMD_ENABLE",        "CMD_DISABLE",     "CMD_MOVE_ABSOLUTE",
+                                 "CMD_MOVE_RELATIVE", "CMD_HOME",        "CMD_STOP",
+                                 "CMD_ABORT",         "CMD_CLEAR_FAULT", "CMD_SET_PIVOT",
+                                 "CMD_SET_LIMITS",    "CMD_TRACK"};
     f.pick("kind", x.kind(), names);
     f.set("send_time_ns", x.send_time_ns());
     f.set("valid_until_ns", x.valid_until_ns());
@@ -254,7 +292,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     msg::CommandAck x;
     f.set("command_id", x.command_id());
     f.set("sender", x.sender());
-    const char* const names[] = {"ACK_ACCEPTED", "ACK_IN_PROGRESS", "ACK_COMPLETED", "ACK_REJECTED", "ACK_FAILED"};
+    const char* const names[] = {"ACK_ACCEPTED", "ACK_IN_PROGRESS", "ACK_COMPLETED", "ACK_REJECTED",
+                                 "ACK_FAILED"};
     f.pick("result", x.result(), names);
     f.set("reason", x.reason());
     f.set("publish_time_ns", x.publish_time_ns());
@@ -338,7 +377,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
   SECTION("SimFault") {
     msg::SimFault x;
     f.set("command_id", x.command_id());
-    const char* const names[] = {"FAULT_NONE", "FAULT_SENSOR_STUCK", "FAULT_SENSOR_DROP", "FAULT_SENSOR_JUMP",
+    const char* const names[] = {"FAULT_NONE",          "FAULT_SENSOR_STUCK",
+                                 "FAULT_SENSOR_DROP",   "FAULT_SENSOR_JUMP",
                                  "FAULT_ACTUATOR_DEAD", "FAULT_ACTUATOR_SATURATED"};
     f.pick("kind", x.kind(), names);
     f.set("channel", x.channel());
@@ -347,7 +387,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
   }
 }
 
-TEST_CASE("sequences, typedefs, nested arrays and every primitive round-trip", "[telemetry][decoder]") {
+TEST_CASE("sequences, typedefs, nested arrays and every primitive round-trip",
+          "[telemetry][decoder]") {
   Filler f;
   decodertest::Everything x;
   f.set("id", x.id());
@@ -381,7 +422,8 @@ TEST_CASE("sequences, typedefs, nested arrays and every primitive round-trip", "
   f.pick("modes[1]", x.modes()[1], modes);
   f.set("c", x.c());
   for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) f.set("m[" + std::to_string(i) + "][" + std::to_string(j) + "]", x.m()[i][j]);
+    for (int j = 0; j < 2; ++j)
+      f.set("m[" + std::to_string(i) + "][" + std::to_string(j) + "]", x.m()[i][j]);
   }
   x.names()[0] = "ab";
   x.names()[1] = "wxyz";

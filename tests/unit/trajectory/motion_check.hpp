@@ -16,8 +16,9 @@ struct Extremes {
 };
 
 /// Differences of pose(t) sampled at t0, t0 + h, ..., t1.
-inline Extremes sampledExtremes(const std::function<Pose(double)>& pose, const Eigen::Vector3d& pivot, double t0,
-                                double t1, double h = 1e-3) {
+inline Extremes sampledExtremes(const std::function<Pose(double)>& pose,
+                                const Eigen::Vector3d& pivot, double t0, double t1,
+                                double h = 1e-3) {
   std::vector<Eigen::Vector3d> vt, vr;  // at midpoints
   Pose prev = pose(t0);
   const int n = static_cast<int>(std::ceil((t1 - t0) / h));
@@ -48,13 +49,15 @@ inline Extremes sampledExtremes(const std::function<Pose(double)>& pose, const E
 
 inline Extremes sampledExtremes(const Motion& m, const Eigen::Vector3d& pivot, double h = 1e-3) {
   // A little past both ends so that a jump into or out of rest would show.
-  return sampledExtremes([&](double t) { return m.sample(t).pose; }, pivot, -3 * h, m.duration() + 3 * h, h);
+  return sampledExtremes([&](double t) { return m.sample(t).pose; }, pivot, -3 * h,
+                         m.duration() + 3 * h, h);
 }
 
 /// Fraction by which the extremes exceed the limits (<= 0: within).
 inline double excess(const Extremes& e, const MoveLimits& l) {
-  const double r[] = {e.vt / l.translation.velocity, e.at / l.translation.acceleration, e.jt / l.translation.jerk,
-                      e.vr / l.rotation.velocity,    e.ar / l.rotation.acceleration,    e.jr / l.rotation.jerk};
+  const double r[] = {e.vt / l.translation.velocity,  e.at / l.translation.acceleration,
+                      e.jt / l.translation.jerk,      e.vr / l.rotation.velocity,
+                      e.ar / l.rotation.acceleration, e.jr / l.rotation.jerk};
   return *std::max_element(std::begin(r), std::end(r)) - 1;
 }
 

@@ -31,17 +31,20 @@ Pose at(double x, double y, double z, double rx, double ry, double rz) {
 }
 
 // Blends `current` at t_now towards `goal` and checks everything the header promises.
-std::shared_ptr<const Motion> checkBlend(std::shared_ptr<const Motion> current, double t_now, const Pose& goal,
-                                         const MoveLimits& lim) {
+std::shared_ptr<const Motion> checkBlend(std::shared_ptr<const Motion> current, double t_now,
+                                         const Pose& goal, const MoveLimits& lim) {
   std::shared_ptr<const Motion> b = makeBlend(current, t_now, goal, kPivot, lim);
   const PoseSample was = current->sample(t_now), now = b->sample(0);
   CHECK(poseError(now.pose, was.pose) < 1e-15);
   CHECK((now.velocity - was.velocity).norm() < 1e-15);
   CHECK((now.acceleration - was.acceleration).norm() < 1e-15);
-  auto joined = [&](double t) { return t < 0 ? current->sample(t_now + t).pose : b->sample(t).pose; };
+  auto joined = [&](double t) {
+    return t < 0 ? current->sample(t_now + t).pose : b->sample(t).pose;
+  };
   const auto e = sampledExtremes(joined, kPivot, -0.1, b->duration() + 0.01);
-  INFO("excess over the limits " << excess(e, lim) << " (vt " << e.vt << " at " << e.at << " jt " << e.jt << " vr "
-                                 << e.vr << " ar " << e.ar << " jr " << e.jr << ")");
+  INFO("excess over the limits " << excess(e, lim) << " (vt " << e.vt << " at " << e.at << " jt "
+                                 << e.jt << " vr " << e.vr << " ar " << e.ar << " jr " << e.jr
+                                 << ")");
   CHECK(excess(e, lim) < kTol);
   const auto tail = sampledExtremes(joined, kPivot, b->duration(), b->duration() + 0.01);
   CHECK(tail.vt == 0);
@@ -65,12 +68,15 @@ std::shared_ptr<const Motion> checkBlend(std::shared_ptr<const Motion> current, 
 
 TEST_CASE("Blend to a new goal during every phase of a move", "[trajectory][blend]") {
   const MoveLimits lim;
-  const std::shared_ptr<const Motion> m = makeMove(home(), at(0.05, 0, 0, 0.5 * kDeg, 0, 0), kPivot, lim);
+  const std::shared_ptr<const Motion> m =
+      makeMove(home(), at(0.05, 0, 0, 0.5 * kDeg, 0, 0), kPivot, lim);
   const Pose sideways = at(0.02, 0.03, -0.01, 0, 0.3 * kDeg, 0.2 * kDeg);
   SECTION("accelerating") { checkBlend(m, 0.3, sideways, lim); }
   SECTION("cruising") { checkBlend(m, m->duration() / 2, sideways, lim); }
   SECTION("decelerating") { checkBlend(m, m->duration() - 0.4, sideways, lim); }
-  SECTION("further along the same line") { checkBlend(m, m->duration() / 2, at(0.08, 0, 0, 0.8 * kDeg, 0, 0), lim); }
+  SECTION("further along the same line") {
+    checkBlend(m, m->duration() / 2, at(0.08, 0, 0, 0.8 * kDeg, 0, 0), lim);
+  }
   SECTION("back where it came from") { checkBlend(m, m->duration() / 2, home(), lim); }
   SECTION("onto the point it is passing") {
     checkBlend(m, m->duration() / 2, m->sample(m->duration() / 2).pose, lim);
@@ -81,19 +87,21 @@ TEST_CASE("Blend to a new goal during every phase of a move", "[trajectory][blen
   }
 }
 
-TEST_CASE("A blend to a far goal cruises at full speed once the stop is over", "[trajectory][blend]") {
+TEST_CASE("A blend to a far goal cruises at full speed once the stop is over",
+          "[trajectory][blend]") {
   const MoveLimits lim;
   const std::shared_ptr<const Motion> m = makeMove(home(), at(0.05, 0, 0, 0, 0, 0), kPivot, lim);
   const auto b = checkBlend(m, m->duration() / 2, at(0.15, 0.02, 0, 0, 0, 0), lim);
-  const auto late = sampledExtremes([&](double t) { return b->sample(t).pose; }, kPivot, b->duration() / 2,
-                                    b->duration() / 2 + 1);
+  const auto late = sampledExtremes([&](double t) { return b->sample(t).pose; }, kPivot,
+                                    b->duration() / 2, b->duration() / 2 + 1);
   CHECK(late.vt > 0.999 * lim.translation.velocity);
 }
 
 TEST_CASE("Blend with rotation-dominated and fast limits", "[trajectory][blend]") {
   // Fast rotation: the cross terms of composing two rotations matter.
   const MoveLimits lim{{0.01, 0.02, 0.2}, {0.05, 0.05, 0.5}};
-  const std::shared_ptr<const Motion> m = makeMove(home(), at(0, 0, 0, 8 * kDeg, 0, 0), kPivot, lim);
+  const std::shared_ptr<const Motion> m =
+      makeMove(home(), at(0, 0, 0, 8 * kDeg, 0, 0), kPivot, lim);
   checkBlend(m, m->duration() / 2, at(0.01, 0, 0, 0, 6 * kDeg, 4 * kDeg), lim);
 }
 
@@ -110,5 +118,6 @@ TEST_CASE("Blend from rest is an ordinary move; bad input is refused", "[traject
   bad.position.x() = NAN;
   CHECK_THROWS_AS(makeBlend(m, 0.5, bad, kPivot, lim), std::invalid_argument);
   CHECK_THROWS_AS(makeBlend(m, NAN, goal, kPivot, lim), std::invalid_argument);
-  CHECK_THROWS_AS(makeBlend(m, 0.5, goal, kPivot, MoveLimits{{0, 1, 1}, {1, 1, 1}}), std::invalid_argument);
+  CHECK_THROWS_AS(makeBlend(m, 0.5, goal, kPivot, MoveLimits{{0, 1, 1}, {1, 1, 1}}),
+                  std::invalid_argument);
 }

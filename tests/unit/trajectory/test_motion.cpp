@@ -96,8 +96,9 @@ TEST_CASE("ScalarStop brings any state to rest within the jerk limit", "[traject
   CHECK_THROWS_AS(ScalarStop(0, 0, Limits{1, 0, 1}), std::invalid_argument);
 }
 
-TEST_CASE("Straight-line move of 50 mm / 0.5 deg: on the line, one rotation axis, within the limits",
-          "[trajectory][move]") {
+TEST_CASE(
+    "Straight-line move of 50 mm / 0.5 deg: on the line, one rotation axis, within the limits",
+    "[trajectory][move]") {
   const MoveLimits lim;
   const auto m = makeMove(startPose(), goalPose(), kPivot, lim);
   const Eigen::Vector3d c0 = startPose().toBase(kPivot), c1 = goalPose().toBase(kPivot);
@@ -124,7 +125,8 @@ TEST_CASE("Straight-line move of 50 mm / 0.5 deg: on the line, one rotation axis
   CHECK(poseError(m->sample(m->duration()).pose, goalPose().canonical()) == 0);
   CHECK(m->sample(m->duration() + 5).done);
   CHECK(poseError(m->goal(), goalPose().canonical()) == 0);
-  CHECK_THROWS_AS(makeMove(startPose(), goalPose(), kPivot, MoveLimits{{0, 1, 1}, {1, 1, 1}}), std::invalid_argument);
+  CHECK_THROWS_AS(makeMove(startPose(), goalPose(), kPivot, MoveLimits{{0, 1, 1}, {1, 1, 1}}),
+                  std::invalid_argument);
 }
 
 namespace {
@@ -180,8 +182,9 @@ TEST_CASE("Controlled stop during a move: continuous, within the limits, on the 
   }
 }
 
-TEST_CASE("Controlled stop with sideways acceleration (tracking, blends): continuous and within limits",
-          "[trajectory][stop]") {
+TEST_CASE(
+    "Controlled stop with sideways acceleration (tracking, blends): continuous and within limits",
+    "[trajectory][stop]") {
   const MoveLimits lim;
   PoseSample now;
   now.pose = startPose();
@@ -200,7 +203,8 @@ TEST_CASE("Controlled stop with sideways acceleration (tracking, blends): contin
   auto before = [&](double t) {
     Pose p;
     const Eigen::Vector3d phi = w * t + 0.5 * dw * t * t;
-    p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(phi.norm(), phi.normalized())) * now.pose.rotation;
+    p.rotation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(phi.norm(), phi.normalized())) * now.pose.rotation;
     p.position = now.pose.toBase(kPivot) + dc * t + 0.5 * ddc * t * t - p.rotation * kPivot;
     return p;
   };

@@ -41,19 +41,21 @@ struct Fuzz {
 };
 
 bool finite(const PoseSample& s) {
-  return s.pose.position.allFinite() && s.pose.rotation.coeffs().allFinite() && s.velocity.allFinite() &&
-         s.acceleration.allFinite();
+  return s.pose.position.allFinite() && s.pose.rotation.coeffs().allFinite() &&
+         s.velocity.allFinite() && s.acceleration.allFinite();
 }
 
 // Samples a motion at a few times, including absurd ones; everything must be finite.
 void probe(const Motion& m, Fuzz& f) {
   REQUIRE(std::isfinite(m.duration()));
-  for (double t : {0.0, m.duration() / 3, m.duration(), -1.0, 1e300, f.value(10)}) CHECK(finite(m.sample(t)));
+  for (double t : {0.0, m.duration() / 3, m.duration(), -1.0, 1e300, f.value(10)})
+    CHECK(finite(m.sample(t)));
 }
 
 }  // namespace
 
-TEST_CASE("Fuzz: ScalarStop, makeMove, makeStop and makeBlend on random input", "[trajectory][fuzz]") {
+TEST_CASE("Fuzz: ScalarStop, makeMove, makeStop and makeBlend on random input",
+          "[trajectory][fuzz]") {
   Fuzz f;
   int built = 0, refused = 0;
   for (int i = 0; i < 400; ++i) {

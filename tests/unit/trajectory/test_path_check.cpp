@@ -18,11 +18,13 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 
 const HexapodGeometry& example() {
-  static const HexapodGeometry g = loadGeometry(HEXAPOD_SOURCE_DIR "/deploy/geometry/example.pbtxt");
+  static const HexapodGeometry g =
+      loadGeometry(HEXAPOD_SOURCE_DIR "/deploy/geometry/example.pbtxt");
   return g;
 }
 const HexapodGeometry& similar() {
-  static const HexapodGeometry g = loadGeometry(HEXAPOD_SOURCE_DIR "/deploy/geometry/paper_similar.pbtxt");
+  static const HexapodGeometry g =
+      loadGeometry(HEXAPOD_SOURCE_DIR "/deploy/geometry/paper_similar.pbtxt");
   return g;
 }
 
@@ -61,10 +63,12 @@ TEST_CASE("Path check: a move inside the workspace is accepted", "[trajectory][p
   const PathChecker check(g, 1e3);
   const UserFrame frame(g.home, g.pivot);
   const WorkspaceLimits ws = box(0.2, 10 * kDeg);
-  const auto m = makeMove(g.home, frame.toBase(user(0.05, 0, 0, 0.5 * kDeg, 0, 0)), g.pivot, MoveLimits{});
+  const auto m =
+      makeMove(g.home, frame.toBase(user(0.05, 0, 0, 0.5 * kDeg, 0, 0)), g.pivot, MoveLimits{});
   CHECK_FALSE(check.checkMotion(*m, frame, ws).has_value());
   CHECK_FALSE(check.checkPose(g.home, frame, ws).has_value());
-  CHECK_FALSE(check.checkPose(frame.toBase(user(-0.1, 0.1, 0.05, 2 * kDeg, -2 * kDeg, 3 * kDeg)), frame, ws));
+  CHECK_FALSE(check.checkPose(frame.toBase(user(-0.1, 0.1, 0.05, 2 * kDeg, -2 * kDeg, 3 * kDeg)),
+                              frame, ws));
 }
 
 TEST_CASE("Path check: a path across a stroke limit is rejected where it crosses, naming the leg",
@@ -100,25 +104,29 @@ TEST_CASE("Path check: a path across a stroke limit is rejected where it crosses
   CHECK(len > max_len);
   CHECK(len < max_len + 1e-6);
   CHECK_FALSE(check.checkPose(m->sample(v->time - 1e-3).pose, frame, ws));
-  CHECK((v->where.translation - frame.fromBase(m->sample(v->time).pose).translation).norm() < 1e-12);
+  CHECK((v->where.translation - frame.fromBase(m->sample(v->time).pose).translation).norm() <
+        1e-12);
   CHECK(v->where.translation.z() > 0.05);
   CHECK(v->where.translation.z() < 0.4);
 }
 
-TEST_CASE("Path check: the user's workspace box names the axis and the bound", "[trajectory][path_check]") {
+TEST_CASE("Path check: the user's workspace box names the axis and the bound",
+          "[trajectory][path_check]") {
   const HexapodGeometry& g = example();
   const PathChecker check(g, 1e3);
   const UserFrame frame(g.home, g.pivot);
   const WorkspaceLimits ws = box(0.02, 1 * kDeg);
   SECTION("translation") {
-    const auto m = makeMove(g.home, frame.toBase(user(0, -0.03, 0, 0, 0, 0)), g.pivot, MoveLimits{});
+    const auto m =
+        makeMove(g.home, frame.toBase(user(0, -0.03, 0, 0, 0, 0)), g.pivot, MoveLimits{});
     const auto v = check.checkMotion(*m, frame, ws);
     REQUIRE(v);
     CHECK_THAT(v->limit, Contains("workspace: pivot y") && Contains("+-20.000 mm"));
     CHECK(v->where.translation.y() == Approx(-0.02).margin(1e-6));
   }
   SECTION("rotation, about any axis") {
-    const auto m = makeMove(g.home, frame.toBase(user(0, 0, 0, 1 * kDeg, 1 * kDeg, 0)), g.pivot, MoveLimits{});
+    const auto m =
+        makeMove(g.home, frame.toBase(user(0, 0, 0, 1 * kDeg, 1 * kDeg, 0)), g.pivot, MoveLimits{});
     const auto v = check.checkMotion(*m, frame, ws);
     REQUIRE(v);
     CHECK_THAT(v->limit, Contains("workspace: rotation") && Contains("1.0000 deg"));
@@ -126,8 +134,9 @@ TEST_CASE("Path check: the user's workspace box names the axis and the bound", "
   }
 }
 
-TEST_CASE("Path check: the similar sensor layout fails conditioning at home, the crossed one does not",
-          "[trajectory][path_check]") {
+TEST_CASE(
+    "Path check: the similar sensor layout fails conditioning at home, the crossed one does not",
+    "[trajectory][path_check]") {
   const WorkspaceLimits ws = box(0.2, 10 * kDeg);
   {
     const HexapodGeometry& g = similar();
@@ -179,7 +188,8 @@ TEST_CASE("Path check: malformed input is a violation or an exception, never a c
   CHECK_FALSE(check.checkMotion(*still, frame, box(0.2, 0.1)));
 }
 
-TEST_CASE("Path check: random poses and moves never crash and far ones are refused", "[trajectory][path_check][fuzz]") {
+TEST_CASE("Path check: random poses and moves never crash and far ones are refused",
+          "[trajectory][path_check][fuzz]") {
   const HexapodGeometry& g = example();
   const PathChecker check(g, 1e3);
   const UserFrame frame(g.home, g.pivot);
@@ -189,7 +199,8 @@ TEST_CASE("Path check: random poses and moves never crash and far ones are refus
   int inside = 0, outside = 0;
   for (int i = 0; i < 300; ++i) {
     const double scale = i % 3 == 0 ? 1.0 : 0.1;  // some far outside every limit
-    UserPose a = user(u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale);
+    UserPose a = user(u(rng) * scale, u(rng) * scale, u(rng) * scale, u(rng) * scale,
+                      u(rng) * scale, u(rng) * scale);
     if (i % 50 == 7) a.translation.y() = NAN;
     const auto v = check.checkPose(frame.toBase(a), frame, ws);
     (v ? outside : inside)++;

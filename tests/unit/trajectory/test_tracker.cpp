@@ -20,8 +20,9 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 Vec6 sky(double t) {
   const double w = 2 * M_PI;
   Vec6 v;
-  v << 5e-3 * std::sin(w * t / 120), 3e-3 * std::cos(w * t / 90), 1e-3 * std::sin(w * t / 200 + 0.3),
-      0.5 * kDeg * std::sin(w * t / 100), 0.3 * kDeg * std::cos(w * t / 150), 2e-5 * t + 0.1 * kDeg * std::sin(w * t / 80);
+  v << 5e-3 * std::sin(w * t / 120), 3e-3 * std::cos(w * t / 90),
+      1e-3 * std::sin(w * t / 200 + 0.3), 0.5 * kDeg * std::sin(w * t / 100),
+      0.3 * kDeg * std::cos(w * t / 150), 2e-5 * t + 0.1 * kDeg * std::sin(w * t / 80);
   return v;
 }
 
@@ -30,7 +31,8 @@ Vec6 skyVelocity(double t) {
   Vec6 v;
   v << 5e-3 * w / 120 * std::cos(w * t / 120), -3e-3 * w / 90 * std::sin(w * t / 90),
       1e-3 * w / 200 * std::cos(w * t / 200 + 0.3), 0.5 * kDeg * w / 100 * std::cos(w * t / 100),
-      -0.3 * kDeg * w / 150 * std::sin(w * t / 150), 2e-5 + 0.1 * kDeg * w / 80 * std::cos(w * t / 80);
+      -0.3 * kDeg * w / 150 * std::sin(w * t / 150),
+      2e-5 + 0.1 * kDeg * w / 80 * std::cos(w * t / 80);
   return v;
 }
 
@@ -75,11 +77,13 @@ Errors stream(double lead, double t0, double t1) {
 
 }  // namespace
 
-TEST_CASE("Tracking: a 20 Hz sky-like stream at 1 kHz matches the analytic path to 0.1 um / 0.1 urad",
-          "[trajectory][tracker]") {
+TEST_CASE(
+    "Tracking: a 20 Hz sky-like stream at 1 kHz matches the analytic path to 0.1 um / 0.1 urad",
+    "[trajectory][tracker]") {
   SECTION("samples arrive ahead of their time") {
     const Errors e = stream(0.1, 0.05, 60);
-    INFO("max error " << e.translation * 1e9 << " nm, " << e.rotation * 1e9 << " nrad, velocity " << e.velocity);
+    INFO("max error " << e.translation * 1e9 << " nm, " << e.rotation * 1e9 << " nrad, velocity "
+                      << e.velocity);
     CHECK(e.translation < 1e-7);
     CHECK(e.rotation < 1e-7);
     // Cubic, not linear: straight lines between the samples would be ~4 nm and ~0.4 um/s off.
@@ -94,7 +98,8 @@ TEST_CASE("Tracking: a 20 Hz sky-like stream at 1 kHz matches the analytic path 
   }
 }
 
-TEST_CASE("Tracking: a late stream is extrapolated within the bound, held, then lost", "[trajectory][tracker]") {
+TEST_CASE("Tracking: a late stream is extrapolated within the bound, held, then lost",
+          "[trajectory][tracker]") {
   TrackConfig c;
   c.max_extrapolation = 0.1;
   c.timeout = 0.5;

@@ -75,8 +75,9 @@ TEST_CASE("Point-to-point move: straight pivot line, slerp, exact ends, limits p
   start.position = Eigen::Vector3d(0.01, -0.02, 1.0);
   start.rotation = fromFixedXYZ({0.001, -0.002, 0.003});
   const Eigen::Vector3d pivot(0, 0, 0.5);
-  const Pose goal = poseFromPivotMotion(start, pivot, Eigen::Vector3d(0.05, -0.03, 0.02),
-                                        fromFixedXYZ({0.5 * M_PI / 180, -0.3 * M_PI / 180, 0.2 * M_PI / 180}));
+  const Pose goal =
+      poseFromPivotMotion(start, pivot, Eigen::Vector3d(0.05, -0.03, 0.02),
+                          fromFixedXYZ({0.5 * M_PI / 180, -0.3 * M_PI / 180, 0.2 * M_PI / 180}));
   MoveLimits lim;
   lim.translation = {0.02, 0.05, 0.5};
   lim.rotation = {0.002, 0.01, 0.1};
@@ -102,9 +103,11 @@ TEST_CASE("Point-to-point move: straight pivot line, slerp, exact ends, limits p
     const Eigen::Vector3d c = s.pose.toBase(pivot);
     CHECK((c - (c0 + s.s * (c1 - c0))).norm() < 1e-12);
     // The rotation is the fraction s of the whole rotation.
-    CHECK(rotationDistance(s.pose, start) == Approx(s.s * rotationDistance(goal, start)).margin(1e-12));
+    CHECK(rotationDistance(s.pose, start) ==
+          Approx(s.s * rotationDistance(goal, start)).margin(1e-12));
     // Pivot speed and angular speed within their limits.
-    const Eigen::Vector3d pivot_velocity = s.velocity.head<3>() + s.velocity.tail<3>().cross(s.pose.rotation * pivot);
+    const Eigen::Vector3d pivot_velocity =
+        s.velocity.head<3>() + s.velocity.tail<3>().cross(s.pose.rotation * pivot);
     CHECK(pivot_velocity.norm() <= lim.translation.velocity * (1 + 1e-9));
     CHECK(s.velocity.tail<3>().norm() <= lim.rotation.velocity * (1 + 1e-9));
     CHECK(s.acceleration.tail<3>().norm() <= lim.rotation.acceleration * (1 + 1e-9));

@@ -33,7 +33,8 @@ double poseError(const Pose& a, const Pose& b) {
 
 }  // namespace
 
-TEST_CASE("User frame: fromBase inverts toBase and toBase inverts fromBase", "[trajectory][user_frame]") {
+TEST_CASE("User frame: fromBase inverts toBase and toBase inverts fromBase",
+          "[trajectory][user_frame]") {
   const UserFrame f(exampleHome(), Eigen::Vector3d(0.05, -0.02, 0.5));
   const UserPose cases[] = {
       user(0, 0, 0, 0, 0, 0),
@@ -87,7 +88,8 @@ TEST_CASE("User frame: offset translates and rotates about the pivot after the c
   // translating: the definition of a relative move.
   const Pose at_u = f.toBase(u);
   const Pose expected =
-      poseFromPivotMotion(at_u, pivot, by.translation, fromFixedXYZ({by.rotation.x(), by.rotation.y(), by.rotation.z()}));
+      poseFromPivotMotion(at_u, pivot, by.translation,
+                          fromFixedXYZ({by.rotation.x(), by.rotation.y(), by.rotation.z()}));
   CHECK(poseError(f.toBase(o), expected) < 1e-14);
   // About one axis the angles add; about several they do not (non-commuting rotations).
   const UserPose single = f.offset(user(0, 0, 0, 0, 0, 3 * kDeg), user(0, 0, 0, 0, 0, 2 * kDeg));

@@ -26,9 +26,13 @@ timespec toTimespec(std::int64_t ns) {
 }
 }  // namespace
 
-TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds, std::vector<int> cpus)
-    : period_(period), priority_(priority),
-      reserve_(static_cast<std::size_t>(std::max(1.0, expected_seconds) * 1e9 / static_cast<double>(period.count())) + 1024) {
+TimerProbe::TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds,
+                       std::vector<int> cpus)
+    : period_(period),
+      priority_(priority),
+      reserve_(static_cast<std::size_t>(std::max(1.0, expected_seconds) * 1e9 /
+                                        static_cast<double>(period.count())) +
+               1024) {
   if (cpus.empty()) cpus.push_back(-1);  // affinity unknown: one unpinned lane
   for (int c : cpus) {
     auto lane = std::make_unique<Lane>();
@@ -61,7 +65,8 @@ void TimerProbe::run(Lane& lane) {
     }
     const std::int64_t late = monoNs() - deadline;
     if (lane.reset.exchange(false)) lane.lateness_us.clear();
-    if (lane.lateness_us.size() < reserve_) lane.lateness_us.push_back(static_cast<double>(late) * 1e-3);
+    if (lane.lateness_us.size() < reserve_)
+      lane.lateness_us.push_back(static_cast<double>(late) * 1e-3);
     deadline += period_.count();
   } while (!stop_.load(std::memory_order_relaxed));
 }
@@ -73,22 +78,29 @@ void TimerProbe::reset() {
 TimerFloor summarizeLateness(std::vector<double> lateness_us, double period_us) {
   TimerFloor f;
   f.wakes = lateness_us.size();
-  f.late = static_cast<std::uint64_t>(
-      std::count_if(lateness_us.begin(), lateness_us.end(), [&](double us) { return us > period_us; }));
+  f.late = static_cast<std::uint64_t>(std::count_if(lateness_us.begin(), lateness_us.end(),
+                                                    [&](double us) { return us > period_us; }));
   f.late_fraction = f.wakes ? static_cast<double>(f.late) / static_cast<double>(f.wakes) : 0.0;
   f.wake = dds::summarize(std::move(lateness_us));
   return f;
 }
 
-std::optional<std::string> rateProblem(const TimerFloor& f, double period_us, const RateLimits& limits) {
+std::optional<std::string> rateProblem(const TimerFloor& f, double period_us,
+                                       const RateLimits& limits) {
   const double hz = period_us > 0 ? 1e6 / period_us : 0.0;
-  if (f.wakes == 0) return fmt::format("the timer probe recorded no wake, so this machine's floor at {:.0f} Hz is unknown", hz);
+  if (f.wakes == 0)
+    return fmt::format(
+        "the timer probe recorded no wake, so this machine's floor at {:.0f} Hz is unknown", hz);
   if (f.late_fraction > limits.max_late_fraction)
-    return fmt::format("this machine missed {:.1f} % of {:.0f} ms timer periods in {} wakes (the {:.0f} Hz loop needs under {:.0f} %)",
-                       100 * f.late_fraction, 1e-3 * period_us, f.wakes, hz, 100 * limits.max_late_fraction);
+    return fmt::format(
+        "this machine missed {:.1f} % of {:.0f} ms timer periods in {} wakes (the {:.0f} Hz loop "
+        "needs under {:.0f} %)",
+        100 * f.late_fraction, 1e-3 * period_us, f.wakes, hz, 100 * limits.max_late_fraction);
   if (f.wake.p99_us > limits.max_p99_fraction_of_period * period_us)
-    return fmt::format("this machine's timer wakes were {:.0f} us late at p99 (the {:.0f} Hz loop needs under {:.0f} us)",
-                       f.wake.p99_us, hz, limits.max_p99_fraction_of_period * period_us);
+    return fmt::format(
+        "this machine's timer wakes were {:.0f} us late at p99 (the {:.0f} Hz loop needs under "
+        "{:.0f} us)",
+        f.wake.p99_us, hz, limits.max_p99_fraction_of_period * period_us);
   return std::nullopt;
 }
 

@@ -34,7 +34,8 @@ bool RawPubSubType::deserialize(SerializedPayload_t* payload, void* data) {
 }
 
 std::function<std::uint32_t()> RawPubSubType::getSerializedSizeProvider(void* data) {
-  return [data]() { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
+  return
+      [data]() { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
 }
 
 void* RawPubSubType::createData() { return new RawSample(); }
@@ -56,7 +57,8 @@ std::string guidBytes(const eprosima::fastrtps::rtps::GUID_t& guid) {
 }
 
 std::int64_t toNs(const eprosima::fastrtps::rtps::Time_t& t) {
-  return static_cast<std::int64_t>(t.seconds()) * 1000000000LL + static_cast<std::int64_t>(t.nanosec());
+  return static_cast<std::int64_t>(t.seconds()) * 1000000000LL +
+         static_cast<std::int64_t>(t.nanosec());
 }
 
 bool guidIsKeyedWriter(const std::string& g) {

@@ -1,7 +1,6 @@
 // TypeDecoder: stored TypeObjects -> DynamicType (Fast DDS), recorded CDR -> DynamicData ->
 // named values. The type is flattened once into a plan (paths, units, bounds); decode() walks
 // the plan and the DynamicData together.
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastrtps/rtps/common/SerializedPayload.h>
 #include <fastrtps/types/DynamicData.h>
 #include <fastrtps/types/DynamicDataFactory.h>
@@ -11,6 +10,7 @@
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>
 #include <fastrtps/types/TypeObjectFactory.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstring>
 #include <deque>
@@ -28,14 +28,14 @@ namespace {
 struct Node {
   enum class Kind { Leaf, Struct, Array, Sequence };
   Kind kind = Kind::Leaf;
-  ft::TypeKind leaf = ft::TK_NONE;                    // Leaf: TK_* of the value
-  std::vector<std::string> enum_names;                // Leaf TK_ENUM: by value (for checks)
+  ft::TypeKind leaf = ft::TK_NONE;      // Leaf: TK_* of the value
+  std::vector<std::string> enum_names;  // Leaf TK_ENUM: by value (for checks)
   std::vector<std::pair<ft::MemberId, std::string>> member_ids;  // Struct: id, name
-  std::vector<const Node*> members;                   // Struct
-  std::vector<std::uint32_t> dims;                    // Array
-  std::uint32_t bound = 0;                            // Sequence (0: unbounded)
-  const Node* element = nullptr;                      // Array, Sequence
-  const std::string* unit = nullptr;                  // Leaf
+  std::vector<const Node*> members;                              // Struct
+  std::vector<std::uint32_t> dims;                               // Array
+  std::uint32_t bound = 0;                                       // Sequence (0: unbounded)
+  const Node* element = nullptr;                                 // Array, Sequence
+  const std::string* unit = nullptr;                             // Leaf
 };
 
 std::string index(std::uint32_t k) { return "[" + std::to_string(k) + "]"; }
@@ -63,7 +63,8 @@ struct TypeDecoder::Impl {
 
   const Node* plan(const ft::DynamicType_ptr& t, const std::string& field, std::size_t depth) {
     if (!t) throw DecodeError(name + ": member " + field + " has no type");
-    if (depth > kMaxTypeDepth) throw DecodeError(name + ": nested deeper than " + std::to_string(kMaxTypeDepth));
+    if (depth > kMaxTypeDepth)
+      throw DecodeError(name + ": nested deeper than " + std::to_string(kMaxTypeDepth));
     Node n;
     const ft::TypeKind k = t->get_kind();
     switch (k) {
@@ -89,15 +90,28 @@ struct TypeDecoder::Impl {
         n.bound = t->get_bounds(0);
         n.element = plan(t->get_descriptor()->get_element_type(), field, depth + 1);
         break;
-      case ft::TK_ALIAS: return plan(t->get_descriptor()->get_base_type(), field, depth + 1);
-      case ft::TK_BOOLEAN: case ft::TK_BYTE: case ft::TK_INT16: case ft::TK_INT32: case ft::TK_INT64:
-      case ft::TK_UINT16: case ft::TK_UINT32: case ft::TK_UINT64: case ft::TK_FLOAT32: case ft::TK_FLOAT64:
-      case ft::TK_FLOAT128: case ft::TK_CHAR8: case ft::TK_STRING8: case ft::TK_ENUM:
+      case ft::TK_ALIAS:
+        return plan(t->get_descriptor()->get_base_type(), field, depth + 1);
+      case ft::TK_BOOLEAN:
+      case ft::TK_BYTE:
+      case ft::TK_INT16:
+      case ft::TK_INT32:
+      case ft::TK_INT64:
+      case ft::TK_UINT16:
+      case ft::TK_UINT32:
+      case ft::TK_UINT64:
+      case ft::TK_FLOAT32:
+      case ft::TK_FLOAT64:
+      case ft::TK_FLOAT128:
+      case ft::TK_CHAR8:
+      case ft::TK_STRING8:
+      case ft::TK_ENUM:
         n.kind = Node::Kind::Leaf;
         n.leaf = k;
         n.unit = unitFor(field);
         break;
-      default: throw DecodeError(name + ": member " + field + " has an unsupported kind");
+      default:
+        throw DecodeError(name + ": member " + field + " has an unsupported kind");
     }
     nodes.push_back(std::move(n));
     return &nodes.back();
@@ -106,7 +120,8 @@ struct TypeDecoder::Impl {
   void columnsOf(const Node& n, const std::string& col, bool in_seq) {
     switch (n.kind) {
       case Node::Kind::Leaf: {
-        const bool numeric = n.leaf != ft::TK_CHAR8 && n.leaf != ft::TK_STRING8 && n.leaf != ft::TK_ENUM;
+        const bool numeric =
+            n.leaf != ft::TK_CHAR8 && n.leaf != ft::TK_STRING8 && n.leaf != ft::TK_ENUM;
         columns.push_back({col, *n.unit, numeric, in_seq});
         return;
       }
@@ -119,10 +134,13 @@ struct TypeDecoder::Impl {
       case Node::Kind::Array: {
         std::uint64_t total = 1;
         for (const auto d : n.dims) total *= d;
-        for (std::uint64_t k = 0; k < total; ++k) columnsOf(*n.element, col + arrayIndex(n, k), in_seq);
+        for (std::uint64_t k = 0; k < total; ++k)
+          columnsOf(*n.element, col + arrayIndex(n, k), in_seq);
         return;
       }
-      case Node::Kind::Sequence: columnsOf(*n.element, col + "[]", true); return;
+      case Node::Kind::Sequence:
+        columnsOf(*n.element, col + "[]", true);
+        return;
     }
   }
 
@@ -144,25 +162,100 @@ struct Walker {
   std::vector<FieldValue>& out;
 
   static void check(ft::ReturnCode_t rc, const std::string& path) {
-    if (rc != ft::ReturnCode_t::RETCODE_OK) throw DecodeError(path + ": value not readable from the decoded data");
+    if (rc != ft::ReturnCode_t::RETCODE_OK)
+      throw DecodeError(path + ": value not readable from the decoded data");
   }
 
-  void leaf(const Node& n, ft::DynamicData* c, ft::MemberId id, const std::string& path, const std::string& col) {
-    if (out.size() >= kMaxDecodedValues) throw DecodeError("more than " + std::to_string(kMaxDecodedValues) + " values");
+  void leaf(const Node& n, ft::DynamicData* c, ft::MemberId id, const std::string& path,
+            const std::string& col) {
+    if (out.size() >= kMaxDecodedValues)
+      throw DecodeError("more than " + std::to_string(kMaxDecodedValues) + " values");
     Value v;
     switch (n.leaf) {
-      case ft::TK_BOOLEAN: { bool b = false; check(c->get_bool_value(b, id), path); v.kind = Value::Kind::Bool; v.u = b; break; }
-      case ft::TK_BYTE: { ft::octet b = 0; check(c->get_byte_value(b, id), path); v.kind = Value::Kind::UInt; v.u = b; break; }
-      case ft::TK_INT16: { std::int16_t x = 0; check(c->get_int16_value(x, id), path); v.kind = Value::Kind::Int; v.i = x; break; }
-      case ft::TK_INT32: { std::int32_t x = 0; check(c->get_int32_value(x, id), path); v.kind = Value::Kind::Int; v.i = x; break; }
-      case ft::TK_INT64: { std::int64_t x = 0; check(c->get_int64_value(x, id), path); v.kind = Value::Kind::Int; v.i = x; break; }
-      case ft::TK_UINT16: { std::uint16_t x = 0; check(c->get_uint16_value(x, id), path); v.kind = Value::Kind::UInt; v.u = x; break; }
-      case ft::TK_UINT32: { std::uint32_t x = 0; check(c->get_uint32_value(x, id), path); v.kind = Value::Kind::UInt; v.u = x; break; }
-      case ft::TK_UINT64: { std::uint64_t x = 0; check(c->get_uint64_value(x, id), path); v.kind = Value::Kind::UInt; v.u = x; break; }
-      case ft::TK_FLOAT32: { float x = 0; check(c->get_float32_value(x, id), path); v.kind = Value::Kind::Float32; v.d = x; break; }
-      case ft::TK_FLOAT64: { double x = 0; check(c->get_float64_value(x, id), path); v.kind = Value::Kind::Float64; v.d = x; break; }
-      case ft::TK_FLOAT128: { long double x = 0; check(c->get_float128_value(x, id), path); v.kind = Value::Kind::Float64; v.d = static_cast<double>(x); break; }
-      case ft::TK_CHAR8: { char x = 0; check(c->get_char8_value(x, id), path); v.kind = Value::Kind::String; v.s = std::string(1, x); break; }
+      case ft::TK_BOOLEAN: {
+        bool b = false;
+        check(c->get_bool_value(b, id), path);
+        v.kind = Value::Kind::Bool;
+        v.u = b;
+        break;
+      }
+      case ft::TK_BYTE: {
+        ft::octet b = 0;
+        check(c->get_byte_value(b, id), path);
+        v.kind = Value::Kind::UInt;
+        v.u = b;
+        break;
+      }
+      case ft::TK_INT16: {
+        std::int16_t x = 0;
+        check(c->get_int16_value(x, id), path);
+        v.kind = Value::Kind::Int;
+        v.i = x;
+        break;
+      }
+      case ft::TK_INT32: {
+        std::int32_t x = 0;
+        check(c->get_int32_value(x, id), path);
+        v.kind = Value::Kind::Int;
+        v.i = x;
+        break;
+      }
+      case ft::TK_INT64: {
+        std::int64_t x = 0;
+        check(c->get_int64_value(x, id), path);
+        v.kind = Value::Kind::Int;
+        v.i = x;
+        break;
+      }
+      case ft::TK_UINT16: {
+        std::uint16_t x = 0;
+        check(c->get_uint16_value(x, id), path);
+        v.kind = Value::Kind::UInt;
+        v.u = x;
+        break;
+      }
+      case ft::TK_UINT32: {
+        std::uint32_t x = 0;
+        check(c->get_uint32_value(x, id), path);
+        v.kind = Value::Kind::UInt;
+        v.u = x;
+        break;
+      }
+      case ft::TK_UINT64: {
+        std::uint64_t x = 0;
+        check(c->get_uint64_value(x, id), path);
+        v.kind = Value::Kind::UInt;
+        v.u = x;
+        break;
+      }
+      case ft::TK_FLOAT32: {
+        float x = 0;
+        check(c->get_float32_value(x, id), path);
+        v.kind = Value::Kind::Float32;
+        v.d = x;
+        break;
+      }
+      case ft::TK_FLOAT64: {
+        double x = 0;
+        check(c->get_float64_value(x, id), path);
+        v.kind = Value::Kind::Float64;
+        v.d = x;
+        break;
+      }
+      case ft::TK_FLOAT128: {
+        long double x = 0;
+        check(c->get_float128_value(x, id), path);
+        v.kind = Value::Kind::Float64;
+        v.d = static_cast<double>(x);
+        break;
+      }
+      case ft::TK_CHAR8: {
+        char x = 0;
+        check(c->get_char8_value(x, id), path);
+        v.kind = Value::Kind::String;
+        v.s = std::string(1, x);
+        break;
+      }
       case ft::TK_STRING8: {
         check(c->get_string_value(v.s, id), path);
         v.kind = Value::Kind::String;
@@ -175,16 +268,19 @@ struct Walker {
         v.kind = Value::Kind::Enum;
         v.i = x;
         // An enumerator value the type does not define reads back as its number.
-        if (c->get_enum_value(v.s, id) != ft::ReturnCode_t::RETCODE_OK || v.s.empty()) v.s = std::to_string(x);
+        if (c->get_enum_value(v.s, id) != ft::ReturnCode_t::RETCODE_OK || v.s.empty())
+          v.s = std::to_string(x);
         break;
       }
-      default: throw DecodeError(path + ": unsupported kind");
+      default:
+        throw DecodeError(path + ": unsupported kind");
     }
     out.push_back(FieldValue{path, col, n.unit, std::move(v)});
   }
 
   // Value `id` of container `c` (a struct member, an array or sequence element).
-  void value(const Node& n, ft::DynamicData* c, ft::MemberId id, const std::string& path, const std::string& col) {
+  void value(const Node& n, ft::DynamicData* c, ft::MemberId id, const std::string& path,
+             const std::string& col) {
     if (n.kind == Node::Kind::Leaf) {
       leaf(n, c, id, path, col);
       return;
@@ -202,11 +298,14 @@ struct Walker {
 
   void walk(const Node& n, ft::DynamicData* d, const std::string& path, const std::string& col) {
     switch (n.kind) {
-      case Node::Kind::Leaf: leaf(n, d, MEMBER_ID_INVALID, path, col); return;
+      case Node::Kind::Leaf:
+        leaf(n, d, MEMBER_ID_INVALID, path, col);
+        return;
       case Node::Kind::Struct:
         for (std::size_t m = 0; m < n.members.size(); ++m) {
           const auto& [id, f] = n.member_ids[m];
-          value(*n.members[m], d, id, path.empty() ? f : path + "." + f, col.empty() ? f : col + "." + f);
+          value(*n.members[m], d, id, path.empty() ? f : path + "." + f,
+                col.empty() ? f : col + "." + f);
         }
         return;
       case Node::Kind::Array: {
@@ -221,10 +320,11 @@ struct Walker {
       case Node::Kind::Sequence: {
         const std::uint32_t count = d->get_item_count();
         if (n.bound != 0 && count > n.bound) {
-          throw DecodeError(path + ": sequence length " + std::to_string(count) + " exceeds its bound " +
-                            std::to_string(n.bound));
+          throw DecodeError(path + ": sequence length " + std::to_string(count) +
+                            " exceeds its bound " + std::to_string(n.bound));
         }
-        for (std::uint32_t k = 0; k < count; ++k) value(*n.element, d, k, path + index(k), col + "[]");
+        for (std::uint32_t k = 0; k < count; ++k)
+          value(*n.element, d, k, path + index(k), col + "[]");
         return;
       }
     }
@@ -270,18 +370,24 @@ std::unique_ptr<TypeDecoder> TypeDecoder::load(const pb::TypeDefinition& def) {
     }
   }
   const auto& top = *impl->types.back();
-  if (top.object.complete()._d() != ft::TK_STRUCTURE) throw DecodeError(impl->name + ": not a struct");
+  if (top.object.complete()._d() != ft::TK_STRUCTURE)
+    throw DecodeError(impl->name + ": not a struct");
   impl->dyn = factory->build_dynamic_type(impl->name, &top.identifier, &top.object);
-  if (!impl->dyn) throw DecodeError(impl->name + ": Fast DDS cannot build a dynamic type from the stored type objects");
+  if (!impl->dyn)
+    throw DecodeError(impl->name +
+                      ": Fast DDS cannot build a dynamic type from the stored type objects");
   impl->root = impl->plan(impl->dyn, "", 0);
   impl->columnsOf(*impl->root, "", false);
   impl->pubsub = std::make_unique<ft::DynamicPubSubType>(impl->dyn);
   return std::unique_ptr<TypeDecoder>(new TypeDecoder(std::move(impl)));
 }
 
-void TypeDecoder::decode(const std::uint8_t* data, std::size_t size, std::vector<FieldValue>& out) const {
+void TypeDecoder::decode(const std::uint8_t* data, std::size_t size,
+                         std::vector<FieldValue>& out) const {
   out.clear();
-  if (size < 4) throw DecodeError("payload of " + std::to_string(size) + " bytes is shorter than its encapsulation header");
+  if (size < 4)
+    throw DecodeError("payload of " + std::to_string(size) +
+                      " bytes is shorter than its encapsulation header");
   // Plain CDR only (0x0000 big endian, 0x0001 little endian), what Fast DDS 2.9 writes.
   if (data[0] != 0 || data[1] > 1) {
     char b[64];
@@ -302,11 +408,12 @@ void TypeDecoder::decode(const std::uint8_t* data, std::size_t size, std::vector
   try {
     ok = impl_->pubsub->deserialize(&payload, dd);
   } catch (const std::exception& e) {
-    throw DecodeError("payload of " + std::to_string(size) + " bytes does not decode as " + impl_->name + " (" +
-                      e.what() + ")");
+    throw DecodeError("payload of " + std::to_string(size) + " bytes does not decode as " +
+                      impl_->name + " (" + e.what() + ")");
   }
   if (!ok) {
-    throw DecodeError("payload of " + std::to_string(size) + " bytes is too short for type " + impl_->name);
+    throw DecodeError("payload of " + std::to_string(size) + " bytes is too short for type " +
+                      impl_->name);
   }
   Walker w{*impl_, out};
   w.walk(*impl_->root, dd, "", "");

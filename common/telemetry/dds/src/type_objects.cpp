@@ -35,7 +35,8 @@ bool isPrimitive(std::uint8_t d) {
 void multiply(std::uint64_t& total, std::uint64_t n, const std::string& where) {
   if (n == 0) throw DecodeError(where + ": array dimension 0");
   if (total > kMaxDecodedValues / n) {
-    throw DecodeError(where + ": arrays of more than " + std::to_string(kMaxDecodedValues) + " values");
+    throw DecodeError(where + ": arrays of more than " + std::to_string(kMaxDecodedValues) +
+                      " values");
   }
   total *= n;
 }
@@ -48,25 +49,35 @@ std::string hashKey(const ft::TypeIdentifier& id) {
 
 void identifierRefs(const ft::TypeIdentifier& id, std::vector<const ft::TypeIdentifier*>& refs,
                     std::uint64_t& leaves, std::size_t depth, const std::string& where) {
-  if (depth > kMaxTypeDepth) throw DecodeError(where + ": nested deeper than " + std::to_string(kMaxTypeDepth));
+  if (depth > kMaxTypeDepth)
+    throw DecodeError(where + ": nested deeper than " + std::to_string(kMaxTypeDepth));
   const std::uint8_t d = id._d();
   if (isPrimitive(d) || d == ft::TI_STRING8_SMALL || d == ft::TI_STRING8_LARGE) return;
   const ft::TypeIdentifier* element = nullptr;
   switch (d) {
-    case ft::TI_PLAIN_SEQUENCE_SMALL: element = id.seq_sdefn().element_identifier(); break;
-    case ft::TI_PLAIN_SEQUENCE_LARGE: element = id.seq_ldefn().element_identifier(); break;
+    case ft::TI_PLAIN_SEQUENCE_SMALL:
+      element = id.seq_sdefn().element_identifier();
+      break;
+    case ft::TI_PLAIN_SEQUENCE_LARGE:
+      element = id.seq_ldefn().element_identifier();
+      break;
     case ft::TI_PLAIN_ARRAY_SMALL:
-      if (id.array_sdefn().array_bound_seq().empty()) throw DecodeError(where + ": array without dimensions");
+      if (id.array_sdefn().array_bound_seq().empty())
+        throw DecodeError(where + ": array without dimensions");
       for (const auto b : id.array_sdefn().array_bound_seq()) multiply(leaves, b, where);
       element = id.array_sdefn().element_identifier();
       break;
     case ft::TI_PLAIN_ARRAY_LARGE:
-      if (id.array_ldefn().array_bound_seq().empty()) throw DecodeError(where + ": array without dimensions");
+      if (id.array_ldefn().array_bound_seq().empty())
+        throw DecodeError(where + ": array without dimensions");
       for (const auto b : id.array_ldefn().array_bound_seq()) multiply(leaves, b, where);
       element = id.array_ldefn().element_identifier();
       break;
-    case ft::EK_COMPLETE: refs.push_back(&id); return;
-    default: throw DecodeError(where + ": unsupported type identifier kind " + hex(d));
+    case ft::EK_COMPLETE:
+      refs.push_back(&id);
+      return;
+    default:
+      throw DecodeError(where + ": unsupported type identifier kind " + hex(d));
   }
   if (element == nullptr) throw DecodeError(where + ": collection without element type");
   identifierRefs(*element, refs, leaves, depth + 1, where);
@@ -90,10 +101,14 @@ void objectRefs(const ft::TypeObject& obj, std::vector<const ft::TypeIdentifier*
       return;
     }
     case ft::TK_ENUM:
-      if (c.enumerated_type().literal_seq().empty()) throw DecodeError(where + ": enum without literals");
+      if (c.enumerated_type().literal_seq().empty())
+        throw DecodeError(where + ": enum without literals");
       return;
-    case ft::TK_ALIAS: identifierRefs(c.alias_type().body().common().related_type(), refs, leaves, 1, where); return;
-    default: throw DecodeError(where + ": unsupported type kind " + hex(c._d()));
+    case ft::TK_ALIAS:
+      identifierRefs(c.alias_type().body().common().related_type(), refs, leaves, 1, where);
+      return;
+    default:
+      throw DecodeError(where + ": unsupported type kind " + hex(c._d()));
   }
 }
 
@@ -126,10 +141,12 @@ void fromCdr(const std::string& bytes, T& value, const std::string& where) {
   try {
     value.deserialize(cdr);
   } catch (const fc::exception::Exception& e) {
-    throw DecodeError(where + ": malformed at byte " + std::to_string(cdr.getSerializedDataLength()) + " of " +
+    throw DecodeError(where + ": malformed at byte " +
+                      std::to_string(cdr.getSerializedDataLength()) + " of " +
                       std::to_string(bytes.size()) + " (" + e.what() + ")");
   } catch (const std::exception& e) {
-    throw DecodeError(where + ": malformed at byte " + std::to_string(cdr.getSerializedDataLength()) + " of " +
+    throw DecodeError(where + ": malformed at byte " +
+                      std::to_string(cdr.getSerializedDataLength()) + " of " +
                       std::to_string(bytes.size()) + " (" + e.what() + ")");
   }
 }
@@ -137,33 +154,39 @@ void fromCdr(const std::string& bytes, T& value, const std::string& where) {
 template std::string toCdr<ft::TypeObject>(const ft::TypeObject&);
 template std::string toCdr<ft::TypeIdentifier>(const ft::TypeIdentifier&);
 template void fromCdr<ft::TypeObject>(const std::string&, ft::TypeObject&, const std::string&);
-template void fromCdr<ft::TypeIdentifier>(const std::string&, ft::TypeIdentifier&, const std::string&);
+template void fromCdr<ft::TypeIdentifier>(const std::string&, ft::TypeIdentifier&,
+                                          const std::string&);
 
 std::vector<std::unique_ptr<LoadedType>> checkDefinition(const pb::TypeDefinition& def) {
   const std::string& name = def.type_name();
   if (def.type_objects_size() == 0) {
-    throw DecodeError(name + ": no type objects (recorded by an older recorder, format 1: IDL text only)");
+    throw DecodeError(name +
+                      ": no type objects (recorded by an older recorder, format 1: IDL text only)");
   }
   if (static_cast<std::size_t>(def.type_objects_size()) > kMaxTypeEntries) {
-    throw DecodeError(name + ": " + std::to_string(def.type_objects_size()) + " type objects (more than " +
-                      std::to_string(kMaxTypeEntries) + ")");
+    throw DecodeError(name + ": " + std::to_string(def.type_objects_size()) +
+                      " type objects (more than " + std::to_string(kMaxTypeEntries) + ")");
   }
   std::vector<std::unique_ptr<LoadedType>> types;
   std::map<std::string, std::size_t> by_hash;
   for (int k = 0; k < def.type_objects_size(); ++k) {
     const auto& e = def.type_objects(k);
-    const std::string where = name + ": type object " + std::to_string(k) + " (" + e.type_name() + ")";
+    const std::string where =
+        name + ": type object " + std::to_string(k) + " (" + e.type_name() + ")";
     auto t = std::make_unique<LoadedType>();
     t->name = e.type_name();
     if (t->name.empty() || t->name.size() > 256) throw DecodeError(where + ": bad type name");
     fromCdr(e.identifier(), t->identifier, where + ": identifier");
     fromCdr(e.object(), t->object, where + ": object");
-    if (t->identifier._d() != ft::EK_COMPLETE) throw DecodeError(where + ": identifier is not a complete hash");
+    if (t->identifier._d() != ft::EK_COMPLETE)
+      throw DecodeError(where + ": identifier is not a complete hash");
     // The hash ties the identifier to this object's bytes: a damaged object, or one that is
     // not the type its identifier names, is refused before any other type can refer to it.
-    if (hashOf(e.object()) != hashKey(t->identifier)) throw DecodeError(where + ": identifier hash does not match the object");
+    if (hashOf(e.object()) != hashKey(t->identifier))
+      throw DecodeError(where + ": identifier hash does not match the object");
     objectRefs(t->object, t->refs, where);
-    if (!by_hash.emplace(hashKey(t->identifier), types.size()).second) throw DecodeError(where + ": stored twice");
+    if (!by_hash.emplace(hashKey(t->identifier), types.size()).second)
+      throw DecodeError(where + ": stored twice");
     types.push_back(std::move(t));
   }
   // Every reference resolved inside the definition, and no cycles (depth-first, colours).
@@ -172,12 +195,14 @@ std::vector<std::unique_ptr<LoadedType>> checkDefinition(const pb::TypeDefinitio
   std::function<void(std::size_t, std::size_t)> visit = [&](std::size_t i, std::size_t depth) {
     if (colour[i] == 2) return;
     if (colour[i] == 1) throw DecodeError(name + ": type " + types[i]->name + " refers to itself");
-    if (depth > kMaxTypeDepth) throw DecodeError(name + ": nested deeper than " + std::to_string(kMaxTypeDepth));
+    if (depth > kMaxTypeDepth)
+      throw DecodeError(name + ": nested deeper than " + std::to_string(kMaxTypeDepth));
     colour[i] = 1;
     for (const auto* r : types[i]->refs) {
       auto it = by_hash.find(hashKey(*r));
       if (it == by_hash.end()) {
-        throw DecodeError(name + ": type " + types[i]->name + " refers to a type that is not stored with it");
+        throw DecodeError(name + ": type " + types[i]->name +
+                          " refers to a type that is not stored with it");
       }
       visit(it->second, depth + 1);
     }
@@ -203,7 +228,8 @@ bool describeType(const std::string& type_name, pb::TypeDefinition& out, std::st
   const ft::TypeIdentifier* id = factory->get_type_identifier(type_name, true);
   const ft::TypeObject* obj = id ? factory->get_type_object(id) : nullptr;
   if (id == nullptr || obj == nullptr || id->_d() != ft::EK_COMPLETE) {
-    if (why) *why = "type " + type_name + " is not registered (complete) in Fast DDS's TypeObjectFactory";
+    if (why)
+      *why = "type " + type_name + " is not registered (complete) in Fast DDS's TypeObjectFactory";
     return false;
   }
   try {
@@ -220,7 +246,8 @@ bool describeType(const std::string& type_name, pb::TypeDefinition& out, std::st
       std::vector<const ft::TypeIdentifier*> refs;
       detail::objectRefs(*o, refs, todo[k].first);
       for (const auto* r : refs) {
-        if (seen.insert(detail::hashKey(*r)).second) todo.emplace_back(factory->get_type_name(r), r);
+        if (seen.insert(detail::hashKey(*r)).second)
+          todo.emplace_back(factory->get_type_name(r), r);
       }
     }
     detail::checkDefinition(out);  // what a reader will check: refuse to write what cannot be read

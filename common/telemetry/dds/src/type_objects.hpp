@@ -27,7 +27,8 @@ std::string hashKey(const ft::TypeIdentifier& id);
 // sizes. Throws DecodeError for kinds outside the supported set or absurd sizes.
 void identifierRefs(const ft::TypeIdentifier& id, std::vector<const ft::TypeIdentifier*>& refs,
                     std::uint64_t& leaves, std::size_t depth, const std::string& where);
-void objectRefs(const ft::TypeObject& obj, std::vector<const ft::TypeIdentifier*>& refs, const std::string& where);
+void objectRefs(const ft::TypeObject& obj, std::vector<const ft::TypeIdentifier*>& refs,
+                const std::string& where);
 
 template <class T>
 std::string toCdr(const T& value);

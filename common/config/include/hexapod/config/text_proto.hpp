@@ -23,8 +23,8 @@ class ConfigError : public std::runtime_error {
   ConfigError(std::string file, std::string reason);
 
   const std::string& file() const { return file_; }
-  int line() const { return line_; }      ///< 1-based; 0 when unknown
-  int column() const { return column_; }  ///< 1-based; 0 when unknown
+  int line() const { return line_; }                   ///< 1-based; 0 when unknown
+  int column() const { return column_; }               ///< 1-based; 0 when unknown
   const std::string& field() const { return field_; }  ///< dotted path, e.g. "payload.mass_kg"
   const std::string& reason() const { return reason_; }
 

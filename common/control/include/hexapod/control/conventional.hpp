@@ -16,25 +16,25 @@ struct ConventionalParams {
   Payload payload;
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.80665);  ///< m/s^2, base frame
   bool gravity_feed_forward = true;
-  Pid6Params pid;                                   ///< error m -> actuator force N
-  bool inertia_feed_forward = true;  ///< adds J_a^-T M a_desired
-  Vector6d force_limit = Vector6d::Constant(5e4);   ///< N
-  double sensor_timeout = 5e-3;       ///< s
-  double setpoint_timeout = 20e-3;    ///< s
-  double max_following_error = 2e-3;  ///< m
-  double nominal_dt = 1e-3;           ///< s
+  Pid6Params pid;                                  ///< error m -> actuator force N
+  bool inertia_feed_forward = true;                ///< adds J_a^-T M a_desired
+  Vector6d force_limit = Vector6d::Constant(5e4);  ///< N
+  double sensor_timeout = 5e-3;                    ///< s
+  double setpoint_timeout = 20e-3;                 ///< s
+  double max_following_error = 2e-3;               ///< m
+  double nominal_dt = 1e-3;                        ///< s
 };
 
 void validate(const ConventionalParams& p);
 
 struct ConventionalInput {
-  double now = 0;                                 ///< s
-  double sample_time = 0;                         ///< s, timestamp of motor_lengths
-  Vector6d motor_lengths = Vector6d::Zero();      ///< m, actuator lengths from the motor encoders
+  double now = 0;                             ///< s
+  double sample_time = 0;                     ///< s, timestamp of motor_lengths
+  Vector6d motor_lengths = Vector6d::Zero();  ///< m, actuator lengths from the motor encoders
   bool encoders_ok = false;
-  double setpoint_time = 0;                       ///< s
+  double setpoint_time = 0;  ///< s
   Pose desired_pose;
-  Vector6d desired_rates = Vector6d::Zero();      ///< m/s, optional (J_a * twist)
+  Vector6d desired_rates = Vector6d::Zero();         ///< m/s, optional (J_a * twist)
   Vector6d desired_acceleration = Vector6d::Zero();  ///< as DecoupledInput, optional
 };
 

@@ -18,10 +18,10 @@ namespace hexapod::control {
 /// constant only leaves the PID to correct the remainder, as it corrects all friction without it.
 struct FrictionFeedForward {
   bool enabled = false;
-  double viscous = 0;             ///< N s/m
-  double coulomb = 0;             ///< N
-  double coulomb_velocity = 1e-3; ///< m/s, smoothing velocity of the Coulomb term (> 0)
-  double reflected_mass = 0;      ///< kg, 0: no inertial term
+  double viscous = 0;              ///< N s/m
+  double coulomb = 0;              ///< N
+  double coulomb_velocity = 1e-3;  ///< m/s, smoothing velocity of the Coulomb term (> 0)
+  double reflected_mass = 0;       ///< kg, 0: no inertial term
 };
 
 /// Fixed for the life of the controller (the "model").
@@ -41,12 +41,12 @@ struct DecoupledParams {
   bool inertia_feed_forward = true;
   /// Actuator friction feed-forward from the setpoint's sensor-length rates (off by default).
   FrictionFeedForward friction_feed_forward;
-  Vector6d force_limit = Vector6d::Constant(5e4);   ///< N, |actuator force| per channel
-  double sensor_timeout = 5e-3;        ///< s, fault when now - sensor_time exceeds it
-  double setpoint_timeout = 20e-3;     ///< s, fault when now - setpoint_time exceeds it
-  double max_following_error = 2e-3;   ///< m, fault when any |desired - measured| exceeds it
-  double max_condition = 1e3;          ///< fault when cond(actuator Jacobian) exceeds it
-  double nominal_dt = 1e-3;            ///< s, dt of the first cycle after enable
+  Vector6d force_limit = Vector6d::Constant(5e4);  ///< N, |actuator force| per channel
+  double sensor_timeout = 5e-3;                    ///< s, fault when now - sensor_time exceeds it
+  double setpoint_timeout = 20e-3;                 ///< s, fault when now - setpoint_time exceeds it
+  double max_following_error = 2e-3;  ///< m, fault when any |desired - measured| exceeds it
+  double max_condition = 1e3;         ///< fault when cond(actuator Jacobian) exceeds it
+  double nominal_dt = 1e-3;           ///< s, dt of the first cycle after enable
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -54,15 +54,15 @@ void validate(const DecoupledParams& p);
 
 /// One cycle's inputs. Times are seconds on one clock (the controller's).
 struct DecoupledInput {
-  double now = 0;                                   ///< s, when update() runs
-  double sensor_time = 0;                           ///< s, timestamp of the sensor sample
-  Vector6d measured_lengths = Vector6d::Zero();     ///< m, sensor lengths of that sample
-  bool sensors_ok = false;                          ///< every channel's status good
-  Pose pose;                                        ///< FK estimate from the same sample
-  bool pose_valid = false;                          ///< the estimator trusts `pose`
-  double setpoint_time = 0;                         ///< s, timestamp of the setpoint
-  Vector6d desired_lengths = Vector6d::Zero();      ///< m, sensor lengths of the setpoint
-  Vector6d desired_rates = Vector6d::Zero();        ///< m/s, optional feed-forward (J_s * twist)
+  double now = 0;                                ///< s, when update() runs
+  double sensor_time = 0;                        ///< s, timestamp of the sensor sample
+  Vector6d measured_lengths = Vector6d::Zero();  ///< m, sensor lengths of that sample
+  bool sensors_ok = false;                       ///< every channel's status good
+  Pose pose;                                     ///< FK estimate from the same sample
+  bool pose_valid = false;                       ///< the estimator trusts `pose`
+  double setpoint_time = 0;                      ///< s, timestamp of the setpoint
+  Vector6d desired_lengths = Vector6d::Zero();   ///< m, sensor lengths of the setpoint
+  Vector6d desired_rates = Vector6d::Zero();     ///< m/s, optional feed-forward (J_s * twist)
   /// [linear of the platform origin m/s^2; angular rad/s^2], base frame (retract()
   /// parameterisation), optional: the setpoint's acceleration for the inertia feed-forward.
   Vector6d desired_acceleration = Vector6d::Zero();
@@ -84,7 +84,7 @@ class DecoupledController : public LawLifecycle<DecoupledController> {
   const Vector6d& feedForward() const noexcept { return feed_forward_; }      ///< N, gravity
   /// N, the friction feed-forward of the last cycle (zero when disabled or at rest).
   const Vector6d& frictionFeedForward() const noexcept { return friction_ff_; }
-  const Vector6d& lengthError() const noexcept { return error_; }             ///< m
+  const Vector6d& lengthError() const noexcept { return error_; }      ///< m
   std::uint8_t forceLimitedMask() const noexcept { return limited_; }  ///< bit n: clamped
   const DecoupledParams& params() const noexcept { return params_; }
 

@@ -13,10 +13,10 @@ namespace hexapod::control {
 
 struct EstimatorParams {
   SensorGeometry sensors;
-  WorkspaceBox workspace;        ///< of the start-up (global) solve
-  double sensor_noise = 0;       ///< m, 1 sigma per reading (for the uncertainty check)
-  double max_residual = 1e-6;    ///< m, max_n |L_n(pose) - measured_n|
-  double max_condition = 100;    ///< cond(sensor length Jacobian)
+  WorkspaceBox workspace;               ///< of the start-up (global) solve
+  double sensor_noise = 0;              ///< m, 1 sigma per reading (for the uncertainty check)
+  double max_residual = 1e-6;           ///< m, max_n |L_n(pose) - measured_n|
+  double max_condition = 100;           ///< cond(sensor length Jacobian)
   double max_position_uncertainty = 0;  ///< m; 0: no check
 };
 /// Throws std::invalid_argument naming the field.
@@ -25,31 +25,32 @@ void validate(const EstimatorParams& p);
 /// Why an estimate is not valid (PoseEstimate::reason_code); text: PoseEstimate::reason.
 enum class EstimateReason : std::uint8_t {
   None = 0,
-  ChannelBad,          ///< channel (1-6) reports status != OK
+  ChannelBad,  ///< channel (1-6) reports status != OK
   LengthsNotFinite,
-  ForwardKinematics,   ///< FK selected nothing (PoseEstimate::fk_error)
-  Residual,            ///< residual > max_residual
-  IllConditioned,      ///< cond_2(J) > max_condition
-  Uncertainty,         ///< sensor_noise ||J^-1||_2 > max_position_uncertainty
+  ForwardKinematics,  ///< FK selected nothing (PoseEstimate::fk_error)
+  Residual,           ///< residual > max_residual
+  IllConditioned,     ///< cond_2(J) > max_condition
+  Uncertainty,        ///< sensor_noise ||J^-1||_2 > max_position_uncertainty
 };
 
 /// Same values and order as msg::EstimateSource (idl/PlatformState.idl).
 enum class EstimateSource : std::uint8_t { None = 0, Tracked = 1, Global = 2 };
 
 struct PoseEstimate {
-  Pose pose;                 ///< meaningful when source != None
-  bool valid = false;        ///< the controller may close the loop on `pose`
+  Pose pose;           ///< meaningful when source != None
+  bool valid = false;  ///< the controller may close the loop on `pose`
   EstimateSource source = EstimateSource::None;
-  double residual = 0;       ///< m
+  double residual = 0;  ///< m
   /// Upper bound on cond_2(sensor length Jacobian): ||J||_F ||J^-1||_F (at most 6x the SVD
   /// figure, FkResult::condition), replaced by the exact SVD figure when the bound alone
   /// cannot decide against max_condition; so `condition <= max_condition` means exactly
   /// cond_2 <= max_condition, as before. 0 when not computed.
   double condition = 0;
-  double uncertainty = 0;    ///< m, bound on sensor_noise ||J^-1||_2 (exact when near the limit); 0: not checked
+  double uncertainty =
+      0;  ///< m, bound on sensor_noise ||J^-1||_2 (exact when near the limit); 0: not checked
   EstimateReason reason_code = EstimateReason::None;
-  int channel = 0;           ///< ChannelBad: the first bad channel (1-6)
-  int channel_status = 0;    ///< ChannelBad: its status
+  int channel = 0;                   ///< ChannelBad: the first bad channel (1-6)
+  int channel_status = 0;            ///< ChannelBad: its status
   FkError fk_error = FkError::None;  ///< ForwardKinematics: why
   /// Text of reason_code (+ channel, FK error and limits; the per-sample figures are the fields
   /// above). Rewritten only when the reason changes, never per sample. Empty when valid.

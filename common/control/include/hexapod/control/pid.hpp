@@ -41,13 +41,13 @@ void validate(const Pid6Params& p);
 Pid6Params pidFromBandwidth(double kd, double zero, double output_limit);
 
 struct Pid6State {
-  Vector6d integral = Vector6d::Zero();       ///< integral term (output units)
-  Vector6d rate = Vector6d::Zero();           ///< filtered measurement rate
+  Vector6d integral = Vector6d::Zero();  ///< integral term (output units)
+  Vector6d rate = Vector6d::Zero();      ///< filtered measurement rate
   Vector6d last_measurement = Vector6d::Zero();
   Vector6d p_term = Vector6d::Zero(), d_term = Vector6d::Zero();
-  Vector6d output = Vector6d::Zero();         ///< last (saturated) output
-  std::uint8_t saturated = 0;                 ///< bit n: channel n was at its limit
-  bool initialised = false;                   ///< false: the next update seeds the rate filter
+  Vector6d output = Vector6d::Zero();  ///< last (saturated) output
+  std::uint8_t saturated = 0;          ///< bit n: channel n was at its limit
+  bool initialised = false;            ///< false: the next update seeds the rate filter
 };
 
 class Pid6 {

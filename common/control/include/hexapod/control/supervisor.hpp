@@ -33,7 +33,8 @@ class InputSupervisor {
   explicit InputSupervisor(const SupervisorParams& p);  ///< validates (throws)
   /// `now` s; ages in s (use INFINITY for an input never received); `enabled`: the law is
   /// Enabled (a disabled or faulted law is braking anyway: never stale then).
-  SupervisorDecision decide(double now, double state_age, double setpoint_age, bool enabled) noexcept;
+  SupervisorDecision decide(double now, double state_age, double setpoint_age,
+                            bool enabled) noexcept;
   const SupervisorParams& params() const noexcept { return params_; }
 
  private:
@@ -44,7 +45,8 @@ class InputSupervisor {
 
 /// The mode to send: Force only when the law commands force, is Enabled and the inputs are
 /// not held.
-inline ActuatorMode outputMode(const ActuatorCommand& c, ControllerState s, InputAction a) noexcept {
+inline ActuatorMode outputMode(const ActuatorCommand& c, ControllerState s,
+                               InputAction a) noexcept {
   return c.mode == ActuatorMode::Force && s == ControllerState::Enabled && a == InputAction::Run
              ? ActuatorMode::Force
              : ActuatorMode::Brake;

@@ -1,7 +1,8 @@
 #pragma once
-// The two clocks of the system (docs/architecture.md, "Clocks"): real time (a 1 kHz wall-clock tick) and lockstep
-// (the simulator steps when the command for the previous step arrived; the other services
-// follow the sensor samples). Services that own a periodic loop use PeriodicClock in real time.
+// The two clocks of the system (docs/architecture.md, "Clocks"): real time (a 1 kHz wall-clock
+// tick) and lockstep (the simulator steps when the command for the previous step arrived; the other
+// services follow the sensor samples). Services that own a periodic loop use PeriodicClock in real
+// time.
 #include <chrono>
 #include <cstdint>
 #include <string>

@@ -62,7 +62,7 @@ struct SystemOptions {
   int domain_id = -1;        ///< required
   std::string profile_file;  ///< empty: <deploy>/qos/single_host.xml
   ClockMode clock = ClockMode::RealTime;
-  std::string log_dir;       ///< required: service logs and outputs
+  std::string log_dir;  ///< required: service logs and outputs
   std::string log_level = "info";
   /// Services in start order; config <deploy>/services/<name>.pbtxt unless overridden below.
   std::vector<std::string> services = {"hexapod_sim",     "actuator_io", "controller",

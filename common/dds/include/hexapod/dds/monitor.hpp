@@ -21,13 +21,13 @@ struct LatencySummary {
 LatencySummary summarize(std::vector<double> us);
 
 struct LoopStats {
-  std::uint64_t cycles = 0;      ///< sensor samples seen in the window
-  std::uint64_t commands = 0;    ///< actuator commands seen in the window
-  std::uint64_t in_time = 0;     ///< commands received within one period of their sensor sample
-  LatencySummary latency;        ///< sensor sample (source time) -> actuator command received
-  LatencySummary raw_hop;        ///< SensorLengths publish -> received here (one Fast DDS hop)
+  std::uint64_t cycles = 0;    ///< sensor samples seen in the window
+  std::uint64_t commands = 0;  ///< actuator commands seen in the window
+  std::uint64_t in_time = 0;   ///< commands received within one period of their sensor sample
+  LatencySummary latency;      ///< sensor sample (source time) -> actuator command received
+  LatencySummary raw_hop;      ///< SensorLengths publish -> received here (one Fast DDS hop)
   double window_s = 0;
-  double loop_rate_hz = 0;       ///< sensor samples per second
+  double loop_rate_hz = 0;  ///< sensor samples per second
 };
 
 /// One received actuator command (kept when recording is on).

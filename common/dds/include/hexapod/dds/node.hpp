@@ -41,12 +41,17 @@ struct NodeOptions {
   NodeOptions() = default;
   NodeOptions(int domain, std::string profile, std::string participant, std::string node_name,
               int priority = 0, std::vector<int> cpu_list = {}, bool poll = false)
-      : domain_id(domain), profile_file(std::move(profile)), participant_profile(std::move(participant)),
-        name(std::move(node_name)), realtime_priority(priority), cpus(std::move(cpu_list)), idle_poll(poll) {}
-  int domain_id = -1;                       ///< 0..232
-  std::string profile_file;                 ///< Fast DDS XML profiles file (absolute path)
+      : domain_id(domain),
+        profile_file(std::move(profile)),
+        participant_profile(std::move(participant)),
+        name(std::move(node_name)),
+        realtime_priority(priority),
+        cpus(std::move(cpu_list)),
+        idle_poll(poll) {}
+  int domain_id = -1;        ///< 0..232
+  std::string profile_file;  ///< Fast DDS XML profiles file (absolute path)
   std::string participant_profile = "hexapod.participant";
-  std::string name;                         ///< participant name (the service name)
+  std::string name;  ///< participant name (the service name)
   /// SCHED_FIFO priority set on the calling thread before the participant exists (so Fast
   /// DDS's threads inherit it); 0: leave the scheduling alone.
   int realtime_priority = 0;
@@ -79,7 +84,8 @@ class Writer {
  private:
   struct Listener : fdds::DataWriterListener {
     std::atomic<int> matched{0};
-    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    void on_publication_matched(fdds::DataWriter*,
+                                const fdds::PublicationMatchedStatus& s) override {
       matched = s.current_count;
     }
   };
@@ -89,7 +95,8 @@ class Writer {
 };
 
 /// A listener-based reader: the callback runs on a Fast DDS thread and must only hand the
-/// sample over (Mailbox, queue). Listeners deliver ~20 us sooner than a WaitSet (docs/benchmarks.md, "Fast DDS on this VM").
+/// sample over (Mailbox, queue). Listeners deliver ~20 us sooner than a WaitSet
+/// (docs/benchmarks.md, "Fast DDS on this VM").
 template <class T>
 class Reader : public fdds::DataReaderListener {
  public:
@@ -103,7 +110,8 @@ class Reader : public fdds::DataReaderListener {
   std::uint64_t samplesLost() const { return lost_.load(); }
 
   void on_data_available(fdds::DataReader* r) override;
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     matched_ = s.current_count;
   }
   void on_requested_deadline_missed(fdds::DataReader*,
@@ -174,7 +182,8 @@ class Node {
 // ---- template implementations ----
 
 template <class T>
-Writer<T>::Writer(fdds::Publisher* pub, fdds::Topic* topic, const std::string& profile) : pub_(pub) {
+Writer<T>::Writer(fdds::Publisher* pub, fdds::Topic* topic, const std::string& profile)
+    : pub_(pub) {
   writer_ = pub_->create_datawriter_with_profile(topic, profile, &listener_);
   if (!writer_)
     throw DdsError("cannot create writer on " + topic->get_name() + " with profile '" + profile +
@@ -200,7 +209,8 @@ bool Writer<T>::write(T& sample) {
 }
 
 template <class T>
-Reader<T>::Reader(fdds::Subscriber* sub, fdds::Topic* topic, const std::string& profile, Callback cb)
+Reader<T>::Reader(fdds::Subscriber* sub, fdds::Topic* topic, const std::string& profile,
+                  Callback cb)
     : sub_(sub), cb_(std::move(cb)) {
   reader_ = sub_->create_datareader_with_profile(topic, profile, this);
   if (!reader_)

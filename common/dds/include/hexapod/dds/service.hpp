@@ -12,8 +12,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 #include <thread>
 #include <type_traits>
@@ -31,10 +31,10 @@ namespace hexapod::dds {
 /// Exit codes of every service.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitError = 1,    ///< unexpected error at run time
-  kExitUsage = 2,    ///< bad command line
-  kExitConfig = 3,   ///< bad configuration file (message names file, line and field)
-  kExitDds = 4,      ///< DDS could not be set up (profiles file, participant, entities)
+  kExitError = 1,   ///< unexpected error at run time
+  kExitUsage = 2,   ///< bad command line
+  kExitConfig = 3,  ///< bad configuration file (message names file, line and field)
+  kExitDds = 4,     ///< DDS could not be set up (profiles file, participant, entities)
 };
 
 /// An option of one service only, beside the shared ones: `--name VALUE` (e.g. the recorder's
@@ -108,27 +108,30 @@ int serviceMain(const char* name, int argc, char** argv,
 template <class Service, class LoadConfig>
 int runService(const char* name, int argc, char** argv, LoadConfig load,
                const std::vector<ServiceOption>& options = {}) {
-  return serviceMain(name, argc, argv, [&](const ServiceArgs& args) {
-    ServiceContext ctx;
-    const auto params = load(args, ctx);
-    setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
-    Node node(ctx.node);
-    Service service(node, ctx, params);
-    onStopSignal([&] { service.stop(); });
-    if constexpr (std::is_same_v<decltype(service.run()), int>) {
-      return service.run();
-    } else {
-      service.run();
-      return 0;
-    }
-  }, options);
+  return serviceMain(
+      name, argc, argv,
+      [&](const ServiceArgs& args) {
+        ServiceContext ctx;
+        const auto params = load(args, ctx);
+        setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
+        Node node(ctx.node);
+        Service service(node, ctx, params);
+        onStopSignal([&] { service.stop(); });
+        if constexpr (std::is_same_v<decltype(service.run()), int>) {
+          return service.run();
+        } else {
+          service.run();
+          return 0;
+        }
+      },
+      options);
 }
 
 /// Text of a Health reason code (what Health.text says when the service gives none).
 const char* toString(msg::HealthReason reason) noexcept;
 
-/// Lifecycle state and loop counters, published on the Health topic (keyed by service) at a steady rate and at
-/// once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
+/// Lifecycle state and loop counters, published on the Health topic (keyed by service) at a steady
+/// rate and at once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
 class ServiceHealth {
  public:
   ServiceHealth(Node& node, std::string service, double rate_hz);

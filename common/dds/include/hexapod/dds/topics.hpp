@@ -3,8 +3,8 @@
 // agrees. QoS profile names (deploy/qos/*.xml) are "<kind>.writer" / "<kind>.reader".
 #include <hexapod/idl/ActuatorCommandPubSubTypes.h>
 #include <hexapod/idl/ActuatorFeedbackPubSubTypes.h>
-#include <hexapod/idl/HealthPubSubTypes.h>
 #include <hexapod/idl/CommandAckPubSubTypes.h>
+#include <hexapod/idl/HealthPubSubTypes.h>
 #include <hexapod/idl/HexapodCommandPubSubTypes.h>
 #include <hexapod/idl/HexapodStatusPubSubTypes.h>
 #include <hexapod/idl/PlatformStatePubSubTypes.h>
@@ -19,10 +19,10 @@ namespace hexapod::dds {
 template <class T>
 struct TypeSupportOf;
 
-#define HEXAPOD_DDS_TYPE(T)                    \
-  template <>                                  \
-  struct TypeSupportOf<hexapod::msg::T> {      \
-    using type = hexapod::msg::T##PubSubType;  \
+#define HEXAPOD_DDS_TYPE(T)                   \
+  template <>                                 \
+  struct TypeSupportOf<hexapod::msg::T> {     \
+    using type = hexapod::msg::T##PubSubType; \
   };
 HEXAPOD_DDS_TYPE(SensorLengths)
 HEXAPOD_DDS_TYPE(PlatformState)
@@ -50,10 +50,11 @@ inline constexpr const char* kActuatorCommand = "hexapod/ActuatorCommand";
 inline constexpr const char* kActuatorFeedback = "hexapod/ActuatorFeedback";
 inline constexpr const char* kHealth = "hexapod/Health";
 inline constexpr const char* kCommandAck = "hexapod/CommandAck";
-inline constexpr const char* kHexapodCommand = "hexapod/HexapodCommand";  ///< TCS / engineer commands
-inline constexpr const char* kTrackTarget = "hexapod/TrackTarget";        ///< time-tagged tracking poses
-inline constexpr const char* kHexapodStatus = "hexapod/HexapodStatus";    ///< 20 Hz status, durable
-inline constexpr const char* kHexapodEvent = "hexapod/HexapodEvent";      ///< state changes, durable
+inline constexpr const char* kHexapodCommand =
+    "hexapod/HexapodCommand";                                       ///< TCS / engineer commands
+inline constexpr const char* kTrackTarget = "hexapod/TrackTarget";  ///< time-tagged tracking poses
+inline constexpr const char* kHexapodStatus = "hexapod/HexapodStatus";  ///< 20 Hz status, durable
+inline constexpr const char* kHexapodEvent = "hexapod/HexapodEvent";    ///< state changes, durable
 inline constexpr const char* kSimSensorReadings = "hexapod/sim/SensorReadings";
 inline constexpr const char* kSimActuatorDrive = "hexapod/sim/ActuatorDrive";
 inline constexpr const char* kSimActuatorStatus = "hexapod/sim/ActuatorStatus";
@@ -63,12 +64,17 @@ inline constexpr const char* kSimFault = "hexapod/sim/Fault";
 
 /// QoS kinds (profile "<kind>.writer" / "<kind>.reader" in the XML file).
 namespace qos {
-inline constexpr const char* kLoop = "loop";        ///< 1 kHz control data: best effort, keep last, deadline
-inline constexpr const char* kHealth = "health";    ///< heartbeats: reliable, transient local, liveliness
+inline constexpr const char* kLoop =
+    "loop";  ///< 1 kHz control data: best effort, keep last, deadline
+inline constexpr const char* kHealth =
+    "health";  ///< heartbeats: reliable, transient local, liveliness
 inline constexpr const char* kCommand = "command";  ///< commands and acks: reliable, keep last 32
-inline constexpr const char* kStatus = "status";    ///< HexapodStatus: reliable, transient local, keep last 1
-inline constexpr const char* kEvent = "event";      ///< HexapodEvent: reliable, transient local, keep last 16
-inline constexpr const char* kMonitor = "monitor";  ///< tools watching loop topics: best effort, deeper history
+inline constexpr const char* kStatus =
+    "status";  ///< HexapodStatus: reliable, transient local, keep last 1
+inline constexpr const char* kEvent =
+    "event";  ///< HexapodEvent: reliable, transient local, keep last 16
+inline constexpr const char* kMonitor =
+    "monitor";  ///< tools watching loop topics: best effort, deeper history
 }  // namespace qos
 
 }  // namespace hexapod::dds

@@ -19,12 +19,12 @@ const char* limitKindName(LimitKind k);
 /// The first limit a pose violates.
 struct Violation {
   LimitKind kind = LimitKind::StrokeMin;
-  std::string set;        ///< "actuator" / "sensor"
-  int leg = 0;            ///< 1-based
-  std::string other_set;  ///< Clearance only
-  int other_leg = 0;      ///< Clearance only, 1-based
-  double value = 0;       ///< length (m), angle (rad) or distance (m)
-  double bound = 0;       ///< the limit it crossed
+  std::string set;               ///< "actuator" / "sensor"
+  int leg = 0;                   ///< 1-based
+  std::string other_set;         ///< Clearance only
+  int other_leg = 0;             ///< Clearance only, 1-based
+  double value = 0;              ///< length (m), angle (rad) or distance (m)
+  double bound = 0;              ///< the limit it crossed
   std::string describe() const;  ///< e.g. "actuator 3 length at max 1.4245 m"
 };
 

@@ -15,11 +15,11 @@ struct LegSetModel {
   LegSet legs;
   Points6 base_axes;      ///< joint mounting axes, unit, base frame (sense base -> platform)
   Points6 platform_axes;  ///< unit, platform frame
-  double min_length = 0;                                          ///< m
-  double max_length = std::numeric_limits<double>::infinity();    ///< m
-  double max_base_joint_angle = M_PI;                             ///< rad from base_axes
-  double max_platform_joint_angle = M_PI;                         ///< rad from platform_axes
-  double leg_diameter = 0;                                        ///< m
+  double min_length = 0;  ///< m
+  double max_length = std::numeric_limits<double>::infinity();  ///< m
+  double max_base_joint_angle = M_PI;                           ///< rad from base_axes
+  double max_platform_joint_angle = M_PI;                       ///< rad from platform_axes
+  double leg_diameter = 0;                                      ///< m
 };
 
 /// Both leg sets, the home pose and the pivot (platform frame).
@@ -40,7 +40,8 @@ Pose applyMotion(const Pose& from, const Eigen::Vector3d& pivot_platform, const 
 
 /// d lengths / d m at `pose` for the motion coordinates of applyMotion (rotations about the
 /// pivot): lengthJacobian(legs, pose) * [[I, -[P - c]x], [0, I]], c the pivot in base frame.
-Matrix6d motionJacobian(const LegSet& legs, const Pose& pose, const Eigen::Vector3d& pivot_platform);
+Matrix6d motionJacobian(const LegSet& legs, const Pose& pose,
+                        const Eigen::Vector3d& pivot_platform);
 
 /// Names of the six motion axes, for tables: "x", "y", "z", "rx", "ry", "rz".
 const char* axisName(int axis);

@@ -25,9 +25,9 @@ struct SliceOptions {
 };
 
 struct SlicePoint {
-  double angle = 0;   ///< rad, in the slice plane from its first axis (x) towards the second
-  double radius = 0;  ///< m, the last feasible distance from the centre
-  double u = 0, v = 0;  ///< m, boundary point: (x, z) or (x, y) offsets from home
+  double angle = 0;      ///< rad, in the slice plane from its first axis (x) towards the second
+  double radius = 0;     ///< m, the last feasible distance from the centre
+  double u = 0, v = 0;   ///< m, boundary point: (x, z) or (x, y) offsets from home
   bool limited = false;  ///< false: still feasible at max_radius
   Violation limit;       ///< what stops the ray (when limited)
 };

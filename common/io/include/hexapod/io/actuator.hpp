@@ -12,7 +12,7 @@ namespace hexapod::io {
 struct ActuatorDemand {
   std::uint64_t source_seq = 0, source_time_ns = 0;  ///< the sensor sample it descends from
   bool brake = true;                                 ///< true: brakes on, nothing moves
-  std::array<double, 6> force_n{};                   ///< N, + pushes the platform away from the base
+  std::array<double, 6> force_n{};  ///< N, + pushes the platform away from the base
 };
 
 /// What a driver reports back.
@@ -40,8 +40,8 @@ struct ActuatorRequest {
 };
 
 struct ActuatorLimits {
-  double force_limit_n = 3e4;      ///< N, |force| per amplifier
-  double command_timeout_s = 0.02; ///< s, no command for this long -> brakes on
+  double force_limit_n = 3e4;       ///< N, |force| per amplifier
+  double command_timeout_s = 0.02;  ///< s, no command for this long -> brakes on
 };
 /// Throws std::invalid_argument naming the field.
 void validate(const ActuatorLimits& l);

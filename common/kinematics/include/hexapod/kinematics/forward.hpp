@@ -30,20 +30,20 @@ Pose nominalHome(const LegSet& legs, const Vector6d& lengths);
 WorkspaceBox defaultWorkspace(const LegSet& legs, const Vector6d& lengths);
 
 struct FkSolution {
-  Pose pose;              ///< canonical (w >= 0)
-  double residual = 0;    ///< max_n |L_n(pose) - measured_n|, m
+  Pose pose;            ///< canonical (w >= 0)
+  double residual = 0;  ///< max_n |L_n(pose) - measured_n|, m
 };
 
 /// Why a solve selected nothing. Text: toString(); the numbers behind it are in the result
 /// (the residual of solutions[0] for NoSolutionNearReference, count() for Ambiguous).
 enum class FkError : std::uint8_t {
   None = 0,
-  NotFinite,               ///< lengths or reference pose not finite
-  NotPositive,             ///< start-up solve: lengths must be finite and positive
-  NoSolutionNearReference, ///< tracking: the residual stays above the acceptance tolerance
-  NoRealSolution,          ///< closed form: negative squares, lengths inconsistent with the geometry
-  NoCandidateReaches,      ///< closed form: no candidate polishes down to the lengths
-  NoneAboveBase,           ///< start-up rule: no candidate with the platform above the base
+  NotFinite,                ///< lengths or reference pose not finite
+  NotPositive,              ///< start-up solve: lengths must be finite and positive
+  NoSolutionNearReference,  ///< tracking: the residual stays above the acceptance tolerance
+  NoRealSolution,      ///< closed form: negative squares, lengths inconsistent with the geometry
+  NoCandidateReaches,  ///< closed form: no candidate polishes down to the lengths
+  NoneAboveBase,       ///< start-up rule: no candidate with the platform above the base
   NoneInStartupWorkspace,  ///< start-up rule: none above the base inside the start-up workspace
   NoneInsideWorkspace,     ///< global solve: every converged pose lies outside the workspace
   Ambiguous,               ///< global solve: several distinct poses inside the workspace fit
@@ -66,7 +66,9 @@ class FkSolutions {
     items_[static_cast<std::size_t>(n_++)] = s;
     return true;
   }
-  void resize(std::size_t n) noexcept { n_ = static_cast<int>(std::min<std::size_t>(n, kMaxFkSolutions)); }
+  void resize(std::size_t n) noexcept {
+    n_ = static_cast<int>(std::min<std::size_t>(n, kMaxFkSolutions));
+  }
   const FkSolution& operator[](std::size_t i) const noexcept { return items_[i]; }
   FkSolution& operator[](std::size_t i) noexcept { return items_[i]; }
   const FkSolution* begin() const noexcept { return items_.data(); }
@@ -78,13 +80,13 @@ class FkSolutions {
 };
 
 struct FkResult {
-  FkSolutions solutions;              ///< candidates found (empty: none)
-  int selected = -1;                  ///< index into solutions; -1 if none could be chosen
+  FkSolutions solutions;  ///< candidates found (empty: none)
+  int selected = -1;      ///< index into solutions; -1 if none could be chosen
   /// Upper bound on cond_2(length Jacobian) at the selected pose: ||J||_F ||J^-1||_F, within
   /// [cond_2, 6 cond_2] (conditionBound()); 0 when not computed, inf when singular.
   double condition = 0;
-  double inverse_norm = 0;            ///< ||J^-1||_F at the selected pose (>= ||J^-1||_2); 0: not computed
-  FkError error = FkError::None;      ///< why nothing was selected (None when selected >= 0)
+  double inverse_norm = 0;  ///< ||J^-1||_F at the selected pose (>= ||J^-1||_2); 0: not computed
+  FkError error = FkError::None;  ///< why nothing was selected (None when selected >= 0)
   bool ok() const { return selected >= 0; }
   const Pose& pose() const { return solutions[static_cast<std::size_t>(selected)].pose; }
 };

@@ -37,14 +37,14 @@ struct JointAxes {
 struct HexapodGeometry {
   std::string name;
   std::string description;
-  std::string source;             ///< the file it came from
+  std::string source;  ///< the file it came from
   LegSet actuators;
   SensorGeometry sensors;
   Pose home;
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< m, platform frame
   Payload payload;
   Limits limits;
-  WorkspaceBox workspace;         ///< its home is `home`
+  WorkspaceBox workspace;  ///< its home is `home`
   JointAxes actuator_axes;
   JointAxes sensor_axes;
   double actuator_axial_stiffness = 0;  ///< N/m per leg

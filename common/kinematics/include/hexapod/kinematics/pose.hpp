@@ -5,7 +5,7 @@
 namespace hexapod {
 
 struct Pose {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< m, base frame
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< m, base frame
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< platform -> base
 
   Eigen::Matrix3d R() const { return rotation.toRotationMatrix(); }

@@ -7,9 +7,9 @@
 namespace hexapod {
 
 struct Payload {
-  double mass = 0;                                             ///< kg
-  Eigen::Vector3d com_platform = Eigen::Vector3d::Zero();      ///< m, platform frame
-  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();       ///< kg m^2 about the COM, platform axes
+  double mass = 0;                                         ///< kg
+  Eigen::Vector3d com_platform = Eigen::Vector3d::Zero();  ///< m, platform frame
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();   ///< kg m^2 about the COM, platform axes
 };
 
 /// Gravity in the base frame for a telescope at `elevation` (rad). Convention: the base Z

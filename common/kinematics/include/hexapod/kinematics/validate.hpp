@@ -1,7 +1,7 @@
 #pragma once
 // Geometry validation with the reason and the number (issue 2 section 2, design points 1
-// and 4 in docs/kinematics.md): checks at configuration time, and the conditioning of a leg set over a workspace
-// expressed as the pose uncertainty a given sensor noise gives.
+// and 4 in docs/kinematics.md): checks at configuration time, and the conditioning of a leg set
+// over a workspace expressed as the pose uncertainty a given sensor noise gives.
 #include "hexapod/kinematics/forward.hpp"
 
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
-// The wrench equivalence of seed 000 section 3.4, done right (design point 5, docs/kinematics.md): moments are
-// taken about a point on each line of action, so sensor moments do not vanish.
+// The wrench equivalence of seed 000 section 3.4, done right (design point 5, docs/kinematics.md):
+// moments are taken about a point on each line of action, so sensor moments do not vanish.
 #include "hexapod/kinematics/inverse.hpp"
 
 namespace hexapod {

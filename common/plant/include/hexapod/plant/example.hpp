@@ -9,10 +9,10 @@
 
 namespace hexapod::plant::example {
 
-LegSet actuators();      ///< base r 1.2 m, platform r 0.9 m, all joints in z = 0
-LegSet sensors();        ///< crossed 6-6 `general` layout, base r 1.05 m, platform r 0.75 m
-Payload payload();       ///< 5000 kg, COM (0,0,0.5) m, inertia diag(1667,1667,2500) kg m^2
-Pose home();             ///< platform origin at (0, 0, 1.0) m, R = I
-Eigen::Vector3d pivot(); ///< (0, 0, 0.5) m, platform frame
+LegSet actuators();       ///< base r 1.2 m, platform r 0.9 m, all joints in z = 0
+LegSet sensors();         ///< crossed 6-6 `general` layout, base r 1.05 m, platform r 0.75 m
+Payload payload();        ///< 5000 kg, COM (0,0,0.5) m, inertia diag(1667,1667,2500) kg m^2
+Pose home();              ///< platform origin at (0, 0, 1.0) m, R = I
+Eigen::Vector3d pivot();  ///< (0, 0, 0.5) m, platform frame
 
 }  // namespace hexapod::plant::example

@@ -18,13 +18,13 @@ namespace hexapod::plant {
 
 /// One actuator's drive train (all six share it). Lengths are leg lengths (m).
 struct ActuatorParams {
-  double stiffness = 2e8;           ///< N/m, series spring (screw, nut, joints, mounts)
-  double damping = 2e4;             ///< N s/m, in parallel with the spring
-  double reflected_mass = 50;       ///< kg, motor + screw inertia reflected to the leg axis
-  double viscous_friction = 2e3;    ///< N s/m, on the motor velocity
-  double coulomb_friction = 100;    ///< N, smoothed: Fc tanh(v / coulomb_velocity)
-  double coulomb_velocity = 1e-3;   ///< m/s, smoothing velocity of the Coulomb term
-  double force_limit = 5e4;         ///< N, amplifier saturation (symmetric)
+  double stiffness = 2e8;             ///< N/m, series spring (screw, nut, joints, mounts)
+  double damping = 2e4;               ///< N s/m, in parallel with the spring
+  double reflected_mass = 50;         ///< kg, motor + screw inertia reflected to the leg axis
+  double viscous_friction = 2e3;      ///< N s/m, on the motor velocity
+  double coulomb_friction = 100;      ///< N, smoothed: Fc tanh(v / coulomb_velocity)
+  double coulomb_velocity = 1e-3;     ///< m/s, smoothing velocity of the Coulomb term
+  double force_limit = 5e4;           ///< N, amplifier saturation (symmetric)
   double servo_time_constant = 3e-4;  ///< s, first-order lag of the current (force) loop
   double encoder_resolution = 5e-9;   ///< m, quantum of motorPositions() (0: none)
 };
@@ -39,13 +39,13 @@ struct SensorParams {
 struct PlantParams {
   LegSet actuators;
   LegSet sensors;
-  Payload payload;                 ///< the whole moving mass (platform + instrument)
+  Payload payload;                        ///< the whole moving mass (platform + instrument)
   double elevation = 1.5707963267948966;  ///< rad, telescope elevation (pi/2: zenith)
-  double g0 = 9.80665;             ///< m/s^2
+  double g0 = 9.80665;                    ///< m/s^2
   ActuatorParams actuator;
   SensorParams sensor;
-  double substep = 5e-5;           ///< s, internal RK4 step (20 kHz)
-  Pose initial_pose;               ///< the plant starts at rest here, legs loaded statically
+  double substep = 5e-5;  ///< s, internal RK4 step (20 kHz)
+  Pose initial_pose;      ///< the plant starts at rest here, legs loaded statically
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -69,9 +69,9 @@ inline constexpr std::uint8_t kStatusOk = 0;
 inline constexpr std::uint8_t kStatusNoSignal = 1;
 
 struct SensorReading {
-  double time = 0;                    ///< s, plant time of the sample
-  std::uint64_t sequence = 0;         ///< counts readSensors() calls
-  Vector6d lengths = Vector6d::Zero();  ///< m, NaN for a channel without signal
+  double time = 0;                       ///< s, plant time of the sample
+  std::uint64_t sequence = 0;            ///< counts readSensors() calls
+  Vector6d lengths = Vector6d::Zero();   ///< m, NaN for a channel without signal
   std::array<std::uint8_t, 6> status{};  ///< kStatusOk or bits
   bool allOk() const {
     for (auto s : status)

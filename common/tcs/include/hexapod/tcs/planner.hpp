@@ -38,7 +38,17 @@ struct ActiveLimits {
 };
 
 enum class CommandKind {
-  Enable, Disable, MoveAbsolute, MoveRelative, Home, Stop, Abort, ClearFault, SetPivot, SetLimits, Track
+  Enable,
+  Disable,
+  MoveAbsolute,
+  MoveRelative,
+  Home,
+  Stop,
+  Abort,
+  ClearFault,
+  SetPivot,
+  SetLimits,
+  Track
 };
 const char* toString(CommandKind k);
 
@@ -46,8 +56,8 @@ struct Command {
   std::uint64_t id = 0;  ///< > 0
   std::string sender;    ///< not empty
   CommandKind kind = CommandKind::Stop;
-  double valid_until = 0;  ///< s, planner clock; <= 0: no deadline
-  trajectory::UserPose target;         ///< MoveAbsolute / MoveRelative
+  double valid_until = 0;                           ///< s, planner clock; <= 0: no deadline
+  trajectory::UserPose target;                      ///< MoveAbsolute / MoveRelative
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< SetPivot, platform frame
   /// SetLimits: a field <= 0 (or a zero vector component) keeps the active value.
   ActiveLimits limits{trajectory::MoveLimits{{0, 0, 0}, {0, 0, 0}}, trajectory::WorkspaceLimits{}};
@@ -80,10 +90,10 @@ struct Event {
 
 /// What the planner knows of the rest of the system at a step.
 struct PlannerInputs {
-  double time = 0;               ///< s, planner clock
-  std::optional<Pose> estimate;  ///< valid, fresh estimated platform pose; nullopt otherwise
-  bool controller_fault = false; ///< the controller is in FAULT (or gone)
-  std::string controller_text;   ///< its reason
+  double time = 0;                ///< s, planner clock
+  std::optional<Pose> estimate;   ///< valid, fresh estimated platform pose; nullopt otherwise
+  bool controller_fault = false;  ///< the controller is in FAULT (or gone)
+  std::string controller_text;    ///< its reason
   /// Planner-clock time the controller made that report (its Health publish time); nullopt:
   /// the report is current (e.g. "no Health for 1 s"). A FAULT reported before the planner's
   /// last enable says nothing about the controller since that enable (the enable edge clears
@@ -92,8 +102,8 @@ struct PlannerInputs {
 };
 
 struct SetpointOut {
-  bool enable = false;  ///< false: the controller must hold (safe state)
-  trajectory::PoseSample sample;    ///< pose, velocity, acceleration (base frame)
+  bool enable = false;            ///< false: the controller must hold (safe state)
+  trajectory::PoseSample sample;  ///< pose, velocity, acceleration (base frame)
   bool in_motion = false;
   std::uint64_t command_id = 0;  ///< the move / track being executed (0: none)
 };

@@ -8,18 +8,18 @@
 namespace hexapod::telemetry {
 
 struct SequenceObservation {
-  bool first = false;             // first sample seen from this writer
-  std::uint64_t missing_from = 0; // first missing sequence number (valid if missing > 0)
-  std::uint64_t missing = 0;      // number of sequence numbers skipped before this one
-  bool out_of_order = false;      // sequence <= last seen (duplicate or reordered)
+  bool first = false;              // first sample seen from this writer
+  std::uint64_t missing_from = 0;  // first missing sequence number (valid if missing > 0)
+  std::uint64_t missing = 0;       // number of sequence numbers skipped before this one
+  bool out_of_order = false;       // sequence <= last seen (duplicate or reordered)
 };
 
 struct WriterSequenceState {
   std::uint64_t first = 0;
   std::uint64_t last = 0;
   std::uint64_t received = 0;
-  std::uint64_t gaps = 0;          // gap events
-  std::uint64_t missing = 0;       // sequence numbers missing in total
+  std::uint64_t gaps = 0;     // gap events
+  std::uint64_t missing = 0;  // sequence numbers missing in total
   std::uint64_t out_of_order = 0;
 };
 

@@ -19,8 +19,8 @@ struct ReadIssue {
   enum class Kind { Corrupt, TruncatedTail };
   Kind kind = Kind::Corrupt;
   std::string file;
-  std::uint64_t offset = 0;        // byte offset of the damaged frame
-  std::uint64_t skipped_bytes = 0; // bytes skipped until the next good record (or end of file)
+  std::uint64_t offset = 0;         // byte offset of the damaged frame
+  std::uint64_t skipped_bytes = 0;  // bytes skipped until the next good record (or end of file)
   std::string message;
 
   // "<file>: offset <n>: <message> (skipped <k> bytes)"
@@ -53,7 +53,8 @@ class FrameReader {
   const std::vector<ReadIssue>& issues() const { return issues_; }
 
  private:
-  bool frameAt(std::uint64_t pos, std::string_view& payload, std::string& why, bool& truncated) const;
+  bool frameAt(std::uint64_t pos, std::string_view& payload, std::string& why,
+               bool& truncated) const;
   std::uint64_t resync(std::uint64_t from) const;  // next offset whose frame is valid, or size_
 
   std::string path_;

@@ -31,7 +31,8 @@ struct Value {
 struct FieldValue {
   std::string path;    // "extra[2]", "pose.position_m[0]"
   std::string column;  // path with sequence indices as "[]": "extra[]" (fixed arrays keep theirs)
-  const std::string* unit = nullptr;  // points into the decoder (may be empty, never null once decoded)
+  const std::string* unit =
+      nullptr;  // points into the decoder (may be empty, never null once decoded)
   Value value;
 };
 

@@ -24,12 +24,12 @@ std::string makeRecordingId(std::int64_t wall_ns);
 
 struct SegmentWriterOptions {
   std::string directory;
-  std::string prefix = "rec";                     // file names: <prefix>-<id>-<NNNNN>.hxr
-  std::uint64_t max_segment_bytes = 256ull << 20; // rotate when a segment reaches this size
-  double max_segment_seconds = 600.0;             // rotate when a segment is this old (<=0: never)
-  double flush_interval_s = 0.2;                  // buffer handed to the kernel at least this often
-  std::size_t buffer_bytes = 1u << 20;            // or when the buffer reaches this size
-  bool fsync_on_rotate = true;                    // fdatasync a segment when it is closed
+  std::string prefix = "rec";                      // file names: <prefix>-<id>-<NNNNN>.hxr
+  std::uint64_t max_segment_bytes = 256ull << 20;  // rotate when a segment reaches this size
+  double max_segment_seconds = 600.0;              // rotate when a segment is this old (<=0: never)
+  double flush_interval_s = 0.2;        // buffer handed to the kernel at least this often
+  std::size_t buffer_bytes = 1u << 20;  // or when the buffer reaches this size
+  bool fsync_on_rotate = true;          // fdatasync a segment when it is closed
 };
 
 struct SegmentWriterStats {
@@ -38,7 +38,8 @@ struct SegmentWriterStats {
   std::uint64_t bytes = 0;
   std::uint32_t segments = 0;
   std::uint64_t failed_records = 0;  // records refused because of an error (write() false)
-  std::uint64_t lost_samples = 0;    // samples not on disk: refused, or in the buffer when writing failed
+  std::uint64_t lost_samples =
+      0;  // samples not on disk: refused, or in the buffer when writing failed
 };
 
 class SegmentWriter {
@@ -91,10 +92,10 @@ class SegmentWriter {
   int fd_ = -1;
   std::string current_path_;
   std::string previous_name_;
-  std::uint64_t file_bytes_ = 0;         // bytes in the file (written out)
-  std::uint64_t segment_bytes_ = 0;      // bytes in the segment (written + buffered)
+  std::uint64_t file_bytes_ = 0;     // bytes in the file (written out)
+  std::uint64_t segment_bytes_ = 0;  // bytes in the segment (written + buffered)
   std::uint64_t segment_records_ = 0;
-  std::uint64_t buffered_samples_ = 0;   // samples in buffer_
+  std::uint64_t buffered_samples_ = 0;  // samples in buffer_
   std::int64_t segment_opened_ns_ = 0;
   std::int64_t last_flush_ns_ = 0;
   std::int64_t first_sample_ns_ = 0;
@@ -104,6 +105,5 @@ class SegmentWriter {
   std::string error_;
   SegmentWriterStats stats_;
 };
-
 
 }  // namespace hexapod::telemetry

@@ -19,8 +19,8 @@ class Motion {
 
 /// A straight-line move (translation of the pivot on a line, rotation about it by slerp, one
 /// jerk-limited profile). Throws std::invalid_argument as PointToPointMove does.
-std::unique_ptr<Motion> makeMove(const Pose& start, const Pose& goal, const Eigen::Vector3d& pivot_platform,
-                                 const MoveLimits& limits);
+std::unique_ptr<Motion> makeMove(const Pose& start, const Pose& goal,
+                                 const Eigen::Vector3d& pivot_platform, const MoveLimits& limits);
 
 /// A controlled stop from `now` (a sample of the running motion or of tracking, with its
 /// velocity and acceleration): jerk-limited deceleration to rest along the current direction
@@ -34,7 +34,8 @@ std::unique_ptr<Motion> makeStop(const PoseSample& now, const Eigen::Vector3d& p
 /// replaced by a smooth one to `goal` — setpoint, velocity and acceleration continuous at the
 /// switch, velocity / acceleration / jerk within `limits` throughout, ending at rest at goal.
 /// The result's t = 0 is the switch instant.
-std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now, const Pose& goal,
-                                  const Eigen::Vector3d& pivot_platform, const MoveLimits& limits);
+std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now,
+                                  const Pose& goal, const Eigen::Vector3d& pivot_platform,
+                                  const MoveLimits& limits);
 
 }  // namespace hexapod::trajectory

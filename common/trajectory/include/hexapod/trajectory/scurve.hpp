@@ -36,9 +36,9 @@ class ScurveProfile {
 
   double distance_ = 0;
   double jerk_ = 0;
-  double tj_ = 0;   // jerk segment
-  double ta_ = 0;   // whole acceleration phase (2 tj + constant-acceleration time)
-  double tv_ = 0;   // cruise
+  double tj_ = 0;  // jerk segment
+  double ta_ = 0;  // whole acceleration phase (2 tj + constant-acceleration time)
+  double tv_ = 0;  // cruise
   double v_peak_ = 0, a_peak_ = 0;
 };
 

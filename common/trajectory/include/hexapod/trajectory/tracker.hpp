@@ -20,7 +20,8 @@ struct TrackPoint {
   enum class Status { Interpolated, Extrapolated, Lost, NotStarted };
   Status status = Status::NotStarted;
   UserPose pose;
-  Eigen::Matrix<double, 6, 1> velocity = Eigen::Matrix<double, 6, 1>::Zero();      ///< d(translation, rotation)/dt
+  Eigen::Matrix<double, 6, 1> velocity =
+      Eigen::Matrix<double, 6, 1>::Zero();  ///< d(translation, rotation)/dt
   Eigen::Matrix<double, 6, 1> acceleration = Eigen::Matrix<double, 6, 1>::Zero();
 };
 

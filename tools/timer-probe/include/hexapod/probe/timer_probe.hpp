@@ -21,13 +21,14 @@
 namespace hexapod::probe {
 
 struct TimerFloor {
-  dds::LatencySummary wake;    ///< wake-up lateness after the deadline, us
+  dds::LatencySummary wake;  ///< wake-up lateness after the deadline, us
   std::uint64_t wakes = 0;
-  std::uint64_t late = 0;      ///< wakes more than one period after their deadline (missed periods)
+  std::uint64_t late = 0;  ///< wakes more than one period after their deadline (missed periods)
   double late_fraction = 0;
-  int threads = 0;             ///< probe threads: one per CPU asked for
-  bool realtime = false;       ///< every thread got SCHED_FIFO (else the figures include normal scheduling)
-  bool pinned = false;         ///< every thread is pinned to its CPU
+  int threads = 0;  ///< probe threads: one per CPU asked for
+  bool realtime =
+      false;  ///< every thread got SCHED_FIFO (else the figures include normal scheduling)
+  bool pinned = false;  ///< every thread is pinned to its CPU
   /// Per probe thread: its CPU (-1: unpinned) and its late fraction. An idle-polled CPU (the
   /// loop's, ServiceCommon.idle_poll) has a far lower floor than one that halts.
   std::vector<std::pair<int, double>> late_fraction_by_cpu;
@@ -53,13 +54,15 @@ struct RateLimits {
 /// nullopt when `f` (measured with period `period_us`) holds the rate; otherwise one plain
 /// sentence saying what this machine missed, with the figure. A floor without wakes holds
 /// nothing.
-std::optional<std::string> rateProblem(const TimerFloor& f, double period_us, const RateLimits& limits = {});
+std::optional<std::string> rateProblem(const TimerFloor& f, double period_us,
+                                       const RateLimits& limits = {});
 
 class TimerProbe {
  public:
   /// Starts one probe thread per CPU of `cpus` now (empty: one unpinned thread); priority:
   /// SCHED_FIFO priority (1..99), or 0 for normal scheduling (what a SCHED_OTHER process sees).
-  TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds, std::vector<int> cpus);
+  TimerProbe(std::chrono::nanoseconds period, int priority, double expected_seconds,
+             std::vector<int> cpus);
   ~TimerProbe();
   TimerProbe(const TimerProbe&) = delete;
   TimerProbe& operator=(const TimerProbe&) = delete;

@@ -3,9 +3,9 @@
 // no DDS): a TopicDataType that registers under any type name and carries the serialized sample
 // unchanged (CDR bytes with their encapsulation header). The recorder subscribes with it to
 // types it was not compiled with; hexapod-log replay publishes recorded payloads with it.
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/Guid.h>
 #include <fastdds/rtps/common/Time_t.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstdint>
 #include <string>
@@ -30,7 +30,8 @@ class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
   void deleteData(void* data) override;
   // The key fields are unknown without the type: every sample maps to one instance (the key hash
   // writers send inline, when present, is what Fast DDS uses instead).
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override;
 };
 
 // 16 bytes: GUID prefix then entity id.

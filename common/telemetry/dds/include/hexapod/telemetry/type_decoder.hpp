@@ -34,7 +34,8 @@ inline constexpr std::size_t kMaxTypeDepth = 32;               // nesting of str
 inline constexpr std::size_t kMaxDecodedValues = 1u << 20;     // leaf values of one sample
 
 // False (and *why set) if the factory does not know `type_name` or it uses kinds not listed above.
-bool describeType(const std::string& type_name, pb::TypeDefinition& out, std::string* why = nullptr);
+bool describeType(const std::string& type_name, pb::TypeDefinition& out,
+                  std::string* why = nullptr);
 
 class TypeDecoder {
  public:

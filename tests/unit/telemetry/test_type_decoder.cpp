@@ -262,6 +262,16 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     const char* const names[] = {"STATE_STARTING", "STATE_STANDBY", "STATE_DISABLED",
                                  "STATE_ENABLED",  "STATE_FAULT",   "STATE_STOPPING"};
     f.pick("state", x.state(), names);
+    const char* const reasons[] = {"REASON_NONE",
+                                   "REASON_WAITING_FOR_INPUT",
+                                   "REASON_INPUT_MISSING",
+                                   "REASON_SENSOR_CHANNEL",
+                                   "REASON_POSE_INVALID",
+                                   "REASON_CONTROL_FAULT",
+                                   "REASON_PLANNER_FAULT",
+                                   "REASON_BRAKED",
+                                   "REASON_SERVICE_SPECIFIC"};
+    f.pick("reason", x.reason(), reasons);
     f.set("error_code", x.error_code());
     f.set("text", x.text());
     f.set("publish_time_ns", x.publish_time_ns());

@@ -11,4 +11,6 @@ add_library(hexapod_control
 )
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hexapod_control PUBLIC hexapod::kinematics)
+# fmt: the estimator's reason text, formatted into a fixed buffer at a change of reason.
+find_package(fmt REQUIRED)
+target_link_libraries(hexapod_control PUBLIC hexapod::kinematics PRIVATE fmt::fmt)

@@ -4,9 +4,11 @@
 
 #include <Eigen/SVD>
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 namespace hexapod::control {
 
@@ -20,6 +22,15 @@ void validate(const EstimatorParams& p) {
   if (!(p.sensor_noise >= 0) || !std::isfinite(p.sensor_noise))
     throw std::invalid_argument("EstimatorParams.sensor_noise (m) must be >= 0");
 }
+
+namespace {
+/// Formats into a fixed buffer, cut at its size (no allocation), always terminated.
+template <std::size_t N, class... A>
+void format(char (&buf)[N], fmt::format_string<A...> f, A&&... a) {
+  const auto r = fmt::format_to_n(buf, N - 1, f, std::forward<A>(a)...);
+  *r.out = '\0';
+}
+}  // namespace
 
 PoseEstimator::PoseEstimator(const EstimatorParams& p)
     : params_((validate(p), p)), fk_(p.sensors, p.workspace) {}
@@ -39,26 +50,25 @@ void PoseEstimator::setReason(EstimateReason code, int channel, int status, FkEr
       o.reason[0] = '\0';
       break;
     case EstimateReason::ChannelBad:
-      std::snprintf(o.reason, sizeof o.reason, "sensor channel %d status %d", channel, status);
+      format(o.reason, "sensor channel {} status {}", channel, status);
       break;
     case EstimateReason::LengthsNotFinite:
-      std::snprintf(o.reason, sizeof o.reason, "sensor lengths not finite");
+      format(o.reason, "sensor lengths not finite");
       break;
     case EstimateReason::ForwardKinematics:
-      std::snprintf(o.reason, sizeof o.reason, "forward kinematics: %.90s", toString(fk));
+      format(o.reason, "forward kinematics: {:.90}", toString(fk));
       break;
     case EstimateReason::Residual:
-      std::snprintf(o.reason, sizeof o.reason, "residual > max %.3g m (residual_m has the figure)",
-                    params_.max_residual);
+      format(o.reason, "residual > max {:.3g} m (residual_m has the figure)", params_.max_residual);
       break;
     case EstimateReason::IllConditioned:
-      std::snprintf(o.reason, sizeof o.reason,
-                    "sensor layout ill-conditioned here: cond > max %.3g (cannot meet accuracy)",
-                    params_.max_condition);
+      format(o.reason,
+             "sensor layout ill-conditioned here: cond > max {:.3g} (cannot meet accuracy)",
+             params_.max_condition);
       break;
     case EstimateReason::Uncertainty:
-      std::snprintf(o.reason, sizeof o.reason, "pose uncertainty > required %.3g m (sensor layout)",
-                    params_.max_position_uncertainty);
+      format(o.reason, "pose uncertainty > required {:.3g} m (sensor layout)",
+             params_.max_position_uncertainty);
       break;
   }
 }

@@ -32,7 +32,7 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx,
     : params_(params),
       health_(node, ctx.name, ctx.heartbeat_hz),
       driver_(makeActuatorDriver(params.driver, node)),
-      output_(*driver_, params_.limits),
+      cycle_(*driver_, params_.limits),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
   spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
                params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
@@ -60,33 +60,14 @@ void ActuatorIo::onCommand(const msg::ActuatorCommand& c) {
 }
 
 void ActuatorIo::apply(const msg::ActuatorCommand& c) {
-  io::ActuatorRequest req;
-  req.source_seq = c.header().source_seq();
-  req.source_time_ns = c.header().source_time_ns();
-  req.force_mode = c.mode() == msg::ACTUATOR_FORCE;
-  req.force_n = c.force_n();
-  const bool ok = output_.command(req, nowS());
+  const bool ok = cycle_.apply(c, nowS());
   ++commands_;
   last_command_ = std::chrono::steady_clock::now();
   if (!ok) spdlog::warn("non-finite force command: brake");
   health_.cycle(!ok);
-  const bool brake = output_.demand().brake;
-  health_.set(brake ? msg::STATE_DISABLED : msg::STATE_ENABLED,
-              brake ? msg::REASON_BRAKED : msg::REASON_NONE);
-  publishFeedback();
-}
-
-void ActuatorIo::publishFeedback() {
-  const io::ActuatorDemand& demand = output_.demand();
-  const io::ActuatorStatus st = driver_->status();
-  fb_.header().source_seq(demand.source_seq);
-  fb_.header().source_time_ns(demand.source_time_ns);
-  fb_.mode(demand.brake ? msg::ACTUATOR_BRAKE : msg::ACTUATOR_FORCE);
-  fb_.force_n(st.valid ? st.force_n : demand.force_n);
-  fb_.motor_position_m(st.motor_position_m);
-  fb_.saturated(st.saturated);
-  fb_.brake_engaged(st.valid ? st.brake_engaged : demand.brake);
-  out_->write(fb_);
+  const dds::HealthStatus h = cycle_.health();
+  health_.set(h.state, h.reason, h.error_code, h.text);
+  out_->write(cycle_.feedback());
 }
 
 void ActuatorIo::run() {
@@ -105,13 +86,13 @@ void ActuatorIo::run() {
     });
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
-      if (!output_.watchdog(nowS())) return;
-      health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1,
-                  "no actuator command: brakes on");
-      publishFeedback();
+      if (!cycle_.watchdog(nowS())) return;
+      const dds::HealthStatus h = cycle_.health();
+      health_.set(h.state, h.reason, h.error_code, h.text);
+      out_->write(cycle_.feedback());
     });
   }
-  output_.brake();  // the gate is closed: no command is written any more
+  cycle_.brake();  // the gate is closed: no command is written any more
 }
 
 }  // namespace hexapod::services

@@ -7,6 +7,7 @@
 // Limiting and watchdog: io::ActuatorOutput (common/io): forces clamped to force_limit_n,
 // non-finite forces -> brake; no command for command_timeout_ms -> brake by itself (the
 // amplifier watchdog), repeated while stale.
+#include "actuator_cycle.hpp"
 #include "actuator_driver.hpp"
 #include "hexapod/dds/service.hpp"
 
@@ -32,16 +33,14 @@ class ActuatorIo {
  private:
   void onCommand(const msg::ActuatorCommand& c);  ///< DDS listener thread
   void apply(const msg::ActuatorCommand& c);      ///< inside gate_
-  void publishFeedback();                         ///< inside gate_
 
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
   std::unique_ptr<io::ActuatorDriver> driver_;  // output (hardware)
-  io::ActuatorOutput output_;
+  ActuatorCycle cycle_;                         // limiting, watchdog, feedback (inside gate_)
   dds::ListenerGate gate_;  // onCommand and the watchdog, between construction and stop()
   std::uint64_t commands_ = 0;
   std::chrono::steady_clock::time_point last_command_{};
-  msg::ActuatorFeedback fb_;
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;    // input
   std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;  // output
   dds::StopFlag stop_;

@@ -125,12 +125,9 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
 Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
                        const ControllerParams& params)
     : params_(params),
-      law_(params.law),
-      supervisor_(params.supervisor),
+      core_(params, ctx.clock == dds::ClockMode::Lockstep),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)),
-      t0_(dds::wallNs()),
-      lockstep_(ctx.clock == dds::ClockMode::Lockstep) {
+      out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)) {
   spdlog::info("controller: {} law, kd {:g}",
                params.law.inertia_weighting ? "inertia-weighted" : "plain", params.law.pid.kd(0));
   const auto& ff = params.law.friction_feed_forward;
@@ -165,109 +162,24 @@ void Controller::stop() {
 
 void Controller::onState(const msg::PlatformState& s) {
   gate_.run([&] {
-    state_ = s;
-    ++states_;
+    core_.onState(s);
     cycle(true);
   });
 }
 
 void Controller::cycle(bool fresh_state) {
   const std::uint64_t now_ns = dds::wallNs();
-  have_setpoint_ = setpoint_box_.latest(setpoint_) || have_setpoint_;
-  // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
-  const auto state_before_edge = law_.state();
-  const bool edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
-  if (edge)
-    spdlog::info("{} -> {}", control::toString(state_before_edge), control::toString(law_.state()));
-
-  // Staleness on the wall clock, judged on every wake (arrival or timer).
-  auto age = [&](std::uint64_t t) {
-    return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9;
-  };
-  const double state_age = haveState() ? age(state_.header().source_time_ns()) : INFINITY;
-  const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
-  const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
-                                           law_.state() == control::ControllerState::Enabled);
-  const bool stale = decision.action != control::InputAction::Run;
-  last_cycle_ran_ = !stale;
-  // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
-  // lockstep: there every command answers one simulator step, and a keep-alive with an old
-  // sequence could overwrite the answer in actuator_io's mailbox).
-  const bool keep_alive = !lockstep_ && now_ns - last_publish_ns_ >= 10'000'000;
-  if (!fresh_state && !edge && !stale && !keep_alive) return;
-
-  const auto before = law_.state();
-  if (decision.action == control::InputAction::Latch) {
-    law_.enterSafeState(decision.reason);
-  } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
-    // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
-    // jitter of arrival times, and identical in real time and lockstep. Staleness is judged
-    // above on the wall clock, so the law's own timeout checks see age 0.
-    control::DecoupledInput in;
-    in.sensor_time = static_cast<double>(state_.header().source_seq()) * params_.period_s;
-    in.now = in.sensor_time;
-    in.setpoint_time = in.sensor_time;
-    for (int n = 0; n < 6; ++n) in.measured_lengths(n) = state_.sensor_lengths_m()[n];
-    in.sensors_ok = state_.valid();
-    in.pose_valid = state_.valid();
-    const auto& p = state_.pose().position_m();
-    const auto& q = state_.pose().quaternion();
-    in.pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
-    in.pose.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-    if (have_setpoint_) {
-      for (int n = 0; n < 6; ++n) {
-        in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n];
-        in.desired_rates(n) = setpoint_.sensor_velocity_mps()[n];
-      }
-    } else {
-      in.desired_lengths = in.measured_lengths;
-    }
-    law_.update(in);
-  }
-  const control::ActuatorCommand& c = law_.command();
-  const auto after = law_.state();
-  if (after == control::ControllerState::Fault && before != after)
-    spdlog::warn("safe state: {}", control::toString(law_.fault()));
-  cmd_.header().source_time_ns(haveState() ? state_.header().source_time_ns() : 0);
-  cmd_.header().source_seq(haveState() ? state_.header().source_seq() : 0);
-  cmd_.mode(control::outputMode(c, after, decision.action) == control::ActuatorMode::Force
-                ? msg::ACTUATOR_FORCE
-                : msg::ACTUATOR_BRAKE);
-  for (int n = 0; n < 6; ++n) cmd_.force_n()[n] = c.force(n);
-  cmd_.state(static_cast<std::uint32_t>(after));
-  cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
-  cmd_.input_stale(!fresh_state);
-  out_->write(cmd_);
-  last_publish_ns_ = now_ns;
+  const bool have_setpoint = setpoint_box_.latest(setpoint_);
+  const ControllerStep step =
+      core_.cycle(now_ns, fresh_state, have_setpoint ? &setpoint_ : nullptr);
+  if (step.edge)
+    spdlog::info("{} -> {}", control::toString(step.edge_from), control::toString(step.edge_to));
+  if (!step.command) return;
+  if (step.faulted) spdlog::warn("safe state: {}", control::toString(core_.law().fault()));
+  out_->write(*step.command);
   if (fresh_state) health_.cycle(false);
-  switch (after) {
-    case control::ControllerState::Enabled:
-      health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
-      break;
-    case control::ControllerState::Disabled:
-      if (haveState())
-        health_.set(msg::STATE_DISABLED, msg::REASON_NONE);
-      else
-        health_.set(msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state");
-      break;
-    case control::ControllerState::Fault:
-      health_.set(msg::STATE_FAULT, msg::REASON_CONTROL_FAULT,
-                  static_cast<std::uint32_t>(law_.fault()), control::toString(law_.fault()));
-      break;
-  }
-}
-
-std::chrono::nanoseconds Controller::nextCheck(std::chrono::nanoseconds check) const {
-  if (!haveState() || !have_setpoint_ || !last_cycle_ran_) return check;
-  // Wall-clock instants at which the state or the setpoint turns stale, or a keep-alive is due.
-  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
-  const std::int64_t now = static_cast<std::int64_t>(dds::wallNs());
-  std::int64_t due =
-      static_cast<std::int64_t>(state_.header().source_time_ns()) + ns(params_.law.sensor_timeout);
-  due = std::min(due, static_cast<std::int64_t>(setpoint_.header().publish_time_ns()) +
-                          ns(params_.law.setpoint_timeout));
-  if (!lockstep_) due = std::min(due, static_cast<std::int64_t>(last_publish_ns_) + 10'000'000);
-  return std::max(check, std::chrono::nanoseconds(due - now));
+  const dds::HealthStatus h = core_.health();
+  health_.set(h.state, h.reason, h.error_code, h.text);
 }
 
 void Controller::run() {
@@ -281,20 +193,16 @@ void Controller::run() {
     std::chrono::nanoseconds wait = check;
     std::uint64_t seen = 0;
     gate_.run([&] {
-      wait = nextCheck(check);
-      seen = states_;
+      wait = core_.nextCheck(check, dds::wallNs());
+      seen = core_.states();
     });
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
-      if (states_ == seen) cycle(false);
+      if (core_.states() == seen) cycle(false);
     });
   }
   // Leaving (the gate is closed: no cycle runs any more): one last brake command.
-  law_.enterSafeState(control::FaultCode::Commanded);
-  cmd_.mode(msg::ACTUATOR_BRAKE);
-  cmd_.state(static_cast<std::uint32_t>(law_.state()));
-  cmd_.fault_code(static_cast<std::uint32_t>(law_.fault()));
-  out_->write(cmd_);
+  out_->write(core_.stopCommand());
 }
 
 }  // namespace hexapod::services

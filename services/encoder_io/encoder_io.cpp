@@ -5,8 +5,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-
 #include <cmath>
 #include <stdexcept>
 
@@ -79,7 +77,6 @@ void EncoderIo::stop() {
 
 void EncoderIo::run() {
   io::EncoderInput input(*driver_, params_.limits);
-  msg::SensorLengths out;
   const auto timeout =
       std::chrono::nanoseconds(static_cast<long long>(params_.stale_timeout_ms * 1e6));
   while (!stop_.requested()) {
@@ -90,33 +87,15 @@ void EncoderIo::run() {
                     "no readings from the driver");
       continue;
     }
-    const std::uint64_t t = dds::wallNs();  // the sample's time on this computer's clock
-    out.header().source_time_ns(t);
-    if (r == io::EncoderInput::Result::New) {
-      // A repeat (the lockstep simulator re-sends a step nobody answered) goes out unchanged.
-      const auto& s = input.sample();
-      const auto& rep = input.report();
-      out.header().source_seq(s.sequence);
-      out.length_m(s.length_m);
-      for (int n = 0; n < 6; ++n) out.status()[n] = static_cast<msg::ChannelStatus>(rep.status[n]);
-      out.all_ok(rep.all_ok);
-    }
+    const bool is_new = r == io::EncoderInput::Result::New;
+    // The sample's time on this computer's clock.
+    msg::SensorLengths& out =
+        cycle_.onSample(is_new, input.sample(), input.report(), dds::wallNs());
     out_->write(out);
-    if (r != io::EncoderInput::Result::New) continue;
+    if (!is_new) continue;
     health_.cycle(!out.all_ok());
-    if (out.all_ok()) {
-      health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
-    } else {
-      // The text only when the bad channel or its status changes: no string per sample.
-      const int bad = input.report().firstBad();
-      const auto status = input.report().status[bad];
-      if (bad != last_bad_ || status != last_bad_status_) {
-        std::snprintf(bad_text_, sizeof bad_text_, "channel %d %s", bad + 1, io::toString(status));
-        last_bad_ = bad;
-        last_bad_status_ = status;
-      }
-      health_.set(msg::STATE_ENABLED, msg::REASON_SENSOR_CHANNEL, 2, bad_text_);
-    }
+    const dds::HealthStatus h = cycle_.health();
+    health_.set(h.state, h.reason, h.error_code, h.text);
   }
   spdlog::info("encoder_io: stopping ({} samples with a bad channel)", input.badSamples());
 }

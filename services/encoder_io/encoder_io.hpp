@@ -4,6 +4,7 @@
 // publishes SensorLengths for every sample (the device's rate: 1 kHz).
 //   reads:   the driver (simulation: hexapod/sim/SensorReadings)
 //   writes:  hexapod/SensorLengths (loop QoS), hexapod/Health
+#include "encoder_cycle.hpp"
 #include "encoder_driver.hpp"
 #include "hexapod/dds/service.hpp"
 
@@ -32,10 +33,7 @@ class EncoderIo {
   std::unique_ptr<io::EncoderDriver> driver_;             // input
   std::unique_ptr<dds::Writer<msg::SensorLengths>> out_;  // output
   dds::StopFlag stop_;
-  // Health text of the first bad channel, rebuilt only when it changes (run() thread).
-  int last_bad_ = -1;
-  io::ChannelStatus last_bad_status_{};
-  char bad_text_[64] = "";
+  EncoderCycle cycle_;  // the per-sample logic (run() thread)
 };
 
 }  // namespace hexapod::services

@@ -62,8 +62,7 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
                        const HexapodSimParams& params)
     : params_(params),
       clock_(ctx.clock),
-      plant_(params.plant),
-      dt_(1.0 / params.rate_hz),
+      cycle_(params.plant, 1.0 / params.rate_hz),
       health_(node, ctx.name, ctx.heartbeat_hz),
       drive_in_(node.reader<msg::SimActuatorDrive>(
           dds::topic::kSimActuatorDrive, dds::qos::kLoop,
@@ -86,7 +85,7 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
       status_out_(
           node.writer<msg::SimActuatorStatus>(dds::topic::kSimActuatorStatus, dds::qos::kLoop)),
       truth_out_(node.writer<msg::SimTruth>(dds::topic::kSimTruth, dds::qos::kLoop)) {
-  plant_.setBrake(true);
+  cycle_.plant().setBrake(true);
   spdlog::info(
       "hexapod_sim: {} clock, {} Hz, payload {} kg, elevation {:.3f} rad, actuator stiffness "
       "{:.3g} N/m",
@@ -106,6 +105,7 @@ void HexapodSim::applyFaults() {
     std::lock_guard<std::mutex> l(fault_mutex_);
     todo.swap(faults_);
   }
+  plant::Plant& plant = cycle_.plant();
   for (const auto& f : todo) {
     const int ch = static_cast<int>(f.channel());
     if (ch < 0 || ch > 5) continue;
@@ -113,72 +113,38 @@ void HexapodSim::applyFaults() {
                  f.value());
     switch (f.kind()) {
       case msg::FAULT_NONE:
-        plant_.clearFaults();
+        plant.clearFaults();
         break;
       case msg::FAULT_SENSOR_STUCK:
-        plant_.injectSensorFault(ch, plant::SensorFault::Stuck);
+        plant.injectSensorFault(ch, plant::SensorFault::Stuck);
         break;
       case msg::FAULT_SENSOR_DROP:
-        plant_.injectSensorFault(ch, plant::SensorFault::Dropped);
+        plant.injectSensorFault(ch, plant::SensorFault::Dropped);
         break;
       case msg::FAULT_SENSOR_JUMP:
-        plant_.injectSensorFault(ch, plant::SensorFault::Jump, f.value());
+        plant.injectSensorFault(ch, plant::SensorFault::Jump, f.value());
         break;
       case msg::FAULT_ACTUATOR_DEAD:
-        plant_.injectActuatorFault(ch, plant::ActuatorFault::Dead);
+        plant.injectActuatorFault(ch, plant::ActuatorFault::Dead);
         break;
       case msg::FAULT_ACTUATOR_SATURATED:
-        plant_.injectActuatorFault(ch, plant::ActuatorFault::Saturated, f.value() < 0 ? -1 : 1);
+        plant.injectActuatorFault(ch, plant::ActuatorFault::Saturated, f.value() < 0 ? -1 : 1);
         break;
     }
   }
 }
 
 void HexapodSim::publishOutputs() {
-  const std::uint64_t now = dds::wallNs();
-  const auto r = plant_.readSensors();
-  readings_.header().source_seq(step_);
-  readings_.header().source_time_ns(now);
-  readings_.sim_time_ns(static_cast<std::uint64_t>(std::llround(plant_.time() * 1e9)));
-  readings_.lockstep(clock_ == dds::ClockMode::Lockstep);
-  for (int n = 0; n < 6; ++n) {
-    readings_.length_m()[n] = r.lengths(n);
-    readings_.status_bits()[n] = r.status[static_cast<std::size_t>(n)];
-  }
-  readings_out_->write(readings_);
-
-  const Vector6d fd = plant_.driveForces(), xm = plant_.motorPositions();
-  status_.header().source_seq(step_);
-  status_.header().source_time_ns(now);
-  for (int n = 0; n < 6; ++n) {
-    status_.force_n()[n] = fd(n);
-    status_.motor_position_m()[n] = xm(n);
-    status_.saturated()[n] = std::abs(fd(n)) >= params_.plant.actuator.force_limit * (1 - 1e-9);
-  }
-  status_.brake_engaged(plant_.brake());
-  status_out_->write(status_);
-
-  const Pose p = plant_.truePose();
-  const Vector6d ls = plant_.trueSensorLengths(), la = plant_.actuatorLengths();
-  truth_.header() = readings_.header();
-  truth_.sim_time_ns(readings_.sim_time_ns());
-  truth_.pose().position_m({p.position.x(), p.position.y(), p.position.z()});
-  truth_.pose().quaternion({p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()});
-  for (int n = 0; n < 6; ++n) {
-    truth_.sensor_lengths_m()[n] = ls(n);
-    truth_.actuator_lengths_m()[n] = la(n);
-  }
-  truth_out_->write(truth_);
+  cycle_.fillOutputs(dds::wallNs(), clock_ == dds::ClockMode::Lockstep);
+  readings_out_->write(cycle_.readings());
+  status_out_->write(cycle_.status());
+  truth_out_->write(cycle_.truth());
 }
 
 void HexapodSim::stepWith(const msg::SimActuatorDrive& d) {
   applyFaults();
-  if (d.brake() != plant_.brake()) plant_.setBrake(d.brake());
-  Vector6d f;
-  for (int n = 0; n < 6; ++n) f(n) = d.force_n()[n];
-  plant_.step(f, dt_);
-  ++step_;
-  expected_step_ = step_;
+  cycle_.step(d);
+  expected_step_ = cycle_.steps();
   health_.cycle();
 }
 
@@ -209,7 +175,7 @@ void HexapodSim::runLockstep() {
   auto deadline = std::chrono::steady_clock::now() + resend;
   while (!stop_.requested()) {
     if (drive_box_.waitNewer(seen, drive, deadline)) {
-      if (drive.header().source_seq() != step_) continue;  // an answer to an older step
+      if (drive.header().source_seq() != cycle_.steps()) continue;  // an answer to an older step
       stepWith(drive);
       publishOutputs();
       deadline = std::chrono::steady_clock::now() + resend;
@@ -225,7 +191,8 @@ void HexapodSim::run() {
     runLockstep();
   else
     runRealTime();
-  spdlog::info("hexapod_sim: stopped after {} steps ({:.3f} s simulated)", step_, plant_.time());
+  spdlog::info("hexapod_sim: stopped after {} steps ({:.3f} s simulated)", cycle_.steps(),
+               cycle_.plant().time());
 }
 
 }  // namespace hexapod::services

@@ -9,6 +9,7 @@
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 #include "hexapod/plant/plant.hpp"
+#include "sim_cycle.hpp"
 
 #include <atomic>
 #include <memory>
@@ -41,9 +42,7 @@ class HexapodSim {
 
   HexapodSimParams params_;
   dds::ClockMode clock_;
-  plant::Plant plant_;
-  double dt_;
-  std::uint64_t step_ = 0;
+  SimCycle cycle_;  // the plant and the per-step messages (run() thread)
   std::atomic<std::uint64_t> expected_step_{0};  // lockstep: the step whose drive is awaited
   dds::ServiceHealth health_;
   dds::Mailbox<msg::SimActuatorDrive> drive_box_;
@@ -54,9 +53,6 @@ class HexapodSim {
   std::unique_ptr<dds::Writer<msg::SimSensorReadings>> readings_out_;  // output
   std::unique_ptr<dds::Writer<msg::SimActuatorStatus>> status_out_;    // output
   std::unique_ptr<dds::Writer<msg::SimTruth>> truth_out_;              // output
-  msg::SimSensorReadings readings_;
-  msg::SimActuatorStatus status_;
-  msg::SimTruth truth_;
   dds::StopFlag stop_;
 };
 

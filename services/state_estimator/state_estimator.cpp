@@ -34,26 +34,9 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
   return p;
 }
 
-void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
-                     msg::PlatformState& out) {
-  out.header().source_time_ns(in.header().source_time_ns());
-  out.header().source_seq(in.header().source_seq());
-  out.sensor_lengths_m(in.length_m());
-  out.valid(e.valid);
-  out.source(static_cast<msg::EstimateSource>(e.source));
-  out.residual_m(e.residual);
-  out.condition(e.condition);
-  if (e.source != control::EstimateSource::None) {
-    out.pose().position_m({e.pose.position.x(), e.pose.position.y(), e.pose.position.z()});
-    out.pose().quaternion(
-        {e.pose.rotation.w(), e.pose.rotation.x(), e.pose.rotation.y(), e.pose.rotation.z()});
-  }
-  out.reason(e.reason);
-}
-
 StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
                                const StateEstimatorParams& params)
-    : estimator_(params.estimator),
+    : cycle_(params.estimator),
       health_(node, ctx.name, ctx.heartbeat_hz),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
@@ -79,30 +62,13 @@ void StateEstimator::onSensors(const msg::SensorLengths& in) {
 }
 
 void StateEstimator::solve(const msg::SensorLengths& in) {
-  Vector6d L;
-  std::array<int, 6> status{};
-  for (int n = 0; n < 6; ++n) {
-    L(n) = in.length_m()[n];
-    status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
-  }
-  const control::PoseEstimate& e = estimator_.estimate(L, status);
-  toPlatformState(in, e, out_msg_);
-  out_->write(out_msg_);
+  msg::PlatformState& out = cycle_.onSample(in);
+  out_->write(out);
   samples_.fetch_add(1, std::memory_order_relaxed);
-  health_.cycle(!e.valid);
-  // The reason text is the estimator's, rewritten only when the reason changes.
-  if (e.valid) {
-    health_.set(msg::STATE_ENABLED, msg::REASON_NONE);
-  } else {
-    health_.set(msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason);
-    const bool changed = e.reason_code != last_.reason_code || e.channel != last_.channel ||
-                         e.channel_status != last_.channel_status || e.fk_error != last_.fk_error;
-    if (changed) spdlog::warn("invalid estimate: {}", e.reason);
-  }
-  last_.reason_code = e.reason_code;
-  last_.channel = e.channel;
-  last_.channel_status = e.channel_status;
-  last_.fk_error = e.fk_error;
+  health_.cycle(!out.valid());
+  const dds::HealthStatus h = cycle_.health();
+  health_.set(h.state, h.reason, h.error_code, h.text);
+  if (cycle_.reasonChanged()) spdlog::warn("invalid estimate: {}", cycle_.estimate().reason);
 }
 
 void StateEstimator::run() {

@@ -7,6 +7,7 @@
 // a global solve over the workspace (absolute sensors: no homing). A pose is published as
 // valid only when every channel is OK, the residual, the conditioning and the pose
 // uncertainty are within limits: control::PoseEstimator (common/control) decides.
+#include "estimator_cycle.hpp"
 #include "hexapod/control/estimator.hpp"
 #include "hexapod/dds/service.hpp"
 
@@ -24,10 +25,6 @@ struct StateEstimatorParams {
 StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
                                               dds::ServiceContext& ctx);
 
-/// control::PoseEstimator on the wire types: one sample in, one state out.
-void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
-                     msg::PlatformState& out);
-
 class StateEstimator {
  public:
   StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
@@ -40,12 +37,10 @@ class StateEstimator {
   void onSensors(const msg::SensorLengths& in);  ///< DDS listener thread
   void solve(const msg::SensorLengths& in);      ///< inside gate_
 
-  control::PoseEstimator estimator_;
+  EstimatorCycle cycle_;  // the per-sample logic (inside gate_)
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
-  msg::PlatformState out_msg_;
-  control::PoseEstimate last_;  // only its reason fields: a warning per change of reason
   std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;   // input
   std::unique_ptr<dds::Writer<msg::PlatformState>> out_;  // output
   dds::StopFlag stop_;

@@ -4,3 +4,7 @@ hexapod_add_test(NAME test_services_recorder
   SOURCES test_recorder_config.cpp test_gettid_cache.cpp
   LIBS hexapod::recorder_config hexapod::recorder_gettid fastrtps)
 target_compile_definitions(test_services_recorder PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The services' per-cycle logic (no DDS), run as one lockstep loop: allocation-free.
+hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp
+  LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
+       hexapod::actuator_io_cycle hexapod::sim_cycle hexapod::test_allocation_counter)

@@ -1,0 +1,52 @@
+#include "estimator_cycle.hpp"
+
+namespace hexapod::services {
+
+void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
+                     msg::PlatformState& out) {
+  out.header().source_time_ns(in.header().source_time_ns());
+  out.header().source_seq(in.header().source_seq());
+  out.sensor_lengths_m(in.length_m());
+  out.valid(e.valid);
+  out.source(static_cast<msg::EstimateSource>(e.source));
+  out.residual_m(e.residual);
+  out.condition(e.condition);
+  if (e.source != control::EstimateSource::None) {
+    out.pose().position_m({e.pose.position.x(), e.pose.position.y(), e.pose.position.z()});
+    out.pose().quaternion(
+        {e.pose.rotation.w(), e.pose.rotation.x(), e.pose.rotation.y(), e.pose.rotation.z()});
+  }
+  // A bounded IDL string is a fixed_string<120> in fastddsgen 2.3 output (a char array, cut
+  // at its bound): copying the text every sample allocates nothing.
+  out.reason(e.reason);
+}
+
+EstimatorCycle::EstimatorCycle(const control::EstimatorParams& p) : estimator_(p) {}
+
+msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
+  Vector6d L;
+  std::array<int, 6> status{};
+  for (int n = 0; n < 6; ++n) {
+    L(n) = in.length_m()[n];
+    status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
+  }
+  const control::PoseEstimate& e = estimator_.estimate(L, status);
+  toPlatformState(in, e, out_);
+  reason_changed_ =
+      !e.valid && (e.reason_code != last_.reason_code || e.channel != last_.channel ||
+                   e.channel_status != last_.channel_status || e.fk_error != last_.fk_error);
+  last_.reason_code = e.reason_code;
+  last_.channel = e.channel;
+  last_.channel_status = e.channel_status;
+  last_.fk_error = e.fk_error;
+  return out_;
+}
+
+dds::HealthStatus EstimatorCycle::health() const noexcept {
+  const control::PoseEstimate& e = estimator_.last();
+  // The reason text is the estimator's, rewritten only when the reason changes.
+  if (e.valid) return {msg::STATE_ENABLED, msg::REASON_NONE, 0, {}};
+  return {msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason};
+}
+
+}  // namespace hexapod::services

@@ -1,0 +1,34 @@
+#pragma once
+// state_estimator's per-sample logic without DDS: one SensorLengths sample in,
+// control::PoseEstimator's decision, one PlatformState and the Health status out. No
+// allocation per sample (tests/unit/services/test_cycle_allocations.cpp): the message's reason
+// is a bounded string, which fastddsgen 2.3 generates as a fixed-size fixed_string.
+#include "hexapod/control/estimator.hpp"
+#include "hexapod/dds/health_status.hpp"
+
+#include <hexapod/idl/PlatformState.h>
+#include <hexapod/idl/SensorLengths.h>
+
+namespace hexapod::services {
+
+/// control::PoseEstimator on the wire types: one sample in, one state out.
+void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
+                     msg::PlatformState& out);
+
+class EstimatorCycle {
+ public:
+  explicit EstimatorCycle(const control::EstimatorParams& p);  ///< validates (throws)
+  msg::PlatformState& onSample(const msg::SensorLengths& in);
+  const control::PoseEstimate& estimate() const noexcept { return estimator_.last(); }
+  /// The last sample was invalid for another reason than the one before it (worth a log line).
+  bool reasonChanged() const noexcept { return reason_changed_; }
+  dds::HealthStatus health() const noexcept;
+
+ private:
+  control::PoseEstimator estimator_;
+  msg::PlatformState out_;
+  control::PoseEstimate last_;  // only its reason fields
+  bool reason_changed_ = false;
+};
+
+}  // namespace hexapod::services

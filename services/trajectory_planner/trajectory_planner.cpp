@@ -153,8 +153,10 @@ void TrajectoryPlanner::publishStatus() {
 }
 
 void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
-  std::deque<msg::HexapodCommand> cmds;
-  std::deque<msg::TrackTarget> tracks;
+  auto& cmds = tick_commands_;
+  auto& tracks = tick_tracks_;
+  cmds.clear();  // clear() keeps a deque's map and one node: no allocation when swapped back
+  tracks.clear();
   {
     std::lock_guard<std::mutex> l(in_mutex_);
     cmds.swap(commands_);

@@ -58,6 +58,10 @@ class TrajectoryPlanner {
   std::mutex in_mutex_;  // guards commands_, tracks_ (filled by DDS callbacks)
   std::deque<msg::HexapodCommand> commands_;
   std::deque<msg::TrackTarget> tracks_;
+  // What tick() takes from them (swapped, then cleared): a std::deque allocates when it is
+  // constructed, so these live across ticks instead of being locals (run() thread only).
+  std::deque<msg::HexapodCommand> tick_commands_;
+  std::deque<msg::TrackTarget> tick_tracks_;
   std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;     // input
   std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;      // input
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;    // input (latest)

@@ -11,4 +11,5 @@ add_library(hexapod_tcs
 )
 add_library(hexapod::tcs ALIAS hexapod_tcs)
 target_include_directories(hexapod_tcs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hexapod_tcs PUBLIC hexapod::trajectory)
+# fmt stays PRIVATE: only the sources and the internal src/planner_impl.hpp use it.
+target_link_libraries(hexapod_tcs PUBLIC hexapod::trajectory PRIVATE fmt::fmt)

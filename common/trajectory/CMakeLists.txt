@@ -14,4 +14,4 @@ add_library(hexapod_trajectory
 )
 add_library(hexapod::trajectory ALIAS hexapod_trajectory)
 target_include_directories(hexapod_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hexapod_trajectory PUBLIC hexapod::kinematics hexapod::design)
+target_link_libraries(hexapod_trajectory PUBLIC hexapod::kinematics hexapod::design PRIVATE fmt::fmt)

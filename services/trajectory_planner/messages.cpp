@@ -1,7 +1,5 @@
 #include "messages.hpp"
 
-#include <cstdio>
-
 namespace hexapod::services {
 
 namespace tj = hexapod::trajectory;
@@ -128,12 +126,6 @@ void toMsg(const tcs::Status& s, msg::HexapodStatus& out) {
   std::string f;
   for (const auto& x : s.faults) f += (f.empty() ? "" : "; ") + x;
   out.faults(bounded(f, 255));
-}
-
-std::string fmtAge(const char* what, double seconds) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%s %.3f s", what, seconds);
-  return buf;
 }
 
 }  // namespace hexapod::services

@@ -19,6 +19,5 @@ tcs::TrackSample toSample(const msg::TrackTarget& s, double planner_time);
 msg::CommandAck toMsg(const tcs::Ack& a);
 msg::HexapodEvent toMsg(const tcs::Event& e);
 void toMsg(const tcs::Status& s, msg::HexapodStatus& out);
-std::string fmtAge(const char* what, double seconds);
 
 }  // namespace hexapod::services

@@ -3,6 +3,7 @@
 #include "hexapod/kinematics/inverse.hpp"
 #include "messages.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -97,8 +98,8 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
     in.controller_text = "no controller Health received";
   } else if (std::chrono::duration<double>(age).count() > params_.controller_timeout) {
     in.controller_fault = true;
-    in.controller_text =
-        fmtAge("no controller Health for", std::chrono::duration<double>(age).count());
+    in.controller_text = fmt::format("no controller Health for {:.3f} s",
+                                     std::chrono::duration<double>(age).count());
   } else if (h.state() == msg::STATE_FAULT) {
     in.controller_fault = true;
     // Text only while the controller reports FAULT (the planner latches it on the first tick).

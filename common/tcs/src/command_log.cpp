@@ -20,13 +20,13 @@ std::string CommandLog::admit(const Command& c, double now) {
   if (c.sender.empty()) return "sender is empty (name the sender)";
   const auto key = std::make_pair(c.sender, c.id);
   if (std::find(recent_ids_.begin(), recent_ids_.end(), key) != recent_ids_.end())
-    return fmt("duplicate command_id %llu from this sender", static_cast<unsigned long long>(c.id));
+    return fmt::format("duplicate command_id {} from this sender", c.id);
   recent_ids_.push_back(key);
   if (recent_ids_.size() > kRecentIds) recent_ids_.pop_front();
   if (!std::isfinite(c.valid_until)) return "malformed: valid_until is not finite";
   if (c.valid_until > 0 && c.valid_until < now)
-    return fmt("too late: valid until %.3f s, received at %.3f s (%.3f s late)", c.valid_until, now,
-               now - c.valid_until);
+    return fmt::format("too late: valid until {:.3f} s, received at {:.3f} s ({:.3f} s late)",
+                       c.valid_until, now, now - c.valid_until);
   return {};
 }
 

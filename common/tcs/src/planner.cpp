@@ -69,9 +69,10 @@ bool Planner::Impl::inPosition() const {
 std::string Planner::Impl::positionError() const {
   if (!seen.estimate) return "no valid pose estimate";
   const double dt = (seen.estimate->toBase(frame.pivot()) - sp.target.toBase(frame.pivot())).norm();
-  return fmt("pivot %.3f um / rotation %.3f urad from the target (tolerance %.3f um / %.3f urad)",
-             1e6 * dt, 1e6 * rotationDistance(*seen.estimate, sp.target),
-             1e6 * cfg.in_position_translation, 1e6 * cfg.in_position_rotation);
+  return fmt::format(
+      "pivot {:.3f} um / rotation {:.3f} urad from the target (tolerance {:.3f} um / {:.3f} urad)",
+      1e6 * dt, 1e6 * rotationDistance(*seen.estimate, sp.target),
+      1e6 * cfg.in_position_translation, 1e6 * cfg.in_position_rotation);
 }
 
 void Planner::Impl::startStop(bool then_disable, const std::string& why, std::uint64_t cmd) {
@@ -90,7 +91,8 @@ void Planner::Impl::startStop(bool then_disable, const std::string& why, std::ui
   sp.motion_t0 = now;
   sp.target = sp.motion->goal().canonical();
   sp.target_user = frame.fromBase(sp.target);
-  setState(PlannerState::Stopping, cmd, why + fmt(" (stop %.3f s)", sp.motion->duration()));
+  setState(PlannerState::Stopping, cmd,
+           why + fmt::format(" (stop {:.3f} s)", sp.motion->duration()));
 }
 
 void Planner::Impl::finishStop() {

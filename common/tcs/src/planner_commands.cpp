@@ -41,7 +41,7 @@ void Planner::Impl::command(const Command& c, double t) {
       return startTrack(c);
   }
   ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Rejected,
-      fmt("unknown command kind %d", static_cast<int>(c.kind)));
+      fmt::format("unknown command kind {}", static_cast<int>(c.kind)));
 }
 
 void Planner::Impl::enable(const Command& c) {
@@ -70,8 +70,7 @@ void Planner::Impl::disable(const Command& c) {
   }
   // Moving: a controlled stop first, then the safe state.
   if (state != PlannerState::Stopping)
-    endActive(AckResult::Failed, fmt("disabled by command %llu from %s",
-                                     static_cast<unsigned long long>(c.id), c.sender.c_str()));
+    endActive(AckResult::Failed, fmt::format("disabled by command {} from {}", c.id, c.sender));
   ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(true, "stopping to disable (" + c.sender + ")", c.id);
@@ -81,8 +80,7 @@ void Planner::Impl::stop(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
   if (!moving()) return ack(r, AckResult::Completed);  // nothing moves
   if (state != PlannerState::Stopping)
-    endActive(AckResult::Failed, fmt("stopped by command %llu from %s",
-                                     static_cast<unsigned long long>(c.id), c.sender.c_str()));
+    endActive(AckResult::Failed, fmt::format("stopped by command {} from {}", c.id, c.sender));
   ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(false, "stop by " + c.sender, c.id);
@@ -90,8 +88,7 @@ void Planner::Impl::stop(const Command& c) {
 
 void Planner::Impl::abort(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
-  const std::string why = fmt("aborted by command %llu from %s",
-                              static_cast<unsigned long long>(c.id), c.sender.c_str());
+  const std::string why = fmt::format("aborted by command {} from {}", c.id, c.sender);
   endActive(AckResult::Failed, why);
   if (owed.settling.active()) ack(owed.settling, AckResult::Failed, why);
   owed.settling = {};
@@ -121,13 +118,13 @@ void Planner::Impl::move(const Command& c) {
     return reject(c, "not enabled (state DISABLED): send ENABLE first");
   if (state == PlannerState::Fault) return reject(c, "in FAULT: send CLEAR_FAULT, then ENABLE");
   if (state == PlannerState::Tracking)
-    return reject(c, fmt("tracking stream %llu: send STOP first",
-                         static_cast<unsigned long long>(tracking.id)));
+    return reject(c, fmt::format("tracking stream {}: send STOP first", tracking.id));
   if (state == PlannerState::Stopping) return reject(c, "stopping: wait until the stop ends");
   if (state == PlannerState::Moving && cfg.on_new_move == OnNewMove::Reject)
     return reject(
-        c, fmt("busy: move %llu from %s in progress (on_new_move REJECT): wait for it or send STOP",
-               static_cast<unsigned long long>(owed.active.id), owed.active.sender.c_str()));
+        c, fmt::format(
+               "busy: move {} from {} in progress (on_new_move REJECT): wait for it or send STOP",
+               owed.active.id, owed.active.sender));
   if (c.kind != CommandKind::Home && !c.target.finite())
     return reject(c, "malformed target: translation or rotation is not finite");
   UserPose goal_u;  // HOME: the user-frame origin
@@ -152,8 +149,7 @@ void Planner::Impl::move(const Command& c) {
   if (const auto v = checker.checkMotion(*m, frame, limits.workspace))
     return reject(c, v->describe());
 
-  const std::string by =
-      fmt("command %llu from %s", static_cast<unsigned long long>(c.id), c.sender.c_str());
+  const std::string by = fmt::format("command {} from {}", c.id, c.sender);
   endActive(AckResult::Failed, "superseded by " + by + " (blended into it)");
   endSettling("superseded by " + by);
   sp.motion = m;
@@ -162,16 +158,15 @@ void Planner::Impl::move(const Command& c) {
   sp.target_user = goal_u;
   owed.active = CommandRef{c.id, c.sender, c.kind};
   ack(owed.active, AckResult::Accepted);
-  setState(PlannerState::Moving, c.id,
-           fmt("move %llu (%.3f s)", static_cast<unsigned long long>(c.id), m->duration()));
+  setState(PlannerState::Moving, c.id, fmt::format("move {} ({:.3f} s)", c.id, m->duration()));
 }
 
 void Planner::Impl::setPivot(const Command& c) {
   if (moving()) return reject(c, std::string("not while moving (state ") + toString(state) + ")");
   if (!c.pivot.allFinite()) return reject(c, "malformed pivot: not finite");
   if (c.pivot.norm() > kMaxPivot)
-    return reject(
-        c, fmt("pivot %.3f m from the platform origin exceeds %.0f m", c.pivot.norm(), kMaxPivot));
+    return reject(c, fmt::format("pivot {:.3f} m from the platform origin exceeds {:.0f} m",
+                                 c.pivot.norm(), kMaxPivot));
   const UserFrame next(frame.home(), c.pivot);
   if (enabled())
     if (const auto v = checker.checkPose(sp.target, next, limits.workspace))
@@ -190,9 +185,9 @@ void Planner::Impl::setLimits(const Command& c) {
   auto field = [&](double v, double hard_v, double& out, const char* name, const char* unit) {
     if (!bad.empty()) return;
     if (!std::isfinite(v))
-      bad = fmt("malformed: %s is not finite", name);
+      bad = fmt::format("malformed: {} is not finite", name);
     else if (v > hard_v * (1 + 1e-12))
-      bad = fmt("%s %g %s exceeds the hard limit %g %s", name, v, unit, hard_v, unit);
+      bad = fmt::format("{} {:g} {} exceeds the hard limit {:g} {}", name, v, unit, hard_v, unit);
     else if (v > 0)
       out = v;  // <= 0 keeps the active value
   };
@@ -229,22 +224,19 @@ void Planner::Impl::startTrack(const Command& c) {
     return reject(c, "not enabled (state DISABLED): send ENABLE first");
   if (state == PlannerState::Fault) return reject(c, "in FAULT: send CLEAR_FAULT, then ENABLE");
   if (state == PlannerState::Tracking)
-    return reject(c, fmt("already tracking stream %llu: send STOP first",
-                         static_cast<unsigned long long>(tracking.id)));
+    return reject(c, fmt::format("already tracking stream {}: send STOP first", tracking.id));
   if (state == PlannerState::Moving)
-    return reject(c, fmt("move %llu in progress: wait for it or send STOP",
-                         static_cast<unsigned long long>(owed.active.id)));
+    return reject(c, fmt::format("move {} in progress: wait for it or send STOP", owed.active.id));
   if (state == PlannerState::Stopping) return reject(c, "stopping: wait until the stop ends");
   if (c.track_id == 0) return reject(c, "track_id 0 is invalid (must be > 0)");
-  endSettling(fmt("tracking started (command %llu)", static_cast<unsigned long long>(c.id)));
+  endSettling(fmt::format("tracking started (command {})", c.id));
   tracking.stream = TrackInterpolator(cfg.tracking);
   tracking.id = c.track_id;
   tracking.phase = TrackState::Phase::Waiting;
   tracking.start = now;
   owed.active = CommandRef{c.id, c.sender, c.kind};
   ack(owed.active, AckResult::Accepted);
-  setState(PlannerState::Tracking, c.id,
-           fmt("tracking stream %llu", static_cast<unsigned long long>(tracking.id)));
+  setState(PlannerState::Tracking, c.id, fmt::format("tracking stream {}", tracking.id));
   // Samples that arrived before the command (another topic, no ordering between them).
   std::deque<TrackSample> early_samples;
   early_samples.swap(tracking.early);

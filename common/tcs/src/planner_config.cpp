@@ -2,8 +2,6 @@
 #include "planner_impl.hpp"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <stdexcept>
 
 namespace hexapod::tcs {
@@ -70,20 +68,12 @@ const char* toString(AckResult r) {
   return "UNKNOWN";
 }
 
-std::string fmt(const char* format, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, format);
-  std::vsnprintf(buf, sizeof buf, format, ap);
-  va_end(ap);
-  return buf;
-}
-
 std::string formatUser(const UserPose& u) {
   const double mm = 1e3, deg = 180.0 / M_PI;
-  return fmt("x %.3f mm y %.3f mm z %.3f mm rx %.4f deg ry %.4f deg rz %.4f deg",
-             mm * u.translation.x(), mm * u.translation.y(), mm * u.translation.z(),
-             deg * u.rotation.x(), deg * u.rotation.y(), deg * u.rotation.z());
+  return fmt::format(
+      "x {:.3f} mm y {:.3f} mm z {:.3f} mm rx {:.4f} deg ry {:.4f} deg rz {:.4f} deg",
+      mm * u.translation.x(), mm * u.translation.y(), mm * u.translation.z(), deg * u.rotation.x(),
+      deg * u.rotation.y(), deg * u.rotation.z());
 }
 
 namespace {
@@ -112,7 +102,8 @@ void checkLimits(const ActiveLimits& l, const std::string& name) {
 
 void checkWithin(const ActiveLimits& in, const ActiveLimits& hard, const std::string& name) {
   auto le = [&](double a, double b, const std::string& f) {
-    need(a <= b * (1 + 1e-12), name + "." + f, fmt("%g exceeds the hard limit %g", a, b));
+    need(a <= b * (1 + 1e-12), name + "." + f,
+         fmt::format("{:g} exceeds the hard limit {:g}", a, b));
   };
   le(in.motion.translation.velocity, hard.motion.translation.velocity,
      "motion.translation.velocity");
@@ -141,12 +132,13 @@ void validateConfig(const PlannerConfig& c) {
   for (int i = 0; i < 3; ++i)
     need(c.hard_limits.workspace.translation_half_range(i) <= g.translation_half_range(i) + 1e-12,
          std::string("hard_limits.workspace.translation_half_range.") + "xyz"[i],
-         fmt("%g m exceeds the geometry's workspace %g m",
-             c.hard_limits.workspace.translation_half_range(i), g.translation_half_range(i)));
+         fmt::format("{:g} m exceeds the geometry's workspace {:g} m",
+                     c.hard_limits.workspace.translation_half_range(i),
+                     g.translation_half_range(i)));
   need(c.hard_limits.workspace.max_rotation <= g.max_rotation + 1e-12,
        "hard_limits.workspace.max_rotation",
-       fmt("%g rad exceeds the geometry's workspace %g rad", c.hard_limits.workspace.max_rotation,
-           g.max_rotation));
+       fmt::format("{:g} rad exceeds the geometry's workspace {:g} rad",
+                   c.hard_limits.workspace.max_rotation, g.max_rotation));
   need(std::isfinite(c.max_sensor_condition) && c.max_sensor_condition >= 1, "max_sensor_condition",
        "must be finite and >= 1");
   need(positive(c.in_position_translation), "in_position_translation", "must be finite and > 0");

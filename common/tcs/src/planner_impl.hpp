@@ -15,6 +15,8 @@
 #include "hexapod/tcs/planner.hpp"
 #include "hexapod/trajectory/scurve.hpp"
 
+#include <fmt/format.h>
+
 #include <deque>
 #include <string>
 #include <utility>
@@ -34,7 +36,6 @@ struct CommandRef {
 };
 
 std::string formatUser(const UserPose& u);  ///< "x 1.000 mm y ... rz 0.0000 deg"
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
 /// Throws std::invalid_argument naming the bad field.
 void validateConfig(const PlannerConfig& c);
 

@@ -34,8 +34,8 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
 
   if (enabled()) {
     if (!seen.estimate && now - seen.last_estimate_time > cfg.estimate_timeout)
-      enterFault(fmt("no valid pose estimate for %.3f s (check state_estimator)",
-                     now - seen.last_estimate_time));
+      enterFault(fmt::format("no valid pose estimate for {:.3f} s (check state_estimator)",
+                             now - seen.last_estimate_time));
     else if (fault_since_enable && now - seen.enabled_at > cfg.controller_grace)
       enterFault("controller: " +
                  (seen.controller_text.empty() ? std::string("in FAULT") : seen.controller_text));
@@ -58,8 +58,7 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
         owed.active = {};
         owed.settling = done;
         owed.settle_deadline = now + cfg.settle_timeout;
-        setState(PlannerState::EnabledIdle, done.id,
-                 fmt("move %llu at its goal", static_cast<unsigned long long>(done.id)));
+        setState(PlannerState::EnabledIdle, done.id, fmt::format("move {} at its goal", done.id));
       }
       break;
     }
@@ -78,7 +77,8 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
       owed.settling = {};
     } else if (now > owed.settle_deadline) {
       ack(owed.settling, AckResult::Failed,
-          fmt("not in position %.1f s after the move: ", cfg.settle_timeout) + positionError());
+          fmt::format("not in position {:.1f} s after the move: ", cfg.settle_timeout) +
+              positionError());
       owed.settling = {};
     }
   }

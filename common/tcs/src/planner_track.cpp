@@ -38,7 +38,7 @@ std::string Planner::Impl::track(const TrackSample& s, double t) {
       if (tracking.early.size() > kEarlySamples) tracking.early.pop_front();
     }
     if (state != PlannerState::Tracking) return "not tracking";
-    return fmt("not the active stream (%llu)", static_cast<unsigned long long>(tracking.id));
+    return fmt::format("not the active stream ({})", tracking.id);
   }
   return pushSample(s, now);
 }
@@ -62,10 +62,10 @@ std::string Planner::Impl::pushSample(const TrackSample& s, double t) {
     if (p.status == TrackPoint::Status::Lost || p.status == TrackPoint::Status::NotStarted)
       continue;
     if (const auto v = checker.checkPose(frame.toBase(p.pose), frame, limits.workspace)) {
-      const std::string r = fmt("stream %llu sample %llu (t = %.3f s): path at t = %.3f s, ",
-                                static_cast<unsigned long long>(s.track_id),
-                                static_cast<unsigned long long>(s.seq), s.time, tt) +
-                            formatUser(p.pose) + ", outside the workspace: " + v->limit;
+      const std::string r =
+          fmt::format("stream {} sample {} (t = {:.3f} s): path at t = {:.3f} s, ", s.track_id,
+                      s.seq, s.time, tt) +
+          formatUser(p.pose) + ", outside the workspace: " + v->limit;
       endTrack(AckResult::Failed, r);
       return r;
     }
@@ -158,15 +158,14 @@ void Planner::Impl::trackStep() {
     if (p.status == TrackPoint::Status::Interpolated) {
       startCapture(p);
     } else if (tracking.stream.empty() && now - tracking.start > cfg.tracking.timeout) {
-      return endTrack(AckResult::Failed,
-                      fmt("no sample of stream %llu within %.3f s",
-                          static_cast<unsigned long long>(tracking.id), cfg.tracking.timeout));
+      return endTrack(AckResult::Failed, fmt::format("no sample of stream {} within {:.3f} s",
+                                                     tracking.id, cfg.tracking.timeout));
     } else if (!tracking.stream.empty() &&
                now > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
       return endTrack(
           AckResult::Failed,
-          fmt("stream %llu ended before it could be followed (last sample t = %.3f s)",
-              static_cast<unsigned long long>(tracking.id), tracking.stream.lastTime()));
+          fmt::format("stream {} ended before it could be followed (last sample t = {:.3f} s)",
+                      tracking.id, tracking.stream.lastTime()));
     }
     if (tracking.phase == TrackState::Phase::Waiting) return;
   }
@@ -180,8 +179,8 @@ void Planner::Impl::trackStep() {
       now + kFd > tracking.stream.lastTime() + cfg.tracking.max_extrapolation) {
     sp.current = trackingSample(now);
     return endTrack(AckResult::Completed,
-                    fmt("stream %llu ended: no sample after t = %.3f s, controlled stop",
-                        static_cast<unsigned long long>(tracking.id), tracking.stream.lastTime()));
+                    fmt::format("stream {} ended: no sample after t = {:.3f} s, controlled stop",
+                                tracking.id, tracking.stream.lastTime()));
   }
   sp.current = trackingSample(now);
 }

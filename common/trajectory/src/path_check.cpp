@@ -3,8 +3,9 @@
 
 #include "hexapod/kinematics/inverse.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace hexapod::trajectory {
@@ -17,17 +18,11 @@ constexpr double kDeg = M_PI / 180;
 constexpr double kMaxStepTranslation = 1e-3;  // m
 constexpr double kMaxStepRotation = 1e-3;     // rad
 
-std::string fmt(const char* f, double a, double b = 0, double c = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
-
 std::string userText(const UserPose& u) {
-  return fmt("x %.3f mm y %.3f mm z %.3f mm", u.translation.x() * 1e3, u.translation.y() * 1e3,
-             u.translation.z() * 1e3) +
-         fmt(" rx %.4f deg ry %.4f deg rz %.4f deg", u.rotation.x() / kDeg, u.rotation.y() / kDeg,
-             u.rotation.z() / kDeg);
+  return fmt::format(
+      "x {:.3f} mm y {:.3f} mm z {:.3f} mm rx {:.4f} deg ry {:.4f} deg rz {:.4f} deg",
+      u.translation.x() * 1e3, u.translation.y() * 1e3, u.translation.z() * 1e3,
+      u.rotation.x() / kDeg, u.rotation.y() / kDeg, u.rotation.z() / kDeg);
 }
 
 // The value and its bound, so an operator sees by how much and in which direction; at a
@@ -35,26 +30,26 @@ std::string userText(const UserPose& u) {
 std::string violationText(const design::Violation& v) {
   const std::string who = v.set + " " + std::to_string(v.leg);
   const bool at_bound = std::abs(v.value - v.bound) < 1e-6;  // m or rad
-  auto text = [&](const char* what, const char* over, const char* unit, double scale,
-                  const char* f) {
-    const std::string b = fmt(f, v.bound * scale) + " " + unit;
+  auto text = [&](const char* what, const char* over, const char* unit, double scale, int digits) {
+    const std::string b = fmt::format("{:.{}f} {}", v.bound * scale, digits, unit);
     if (at_bound)
       return who + " " + what + " reaches its " +
              (v.kind == design::LimitKind::StrokeMin ? "min " : "max ") + b;
-    return who + " " + what + " " + fmt(f, v.value * scale) + " " + unit + " " + over + " " + b;
+    return fmt::format("{} {} {:.{}f} {} {} {}", who, what, v.value * scale, digits, unit, over, b);
   };
   switch (v.kind) {
     case design::LimitKind::StrokeMin:
-      return text("length", "below its min", "m", 1, "%.4f");
+      return text("length", "below its min", "m", 1, 4);
     case design::LimitKind::StrokeMax:
-      return text("length", "above its max", "m", 1, "%.4f");
+      return text("length", "above its max", "m", 1, 4);
     case design::LimitKind::BaseJointAngle:
-      return text("base joint angle", "above its max", "deg", 1 / kDeg, "%.2f");
+      return text("base joint angle", "above its max", "deg", 1 / kDeg, 2);
     case design::LimitKind::PlatformJointAngle:
-      return text("platform joint angle", "above its max", "deg", 1 / kDeg, "%.2f");
+      return text("platform joint angle", "above its max", "deg", 1 / kDeg, 2);
     case design::LimitKind::Clearance:
       return who + " clearance to " + v.other_set + " " + std::to_string(v.other_leg) +
-             fmt(" %.1f mm, below the legs' radii %.1f mm", v.value * 1e3, v.bound * 1e3);
+             fmt::format(" {:.1f} mm, below the legs' radii {:.1f} mm", v.value * 1e3,
+                         v.bound * 1e3);
   }
   return who + " " + v.describe();
 }
@@ -69,8 +64,8 @@ bool validPose(const Pose& p) {
 std::string PathViolation::describe() const {
   if (!on_path) return "outside the workspace at " + userText(where) + ": " + limit;
   return "outside the workspace at " +
-         fmt("%.0f %% of the path (t = %.3f s, ", fraction * 100, time) + userText(where) +
-         "): " + limit;
+         fmt::format("{:.0f} % of the path (t = {:.3f} s, ", fraction * 100, time) +
+         userText(where) + "): " + limit;
 }
 
 PathChecker::PathChecker(const HexapodGeometry& geometry, double max_sensor_condition)
@@ -80,7 +75,7 @@ PathChecker::PathChecker(const HexapodGeometry& geometry, double max_sensor_cond
   // +inf is allowed: no conditioning check (a test rig without an accuracy requirement).
   if (!(max_sensor_condition >= 1))
     throw std::invalid_argument("PathChecker: max_sensor_condition must be >= 1 (got " +
-                                fmt("%g", max_sensor_condition) + ")");
+                                fmt::format("{:g}", max_sensor_condition) + ")");
 }
 
 std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const UserFrame& frame,
@@ -100,15 +95,16 @@ std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const User
   for (int i = 0; i < 3; ++i) {
     const double t = out.where.translation(i);
     if (std::abs(t) > ws.translation_half_range(i))
-      return violation(
-          std::string("workspace: pivot ") + axis[i] +
-          fmt(" %.3f mm outside +-%.3f mm", t * 1e3, ws.translation_half_range(i) * 1e3));
+      return violation(std::string("workspace: pivot ") + axis[i] +
+                       fmt::format(" {:.3f} mm outside +-{:.3f} mm", t * 1e3,
+                                   ws.translation_half_range(i) * 1e3));
   }
   // The rotation from home about the pivot, whatever its axis.
   const double angle = rotationDistance(pose, frame.home());
   if (angle > ws.max_rotation)
-    return violation(fmt("workspace: rotation %.4f deg from home above its max %.4f deg",
-                         angle / kDeg, ws.max_rotation / kDeg));
+    return violation(
+        fmt::format("workspace: rotation {:.4f} deg from home above its max {:.4f} deg",
+                    angle / kDeg, ws.max_rotation / kDeg));
   if (const auto v = feasibility_.check(pose)) return violation(violationText(*v));
   if (std::isfinite(max_condition_)) {
     // The estimator's pose error is the sensor error times this number (FK is the inverse of
@@ -118,12 +114,13 @@ std::optional<PathViolation> PathChecker::checkPose(const Pose& pose, const User
       // Beyond ~1e12 the SVD only sees rounding: the layout is singular at this pose.
       return violation(
           cond < 1e12
-              ? fmt("sensor conditioning: condition number %.4g above its max %.4g (the sensors "
-                    "cannot resolve the pose accurately here)",
+              ? fmt::format(
+                    "sensor conditioning: condition number {:.4g} above its max {:.4g} (the "
+                    "sensors cannot resolve the pose accurately here)",
                     cond, max_condition_)
-              : fmt("sensor conditioning: the sensor layout is singular here (condition number "
-                    "%.3g, max %.4g): the sensors cannot resolve the pose",
-                    cond, max_condition_));
+              : fmt::format("sensor conditioning: the sensor layout is singular here (condition "
+                            "number {:.3g}, max {:.4g}): the sensors cannot resolve the pose",
+                            cond, max_condition_));
   }
   return std::nullopt;
 }

@@ -1,8 +1,9 @@
 // Interpolation of a time-tagged target stream (docs/trajectory.md, "Tracking").
 #include "hexapod/trajectory/tracker.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace hexapod::trajectory {
@@ -24,12 +25,6 @@ UserPose unpack(const Vec6& v) {
   return u;
 }
 
-std::string fmt(const char* f, double a, double b = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
-
 }  // namespace
 
 TrackInterpolator::TrackInterpolator(const TrackConfig& c) : config_(c) {
@@ -46,16 +41,16 @@ std::string TrackInterpolator::push(double time, const UserPose& pose, double no
   if (!std::isfinite(time) || !std::isfinite(now)) return "sample time is not finite";
   if (!pose.finite()) return "sample pose is not finite";
   if (!samples_.empty() && !(time > samples_.back().time))
-    return fmt("sample time %.6f s is not after the previous sample's %.6f s", time,
-               samples_.back().time);
+    return fmt::format("sample time {:.6f} s is not after the previous sample's {:.6f} s", time,
+                       samples_.back().time);
   if (time < now - config_.max_extrapolation)
-    return fmt(
-        "sample is stale: its time is %.3f s in the past (more than the %.3f s extrapolation "
+    return fmt::format(
+        "sample is stale: its time is {:.3f} s in the past (more than the {:.3f} s extrapolation "
         "bound)",
         now - time, config_.max_extrapolation);
   if (time > now + config_.max_lead)
-    return fmt("sample is %.3f s ahead, more than the %.3f s allowed", time - now,
-               config_.max_lead);
+    return fmt::format("sample is {:.3f} s ahead, more than the {:.3f} s allowed", time - now,
+                       config_.max_lead);
   Sample s{time, pose};
   // Keep rotation angles continuous with the previous sample, so that interpolation never
   // goes the long way round across +-pi.
@@ -71,8 +66,8 @@ std::string TrackInterpolator::push(double time, const UserPose& pose, double no
   while (samples_.size() - unneeded > 3 && samples_[unneeded + 2].time < now - config_.timeout)
     ++unneeded;
   if (samples_.size() - unneeded >= config_.max_samples)
-    return fmt("too many samples queued: %.0f ahead of now, at most %.0f kept",
-               double(samples_.size() - unneeded), double(config_.max_samples));
+    return fmt::format("too many samples queued: {} ahead of now, at most {} kept",
+                       samples_.size() - unneeded, config_.max_samples);
   samples_.erase(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(unneeded));
   samples_.push_back(s);
   return "";

@@ -14,7 +14,7 @@ add_dependencies(test_integration_loop
 # The TCS interface (issue 4) driven by hexapodctl processes and a fuzzer; domains 190..199.
 hexapod_add_test(NAME test_integration_tcs
   SOURCES test_tcs_hexapodctl.cpp test_tcs_track.cpp test_tcs_fuzz.cpp
-  LIBS hexapod::dds hexapod::kinematics
+  LIBS hexapod::dds hexapod::kinematics fmt::fmt
   LABELS integration
   TIMEOUT 300)
 target_compile_definitions(test_integration_tcs PRIVATE
@@ -27,7 +27,8 @@ add_dependencies(test_integration_tcs hexapodctl
 # server, no multicast); tracker loop in one, planner + checker in the other. Needs root and
 # `ip netns` (skipped otherwise, exit 77). Domain 171.
 add_executable(two_hosts_dome two_hosts_dome.cpp)
-target_link_libraries(two_hosts_dome PRIVATE hexapod::dds hexapod::kinematics)
+target_link_libraries(two_hosts_dome PRIVATE hexapod::dds hexapod::kinematics fmt::fmt
+  nlohmann_json::nlohmann_json)
 set_target_properties(two_hosts_dome PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 target_compile_definitions(two_hosts_dome PRIVATE
   HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"

@@ -3,6 +3,7 @@
 // a script would), read fields of its --json status, watch HexapodStatus in the test itself.
 #include "system_fixture.hpp"
 
+#include <fmt/core.h>
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -21,9 +22,11 @@ struct CtlResult {
 
 /// Runs build/bin/hexapodctl on `domain` with `args` and waits for it.
 inline CtlResult hexapodctl(int domain, const std::string& args) {
-  const std::string cmd = std::string(HEXAPOD_BIN_DIR) + "/hexapodctl --domain " +
-                          std::to_string(domain) + " --profile " + HEXAPOD_DEPLOY_DIR_FOR_TESTS +
-                          "/qos/single_host.xml " + args + " 2>&1";
+  // fmt, not a chain of operator+: GCC 12 at -O2 reports a false -Warray-bounds in the inlined
+  // concatenation, an error with HEXAPOD_WERROR.
+  const std::string cmd =
+      fmt::format("{}/hexapodctl --domain {} --profile {}/qos/single_host.xml {} 2>&1",
+                  HEXAPOD_BIN_DIR, domain, HEXAPOD_DEPLOY_DIR_FOR_TESTS, args);
   CtlResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

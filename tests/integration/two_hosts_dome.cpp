@@ -18,6 +18,10 @@
 #include <net/if.h>
 #include <netinet/in.h>
 
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -26,7 +30,7 @@ namespace hexapod {
 namespace {
 int failures = 0;
 void check(bool ok, const std::string& what) {
-  std::fprintf(stderr, "%s: %s\n", ok ? "ok  " : "FAIL", what.c_str());
+  fmt::print(stderr, "{}: {}\n", ok ? "ok  " : "FAIL", what.c_str());
   if (!ok) ++failures;
 }
 
@@ -63,7 +67,7 @@ int run(int argc, char** argv) {
       profile = argv[i + 1];
   }
   if (domain < 0 || profile.empty()) {
-    std::fprintf(stderr, "usage: two_hosts_dome --domain N --profile FILE\n");
+    fmt::print(stderr, "usage: two_hosts_dome --domain N --profile FILE\n");
     return 2;
   }
   try {
@@ -86,10 +90,10 @@ int run(int argc, char** argv) {
       // Say what did arrive: which services' Health, and which loop topics (waitReady needs all).
       std::string got;
       for (const auto& [name, h] : sys.monitor->health()) got += " " + name;
-      std::fprintf(stderr, "  Health received from:%s\n", got.empty() ? " (none)" : got.c_str());
-      std::fprintf(stderr, "  PlatformState %s, Setpoint %s, ActuatorCommand %s\n",
-                   sys.monitor->state() ? "yes" : "no", sys.monitor->setpoint() ? "yes" : "no",
-                   sys.monitor->command() ? "yes" : "no");
+      fmt::print(stderr, "  Health received from:{}\n", got.empty() ? " (none)" : got.c_str());
+      fmt::print(stderr, "  PlatformState {}, Setpoint {}, ActuatorCommand {}\n",
+                 sys.monitor->state() ? "yes" : "no", sys.monitor->setpoint() ? "yes" : "no",
+                 sys.monitor->command() ? "yes" : "no");
       return 1;
     }
     const bool state = dds::Monitor::waitUntil(
@@ -127,8 +131,8 @@ int run(int argc, char** argv) {
           std::chrono::seconds(2));
       cmd = sys.monitor->command();
       if (!cmd || cmd->mode() != msg::ACTUATOR_FORCE) {
-        std::fprintf(stderr, "note: controller not in FORCE after enable (fault %u), again\n",
-                     cmd ? cmd->fault_code() : 0u);
+        fmt::print(stderr, "note: controller not in FORCE after enable (fault {}), again\n",
+                   cmd ? cmd->fault_code() : 0u);
         continue;
       }
       enabled = true;
@@ -150,8 +154,8 @@ int run(int argc, char** argv) {
       }
       cmd = sys.monitor->command();
       if (move == msg::ACK_COMPLETED && cmd && cmd->mode() == msg::ACTUATOR_FORCE) break;
-      std::fprintf(stderr, "note: move ack %d, controller fault %u (a stall?), again\n",
-                   static_cast<int>(move), cmd ? cmd->fault_code() : 0u);
+      fmt::print(stderr, "note: move ack {}, controller fault {} (a stall?), again\n",
+                 static_cast<int>(move), cmd ? cmd->fault_code() : 0u);
     }
     check(enabled, "setpoints from the dome host enabled the controller on the tracker host");
     check(move == msg::ACK_COMPLETED, "move planned on the dome host completed");
@@ -172,18 +176,27 @@ int run(int argc, char** argv) {
     check(err_um >= 0 && err_um < 1.0 && err_urad < 1.0,
           "the platform settled on the setpoint across the two hosts (< 1 um, < 1 urad)");
     check(cmd && cmd->mode() == msg::ACTUATOR_FORCE, "the controller still commands FORCE");
-    std::fprintf(stderr, "attempts: %d\n", attempts + 1);
+    fmt::print(stderr, "attempts: {}\n", attempts + 1);
     const auto stats = sys.monitor->loopStats();
-    std::printf(
-        "{\"pose_error_um\": %.4f, \"pose_error_urad\": %.4f, \"setpoint_moved_mm\": %.3f, "
-        "\"cycles\": %llu, \"loop_rate_hz\": %.1f, "
-        "\"latency_to_dome_us_p50\": %.1f, \"latency_to_dome_us_p99\": %.1f, \"failures\": %d}\n",
-        err_um, err_urad, moved_mm, static_cast<unsigned long long>(stats.cycles),
-        stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us, failures);
+    // Rounded to the digits the line always had: it is read by people, further digits are noise.
+    auto rounded = [](double v, int digits) {
+      const double scale = std::pow(10.0, digits);
+      return std::round(v * scale) / scale;
+    };
+    nlohmann::ordered_json line;
+    line["pose_error_um"] = rounded(err_um, 4);
+    line["pose_error_urad"] = rounded(err_urad, 4);
+    line["setpoint_moved_mm"] = rounded(moved_mm, 3);
+    line["cycles"] = stats.cycles;
+    line["loop_rate_hz"] = rounded(stats.loop_rate_hz, 1);
+    line["latency_to_dome_us_p50"] = rounded(stats.latency.p50_us, 1);
+    line["latency_to_dome_us_p99"] = rounded(stats.latency.p99_us, 1);
+    line["failures"] = failures;
+    fmt::print("{}\n", line.dump());
     // Leave the loop braked before the services are stopped.
     sys.command(msg::CMD_DISABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(5));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "FAIL: %s\n", e.what());
+    fmt::print(stderr, "FAIL: {}\n", e.what());
     return 1;
   }
   return failures == 0 ? 0 : 1;

@@ -25,7 +25,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <stdexcept>
@@ -346,9 +345,9 @@ Options parse(const Args& args) {
 }
 
 void printRow(const char* name, const RunResult& r) {
-  std::printf("  %-36s %12.4f %10.4f %9.3f %9.0f %10.1f  %s\n", name, r.pose_error_um,
-              r.pose_error_urad, r.settle_time_s, r.max_force_n, r.max_following_um,
-              r.faulted ? r.fault.c_str() : "ok");
+  fmt::print("  {:<36} {:12.4f} {:10.4f} {:9.3f} {:9.0f} {:10.1f}  {}\n", name, r.pose_error_um,
+             r.pose_error_urad, r.settle_time_s, r.max_force_n, r.max_following_um,
+             r.faulted ? r.fault.c_str() : "ok");
 }
 
 }  // namespace
@@ -379,14 +378,14 @@ int closedLoop(const Args& args) {
   }
 
   if (!o.quiet) {
-    std::printf(
-        "closed-loop: lockstep 1 kHz, geometry %s, payload %.0f kg, elevation %.1f deg,\n"
-        "  6 moves within +-50 mm / +-0.5 deg, hold %.2f s after each, error of the true\n"
-        "  pose vs the command = mean over the last %.2f s, worst move; ideal sensors (5 nm\n"
-        "  quantisation); transport delay %d cycle(s) unless noted\n",
+    fmt::print(
+        "closed-loop: lockstep 1 kHz, geometry {}, payload {:.0f} kg, elevation {:.1f} deg,\n"
+        "  6 moves within +-50 mm / +-0.5 deg, hold {:.2f} s after each, error of the true\n"
+        "  pose vs the command = mean over the last {:.2f} s, worst move; ideal sensors (5 nm\n"
+        "  quantisation); transport delay {} cycle(s) unless noted\n",
         s.source.c_str(), s.payload.mass, o.elevation_deg, o.settle, o.window, o.delay);
-    std::printf("  %-36s %12s %10s %9s %9s %10s  %s\n", "case", "pose err um", "err urad",
-                "settle s", "max F N", "follow um", "state");
+    fmt::print("  {:<36} {:>12} {:>10} {:>9} {:>9} {:>10}  {}\n", "case", "pose err um", "err urad",
+               "settle s", "max F N", "follow um", "state");
     printRow("decoupled, stiff", stiff);
     printRow("decoupled, soft (k/10)", soft);
     printRow("conventional, stiff", cstiff);
@@ -397,13 +396,13 @@ int closedLoop(const Args& args) {
     printRow("decoupled plain PID, soft", psoft);
     printRow(fmt::format("decoupled, {:.0f} nm noise, +-3 um syst.", 1e9 * s.sensor_noise).c_str(),
              real);
-    std::printf(
-        "  static leg deflection F/k moves the platform by %.2f um (stiff) / %.2f um "
+    fmt::print(
+        "  static leg deflection F/k moves the platform by {:.2f} um (stiff) / {:.2f} um "
         "(soft) at home\n",
         stiff.deflection_um, soft.deflection_um);
-    std::printf(
-        "  decoupled soft - stiff: %+.4f um (target: within 0.1); conventional soft - "
-        "stiff: %+.2f um (target: >= the deflection difference, %.2f)\n",
+    fmt::print(
+        "  decoupled soft - stiff: {:+.4f} um (target: within 0.1); conventional soft - "
+        "stiff: {:+.2f} um (target: >= the deflection difference, {:.2f})\n",
         soft.pose_error_um - stiff.pose_error_um, csoft.pose_error_um - cstiff.pose_error_um,
         soft.deflection_um - stiff.deflection_um);
   }

@@ -20,6 +20,7 @@
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/kinematics/forward.hpp"
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -229,26 +230,30 @@ int fk(const Args& args) {
       [&](const Vector6d& l, const Pose& prev, bool c) { return general.track(l, prev, c); },
       &timed_general);
 
-  std::printf("geometry %s (general sensors), %s (similar sensors, cond(Q) %.3g)\n",
-              geometry_file.c_str(), similar_file.c_str(), similar.qCondition());
-  std::printf("%d poses x %d repeats, +-%.3g m, +-%.3g rad\n", n, repeat, half, rot);
-  std::printf(
-      "similar closed form (8 branches, select, polish): median %.3f us (%.3f us with condition), "
-      "max error %.3g m / %.3g rad, failures %d\n",
+  fmt::print("geometry {} (general sensors), {} (similar sensors, cond(Q) {:.3g})\n",
+             geometry_file.c_str(), similar_file.c_str(), similar.qCondition());
+  fmt::print("{} poses x {} repeats, +-{:.3g} m, +-{:.3g} rad\n", n, repeat, half, rot);
+  fmt::print(
+      "similar closed form (8 branches, select, polish): median {:.3f} us ({:.3f} us with "
+      "condition), "
+      "max error {:.3g} m / {:.3g} rad, failures {}\n",
       fs.median_us, fs.median_with_condition_us, fs.max_pos, fs.max_rot, fs.failures);
-  std::printf(
-      "general Gauss-Newton from previous pose:          median %.3f us (%.3f us with condition), "
-      "max error %.3g m / %.3g rad, failures %d\n",
+  fmt::print(
+      "general Gauss-Newton from previous pose:          median {:.3f} us ({:.3f} us with "
+      "condition), "
+      "max error {:.3g} m / {:.3g} rad, failures {}\n",
       fg.median_us, fg.median_with_condition_us, fg.max_pos, fg.max_rot, fg.failures);
-  std::printf("servo tracking, 1 kHz at %.3g m/s / %.3g rad/s, 10 x 2000 steps x %d repeats:\n",
-              kServoVelocity, kServoRate, repeat);
-  std::printf(
-      "  similar closed form: median %.3f us (%.3f us with condition), max error %.3g m / %.3g "
-      "rad, failures %d\n",
+  fmt::print("servo tracking, 1 kHz at {:.3g} m/s / {:.3g} rad/s, 10 x 2000 steps x {} repeats:\n",
+             kServoVelocity, kServoRate, repeat);
+  fmt::print(
+      "  similar closed form: median {:.3f} us ({:.3f} us with condition), max error {:.3g} m / "
+      "{:.3g} "
+      "rad, failures {}\n",
       ts.median_us, ts.median_with_condition_us, ts.max_pos, ts.max_rot, ts.failures);
-  std::printf(
-      "  general Gauss-Newton: median %.3f us (%.3f us with condition), max error %.3g m / %.3g "
-      "rad, failures %d\n",
+  fmt::print(
+      "  general Gauss-Newton: median {:.3f} us ({:.3f} us with condition), max error {:.3g} m / "
+      "{:.3g} "
+      "rad, failures {}\n",
       tg.median_us, tg.median_with_condition_us, tg.max_pos, tg.max_rot, tg.failures);
   printResult({{"poses", n},
                {"repeat", repeat},

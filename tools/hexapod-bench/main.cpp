@@ -1,6 +1,7 @@
 // hexapod-bench: benchmarks (not timed tests). Usage: hexapod-bench <subcommand> [options].
 #include "bench.hpp"
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -44,9 +45,9 @@ const std::map<std::string, Fn>& subcommands() {
 }
 
 void usage() {
-  std::fprintf(stderr, "usage: hexapod-bench <subcommand> [options]\nsubcommands:");
-  for (const auto& [name, fn] : subcommands()) std::fprintf(stderr, " %s", name.c_str());
-  std::fprintf(stderr, "\n");
+  fmt::print(stderr, "usage: hexapod-bench <subcommand> [options]\nsubcommands:");
+  for (const auto& [name, fn] : subcommands()) fmt::print(stderr, " {}", name.c_str());
+  fmt::print(stderr, "\n");
 }
 
 }  // namespace
@@ -58,14 +59,14 @@ int main(int argc, char** argv) {
   }
   const auto it = subcommands().find(argv[1]);
   if (it == subcommands().end()) {
-    std::fprintf(stderr, "hexapod-bench: unknown subcommand '%s'\n", argv[1]);
+    fmt::print(stderr, "hexapod-bench: unknown subcommand '{}'\n", argv[1]);
     usage();
     return 2;
   }
   try {
     return it->second(hexapod::bench::Args(argv + 2, argv + argc));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexapod-bench %s: %s\n", argv[1], e.what());
+    fmt::print(stderr, "hexapod-bench {}: {}\n", argv[1], e.what());
     return 1;
   }
 }

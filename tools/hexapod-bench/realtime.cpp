@@ -39,6 +39,7 @@
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/probe/timer_probe.hpp"
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -153,11 +154,11 @@ int realtime(const Args& args) {
       if (t >= seconds) break;
       if (t >= next_report) {
         const auto s = mon.loopStats();
-        std::fprintf(
-            stderr,
-            "realtime: %4.0f s  %7llu cycles  p50 %5.0f us  p99 %5.0f us  hop p50 %4.0f us\n", t,
-            static_cast<unsigned long long>(s.cycles), s.latency.p50_us, s.latency.p99_us,
-            s.raw_hop.p50_us);
+        fmt::print(stderr,
+                   "realtime: {:4.0f} s  {:7} cycles  p50 {:5.0f} us  p99 {:5.0f} us  hop p50 "
+                   "{:4.0f} us\n",
+                   t, static_cast<unsigned long long>(s.cycles), s.latency.p50_us, s.latency.p99_us,
+                   s.raw_hop.p50_us);
         next_report += 5;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -189,12 +190,12 @@ int realtime(const Args& args) {
     }
     if (!dump.empty()) {
       if (std::FILE* f = std::fopen(dump.c_str(), "w")) {
-        std::fprintf(f, "recv_ns,source_ns,source_seq,force,fault\n");
+        fmt::print(f, "recv_ns,source_ns,source_seq,force,fault\n");
         for (const auto& c : records)
-          std::fprintf(f, "%llu,%llu,%llu,%d,%u\n", static_cast<unsigned long long>(c.recv_ns),
-                       static_cast<unsigned long long>(c.source_ns),
-                       static_cast<unsigned long long>(c.source_seq), c.force_mode ? 1 : 0,
-                       c.fault_code);
+          fmt::print(f, "{},{},{},{},{}\n", static_cast<unsigned long long>(c.recv_ns),
+                     static_cast<unsigned long long>(c.source_ns),
+                     static_cast<unsigned long long>(c.source_seq), c.force_mode ? 1 : 0,
+                     c.fault_code);
         std::fclose(f);
       }
     }

@@ -23,6 +23,7 @@
 // "burst_lost", "gettid_cache", "loadavg_before", "loadavg_after", ...}.
 // ~500 lines, one file: the process helpers, the burst child, the read-back and the summary are
 // this subcommand's alone and read top to bottom in the order they run.
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -114,8 +115,8 @@ int waitFor(pid_t pid, double* cpu_s = nullptr, double timeout_s = 60) {
   const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
   while (::wait4(pid, &status, WNOHANG, &ru) == 0) {
     if (Clock::now() > until) {
-      std::fprintf(stderr, "bench recorder: pid %d did not exit within %.0f s: SIGKILL\n",
-                   static_cast<int>(pid), timeout_s);
+      fmt::print(stderr, "bench recorder: pid {} did not exit within {:.0f} s: SIGKILL\n",
+                 static_cast<int>(pid), timeout_s);
       ::kill(pid, SIGKILL);
       ::wait4(pid, &status, 0, &ru);
       break;
@@ -355,8 +356,8 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
       cpu0 = cpuSeconds(rec);
       w0 = Clock::now();
       phase = kHolding;
-      std::printf("recorder bench: loop %s, holding %.0f s\n",
-                  res.enabled ? "enabled" : "NOT enabled (brake mode)", seconds);
+      fmt::print("recorder bench: loop {}, holding {:.0f} s\n",
+                 res.enabled ? "enabled" : "NOT enabled (brake mode)", seconds);
       std::fflush(stdout);
     }
     const bool summary = out.find("hexapod-run summary") != std::string::npos;
@@ -420,8 +421,8 @@ BurstResult runBurst(const fs::path& dir, double seconds, int domain, const fs::
             (dir / "burst.log").string());
   const int prc = waitFor(pub);
   if (prc != 0)
-    std::fprintf(stderr, "bench recorder: burst publisher exited %d (see %s)\n", prc,
-                 (dir / "burst.log").c_str());
+    fmt::print(stderr, "bench recorder: burst publisher exited {} (see {})\n", prc,
+               (dir / "burst.log").c_str());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   BurstResult b;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -478,14 +479,14 @@ int recorder(const Args& args) {
   const fs::path config = recorderConfig(work, gettid);
   const double load_before = loadAverage();
 
-  std::printf(
-      "recorder bench: the running system (hexapod-run --clock realtime --hold %.0f, QoS %s) + "
-      "build/bin/recorder, domain %d; files in %s\n",
+  fmt::print(
+      "recorder bench: the running system (hexapod-run --clock realtime --hold {:.0f}, QoS {}) + "
+      "build/bin/recorder, domain {}; files in {}\n",
       seconds, profile.empty() ? "deploy/qos/single_host.xml" : profile.c_str(), domain,
       work.c_str());
   std::fflush(stdout);
   const LoadResult L = runSystem(work / "load", seconds, domain, profile, config);
-  std::printf("%s", L.run_summary.c_str());
+  fmt::print("{}", L.run_summary.c_str());
   std::map<std::string, std::tuple<int, std::uint64_t, std::uint64_t, std::uint64_t, bool>>
       topics;  // writers, samples, gaps, head
   for (const auto& [g, w] : L.rec.writers) {
@@ -497,24 +498,25 @@ int recorder(const Args& args) {
     std::get<3>(t) += st.first > 1 ? st.first - 1 : 0;
     std::get<4>(t) = std::get<4>(t) || w.reliable;
   }
-  std::printf("  %-28s %7s %10s %6s %11s %s\n", "topic", "writers", "samples", "gaps",
-              "head_missed", "writer QoS");
+  fmt::print("  {:<28} {:>7} {:>10} {:>6} {:>11} {}\n", "topic", "writers", "samples", "gaps",
+             "head_missed", "writer QoS");
   for (const auto& [name, t] : topics) {
-    std::printf("  %-28s %7d %10llu %6llu %11llu %s\n", name.c_str(), std::get<0>(t),
-                (unsigned long long)std::get<1>(t), (unsigned long long)std::get<2>(t),
-                (unsigned long long)std::get<3>(t), std::get<4>(t) ? "reliable" : "best effort");
+    fmt::print("  {:<28} {:7} {:10} {:6} {:11} {}\n", name.c_str(), std::get<0>(t),
+               (unsigned long long)std::get<1>(t), (unsigned long long)std::get<2>(t),
+               (unsigned long long)std::get<3>(t), std::get<4>(t) ? "reliable" : "best effort");
   }
   const double cpu_fraction = L.window_s > 0 ? L.window_cpu_s / L.window_s : 0.0;
-  std::printf("recorder threads, CPU in the window (%% of one core):");
+  fmt::print("recorder threads, CPU in the window (% of one core):");
   for (const auto& [name, s] : L.threads) {
-    if (s > 0.005 * L.window_s) std::printf(" %s %.1f", name.c_str(), 100 * s / L.window_s);
+    if (s > 0.005 * L.window_s) fmt::print(" {} {:.1f}", name.c_str(), 100 * s / L.window_s);
   }
-  std::printf(
-      "\nload: %zu writers, %llu samples, %llu gaps (%llu missing), head missed %llu; recorder "
+  fmt::print(
+      "\nload: {} writers, {} samples, {} gaps ({} missing), head missed {}; recorder "
       "events: "
-      "GAP %llu, SAMPLE_LOST %llu, DROPPED %llu; read issues %llu; recorder CPU %.1f s over %.1f s "
-      "= %.1f %% "
-      "of one core (whole life %.1f s / %.1f s = %.1f %%); recorder exit %d, hexapod-run exit %d\n",
+      "GAP {}, SAMPLE_LOST {}, DROPPED {}; read issues {}; recorder CPU {:.1f} s over {:.1f} s "
+      "= {:.1f} % "
+      "of one core (whole life {:.1f} s / {:.1f} s = {:.1f} %); recorder exit {}, hexapod-run exit "
+      "{}\n",
       L.rec.writers.size(), (unsigned long long)L.rec.samples, (unsigned long long)L.rec.gaps,
       (unsigned long long)L.rec.missing, (unsigned long long)L.rec.head_missed,
       (unsigned long long)L.rec.ev_gap, (unsigned long long)L.rec.ev_lost,
@@ -526,10 +528,10 @@ int recorder(const Args& args) {
   BurstResult B;
   if (burst_s > 0) {
     B = runBurst(work / "burst", burst_s, domain + 1, config);
-    std::printf(
-        "burst: one reliable keep-all writer as fast as it can for %.1f s: %llu published (%llu "
+    fmt::print(
+        "burst: one reliable keep-all writer as fast as it can for {:.1f} s: {} published ({} "
         "refused), "
-        "%llu recorded (%.0f /s), lost %llu, recorder CPU %.1f %%, recorder exit %d\n",
+        "{} recorded ({:.0f} /s), lost {}, recorder CPU {:.1f} %, recorder exit {}\n",
         B.seconds, (unsigned long long)B.sent, (unsigned long long)B.failed,
         (unsigned long long)B.recorded, B.seconds > 0 ? B.recorded / B.seconds : 0.0,
         (unsigned long long)B.lost, 100 * B.cpu_fraction, B.recorder_rc);

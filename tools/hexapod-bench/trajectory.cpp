@@ -33,6 +33,7 @@
 #include "hexapod/plant/plant.hpp"
 #include "hexapod/tcs/planner.hpp"
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -423,28 +424,33 @@ int trajectory(const Args& args) {
   const bool fault = sim.law.state() == control::ControllerState::Fault;
 
   if (!o.quiet) {
-    std::printf(
-        "trajectory: lockstep 1 kHz, geometry %s, payload %.0f kg, decoupled law "
+    fmt::print(
+        "trajectory: lockstep 1 kHz, geometry {}, payload {:.0f} kg, decoupled law "
         "(inertia-weighted), "
-        "friction feed-forward x%.2f of the plant's constants, ideal sensors (5 nm)\n",
+        "friction feed-forward x{:.2f} of the plant's constants, ideal sensors (5 nm)\n",
         g.source.c_str(), g.payload.mass, o.friction_ff_scale);
-    std::printf(
-        "  (a) move 50 mm / 0.5 deg: %s in %.3f s; true pivot off the line max %.4f um, rotation "
+    fmt::print(
+        "  (a) move 50 mm / 0.5 deg: {} in {:.3f} s; true pivot off the line max {:.4f} um, "
+        "rotation "
         "off "
-        "the axis max %.4f urad; setpoint limit violations %d (max ratio v %.6f a %.6f j %.6f, w "
-        "%.6f "
-        "alpha %.6f jerk %.6f)\n",
+        "the axis max {:.4f} urad; setpoint limit violations {} (max ratio v {:.6f} a {:.6f} j "
+        "{:.6f}, w "
+        "{:.6f} "
+        "alpha {:.6f} jerk {:.6f})\n",
         move_ok ? "completed" : "NOT completed", move_time, 1e6 * dev_t, 1e6 * dev_r, lm.violations,
         lm.ratio[0], lm.ratio[1], lm.ratio[2], lm.ratio[3], lm.ratio[4], lm.ratio[5]);
-    std::printf(
-        "      without the actuators' Coulomb friction (%.0f N): %.4f um / %.4f urad off the line "
+    fmt::print(
+        "      without the actuators' Coulomb friction ({:.0f} N): {:.4f} um / {:.4f} urad off the "
+        "line "
         "/ axis\n",
         pp.actuator.coulomb_friction, 1e6 * nc.dev_t, 1e6 * nc.dev_r);
-    std::printf(
-        "  (b) 20 Hz stream for %.0f s (%d samples refused): true pose vs path after %.1f s max "
-        "%.4f um / "
-        "%.4f urad, within 2 um / 2 urad from %.3f s; stream stopped at t+%.1f s: %s (%s), stop "
-        "violations %d\n",
+    fmt::print(
+        "  (b) 20 Hz stream for {:.0f} s ({} samples refused): true pose vs path after {:.1f} s "
+        "max "
+        "{:.4f} um / "
+        "{:.4f} urad, within 2 um / 2 urad from {:.3f} s; stream stopped at t+{:.1f} s: {} ({}), "
+        "stop "
+        "violations {}\n",
         o.track_seconds, refused, o.settle, 1e6 * trk_t, 1e6 * trk_r, last_bad - t0, t_last - t0,
         stop_ok ? "controlled stop" : "NOT a controlled stop",
         track_ack ? track_ack->reason.c_str() : "no final ack", sm.violations);

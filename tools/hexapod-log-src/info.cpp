@@ -169,48 +169,48 @@ int info(const Options& o) {
                   {"last_ns", last}});
     fmt::print("{}\n", j.dump(-1, ' ', false, Json::error_handler_t::replace));
   } else {
-    std::printf("recording: %s (%zu segment%s, %.2f MiB)\n", o.path.c_str(), files.size(),
-                files.size() == 1 ? "" : "s", rec.totalBytes() / 1048576.0);
+    fmt::print("recording: {} ({} segment{}, {:.2f} MiB)\n", o.path.c_str(), files.size(),
+               files.size() == 1 ? "" : "s", rec.totalBytes() / 1048576.0);
     if (samples) {
-      std::printf("time span: %s .. %s (%.3f s)\n", formatTime(first).c_str(),
-                  formatTime(last).c_str(), (last - first) * 1e-9);
+      fmt::print("time span: {} .. {} ({:.3f} s)\n", formatTime(first).c_str(),
+                 formatTime(last).c_str(), (last - first) * 1e-9);
     }
-    std::printf("\n%-44s %10s %9s %9s %9s  %s\n", "segment", "bytes", "records", "samples",
-                "span s", "state");
+    fmt::print("\n{:<44} {:>10} {:>9} {:>9} {:>9}  {}\n", "segment", "bytes", "records", "samples",
+               "span s", "state");
     for (std::size_t i = 0; i < files.size(); ++i) {
       const auto& f = files[i];
       const std::string state =
           f.closed ? "closed" : "not closed (recorder running, killed, or write error)";
-      std::printf("%-44s %10llu %9llu %9llu %9.3f  %s%s\n",
-                  std::filesystem::path(rec.files()[i]).filename().string().c_str(),
-                  (unsigned long long)f.bytes, (unsigned long long)f.records,
-                  (unsigned long long)f.samples, f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0,
-                  state.c_str(),
-                  f.issues ? (", " + std::to_string(f.issues) + " read issue(s)").c_str() : "");
+      fmt::print("{:<44} {:10} {:9} {:9} {:9.3f}  {}{}\n",
+                 std::filesystem::path(rec.files()[i]).filename().string().c_str(),
+                 (unsigned long long)f.bytes, (unsigned long long)f.records,
+                 (unsigned long long)f.samples, f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0,
+                 state.c_str(),
+                 f.issues ? (", " + std::to_string(f.issues) + " read issue(s)").c_str() : "");
     }
-    std::printf("\n%-32s %-34s %9s %4s %9s %8s %10s %6s %s\n", "topic", "type", "samples", "wrtr",
-                "rate Hz", "gaps", "missing", "lost", "decode");
+    fmt::print("\n{:<32} {:<34} {:>9} {:>4} {:>9} {:>8} {:>10} {:>6} {}\n", "topic", "type",
+               "samples", "wrtr", "rate Hz", "gaps", "missing", "lost", "decode");
     for (auto& [name, t] : topics) {
       if (!t.samples && !t.gap_events && !t.lost) continue;
-      std::printf("%-32s %-34s %9llu %4zu %9.2f %8llu %10llu %6llu %s\n", name.c_str(),
-                  t.type.c_str(), (unsigned long long)t.samples, t.writers.size(),
-                  rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
-                  (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.lost,
-                  rec.decoder(t.type) ? "typeobj" : "raw only");
+      fmt::print("{:<32} {:<34} {:9} {:4} {:9.2f} {:8} {:10} {:6} {}\n", name.c_str(),
+                 t.type.c_str(), (unsigned long long)t.samples, t.writers.size(),
+                 rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
+                 (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.lost,
+                 rec.decoder(t.type) ? "typeobj" : "raw only");
     }
-    std::printf(
-        "\ntotal: %llu samples; %llu gaps (%llu samples missing), %llu DDS sample-lost, "
-        "%llu dropped by the recorder, %llu errors, %llu incompatible-QoS events\n",
+    fmt::print(
+        "\ntotal: {} samples; {} gaps ({} samples missing), {} DDS sample-lost, "
+        "{} dropped by the recorder, {} errors, {} incompatible-QoS events\n",
         (unsigned long long)samples, (unsigned long long)gaps, (unsigned long long)missing,
         (unsigned long long)lost, (unsigned long long)dropped, (unsigned long long)errors,
         (unsigned long long)incompatible);
-    for (const auto& e : error_texts) std::printf("error: %s\n", e.c_str());
-    for (const auto& l : event_lines) std::printf("event: %s\n", l.c_str());
-    if (!rec.issues().empty()) std::printf("\n");
+    for (const auto& e : error_texts) fmt::print("error: {}\n", e.c_str());
+    for (const auto& l : event_lines) fmt::print("event: {}\n", l.c_str());
+    if (!rec.issues().empty()) fmt::print("\n");
     for (const auto& is : rec.issues()) {
-      std::printf("%s: %s\n",
-                  is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated" : "CORRUPT",
-                  is.describe().c_str());
+      fmt::print("{}: {}\n",
+                 is.kind == telemetry::ReadIssue::Kind::TruncatedTail ? "truncated" : "CORRUPT",
+                 is.describe().c_str());
     }
   }
   for (const auto& is : rec.issues()) {

@@ -1,4 +1,6 @@
 // hexapod-log: look at recorder files. See docs/telemetry.md.
+#include <fmt/core.h>
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -10,7 +12,7 @@
 namespace {
 
 void usage() {
-  std::fprintf(
+  fmt::print(
       stderr,
       "usage: hexapod-log <command> RECORDING [options]   (RECORDING: a .hxr segment or a "
       "directory)\n"
@@ -82,7 +84,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("unknown option " + k);
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexapod-log: %s\n", e.what());
+    fmt::print(stderr, "hexapod-log: {}\n", e.what());
     usage();
     return 2;
   }
@@ -96,10 +98,10 @@ int main(int argc, char** argv) {
     if (o.command == "plot") return hexapod::log::plot(o);
     if (o.command == "replay") return hexapod::log::replay(o);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexapod-log %s: %s\n", o.command.c_str(), e.what());
+    fmt::print(stderr, "hexapod-log {}: {}\n", o.command.c_str(), e.what());
     return 1;
   }
-  std::fprintf(stderr, "hexapod-log: unknown command '%s'\n", o.command.c_str());
+  fmt::print(stderr, "hexapod-log: unknown command '{}'\n", o.command.c_str());
   usage();
   return 2;
 }

@@ -21,7 +21,7 @@ int runCommand(const std::vector<std::string>& argv) {
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
     ::execvp(a[0], a.data());
-    std::fprintf(stderr, "hexapod-log plot: cannot run %s\n", a[0]);
+    fmt::print(stderr, "hexapod-log plot: cannot run {}\n", a[0]);
     ::_exit(127);
   }
   int status = 0;

@@ -3,6 +3,7 @@
 // possible (--speed 0).
 #include <fnmatch.h>
 
+#include <fmt/core.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -48,7 +49,7 @@ bool wanted(const std::vector<std::string>& globs, const std::string& topic) {
 
 int replay(const Options& o) {
   if (o.domain < 0 || o.domain > 232) {
-    std::fprintf(stderr, "hexapod-log replay: --domain N (0..232) is required\n");
+    fmt::print(stderr, "hexapod-log replay: --domain N (0..232) is required\n");
     return 2;
   }
   Recording rec(o.path);
@@ -77,22 +78,22 @@ int replay(const Options& o) {
     return true;
   });
   if (topics.empty()) {
-    std::fprintf(stderr, "hexapod-log replay: nothing to replay in %s\n", o.path.c_str());
+    fmt::print(stderr, "hexapod-log replay: nothing to replay in {}\n", o.path.c_str());
     return 1;
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   for (const auto& f : o.profiles) {
     if (factory->load_XML_profiles_file(f) != ReturnCode_t::RETCODE_OK) {
-      std::fprintf(stderr, "hexapod-log replay: cannot load Fast DDS profiles %s\n", f.c_str());
+      fmt::print(stderr, "hexapod-log replay: cannot load Fast DDS profiles {}\n", f.c_str());
       return 4;
     }
   }
   fdds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile("recorder.participant", pqos) !=
       ReturnCode_t::RETCODE_OK) {
-    std::fprintf(stderr,
-                 "hexapod-log replay: profile recorder.participant not found (give --profile "
-                 "deploy/qos/recorder.xml)\n");
+    fmt::print(stderr,
+               "hexapod-log replay: profile recorder.participant not found (give --profile "
+               "deploy/qos/recorder.xml)\n");
     return 4;
   }
   pqos.name("hexapod-log-replay");
@@ -112,8 +113,8 @@ int replay(const Options& o) {
     const std::string profile = t.reliable ? "replay.writer" : "replay.best_effort.writer";
     t.writer = topic ? pub->create_datawriter_with_profile(topic, profile, &t) : nullptr;
     if (!t.writer) {
-      std::fprintf(stderr, "hexapod-log replay: cannot create writer for %s (%s)\n", name.c_str(),
-                   t.type.c_str());
+      fmt::print(stderr, "hexapod-log replay: cannot create writer for {} ({})\n", name.c_str(),
+                 t.type.c_str());
       factory->delete_participant(participant);
       return 4;
     }
@@ -131,8 +132,8 @@ int replay(const Options& o) {
   }
   for (auto& [n, t] : topics) {
     if (t.matched == 0)
-      std::fprintf(stderr, "hexapod-log replay: no subscriber on %s (publishing anyway)\n",
-                   n.c_str());
+      fmt::print(stderr, "hexapod-log replay: no subscriber on {} (publishing anyway)\n",
+                 n.c_str());
   }
   // Pass 2: publish.
   const auto start = std::chrono::steady_clock::now();
@@ -160,12 +161,11 @@ int replay(const Options& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (auto& [n, t] : topics) {
     if (t.reliable) t.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-    std::printf("replayed %-32s %-34s %10llu samples%s\n", n.c_str(), t.type.c_str(),
-                (unsigned long long)t.sent,
-                t.failed ? (" (" + std::to_string(t.failed) + " write failures)").c_str() : "");
+    fmt::print("replayed {:<32} {:<34} {:10} samples{}\n", n, t.type, t.sent,
+               t.failed ? " (" + std::to_string(t.failed) + " write failures)" : std::string());
   }
-  std::printf("replay: %llu samples in %.3f s (speed %s)\n", (unsigned long long)total, secs,
-              o.speed > 0 ? std::to_string(o.speed).c_str() : "max");
+  fmt::print("replay: {} samples in {:.3f} s (speed {})\n", total, secs,
+             o.speed > 0 ? std::to_string(o.speed) : std::string("max"));
   participant->delete_contained_entities();
   factory->delete_participant(participant);
   return 0;

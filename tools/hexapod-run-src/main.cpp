@@ -100,11 +100,11 @@ int hexapodctl(const Options& o, const std::string& profile, const std::string& 
   if (access(exe.c_str(), X_OK) != 0) return -1;
   const std::string cmd =
       exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile + "' " + args;
-  std::fprintf(stderr, "$ hexapodctl %s\n", args.c_str());
+  fmt::print(stderr, "$ hexapodctl {}\n", args.c_str());
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return -1;
   char line[512];
-  while (std::fgets(line, sizeof line, p)) std::fprintf(stderr, "  %s", line);
+  while (std::fgets(line, sizeof line, p)) fmt::print(stderr, "  {}", line);
   const int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
 }
@@ -129,16 +129,16 @@ bool parse(int argc, char** argv, Options& o) {
     else if (k == "--no-cpu-plan")
       o.cpu_plan = false;
     else {
-      std::fprintf(stderr,
-                   "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
-                   "auto|realtime|lockstep] [--profile FILE]\n"
-                   "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
+      fmt::print(stderr,
+                 "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
+                 "auto|realtime|lockstep] [--profile FILE]\n"
+                 "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
       return false;
     }
   }
   if (o.clock != "auto" && o.clock != "realtime" && o.clock != "lockstep") {
-    std::fprintf(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"%s\"\n",
-                 o.clock.c_str());
+    fmt::print(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"{}\"\n",
+               o.clock.c_str());
     return false;
   }
   return true;
@@ -265,7 +265,7 @@ int runMain(int argc, char** argv) {
         statusLine(mon, s.label, elapsed());
         if (failed()) break;
       }
-      std::fprintf(stderr, "\n");
+      fmt::print(stderr, "\n");
       if (!done) {
         spdlog::error("{}: no completion (timeout or stopped)", s.label);
         return false;
@@ -285,7 +285,7 @@ int runMain(int argc, char** argv) {
         statusLine(mon, label, elapsed());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
-      std::fprintf(stderr, "\n");
+      fmt::print(stderr, "\n");
     };
 
     const Step steps[] = {
@@ -309,7 +309,7 @@ int runMain(int argc, char** argv) {
       if (ok && !g_stop) settle("settle", 2.0);
       // The same over the TCS interface, from the command-line client (when it was built).
       if (ok && !g_stop && access((dds::executableDir() + "/hexapodctl").c_str(), X_OK) == 0) {
-        std::fprintf(
+        fmt::print(
             stderr,
             "hexapodctl round trip (the TCS interface; exit codes 0 completed, 1 rejected):\n");
         ok = hexapodctl(o, profile, "move --relative x=2mm rz=0.02deg") == 0 &&
@@ -363,7 +363,7 @@ int main(int argc, char** argv) {
   try {
     return hexapod::run::runMain(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexapod-run: %s\n", e.what());
+    fmt::print(stderr, "hexapod-run: {}\n", e.what());
     return 1;
   }
 }

@@ -345,8 +345,8 @@ Options parse(const Args& args) {
 }
 
 void printRow(const char* name, const RunResult& r) {
-  fmt::print("  {:<36} {:12.4f} {:10.4f} {:9.3f} {:9.0f} {:10.1f}  {}\n", name, r.pose_error_um,
-             r.pose_error_urad, r.settle_time_s, r.max_force_n, r.max_following_um,
+  fmt::print("  {:<36} {:>12.4f} {:>10.4f} {:>9.3f} {:>9.0f} {:>10.1f}  {}\n", name,
+             r.pose_error_um, r.pose_error_urad, r.settle_time_s, r.max_force_n, r.max_following_um,
              r.faulted ? r.fault.c_str() : "ok");
 }
 

@@ -155,8 +155,8 @@ int realtime(const Args& args) {
       if (t >= next_report) {
         const auto s = mon.loopStats();
         fmt::print(stderr,
-                   "realtime: {:4.0f} s  {:7} cycles  p50 {:5.0f} us  p99 {:5.0f} us  hop p50 "
-                   "{:4.0f} us\n",
+                   "realtime: {:>4.0f} s  {:7} cycles  p50 {:>5.0f} us  p99 {:>5.0f} us  hop p50 "
+                   "{:>4.0f} us\n",
                    t, static_cast<unsigned long long>(s.cycles), s.latency.p50_us, s.latency.p99_us,
                    s.raw_hop.p50_us);
         next_report += 5;

@@ -201,7 +201,7 @@ int exportTopic(const Options& o) {
           return;
         last_progress = now;
         progress_shown = true;
-        fmt::print(stderr, "{}export: {:5.1f} % read, {} samples written{}", tty ? "\r" : "",
+        fmt::print(stderr, "{}export: {:>5.1f} % read, {} samples written{}", tty ? "\r" : "",
                    rec.totalBytes() ? 100.0 * done / rec.totalBytes() : 100.0, written,
                    tty ? "" : "\n");
       });

@@ -181,7 +181,7 @@ int info(const Options& o) {
       const auto& f = files[i];
       const std::string state =
           f.closed ? "closed" : "not closed (recorder running, killed, or write error)";
-      fmt::print("{:<44} {:10} {:9} {:9} {:9.3f}  {}{}\n",
+      fmt::print("{:<44} {:10} {:9} {:9} {:>9.3f}  {}{}\n",
                  std::filesystem::path(rec.files()[i]).filename().string().c_str(),
                  (unsigned long long)f.bytes, (unsigned long long)f.records,
                  (unsigned long long)f.samples, f.samples ? (f.last_ns - f.first_ns) * 1e-9 : 0.0,
@@ -192,7 +192,7 @@ int info(const Options& o) {
                "samples", "wrtr", "rate Hz", "gaps", "missing", "lost", "decode");
     for (auto& [name, t] : topics) {
       if (!t.samples && !t.gap_events && !t.lost) continue;
-      fmt::print("{:<32} {:<34} {:9} {:4} {:9.2f} {:8} {:10} {:6} {}\n", name.c_str(),
+      fmt::print("{:<32} {:<34} {:9} {:4} {:>9.2f} {:8} {:10} {:6} {}\n", name.c_str(),
                  t.type.c_str(), (unsigned long long)t.samples, t.writers.size(),
                  rateHz(t.samples, t.first_ns, t.last_ns), (unsigned long long)t.seq.totalGaps(),
                  (unsigned long long)t.seq.totalMissing(), (unsigned long long)t.lost,

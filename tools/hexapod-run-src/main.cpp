@@ -85,11 +85,12 @@ void statusLine(const dds::Monitor& m, const char* phase, double t) {
   double um = NAN, urad = NAN;
   poseError(m, um, urad);
   const auto cmd = m.command();
-  fmt::print(stderr,
-             "\r{:6.1f}s {:<14} [{}] err {:9.3f} um {:8.3f} urad | {:6.0f} Hz | lat p50 {:5.0f} us "
-             "p99 {:5.0f} us | {}   ",
-             t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us,
-             stats.latency.p99_us, cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
+  fmt::print(
+      stderr,
+      "\r{:>6.1f}s {:<14} [{}] err {:>9.3f} um {:>8.3f} urad | {:>6.0f} Hz | lat p50 {:>5.0f} us "
+      "p99 {:>5.0f} us | {}   ",
+      t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
+      cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
   std::fflush(stderr);
 }
 

@@ -3,6 +3,8 @@
 // Runs the decoupled law and the conventional baseline (PID on motor-encoder lengths), each
 // with the nominal and a 10x softer actuator series stiffness, over six point-to-point
 // moves; prints a side-by-side table and, as the last line, one JSON object.
+// ~440 lines, one file: the scenario, its runs and its table are this subcommand's alone and
+// read top to bottom in the order they run.
 //
 // Options: --geometry FILE (default deploy/geometry/example.pbtxt, searched from the working
 // directory and from the executable's ../../), --delay N (cycles of transport delay for the

@@ -2,6 +2,8 @@
 // for the kinds the project does not use yet) is serialized by its static PubSubType and read
 // back through describeType -> TypeDefinition -> TypeDecoder (DynamicType / DynamicData); every
 // field must come back with its value, and nothing else.
+// ~460 lines, one file: one SECTION per idl/ type, side by side so a new type's section is
+// written next to its siblings.
 #include <catch2/catch.hpp>
 
 #include <fastrtps/rtps/common/SerializedPayload.h>

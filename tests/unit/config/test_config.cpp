@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support/marker_line.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -18,16 +20,7 @@ std::string fixture(const std::string& name) {
   return kRoot + "/tests/unit/config/fixtures/" + name;
 }
 
-// 1-based line of the first line containing `marker`.
-int lineOf(const std::string& path, const std::string& marker) {
-  std::ifstream in(path);
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find(marker) != std::string::npos) return n;
-  }
-  FAIL("marker '" << marker << "' not in " << path);
-  return 0;
-}
+using test::lineOf;
 
 ConfigError loadError(const std::string& path) {
   try {

@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support/marker_line.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -19,14 +21,7 @@ std::string fixture(const std::string& name) {
   return kRoot + "/tests/unit/services/fixtures/" + name;
 }
 
-int lineOf(const std::string& path, const std::string& marker) {
-  std::ifstream in(path);
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n)
-    if (line.find(marker) != std::string::npos) return n;
-  FAIL("marker '" << marker << "' not in " << path);
-  return 0;
-}
+using test::lineOf;
 
 hexapod::dds::ServiceArgs argsFor(const std::string& config) {
   hexapod::dds::ServiceArgs a;

@@ -27,13 +27,14 @@ find_package(ZLIB REQUIRED)
 include(Catch)
 
 include(HexapodHelpers)
+include(HexapodCli)
 
 # Dependencies point one way: math libraries (Eigen only) -> config (Protobuf) ->
 # dds (Fast DDS + generated types) -> services and tools (checked below, after every target
 # exists). Every folder listed must exist (hexapod_add_subdirectory stops the configure otherwise).
 foreach(dir
     common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
-    common/config common/telemetry idl common/dds
+    common/cli common/config common/telemetry idl common/dds
     services/encoder_io services/state_estimator services/controller services/actuator_io
     services/trajectory_planner services/hexapod_sim services/recorder
     tools tests)

@@ -18,6 +18,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <new>
+#include <vector>
 
 using namespace hexapod;
 
@@ -175,4 +177,33 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   CHECK(made == 0);
   CHECK(std::isfinite(x));
   CHECK(driver.last.brake);  // the watchdog braked
+}
+
+// The counter itself: a zero above means nothing only if every form of new is seen. The
+// pointers are volatile so that the compiler may not elide a new/delete pair.
+TEST_CASE("the allocation counter sees every form of operator new", "[control][rt][alloc]") {
+  struct alignas(64) Wide {
+    double v[8];
+  };
+  CHECK(test::allocationsDuring([] {
+          int* volatile p = new int(1);
+          delete p;
+        }) == 1);
+  CHECK(test::allocationsDuring([] {
+          int* volatile p = new int[4];
+          delete[] p;
+        }) == 1);
+  CHECK(test::allocationsDuring([] {
+          int* volatile p = new (std::nothrow) int(2);
+          delete p;
+        }) == 1);
+  CHECK(test::allocationsDuring([] {
+          Wide* volatile p = new Wide();
+          delete p;
+        }) == 1);
+  CHECK(test::allocationsDuring([] {
+          Wide* volatile p = new Wide[3];
+          delete[] p;
+        }) == 1);
+  CHECK(test::allocationsDuring([] { std::vector<double> v(100); }) == 1);
 }

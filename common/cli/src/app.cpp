@@ -80,7 +80,7 @@ std::vector<std::string> hints(const CLI::App& app, const std::vector<std::strin
 std::string commandPath(const CLI::App& app) {
   std::string path = app.get_name();
   for (const CLI::App* p = app.get_parent(); p != nullptr; p = p->get_parent())
-    path = p->get_name() + " " + path;
+    path.insert(0, p->get_name() + " ");
   return path;
 }
 
@@ -172,7 +172,7 @@ std::optional<int> parse(CLI::App& app, std::vector<std::string> args, Streams s
 }
 
 CLI::Option* addQuantity(CLI::App& app, const std::string& name, double& si, Dimension dim,
-                         const std::string& description, QuantitySpec spec) {
+                         const std::string& description, const QuantitySpec& spec) {
   static const char* const kRate[] = {"", "/s", "/s^2", "/s^3"};
   if (spec.per_s < 0 || spec.per_s > 3) throw std::logic_error("addQuantity: per_s 0..3");
   const std::string shown = spec.unit.empty() ? siUnit(dim) : spec.unit;

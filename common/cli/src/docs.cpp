@@ -100,7 +100,7 @@ void commandNames(const CLI::App& app, std::vector<std::string>& out) {
 
 std::string manPage(const CLI::App& app) {
   std::ostringstream m;
-  std::string name = app.get_name();
+  const std::string& name = app.get_name();
   std::string upper = name;
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const std::string desc = app.get_description();
@@ -125,7 +125,7 @@ std::string manPage(const CLI::App& app) {
 }
 
 std::string bashCompletion(const CLI::App& app) {
-  const std::string name = app.get_name();
+  const std::string& name = app.get_name();
   const std::string fn = functionName(name);
   std::vector<std::string> paths, commands;
   pathOptions(app, paths);

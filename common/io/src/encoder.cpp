@@ -1,7 +1,8 @@
 #include "hexapod/io/encoder.hpp"
 
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <stdexcept>
 
 namespace hexapod::io {
@@ -84,16 +85,23 @@ ChannelReport EncoderValidator::check(const EncoderSample& s) noexcept {
   return r;
 }
 
+namespace {
+// Bit patterns, not values: a resent sample with a NaN channel is still the same sample
+// (NaN != NaN).
+bool sameBits(const std::array<double, 6>& a, const std::array<double, 6>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  return true;
+}
+}  // namespace
+
 EncoderInput::EncoderInput(EncoderDriver& driver, const EncoderLimits& limits)
     : driver_(driver), validator_(limits) {}
 
 EncoderInput::Result EncoderInput::next(std::chrono::nanoseconds timeout) {
   if (!driver_.read(sample_, timeout)) return Result::Timeout;
-  // Bitwise: a resent sample with a NaN channel is still the same sample.
   if (have_previous_ && sample_.sequence == previous_.sequence &&
-      std::memcmp(sample_.length_m.data(), previous_.length_m.data(), sizeof sample_.length_m) ==
-          0 &&
-      sample_.status == previous_.status)
+      sameBits(sample_.length_m, previous_.length_m) && sample_.status == previous_.status)
     return Result::Repeat;  // the same sample again: not judged against itself, report unchanged
   report_ = validator_.check(sample_);
   if (!report_.all_ok) ++bad_samples_;

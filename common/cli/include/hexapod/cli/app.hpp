@@ -50,7 +50,7 @@ struct QuantitySpec {
 /// `name VALUE` in the unit grammar, stored in SI in `si` (its value before parsing is the
 /// default). Errors (bare number, wrong unit, out of range) are usage errors naming the option.
 CLI::Option* addQuantity(CLI::App& app, const std::string& name, double& si, Dimension dim,
-                         const std::string& description, QuantitySpec spec = {});
+                         const std::string& description, const QuantitySpec& spec = {});
 
 /// `--domain N`: a DDS domain id, integer 0..232 (Fast DDS's port mapping ends there).
 CLI::Option* addDomain(CLI::App& app, int& domain,

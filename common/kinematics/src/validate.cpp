@@ -76,16 +76,17 @@ void validateSensorGeometry(const SensorGeometry& g) {
   }
 }
 
-PoseNoise poseNoise(const LegSet& legs, const Pose& pose, double sigma) {
+PoseNoise poseNoise(const LegSet& legs, const Pose& pose, double sensor_noise_m) {
+  const double sigma = sensor_noise_m;
   PoseNoise out;
   const Matrix6d J = lengthJacobian(legs, pose);
   if (!J.allFinite()) return {kInf, kInf, kInf};
   const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vector6d s = svd.singularValues();
+  const Vector6d& s = svd.singularValues();
   if (!(s(5) > 1e-15 * s(0))) return {kInf, kInf, kInf};
   out.condition = s(0) / s(5);
   // (J^T J)^-1 = V diag(1/s^2) V^T
-  const Matrix6d V = svd.matrixV();
+  const Matrix6d& V = svd.matrixV();
   const Matrix6d cov =
       sigma * sigma * V * s.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ep(cov.block<3, 3>(0, 0),
@@ -97,7 +98,8 @@ PoseNoise poseNoise(const LegSet& legs, const Pose& pose, double sigma) {
   return out;
 }
 
-std::vector<Pose> conditioningGrid(const WorkspaceBox& ws) {
+std::vector<Pose> conditioningGrid(const WorkspaceBox& workspace) {
+  const WorkspaceBox& ws = workspace;
   std::vector<Pose> grid;
   const Pose home = ws.home.canonical();
   auto rotated = [&](const Eigen::Vector3d& rotvec, const Eigen::Vector3d& dp) {
@@ -142,7 +144,8 @@ std::vector<Pose> conditioningGrid(const WorkspaceBox& ws) {
 }
 
 Conditioning evaluateConditioning(const LegSet& legs, const std::vector<Pose>& poses,
-                                  double sigma) {
+                                  double sensor_noise_m) {
+  const double sigma = sensor_noise_m;
   Conditioning c;
   c.poses = static_cast<int>(poses.size());
   bool first = true;
@@ -159,8 +162,9 @@ Conditioning evaluateConditioning(const LegSet& legs, const std::vector<Pose>& p
   return c;
 }
 
-Conditioning evaluateConditioning(const LegSet& legs, const WorkspaceBox& ws, double sigma) {
-  return evaluateConditioning(legs, conditioningGrid(ws), sigma);
+Conditioning evaluateConditioning(const LegSet& legs, const WorkspaceBox& workspace,
+                                  double sensor_noise_m) {
+  return evaluateConditioning(legs, conditioningGrid(workspace), sensor_noise_m);
 }
 
 }  // namespace hexapod

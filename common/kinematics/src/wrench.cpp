@@ -17,7 +17,7 @@ bool actuatorForcesFromVirtual(const LegSet& actuators, const LegSet& sensors, c
   const Vector6d D = lengthJacobian(sensors, pose).transpose() * virtual_forces;
   if (!C.allFinite() || !D.allFinite()) return false;
   const Eigen::JacobiSVD<Matrix6d> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vector6d s = svd.singularValues();
+  const Vector6d& s = svd.singularValues();
   if (!(s(5) > 0) || !(s(0) / s(5) <= max_condition)) return false;
   const Vector6d f = svd.solve(D);
   if (!f.allFinite()) return false;

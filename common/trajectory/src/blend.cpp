@@ -149,7 +149,7 @@ bool validPose(const Pose& p) {
 
 }  // namespace
 
-std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now,
+std::unique_ptr<Motion> makeBlend(const std::shared_ptr<const Motion>& current, double t_now,
                                   const Pose& goal, const Eigen::Vector3d& pivot_platform,
                                   const MoveLimits& limits) {
   if (!current) throw std::invalid_argument("makeBlend: no running motion");

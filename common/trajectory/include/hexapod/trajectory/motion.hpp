@@ -34,7 +34,7 @@ std::unique_ptr<Motion> makeStop(const PoseSample& now, const Eigen::Vector3d& p
 /// replaced by a smooth one to `goal` — setpoint, velocity and acceleration continuous at the
 /// switch, velocity / acceleration / jerk within `limits` throughout, ending at rest at goal.
 /// The result's t = 0 is the switch instant.
-std::unique_ptr<Motion> makeBlend(std::shared_ptr<const Motion> current, double t_now,
+std::unique_ptr<Motion> makeBlend(const std::shared_ptr<const Motion>& current, double t_now,
                                   const Pose& goal, const Eigen::Vector3d& pivot_platform,
                                   const MoveLimits& limits);
 

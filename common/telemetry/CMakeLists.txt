@@ -20,7 +20,8 @@ set_target_properties(hexapod_telemetry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # hexapod::telemetry_dds: the DDS side: the opaque DDS type used by the recorder and hexapod-log
 # replay, and types in recordings as Fast DDS TypeObjects decoded through DynamicData.
-add_library(hexapod_telemetry_dds dds/src/raw_type.cpp dds/src/type_objects.cpp dds/src/type_decoder.cpp)
+add_library(hexapod_telemetry_dds dds/src/raw_type.cpp dds/src/type_objects.cpp dds/src/type_decoder.cpp
+  dds/src/decode_walk.cpp dds/src/type_idl.cpp)
 add_library(hexapod::telemetry_dds ALIAS hexapod_telemetry_dds)
 target_include_directories(hexapod_telemetry_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
 target_link_libraries(hexapod_telemetry_dds PUBLIC hexapod::telemetry fastrtps fastcdr)

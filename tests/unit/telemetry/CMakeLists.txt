@@ -21,7 +21,7 @@ set_source_files_properties(${dectest_src} PROPERTIES COMPILE_OPTIONS "-Wno-unus
 # test_fuzz_reader.cpp reads through hexapod-log's own Recording (compiled in) and runs a few
 # cases through the hexapod-log binary.
 hexapod_add_test(NAME test_telemetry_dds
-  SOURCES test_type_decoder.cpp test_fuzz_reader.cpp ${dectest_src}
+  SOURCES test_type_decoder.cpp test_type_idl.cpp test_fuzz_reader.cpp ${dectest_src}
     ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src/recording.cpp
   LIBS hexapod::telemetry_dds hexapod::idl_types fmt::fmt
   LABELS unit

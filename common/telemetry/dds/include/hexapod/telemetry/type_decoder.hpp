@@ -58,8 +58,14 @@ class TypeDecoder {
     std::string unit;
     bool numeric = true;
     bool sequence = false;
+    std::string type;  // IDL spelling of the leaf: "double", "string<120>", "hexapod::msg::X"
   };
   const std::vector<Column>& columns() const;
+
+  // The type as OMG IDL text: every type it refers to first, each inside its modules, then the
+  // type itself (typeName() names it). For MCAP `omgidl` schemas. Throws DecodeError for a kind
+  // IDL cannot spell inline (a sequence of arrays).
+  std::string idl() const;
 
   // Puts the type's complete TypeIdentifier and TypeObject into `type` (with auto-fill off), so
   // a writer of it announces the type in its discovery data (hexapod-log replay).

@@ -69,12 +69,13 @@ std::string seconds(double s) {
 }  // namespace
 
 int exportTopic(const Options& o) {
+  if (o.format == "mcap") return exportMcap(o);
   if (o.topic.empty()) {
-    fmt::print(stderr, "hexapod-log export: --topic is required\n");
+    fmt::print(stderr, "hexapod-log export: --topic is required for --format {}\n", o.format);
     return 2;
   }
   if (o.format != "csv" && o.format != "jsonl") {
-    fmt::print(stderr, "hexapod-log export: --format must be csv or jsonl\n");
+    fmt::print(stderr, "hexapod-log export: --format must be csv, jsonl or mcap\n");
     return 2;
   }
   Recording rec(o.path);
@@ -111,6 +112,8 @@ int exportTopic(const Options& o) {
           if (!dec) {
             fmt::print(stderr, "hexapod-log export: {}: {}; exporting raw payloads (hex)\n",
                        o.topic, rec.why(s.type_name()));
+          } else {
+            checkFields(*dec, o.topic, o.fields);
           }
         }
         bool ok = true;
@@ -213,7 +216,7 @@ int exportTopic(const Options& o) {
                first_decode_error);
   }
   if (!have_type) {
-    fmt::print(stderr, "hexapod-log export: no samples of topic '{}' in {}\n", o.topic, o.path);
+    fmt::print(stderr, "hexapod-log export: {}\n", noTopic(rec, o.topic));
     return 1;
   }
   return 0;

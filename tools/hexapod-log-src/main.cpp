@@ -39,8 +39,10 @@ int main(int argc, char** argv) {
   Options o;
   o.command = argv[1];
   o.path = argv[2];
+  int first = 3;
+  if (o.command == "fields" && argc > 3) o.topic = argv[first++];
   try {
-    for (int i = 3; i < argc; ++i) {
+    for (int i = first; i < argc; ++i) {
       const std::string k = argv[i];
       auto val = [&]() -> std::string {
         if (i + 1 >= argc) throw std::invalid_argument("missing value after " + k);
@@ -68,6 +70,10 @@ int main(int argc, char** argv) {
         o.progress = false;
       else if (k == "--plotter")
         o.plotter = val();
+      else if (k == "--unit")
+        for (auto& u : hexapod::log::splitList(val())) o.plot_units.push_back(u);
+      else if (k == "--time")
+        o.time = val();
       else if (k == "--title")
         o.title = val();
       else if (k == "--domain")
@@ -94,9 +100,14 @@ int main(int argc, char** argv) {
   }
   try {
     if (o.command == "info") return hexapod::log::info(o);
+    if (o.command == "topics") return hexapod::log::topics(o);
+    if (o.command == "fields") return hexapod::log::fields(o);
     if (o.command == "export") return hexapod::log::exportTopic(o);
     if (o.command == "plot") return hexapod::log::plot(o);
     if (o.command == "replay") return hexapod::log::replay(o);
+  } catch (const hexapod::log::UsageError& e) {
+    fmt::print(stderr, "hexapod-log {}: {}\n", o.command.c_str(), e.what());
+    return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "hexapod-log {}: {}\n", o.command.c_str(), e.what());
     return 1;

@@ -2,15 +2,46 @@
 
 #include <fmt/format.h>
 
+#include "hexapod/telemetry/framing.hpp"
 #include "hexapod/telemetry/writer.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 
 namespace hexapod::log {
 
+namespace {
+
+std::vector<std::string> segmentsOf(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw NotARecording(path + ": no such file or folder");
+  const bool dir = fs::is_directory(path, ec);
+  std::vector<std::string> files = telemetry::listSegments(path);
+  if (dir && files.empty())
+    throw NotARecording(path + ": not a recording (no recorder segments *.hxr in this folder)");
+  if (!dir && fs::path(path).extension() != ".hxr") {
+    // A single file must be a segment: named *.hxr (a damaged one is still read, its damage
+    // reported), or starting with the frame magic.
+    char magic[sizeof telemetry::kFrameMagic] = {};
+    std::ifstream in(path, std::ios::binary);
+    if (!in.read(magic, sizeof magic) ||
+        std::memcmp(magic, telemetry::kFrameMagic, sizeof magic) != 0) {
+      throw NotARecording(path +
+                          ": not a recording (neither a folder of recorder segments *.hxr nor "
+                          "a segment)");
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
 Recording::Recording(const std::string& file_or_dir)
-    : files_(telemetry::listSegments(file_or_dir)) {
+    : path_(file_or_dir), files_(segmentsOf(file_or_dir)) {
   for (const auto& f : files_) total_bytes_ += std::filesystem::file_size(f);
   // Headers of every segment first: each repeats the types known when it was opened.
   for (const auto& f : files_) {
@@ -100,6 +131,20 @@ void Recording::forEach(
   }
 }
 
+std::map<std::string, TopicSummary> Recording::topics() {
+  std::map<std::string, TopicSummary> out;
+  forEach([&](const pb::Record& r, std::size_t, std::uint64_t) {
+    if (!r.has_sample()) return true;
+    const auto& s = r.sample();
+    TopicSummary& t = out[s.topic()];
+    t.type = s.type_name();
+    if (!t.samples++) t.first_ns = s.reception_ns();
+    t.last_ns = s.reception_ns();
+    return true;
+  });
+  return out;
+}
+
 const telemetry::TypeDecoder* Recording::decoder(const std::string& type_name) {
   auto it = decoders_.find(type_name);
   if (it != decoders_.end()) return it->second.get();
@@ -159,6 +204,49 @@ std::vector<std::string> splitList(const std::string& s, char sep) {
   }
   if (!cur.empty()) out.push_back(cur);
   return out;
+}
+
+}  // namespace hexapod::log
+
+namespace hexapod::log {
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::vector<std::string> closestFirst(const std::string& wrong,
+                                      std::vector<std::string> candidates) {
+  std::vector<std::pair<std::size_t, std::string>> scored;
+  for (auto& c : candidates) scored.emplace_back(editDistance(wrong, c), std::move(c));
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> out;
+  for (auto& [d, c] : scored) out.push_back(std::move(c));
+  return out;
+}
+
+std::string closestList(const std::string& wrong, const std::vector<std::string>& candidates,
+                        std::size_t max) {
+  const auto sorted = closestFirst(wrong, candidates);
+  std::string out;
+  for (std::size_t i = 0; i < sorted.size() && i < max; ++i) out += (i ? ", " : "") + sorted[i];
+  if (sorted.size() > max) out += fmt::format(", and {} more", sorted.size() - max);
+  return out.empty() ? "(none)" : out;
 }
 
 }  // namespace hexapod::log

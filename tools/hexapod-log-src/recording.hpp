@@ -4,6 +4,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,25 @@ struct TimeRange {
   double from_s = -1e300, to_s = 1e300;
 };
 
+// A path that is no recording: not a folder holding recorder segments (*.hxr), nor a segment.
+class NotARecording : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Per topic: what `topics` lists and what a wrong --topic is compared with.
+struct TopicSummary {
+  std::string type;
+  std::uint64_t samples = 0;
+  std::int64_t first_ns = 0, last_ns = 0;  // reception times
+};
+
 class Recording {
  public:
-  explicit Recording(const std::string& file_or_dir);  // throws telemetry::FileError
+  // Throws NotARecording, or telemetry::FileError when a file cannot be read.
+  explicit Recording(const std::string& file_or_dir);
 
+  const std::string& path() const { return path_; }
   const std::vector<std::string>& files() const { return files_; }
   std::uint64_t totalBytes() const { return total_bytes_; }
 
@@ -40,6 +56,9 @@ class Recording {
                      const std::function<bool(const pb::Sample&, double)>& fn,
                      const std::function<void(std::uint64_t)>& progress = {});
 
+  // Every topic with samples (one pass over the recording).
+  std::map<std::string, TopicSummary> topics();
+
   // Decoder for a type (nullptr if the recording holds no usable type objects for it; why()
   // says why, naming the file and byte offset of the record that holds the type).
   const telemetry::TypeDecoder* decoder(const std::string& type_name);
@@ -49,6 +68,7 @@ class Recording {
 
  private:
   void learnTypes(const pb::Record& r);
+  std::string path_;
   std::vector<std::string> files_;
   std::uint64_t total_bytes_ = 0;
   std::vector<telemetry::ReadIssue> issues_;
@@ -71,5 +91,11 @@ std::string formatTime(std::int64_t ns);
 // Selection of fields: empty = all; "a" matches "a", "a.b", "a[2]".
 bool fieldSelected(const std::vector<std::string>& selection, const std::string& path);
 std::vector<std::string> splitList(const std::string& s, char sep = ',');
+// `candidates` sorted by edit distance to `wrong` (closest first; ties in their given order).
+std::vector<std::string> closestFirst(const std::string& wrong,
+                                      std::vector<std::string> candidates);
+// "a, b, c" of the closest `max` candidates ("..., and 12 more" after them).
+std::string closestList(const std::string& wrong, const std::vector<std::string>& candidates,
+                        std::size_t max = 12);
 
 }  // namespace hexapod::log

@@ -22,7 +22,9 @@ set_target_properties(rec_test_pub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 # Each scenario on its own domain id so they may run in parallel.
 set(rectest_driver ${CMAKE_CURRENT_SOURCE_DIR}/recorder_test.py)
 set(rectest_domain 151)
-foreach(scenario roundtrip kill9 corrupt diskfull unwritable python replay)
+# mcap also needs node and npm (the registry or npm's cache): it installs the MCAP reader it
+# checks with into <build>/npm (tests/integration/mcap).
+foreach(scenario roundtrip kill9 corrupt diskfull unwritable python replay mcap)
   add_test(NAME recorder_${scenario}
     COMMAND /usr/bin/python3 ${rectest_driver} ${scenario} --build ${PROJECT_BINARY_DIR}
             --source ${PROJECT_SOURCE_DIR} --domain ${rectest_domain})

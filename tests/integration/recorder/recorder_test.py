@@ -2,7 +2,7 @@
 """Recorder integration tests: the real recorder process and rec_test_pub processes on a private
 DDS domain over loopback.  Usage (ctest runs these):
     recorder_test.py SCENARIO --build DIR --source DIR --domain N
-SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python | replay
+SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python | replay | mcap
 """
 import argparse
 import csv
@@ -336,6 +336,134 @@ def replay(work):
     check(0.15 < t2 / t1 < 0.8, "replay at 4x speed kept the timing (%.3f s -> %.3f s)" % (t1, t2))
 
 
+def recorded_samples(recdir):
+    """Per topic, every sample of the recording as (sequence, reception_ns, source_ns, payload),
+    read by the Python reader (tools/hexapod_log_read.py), not by hexapod-log."""
+    sys.path.insert(0, os.path.dirname(paths()["pyreader"]))
+    import hexapod_log_read as hlr
+    pb = hlr.load_schema()
+    out = {}
+    for seg in hlr.segments(recdir):
+        for _, rec in hlr.read_records(seg, pb):
+            if rec.WhichOneof("body") == "sample":
+                s = rec.sample
+                out.setdefault(s.topic, []).append((s.sequence, s.reception_ns, s.source_ns, s.payload))
+    return out
+
+
+def mcap_reader(work):
+    """@mcap/core at the version pinned in tests/integration/mcap/package-lock.json, installed
+    with npm ci into <build>/npm (never into the source tree), with the reading script."""
+    src = os.path.join(os.path.abspath(ARGS.source), "tests", "integration", "mcap")
+    dst = os.path.join(os.path.abspath(ARGS.build), "npm")
+    os.makedirs(dst, exist_ok=True)
+    stale = False
+    for f in ("package.json", "package-lock.json", "read_mcap.mjs"):
+        a, b = os.path.join(src, f), os.path.join(dst, f)
+        with open(a, "rb") as fa:
+            new = fa.read()
+        old = None
+        if os.path.exists(b):
+            with open(b, "rb") as fb:
+                old = fb.read()
+        if old != new:
+            stale = stale or f != "read_mcap.mjs"
+            with open(b, "wb") as fb:
+                fb.write(new)
+    if stale or not os.path.isdir(os.path.join(dst, "node_modules", "@mcap", "core")):
+        r = subprocess.run(["npm", "ci", "--no-audit", "--no-fund", "--ignore-scripts"], cwd=dst,
+                           capture_output=True, text=True, timeout=300)
+        check(r.returncode == 0, "npm ci of the pinned @mcap/core into %s (%s)" % (dst, r.stderr.strip()[-300:]))
+    return os.path.join(dst, "read_mcap.mjs")
+
+
+def mcap(work):
+    """hexapod-log's verbs on a fresh recording (topics, fields, errors that list the real names,
+    plots), then export --format mcap read back by @mcap/core: every sample of every topic, with
+    its bytes, times and sequence, under an omgidl schema and cdr channel."""
+    cfg = write_config(work)
+    rec = start_recorder(work, cfg)
+    a = publish(work, "rectest/M1", 600, wait=False)
+    b = publish(work, "rectest/M2", 400, wait=False)
+    check(a.wait(timeout=120) == 0 and b.wait(timeout=120) == 0, "two publishers done")
+    time.sleep(0.3)
+    stop_recorder(rec)
+    recdir = os.path.join(work, "rec")
+    log = paths()["log"]
+
+    def run(*args):
+        return subprocess.run([log] + list(args), capture_output=True, text=True, timeout=120)
+
+    r = run("topics", recdir)
+    check(r.returncode == 0 and "rectest/M1" in r.stdout and "rectest::RecSample" in r.stdout,
+          "topics lists rectest/M1 with its type")
+    m1 = [l for l in r.stdout.splitlines() if l.startswith("rectest/M1 ")][0].split()
+    check(m1[2] == "600", "topics counts 600 samples of rectest/M1 (%s)" % m1[2])
+    r = run("fields", recdir, "rectest/M1")
+    rows = {l.split()[0]: l for l in r.stdout.splitlines()[2:] if l.strip()}
+    check(r.returncode == 0 and "value_m[0]" in rows and " m " in rows["value_m[0]"] + " ",
+          "fields lists value_m[0] in m")
+    check(rows["position_m[2]"].rstrip().endswith(" z"), "fields: position_m[2] is plotted as z")
+    check("double" in rows["value_m[0]"] and "string<32>" in rows["label"], "fields: IDL types")
+    r = run("export", recdir, "--topic", "rectest/M11", "--no-progress")
+    check(r.returncode == 1 and "rectest/M1, rectest/M2" in r.stderr,
+          "a wrong topic exits 1 listing the real ones, closest first (%s)" % r.stderr.strip())
+    r = run("export", recdir, "--topic", "rectest/M1", "--fields", "value_n", "--no-progress")
+    check(r.returncode == 1 and "value_m" in r.stderr.split("closest first")[1][:40],
+          "a wrong field exits 1 listing the real ones, closest first (%s)" % r.stderr.strip())
+    r = run("fields", recdir, "rectest/M3")
+    check(r.returncode == 1 and "rectest/M1" in r.stderr, "fields of a wrong topic exits 1")
+    empty = os.path.join(work, "empty")
+    os.makedirs(empty)
+    for verb in ("info", "topics", "export", "plot"):
+        r = run(verb, empty, "--topic", "x", "--fields", "x") if verb in ("export", "plot") else run(verb, empty)
+        check(r.returncode == 1 and "not a recording" in r.stderr,
+              "%s on a folder without recorder files exits 1 (%s)" % (verb, r.stderr.strip()))
+    r = run("info", cfg)
+    check(r.returncode == 1 and "not a recording" in r.stderr, "info on a file that is no segment exits 1")
+    png = os.path.join(work, "m1.png")
+    r = run("plot", recdir, "--topic", "rectest/M1", "--fields", "position_m,ratio", "-o", png,
+            "--unit", "mm")
+    check(r.returncode == 0 and r.stdout.strip() == png and os.path.getsize(png) > 1000,
+          "plot writes the file and prints its path (%s)" % (r.stdout + r.stderr).strip())
+    check("4 panels" in r.stderr and "source time" in r.stderr, "one panel per field, source time on x")
+    r = run("plot", recdir, "--topic", "rectest/M1", "--fields", "position_m", "--unit", "mm,parsec")
+    check(r.returncode == 2 and "parsec" in r.stderr and "arcsec" in r.stderr, "a wrong --unit exits 2 listing units")
+
+    out = os.path.join(work, "rec.mcap")
+    r = run("export", recdir, "--format", "mcap", "-o", out)
+    check(r.returncode == 0, "export --format mcap exit 0 (%s)" % r.stderr.strip())
+    script = mcap_reader(work)
+    r = subprocess.run(["node", script, out], capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0, "@mcap/core reads the file (%s)" % r.stderr.strip()[-500:])
+    got = json.loads(r.stdout)
+    check(got["footer"] and got["header"]["library"].startswith("hexapod-log"), "header and footer read")
+    want = recorded_samples(recdir)
+    channels = {c["topic"]: c for c in got["channels"]}
+    check(sorted(channels) == sorted(want), "one channel per recorded topic (%s)" % sorted(channels))
+    for topic, samples in sorted(want.items()):
+        c = channels[topic]
+        check(c["message_encoding"] == "cdr" and c["schema"]["encoding"] == "omgidl",
+              "%s: cdr messages under an omgidl schema" % topic)
+        check(len(c["messages"]) == len(samples) == got["indexed"]["counts"].get(topic),
+              "%s: %d messages, stream and indexed read (%d, %s)" % (
+                  topic, len(samples), len(c["messages"]), got["indexed"]["counts"].get(topic)))
+        same = all(m["data"] == p.hex() and int(m["log_time"]) == rx and int(m["publish_time"]) == src
+                   and m["sequence"] == seq for m, (seq, rx, src, p) in zip(c["messages"], samples))
+        check(same, "%s: every message's CDR bytes, times and sequence equal the recording's" % topic)
+        check(c["decoded"] == len(samples),
+              "%s: Foxglove's omgidl parser and CDR reader decode every message (%d)" % (topic, c["decoded"]))
+    s = channels["rectest/M1"]["schema"]
+    check(s["name"] == "rectest::RecSample" and "module rectest" in s["data"]
+          and "double value_m[3];" in s["data"] and "sequence<long, 8> extra;" in s["data"],
+          "the schema is the stored type as IDL")
+    first = channels["rectest/M1"]["first"]
+    check(first["counter"] == 1 and first["label"] == "s1" and len(first["value_m"]) == 3,
+          "the first decoded sample is the first published (%s)" % json.dumps(first)[:200])
+    check(int(got["indexed"]["message_count"]) == sum(len(v) for v in want.values()),
+          "summary statistics count every message")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -348,7 +476,8 @@ def main():
     work = tempfile.mkdtemp(prefix="hexapod-rec-%s-" % ARGS.scenario)
     try:
         {"roundtrip": roundtrip, "kill9": kill9, "corrupt": corrupt, "diskfull": diskfull,
-         "unwritable": unwritable, "python": python, "replay": replay}[ARGS.scenario](work)
+         "unwritable": unwritable, "python": python, "replay": replay,
+         "mcap": mcap}[ARGS.scenario](work)
         print("PASS " + ARGS.scenario)
     finally:
         if not ARGS.keep:

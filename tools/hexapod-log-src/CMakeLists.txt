@@ -3,6 +3,7 @@
 add_executable(hexapod-log main.cpp recording.cpp info.cpp topics.cpp export.cpp export_mcap.cpp
   mcap_writer.cpp plot.cpp plot_time.cpp replay.cpp)
 target_link_libraries(hexapod-log PRIVATE hexapod::telemetry hexapod::telemetry_dds fastrtps fmt::fmt
-  nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  nlohmann_json::nlohmann_json ZLIB::ZLIB hexapod::cli)
 target_compile_definitions(hexapod-log PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEXAPOD_VERSION="${PROJECT_VERSION}")
+hexapod_cli_docs(hexapod-log)

@@ -6,30 +6,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hexapod/cli/quantity.hpp"
+
 namespace hexapod::log {
 
 namespace {
 
 constexpr const char* kSimReadings = "hexapod/sim/SensorReadings";
-
-struct Scale {
-  const char* name;
-  double factor;
-};
-const Scale kLength[] = {{"m", 1.0}, {"mm", 1e3}, {"um", 1e6}, {"nm", 1e9}};
-const Scale kAngle[] = {{"rad", 1.0},
-                        {"mrad", 1e3},
-                        {"urad", 1e6},
-                        {"deg", 180.0 / M_PI},
-                        {"arcsec", 180.0 / M_PI * 3600.0}};
-
-template <std::size_t N>
-const Scale* find(const Scale (&table)[N], const std::string& name) {
-  for (const auto& s : table) {
-    if (name == s.name) return &s;
-  }
-  return nullptr;
-}
 
 const telemetry::FieldValue* value(const std::vector<telemetry::FieldValue>& values,
                                    const char* path) {
@@ -147,14 +130,17 @@ double SampleClock::seconds(const pb::Sample& s, const std::vector<telemetry::Fi
 }
 
 UnitChoice parseUnits(const std::vector<std::string>& units) {
+  using cli::Dimension;
   UnitChoice c;
   for (const auto& u : units) {
-    std::string& slot = find(kLength, u) ? c.length : find(kAngle, u) ? c.angle : c.length;
-    if (!find(kLength, u) && !find(kAngle, u)) {
-      throw UsageError("--unit " + u +
-                       ": accepted are m, mm, um, nm (lengths) and rad, mrad, urad, deg, arcsec "
-                       "(angles)");
+    double f = 0;
+    const bool length = cli::unitFactor(u, Dimension::Length, f);
+    if (!length && !cli::unitFactor(u, Dimension::Angle, f)) {
+      throw UsageError(fmt::format("--unit {}: accepted are {} (lengths) and {} (angles)", u,
+                                   cli::unitList(Dimension::Length),
+                                   cli::unitList(Dimension::Angle)));
     }
+    std::string& slot = length ? c.length : c.angle;
     if (!slot.empty() && slot != u)
       throw UsageError("--unit " + u + ": a unit of that kind is already given (" + slot + ")");
     slot = u;
@@ -180,8 +166,9 @@ DisplayUnit displayUnit(const std::string& si, const std::vector<double>& values
     if (length) name = size < 1e-3 ? "um" : size < 10 ? "mm" : "m";
     if (angle) name = size < 1e-2 ? "urad" : "deg";
   }
-  const Scale* s = length ? find(kLength, name) : find(kAngle, name);
-  return {name + rest, s->factor};
+  double f = 1.0;
+  cli::unitFactor(name, length ? cli::Dimension::Length : cli::Dimension::Angle, f);
+  return {name + rest, 1.0 / f};
 }
 
 }  // namespace hexapod::log

@@ -35,8 +35,8 @@ class SampleClock {
   std::string why_;
 };
 
-// --unit: one length unit (m mm um nm) and one angle unit (rad mrad urad deg arcsec); a unit
-// left out is chosen per panel from the span of its values.
+// --unit: one length unit and one angle unit of the project's unit grammar (hexapod::cli: mm,
+// urad, arcsec, ...); a unit left out is chosen per panel from the span of its values.
 struct UnitChoice {
   std::string length, angle;
 };

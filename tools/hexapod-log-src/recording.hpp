@@ -2,6 +2,7 @@
 // A recording on disk (one segment file or a directory of segments), read in order.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -18,7 +19,7 @@ namespace pb = telemetry::pb;
 
 // Time range of an export/plot/replay: seconds relative to the first sample of the recording.
 struct TimeRange {
-  double from_s = -1e300, to_s = 1e300;
+  double from_s = 0.0, to_s = std::numeric_limits<double>::infinity();
 };
 
 // A path that is no recording: not a folder holding recorder segments (*.hxr), nor a segment.

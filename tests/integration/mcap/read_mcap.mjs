@@ -36,6 +36,8 @@ for (let rec; (rec = stream.nextRecord()); ) {
       header = { profile: rec.profile, library: rec.library };
       break;
     case "Schema":
+      // The summary repeats the data section's schemas and channels: the same ids, kept once.
+      if (schemas.has(rec.id)) break;
       schemas.set(rec.id, {
         name: rec.name,
         encoding: rec.encoding,
@@ -43,6 +45,10 @@ for (let rec; (rec = stream.nextRecord()); ) {
       });
       break;
     case "Channel": {
+      if (channels.has(rec.id)) {
+        if (channels.get(rec.id).topic !== rec.topic) throw new Error(`channel ${rec.id} redefined`);
+        break;
+      }
       const s = rec.schemaId === 0 ? null : schemas.get(rec.schemaId);
       if (rec.schemaId !== 0 && !s) throw new Error(`channel ${rec.id}: schema ${rec.schemaId} not seen before it`);
       channels.set(rec.id, {

@@ -29,3 +29,13 @@ hexapod_add_test(NAME test_telemetry_dds
 target_include_directories(test_telemetry_dds PRIVATE ${dectest_gen} ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)
 target_compile_definitions(test_telemetry_dds PRIVATE HEXAPOD_LOG_BIN="$<TARGET_FILE:hexapod-log>")
 add_dependencies(test_telemetry_dds hexapod-log)
+
+# hexapod-log's own logic (plot axes, units, names, the MCAP writer), compiled in from
+# tools/hexapod-log-src.
+set(hexapod_log_src ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)
+hexapod_add_test(NAME test_telemetry_log
+  SOURCES test_log_axes.cpp test_mcap_writer.cpp ${hexapod_log_src}/recording.cpp
+    ${hexapod_log_src}/plot_time.cpp ${hexapod_log_src}/topics.cpp ${hexapod_log_src}/mcap_writer.cpp
+  LIBS hexapod::telemetry_dds hexapod::idl_types hexapod::cli fmt::fmt ZLIB::ZLIB
+  LABELS unit)
+target_include_directories(test_telemetry_log PRIVATE ${hexapod_log_src})

@@ -4,6 +4,9 @@
 // defined before their first use, each in its modules; anonymous ones (arrays, sequences,
 // bounded strings) are written inline. A struct's base members are written as its own first
 // members (the same CDR layout), since IDL readers outside DDS rarely know inheritance.
+// Names are the stored ones: Fast DDS 2.9's generated TypeObjects name an enum without its
+// module (hexapod::msg::Health refers to "LifecycleState"), so such an enum is written at
+// global scope and referred to that way, which is what the stored type says.
 #include <fastrtps/types/DynamicTypeMember.h>
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>

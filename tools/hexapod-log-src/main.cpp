@@ -41,13 +41,13 @@ void fieldList(CLI::App& sub, Options& o, const std::string& what) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app(
-      "Looks at recorder files: what they hold, their fields, exports (CSV, JSON "
-      "lines, MCAP), plots and replays. Exit status: 0 ok, 1 error (a path that is not "
-      "a recording, a wrong topic or field), 2 usage, 3 damaged records found (info), "
-      "4 DDS setup (replay).",
+      "Looks at recorder files: contents, fields, exports (CSV, JSON lines, MCAP), plots, replay",
       "hexapod-log");
   hexapod::cli::applyConventions(app);
   app.require_subcommand(1);
+  app.footer(
+      "Exit status: 0 ok, 1 error (a path that is not a recording, a wrong topic or field), 2 "
+      "usage, 3 damaged records found (info), 4 DDS setup (replay). See docs/telemetry.md.");
 
   CLI::App* info = verb(app, o, "info",
                         "Topics, types, counts, rates, time span, gaps and read "

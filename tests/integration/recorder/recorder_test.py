@@ -3,6 +3,7 @@
 DDS domain over loopback.  Usage (ctest runs these):
     recorder_test.py SCENARIO --build DIR --source DIR --domain N
 SCENARIO: roundtrip | kill9 | corrupt | diskfull | unwritable | python | replay | mcap
+~490 lines, one file: every scenario is a few steps on the shared recorder and publisher helpers.
 """
 import argparse
 import csv

@@ -118,7 +118,7 @@ TEST_CASE("plots of a lockstep run use simulated time, others the source time",
     // Reception time: wall steps of 7 ms plus the recorder's 0..3 ms delay, not even.
     const auto rx = times(rec, TimeBase::Reception);
     CHECK(rx[1] - rx[0] == Approx(8.001e-3).margin(1e-9));
-    CHECK(rx[4] - rx[3] == Approx(4.001e-3).margin(1e-9));
+    CHECK(rx[3] - rx[2] == Approx(4.001e-3).margin(1e-9));
   }
   SECTION("not lockstep: the header's source time") {
     makeRun(dir.path, false);

@@ -96,7 +96,7 @@ TEST_CASE("MCAP files are framed, chunked, indexed and summarised", "[telemetry]
                                                         u(b, r.content + 9, 8)};
   }
   CHECK(groups.size() == 4);
-  CHECK(groups.count(0x03) && groups.count(0x04) && groups.count(0x0B) && groups.count(0x08));
+  for (int op : {0x03, 0x04, 0x0B, 0x08}) CHECK(groups.count(op) == 1);
   const auto [st, st_len] = groups[0x0B];
   CHECK(st_len == 9 + u(b, st + 1, 8));
   CHECK(u(b, st + 9, 8) == 20);  // message_count

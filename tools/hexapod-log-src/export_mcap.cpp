@@ -20,6 +20,12 @@ int exportMcap(const Options& o) {
     fmt::print(stderr, "hexapod-log export: --format mcap needs -o FILE.mcap (binary output)\n");
     return 2;
   }
+  if (!o.fields.empty()) {
+    fmt::print(stderr,
+               "hexapod-log export: --fields selects CSV / JSON columns; an MCAP file "
+               "holds whole samples (leave --fields out)\n");
+    return 2;
+  }
   Recording rec(o.path);
   std::ofstream file(o.output, std::ios::binary | std::ios::trunc);
   if (!file) {

@@ -21,7 +21,7 @@ set_source_files_properties(${dectest_src} PROPERTIES COMPILE_OPTIONS "-Wno-unus
 # test_fuzz_reader.cpp reads through hexapod-log's own Recording (compiled in) and runs a few
 # cases through the hexapod-log binary.
 hexapod_add_test(NAME test_telemetry_dds
-  SOURCES test_type_decoder.cpp test_fuzz_reader.cpp ${dectest_src}
+  SOURCES test_type_decoder.cpp test_type_idl.cpp test_fuzz_reader.cpp ${dectest_src}
     ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src/recording.cpp
   LIBS hexapod::telemetry_dds hexapod::idl_types fmt::fmt
   LABELS unit
@@ -29,3 +29,13 @@ hexapod_add_test(NAME test_telemetry_dds
 target_include_directories(test_telemetry_dds PRIVATE ${dectest_gen} ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)
 target_compile_definitions(test_telemetry_dds PRIVATE HEXAPOD_LOG_BIN="$<TARGET_FILE:hexapod-log>")
 add_dependencies(test_telemetry_dds hexapod-log)
+
+# hexapod-log's own logic (plot axes, units, names, the MCAP writer), compiled in from
+# tools/hexapod-log-src.
+set(hexapod_log_src ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)
+hexapod_add_test(NAME test_telemetry_log
+  SOURCES test_log_axes.cpp test_mcap_writer.cpp ${hexapod_log_src}/recording.cpp
+    ${hexapod_log_src}/plot_time.cpp ${hexapod_log_src}/topics.cpp ${hexapod_log_src}/mcap_writer.cpp
+  LIBS hexapod::telemetry_dds hexapod::idl_types hexapod::cli fmt::fmt ZLIB::ZLIB
+  LABELS unit)
+target_include_directories(test_telemetry_log PRIVATE ${hexapod_log_src})

@@ -22,8 +22,9 @@ struct Options {
   std::vector<std::string> slices;    ///< workspace: "xz", "xy"
   double z = 0;                       ///< workspace xy: z offset from home (m)
   int rays = 360;
-  std::string out_dir;       ///< workspace: where CSV and plots go ("" = none)
-  bool full_tables = false;  ///< machine output: every workspace ray
+  std::string out_dir = "hexapod-design-out";  ///< workspace: where CSV and plots go
+  bool out_dir_is_default = true;              ///< say where they went
+  bool full_tables = false;                    ///< machine output: every workspace ray
   Options();
 };
 

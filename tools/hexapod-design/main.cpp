@@ -191,11 +191,12 @@ int run(int argc, char** argv) {
     } else if (name == "--out-dir") {
       if (value.empty()) throw UsageError("--out-dir needs a directory");
       options.out_dir = value;
+      options.out_dir_is_default = false;
     }
   }
   if (options.slices.empty())
     options.slices = all ? std::vector<std::string>{"xz", "xy"} : std::vector<std::string>{"xz"};
-  if (all && options.out_dir.empty()) options.out_dir = "hexapod-design-out";
+  if (options.out_dir_is_default) options.out_dir = "hexapod-design-out/" + analysis;
   options.full_tables = format != Format::Text;
 
   Context context{loadGeometry(file), {}, options};

@@ -23,3 +23,23 @@ if(TARGET hexapod-design)
   set_tests_properties(design_cli_bad_usage PROPERTIES LABELS integration TIMEOUT 60
     PASS_REGULAR_EXPRESSION "unknown analysis 'nonsense'")
 endif()
+
+# hexapod-design's plot styles, legends and captions (the tool's library, no executable).
+if(TARGET hexapod_design_tool)
+  hexapod_add_test(NAME test_design_tool SOURCES test_plot_style.cpp
+    LIBS hexapod_design_tool)
+  target_include_directories(test_design_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+# The docs' design examples and figures against what the tools print now: regenerated into the
+# build tree (tests/unit/design/gen-design-docs/) and diffed (tools/gen-design-docs --check).
+# The examples show the files gnuplot wrote, so the check needs it as the docs were made with it.
+find_program(HEXAPOD_GNUPLOT gnuplot)
+if(TARGET hexapod-design AND HEXAPOD_GNUPLOT)
+  add_test(NAME design_docs_drift
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/gen-design-docs --build ${PROJECT_BINARY_DIR} --check
+            --out ${CMAKE_CURRENT_BINARY_DIR}/gen-design-docs)
+  set_tests_properties(design_docs_drift PROPERTIES LABELS integration TIMEOUT 300)
+elseif(TARGET hexapod-design)
+  message(STATUS "gnuplot not found: design_docs_drift (docs/design-tools.md) not checked")
+endif()

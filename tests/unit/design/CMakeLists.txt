@@ -7,26 +7,30 @@ if(TARGET hexapod-design)
   set(_geo ${PROJECT_SOURCE_DIR}/deploy/geometry)
   set(_fix ${PROJECT_SOURCE_DIR}/tests/unit/config/fixtures)
   add_test(NAME design_cli_all_json
-    COMMAND hexapod-design ${_geo}/example.pbtxt all --json --out-dir ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+    COMMAND hexapod-design all ${_geo}/example.pbtxt --json --out-dir ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   set_tests_properties(design_cli_all_json PROPERTIES LABELS integration TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\"analysis\": ?\"workspace\"")
   add_test(NAME design_cli_similar_is_singular
-    COMMAND hexapod-design ${_geo}/paper_similar.pbtxt conditioning)
+    COMMAND hexapod-design conditioning ${_geo}/paper_similar.pbtxt)
   set_tests_properties(design_cli_similar_is_singular PROPERTIES LABELS integration TIMEOUT 60
     PASS_REGULAR_EXPRESSION "home +inf +inf +inf .*SINGULAR")
   add_test(NAME design_cli_bad_config
-    COMMAND hexapod-design ${_fix}/bad_mass.pbtxt legs)
+    COMMAND hexapod-design legs ${_fix}/bad_mass.pbtxt)
   set_tests_properties(design_cli_bad_config PROPERTIES LABELS integration TIMEOUT 60
     PASS_REGULAR_EXPRESSION "bad_mass\\.pbtxt:[0-9]+:[0-9]+: payload\\.mass_kg: must be > 0")
   add_test(NAME design_cli_bad_usage
-    COMMAND hexapod-design ${_geo}/example.pbtxt nonsense)
+    COMMAND hexapod-design resolutoin ${_geo}/example.pbtxt)
   set_tests_properties(design_cli_bad_usage PROPERTIES LABELS integration TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "unknown analysis 'nonsense'")
+    PASS_REGULAR_EXPRESSION "did you mean 'resolution'")
+  # The executable itself: a subcommand's --help exits 0 (no regex: ctest checks the status).
+  add_test(NAME design_cli_help COMMAND hexapod-design loads --help)
+  set_tests_properties(design_cli_help PROPERTIES LABELS integration TIMEOUT 60)
 endif()
 
-# hexapod-design's plot styles, legends and captions (the tool's library, no executable).
+# hexapod-design's plot styles, legends and captions, and its command line parsed in-process
+# (the tool's library, no executable).
 if(TARGET hexapod_design_tool)
-  hexapod_add_test(NAME test_design_tool SOURCES test_plot_style.cpp
+  hexapod_add_test(NAME test_design_tool SOURCES test_plot_style.cpp test_command_line.cpp
     LIBS hexapod_design_tool)
   target_include_directories(test_design_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

@@ -227,7 +227,15 @@ std::optional<int> parseCommandLine(CLI::App& app, Invocation& in,
   cli::applyConventions(app);
   defineCommandLine(app, in);
   if (const std::string problem = usageProblem(app, args); !problem.empty()) {
-    s.err << app.get_name() << ": " << problem << "\nRun '" << app.get_name()
+    std::string help = app.get_name();  // the --help that lists the options meant
+    for (const auto& a : args) {
+      const auto named = [&a](const CLI::App* sub) { return sub->get_name() == a; };
+      if (!app.get_subcommands(named).empty()) {
+        help += " " + a;
+        break;
+      }
+    }
+    s.err << app.get_name() << ": " << problem << "\nRun '" << help
           << " --help' for the options.\n";
     return cli::kExitUsage;
   }

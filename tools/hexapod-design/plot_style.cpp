@@ -55,19 +55,19 @@ ConstraintStyle styleOf(Constraint c) {
   // Okabe-Ito colours (distinguishable with the common colour-vision deficiencies).
   switch (c) {
     case Constraint::ActuatorStroke:
-      return {"actuator stroke", "#d55e00", 7, "o"};
+      return {"actuator stroke", "#d55e00", 7, "o", false};
     case Constraint::ActuatorJointAngle:
-      return {"actuator joint angle", "#e69f00", 6, "o"};
+      return {"actuator joint angle", "#e69f00", 6, "o", true};
     case Constraint::SensorStroke:
-      return {"sensor stroke", "#0072b2", 9, "^"};
+      return {"sensor stroke", "#0072b2", 9, "^", false};
     case Constraint::SensorJointAngle:
-      return {"sensor joint angle", "#56b4e9", 8, "^"};
+      return {"sensor joint angle", "#56b4e9", 8, "^", true};
     case Constraint::Clearance:
-      return {"leg clearance", "#009e73", 5, "s"};
+      return {"leg clearance", "#009e73", 5, "s", false};
     case Constraint::None:
       break;
   }
-  return {"not limited within the search radius", "#999999", 1, "+"};
+  return {"not limited within the search radius", "#999999", 1, "+", false};
 }
 
 std::string limitText(Constraint c, const design::DesignModel& m) {

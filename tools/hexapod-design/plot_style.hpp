@@ -33,6 +33,7 @@ struct ConstraintStyle {
   const char* colour;      ///< "#rrggbb"
   int gnuplot_point;       ///< gnuplot point type
   const char* mpl_marker;  ///< matplotlib marker
+  bool hollow;             ///< open marker (joint angles), as gnuplot_point draws it
 };
 
 /// The fixed style of a constraint.

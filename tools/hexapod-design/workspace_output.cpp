@@ -109,22 +109,22 @@ void writeMatplotlib(const std::string& path, const std::string& name, const des
   for (const auto& [c, pts] : t.groups) {
     const ConstraintStyle s = styleOf(c);
     f << "(" << quoted("limited by " + legendEntry(c, model, static_cast<int>(pts.size()))) << ", '"
-      << s.colour << "', '" << s.mpl_marker << "', [";
+      << s.colour << "', '" << s.mpl_marker << "', " << (s.hollow ? "True" : "False") << ", [";
     for (const auto* p : pts) f << "(" << mm(p->u) << "," << mm(p->v) << "),";
     f << "]),";
   }
   f << "]\nfig, ax = plt.subplots(figsize=(9, 10))\n";
   f << "ax.plot([p[0] for p in b], [p[1] for p in b], '-', color='#333333', lw=2, "
        "label='envelope')\n";
-  f << "for label, colour, marker, v in groups:\n"
+  f << "for label, colour, marker, hollow, v in groups:\n"
        "    ax.plot([p[0] for p in v], [p[1] for p in v], marker, color=colour, ms=4, ls='none', "
-       "label=label)\n";
+       "mfc='none' if hollow else colour, label=label)\n";
   f << "ax.plot([0], [0], 'k+')\nax.set_aspect('equal')\nax.grid(True)\n"
        "ax.legend(loc='upper center', bbox_to_anchor=(0.5, -0.08), fontsize=8)\n";
   f << "ax.set_title(" << quoted(t.title) << ", fontsize=9)\n"
     << "ax.set_xlabel('X from home [mm]')\nax.set_ylabel(" << quoted(t.ylabel) << ")\n";
-  f << "fig.tight_layout()\nfig.savefig('" << name << ".png', dpi=100)\nfig.savefig('" << name
-    << ".svg')\n";
+  f << "fig.savefig('" << name << ".png', dpi=100, bbox_inches='tight')\nfig.savefig('" << name
+    << ".svg', bbox_inches='tight')\n";
 }
 
 }  // namespace

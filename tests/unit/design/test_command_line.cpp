@@ -125,6 +125,7 @@ TEST_CASE("an option of another analysis and the old argument order are usage er
   const Result r = parse({"legs", kGeo, "--elevation", "30deg"});
   REQUIRE(r.code == 2);
   CHECK(has(r.err, "--elevation does not apply to 'legs'; it is an option of loads, all"));
+  CHECK(has(r.err, "Run 'hexapod-design legs --help'"));
 
   const Result old = parse({kGeo, "loads"});
   REQUIRE(old.code == 2);

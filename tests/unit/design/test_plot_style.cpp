@@ -94,6 +94,10 @@ TEST_CASE("styleOf: one distinct colour per constraint, sensors marked apart", "
   CHECK(std::string(styleOf(Constraint::ActuatorStroke).mpl_marker) !=
         styleOf(Constraint::SensorStroke).mpl_marker);
   CHECK(std::string(styleOf(Constraint::SensorStroke).name) == "sensor stroke");
+  // Joint angles: the hue of their leg set, open markers.
+  CHECK(styleOf(Constraint::ActuatorJointAngle).hollow);
+  CHECK(styleOf(Constraint::SensorJointAngle).hollow);
+  CHECK_FALSE(styleOf(Constraint::ActuatorStroke).hollow);
 }
 
 TEST_CASE("limit texts, legends and captions carry the limit values", "[design][plot]") {

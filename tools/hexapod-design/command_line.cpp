@@ -29,11 +29,11 @@ std::string checkPose(const std::string& text) {
     const Vector6d v = poseOf(text);
     for (int i = 0; i < 3; ++i) {
       if (std::abs(v(i)) > kMaxTranslation)
-        return std::string(design::axisName(i)) + " must be within +-1 m (1000mm)";
+        return "'" + text + "': " + design::axisName(i) + " must be within +-1 m (1000mm)";
     }
     for (int i = 3; i < 6; ++i) {
       if (std::abs(v(i)) > kMaxRotation)
-        return std::string(design::axisName(i)) + " must be within +-90deg";
+        return "'" + text + "': " + design::axisName(i) + " must be within +-90deg";
     }
     return "";
   } catch (const cli::QuantityError& e) {
@@ -45,9 +45,9 @@ CLI::Option* addPose(CLI::App& app, const std::string& name, std::string& text,
                      const std::string& description) {
   return app
       .add_option(name, text,
-                  description +
-                      " (x,y,z in m, mm, um, nm; rx,ry,rz in deg, "
-                      "mrad, urad, arcsec, rad; 0 needs no unit)")
+                  description + " (x,y,z in " + cli::unitList(cli::Dimension::Length) +
+                      "; rx,ry,rz in " + cli::unitList(cli::Dimension::Angle) +
+                      "; 0 needs no unit)")
       ->type_name(kPoseUnits)
       ->check(CLI::Validator(checkPose, "", "pose"));
 }

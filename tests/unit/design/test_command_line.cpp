@@ -137,7 +137,7 @@ TEST_CASE("an option of another analysis and the old argument order are usage er
   CHECK(parse({"loads", kGeo, "--json", "--csv"}).code == 2);  // one format
 }
 
-TEST_CASE("--help and --version print on stdout and exit 0", "[design][cli]") {
+TEST_CASE("help and version print on stdout and exit 0", "[design][cli]") {
   const Result top = parse({"--help"});
   REQUIRE(top.code == 0);
   CHECK(top.err.empty());

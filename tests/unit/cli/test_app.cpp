@@ -32,7 +32,7 @@ struct Tool {
 };
 }  // namespace
 
-TEST_CASE("--help goes to stdout, exit 0, every option described", "[cli][app]") {
+TEST_CASE("help goes to stdout, exit 0, every option described", "[cli][app]") {
   Tool t;
   REQUIRE(t.run({"--help"}) == 0);
   CHECK_THROWS(t.app.get_option("--generate-man"));  // hidden: not an option at all
@@ -44,7 +44,7 @@ TEST_CASE("--help goes to stdout, exit 0, every option described", "[cli][app]")
   CHECK_THAT(u.out_s.str(), Contains("--elevation") && Contains("deg"));
 }
 
-TEST_CASE("--version prints the project version", "[cli][app]") {
+TEST_CASE("the version flag prints the project version", "[cli][app]") {
   Tool t;
   REQUIRE(t.run({"--version"}) == 0);
   CHECK(t.out_s.str() == std::string("tool ") + version() + "\n");

@@ -17,6 +17,7 @@ struct Tool {
     applyConventions(app);
     app.add_option("--config", file, "Geometry file")->type_name("FILE");
     auto* w = app.add_subcommand("workspace", "The -reachable workspace");
+    w->add_option("geometry", file, "Geometry file")->type_name("FILE");
     addQuantity(*w, "--z", z, Dimension::Length, "Height", {0, -1, 1, "mm"});
     app.add_subcommand("loads", "Leg forces");
   }
@@ -57,6 +58,8 @@ TEST_CASE("the bash completion completes commands, options and files", "[cli][do
   };
   CHECK(complete("hexapod-x wo") == "workspace\n");
   CHECK(complete("hexapod-x workspace --") == "--help --z\n");
+  CHECK_THAT(complete("hexapod-x workspace test_cli_comp"), Contains("test_cli_completion.bash"));
+  CHECK(complete("hexapod-x loads test_cli_comp") == "\n");  // loads takes no file
   CHECK_THAT(complete("hexapod-x --"), Contains("--config") && Contains("--version"));
   CHECK_THAT(complete("hexapod-x --config test_cli_comp"), Contains("test_cli_completion.bash"));
   std::remove(path.c_str());

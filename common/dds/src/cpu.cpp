@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 namespace hexapod::dds {
@@ -41,9 +43,9 @@ std::vector<int> parseCpuList(const std::string& s) {
       used = 0;
     }
     if (tok.empty() || used != tok.size() || c < 0 || c >= CPU_SETSIZE)
-      throw std::invalid_argument("CPU list \"" + s + "\": \"" + tok +
-                                  "\" is not a CPU number 0.." + std::to_string(CPU_SETSIZE - 1) +
-                                  " (or the whole list \"any\")");
+      throw std::invalid_argument(fmt::format(
+          "CPU list \"{}\": \"{}\" is not a CPU number 0..{} (or the whole list \"any\")", s, tok,
+          CPU_SETSIZE - 1));
     cpus.push_back(c);
     pos = comma + 1;
   }

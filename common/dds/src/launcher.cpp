@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <ranges>
 #include <stdexcept>
 #include <thread>
 
@@ -29,6 +30,7 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
                           const std::string& output_file) {
   if (argv.empty()) throw std::runtime_error("spawn " + name + ": empty command");
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t parent = getpid();
@@ -113,8 +115,8 @@ int ProcessGroup::wait(const std::string& name, std::chrono::milliseconds timeou
 
 void ProcessGroup::stopAll(std::chrono::milliseconds grace) {
   poll();
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it)
-    if (it->running) ::kill(it->pid, SIGTERM);
+  for (const Child& c : std::views::reverse(children_))  // the last started stops first
+    if (c.running) ::kill(c.pid, SIGTERM);
   const auto until = std::chrono::steady_clock::now() + grace;
   while (
       std::any_of(children_.begin(), children_.end(), [](const Child& c) { return c.running; })) {

@@ -18,7 +18,7 @@ struct LatencySummary {
   double p50_us = 0, p99_us = 0, max_us = 0;
 };
 /// Percentiles (nearest rank) of latencies given in us.
-LatencySummary summarize(std::vector<double> us);
+LatencySummary summarize(std::vector<double> v);
 
 struct LoopStats {
   std::uint64_t cycles = 0;    ///< sensor samples seen in the window

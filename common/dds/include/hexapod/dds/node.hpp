@@ -160,7 +160,7 @@ class Node {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
     fdds::TypeSupport ts(new typename TypeSupportOf<T>::type());
-    const std::string type_name = ts.get_type_name();
+    const std::string& type_name = ts.get_type_name();
     if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK &&
         participant_->find_type(type_name).empty())
       throw DdsError("cannot register type " + type_name);

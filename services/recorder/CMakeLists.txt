@@ -11,6 +11,6 @@ add_library(hexapod::recorder_gettid ALIAS hexapod_recorder_gettid)
 target_include_directories(hexapod_recorder_gettid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexapod_recorder_gettid PUBLIC ${CMAKE_DL_LIBS})
 
-add_executable(recorder main.cpp recorder.cpp writer_thread.cpp)
+add_executable(recorder main.cpp recorder.cpp listeners.cpp discovery.cpp writer_thread.cpp)
 target_link_libraries(recorder PRIVATE hexapod::recorder_config hexapod::recorder_gettid hexapod::telemetry
   hexapod::telemetry_dds hexapod::idl_types hexapod::dds fastrtps spdlog::spdlog)

@@ -5,21 +5,26 @@ target_include_directories(hexapod-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Each subcommand prints its figures as one JSON line through printResult() (main.cpp).
 target_link_libraries(hexapod-bench PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 
+# hexapod_bench_subcommand(file define [PIECES more.cpp ...] [LIBS lib ...])
 function(hexapod_bench_subcommand file define)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
-    message(FATAL_ERROR "hexapod-bench: subcommand source ${file} does not exist")
-  endif()
-  target_sources(hexapod-bench PRIVATE ${file})
+  cmake_parse_arguments(B "" "" "PIECES;LIBS" ${ARGN})
+  foreach(src IN ITEMS ${file} ${B_PIECES})
+    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+      message(FATAL_ERROR "hexapod-bench: subcommand source ${src} does not exist")
+    endif()
+  endforeach()
+  target_sources(hexapod-bench PRIVATE ${file} ${B_PIECES})
   target_compile_definitions(hexapod-bench PRIVATE ${define})
-  target_link_libraries(hexapod-bench PRIVATE ${ARGN})
+  target_link_libraries(hexapod-bench PRIVATE ${B_LIBS})
 endfunction()
 
-hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK hexapod::kinematics hexapod::config)
-hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP
+hexapod_bench_subcommand(fk.cpp HEXAPOD_BENCH_FK LIBS hexapod::kinematics hexapod::config)
+hexapod_bench_subcommand(closed_loop.cpp HEXAPOD_BENCH_CLOSED_LOOP LIBS
   hexapod::kinematics hexapod::control hexapod::plant hexapod::trajectory hexapod::config)
-hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME hexapod::dds hexapod::config)
+hexapod_bench_subcommand(realtime.cpp HEXAPOD_BENCH_REALTIME LIBS hexapod::dds hexapod::config)
 # The machine-floor probe of `realtime` (tools/timer-probe, shared with hexapod-run).
 target_link_libraries(hexapod-bench PRIVATE hexapod::timer_probe)
-hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY
+hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY PIECES trajectory_sim.cpp LIBS
   hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::config)
-hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER hexapod::telemetry hexapod::idl fastrtps)
+hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER PIECES recorder_burst.cpp process.cpp
+  LIBS hexapod::telemetry hexapod::idl fastrtps)

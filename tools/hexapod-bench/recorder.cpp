@@ -21,272 +21,35 @@
 // the figures: the machine is shared.
 // Last line: {"writers", "samples", "gaps", "recorder_cpu_fraction", "burst_rate_per_s",
 // "burst_lost", "gettid_cache", "loadavg_before", "loadavg_after", ...}.
-// ~500 lines, one file: the process helpers, the burst child, the read-back and the summary are
-// this subcommand's alone and read top to bottom in the order they run.
+// Pieces: process.hpp (child processes, /proc CPU figures), recorder_bench.hpp (the read-back
+// and the burst); this file runs the system load and prints the summary.
+#include "bench.hpp"
+#include "process.hpp"
+#include "recorder_bench.hpp"
+
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <hexapod/idl/SensorLengthsPubSubTypes.h>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include "bench.hpp"
-#include "hexapod/telemetry/gaps.hpp"
-#include "hexapod/telemetry/reader.hpp"
+#include <tuple>
 
 namespace hexapod::bench {
 
 namespace {
 
 namespace fs = std::filesystem;
-namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
-
-std::uint64_t wallNs() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::system_clock::now().time_since_epoch())
-                                        .count());
-}
-
-fs::path selfExe() { return fs::read_symlink("/proc/self/exe"); }
-
-// The source tree: the first parent of the executable holding deploy/qos/recorder.xml.
-fs::path sourceDir() {
-  for (fs::path p = selfExe().parent_path(); !p.empty() && p != p.root_path();
-       p = p.parent_path()) {
-    if (fs::exists(p / "deploy" / "qos" / "recorder.xml")) return p;
-  }
-  throw std::runtime_error("cannot find the source tree (deploy/qos/recorder.xml) above " +
-                           selfExe().string());
-}
-
-// fork/exec with stdout+stderr to `log`; the child gets SIGTERM if the bench dies.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
-  if (!fs::exists(argv[0])) throw std::runtime_error(argv[0] + " not found: build it first");
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(127);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      ::dup2(::fileno(f), 1);
-      ::dup2(::fileno(f), 2);
-    }
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    ::execv(a[0], a.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-// Exit code (128+signal if killed); `cpu_s` = the child's user+system CPU over its life.
-// SIGKILL after `timeout_s` (a child that hangs must not hang the benchmark).
-int waitFor(pid_t pid, double* cpu_s = nullptr, double timeout_s = 60) {
-  int status = 0;
-  struct rusage ru {};
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (::wait4(pid, &status, WNOHANG, &ru) == 0) {
-    if (Clock::now() > until) {
-      fmt::print(stderr, "bench recorder: pid {} did not exit within {:.0f} s: SIGKILL\n",
-                 static_cast<int>(pid), timeout_s);
-      ::kill(pid, SIGKILL);
-      ::wait4(pid, &status, 0, &ru);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (cpu_s) {
-    *cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-             1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-bool exited(pid_t pid, int* rc) {
-  int status = 0;
-  if (::waitpid(pid, &status, WNOHANG) != pid) return false;
-  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return true;
-}
-
-// utime+stime (s) of a /proc/.../stat file; `comm` gets the name between the parentheses.
-double statCpu(const std::string& stat_file, std::string* comm = nullptr) {
-  std::ifstream in(stat_file);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto open = s.find('('), close = s.rfind(')');
-  if (open == std::string::npos || close == std::string::npos) return 0.0;
-  if (comm) *comm = s.substr(open + 1, close - open - 1);
-  std::istringstream rest(s.substr(close + 2));
-  std::string field;
-  unsigned long long utime = 0, stime = 0;
-  for (int i = 3; i <= 15 && rest >> field; ++i) {  // fields 14, 15 (1-based) are utime, stime
-    if (i == 14) utime = std::stoull(field);
-    if (i == 15) stime = std::stoull(field);
-  }
-  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
-}
-
-double cpuSeconds(pid_t pid) { return statCpu("/proc/" + std::to_string(pid) + "/stat"); }
-
-// CPU seconds per thread (tid -> {name, s}).
-std::map<int, std::pair<std::string, double>> threadCpu(pid_t pid) {
-  std::map<int, std::pair<std::string, double>> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
-    std::string comm;
-    const double s = statCpu((e.path() / "stat").string(), &comm);
-    out[std::stoi(e.path().filename().string())] = {comm, s};
-  }
-  return out;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-// ------------------------------------------------------------------ burst publisher (child)
-
-struct BurstWriter : fdds::DataWriterListener {
-  std::atomic<int> matched{0};
-  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
-    matched = s.current_count;
-  }
-};
-
-int runBurstPublisher(const std::map<std::string, std::string>& a) {
-  const int domain = std::stoi(a.at("--domain"));
-  const double seconds = std::stod(a.at("--seconds"));
-  const fs::path src = sourceDir();
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  const std::string xml = (src / "deploy/qos/recorder.xml").string();
-  if (factory->load_XML_profiles_file(xml) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("cannot load " + xml);
-  fdds::DomainParticipantQos pq;
-  factory->get_participant_qos_from_profile("recorder.participant", pq);
-  pq.name("bench-burst");
-  auto* participant = factory->create_participant(domain, pq);
-  if (!participant) throw std::runtime_error("cannot create participant");
-  auto* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  fdds::TypeSupport ts(new hexapod::msg::SensorLengthsPubSubType());
-  ts.register_type(participant);
-  auto* topic =
-      participant->create_topic("bench/Burst", ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  BurstWriter listener;
-  auto* writer = topic
-                     ? publisher->create_datawriter_with_profile(topic, "replay.writer", &listener)
-                     : nullptr;
-  if (!writer) throw std::runtime_error("cannot create the burst writer (replay.writer)");
-  const auto wait_end = Clock::now() + std::chrono::seconds(30);
-  while (listener.matched == 0 && Clock::now() < wait_end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (listener.matched == 0)
-    throw std::runtime_error("burst: the recorder did not match within 30 s");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  hexapod::msg::SensorLengths sample;
-  std::uint64_t n = 0, sent = 0, failed = 0;
-  const auto t0 = Clock::now();
-  const auto end =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  while (Clock::now() < end) {
-    ++n;
-    const std::uint64_t now = wallNs();
-    sample.header().source_seq(n);
-    sample.header().source_time_ns(now);
-    sample.header().publish_time_ns(now);
-    for (int i = 0; i < 6; ++i)
-      sample.length_m()[i] = 1.37 + 1e-6 * std::sin(1e-3 * static_cast<double>(n) + i);
-    writer->write(&sample) ? ++sent : ++failed;
-  }
-  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
-  std::ofstream(a.at("--result")) << secs << ' ' << sent << ' ' << failed << "\n";
-  participant->delete_contained_entities();
-  factory->delete_participant(participant);
-  return 0;
-}
-
-// ------------------------------------------------------------------ reading the recording
-
-struct WriterTally {
-  std::string topic;
-  bool reliable = false;
-};
-
-struct Recorded {
-  std::uint64_t samples = 0, gaps = 0, missing = 0, head_missed = 0, read_issues = 0;
-  std::uint64_t ev_gap = 0, ev_lost = 0, ev_dropped = 0;  // the recorder's own events
-  telemetry::GapTracker seq;
-  std::map<std::string, WriterTally> writers;  // guid -> topic (writers with samples)
-};
-
-Recorded readRecording(const std::string& dir) {
-  Recorded r;
-  std::map<std::string, bool> reliable;  // guid -> reliable, from discovery events / headers
-  for (const auto& f : telemetry::listSegments(dir)) {
-    telemetry::SegmentReader rd(f);
-    telemetry::pb::Record rec;
-    while (rd.next(rec)) {
-      if (rec.has_sample()) {
-        const auto& s = rec.sample();
-        ++r.samples;
-        r.seq.observe(s.writer_guid(), s.sequence());
-        r.writers[s.writer_guid()].topic = s.topic();
-      } else if (rec.has_header()) {
-        for (const auto& w : rec.header().writers()) reliable[w.guid()] = w.reliable();
-      } else if (rec.has_event()) {
-        const auto& e = rec.event();
-        if (e.kind() == telemetry::pb::Event::GAP) r.ev_gap += e.count();
-        if (e.kind() == telemetry::pb::Event::SAMPLE_LOST) r.ev_lost += e.count();
-        if (e.kind() == telemetry::pb::Event::DROPPED) r.ev_dropped += e.count();
-        if (e.kind() == telemetry::pb::Event::WRITER_DISCOVERED)
-          reliable[e.writer().guid()] = e.writer().reliable();
-      }
-    }
-    r.read_issues += rd.issues().size();
-  }
-  for (auto& [g, w] : r.writers) w.reliable = reliable.count(g) && reliable[g];
-  r.gaps = r.seq.totalGaps();
-  r.missing = r.seq.totalMissing();
-  for (const auto& [g, st] : r.seq.writers()) r.head_missed += st.first > 1 ? st.first - 1 : 0;
-  return r;
-}
-
-// ------------------------------------------------------------------ parent
-
-double loadAverage() {
-  double one = -1;
-  std::ifstream("/proc/loadavg") >> one;
-  return one;
-}
+using namespace proc;
 
 // The recorder's config: the deployed one, or (gettid "on"/"off") a copy in `work` with its
 // relative paths made absolute and gettid_cache set.
@@ -308,7 +71,7 @@ fs::path recorderConfig(const fs::path& work, const std::string& gettid) {
 }
 
 struct LoadResult {
-  Recorded rec;
+  rec::Recorded rec;
   double window_s = 0, window_cpu_s = 0, life_s = 0, life_cpu_s = 0;
   int recorder_rc = -1, run_rc = -1;
   bool enabled = false;
@@ -319,7 +82,6 @@ struct LoadResult {
 
 LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std::string& profile,
                      const fs::path& config) {
-  const fs::path src = sourceDir();
   const fs::path bin = selfExe().parent_path();
   fs::create_directories(dir);
   LoadResult res;
@@ -395,47 +157,8 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
     std::sort(res.threads.begin(), res.threads.end(),
               [](auto& x, auto& y) { return x.second > y.second; });
   }
-  res.rec = readRecording((dir / "rec").string());
+  res.rec = rec::readRecording((dir / "rec").string());
   return res;
-}
-
-struct BurstResult {
-  double seconds = 0, cpu_fraction = 0;
-  std::uint64_t sent = 0, failed = 0, recorded = 0, lost = 0;
-  int recorder_rc = -1;
-};
-
-BurstResult runBurst(const fs::path& dir, double seconds, int domain, const fs::path& config) {
-  const fs::path src = sourceDir();
-  const fs::path bin = selfExe().parent_path();
-  fs::create_directories(dir);
-  const pid_t rec = spawn({(bin / "recorder").string(), "--config", config.string(), "--domain",
-                           std::to_string(domain), "--output", (dir / "rec").string()},
-                          (dir / "recorder.log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  const auto t0 = Clock::now();
-  const double cpu0 = cpuSeconds(rec);
-  const pid_t pub =
-      spawn({selfExe().string(), "recorder", "--child-burst", "--domain", std::to_string(domain),
-             "--seconds", std::to_string(seconds), "--result", (dir / "burst.result").string()},
-            (dir / "burst.log").string());
-  const int prc = waitFor(pub);
-  if (prc != 0)
-    fmt::print(stderr, "bench recorder: burst publisher exited {} (see {})\n", prc,
-               (dir / "burst.log").c_str());
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  BurstResult b;
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  b.cpu_fraction = wall > 0 ? (cpuSeconds(rec) - cpu0) / wall : 0.0;
-  ::kill(rec, SIGTERM);
-  b.recorder_rc = waitFor(rec);
-  std::ifstream(dir / "burst.result") >> b.seconds >> b.sent >> b.failed;
-  const Recorded r = readRecording((dir / "rec").string());
-  for (const auto& [g, w] : r.writers) {
-    if (w.topic == "bench/Burst") b.recorded += r.seq.writers().at(g).received;
-  }
-  b.lost = (b.sent > b.recorded ? b.sent - b.recorded : 0) + r.missing;
-  return b;
 }
 
 }  // namespace
@@ -455,7 +178,9 @@ int recorder(const Args& args) {
           "bad argument " + args[i] +
           " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
   }
-  if (burst_child) return runBurstPublisher(a);
+  if (burst_child)
+    return rec::runBurstPublisher(std::stoi(a.at("--domain")), std::stod(a.at("--seconds")),
+                                  a.at("--result"));
   for (const auto& [k, v] : a) {
     if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile" &&
         k != "--gettid-cache")
@@ -525,9 +250,9 @@ int recorder(const Args& args) {
       L.life_s > 0 ? 100 * L.life_cpu_s / L.life_s : 0.0, L.recorder_rc, L.run_rc);
   std::fflush(stdout);
 
-  BurstResult B;
+  rec::BurstResult B;
   if (burst_s > 0) {
-    B = runBurst(work / "burst", burst_s, domain + 1, config);
+    B = rec::runBurst(work / "burst", burst_s, domain + 1, config);
     fmt::print(
         "burst: one reliable keep-all writer as fast as it can for {:.1f} s: {} published ({} "
         "refused), "

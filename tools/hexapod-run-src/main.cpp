@@ -15,6 +15,7 @@
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/probe/timer_probe.hpp"
+#include "live_status.hpp"
 
 #include <fmt/format.h>
 
@@ -41,6 +42,7 @@ struct Options {
   std::string log_dir, profile, clock = "auto", log_level = "info";
   double hold_s = 0;
   bool cpu_plan = true;
+  bool demo = true;  ///< false: --no-demo (start, enable, report, stop)
 };
 
 struct Step {
@@ -57,9 +59,40 @@ Pose toPose(const msg::PlatformPose& p) {
   return o;
 }
 
-const char* stateName(msg::LifecycleState s) {
-  static const char* n[] = {"starting", "standby", "disabled", "enabled", "FAULT", "stopping"};
-  return n[static_cast<unsigned>(s) % 6];
+ServiceState serviceState(msg::LifecycleState s) {
+  switch (s) {
+    case msg::STATE_STARTING:
+      return ServiceState::Starting;
+    case msg::STATE_STANDBY:
+      return ServiceState::Standby;
+    case msg::STATE_DISABLED:
+      return ServiceState::Disabled;
+    case msg::STATE_ENABLED:
+      return ServiceState::Enabled;
+    case msg::STATE_FAULT:
+      return ServiceState::Fault;
+    case msg::STATE_STOPPING:
+      return ServiceState::Stopping;
+  }
+  return ServiceState::Unknown;
+}
+
+HexapodState hexapodState(msg::HexapodState s) {
+  switch (s) {
+    case msg::HEXAPOD_DISABLED:
+      return HexapodState::Disabled;
+    case msg::HEXAPOD_ENABLED_IDLE:
+      return HexapodState::Idle;
+    case msg::HEXAPOD_MOVING:
+      return HexapodState::Moving;
+    case msg::HEXAPOD_TRACKING:
+      return HexapodState::Tracking;
+    case msg::HEXAPOD_STOPPING:
+      return HexapodState::Stopping;
+    case msg::HEXAPOD_FAULT:
+      return HexapodState::Fault;
+  }
+  return HexapodState::Unknown;
 }
 
 /// Pose error true (simulator) vs. setpoint: um (origin), urad.
@@ -73,26 +106,72 @@ bool poseError(const dds::Monitor& m, double& um, double& urad) {
   return true;
 }
 
-void statusLine(const dds::Monitor& m, const char* phase, double t) {
-  const auto stats = m.loopStats();
-  const auto h = m.health();
-  std::string states;
-  for (const char* s : {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-                        "trajectory_planner"}) {
-    auto it = h.find(s);
-    states += it == h.end() ? '?' : stateName(it->second.state())[0];
+/// The live status line: the hexapod's state (the planner's HexapodStatus, which the Monitor
+/// does not watch), each service's Health state, the pose error and the loop's timing.
+class Live {
+ public:
+  Live(dds::Node& node, const dds::Monitor& mon)
+      : mon_(mon),
+        writer_(isatty(fileno(stderr)) == 1),
+        status_(node.reader<msg::HexapodStatus>(
+            dds::topic::kHexapodStatus, dds::qos::kStatus,
+            [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
+              hexapod_ = hexapodState(s.state());
+            })) {}
+
+  void print(const std::string& step, double elapsed_s) {
+    LiveStatus s;
+    s.elapsed_s = elapsed_s;
+    s.step = step;
+    s.hexapod = hexapod_.load();
+    const auto h = mon_.health();
+    for (const auto& [name, shown] : kServices) {
+      auto it = h.find(name);
+      s.services.push_back(
+          {shown, it == h.end() ? ServiceState::Unknown : serviceState(it->second.state())});
+    }
+    double um = NAN, urad = NAN;
+    if (poseError(mon_, um, urad)) {
+      s.error_um = um;
+      s.error_urad = urad;
+    }
+    const auto stats = mon_.loopStats();
+    s.loop_rate_hz = stats.loop_rate_hz;
+    s.latency_p50_us = stats.latency.p50_us;
+    s.latency_p99_us = stats.latency.p99_us;
+    const auto cmd = mon_.command();
+    s.actuators_in_force = cmd && cmd->mode() == msg::ACTUATOR_FORCE;
+    const double now =
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    write(writer_.update(now, wallStamp(), formatLive(s)));
   }
-  double um = NAN, urad = NAN;
-  poseError(m, um, urad);
-  const auto cmd = m.command();
-  fmt::print(
-      stderr,
-      "\r{:>6.1f}s {:<14} [{}] err {:>9.3f} um {:>8.3f} urad | {:>6.0f} Hz | lat p50 {:>5.0f} us "
-      "p99 {:>5.0f} us | {}   ",
-      t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
-      cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
-  std::fflush(stderr);
-}
+  /// Ends the live output before other text (a line break after a terminal line).
+  void finish() { write(writer_.finish()); }
+
+ private:
+  static constexpr std::pair<const char*, const char*> kServices[] = {
+      {"hexapod_sim", "sim"},       {"encoder_io", "encoder"},   {"state_estimator", "estimator"},
+      {"controller", "controller"}, {"actuator_io", "actuator"}, {"trajectory_planner", "planner"}};
+
+  static std::string wallStamp() {
+    char text[32];
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+    return text;
+  }
+  static void write(const std::string& text) {
+    if (text.empty()) return;
+    std::fputs(text.c_str(), stderr);
+    std::fflush(stderr);
+  }
+
+  const dds::Monitor& mon_;
+  LiveWriter writer_;
+  std::atomic<HexapodState> hexapod_{HexapodState::Unknown};
+  std::unique_ptr<dds::Reader<msg::HexapodStatus>> status_;
+};
 
 /// Runs build/bin/hexapodctl against this system, echoing its output: the demo's last step
 /// shows the TCS interface from the client a person or a script would use. Returns its exit code.
@@ -129,6 +208,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.log_level = v;
     else if (k == "--no-cpu-plan")
       o.cpu_plan = false;
+    else if (k == "--no-demo")
+      o.demo = false;
     else {
       fmt::print(stderr,
                  "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
@@ -217,6 +298,7 @@ int runMain(int argc, char** argv) {
   {
     dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
     dds::Monitor mon(node);
+    Live live(node, mon);
     const auto t_start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -263,10 +345,10 @@ int runMain(int argc, char** argv) {
           done = true;
           break;
         }
-        statusLine(mon, s.label, elapsed());
+        live.print(s.label, elapsed());
         if (failed()) break;
       }
-      fmt::print(stderr, "\n");
+      live.finish();
       if (!done) {
         spdlog::error("{}: no completion (timeout or stopped)", s.label);
         return false;
@@ -283,10 +365,10 @@ int runMain(int argc, char** argv) {
     auto settle = [&](const char* label, double seconds) {
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
       while (!g_stop && std::chrono::steady_clock::now() < until && !failed()) {
-        statusLine(mon, label, elapsed());
+        live.print(label, elapsed());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
-      fmt::print(stderr, "\n");
+      live.finish();
     };
 
     const Step steps[] = {
@@ -296,17 +378,24 @@ int runMain(int argc, char** argv) {
         {"move rz", msg::CMD_MOVE_ABSOLUTE, 5, 5, -5, 0, -0.1, 0.3},
         {"home", msg::CMD_HOME, 0, 0, 0, 0, 0, 0},
     };
+    Outcome outcome;
+    outcome.mode = o.hold_s > 0 ? RunMode::Hold : o.demo ? RunMode::Demo : RunMode::NoDemo;
     bool ok = command(steps[0], 5);
+    if (!ok) outcome.failed_step = steps[0].label;
     mon.resetStats();
-    if (o.hold_s > 0) {
+    if (outcome.mode == RunMode::Hold && ok) {
       spdlog::info(
           "holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
           "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
           o.hold_s, o.domain);
-      settle("hold", o.hold_s);
-    } else {
-      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i)
+      const double t0 = elapsed();
+      settle("holding, commands from other shells", o.hold_s);
+      outcome.held_s = elapsed() - t0;
+    } else if (outcome.mode == RunMode::Demo) {
+      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i) {
         ok = command(steps[i], 60);
+        if (!ok) outcome.failed_step = steps[i].label;
+      }
       if (ok && !g_stop) settle("settle", 2.0);
       // The same over the TCS interface, from the command-line client (when it was built).
       if (ok && !g_stop && access((dds::executableDir() + "/hexapodctl").c_str(), X_OK) == 0) {
@@ -318,15 +407,20 @@ int runMain(int argc, char** argv) {
                  1 &&  // outside the workspace: rejected, nothing moves
              hexapodctl(o, profile, "home") == 0 &&
              hexapodctl(o, profile, "status") == 0;
-        if (!ok) spdlog::error("hexapodctl round trip failed (see above)");
+        if (!ok) {
+          spdlog::error("hexapodctl round trip failed (see above)");
+          outcome.failed_step = "the hexapodctl round trip";
+        }
       }
     }
+    outcome.ok = ok;
+    outcome.interrupted = g_stop;
     const auto stats = mon.loopStats();
     double um = NAN, urad = NAN;
     poseError(mon, um, urad);
     fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock,
                o.log_dir);
-    fmt::print("  demo:                {}\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
+    fmt::print("{}\n", outcomeLine(outcome));
     if (asked == "auto" && problem)
       fmt::print("  clock:               lockstep, because {}\n", *problem);
     if (asked == "realtime" && problem)

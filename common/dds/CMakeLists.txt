@@ -18,7 +18,7 @@ protobuf_generate(TARGET hexapod_dds LANGUAGE cpp APPEND_PATH)
 target_include_directories(hexapod_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hexapod_dds PUBLIC hexapod::idl hexapod::config spdlog::spdlog
+target_link_libraries(hexapod_dds PUBLIC hexapod::idl hexapod::config hexapod::cli spdlog::spdlog
   protobuf::libprotobuf)
 # Where the launcher finds deploy/ (configs, QoS profiles) when not told otherwise.
 target_compile_definitions(hexapod_dds PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

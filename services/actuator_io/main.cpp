@@ -3,5 +3,6 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::ActuatorIo>(
-      "actuator_io", argc, argv, hexapod::services::loadActuatorIoConfig);
+      "actuator_io", argc, argv, hexapod::services::loadActuatorIoConfig, {},
+      "Drives the six actuators from hexapod/ActuatorCommand");
 }

@@ -3,5 +3,6 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::Controller>(
-      "controller", argc, argv, hexapod::services::loadControllerConfig);
+      "controller", argc, argv, hexapod::services::loadControllerConfig, {},
+      "The decoupled-sensor control law: actuator forces from the platform state and the setpoint");
 }

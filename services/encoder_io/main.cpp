@@ -3,5 +3,6 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::EncoderIo>(
-      "encoder_io", argc, argv, hexapod::services::loadEncoderIoConfig);
+      "encoder_io", argc, argv, hexapod::services::loadEncoderIoConfig, {},
+      "Reads the six leg-length sensors and publishes hexapod/SensorLengths");
 }

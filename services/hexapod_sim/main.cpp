@@ -3,5 +3,7 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::HexapodSim>(
-      "hexapod_sim", argc, argv, hexapod::services::loadHexapodSimConfig);
+      "hexapod_sim", argc, argv, hexapod::services::loadHexapodSimConfig, {},
+      "The simulated hexapod hardware behind encoder_io and actuator_io (plant, sensors, "
+      "actuators)");
 }

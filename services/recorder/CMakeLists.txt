@@ -14,3 +14,4 @@ target_link_libraries(hexapod_recorder_gettid PUBLIC ${CMAKE_DL_LIBS})
 add_executable(recorder main.cpp recorder.cpp listeners.cpp discovery.cpp writer_thread.cpp)
 target_link_libraries(recorder PRIVATE hexapod::recorder_config hexapod::recorder_gettid hexapod::telemetry
   hexapod::telemetry_dds hexapod::idl_types hexapod::dds fastrtps spdlog::spdlog)
+hexapod_cli_docs(recorder)

@@ -7,5 +7,6 @@
 int main(int argc, char** argv) {
   using namespace hexapod::recorder;
   return hexapod::dds::runService<Recorder>("recorder", argc, argv, loadRecorderConfig,
-                                            recorderOptions());
+                                            recorderOptions(),
+                                            "Records every topic of a DDS domain to disk");
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
 namespace hexapod::recorder {
 
@@ -30,7 +31,15 @@ double secondsOption(const std::string& name, const std::string& v) {
 }  // namespace
 
 const std::vector<dds::ServiceOption>& recorderOptions() {
-  static const std::vector<dds::ServiceOption> options = {{"--output", "DIR"}, {"--seconds", "S"}};
+  using Option = dds::ServiceOption;
+  static const std::vector<Option> options = {
+      Option::text("--output", "DIR", "Record into DIR; default: the config's output_dir",
+                   Option::Kind::Path),
+      // min 0 here, and load() refuses 0: "> 0" is not a closed range.
+      Option::quantity("--seconds", "TIME",
+                       "Stop after this long, e.g. 10s or 5min; default: at SIGINT/SIGTERM",
+                       cli::Dimension::Time, 0.0, std::numeric_limits<double>::infinity(), "s"),
+  };
   return options;
 }
 

@@ -3,5 +3,7 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::StateEstimator>(
-      "state_estimator", argc, argv, hexapod::services::loadStateEstimatorConfig);
+      "state_estimator", argc, argv, hexapod::services::loadStateEstimatorConfig, {},
+      "Forward kinematics: the platform pose (hexapod/PlatformState) from each SensorLengths "
+      "sample");
 }

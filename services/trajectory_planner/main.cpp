@@ -3,5 +3,6 @@
 
 int main(int argc, char** argv) {
   return hexapod::dds::runService<hexapod::services::TrajectoryPlanner>(
-      "trajectory_planner", argc, argv, hexapod::services::loadTrajectoryPlannerConfig);
+      "trajectory_planner", argc, argv, hexapod::services::loadTrajectoryPlannerConfig, {},
+      "The TCS interface: commands, moves and tracking; publishes the Setpoint and HexapodStatus");
 }

@@ -145,20 +145,30 @@ TEST_CASE("recorder: a bad --domain or --seconds is a usage error naming the opt
                   dir + "/domain.out");
     INFO(r.output);
     CHECK(r.code == 2);
-    CHECK_THAT(r.output,
-               Catch::Contains("recorder: --domain " + bad + ": must be an integer 0..232"));
-    CHECK_THAT(r.output, Catch::Contains("usage: recorder --config FILE"));
+    CHECK_THAT(r.output, Catch::Contains("recorder: --domain: '" + bad +
+                                         "' is not a DDS domain id (an integer 0 to 232)"));
+    CHECK_THAT(r.output, Catch::Contains("Run 'recorder --help' for the options."));
   }
-  const auto s =
-      runBinary("recorder", {"--config", cfg, "--seconds", "2x", "--output", dir + "/rec"},
-                dir + "/seconds.out");
-  INFO(s.output);
-  CHECK(s.code == 2);
-  CHECK_THAT(s.output, Catch::Contains("recorder: --seconds 2x: must be a number of seconds > 0"));
+  // The unit grammar: a time needs its unit, and a length is not one.
+  for (const std::string bad : {"2x", "2", "1m"}) {
+    const auto s =
+        runBinary("recorder", {"--config", cfg, "--seconds", bad, "--output", dir + "/rec"},
+                  dir + "/seconds.out");
+    INFO(s.output);
+    CHECK(s.code == 2);
+    CHECK_THAT(s.output, Catch::Contains("recorder: --seconds: '" + bad + "'") &&
+                             Catch::Contains("expected a time with a unit (s, ms, us, min, h)"));
+  }
+  const auto z =
+      runBinary("recorder", {"--config", cfg, "--seconds", "0s", "--output", dir + "/rec"},
+                dir + "/zero.out");
+  INFO(z.output);
+  CHECK(z.code == 2);
+  CHECK_THAT(z.output, Catch::Contains("recorder: --seconds 0: must be a number of seconds > 0"));
   const auto m = runBinary("recorder", {"--config", cfg, "--domain"}, dir + "/missing.out");
   INFO(m.output);
   CHECK(m.code == 2);
-  CHECK_THAT(m.output, Catch::Contains("recorder: --domain needs a value"));
+  CHECK_THAT(m.output, Catch::Contains("recorder: --domain: 1 required N missing"));
   CHECK_FALSE(std::filesystem::exists(dir + "/rec"));  // nothing recorded on a usage error
 }
 

@@ -3,7 +3,7 @@
 add_executable(hexapod-bench main.cpp)
 target_include_directories(hexapod-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Each subcommand prints its figures as one JSON line through printResult() (main.cpp).
-target_link_libraries(hexapod-bench PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(hexapod-bench PRIVATE hexapod::cli nlohmann_json::nlohmann_json fmt::fmt)
 
 # hexapod_bench_subcommand(file define [PIECES more.cpp ...] [LIBS lib ...])
 function(hexapod_bench_subcommand file define)
@@ -28,3 +28,4 @@ hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY PIECES trajecto
   hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER PIECES recorder_burst.cpp process.cpp
   LIBS hexapod::telemetry hexapod::idl fastrtps)
+hexapod_cli_docs(hexapod-bench)

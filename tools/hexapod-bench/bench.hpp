@@ -1,32 +1,29 @@
 #pragma once
 // hexapod-bench subcommands. Each lives in its own source file and prints, as its last line,
-// one JSON object with its figures. args excludes the program and subcommand names.
+// one JSON object with its figures.
 #include <nlohmann/json_fwd.hpp>
 
-#include <stdexcept>
-#include <string>
-#include <vector>
+#include <functional>
+
+namespace CLI {
+class App;
+}
 
 namespace hexapod::bench {
 
-using Args = std::vector<std::string>;
-
-/// The value after option args[i] (advancing i past it); `what` prefixes the error, e.g.
-/// "trajectory: --settle needs a value".
-inline const std::string& optionValue(const Args& args, std::size_t& i,
-                                      const std::string& what = {}) {
-  if (i + 1 >= args.size()) throw std::invalid_argument(what + args[i] + " needs a value");
-  return args[++i];
-}
+/// What a subcommand runs once the command line is parsed (its options already stored).
+using Run = std::function<int()>;
 
 /// Prints a subcommand's figures as its last line: one JSON object, keys in the order given
 /// (nlohmann-json writes it; NaN and inf become null).
 void printResult(const nlohmann::ordered_json& figures);
 
-int fk(const Args& args);          // fk.cpp
-int closedLoop(const Args& args);  // closed_loop.cpp
-int realtime(const Args& args);    // realtime.cpp
-int trajectory(const Args& args);  // trajectory.cpp
-int recorder(const Args& args);    // recorder.cpp
+// Each adds its subcommand and options to the bench's App (hexapod::cli: every option
+// described, quantities in the unit grammar) and returns what runs when it is chosen.
+Run addFk(CLI::App& bench);          // fk.cpp
+Run addClosedLoop(CLI::App& bench);  // closed_loop.cpp
+Run addRealtime(CLI::App& bench);    // realtime.cpp
+Run addTrajectory(CLI::App& bench);  // trajectory.cpp
+Run addRecorder(CLI::App& bench);    // recorder.cpp
 
 }  // namespace hexapod::bench

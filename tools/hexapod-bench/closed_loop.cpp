@@ -3,14 +3,14 @@
 // Runs the decoupled law and the conventional baseline (PID on motor-encoder lengths), each
 // with the nominal and a 10x softer actuator series stiffness, over six point-to-point
 // moves; prints a side-by-side table and, as the last line, one JSON object.
-// ~440 lines, one file: the scenario, its runs and its table are this subcommand's alone and
+// ~450 lines, one file: the scenario, its runs and its table are this subcommand's alone and
 // read top to bottom in the order they run.
 //
 // Options: --geometry FILE (default deploy/geometry/example.pbtxt, searched from the working
 // directory and from the executable's ../../), --delay N (cycles of transport delay for the
-// main figures, default 0 = lockstep), --settle S (hold after each move, s, default 2),
-// --window S (averaging window at the end of each hold, default 0.2), --elevation DEG
-// (default 90), --mass-error F (controller payload mass = (1+F) x true, default 0), --quiet.
+// main figures, default 0 = lockstep), --settle TIME (hold after each move, default 2s),
+// --window TIME (averaging window at the end of each hold, default 0.2s), --elevation ANGLE
+// (default 90deg), --mass-error F (controller payload mass = (1+F) x true, default 0), --quiet.
 #include "bench.hpp"
 
 #include "hexapod/config/geometry_config.hpp"
@@ -22,6 +22,8 @@
 #include "hexapod/plant/plant.hpp"
 #include "hexapod/trajectory/move.hpp"
 
+#include "hexapod/cli/app.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +31,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,7 +48,7 @@ struct Options {
   int delay = 0;
   double settle = 2.0;
   double window = 0.2;
-  double elevation_deg = 90;
+  double elevation = 90 * kDeg;  // rad
   double mass_error = 0;
   bool quiet = false;
 };
@@ -174,7 +177,7 @@ RunResult run(const Setup& s, const Options& o, const RunConfig& rc) {
   pp.actuators = s.actuators;
   pp.sensors = s.sensors.legs;
   pp.payload = s.payload;
-  pp.elevation = o.elevation_deg * kDeg;
+  pp.elevation = o.elevation;
   pp.actuator.stiffness = s.stiffness * rc.stiffness_scale;
   pp.initial_pose = s.home;  // sensors: the defaults, ideal (5 nm quantisation only)
   if (rc.realistic_sensors) {
@@ -318,32 +321,25 @@ RunResult run(const Setup& s, const Options& o, const RunConfig& rc) {
   return r;
 }
 
-Options parse(const Args& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string { return optionValue(args, i, "closed-loop: "); };
-    if (a == "--geometry")
-      o.geometry = value();
-    else if (a == "--delay")
-      o.delay = std::stoi(value());
-    else if (a == "--settle")
-      o.settle = std::stod(value());
-    else if (a == "--window")
-      o.window = std::stod(value());
-    else if (a == "--elevation")
-      o.elevation_deg = std::stod(value());
-    else if (a == "--mass-error")
-      o.mass_error = std::stod(value());
-    else if (a == "--quiet")
-      o.quiet = true;
-    else
-      throw std::invalid_argument("closed-loop: unknown option " + a);
-  }
-  if (o.delay < 0 || o.delay > 10) throw std::invalid_argument("closed-loop: --delay 0..10");
-  if (!(o.settle > o.window) || !(o.window > 0))
-    throw std::invalid_argument("closed-loop: need --settle > --window > 0");
-  return o;
+void addOptions(CLI::App& sub, Options& o) {
+  namespace cli = hexapod::cli;
+  sub.add_option("--geometry", o.geometry, "Geometry file; default: deploy/geometry/example.pbtxt")
+      ->type_name("FILE");
+  sub.add_option("--delay", o.delay, "Cycles of transport delay for the main figures (0: lockstep)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10));
+  cli::addQuantity(sub, "--settle", o.settle, cli::Dimension::Time, "Hold after each move",
+                   {0, 1e-3, 600.0, "s"});
+  cli::addQuantity(sub, "--window", o.window, cli::Dimension::Time,
+                   "Averaging window at the end of each hold (less than --settle)",
+                   {0, 1e-3, 600.0, "s"});
+  cli::addQuantity(sub, "--elevation", o.elevation, cli::Dimension::Angle,
+                   "Telescope elevation (90deg: zenith)", {0, 0.0, 90 * kDeg, "deg"});
+  sub.add_option("--mass-error", o.mass_error,
+                 "Relative payload mass error of the controller's model: (1+F) x the true mass")
+      ->capture_default_str()
+      ->check(CLI::Range(-0.9, 10.0));
+  sub.add_flag("--quiet", o.quiet, "Only the JSON line");
 }
 
 void printRow(const char* name, const RunResult& r) {
@@ -352,10 +348,9 @@ void printRow(const char* name, const RunResult& r) {
              r.faulted ? r.fault.c_str() : "ok");
 }
 
-}  // namespace
-
-int closedLoop(const Args& args) {
-  const Options o = parse(args);
+int runClosedLoop(const Options& o) {
+  if (!(o.settle > o.window))
+    throw std::invalid_argument("closed-loop: --settle must be longer than --window");
   const Setup s = loadSetup(o);
   const RunResult stiff = run(s, o, {Law::Decoupled, true, 1.0, o.delay});
   const RunResult soft = run(s, o, {Law::Decoupled, true, 0.1, o.delay});
@@ -385,7 +380,7 @@ int closedLoop(const Args& args) {
         "  6 moves within +-50 mm / +-0.5 deg, hold {:.2f} s after each, error of the true\n"
         "  pose vs the command = mean over the last {:.2f} s, worst move; ideal sensors (5 nm\n"
         "  quantisation); transport delay {} cycle(s) unless noted\n",
-        s.source.c_str(), s.payload.mass, o.elevation_deg, o.settle, o.window, o.delay);
+        s.source.c_str(), s.payload.mass, o.elevation / kDeg, o.settle, o.window, o.delay);
     fmt::print("  {:<36} {:>12} {:>10} {:>9} {:>9} {:>10}  {}\n", "case", "pose err um", "err urad",
                "settle s", "max F N", "follow um", "state");
     printRow("decoupled, stiff", stiff);
@@ -437,6 +432,18 @@ int closedLoop(const Args& args) {
   const bool decoupled_ok = !stiff.faulted && !soft.faulted && !dstiff.faulted && !dsoft.faulted &&
                             !pstiff.faulted && !psoft.faulted && !real.faulted;
   return decoupled_ok ? 0 : 1;
+}
+
+}  // namespace
+
+Run addClosedLoop(CLI::App& bench) {
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = bench.add_subcommand(
+      "closed-loop",
+      "The decoupled-sensor law and the conventional baseline against the simulated hexapod, "
+      "lockstep at 1 kHz, over six point-to-point moves");
+  addOptions(*sub, *o);
+  return [o] { return runClosedLoop(*o); };
 }
 
 }  // namespace hexapod::bench

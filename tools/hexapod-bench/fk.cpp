@@ -21,6 +21,7 @@
 #include "hexapod/kinematics/forward.hpp"
 
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -29,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 namespace hexapod::bench {
@@ -168,26 +170,15 @@ Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solv
   return f;
 }
 
-}  // namespace
-
-int fk(const Args& args) {
+struct FkOptions {
   std::string geometry_file, similar_file;
   int n = 2000, repeat = 5;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto value = [&]() -> std::string { return optionValue(args, i); };
-    if (args[i] == "--geometry")
-      geometry_file = value();
-    else if (args[i] == "--similar-geometry")
-      similar_file = value();
-    else if (args[i] == "--poses")
-      n = std::max(10, std::stoi(value()));
-    else if (args[i] == "--repeat")
-      repeat = std::max(1, std::stoi(value()));
-    else
-      throw std::runtime_error(
-          "unknown option " + args[i] +
-          " (options: --geometry FILE --similar-geometry FILE --poses N --repeat R)");
-  }
+};
+
+int runFk(FkOptions o) {
+  std::string& geometry_file = o.geometry_file;
+  std::string& similar_file = o.similar_file;
+  const int n = o.n, repeat = o.repeat;
   if (geometry_file.empty()) geometry_file = findGeometry("example.pbtxt");
   if (similar_file.empty()) similar_file = findGeometry("paper_similar.pbtxt");
   const HexapodGeometry g = loadGeometry(geometry_file);
@@ -278,6 +269,27 @@ int fk(const Args& args) {
                {"general_tracking_max_rotation_error_rad", tg.max_rot},
                {"general_tracking_failures", tg.failures}});
   return fs.failures + fg.failures + ts.failures + tg.failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Run addFk(CLI::App& bench) {
+  auto o = std::make_shared<FkOptions>();
+  CLI::App* sub = bench.add_subcommand(
+      "fk", "Forward kinematics speed and accuracy over a sweep of poses (general and similar)");
+  sub->add_option("--geometry", o->geometry_file,
+                  "Geometry with 'general' sensors; default: deploy/geometry/example.pbtxt")
+      ->type_name("FILE");
+  sub->add_option("--similar-geometry", o->similar_file,
+                  "Geometry with 'similar' sensors; default: deploy/geometry/paper_similar.pbtxt")
+      ->type_name("FILE");
+  sub->add_option("--poses", o->n, "Poses in the sweep")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 100000000));
+  sub->add_option("--repeat", o->repeat, "Timing repeats (the median is reported)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  return [o] { return runFk(*o); };
 }
 
 }  // namespace hexapod::bench

@@ -1,12 +1,16 @@
-// hexapod-bench: benchmarks (not timed tests). Usage: hexapod-bench <subcommand> [options].
+// hexapod-bench: benchmarks (not timed tests). Usage: hexapod-bench <subcommand> [options];
+// `hexapod-bench --help` lists the subcommands, `hexapod-bench <subcommand> --help` its options.
 #include "bench.hpp"
+
+#include "hexapod/cli/app.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <exception>
-#include <map>
+#include <utility>
+#include <vector>
 
 namespace hexapod::bench {
 void printResult(const nlohmann::ordered_json& figures) {
@@ -21,52 +25,55 @@ void printResult(const nlohmann::ordered_json& figures) {
 
 namespace {
 
-using Fn = int (*)(const hexapod::bench::Args&);
+using Add = hexapod::bench::Run (*)(CLI::App&);
 
-const std::map<std::string, Fn>& subcommands() {
-  static const std::map<std::string, Fn> table = {
+// The subcommands built in (CMakeLists.txt: one define per subcommand source).
+const std::vector<Add>& subcommands() {
+  static const std::vector<Add> table = {
 #ifdef HEXAPOD_BENCH_FK
-      {"fk", &hexapod::bench::fk},
+      &hexapod::bench::addFk,
 #endif
 #ifdef HEXAPOD_BENCH_CLOSED_LOOP
-      {"closed-loop", &hexapod::bench::closedLoop},
+      &hexapod::bench::addClosedLoop,
 #endif
 #ifdef HEXAPOD_BENCH_REALTIME
-      {"realtime", &hexapod::bench::realtime},
+      &hexapod::bench::addRealtime,
 #endif
 #ifdef HEXAPOD_BENCH_TRAJECTORY
-      {"trajectory", &hexapod::bench::trajectory},
+      &hexapod::bench::addTrajectory,
 #endif
 #ifdef HEXAPOD_BENCH_RECORDER
-      {"recorder", &hexapod::bench::recorder},
+      &hexapod::bench::addRecorder,
 #endif
   };
   return table;
 }
 
-void usage() {
-  fmt::print(stderr, "usage: hexapod-bench <subcommand> [options]\nsubcommands:");
-  for (const auto& [name, fn] : subcommands()) fmt::print(stderr, " {}", name.c_str());
-  fmt::print(stderr, "\n");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    usage();
-    return 2;
+  namespace cli = hexapod::cli;
+  CLI::App app(
+      "Benchmarks of the hexapod software (not timed tests): each subcommand prints its "
+      "figures, the last line one JSON object.",
+      "hexapod-bench");
+  cli::applyConventions(app);
+  app.require_subcommand(1, 1);
+  std::vector<std::pair<CLI::App*, hexapod::bench::Run>> runs;
+  for (Add add : subcommands()) {
+    auto run = add(app);
+    runs.emplace_back(app.get_subcommands([](const CLI::App*) { return true; }).back(),
+                      std::move(run));
   }
-  const auto it = subcommands().find(argv[1]);
-  if (it == subcommands().end()) {
-    fmt::print(stderr, "hexapod-bench: unknown subcommand '{}'\n", argv[1]);
-    usage();
-    return 2;
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  for (const auto& [sub, run] : runs) {
+    if (!sub->parsed()) continue;
+    try {
+      return run();
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "hexapod-bench {}: {}\n", sub->get_name(), e.what());
+      return cli::kExitBadValue;
+    }
   }
-  try {
-    return it->second(hexapod::bench::Args(argv + 2, argv + argc));
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "hexapod-bench {}: {}\n", argv[1], e.what());
-    return 1;
-  }
+  return cli::kExitUsage;  // require_subcommand makes this unreachable
 }

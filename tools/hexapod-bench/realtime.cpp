@@ -1,4 +1,5 @@
-// hexapod-bench realtime [--seconds N] [--domain N] [--log-dir DIR] [--warmup S] [--dump FILE]
+// hexapod-bench realtime [--seconds TIME] [--domain N] [--log-dir DIR] [--warmup TIME] [--dump
+// FILE]
 //                        [--no-timer-probe] [--no-cpu-plan]
 // Starts the whole system (real-time clock, 1 kHz) as separate processes on a private domain,
 // enables the loop, holds for N seconds and measures, from a participant of its own:
@@ -32,6 +33,7 @@
 //                     actuator_io's CPUs, whose receive of the command it stands in for
 // Last line: one JSON object.
 #include "bench.hpp"
+#include "hexapod/cli/app.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -49,6 +51,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -59,35 +62,20 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 using probe::TimerFloor;
 using probe::TimerProbe;
-}  // namespace
 
-int realtime(const Args& args) {
+struct RealtimeOptions {
   double seconds = 60, warmup = 2;
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
   std::string log_dir, dump;
-  bool timer_probe = true, cpu_plan = true;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> const std::string& { return optionValue(args, i); };
-    if (args[i] == "--seconds")
-      seconds = std::stod(next());
-    else if (args[i] == "--domain")
-      domain = std::stoi(next());
-    else if (args[i] == "--log-dir")
-      log_dir = next();
-    else if (args[i] == "--warmup")
-      warmup = std::stod(next());
-    else if (args[i] == "--dump")
-      dump = next();
-    else if (args[i] == "--no-timer-probe")
-      timer_probe = false;
-    else if (args[i] == "--no-cpu-plan")
-      cpu_plan = false;
-    else
-      throw std::invalid_argument(
-          "unknown option " + args[i] +
-          " (--seconds N --domain N --log-dir DIR --warmup S --dump FILE --no-timer-probe"
-          " --no-cpu-plan)");
-  }
+  bool no_timer_probe = false, no_cpu_plan = false;
+};
+
+int runRealtime(RealtimeOptions o) {
+  const double seconds = o.seconds, warmup = o.warmup;
+  const int domain = o.domain;
+  std::string& log_dir = o.log_dir;
+  const std::string& dump = o.dump;
+  const bool timer_probe = !o.no_timer_probe, cpu_plan = !o.no_cpu_plan;
   if (log_dir.empty()) log_dir = "/tmp/hexapod-bench-realtime-" + std::to_string(getpid());
   std::filesystem::create_directories(log_dir);
   dds::setupLogging("hexapod-bench", log_dir, "info");
@@ -235,6 +223,31 @@ int realtime(const Args& args) {
        {"cpu_plan", cpu_plan},
        {"timer_late_fraction_by_cpu", std::move(by_cpu)}});
   return (enabled && !g_interrupted) ? 0 : 1;
+}
+
+}  // namespace
+
+Run addRealtime(CLI::App& bench) {
+  namespace cli = hexapod::cli;
+  auto o = std::make_shared<RealtimeOptions>();
+  CLI::App* sub = bench.add_subcommand(
+      "realtime",
+      "The whole system in real time at 1 kHz as separate processes: loop timing, latency and "
+      "the machine's timer floor in the same window");
+  cli::addQuantity(*sub, "--seconds", o->seconds, cli::Dimension::Time,
+                   "Measuring window (after --warmup)", {0, 1.0, 24 * 3600.0, "s"});
+  cli::addQuantity(*sub, "--warmup", o->warmup, cli::Dimension::Time,
+                   "Enabled and running before the window starts", {0, 0.0, 600.0, "s"});
+  cli::addDomain(*sub, o->domain, "DDS domain id (0-232); default: 150 + pid % 50");
+  sub->add_option("--log-dir", o->log_dir,
+                  "Logs of every service; default: /tmp/hexapod-bench-realtime-<pid>")
+      ->type_name("DIR");
+  sub->add_option("--dump", o->dump, "Also write every received command's timing to FILE")
+      ->type_name("FILE");
+  sub->add_flag("--no-timer-probe", o->no_timer_probe,
+                "No timer probe beside the loop (its floor figures are then absent)");
+  sub->add_flag("--no-cpu-plan", o->no_cpu_plan, "Every service on any CPU, no idle poll");
+  return [o] { return runRealtime(*o); };
 }
 
 }  // namespace hexapod::bench

@@ -1,6 +1,6 @@
 // hexapod-bench recorder: the recorder on the running system (1 kHz, real-time clock), then a
 // burst.
-//   hexapod-bench recorder [--seconds N (600)] [--burst-seconds S (10, 0: no burst)]
+//   hexapod-bench recorder [--seconds TIME (600s)] [--burst-seconds TIME (10s, 0s: no burst)]
 //                          [--domain D (158; the burst uses D+1)] [--profile XML] [--keep]
 //                          [--gettid-cache on|off (default: as deployed)]
 // Load: the real system. build/bin/recorder (deploy/services/recorder.pbtxt) is started first,
@@ -24,6 +24,7 @@
 // Pieces: process.hpp (child processes, /proc CPU figures), recorder_bench.hpp (the read-back
 // and the burst); this file runs the system load and prints the summary.
 #include "bench.hpp"
+#include "hexapod/cli/app.hpp"
 #include "process.hpp"
 #include "recorder_bench.hpp"
 
@@ -39,6 +40,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 #include <tuple>
@@ -96,7 +98,7 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
                                       "--clock",
                                       "realtime",
                                       "--hold",
-                                      std::to_string(seconds),
+                                      fmt::format("{}s", seconds),
                                       "--log-dir",
                                       (dir / "system").string()};
   if (!profile.empty()) run_cmd.insert(run_cmd.end(), {"--profile", profile});
@@ -161,43 +163,23 @@ LoadResult runSystem(const fs::path& dir, double seconds, int domain, const std:
   return res;
 }
 
-}  // namespace
+struct RecorderOptions {
+  double seconds = 600, burst_seconds = 10;
+  int domain = 158;
+  std::string profile, gettid;
+  bool keep = false;
+  // the burst child (this executable, started by runBurst)
+  bool burst_child = false;
+  std::string result;
+};
 
-int recorder(const Args& args) {
-  std::map<std::string, std::string> a;
-  bool burst_child = false, keep = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--child-burst")
-      burst_child = true;
-    else if (args[i] == "--keep")
-      keep = true;
-    else if (i + 1 < args.size() && args[i].rfind("--", 0) == 0)
-      a[args[i]] = args[i + 1], ++i;
-    else
-      throw std::invalid_argument(
-          "bad argument " + args[i] +
-          " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
-  }
-  if (burst_child)
-    return rec::runBurstPublisher(std::stoi(a.at("--domain")), std::stod(a.at("--seconds")),
-                                  a.at("--result"));
-  for (const auto& [k, v] : a) {
-    if (k != "--seconds" && k != "--burst-seconds" && k != "--domain" && k != "--profile" &&
-        k != "--gettid-cache")
-      throw std::invalid_argument(
-          "unknown option " + k +
-          " (--seconds N --burst-seconds S --domain D --profile XML --keep --gettid-cache on|off)");
-  }
-  const std::string gettid = a.count("--gettid-cache") ? a["--gettid-cache"] : "";
-  if (!gettid.empty() && gettid != "on" && gettid != "off")
-    throw std::invalid_argument("--gettid-cache must be on or off, not " + gettid);
-  const double seconds = a.count("--seconds") ? std::stod(a["--seconds"]) : 600.0;
-  const double burst_s = a.count("--burst-seconds") ? std::stod(a["--burst-seconds"]) : 10.0;
-  const int domain = a.count("--domain") ? std::stoi(a["--domain"]) : 158;
-  const std::string profile = a.count("--profile") ? fs::absolute(a["--profile"]).string() : "";
-  if (!(seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
-  if (domain < 0 || domain > 231)
-    throw std::invalid_argument("--domain must be within 0..231 (the burst uses D+1)");
+int runRecorder(const RecorderOptions& o) {
+  if (o.burst_child) return rec::runBurstPublisher(o.domain, o.seconds, o.result);
+  const double seconds = o.seconds, burst_s = o.burst_seconds;
+  const int domain = o.domain;
+  const bool keep = o.keep;
+  const std::string& gettid = o.gettid;
+  const std::string profile = o.profile.empty() ? "" : fs::absolute(o.profile).string();
   const fs::path work =
       fs::temp_directory_path() / ("hexapod-bench-recorder-" + std::to_string(::getpid()));
   fs::create_directories(work);
@@ -283,6 +265,36 @@ int recorder(const Args& args) {
                {"loadavg_before", load_before},
                {"loadavg_after", load_after}});
   return (L.recorder_rc == 0 && L.enabled) ? 0 : 1;
+}
+
+}  // namespace
+
+Run addRecorder(CLI::App& bench) {
+  namespace cli = hexapod::cli;
+  auto o = std::make_shared<RecorderOptions>();
+  CLI::App* sub = bench.add_subcommand(
+      "recorder",
+      "The recorder on the running system (hexapod-run --clock realtime --hold), then a burst "
+      "of one writer as fast as it can");
+  cli::addQuantity(*sub, "--seconds", o->seconds, cli::Dimension::Time,
+                   "How long the system holds while recorded", {0, 1e-3, 24 * 3600.0, "s"});
+  cli::addQuantity(*sub, "--burst-seconds", o->burst_seconds, cli::Dimension::Time,
+                   "How long the burst publishes (0s: no burst)", {0, 0.0, 3600.0, "s"});
+  cli::addDomain(*sub, o->domain, "DDS domain id (0-231; the burst uses the next one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 231));
+  sub->add_option("--profile", o->profile,
+                  "Fast DDS XML profiles file of the system; default: deploy/qos/single_host.xml")
+      ->type_name("FILE");
+  sub->add_flag("--keep", o->keep, "Keep the recordings and logs (default: removed)");
+  sub->add_option("--gettid-cache", o->gettid,
+                  "Run the recorder with its gettid cache on or off (default: as deployed)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->type_name("on|off");
+  // The burst child's own options, for runBurst only: hidden from --help.
+  sub->add_flag("--child-burst", o->burst_child, "")->group("");
+  sub->add_option("--result", o->result, "")->group("");
+  return [o] { return runRecorder(*o); };
 }
 
 }  // namespace hexapod::bench

@@ -20,13 +20,14 @@
 // has no Coulomb term either, so that run still shows the loop and the path alone).
 // --ff-inertia adds the feed-forward's inertial term (the plant's reflected mass x the planned
 // actuator acceleration).
-// Options: --geometry FILE, --track-seconds S (default 30), --settle S (default 2),
-// --friction-ff-scale F,
-// --translation V,A,J and --rotation V,A,J (default: the deployed planner's initial limits,
-// 0.01,0.02,0.1 and 0.005,0.01,0.05), --quiet.
+// Options (`hexapod-bench trajectory --help`): --geometry FILE, --track-seconds TIME (default
+// 30s), --settle TIME (default 2s), --friction-ff-scale F, --translation V,A,J and --rotation
+// V,A,J with units (default: the deployed planner's initial limits,
+// 10mm/s,20mm/s^2,100mm/s^3 and 5mrad/s,10mrad/s^2,50mrad/s^3), --quiet.
 #include "bench.hpp"
 #include "trajectory_sim.hpp"
 
+#include "hexapod/cli/app.hpp"
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/kinematics/forward.hpp"
@@ -51,6 +52,7 @@ namespace hexapod::bench {
 
 namespace {
 
+namespace cli = hexapod::cli;
 namespace tj = hexapod::trajectory;
 namespace tcs = hexapod::tcs;
 using traj::LimitMonitor;
@@ -83,51 +85,63 @@ std::string findGeometry(const std::string& given) {
       "trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
 }
 
-tj::Limits limits(const std::string& v) {
+// "V,A,J": velocity, acceleration and jerk, each with its unit ("10mm/s,20mm/s^2,100mm/s^3").
+tj::Limits limits(const std::string& v, cli::Dimension dim) {
   tj::Limits l;
-  if (std::sscanf(v.c_str(), "%lf,%lf,%lf", &l.velocity, &l.acceleration, &l.jerk) != 3 ||
-      !(l.velocity > 0) || !(l.acceleration > 0) || !(l.jerk > 0) ||
-      !std::isfinite(l.velocity + l.acceleration + l.jerk))
-    throw std::invalid_argument(
-        "trajectory: limits are VELOCITY,ACCELERATION,JERK, all > 0 (got '" + v + "')");
+  double* out[3] = {&l.velocity, &l.acceleration, &l.jerk};
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = v.find(',', start);
+    if ((i < 2) != (comma != std::string::npos))
+      throw cli::QuantityError("'" + v + "': expected VELOCITY,ACCELERATION,JERK (three values)");
+    const std::string part = v.substr(start, i < 2 ? comma - start : std::string::npos);
+    *out[i] = cli::parseQuantity(part, dim, i + 1);
+    if (!(*out[i] > 0)) throw cli::QuantityError("'" + part + "': must be > 0");
+    start = comma + 1;
+  }
   return l;
 }
 
-Options parse(const Args& args) {
-  Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string { return optionValue(args, i, "trajectory: "); };
-    if (a == "--geometry")
-      o.geometry = value();
-    else if (a == "--track-seconds")
-      o.track_seconds = std::stod(value());
-    else if (a == "--settle")
-      o.settle = std::stod(value());
-    else if (a == "--friction-ff-scale")
-      o.friction_ff_scale = std::stod(value());
-    else if (a == "--ff-inertia")
-      o.ff_inertia = true;
-    else if (a == "--quiet")
-      o.quiet = true;
-    else if (a == "--translation")
-      o.translation = limits(value());
-    else if (a == "--rotation")
-      o.rotation = limits(value());
-    else
-      throw std::invalid_argument("trajectory: unknown option " + a);
-  }
-  if (!(o.friction_ff_scale >= 0) || !std::isfinite(o.friction_ff_scale))
-    throw std::invalid_argument("trajectory: --friction-ff-scale must be finite and >= 0");
-  if (!(o.track_seconds > o.settle + 1) || !(o.settle >= 0))
-    throw std::invalid_argument("trajectory: need --track-seconds > --settle + 1, --settle >= 0");
-  return o;
+void addOptions(CLI::App& sub, Options& o) {
+  sub.add_option("--geometry", o.geometry, "Geometry file; default: deploy/geometry/example.pbtxt")
+      ->type_name("FILE");
+  cli::addQuantity(sub, "--track-seconds", o.track_seconds, cli::Dimension::Time,
+                   "How long the 20 Hz tracking stream runs (longer than --settle + 1 s)",
+                   {0, 1.0, 3600.0, "s"});
+  cli::addQuantity(sub, "--settle", o.settle, cli::Dimension::Time,
+                   "Tracking errors count from this long after the stream starts",
+                   {0, 0.0, 3600.0, "s"});
+  sub.add_option("--friction-ff-scale", o.friction_ff_scale,
+                 "Friction feed-forward = F x the plant's own constants (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  sub.add_flag("--ff-inertia", o.ff_inertia,
+               "Add the feed-forward's inertial term (reflected mass x planned acceleration)");
+  sub.add_flag("--quiet", o.quiet, "Only the JSON line");
+  const auto limitsOption = [&sub](const std::string& name, tj::Limits& out, cli::Dimension dim,
+                                   const std::string& what, const std::string& example) {
+    sub.add_option_function<std::string>(
+           name,
+           [name, &out, dim](const std::string& v) {
+             try {
+               out = limits(v, dim);
+             } catch (const cli::QuantityError& e) {
+               throw CLI::ValidationError(name, e.what());
+             }
+           },
+           what + " limits VELOCITY,ACCELERATION,JERK, each with its unit (" + cli::unitList(dim) +
+               " per s, s^2, s^3); default: the deployed planner's, " + example)
+        ->type_name("V,A,J");
+  };
+  limitsOption("--translation", o.translation, cli::Dimension::Length, "Pivot translation",
+               "10mm/s,20mm/s^2,100mm/s^3");
+  limitsOption("--rotation", o.rotation, cli::Dimension::Angle, "Rotation",
+               "5mrad/s,10mrad/s^2,50mrad/s^3");
 }
 
-}  // namespace
-
-int trajectory(const Args& args) {
-  const Options o = parse(args);
+int runTrajectory(const Options& o) {
+  if (!(o.track_seconds > o.settle + 1))
+    throw std::invalid_argument("trajectory: need --track-seconds > --settle + 1s");
   const HexapodGeometry g = loadGeometry(findGeometry(o.geometry));
 
   tcs::PlannerConfig pc;
@@ -321,6 +335,18 @@ int trajectory(const Args& args) {
                {"no_coulomb_path_deviation_urad", 1e6 * nc.dev_r},
                {"friction_ff_scale", o.friction_ff_scale}});
   return move_ok && stop_ok && !fault ? 0 : 1;
+}
+
+}  // namespace
+
+Run addTrajectory(CLI::App& bench) {
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = bench.add_subcommand(
+      "trajectory",
+      "The planner driving the decoupled law against the simulated hexapod, lockstep at 1 kHz: "
+      "a straight-line move and a 20 Hz tracking stream");
+  addOptions(*sub, *o);
+  return [o] { return runTrajectory(*o); };
 }
 
 }  // namespace hexapod::bench

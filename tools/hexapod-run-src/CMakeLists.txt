@@ -7,3 +7,5 @@ target_link_libraries(hexapod_run_text PUBLIC fmt::fmt)
 add_executable(hexapod-run main.cpp)
 target_link_libraries(hexapod-run PRIVATE hexapod_run_text hexapod::dds hexapod::kinematics
   hexapod::timer_probe fmt::fmt)
+target_link_libraries(hexapod-run PRIVATE hexapod::cli)
+hexapod_cli_docs(hexapod-run)

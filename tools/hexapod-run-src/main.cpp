@@ -7,8 +7,9 @@
 // does not end in a failure that is the machine's, not the software's; --clock realtime still
 // runs in real time, with a warning. The summary prints the floor next to the loop's figures.
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]
-//               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
-//               [--no-cpu-plan (every service on any CPU, no idle poll)]
+//               [--hold TIME (no demo: hold and report) | --no-demo] [--log-level LEVEL]
+//               [--no-cpu-plan (every service on any CPU, no idle poll)]   (--help: every option)
+#include "hexapod/cli/app.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -28,6 +29,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
@@ -42,7 +44,8 @@ struct Options {
   std::string log_dir, profile, clock = "auto", log_level = "info";
   double hold_s = 0;
   bool cpu_plan = true;
-  bool demo = true;  ///< false: --no-demo (start, enable, report, stop)
+  bool demo = true;   ///< false: --no-demo (start, enable, report, stop)
+  bool hold = false;  ///< --hold given: no demo, hold hold_s
 };
 
 struct Step {
@@ -189,41 +192,43 @@ int hexapodctl(const Options& o, const std::string& profile, const std::string& 
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
 }
 
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (k == "--domain" && (v = next()))
-      o.domain = std::atoi(v);
-    else if (k == "--log-dir" && (v = next()))
-      o.log_dir = v;
-    else if (k == "--clock" && (v = next()))
-      o.clock = v;
-    else if (k == "--profile" && (v = next()))
-      o.profile = v;
-    else if (k == "--hold" && (v = next()))
-      o.hold_s = std::atof(v);
-    else if (k == "--log-level" && (v = next()))
-      o.log_level = v;
-    else if (k == "--no-cpu-plan")
-      o.cpu_plan = false;
-    else if (k == "--no-demo")
-      o.demo = false;
-    else {
-      fmt::print(stderr,
-                 "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
-                 "auto|realtime|lockstep] [--profile FILE]\n"
-                 "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
-      return false;
-    }
-  }
-  if (o.clock != "auto" && o.clock != "realtime" && o.clock != "lockstep") {
-    fmt::print(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"{}\"\n",
-               o.clock.c_str());
-    return false;
-  }
-  return true;
+/// The command line (hexapod::cli's conventions: --help, --version, exit 2 naming the option).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  CLI::App app(
+      "Starts the whole hexapod system in simulation on this machine (separate processes on a "
+      "private DDS domain), runs a short demo with a live status line, prints a summary and "
+      "stops everything it started.",
+      "hexapod-run");
+  cli::applyConventions(app);
+  cli::addDomain(app, o.domain, "DDS domain id (0-232); default: 100 + pid % 100");
+  app.add_option("--log-dir", o.log_dir, "Logs of every service in DIR; default: run/<time>")
+      ->type_name("DIR");
+  app.add_option("--clock", o.clock,
+                 "auto (realtime when this machine's timer floor holds 1 kHz, else lockstep), "
+                 "realtime or lockstep")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "realtime", "lockstep"}))
+      ->type_name("CLOCK");
+  app.add_option("--profile", o.profile,
+                 "Fast DDS XML profiles file; default: deploy/qos/single_host.xml")
+      ->type_name("FILE");
+  auto* hold = cli::addQuantity(app, "--hold", o.hold_s, cli::Dimension::Time,
+                                "No demo: enable, then hold this long for commands from other "
+                                "shells (hexapodctl), e.g. 10s or 10min",
+                                {0, 0.0, std::numeric_limits<double>::infinity(), "s"});
+  app.add_option("--log-level", o.log_level, "Log level of every service")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "err", "critical", "off"}))
+      ->type_name("LEVEL");
+  bool no_cpu_plan = false, no_demo = false;
+  app.add_flag("--no-cpu-plan", no_cpu_plan, "Every service on any CPU, no idle poll");
+  app.add_flag("--no-demo", no_demo, "No demo: start every service, enable, report and stop")
+      ->excludes(hold);
+  if (auto rc = cli::parse(app, argc, argv)) return rc;
+  o.cpu_plan = !no_cpu_plan;
+  o.demo = !no_demo;
+  o.hold = hold->count() > 0;
+  return std::nullopt;
 }
 
 constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
@@ -264,7 +269,7 @@ std::string chooseClock(const std::string& asked, const std::optional<std::strin
 
 int runMain(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) return 2;
+  if (auto rc = parse(argc, argv, o)) return *rc;
   dds::blockStopSignals();
   dds::onStopSignal([] { g_stop = true; });
   if (o.domain < 0) o.domain = 100 + static_cast<int>(getpid() % 100);  // private, 100..199
@@ -379,7 +384,7 @@ int runMain(int argc, char** argv) {
         {"home", msg::CMD_HOME, 0, 0, 0, 0, 0, 0},
     };
     Outcome outcome;
-    outcome.mode = o.hold_s > 0 ? RunMode::Hold : o.demo ? RunMode::Demo : RunMode::NoDemo;
+    outcome.mode = o.hold ? RunMode::Hold : o.demo ? RunMode::Demo : RunMode::NoDemo;
     bool ok = command(steps[0], 5);
     if (!ok) outcome.failed_step = steps[0].label;
     mon.resetStats();

@@ -1,5 +1,6 @@
 #include "hexapod/dds/service.hpp"
 
+#include "hexapod/cli/app.hpp"
 #include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
 
@@ -13,6 +14,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace hexapod::dds {
@@ -110,104 +113,119 @@ std::vector<int> configuredCpus(const std::string& config_file) {
 
 namespace {
 
-void usage(const char* name, const std::vector<ServiceOption>& options) {
-  std::string own;
-  for (const auto& o : options) own += " [" + o.name + " " + o.value_name + "]";
-  std::fprintf(
-      stderr,
-      "usage: %s --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]\n"
-      "          [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]\n%s%s%s",
-      name, own.empty() ? "" : "         ", own.c_str(), own.empty() ? "" : "\n");
+// The shared options and the service's own on one CLI11 App. Text values land in `a` directly;
+// the service's own are collected in `own` / `quantities` and copied to a.options only when
+// given (load() tells "not given" from "given").
+struct Parser {
+  CLI::App app;
+  std::string cpus;
+  std::map<std::string, std::string> own;
+  std::map<std::string, double> quantities;
+  std::map<std::string, CLI::Option*> given;
+
+  Parser(const char* name, const std::string& description) : app(description, name) {
+    cli::applyConventions(app);
+  }
+};
+
+void addShared(Parser& p, ServiceArgs& a) {
+  CLI::App& app = p.app;
+  app.add_option("--config", a.config_file, "The service's configuration file (text protobuf)")
+      ->required()
+      ->type_name("FILE");
+  cli::addDomain(app, a.domain_id, "DDS domain id (0-232); default: the config's common.domain_id");
+  app.add_option("--profile", a.profile_file,
+                 "Fast DDS XML profiles file; default: the config's common.qos_profile_file")
+      ->type_name("FILE");
+  app.add_option("--clock", a.clock,
+                 "realtime (the wall clock) or lockstep (paced by the simulator); default: the "
+                 "config's common.clock")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))
+      ->type_name("CLOCK");
+  app.add_option("--log-dir", a.log_dir, "Also log to DIR/<service>.log; default: console only")
+      ->type_name("DIR");
+  app.add_option("--log-level", a.log_level,
+                 "Log level; default: the config's common.log_level, else info")
+      ->check(CLI::IsMember(
+          {"trace", "debug", "info", "warn", "warning", "err", "error", "critical", "off"}))
+      ->type_name("LEVEL");
+  app.add_option("--rt-priority", a.realtime_priority,
+                 "SCHED_FIFO priority of the loop threads; default: the config's "
+                 "common.realtime_priority (0 there: none)")
+      ->check(CLI::Range(1, 99))
+      ->type_name("PRIORITY");
+  app.add_option("--cpus", p.cpus,
+                 "CPUs for the service's threads, e.g. 1,3 or 2-3, or any (no pinning, no idle "
+                 "poll); default: the config's common.cpus")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            try {
+              (void)parseCpuList(v);
+            } catch (const std::invalid_argument& e) {
+              return e.what();
+            }
+            return {};
+          },
+          "", "cpus"))
+      ->type_name("LIST|any");
 }
 
-// A whole decimal integer within lo..hi (strtol alone takes "", "5x" and " 5").
-bool parseInt(const std::string& v, long lo, long hi, long& out) {
-  if (v.empty() || !(std::isdigit(static_cast<unsigned char>(v[0])) || v[0] == '-')) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtol(v.c_str(), &end, 10);
-  return errno == 0 && *end == '\0' && out >= lo && out <= hi;
-}
-
-bool parseArgs(const char* name, int argc, char** argv, const std::vector<ServiceOption>& options,
-               ServiceArgs& a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s: %s needs a value\n", name, k.c_str());
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (k == "--config") {
-      if (!value(a.config_file)) return false;
-    } else if (k == "--domain") {
-      if (!value(v)) return false;
-      long d = 0;
-      if (!parseInt(v, 0, 232, d)) {
-        std::fprintf(stderr, "%s: --domain %s: must be an integer 0..232\n", name, v.c_str());
-        return false;
-      }
-      a.domain_id = static_cast<int>(d);
-    } else if (k == "--profile") {
-      if (!value(a.profile_file)) return false;
-    } else if (k == "--clock") {
-      if (!value(a.clock)) return false;
-    } else if (k == "--log-dir") {
-      if (!value(a.log_dir)) return false;
-    } else if (k == "--rt-priority") {
-      if (!value(v)) return false;
-      long p = 0;
-      if (!parseInt(v, 0, 99, p)) {
-        std::fprintf(stderr, "%s: --rt-priority %s: must be an integer 0..99\n", name, v.c_str());
-        return false;
-      }
-      a.realtime_priority = static_cast<int>(p);
-    } else if (k == "--cpus") {
-      if (!value(v)) return false;
-      try {
-        a.cpus = parseCpuList(v);
-        a.cpus_given = true;
-      } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "%s: --cpus: %s\n", name, e.what());
-        return false;
-      }
-    } else if (k == "--log-level") {
-      if (!value(a.log_level)) return false;
-    } else if (std::any_of(options.begin(), options.end(),
-                           [&](const ServiceOption& o) { return o.name == k; })) {
-      if (!value(a.options[k])) return false;
+void addOwn(Parser& p, const std::vector<ServiceOption>& options) {
+  for (const auto& o : options) {
+    const std::string desc = o.description.empty() ? o.name : o.description;
+    if (o.kind == ServiceOption::Kind::Quantity) {
+      cli::QuantitySpec spec;
+      spec.min = o.min;
+      spec.max = o.max;
+      spec.unit = o.unit;
+      p.quantities[o.name] = std::numeric_limits<double>::quiet_NaN();  // no default shown
+      p.given[o.name] =
+          cli::addQuantity(p.app, o.name, p.quantities[o.name], o.dimension, desc, spec);
     } else {
-      std::fprintf(stderr, "%s: unknown argument '%s'\n", name, k.c_str());
-      return false;
+      p.given[o.name] = p.app.add_option(o.name, p.own[o.name], desc)->type_name(o.value_name);
     }
   }
-  if (a.config_file.empty()) {
-    std::fprintf(stderr, "%s: --config FILE is required\n", name);
-    return false;
-  }
-  return true;
 }
 
 }  // namespace
 
+std::optional<int> parseServiceArgs(const char* name, const std::vector<std::string>& args,
+                                    const std::vector<ServiceOption>& options,
+                                    const std::string& description, ServiceArgs& a,
+                                    std::ostream& out, std::ostream& err) {
+  Parser p(name, description);
+  addShared(p, a);
+  addOwn(p, options);
+  if (auto rc = cli::parse(p.app, args, {out, err})) return rc;
+  if (!p.cpus.empty()) {
+    a.cpus = parseCpuList(p.cpus);
+    a.cpus_given = true;
+  }
+  for (const auto& [opt, o] : p.given) {
+    if (o->count() == 0) continue;
+    if (p.quantities.count(opt)) {
+      char text[40];
+      std::snprintf(text, sizeof text, "%.17g", p.quantities[opt]);
+      a.options[opt] = text;
+    } else {
+      a.options[opt] = p.own[opt];
+    }
+  }
+  return std::nullopt;
+}
+
 int serviceMain(const char* name, int argc, char** argv,
                 const std::function<int(const ServiceArgs&)>& body,
-                const std::vector<ServiceOption>& options) {
+                const std::vector<ServiceOption>& options, const std::string& description) {
   ServiceArgs args;
-  if (!parseArgs(name, argc, argv, options, args)) {
-    usage(name, options);
-    return kExitUsage;
-  }
+  const std::vector<std::string> given(argv + std::min(argc, 1), argv + argc);
+  if (auto rc = parseServiceArgs(name, given, options, description, args, std::cout, std::cerr))
+    return *rc;
   blockStopSignals();
   try {
     return body(args);
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "%s: %s\n", name, e.what());
-    usage(name, options);
+    std::fprintf(stderr, "%s: %s\nRun '%s --help' for the options.\n", name, e.what(), name);
     return kExitUsage;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: configuration error: %s\n", name, e.what());

@@ -300,7 +300,7 @@ def unwritable(work):
     blocker = os.path.join(work, "a-file")
     open(blocker, "w").close()
     cfg = write_config(work, output_dir='"%s"' % os.path.join(blocker, "rec"))
-    rec = start_recorder(work, cfg, extra=["--seconds", "2"])
+    rec = start_recorder(work, cfg, extra=["--seconds", "2s"])
     rc = rec.wait(timeout=30)
     with open(os.path.join(work, "recorder.log")) as f:
         log = f.read()

@@ -6,12 +6,17 @@
 #include "hexapod/dds/node.hpp"
 #include "hexapod/dds/signals.hpp"
 
+#include "hexapod/cli/quantity.hpp"
+
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -38,11 +43,42 @@ enum ExitCode : int {
 };
 
 /// An option of one service only, beside the shared ones: `--name VALUE` (e.g. the recorder's
-/// `--output DIR`). Its value is kept as text in ServiceArgs::options; the service's load()
-/// checks it and throws UsageError naming the option.
+/// `--output DIR`), parsed by the same command line (CLI11): listed in --help with its
+/// description, a misspelling named with the closest option. Its value is kept as text in
+/// ServiceArgs::options; a Quantity is checked against the unit grammar and range while parsing
+/// and arrives there as its SI value, a plain number (for a Time option "2min" arrives as
+/// "120"; "2m", a length, and a bare "2" are refused). The service's load() checks the rest and
+/// throws UsageError naming it.
 struct ServiceOption {
-  std::string name;        ///< "--output"
-  std::string value_name;  ///< "DIR" (usage line)
+  enum class Kind { Text, Path, Quantity };
+  std::string name;         ///< "--output"
+  std::string value_name;   ///< "DIR" (help; DIR, FILE and PATH complete file names)
+  std::string description;  ///< one line for --help and the man page
+  Kind kind = Kind::Text;
+  cli::Dimension dimension = cli::Dimension::Time;        ///< Quantity: what it measures
+  double min = -std::numeric_limits<double>::infinity();  ///< Quantity: SI range
+  double max = std::numeric_limits<double>::infinity();
+  std::string unit;  ///< Quantity: the unit shown in help and errors ("s")
+
+  static ServiceOption text(std::string name, std::string value_name, std::string description,
+                            Kind kind = Kind::Text) {
+    ServiceOption o;
+    o.name = std::move(name);
+    o.value_name = std::move(value_name);
+    o.description = std::move(description);
+    o.kind = kind;
+    return o;
+  }
+  static ServiceOption quantity(std::string name, std::string value_name, std::string description,
+                                cli::Dimension dim, double min, double max, std::string unit) {
+    ServiceOption o =
+        text(std::move(name), std::move(value_name), std::move(description), Kind::Quantity);
+    o.dimension = dim;
+    o.min = min;
+    o.max = max;
+    o.unit = std::move(unit);
+    return o;
+  }
 };
 
 /// A bad command-line value found after parsing (a service's own option): exit kExitUsage.
@@ -51,10 +87,10 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Command line shared by every service:
+/// Command line shared by every service (`<service> --help` lists each with its description):
 ///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
-///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority N] [--cpus LIST|any]
-///             [the service's own options]
+///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority 1..99] [--cpus LIST|any]
+///             [the service's own options] [--help] [--version]
 struct ServiceArgs {
   std::string config_file;
   int domain_id = -1;        ///< -1: from the config
@@ -93,12 +129,22 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
                               const std::string& field_prefix = "common");
 
 /// main() of every service: parses the command line (the shared options and `options`, the
-/// service's own), blocks SIGINT/SIGTERM (before any DDS thread exists), runs `body`, and maps
+/// service's own; hexapod::cli's conventions: --help on stdout, --version, exit 2 naming a bad
+/// option), blocks SIGINT/SIGTERM (before any DDS thread exists), runs `body`, and maps
 /// exceptions to exit codes with one clear message on stderr (UsageError -> kExitUsage,
-/// ConfigError -> kExitConfig, DdsError -> kExitDds).
+/// ConfigError -> kExitConfig, DdsError -> kExitDds). `description`: one line for --help.
 int serviceMain(const char* name, int argc, char** argv,
                 const std::function<int(const ServiceArgs&)>& body,
-                const std::vector<ServiceOption>& options = {});
+                const std::vector<ServiceOption>& options = {},
+                const std::string& description = {});
+
+/// The exit code of parsing `args` (after the program name) as service `name`'s command line
+/// into `out`: nullopt to carry on, 0 after --help / --version, kExitUsage after an error
+/// (printed on `err`). What serviceMain does first; tests call it directly.
+std::optional<int> parseServiceArgs(const char* name, const std::vector<std::string>& args,
+                                    const std::vector<ServiceOption>& options,
+                                    const std::string& description, ServiceArgs& out,
+                                    std::ostream& out_stream, std::ostream& err_stream);
 
 /// The whole main() of a service: serviceMain around "load and validate the config (which
 /// fills the context), start logging, create the participant, construct the service, stop it on
@@ -107,7 +153,8 @@ int serviceMain(const char* name, int argc, char** argv,
 /// gives the exit code (e.g. the recorder's 1 when the recording could not be fully written).
 template <class Service, class LoadConfig>
 int runService(const char* name, int argc, char** argv, LoadConfig load,
-               const std::vector<ServiceOption>& options = {}) {
+               const std::vector<ServiceOption>& options = {},
+               const std::string& description = {}) {
   return serviceMain(
       name, argc, argv,
       [&](const ServiceArgs& args) {
@@ -124,7 +171,7 @@ int runService(const char* name, int argc, char** argv, LoadConfig load,
           return 0;
         }
       },
-      options);
+      options, description);
 }
 
 /// Text of a Health reason code (what Health.text says when the service gives none).

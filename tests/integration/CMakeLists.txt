@@ -43,3 +43,15 @@ add_test(NAME two_hosts_loop
 # announced 127.0.0.1 only. two_hosts.sh now waits for both ends to be RUNNING (the comment there
 # says why). By hand: `bash tests/integration/two_hosts.sh build/bin deploy build/tests/two_hosts_dome 171`.
 set_tests_properties(two_hosts_loop PROPERTIES LABELS "integration;netns" SKIP_RETURN_CODE 77 TIMEOUT 200)
+
+# The command-line convention (hexapod::cli) of every service, hexapod-run and hexapod-bench:
+# --help, --version, misspelt options, bad --domain values. No DDS participant is created.
+hexapod_add_test(NAME test_integration_cli
+  SOURCES test_cli.cpp
+  LABELS integration
+  TIMEOUT 120)
+target_compile_definitions(test_integration_cli PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(test_integration_cli hexapod-run hexapod-bench recorder
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)

@@ -49,7 +49,7 @@ class LiveWriter {
   explicit LiveWriter(bool terminal, double min_interval_s = 1.0)
       : terminal_(terminal), min_interval_s_(min_interval_s) {}
   /// The text to write for `line` at time `now_s` (a monotonic clock); empty: nothing now.
-  /// `stamp` prefixes a non-terminal line (the wall time, e.g. "2026-12-19T18:40:01Z").
+  /// `stamp` prefixes a non-terminal line (the wall time, e.g. "2026-12-19T18:40:01.250").
   std::string update(double now_s, std::string_view stamp, std::string_view line);
   /// What ends the live output before other text: a line break on a terminal after a live
   /// line, else nothing.

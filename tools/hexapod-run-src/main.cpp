@@ -156,13 +156,17 @@ class Live {
       {"hexapod_sim", "sim"},       {"encoder_io", "encoder"},   {"state_estimator", "estimator"},
       {"controller", "controller"}, {"actuator_io", "actuator"}, {"trajectory_planner", "planner"}};
 
+  // As the log lines' (common/dds/src/logging.cpp): local time with milliseconds.
   static std::string wallStamp() {
-    char text[32];
-    const std::time_t now = std::time(nullptr);
-    std::tm utc{};
-    gmtime_r(&now, &utc);
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-    return text;
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t secs = std::chrono::system_clock::to_time_t(now);
+    const auto ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
+    std::tm local{};
+    localtime_r(&secs, &local);
+    char text[40];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &local);
+    return fmt::format("{}.{:03d}", text, static_cast<int>(ms.count()));
   }
   static void write(const std::string& text) {
     if (text.empty()) return;

@@ -9,14 +9,14 @@
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]
 //               [--hold TIME (no demo: hold and report) | --no-demo] [--log-level LEVEL]
 //               [--no-cpu-plan (every service on any CPU, no idle poll)]   (--help: every option)
-#include "hexapod/cli/app.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/probe/timer_probe.hpp"
-#include "live_status.hpp"
+#include "live.hpp"
+#include "options.hpp"
 
 #include <fmt/format.h>
 
@@ -39,145 +39,10 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-struct Options {
-  int domain = -1;
-  std::string log_dir, profile, clock = "auto", log_level = "info";
-  double hold_s = 0;
-  bool cpu_plan = true;
-  bool demo = true;   ///< false: --no-demo (start, enable, report, stop)
-  bool hold = false;  ///< --hold given: no demo, hold hold_s
-};
-
 struct Step {
   const char* label;
   msg::CommandKind kind;
   double x_mm, y_mm, z_mm, rx_deg, ry_deg, rz_deg;
-};
-
-Pose toPose(const msg::PlatformPose& p) {
-  Pose o;
-  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                  p.quaternion()[3]);
-  return o;
-}
-
-ServiceState serviceState(msg::LifecycleState s) {
-  switch (s) {
-    case msg::STATE_STARTING:
-      return ServiceState::Starting;
-    case msg::STATE_STANDBY:
-      return ServiceState::Standby;
-    case msg::STATE_DISABLED:
-      return ServiceState::Disabled;
-    case msg::STATE_ENABLED:
-      return ServiceState::Enabled;
-    case msg::STATE_FAULT:
-      return ServiceState::Fault;
-    case msg::STATE_STOPPING:
-      return ServiceState::Stopping;
-  }
-  return ServiceState::Unknown;
-}
-
-HexapodState hexapodState(msg::HexapodState s) {
-  switch (s) {
-    case msg::HEXAPOD_DISABLED:
-      return HexapodState::Disabled;
-    case msg::HEXAPOD_ENABLED_IDLE:
-      return HexapodState::Idle;
-    case msg::HEXAPOD_MOVING:
-      return HexapodState::Moving;
-    case msg::HEXAPOD_TRACKING:
-      return HexapodState::Tracking;
-    case msg::HEXAPOD_STOPPING:
-      return HexapodState::Stopping;
-    case msg::HEXAPOD_FAULT:
-      return HexapodState::Fault;
-  }
-  return HexapodState::Unknown;
-}
-
-/// Pose error true (simulator) vs. setpoint: um (origin), urad.
-bool poseError(const dds::Monitor& m, double& um, double& urad) {
-  const auto t = m.truth();
-  const auto s = m.setpoint();
-  if (!t || !s) return false;
-  const Vector6d d = difference(toPose(t->pose()), toPose(s->pose()));
-  um = 1e6 * d.head<3>().norm();
-  urad = 1e6 * d.tail<3>().norm();
-  return true;
-}
-
-/// The live status line: the hexapod's state (the planner's HexapodStatus, which the Monitor
-/// does not watch), each service's Health state, the pose error and the loop's timing.
-class Live {
- public:
-  Live(dds::Node& node, const dds::Monitor& mon)
-      : mon_(mon),
-        writer_(isatty(fileno(stderr)) == 1),
-        status_(node.reader<msg::HexapodStatus>(
-            dds::topic::kHexapodStatus, dds::qos::kStatus,
-            [this](const msg::HexapodStatus& s, const dds::fdds::SampleInfo&) {
-              hexapod_ = hexapodState(s.state());
-            })) {}
-
-  void print(const std::string& step, double elapsed_s) {
-    LiveStatus s;
-    s.elapsed_s = elapsed_s;
-    s.step = step;
-    s.hexapod = hexapod_.load();
-    const auto h = mon_.health();
-    for (const auto& [name, shown] : kServices) {
-      auto it = h.find(name);
-      s.services.push_back(
-          {shown, it == h.end() ? ServiceState::Unknown : serviceState(it->second.state())});
-    }
-    double um = NAN, urad = NAN;
-    if (poseError(mon_, um, urad)) {
-      s.error_um = um;
-      s.error_urad = urad;
-    }
-    const auto stats = mon_.loopStats();
-    s.loop_rate_hz = stats.loop_rate_hz;
-    s.latency_p50_us = stats.latency.p50_us;
-    s.latency_p99_us = stats.latency.p99_us;
-    const auto cmd = mon_.command();
-    s.actuators_in_force = cmd && cmd->mode() == msg::ACTUATOR_FORCE;
-    const double now =
-        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    write(writer_.update(now, wallStamp(), formatLive(s)));
-  }
-  /// Ends the live output before other text (a line break after a terminal line).
-  void finish() { write(writer_.finish()); }
-
- private:
-  static constexpr std::pair<const char*, const char*> kServices[] = {
-      {"hexapod_sim", "sim"},       {"encoder_io", "encoder"},   {"state_estimator", "estimator"},
-      {"controller", "controller"}, {"actuator_io", "actuator"}, {"trajectory_planner", "planner"}};
-
-  // As the log lines' (common/dds/src/logging.cpp): local time with milliseconds.
-  static std::string wallStamp() {
-    const auto now = std::chrono::system_clock::now();
-    const std::time_t secs = std::chrono::system_clock::to_time_t(now);
-    const auto ms =
-        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
-    std::tm local{};
-    localtime_r(&secs, &local);
-    char text[40];
-    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &local);
-    return fmt::format("{}.{:03d}", text, static_cast<int>(ms.count()));
-  }
-  static void write(const std::string& text) {
-    if (text.empty()) return;
-    std::fputs(text.c_str(), stderr);
-    std::fflush(stderr);
-  }
-
-  const dds::Monitor& mon_;
-  LiveWriter writer_;
-  std::atomic<HexapodState> hexapod_{HexapodState::Unknown};
-  std::unique_ptr<dds::Reader<msg::HexapodStatus>> status_;
 };
 
 /// Runs build/bin/hexapodctl against this system, echoing its output: the demo's last step
@@ -194,45 +59,6 @@ int hexapodctl(const Options& o, const std::string& profile, const std::string& 
   while (std::fgets(line, sizeof line, p)) fmt::print(stderr, "  {}", line);
   const int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
-}
-
-/// The command line (hexapod::cli's conventions: --help, --version, exit 2 naming the option).
-std::optional<int> parse(int argc, char** argv, Options& o) {
-  CLI::App app(
-      "Starts the whole hexapod system in simulation on this machine (separate processes on a "
-      "private DDS domain), runs a short demo with a live status line, prints a summary and "
-      "stops everything it started.",
-      "hexapod-run");
-  cli::applyConventions(app);
-  cli::addDomain(app, o.domain, "DDS domain id (0-232); default: 100 + pid % 100");
-  app.add_option("--log-dir", o.log_dir, "Logs of every service in DIR; default: run/<time>")
-      ->type_name("DIR");
-  app.add_option("--clock", o.clock,
-                 "auto (realtime when this machine's timer floor holds 1 kHz, else lockstep), "
-                 "realtime or lockstep")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "realtime", "lockstep"}))
-      ->type_name("CLOCK");
-  app.add_option("--profile", o.profile,
-                 "Fast DDS XML profiles file; default: deploy/qos/single_host.xml")
-      ->type_name("FILE");
-  auto* hold = cli::addQuantity(app, "--hold", o.hold_s, cli::Dimension::Time,
-                                "No demo: enable, then hold this long for commands from other "
-                                "shells (hexapodctl), e.g. 10s or 10min",
-                                {0, 0.0, std::numeric_limits<double>::infinity(), "s"});
-  app.add_option("--log-level", o.log_level, "Log level of every service")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "err", "critical", "off"}))
-      ->type_name("LEVEL");
-  bool no_cpu_plan = false, no_demo = false;
-  app.add_flag("--no-cpu-plan", no_cpu_plan, "Every service on any CPU, no idle poll");
-  app.add_flag("--no-demo", no_demo, "No demo: start every service, enable, report and stop")
-      ->excludes(hold);
-  if (auto rc = cli::parse(app, argc, argv)) return rc;
-  o.cpu_plan = !no_cpu_plan;
-  o.demo = !no_demo;
-  o.hold = hold->count() > 0;
-  return std::nullopt;
 }
 
 constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
@@ -273,7 +99,7 @@ std::string chooseClock(const std::string& asked, const std::optional<std::strin
 
 int runMain(int argc, char** argv) {
   Options o;
-  if (auto rc = parse(argc, argv, o)) return *rc;
+  if (auto rc = parseOptions(argc, argv, o)) return *rc;
   dds::blockStopSignals();
   dds::onStopSignal([] { g_stop = true; });
   if (o.domain < 0) o.domain = 100 + static_cast<int>(getpid() % 100);  // private, 100..199

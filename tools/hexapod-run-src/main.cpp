@@ -7,14 +7,16 @@
 // does not end in a failure that is the machine's, not the software's; --clock realtime still
 // runs in real time, with a warning. The summary prints the floor next to the loop's figures.
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]
-//               [--hold SECONDS (no demo: hold and report)] [--log-level LEVEL]
-//               [--no-cpu-plan (every service on any CPU, no idle poll)]
+//               [--hold TIME (no demo: hold and report) | --no-demo] [--log-level LEVEL]
+//               [--no-cpu-plan (every service on any CPU, no idle poll)]   (--help: every option)
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/dds/signals.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/probe/timer_probe.hpp"
+#include "live.hpp"
+#include "options.hpp"
 
 #include <fmt/format.h>
 
@@ -27,6 +29,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <thread>
@@ -36,63 +39,11 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-struct Options {
-  int domain = -1;
-  std::string log_dir, profile, clock = "auto", log_level = "info";
-  double hold_s = 0;
-  bool cpu_plan = true;
-};
-
 struct Step {
   const char* label;
   msg::CommandKind kind;
   double x_mm, y_mm, z_mm, rx_deg, ry_deg, rz_deg;
 };
-
-Pose toPose(const msg::PlatformPose& p) {
-  Pose o;
-  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                  p.quaternion()[3]);
-  return o;
-}
-
-const char* stateName(msg::LifecycleState s) {
-  static const char* n[] = {"starting", "standby", "disabled", "enabled", "FAULT", "stopping"};
-  return n[static_cast<unsigned>(s) % 6];
-}
-
-/// Pose error true (simulator) vs. setpoint: um (origin), urad.
-bool poseError(const dds::Monitor& m, double& um, double& urad) {
-  const auto t = m.truth();
-  const auto s = m.setpoint();
-  if (!t || !s) return false;
-  const Vector6d d = difference(toPose(t->pose()), toPose(s->pose()));
-  um = 1e6 * d.head<3>().norm();
-  urad = 1e6 * d.tail<3>().norm();
-  return true;
-}
-
-void statusLine(const dds::Monitor& m, const char* phase, double t) {
-  const auto stats = m.loopStats();
-  const auto h = m.health();
-  std::string states;
-  for (const char* s : {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-                        "trajectory_planner"}) {
-    auto it = h.find(s);
-    states += it == h.end() ? '?' : stateName(it->second.state())[0];
-  }
-  double um = NAN, urad = NAN;
-  poseError(m, um, urad);
-  const auto cmd = m.command();
-  fmt::print(
-      stderr,
-      "\r{:>6.1f}s {:<14} [{}] err {:>9.3f} um {:>8.3f} urad | {:>6.0f} Hz | lat p50 {:>5.0f} us "
-      "p99 {:>5.0f} us | {}   ",
-      t, phase, states, um, urad, stats.loop_rate_hz, stats.latency.p50_us, stats.latency.p99_us,
-      cmd && cmd->mode() == msg::ACTUATOR_FORCE ? "FORCE" : "brake");
-  std::fflush(stderr);
-}
 
 /// Runs build/bin/hexapodctl against this system, echoing its output: the demo's last step
 /// shows the TCS interface from the client a person or a script would use. Returns its exit code.
@@ -108,41 +59,6 @@ int hexapodctl(const Options& o, const std::string& profile, const std::string& 
   while (std::fgets(line, sizeof line, p)) fmt::print(stderr, "  {}", line);
   const int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
-}
-
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    const char* v = nullptr;
-    if (k == "--domain" && (v = next()))
-      o.domain = std::atoi(v);
-    else if (k == "--log-dir" && (v = next()))
-      o.log_dir = v;
-    else if (k == "--clock" && (v = next()))
-      o.clock = v;
-    else if (k == "--profile" && (v = next()))
-      o.profile = v;
-    else if (k == "--hold" && (v = next()))
-      o.hold_s = std::atof(v);
-    else if (k == "--log-level" && (v = next()))
-      o.log_level = v;
-    else if (k == "--no-cpu-plan")
-      o.cpu_plan = false;
-    else {
-      fmt::print(stderr,
-                 "usage: hexapod-run [--domain N] [--log-dir DIR] [--clock "
-                 "auto|realtime|lockstep] [--profile FILE]\n"
-                 "                   [--hold SECONDS] [--log-level LEVEL] [--no-cpu-plan]\n");
-      return false;
-    }
-  }
-  if (o.clock != "auto" && o.clock != "realtime" && o.clock != "lockstep") {
-    fmt::print(stderr, "hexapod-run: --clock must be auto, realtime or lockstep, not \"{}\"\n",
-               o.clock.c_str());
-    return false;
-  }
-  return true;
 }
 
 constexpr double kPeriodUs = 1000;  // the loop's 1 kHz
@@ -183,7 +99,7 @@ std::string chooseClock(const std::string& asked, const std::optional<std::strin
 
 int runMain(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) return 2;
+  if (auto rc = parseOptions(argc, argv, o)) return *rc;
   dds::blockStopSignals();
   dds::onStopSignal([] { g_stop = true; });
   if (o.domain < 0) o.domain = 100 + static_cast<int>(getpid() % 100);  // private, 100..199
@@ -217,6 +133,7 @@ int runMain(int argc, char** argv) {
   {
     dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
     dds::Monitor mon(node);
+    Live live(node, mon);
     const auto t_start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -263,10 +180,10 @@ int runMain(int argc, char** argv) {
           done = true;
           break;
         }
-        statusLine(mon, s.label, elapsed());
+        live.print(s.label, elapsed());
         if (failed()) break;
       }
-      fmt::print(stderr, "\n");
+      live.finish();
       if (!done) {
         spdlog::error("{}: no completion (timeout or stopped)", s.label);
         return false;
@@ -283,10 +200,10 @@ int runMain(int argc, char** argv) {
     auto settle = [&](const char* label, double seconds) {
       const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
       while (!g_stop && std::chrono::steady_clock::now() < until && !failed()) {
-        statusLine(mon, label, elapsed());
+        live.print(label, elapsed());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
-      fmt::print(stderr, "\n");
+      live.finish();
     };
 
     const Step steps[] = {
@@ -296,17 +213,24 @@ int runMain(int argc, char** argv) {
         {"move rz", msg::CMD_MOVE_ABSOLUTE, 5, 5, -5, 0, -0.1, 0.3},
         {"home", msg::CMD_HOME, 0, 0, 0, 0, 0, 0},
     };
+    Outcome outcome;
+    outcome.mode = o.hold ? RunMode::Hold : o.demo ? RunMode::Demo : RunMode::NoDemo;
     bool ok = command(steps[0], 5);
+    if (!ok) outcome.failed_step = steps[0].label;
     mon.resetStats();
-    if (o.hold_s > 0) {
+    if (outcome.mode == RunMode::Hold && ok) {
       spdlog::info(
           "holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
           "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
           o.hold_s, o.domain);
-      settle("hold", o.hold_s);
-    } else {
-      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i)
+      const double t0 = elapsed();
+      settle("holding, commands from other shells", o.hold_s);
+      outcome.held_s = elapsed() - t0;
+    } else if (outcome.mode == RunMode::Demo) {
+      for (std::size_t i = 1; ok && !g_stop && i < std::size(steps); ++i) {
         ok = command(steps[i], 60);
+        if (!ok) outcome.failed_step = steps[i].label;
+      }
       if (ok && !g_stop) settle("settle", 2.0);
       // The same over the TCS interface, from the command-line client (when it was built).
       if (ok && !g_stop && access((dds::executableDir() + "/hexapodctl").c_str(), X_OK) == 0) {
@@ -318,15 +242,20 @@ int runMain(int argc, char** argv) {
                  1 &&  // outside the workspace: rejected, nothing moves
              hexapodctl(o, profile, "home") == 0 &&
              hexapodctl(o, profile, "status") == 0;
-        if (!ok) spdlog::error("hexapodctl round trip failed (see above)");
+        if (!ok) {
+          spdlog::error("hexapodctl round trip failed (see above)");
+          outcome.failed_step = "the hexapodctl round trip";
+        }
       }
     }
+    outcome.ok = ok;
+    outcome.interrupted = g_stop;
     const auto stats = mon.loopStats();
     double um = NAN, urad = NAN;
     poseError(mon, um, urad);
     fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock,
                o.log_dir);
-    fmt::print("  demo:                {}\n", g_stop ? "interrupted" : ok ? "completed" : "FAILED");
+    fmt::print("{}\n", outcomeLine(outcome));
     if (asked == "auto" && problem)
       fmt::print("  clock:               lockstep, because {}\n", *problem);
     if (asked == "realtime" && problem)

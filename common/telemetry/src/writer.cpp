@@ -21,8 +21,8 @@ std::int64_t wallClockNs() {
       .count();
 }
 
-std::string makeRecordingId(std::int64_t now_ns) {
-  const std::time_t t = static_cast<std::time_t>(now_ns / 1000000000);
+std::string makeRecordingId(std::int64_t wall_ns) {
+  const std::time_t t = static_cast<std::time_t>(wall_ns / 1000000000);
   std::tm tm{};
   ::gmtime_r(&t, &tm);
   char buf[64];

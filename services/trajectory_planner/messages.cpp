@@ -86,6 +86,9 @@ msg::CommandAck toMsg(const tcs::Ack& a) {
   const int r = static_cast<int>(a.result);  // same order as the IDL enum
   m.result(static_cast<msg::AckResult>(r));
   m.reason(bounded(a.reason, 255));
+  m.planned_duration_s(a.plan.duration);
+  m.planned_distance_m(a.plan.distance);
+  m.planned_rotation_rad(a.plan.rotation);
   return m;
 }
 

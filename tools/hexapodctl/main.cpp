@@ -88,6 +88,10 @@ std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_
   const auto id = static_cast<unsigned long long>(a.command_id());
   switch (a.result()) {
     case msg::ACK_ACCEPTED:
+      std::printf("hexapodctl: %s %llu: accepted: %s\n", what, id, formatPlan(a).c_str());
+      std::fflush(stdout);
+      if (stop_at_accept) return kExitCompleted;
+      return std::nullopt;
     case msg::ACK_IN_PROGRESS:
       std::printf("hexapodctl: %s %llu: %s%s%s\n", what, id, resultName(a.result()),
                   reason.empty() ? "" : ": ", reason.c_str());
@@ -112,8 +116,28 @@ std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_
 int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point deadline,
               bool stop_at_accept, double timeout_s) {
   bool acked = false;
+  // Once ACCEPTED, the wait wakes every kProgressPeriod to show how the motion goes.
+  constexpr auto kProgressPeriod = std::chrono::milliseconds(100);
+  std::optional<msg::CommandAck> accepted;
+  Clock::time_point accepted_at;
+  std::optional<msg::HexapodStatus> status;
+  ProgressLine progress(isatty(fileno(stdout)) == 1);
+  auto show = [&](const std::string& text) {
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+  };
   while (true) {
-    const auto a = c.nextAck(id, deadline);
+    const auto wake = accepted ? std::min(deadline, Clock::now() + kProgressPeriod) : deadline;
+    const auto a = c.nextAck(id, wake);
+    if (!a && !g_interrupted && Clock::now() < deadline) {
+      if (auto s = c.latestStatus(Clock::now())) status = std::move(s);
+      const double elapsed = std::chrono::duration<double>(Clock::now() - accepted_at).count();
+      const double now_s = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+      show(progress.update(formatProgress(elapsed, *accepted, status ? &*status : nullptr), now_s,
+                           dds::wallNs()));
+      continue;
+    }
+    show(progress.finish());
     if (!a) {
       if (g_interrupted) {
         std::fprintf(stderr,
@@ -128,6 +152,10 @@ int waitFinal(Client& c, std::uint64_t id, const char* what, Clock::time_point d
       return kExitTimedOut;
     }
     acked = true;
+    if (a->result() == msg::ACK_ACCEPTED) {
+      accepted = *a;
+      accepted_at = Clock::now();
+    }
     if (const auto rc = report(*a, what, stop_at_accept)) return *rc;
   }
 }
@@ -158,10 +186,13 @@ int runStatus(Client& c, const Options& o) {
     return kExitCompleted;
   }
   int n = 0;
+  // Events published before now are the durable QoS's replay of the past: marked as such.
+  const std::uint64_t watch_start_ns = dds::wallNs();
   while (!g_interrupted && (!o.count || n < *o.count)) {
     const auto s = c.nextStatus(after(o.timeout_s));
     if (!o.json)
-      for (const auto& e : c.takeEvents()) std::printf("%s\n", formatEvent(e).c_str());
+      for (const auto& e : c.takeEvents())
+        std::printf("%s\n", formatEvent(e, watch_start_ns).c_str());
     if (!s) {
       if (!g_interrupted) std::fprintf(stderr, "hexapodctl: no status for %.1f s\n", o.timeout_s);
       continue;

@@ -3,13 +3,48 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
+#include <ctime>
 
 namespace hexapod::ctl {
 
 namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
+constexpr double kArcsec = 3600 * kDeg;
+
+using Quat = std::array<double, 4>;  // w x y z
+
+Quat mul(const Quat& a, const Quat& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+          a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+          a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+
+// The user frame's rotation R = Rz(rz) Ry(ry) Rx(rx) as a quaternion.
+Quat userRotation(const std::array<double, 3>& r) {
+  auto axis = [](int i, double a) {
+    Quat q{std::cos(a / 2), 0, 0, 0};
+    q[1 + i] = std::sin(a / 2);
+    return q;
+  };
+  return mul(axis(2, r[2]), mul(axis(1, r[1]), axis(0, r[0])));
+}
+
+// The rotation angle between two orientations (rad), sign of the quaternion ignored; atan2 of
+// the relative rotation keeps sub-arcsec angles exact where acos of a dot product would not.
+double angleBetween(const Quat& a, const Quat& b) {
+  const Quat r = mul(a, Quat{b[0], -b[1], -b[2], -b[3]});
+  const double v = std::sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  if (!(v + std::abs(r[0]) > 0)) return NAN;  // a zero or NaN quaternion
+  return 2 * std::atan2(v, std::abs(r[0]));
+}
+
+double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
 
 // Key order as documented (ordered_json); the library escapes strings and writes NaN / inf as
 // null, so a script's parser does not choke on a broken sample.
@@ -147,10 +182,70 @@ std::string statusJson(const msg::HexapodStatus& s) {
   return o.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
-std::string formatEvent(const msg::HexapodEvent& e) {
-  return fmt::format("event: {} -> {}", stateName(e.from_state()), stateName(e.to_state())) +
+std::string formatEvent(const msg::HexapodEvent& e, std::uint64_t watch_start_ns) {
+  return isoUtc(e.time_ns()) +
+         (e.time_ns() < watch_start_ns ? " event (before this watch): " : " event: ") +
+         fmt::format("{} -> {}", stateName(e.from_state()), stateName(e.to_state())) +
          (e.command_id() ? fmt::format(" (command {})", e.command_id()) : std::string()) +
          (e.text().size() ? ": " + e.text().to_string() : std::string());
+}
+
+std::string isoUtc(std::uint64_t wall_ns) {
+  const auto secs = static_cast<std::time_t>(wall_ns / 1000000000u);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1,
+                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, (wall_ns / 1000000u) % 1000u);
+}
+
+std::string formatPlan(const msg::CommandAck& a) {
+  const std::string way = fmt::format("{:.3f} mm, {:.4f} deg", 1e3 * a.planned_distance_m(),
+                                      kDeg * a.planned_rotation_rad());
+  if (a.planned_duration_s() <= 0) return "open-ended";
+  return fmt::format("{:.1f} s, ", a.planned_duration_s()) + way;
+}
+
+std::string formatProgress(double elapsed_s, const msg::CommandAck& accepted,
+                           const msg::HexapodStatus* s) {
+  const double planned = accepted.planned_duration_s();
+  std::string o = s ? fmt::format("{:<9} ", stateName(s->state())) : std::string();
+  o += planned > 0
+           ? fmt::format("{:6.1f} s, {:5.1f} s left", elapsed_s, std::max(0.0, planned - elapsed_s))
+           : fmt::format("{:6.1f} s (open-ended)", elapsed_s);
+  if (!s) return o + " | no status yet";
+  const auto& target = s->target();
+  const auto& cmd = s->commanded();
+  o += fmt::format(" | to go {:8.3f} mm {:7.4f} deg",
+                   shown(1e3 * distance(target.translation_m(), cmd.translation_m()), 5e-4),
+                   shown(kDeg * angleBetween(userRotation(target.rotation_rad()),
+                                             userRotation(cmd.rotation_rad())),
+                         5e-5));
+  if (!s->estimate_valid()) return o + " | error: no valid estimate";
+  const auto& qc = s->commanded_base().quaternion();
+  const auto& qe = s->estimated_base().quaternion();
+  o += fmt::format(
+      " | error {:7.2f} um {:6.2f} arcsec",
+      shown(1e6 * distance(cmd.translation_m(), s->estimated().translation_m()), 5e-3),
+      shown(kArcsec * angleBetween({qc[0], qc[1], qc[2], qc[3]}, {qe[0], qe[1], qe[2], qe[3]}),
+            5e-3));
+  return o;
+}
+
+std::string ProgressLine::update(const std::string& line, double now_s, std::uint64_t wall_ns) {
+  if (terminal_) {
+    shown_ = true;
+    return "\r" + line + "\x1b[K";  // erase what a longer earlier line left
+  }
+  if (shown_ && now_s - last_s_ < 1.0) return {};
+  shown_ = true;
+  last_s_ = now_s;
+  return isoUtc(wall_ns) + " " + line + "\n";
+}
+
+std::string ProgressLine::finish() {
+  const bool end_line = terminal_ && shown_;
+  shown_ = false;
+  return end_line ? "\n" : "";
 }
 
 }  // namespace hexapod::ctl

@@ -31,12 +31,19 @@ std::string CommandLog::admit(const Command& c, double now) {
 }
 
 void CommandLog::ack(const CommandRef& r, AckResult res, const std::string& reason) {
-  acks_.push_back(Ack{r.id, r.sender, res, reason});
+  acks_.push_back(Ack{r.id, r.sender, res, reason, {}});
+}
+
+void CommandLog::accept(const CommandRef& r, const MotionPlan& plan) {
+  acks_.push_back(Ack{r.id, r.sender, AckResult::Accepted, {}, plan});
 }
 
 void CommandLog::reject(const Command& c, const std::string& reason) {
-  acks_.push_back(Ack{c.id, c.sender, AckResult::Rejected,
-                      std::string(toString(c.kind)) + " rejected: " + reason});
+  acks_.push_back(Ack{c.id,
+                      c.sender,
+                      AckResult::Rejected,
+                      std::string(toString(c.kind)) + " rejected: " + reason,
+                      {}});
 }
 
 void CommandLog::event(PlannerState from, PlannerState to, std::uint64_t cmd,

@@ -66,6 +66,15 @@ bool Planner::Impl::inPosition() const {
          rotationDistance(*seen.estimate, sp.target) <= cfg.in_position_rotation;
 }
 
+MotionPlan Planner::Impl::planOf(const Motion& m, double elapsed) const {
+  const double t = std::clamp(elapsed, 0.0, m.duration());
+  const Pose from = m.sample(t).pose;
+  const Pose goal = m.goal();
+  return MotionPlan{m.duration() - t,
+                    (goal.toBase(frame.pivot()) - from.toBase(frame.pivot())).norm(),
+                    rotationDistance(from, goal)};
+}
+
 std::string Planner::Impl::positionError() const {
   if (!seen.estimate) return "no valid pose estimate";
   const double dt = (seen.estimate->toBase(frame.pivot()) - sp.target.toBase(frame.pivot())).norm();

@@ -58,6 +58,13 @@ void Planner::Impl::enable(const Command& c) {
   ack(r, AckResult::Completed);
 }
 
+void Planner::Impl::acceptStop(const CommandRef& r) {
+  // The stop is planned first so the ack can say how long it takes; a stop that could not be
+  // planned has already failed its waiters (FAULT), and a second ack would contradict that.
+  if (state != PlannerState::Stopping || !sp.motion) return;
+  log.accept(r, planOf(*sp.motion, now - sp.motion_t0));
+}
+
 void Planner::Impl::disable(const Command& c) {
   const CommandRef r{c.id, c.sender, c.kind};
   if (state == PlannerState::Fault)
@@ -71,9 +78,9 @@ void Planner::Impl::disable(const Command& c) {
   // Moving: a controlled stop first, then the safe state.
   if (state != PlannerState::Stopping)
     endActive(AckResult::Failed, fmt::format("disabled by command {} from {}", c.id, c.sender));
-  ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(true, "stopping to disable (" + c.sender + ")", c.id);
+  acceptStop(r);
 }
 
 void Planner::Impl::stop(const Command& c) {
@@ -81,9 +88,9 @@ void Planner::Impl::stop(const Command& c) {
   if (!moving()) return ack(r, AckResult::Completed);  // nothing moves
   if (state != PlannerState::Stopping)
     endActive(AckResult::Failed, fmt::format("stopped by command {} from {}", c.id, c.sender));
-  ack(r, AckResult::Accepted);
   owed.stop_waiters.push_back(r);
   startStop(false, "stop by " + c.sender, c.id);
+  acceptStop(r);
 }
 
 void Planner::Impl::abort(const Command& c) {
@@ -157,7 +164,7 @@ void Planner::Impl::move(const Command& c) {
   sp.target = goal;
   sp.target_user = goal_u;
   owed.active = CommandRef{c.id, c.sender, c.kind};
-  ack(owed.active, AckResult::Accepted);
+  log.accept(owed.active, planOf(*m, 0));
   setState(PlannerState::Moving, c.id, fmt::format("move {} ({:.3f} s)", c.id, m->duration()));
 }
 
@@ -235,7 +242,7 @@ void Planner::Impl::startTrack(const Command& c) {
   tracking.phase = TrackState::Phase::Waiting;
   tracking.start = now;
   owed.active = CommandRef{c.id, c.sender, c.kind};
-  ack(owed.active, AckResult::Accepted);
+  log.accept(owed.active, MotionPlan{});  // open-ended: the stream decides
   setState(PlannerState::Tracking, c.id, fmt::format("tracking stream {}", tracking.id));
   // Samples that arrived before the command (another topic, no ordering between them).
   std::deque<TrackSample> early_samples;

@@ -47,6 +47,7 @@ class CommandLog {
   /// with a valid id and sender is remembered for duplicate detection (the last 256).
   std::string admit(const Command& c, double now);
   void ack(const CommandRef& r, AckResult res, const std::string& reason = {});
+  void accept(const CommandRef& r, const MotionPlan& plan);
   /// Rejects with "<KIND> rejected: <reason>".
   void reject(const Command& c, const std::string& reason);
   void event(PlannerState from, PlannerState to, std::uint64_t cmd, const std::string& text,
@@ -117,6 +118,8 @@ struct Planner::Impl {
   void disable(const Command& c);
   void move(const Command& c);
   void stop(const Command& c);
+  /// ACCEPTED for a STOP / DISABLE whose controlled stop is under way, with the stop's plan.
+  void acceptStop(const CommandRef& r);
   void abort(const Command& c);
   void clearFault(const Command& c);
   void setPivot(const Command& c);
@@ -127,6 +130,9 @@ struct Planner::Impl {
   void ack(const CommandRef& r, AckResult res, const std::string& reason = {}) {
     log.ack(r, res, reason);
   }
+  /// What is left of `m`, `elapsed` s after it started: its profile and the straight line from
+  /// the setpoint then to its goal.
+  MotionPlan planOf(const Motion& m, double elapsed) const;
   void reject(const Command& c, const std::string& reason) { log.reject(c, reason); }
   void setState(PlannerState to, std::uint64_t cmd, const std::string& text);
   bool enabled() const;

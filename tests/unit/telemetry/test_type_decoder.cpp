@@ -309,6 +309,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.pick("result", x.result(), names);
     f.set("reason", x.reason());
     f.set("publish_time_ns", x.publish_time_ns());
+    f.set("planned_duration_s", x.planned_duration_s());
+    f.set("planned_distance_m", x.planned_distance_m());
+    f.set("planned_rotation_rad", x.planned_rotation_rad());
     roundTrip<msg::CommandAckPubSubType>("hexapod::msg::CommandAck", x, f);
   }
   SECTION("TrackTarget") {

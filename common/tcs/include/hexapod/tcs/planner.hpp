@@ -67,11 +67,21 @@ struct Command {
 enum class AckResult { Accepted, InProgress, Completed, Rejected, Failed };
 const char* toString(AckResult r);
 
+/// What an accepted command will do: the remaining profile of the motion it started (or
+/// joined, for a STOP during a stop) and the straight-line way from the setpoint to its goal.
+/// All 0 for a command that does not move; a track stream is open-ended (duration 0).
+struct MotionPlan {
+  double duration = 0;  ///< s
+  double distance = 0;  ///< m, the pivot's translation
+  double rotation = 0;  ///< rad, the rotation angle about the pivot
+};
+
 struct Ack {
   std::uint64_t command_id = 0;
   std::string sender;
   AckResult result = AckResult::Rejected;
   std::string reason;  ///< for Rejected / Failed: what to do about it, naming the limit
+  MotionPlan plan;     ///< Accepted only
 };
 
 struct TrackSample {

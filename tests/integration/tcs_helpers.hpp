@@ -45,7 +45,7 @@ inline CtlResult hexapodctlEnabled(int domain, const std::string& args) {
   for (int attempt = 0;; ++attempt) {
     CtlResult r = hexapodctl(domain, args);
     const bool fault = (r.code == 1 && r.out.find("in FAULT") != std::string::npos) ||
-                       (r.code == 2 && r.out.find("fault:") != std::string::npos);
+                       (r.code == 5 && r.out.find("fault:") != std::string::npos);
     if (!fault || attempt == 3) return r;
     WARN("controller fault during '" << args << "' (" << r.out << "): clear, enable, retry");
     hexapodctl(domain, "clear");

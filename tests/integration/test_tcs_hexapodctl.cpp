@@ -72,7 +72,7 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
   }
 
   {
-    const auto r = hexapodctl(kDomain, "enable --timeout 10");
+    const auto r = hexapodctl(kDomain, "enable --timeout 10s");
     INFO(r.out);
     REQUIRE(r.code == 0);
     CHECK_THAT(r.out, Contains("completed"));
@@ -83,7 +83,9 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
     const auto r = hexapodctlEnabled(kDomain, "move --relative x=5mm rz=0.02deg");
     INFO(r.out);
     REQUIRE(r.code == 0);
-    CHECK_THAT(r.out, Contains("accepted"));
+    // The ACCEPTED line says what was planned: duration, the pivot's way, the rotation.
+    CHECK_THAT(r.out, Contains("accepted: ") && Contains(" s, 5.000 mm, 0.0200 deg"));
+    CHECK(r.out.find('\r') == std::string::npos);  // a pipe gets whole lines
     const auto js = statusJson();
     INFO(js);
     CHECK(jsonField(js, "state") == "ENABLED_IDLE");
@@ -137,7 +139,7 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
   // Usage errors are caught before anything is sent.
   {
     const auto r = hexapodctl(kDomain, "move x=10");
-    CHECK(r.code == 64);
+    CHECK(r.code == 2);  // usage
     CHECK_THAT(r.out, Contains("'x=10'") && Contains("missing unit"));
   }
 
@@ -146,7 +148,7 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
     const auto r = hexapodctlEnabled(kDomain, "move x=90mm --no-wait");
     INFO(r.out);
     REQUIRE(r.code == 0);
-    const auto s = hexapodctlEnabled(kDomain, "stop --timeout 20");
+    const auto s = hexapodctlEnabled(kDomain, "stop --timeout 20s");
     INFO(s.out);
     CHECK(s.code == 0);
     REQUIRE(dds::Monitor::waitUntil(
@@ -209,11 +211,11 @@ TEST_CASE("hexapodctl round trip: status, enable, moves, refusals, stop, home",
 }
 
 TEST_CASE("hexapodctl without a planner times out with exit code 3", "[integration][tcs]") {
-  const auto r = hexapodctl(199, "enable --timeout 1");
+  const auto r = hexapodctl(199, "enable --timeout 1s");
   INFO(r.out);
   CHECK(r.code == 3);
   CHECK_THAT(r.out, Contains("domain 199"));
-  const auto s = hexapodctl(199, "status --timeout 1");
+  const auto s = hexapodctl(199, "status --timeout 1s");
   CHECK(s.code == 3);
 }
 

@@ -22,7 +22,7 @@ TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its
   REQUIRE(sys.ready());
   test::StatusWatch watch(*sys.node);
   {
-    const auto r = test::hexapodctl(kDomain, "enable --timeout 10");
+    const auto r = test::hexapodctl(kDomain, "enable --timeout 10s");
     INFO(r.out);
     REQUIRE(r.code == 0);
   }
@@ -39,7 +39,7 @@ TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its
       f << t << "," << 0.5 * t << "," << 0.2 * std::sin(0.5 * t) << "," << 0.002 * t << "\n";
     }
   }
-  const auto r = test::hexapodctlEnabled(kDomain, "track " + file + " --timeout 60");
+  const auto r = test::hexapodctlEnabled(kDomain, "track " + file + " --timeout 60s");
   INFO(r.out);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Contains("61 samples sent"));
@@ -69,7 +69,7 @@ TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its
     f << "t_s,x_mm\n0,0\n0.05,abc\n";
   }
   const auto bad = test::hexapodctl(kDomain, "track " + sys.options.log_dir + "/bad.csv");
-  CHECK(bad.code == 64);
+  CHECK(bad.code == 2);  // usage: the file is refused before anything is sent
   CHECK_THAT(bad.out, Contains("bad.csv:3:6"));
 }
 

@@ -6,3 +6,5 @@ target_link_libraries(hexapod_kin_tool PUBLIC hexapod::kinematics nlohmann_json:
 
 add_executable(hexapod-kin main.cpp)
 target_link_libraries(hexapod-kin PRIVATE hexapod_kin_tool)
+target_link_libraries(hexapod-kin PRIVATE hexapod::cli)
+hexapod_cli_docs(hexapod-kin)

@@ -1,29 +1,59 @@
 #include "args.hpp"
 
+#include <climits>
 #include <cmath>
-#include <map>
+#include <iterator>
 
 namespace hexapod::ctl {
 
 namespace {
 
+using cli::Dimension;
+
 constexpr std::size_t kMaxSender = 32;  // HexapodCommand.sender is string<32>
 
-const std::map<std::string, Verb>& verbs() {
-  static const std::map<std::string, Verb> m = {
-      {"help", Verb::Help},       {"status", Verb::Status}, {"enable", Verb::Enable},
-      {"disable", Verb::Disable}, {"move", Verb::Move},     {"home", Verb::Home},
-      {"pivot", Verb::Pivot},     {"limits", Verb::Limits}, {"track", Verb::Track},
-      {"stop", Verb::Stop},       {"abort", Verb::Abort},   {"clear", Verb::Clear},
-  };
-  return m;
-}
+struct VerbInfo {
+  const char* name;
+  Verb verb;
+  const char* description;
+};
 
-double number(const std::string& opt, const std::string& v) {
-  double x = 0;
-  if (!parseNumber(v, x)) throw UsageError(opt + " " + v + ": not a finite number");
-  return x;
-}
+constexpr VerbInfo kVerbs[] = {
+    {"status", Verb::Status, "Print the current status (the durable HexapodStatus) and exit"},
+    {"enable", Verb::Enable, "Close the loop at the estimated pose and hold it"},
+    {"disable", Verb::Disable, "Safe state (hold / brake); while moving, a controlled stop first"},
+    {"move", Verb::Move,
+     "Straight-line move in the user frame, e.g. move x=10mm rz=0.1deg (absolute: axes not "
+     "given are 0)"},
+    {"home", Verb::Home, "Move to the user-frame origin"},
+    {"pivot", Verb::Pivot, "Set the pivot point (platform frame), e.g. pivot 0 0 500mm"},
+    {"limits", Verb::Limits,
+     "Set motion and workspace limits, e.g. limits vel=5mm/s wrot=2deg (keys not given keep "
+     "their value)"},
+    {"track", Verb::Track, "Follow a CSV file of time-tagged poses (CMD_TRACK, then the samples)"},
+    {"stop", Verb::Stop, "Controlled, jerk-limited stop, then hold"},
+    {"abort", Verb::Abort, "Immediate safe state (hold / brake)"},
+    {"clear", Verb::Clear, "Clear a fault (CLEAR_FAULT, to DISABLED)"},
+};
+
+constexpr const char* kDescription =
+    "Commands the hexapod over DDS (the TCS interface: hexapod/HexapodCommand, CommandAck, "
+    "HexapodStatus, HexapodEvent, TrackTarget) and waits for the final acknowledgement, showing "
+    "the planned duration and distance and the progress of a motion.";
+
+constexpr const char* kFooter =
+    R"(Units are required on every non-zero value: lengths m, mm, um, nm; angles rad, mrad,
+urad, deg, arcmin, arcsec; rates /s, /s^2, /s^3; times s, ms, us, min, h. x=10 is refused.
+The domain comes from --domain or $HEXAPOD_DOMAIN.
+
+exit codes:
+  0    completed (with --no-wait: accepted)
+  1    rejected (the reason is printed)
+  2    usage error (arguments, track file)
+  3    timed out (no planner on the domain, no acknowledgement, no status)
+  4    DDS / QoS profile setup error
+  5    failed (stopped, aborted, fault)
+  130  interrupted (Ctrl-C while waiting: the command goes on; hexapodctl stop stops a move))";
 
 // Splits "key=value"; throws when there is no '='.
 std::pair<std::string, std::string> keyValue(const std::string& tok, const char* what) {
@@ -44,9 +74,9 @@ void parseMove(const std::vector<std::string>& pos, Options& o) {
     if (seen[i]) throw UsageError("'" + tok + "': axis " + k + " given twice");
     seen[i] = true;
     if (i < 3)
-      o.translation[i] = parseQuantity(v, Dimension::Length, 0, tok);
+      o.translation[i] = cli::parseQuantity(v, Dimension::Length, 0, tok);
     else
-      o.rotation[i - 3] = parseQuantity(v, Dimension::Angle, 0, tok);
+      o.rotation[i - 3] = cli::parseQuantity(v, Dimension::Angle, 0, tok);
   }
   if (pos.empty())
     throw UsageError(
@@ -84,7 +114,7 @@ void parseLimits(const std::vector<std::string>& pos, Options& o) {
     if (!key)
       throw UsageError("'" + tok + "': unknown limit '" + k +
                        "' (vel acc jerk rvel racc rjerk wx wy wz wrot)");
-    const double x = parseQuantity(v, key->dim, key->per_s, tok);
+    const double x = cli::parseQuantity(v, key->dim, key->per_s, tok);
     if (x < 0)
       throw UsageError("'" + tok + "': a limit cannot be negative (0 keeps the active value)");
     *key->out = x;
@@ -94,121 +124,150 @@ void parseLimits(const std::vector<std::string>& pos, Options& o) {
 }  // namespace
 
 const char* toString(Verb v) {
-  for (const auto& [name, verb] : verbs())
-    if (verb == v) return name.c_str();
+  for (const auto& info : kVerbs)
+    if (info.verb == v) return info.name;
   return "?";
 }
 
-Options parseArgs(const std::vector<std::string>& args, const char* env_domain) {
-  Options o;
-  bool have_verb = false;
+std::optional<int> parseArgs(const std::vector<std::string>& args, const char* env_domain,
+                             Options& o, cli::Streams s) {
+  o = Options{};
+  CLI::App app(kDescription, "hexapodctl");
+  cli::applyConventions(app);
+  app.footer(kFooter);
+  // At most one command; none is reported below (CLI11's "subcommand required" would hide a
+  // mistyped command that is close to none: `hexapodctl jump` must name 'jump').
+  app.require_subcommand(0, 1);
+  cli::addDomain(app, o.domain, "DDS domain id, 0-232 (default $HEXAPOD_DOMAIN)");
+  app.add_option("--profile", o.profile,
+                 "Fast DDS XML profiles (default deploy/qos/single_host.xml of this build)")
+      ->type_name("FILE");
+  CLI::Option* timeout = cli::addQuantity(
+      app, "--timeout", o.timeout_s, Dimension::Time,
+      "Wait this long for the final acknowledgement (status: for the first sample, default 5s)",
+      {0, 1e-3, 7 * 86400.0, "s"});
+  app.add_option("--sender", o.sender,
+                 "Sender identity, 1-32 characters (default hexapodctl@host:pid)")
+      ->type_name("NAME")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return v.empty() || v.size() > kMaxSender
+                       ? "'" + v + "' has " + std::to_string(v.size()) +
+                             " characters; a sender has 1..32"
+                       : std::string();
+          },
+          "", "sender"));
+  double valid_for = 0;
+  CLI::Option* valid_for_opt = cli::addQuantity(
+      app, "--valid-for", valid_for, Dimension::Time,
+      "The command expires this long after it is sent (planner: REJECTED too late)",
+      {0, 0, 86400.0, "s"});
+  valid_for_opt->default_str("");
+  app.add_flag("--no-wait", o.no_wait,
+               "Return after the first acknowledgement (ACCEPTED) instead of the final one");
+  app.fallthrough();  // global options after the subcommand, as in `enable --timeout 10s`
+
   std::vector<std::string> pos;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(a + ": missing value");
-      return args[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      o.verb = Verb::Help;
-      return o;
-    } else if (a == "--domain") {
-      const double d = number(a, value());
-      if (d != std::floor(d) || d < 0 || d > 232)
-        throw UsageError("--domain " + args[i] + ": expected 0..232");
-      o.domain = static_cast<int>(d);
-    } else if (a == "--profile") {
-      o.profile = value();
-    } else if (a == "--timeout") {
-      o.timeout_s = number(a, value());
-      if (o.timeout_s <= 0) throw UsageError("--timeout " + args[i] + ": must be > 0 (seconds)");
-      o.timeout_given = true;
-    } else if (a == "--sender") {
-      o.sender = value();
-      if (o.sender.empty() || o.sender.size() > kMaxSender)
-        throw UsageError("--sender '" + o.sender + "': 1..32 characters");
-    } else if (a == "--valid-for") {
-      o.valid_for_s = number(a, value());
-      if (*o.valid_for_s < 0)
-        throw UsageError("--valid-for " + args[i] + ": must be >= 0 (seconds)");
-    } else if (a == "--lead") {
-      o.lead_s = number(a, value());
-      if (o.lead_s < 0 || o.lead_s > 10) throw UsageError("--lead " + args[i] + ": 0..10 seconds");
-      o.lead_given = true;
-    } else if (a == "--count") {
-      const double c = number(a, value());
-      if (c < 1 || c != std::floor(c))
-        throw UsageError("--count " + args[i] + ": a whole number >= 1");
-      o.count = static_cast<int>(c);
-    } else if (a == "--no-wait") {
-      o.no_wait = true;
-    } else if (a == "--watch") {
-      o.watch = true;
-    } else if (a == "--json") {
-      o.json = true;
-    } else if (a == "--relative") {
-      o.relative = true;
-    } else if (a.size() > 1 && a[0] == '-' && a[1] == '-') {
-      throw UsageError("unknown option " + a + " (see hexapodctl --help)");
-    } else if (!have_verb) {
-      const auto it = verbs().find(a);
-      if (it == verbs().end())
-        throw UsageError("unknown command '" + a + "' (see hexapodctl --help)");
-      o.verb = it->second;
-      have_verb = true;
-    } else {
-      pos.push_back(a);
+  int count = 0;
+  for (const auto& info : kVerbs) {
+    CLI::App* sub = app.add_subcommand(info.name, info.description);
+    sub->fallthrough();
+    switch (info.verb) {
+      case Verb::Status:
+        sub->add_flag("--watch", o.watch,
+                      "One line per status sample (and the events) until Ctrl-C");
+        sub->add_flag("--json", o.json, "One JSON object per sample, SI units");
+        sub->add_option("--count", count, "With --watch: stop after N samples")
+            ->type_name("N")
+            ->check(CLI::Range(1, INT_MAX));
+        break;
+      case Verb::Move:
+        sub->add_flag("--relative", o.relative, "Offset from the current target instead");
+        sub->add_option("axes", pos,
+                        "AXIS=VALUE: x y z (m, mm, um, nm) and rx ry rz (rad, mrad, urad, deg, "
+                        "arcmin, arcsec; fixed base axes, R = Rz Ry Rx)")
+            ->type_name("AXIS=VALUE");
+        break;
+      case Verb::Limits:
+        sub->add_option("limits", pos,
+                        "KEY=VALUE: vel= acc= jerk= (mm/s, mm/s^2, mm/s^3, ...), rvel= racc= "
+                        "rjerk= (deg/s, ...), wx= wy= wz= (workspace half range), wrot= (angle); "
+                        "0 keeps the active value")
+            ->type_name("KEY=VALUE");
+        break;
+      case Verb::Pivot:
+        sub->add_option("xyz", pos, "X Y Z: three lengths, platform frame")->type_name("LENGTH");
+        break;
+      case Verb::Track:
+        sub->add_option("file", o.track_file,
+                        "CSV: header t_s (or t_ms) and any of x_m y_m z_m (or _mm, _um), rx_rad "
+                        "ry_rad rz_rad (or _mrad, _urad, _deg, _arcsec); times from the start")
+            ->type_name("FILE")
+            ->required();
+        cli::addQuantity(*sub, "--lead", o.lead_s, Dimension::Time,
+                         "Send each sample this long before its time", {0, 0, 10, "s"});
+        break;
+      default:
+        break;
     }
   }
-  if (!have_verb) throw UsageError("no command given (see hexapodctl --help)");
-  if (o.verb == Verb::Help) return o;
+  if (const auto rc = cli::parse(app, args, s)) return rc;
 
-  auto only = [&](bool flag, const char* name, std::initializer_list<Verb> allowed) {
-    if (!flag) return;
-    for (Verb v : allowed)
-      if (v == o.verb) return;
-    throw UsageError(std::string(name) + " does not apply to '" + toString(o.verb) + "'");
-  };
-  only(o.watch, "--watch", {Verb::Status});
-  only(o.json, "--json", {Verb::Status});
-  only(o.count.has_value(), "--count", {Verb::Status});
-  only(o.relative, "--relative", {Verb::Move});
-  only(o.lead_given, "--lead", {Verb::Track});
-  only(o.valid_for_s.has_value(), "--valid-for",
-       {Verb::Enable, Verb::Disable, Verb::Move, Verb::Home, Verb::Pivot, Verb::Limits, Verb::Track,
-        Verb::Stop, Verb::Abort, Verb::Clear});
-
-  switch (o.verb) {
-    case Verb::Move:
-      parseMove(pos, o);
-      break;
-    case Verb::Limits:
-      parseLimits(pos, o);
-      break;
-    case Verb::Pivot:
-      if (pos.size() != 3)
-        throw UsageError("pivot: expected X Y Z with units (platform frame), e.g. pivot 0 0 500mm");
-      for (int k = 0; k < 3; ++k) o.pivot[k] = parseQuantity(pos[k], Dimension::Length, 0, pos[k]);
-      break;
-    case Verb::Track:
-      if (pos.size() != 1) throw UsageError("track: expected one CSV file");
-      o.track_file = pos[0];
-      break;
-    default:
-      if (!pos.empty())
-        throw UsageError("'" + pos[0] + "': '" + toString(o.verb) + "' takes no arguments");
+  if (app.get_subcommands().empty()) {
+    std::string names;
+    for (const auto& info : kVerbs) names += std::string(names.empty() ? "" : ", ") + info.name;
+    s.err << "hexapodctl: no command given (commands: " << names << ")\n"
+          << "Run 'hexapodctl --help' for the options.\n";
+    return kExitUsage;
   }
-  if (o.domain < 0) {
-    if (!env_domain)
-      throw UsageError(
-          "no DDS domain: give --domain N or set HEXAPOD_DOMAIN (hexapod-run prints its domain)");
-    double d = 0;
-    if (!parseNumber(env_domain, d) || d != std::floor(d) || d < 0 || d > 232)
-      throw UsageError(std::string("HEXAPOD_DOMAIN='") + env_domain + "': expected 0..232");
-    o.domain = static_cast<int>(d);
+  const CLI::App* chosen = app.get_subcommands().front();
+  for (const auto& info : kVerbs)
+    if (chosen->get_name() == info.name) o.verb = info.verb;
+  try {
+    if (valid_for_opt->count() > 0) {
+      if (o.verb == Verb::Status) throw UsageError("--valid-for does not apply to 'status'");
+      o.valid_for_s = valid_for;
+    }
+    if (o.no_wait && o.verb == Verb::Status)
+      throw UsageError("--no-wait does not apply to 'status'");
+    if (count > 0) {
+      if (!o.watch) throw UsageError("--count needs --watch");
+      o.count = count;
+    }
+    switch (o.verb) {
+      case Verb::Move:
+        parseMove(pos, o);
+        break;
+      case Verb::Limits:
+        parseLimits(pos, o);
+        break;
+      case Verb::Pivot:
+        if (pos.size() != 3)
+          throw UsageError(
+              "pivot: expected X Y Z with units (platform frame), e.g. pivot 0 0 500mm");
+        for (std::size_t k = 0; k < 3; ++k)
+          o.pivot[k] = cli::parseQuantity(pos[k], Dimension::Length, 0, pos[k]);
+        break;
+      default:
+        break;
+    }
+    if (o.domain < 0) {
+      if (!env_domain)
+        throw UsageError(
+            "no DDS domain: give --domain N or set HEXAPOD_DOMAIN (hexapod-run prints its "
+            "domain)");
+      double d = 0;
+      if (!cli::parseNumber(env_domain, d) || d != std::floor(d) || d < 0 || d > 232)
+        throw UsageError(std::string("HEXAPOD_DOMAIN='") + env_domain + "': expected 0..232");
+      o.domain = static_cast<int>(d);
+    }
+  } catch (const std::exception& e) {  // UsageError, cli::QuantityError
+    s.err << "hexapodctl: " << e.what() << "\n"
+          << "Run 'hexapodctl " << chosen->get_name() << " --help' for the options.\n";
+    return kExitUsage;
   }
-  if (o.verb == Verb::Status && !o.timeout_given) o.timeout_s = 5;
-  return o;
+  if (o.verb == Verb::Status && timeout->count() == 0) o.timeout_s = 5;
+  return std::nullopt;
 }
 
 std::string defaultSender(const std::string& host, long pid) {
@@ -216,52 +275,6 @@ std::string defaultSender(const std::string& host, long pid) {
   const std::size_t room =
       kMaxSender > head.size() + tail.size() ? kMaxSender - head.size() - tail.size() : 0;
   return head + host.substr(0, room) + tail;
-}
-
-std::string usage() {
-  return R"(usage: hexapodctl [options] COMMAND [ARGS]
-
-Commands the hexapod over DDS (the TCS interface: hexapod/HexapodCommand, CommandAck,
-HexapodStatus, TrackTarget) and waits for the acknowledgement.
-
-commands:
-  status                 print the current status (the durable HexapodStatus) and exit
-    --watch [--count N]  one line per status sample until Ctrl-C (or N samples)
-    --json               one JSON object per sample (SI units)
-  enable | disable       close the loop at the estimated pose / controlled stop, then hold
-  move AXIS=VALUE...     straight-line move, user frame; axes x y z (m, mm, um) and
-                         rx ry rz (rad, mrad, urad, deg, arcsec; fixed base axes,
-                         R = Rz Ry Rx); absolute: axes not given are 0
-    --relative           offset from the current target instead
-  home                   move to the user-frame origin
-  pivot X Y Z            new pivot point, platform frame, e.g. pivot 0 0 500mm
-  limits KEY=VALUE...    vel= acc= jerk= (mm/s, mm/s^2, mm/s^3 ...), rvel= racc= rjerk=
-                         (deg/s ...), wx= wy= wz= (workspace half range), wrot= (angle);
-                         0 keeps the active value
-  track FILE             follow a CSV of time-tagged poses: header t_s (or t_ms) and any
-                         of x_m y_m z_m (or _mm, _um), rx_rad ry_rad rz_rad (or _mrad,
-                         _urad, _deg, _arcsec); times from the start of the stream
-    --lead S             send each sample S seconds before its time (default 0.2)
-  stop                   controlled, jerk-limited stop, then hold
-  abort                  immediate safe state (hold / brake)
-  clear                  clear a fault (to disabled)
-
-options:
-  --domain N             DDS domain id (default $HEXAPOD_DOMAIN)
-  --profile FILE         Fast DDS XML profiles (default deploy/qos/single_host.xml)
-  --timeout S            wait this long for the final acknowledgement (default 60;
-                         status: for the first sample, default 5)
-  --sender NAME          sender identity (default hexapodctl@host:pid)
-  --valid-for S          the command expires S seconds after it is sent
-  --no-wait              return after the first acknowledgement (ACCEPTED)
-
-exit codes:
-  0  completed           1  rejected (the reason is printed)
-  2  failed (stopped, aborted, fault)
-  3  timed out (no planner, no acknowledgement, no status)
-  4  DDS / QoS profile setup error
-  64 usage error
-)";
 }
 
 }  // namespace hexapod::ctl

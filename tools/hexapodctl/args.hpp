@@ -1,38 +1,35 @@
 #pragma once
-// hexapodctl's command line, parsed without DDS (unit-tested in tests/unit/hexapodctl).
-#include "units.hpp"
+// hexapodctl's command line, parsed without DDS (unit-tested in tests/unit/hexapodctl): CLI11
+// through hexapod::cli for the subcommands and options, and the axis grammar of move / limits /
+// pivot (`move x=10mm rz=0.1deg`) for their positional arguments.
+#include "hexapod/cli/app.hpp"
 
 #include <array>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hexapod::ctl {
 
-/// Exit codes (documented in usage() and the README).
+/// Exit codes (documented in the --help footer and the README). Usage = 2 as in every tool.
 enum ExitCode : int {
   kExitCompleted = 0,
   kExitRejected = 1,
-  kExitFailed = 2,
-  kExitTimedOut = 3,  ///< no acknowledgement, no planner, no status
-  kExitDds = 4,       ///< DDS / QoS profile setup
-  kExitUsage = 64,
+  kExitUsage = cli::kExitUsage,  ///< arguments, track file
+  kExitTimedOut = 3,             ///< no acknowledgement, no planner, no status
+  kExitDds = 4,                  ///< DDS / QoS profile setup
+  kExitFailed = 5,               ///< stopped, aborted, fault
+  kExitInterrupted = 130,        ///< Ctrl-C while waiting (the command goes on)
 };
 
-enum class Verb {
-  Help,
-  Status,
-  Enable,
-  Disable,
-  Move,
-  Home,
-  Pivot,
-  Limits,
-  Track,
-  Stop,
-  Abort,
-  Clear
+/// A usage mistake in a positional argument (bad token, missing unit): exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
+
+enum class Verb { Status, Enable, Disable, Move, Home, Pivot, Limits, Track, Stop, Abort, Clear };
 const char* toString(Verb v);
 
 /// SET_LIMITS values, SI; 0 keeps the active value (as the IDL defines).
@@ -44,13 +41,12 @@ struct LimitValues {
 };
 
 struct Options {
-  Verb verb = Verb::Help;
+  Verb verb = Verb::Status;
   int domain = -1;
   std::string profile;    ///< empty: deploy/qos/single_host.xml
-  double timeout_s = 60;  ///< for the final acknowledgement (status: for the first sample)
-  bool timeout_given = false;
-  std::string sender;    ///< empty: hexapodctl@host:pid
-  bool no_wait = false;  ///< return after the first acknowledgement
+  double timeout_s = 60;  ///< s, for the final acknowledgement (status: the first sample, 5)
+  std::string sender;     ///< empty: hexapodctl@host:pid
+  bool no_wait = false;   ///< return after the first acknowledgement
   bool watch = false, json = false;
   std::optional<int> count;           ///< status --watch: stop after N samples
   std::optional<double> valid_for_s;  ///< deadline: valid_until = send time + this
@@ -63,16 +59,15 @@ struct Options {
   LimitValues limits;
   // track
   std::string track_file;
-  double lead_s = 0.2;  ///< each sample is sent this long before its time
-  bool lead_given = false;
+  double lead_s = 0.2;  ///< s, each sample is sent this long before its time
 };
 
-/// Parses the arguments after the program name. `env_domain`: $HEXAPOD_DOMAIN or null.
-/// Throws UsageError naming the offending token.
-Options parseArgs(const std::vector<std::string>& args, const char* env_domain = nullptr);
-
-/// The --help text.
-std::string usage();
+/// Parses the arguments after the program name into `o`; `env_domain`: $HEXAPOD_DOMAIN or
+/// null. nullopt: go on. Otherwise the exit code to return: 0 after --help / --version (on
+/// s.out), kExitUsage after a usage error (on s.err, naming the token or option, the closest
+/// valid one, and what is accepted).
+std::optional<int> parseArgs(const std::vector<std::string>& args, const char* env_domain,
+                             Options& o, cli::Streams s = {});
 
 /// "hexapodctl@host:pid" cut to the IDL's 32 characters (the host part shortened).
 std::string defaultSender(const std::string& host, long pid);

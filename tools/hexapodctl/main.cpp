@@ -1,4 +1,4 @@
-// hexapodctl: the command-line client of the TCS interface (see usage() in args.cpp and the
+// hexapodctl: the command-line client of the TCS interface (see --help, args.cpp, and the
 // README's "Commanding the hexapod"). Sends one command, waits for its acknowledgements and
 // turns the final one into the exit code.
 #include "args.hpp"
@@ -18,7 +18,6 @@ namespace hexapod::ctl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr int kExitInterrupted = 130;
 std::atomic<Client*> g_client{nullptr};
 std::atomic<bool> g_interrupted{false};
 
@@ -261,19 +260,15 @@ int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
 
 int run(int argc, char** argv) {
   Options o;
+  if (const auto rc = parseArgs(std::vector<std::string>(argv + 1, argv + argc),
+                                std::getenv("HEXAPOD_DOMAIN"), o))
+    return *rc;
   std::vector<TrackRow> rows;
   try {
-    o = parseArgs(std::vector<std::string>(argv + 1, argv + argc), std::getenv("HEXAPOD_DOMAIN"));
-    if (o.verb == Verb::Help) {
-      std::fputs(usage().c_str(), stdout);
-      return kExitCompleted;
-    }
     // A bad file is found before anything is sent.
     if (o.verb == Verb::Track) rows = readTrackCsv(o.track_file);
-  } catch (const std::exception& e) {
+  } catch (const TrackFileError& e) {
     std::fprintf(stderr, "hexapodctl: %s\n", e.what());
-    if (dynamic_cast<const UsageError*>(&e))
-      std::fprintf(stderr, "(hexapodctl --help for usage)\n");
     return kExitUsage;
   }
   if (o.sender.empty()) {

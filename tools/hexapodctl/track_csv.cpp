@@ -1,6 +1,6 @@
 #include "track_csv.hpp"
 
-#include "units.hpp"
+#include "hexapod/cli/quantity.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -8,6 +8,8 @@
 namespace hexapod::ctl {
 
 namespace {
+
+using cli::Dimension;
 
 struct Field {
   std::string text;
@@ -50,19 +52,12 @@ Column headerColumn(const Field& f, const std::string& where) {
     throw TrackFileError(where + "unknown column '" + f.text +
                          "' (columns: t x y z rx ry rz, each _unit)");
   double factor = 0;
-  if (slot == 0) {
-    if (unit == "s")
-      factor = 1;
-    else if (unit == "ms")
-      factor = 1e-3;
-    else
-      throw TrackFileError(where + "column '" + f.text + "': time unit must be s or ms");
-  } else {
-    const Dimension dim = slot <= 3 ? Dimension::Length : Dimension::Angle;
-    if (!unitFactor(unit, dim, factor))
-      throw TrackFileError(where + "column '" + f.text + "': unknown unit '" + unit + "' (" +
-                           unitList(dim) + ")");
-  }
+  const Dimension dim = slot == 0   ? Dimension::Time
+                        : slot <= 3 ? Dimension::Length
+                                    : Dimension::Angle;
+  if (!cli::unitFactor(unit, dim, factor))
+    throw TrackFileError(where + "column '" + f.text + "': unknown unit '" + unit + "' (" +
+                         std::string(cli::dimensionName(dim)) + ": " + cli::unitList(dim) + ")");
   return {slot, factor};
 }
 
@@ -103,7 +98,7 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
     TrackRow r;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double v = 0;
-      if (!parseNumber(fields[i].text, v))
+      if (!cli::parseNumber(fields[i].text, v))
         throw TrackFileError(at(fields[i].column) + "'" + fields[i].text +
                              "' is not a finite number (column " + column_names[i] + ")");
       v *= columns[i].factor;

@@ -1,61 +1,42 @@
-// hexapodctl's command line: units to SI, usage errors that name the token.
+// hexapodctl's command line: units to SI, usage errors (exit 2) that name the token or option.
 #include "args.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
 
 using namespace hexapod::ctl;
 using Catch::Matchers::Contains;
 
 namespace {
-Options parse(std::vector<std::string> a) { return parseArgs(a, "7"); }
-std::string usageError(std::vector<std::string> a, const char* env = "7") {
-  try {
-    parseArgs(a, env);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
+struct Run {
+  std::optional<int> rc;
+  Options o;
+  std::string out, err;
+};
+Run run(const std::vector<std::string>& a, const char* env = "7") {
+  Run r;
+  std::ostringstream out, err;
+  r.rc = parseArgs(a, env, r.o, {out, err});
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+Options parse(const std::vector<std::string>& a) {
+  const Run r = run(a);
+  INFO(r.err);
+  REQUIRE_FALSE(r.rc);
+  return r.o;
+}
+// The message of a usage error (exit 2), or why there was none.
+std::string usageError(const std::vector<std::string>& a, const char* env = "7") {
+  const Run r = run(a, env);
+  if (!r.rc) return "(no error)";
+  if (*r.rc != kExitUsage) return "(exit " + std::to_string(*r.rc) + ", not 2)";
+  return r.err;
 }
 }  // namespace
-
-TEST_CASE("quantities convert to SI", "[hexapodctl]") {
-  CHECK(parseQuantity("10mm", Dimension::Length) == Approx(0.010));
-  CHECK(parseQuantity("-2.5um", Dimension::Length) == Approx(-2.5e-6));
-  CHECK(parseQuantity("+1.5e-3m", Dimension::Length) == Approx(1.5e-3));
-  CHECK(parseQuantity("0", Dimension::Length) == 0.0);
-  CHECK(parseQuantity("0.5deg", Dimension::Angle) == Approx(0.5 * M_PI / 180));
-  CHECK(parseQuantity("3600arcsec", Dimension::Angle) == Approx(M_PI / 180));
-  CHECK(parseQuantity("2mrad", Dimension::Angle) == Approx(2e-3));
-  CHECK(parseQuantity("7urad", Dimension::Angle) == Approx(7e-6));
-  CHECK(parseQuantity("1rad", Dimension::Angle) == 1.0);
-  CHECK(parseQuantity("5mm/s", Dimension::Length, 1) == Approx(5e-3));
-  CHECK(parseQuantity("20mm/s^2", Dimension::Length, 2) == Approx(20e-3));
-  CHECK(parseQuantity("20mm/s2", Dimension::Length, 2) == Approx(20e-3));
-  CHECK(parseQuantity("1deg/s^3", Dimension::Angle, 3) == Approx(M_PI / 180));
-}
-
-TEST_CASE("bad quantities are usage errors naming the token", "[hexapodctl]") {
-  auto err = [](const char* t, Dimension d, int per_s = 0) {
-    try {
-      parseQuantity(t, d, per_s, std::string("x=") + t);
-    } catch (const UsageError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
-  CHECK_THAT(err("10", Dimension::Length), Contains("'x=10'") && Contains("missing unit"));
-  CHECK_THAT(err("10deg", Dimension::Length), Contains("'deg' is an angle"));
-  CHECK_THAT(err("10mm", Dimension::Angle), Contains("'mm' is a length"));
-  CHECK_THAT(err("10furlong", Dimension::Length), Contains("unknown unit 'furlong'"));
-  CHECK_THAT(err("mm", Dimension::Length), Contains("not a number"));
-  CHECK_THAT(err("nanmm", Dimension::Length), Contains("not a finite number"));
-  CHECK_THAT(err("infmm", Dimension::Length), Contains("not a finite number"));
-  CHECK_THAT(err("1e999mm", Dimension::Length), Contains("not a number"));
-  CHECK_THAT(err("5mm", Dimension::Length, 1), Contains("/s"));
-  CHECK_THAT(err("5mm/s", Dimension::Length, 2), Contains("/s^2"));
-}
 
 TEST_CASE("move: axes with units, absolute or relative", "[hexapodctl]") {
   auto o = parse({"--domain", "12", "move", "x=10mm", "z=-2.5mm", "rx=0.1deg", "rz=36arcsec"});
@@ -69,7 +50,7 @@ TEST_CASE("move: axes with units, absolute or relative", "[hexapodctl]") {
   CHECK(o.rotation[1] == 0.0);
   CHECK(o.rotation[2] == Approx(0.01 * M_PI / 180));
   // options may follow the command
-  o = parse({"move", "--relative", "y=1um", "--timeout", "5"});
+  o = parse({"move", "--relative", "y=1um", "--timeout", "5s"});
   CHECK(o.relative);
   CHECK(o.translation[1] == Approx(1e-6));
   CHECK(o.timeout_s == 5.0);
@@ -81,6 +62,9 @@ TEST_CASE("move: axes with units, absolute or relative", "[hexapodctl]") {
   CHECK_THAT(usageError({"move", "10mm"}), Contains("'10mm'"));
   CHECK_THAT(usageError({"move"}), Contains("at least one axis"));
   CHECK_THAT(usageError({"move", "rx=1mm"}), Contains("'mm' is a length"));
+  CHECK_THAT(usageError({"move", "x=5ft"}), Contains("unknown unit 'ft'") && Contains("m, mm"));
+  // A negative value is a value, not an option.
+  CHECK(parse({"move", "x=-5mm"}).translation[0] == Approx(-0.005));
 }
 
 TEST_CASE("pivot, limits, track, status options", "[hexapodctl]") {
@@ -102,7 +86,7 @@ TEST_CASE("pivot, limits, track, status options", "[hexapodctl]") {
   CHECK_THAT(usageError({"limits", "vel=-5mm/s"}), Contains("negative"));
   CHECK_THAT(usageError({"limits", "speed=5mm/s"}), Contains("unknown limit 'speed'"));
 
-  o = parse({"track", "sky.csv", "--lead", "0.5", "--valid-for", "0"});
+  o = parse({"track", "sky.csv", "--lead", "500ms", "--valid-for", "0"});
   CHECK(o.track_file == "sky.csv");
   CHECK(o.lead_s == 0.5);
   REQUIRE(o.valid_for_s);
@@ -113,26 +97,69 @@ TEST_CASE("pivot, limits, track, status options", "[hexapodctl]") {
   CHECK(o.json);
   CHECK(o.count == 3);
   CHECK(o.timeout_s == 5.0);  // status waits 5 s unless told
-  CHECK_THAT(usageError({"enable", "--watch"}), Contains("--watch does not apply to 'enable'"));
+  CHECK_THAT(usageError({"enable", "--watch"}), Contains("--watch"));
   CHECK_THAT(usageError({"status", "--relative"}), Contains("--relative"));
-  CHECK_THAT(usageError({"status", "--count", "0"}), Contains("--count"));
+  CHECK_THAT(usageError({"status", "--watch", "--count", "0"}), Contains("--count"));
+  CHECK_THAT(usageError({"status", "--count", "2"}), Contains("--count needs --watch"));
+  CHECK_THAT(usageError({"status", "--valid-for", "1s"}), Contains("does not apply to 'status'"));
+  CHECK_THAT(usageError({"track"}), Contains("file"));
 }
 
-TEST_CASE("general usage errors", "[hexapodctl]") {
-  CHECK(parse({"--help"}).verb == Verb::Help);
-  CHECK(parseArgs({"-h"}, nullptr).verb == Verb::Help);  // help needs no domain
-  CHECK_THAT(usageError({}), Contains("no command"));
-  CHECK_THAT(usageError({"jump"}), Contains("unknown command 'jump'"));
-  CHECK_THAT(usageError({"enable", "--frobnicate"}), Contains("unknown option --frobnicate"));
-  CHECK_THAT(usageError({"enable", "now"}), Contains("'now'") && Contains("takes no arguments"));
-  CHECK_THAT(usageError({"enable", "--domain"}), Contains("--domain: missing value"));
-  CHECK_THAT(usageError({"enable", "--domain", "300"}), Contains("0..232"));
-  CHECK_THAT(usageError({"enable", "--domain", "x"}), Contains("not a finite number"));
+TEST_CASE("general usage errors exit 2 naming the option", "[hexapodctl]") {
+  CHECK_THAT(usageError({}), Contains("no command given") && Contains("move"));
+  CHECK_THAT(usageError({"--domain", "5"}), Contains("no command given"));
+  CHECK_THAT(usageError({"jump"}), Contains("jump"));
+  CHECK_THAT(usageError({"enable", "--frobnicate"}), Contains("--frobnicate"));
+  CHECK_THAT(usageError({"enable", "now"}), Contains("now"));
+  CHECK_THAT(usageError({"enable", "--domain"}), Contains("--domain"));
+  CHECK_THAT(usageError({"enable", "--domain", "300"}), Contains("0 to 232"));
+  CHECK_THAT(usageError({"enable", "--domain", "12a"}), Contains("'12a'"));
+  CHECK_THAT(usageError({"enable", "--domain", "-5"}), Contains("'-5'"));
   CHECK_THAT(usageError({"enable"}, nullptr), Contains("--domain N or set HEXAPOD_DOMAIN"));
   CHECK_THAT(usageError({"enable"}, "abc"), Contains("HEXAPOD_DOMAIN='abc'"));
   CHECK_THAT(usageError({"enable", "--timeout", "0"}), Contains("--timeout"));
   CHECK_THAT(usageError({"enable", "--sender", std::string(33, 's')}), Contains("1..32"));
-  CHECK_THAT(usageError({"enable", "--valid-for", "-1"}), Contains("--valid-for"));
+  CHECK_THAT(usageError({"enable", "--valid-for", "-1s"}), Contains("--valid-for"));
+}
+
+TEST_CASE("a misspelt option or command is named with the closest valid one", "[hexapodctl]") {
+  CHECK_THAT(usageError({"--domian", "5", "enable"}),
+             Contains("'--domian'") && Contains("did you mean '--domain'"));
+  CHECK_THAT(usageError({"move", "--relativ", "x=1mm"}), Contains("did you mean '--relative'"));
+  CHECK_THAT(usageError({"moev", "x=1mm"}), Contains("did you mean 'move'"));
+  CHECK_THAT(usageError({"status", "--wacth"}), Contains("did you mean '--watch'"));
+}
+
+TEST_CASE("a bare number where a unit is needed is refused with the accepted units",
+          "[hexapodctl]") {
+  CHECK_THAT(usageError({"enable", "--timeout", "10"}),
+             Contains("--timeout") && Contains("missing unit") && Contains("s, ms"));
+  CHECK_THAT(usageError({"track", "sky.csv", "--lead", "0.5"}), Contains("missing unit"));
+  CHECK_THAT(usageError({"move", "x=10"}), Contains("'x=10'") && Contains("m, mm, um"));
+  CHECK_THAT(usageError({"limits", "vel=5"}), Contains("'vel=5'") && Contains("missing unit"));
+  CHECK(parse({"enable", "--timeout", "1.5min"}).timeout_s == Approx(90));
+  CHECK(parse({"move", "x=0"}).translation[0] == 0.0);  // zero needs no unit
+}
+
+TEST_CASE("--help and --version: stdout, exit 0, every option described", "[hexapodctl]") {
+  const Run h = run({"--help"}, nullptr);  // help needs no domain
+  REQUIRE(h.rc == 0);
+  CHECK(h.err.empty());
+  for (const char* word :
+       {"--domain", "--profile", "--timeout", "--sender", "--valid-for", "--no-wait", "--version",
+        "status",   "enable",    "disable",   "move",     "home",        "pivot",     "limits",
+        "track",    "stop",      "abort",     "clear",    "exit codes",  "130"})
+    CHECK_THAT(h.out, Contains(word));
+  CHECK_THAT(h.out, Contains("DDS domain id") && Contains("final acknowledgement"));
+  const Run m = run({"move", "--help"}, nullptr);
+  REQUIRE(m.rc == 0);
+  CHECK_THAT(m.out, Contains("--relative") && Contains("AXIS=VALUE") && Contains("arcsec"));
+  const Run s = run({"status", "--help"}, nullptr);
+  REQUIRE(s.rc == 0);
+  CHECK_THAT(s.out, Contains("--watch") && Contains("--json") && Contains("--count"));
+  const Run v = run({"--version"}, nullptr);
+  REQUIRE(v.rc == 0);
+  CHECK_THAT(v.out, Contains("hexapodctl ") && Contains(hexapod::cli::version()));
 }
 
 TEST_CASE("default sender fits the IDL's 32 characters", "[hexapodctl]") {

@@ -50,7 +50,7 @@ TEST_CASE("track CSV errors name file, line and column", "[hexapodctl]") {
   CHECK_THAT(error("t_s,x\n"), Contains("sky.csv:1:5") && Contains("'x' has no unit"));
   CHECK_THAT(error("t_s,x_ft\n"), Contains("sky.csv:1:5") && Contains("unknown unit 'ft'"));
   CHECK_THAT(error("t_s,q_mm\n"), Contains("unknown column 'q_mm'"));
-  CHECK_THAT(error("t_h,x_mm\n"), Contains("time unit"));
+  CHECK_THAT(error("t_d,x_mm\n"), Contains("unknown unit 'd'") && Contains("a time: s, ms"));
   CHECK_THAT(error("x_mm,y_mm\n0,0\n"), Contains("no time column"));
   CHECK_THAT(error("t_s,x_mm,x_um\n"), Contains("given twice"));
   CHECK_THAT(error("t_s,x_mm\n0,0\n0.1,abc\n"),

@@ -200,8 +200,9 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
         break;
       case Verb::Track:
         sub->add_option("file", o.track_file,
-                        "CSV: header t_s (or t_ms) and any of x_m y_m z_m (or _mm, _um), rx_rad "
-                        "ry_rad rz_rad (or _mrad, _urad, _deg, _arcsec); times from the start")
+                        "CSV: header t_s (or t_ms, ...) and any of x_m y_m z_m (or _mm, _um, _nm), "
+                        "rx_rad ry_rad rz_rad (or _mrad, _urad, _deg, _arcmin, _arcsec); times "
+                        "from the start of the stream")
             ->type_name("FILE")
             ->required();
         cli::addQuantity(*sub, "--lead", o.lead_s, Dimension::Time,

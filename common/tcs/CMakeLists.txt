@@ -1,6 +1,7 @@
-# The TCS state machine (hexapod::tcs::Planner): commands in, acknowledgements, events,
-# setpoints and status out, over the path math of hexapod::trajectory. No DDS, no Protobuf:
-# services/trajectory_planner wires it to topics, hexapod-bench trajectory runs it in lockstep.
+# The TCS state machine (hexapod::tcs::Planner; PlannerCycle: the planner service's period):
+# commands in, acknowledgements, events, setpoints and status out, over the path math of
+# hexapod::trajectory. No DDS, no Protobuf: services/trajectory_planner wires it to topics,
+# hexapod-bench trajectory runs it in lockstep.
 add_library(hexapod_tcs
   src/planner.cpp
   src/planner_commands.cpp
@@ -8,6 +9,7 @@ add_library(hexapod_tcs
   src/planner_track.cpp
   src/planner_config.cpp
   src/command_log.cpp
+  src/planner_cycle.cpp
 )
 add_library(hexapod::tcs ALIAS hexapod_tcs)
 target_include_directories(hexapod_tcs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,5 @@
 #include "trajectory_planner.hpp"
 
-#include "hexapod/kinematics/inverse.hpp"
 #include "messages.hpp"
 
 #include <fmt/format.h>
@@ -23,7 +22,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
     : params_(params),
       clock_(ctx.clock),
       health_(node, ctx.name, ctx.heartbeat_hz),
-      planner_(params.planner),
+      cycle_(params.planner),
       // DDS callbacks only hand data over; the loop thread does the work.
       cmd_in_(node.reader<msg::HexapodCommand>(
           dds::topic::kHexapodCommand, dds::qos::kCommand,
@@ -111,7 +110,7 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
 }
 
 void TrajectoryPlanner::publishAcks() {
-  for (const tcs::Ack& a : planner_.takeAcks()) {
+  for (const tcs::Ack& a : cycle_.planner().takeAcks()) {
     msg::CommandAck m = toMsg(a);
     m.publish_time_ns(dds::wallNs());
     ack_out_->write(m);
@@ -124,7 +123,7 @@ void TrajectoryPlanner::publishAcks() {
 }
 
 void TrajectoryPlanner::publishEvents() {
-  auto events = planner_.takeEvents();
+  auto events = cycle_.planner().takeEvents();
   for (const tcs::Event& e : events) {
     msg::HexapodEvent m = toMsg(e);
     m.seq(++event_seq_);
@@ -134,8 +133,8 @@ void TrajectoryPlanner::publishEvents() {
                  e.command_id, e.text);
   }
   if (events.empty()) return;
-  const tcs::PlannerState s = planner_.state();
-  const auto faults = planner_.status().faults;
+  const tcs::PlannerState s = cycle_.planner().state();
+  const auto faults = cycle_.planner().status().faults;
   if (s == tcs::PlannerState::Fault)
     health_.set(msg::STATE_FAULT, msg::REASON_PLANNER_FAULT, 1,
                 faults.empty() ? "fault" : faults.front());
@@ -146,7 +145,7 @@ void TrajectoryPlanner::publishEvents() {
 }
 
 void TrajectoryPlanner::publishStatus() {
-  toMsg(planner_.status(), status_);
+  toMsg(cycle_.planner().status(), status_);
   status_.header().source_seq(last_state_header_.source_seq());
   status_.header().source_time_ns(last_state_header_.source_time_ns());
   status_.seq(++status_seq_);
@@ -164,32 +163,31 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
     tracks.swap(tracks_);
   }
   const tcs::PlannerInputs in = inputs(t);
-  // The estimate reaches the planner through step(); ENABLE in the same period needs it first.
-  if (!cmds.empty() && planner_.state() == tcs::PlannerState::Disabled) planner_.step(in);
+  if (!cmds.empty()) cycle_.beforeCommands(in);
   const std::uint64_t wall = dds::wallNs();
   for (const auto& c : cmds)
-    planner_.command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
+    cycle_.planner().command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }),
+                             t);
   for (const auto& s : tracks) {
-    const std::string why = planner_.track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);
+    const std::string why =
+        cycle_.planner().track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);
     if (!why.empty() && (++refused_samples_ < 20 || refused_samples_ % 1000 == 0))
       spdlog::warn("track sample {} of stream {} refused ({} so far): {}", s.seq(), s.track_id(),
                    refused_samples_, why);
   }
-  const tcs::SetpointOut out = planner_.step(in);
+  const tcs::CycleOutput& cycle = cycle_.step(in);
+  const tcs::SetpointOut& out = cycle.setpoint;
   publishAcks();
   publishEvents();
 
-  const auto& sensors = params_.planner.geometry.sensors.legs;
   const Pose& pose = out.sample.pose;
-  const Vector6d L = legLengths(sensors, pose);
-  const Vector6d Ldot = lengthJacobian(sensors, pose) * out.sample.velocity;
   sp_.header().source_seq(source.source_seq());
   sp_.header().source_time_ns(source.source_time_ns());
   sp_.enable(out.enable);
   toMsg(pose, sp_.pose());
   for (int n = 0; n < 6; ++n) {
-    sp_.sensor_lengths_m()[n] = L(n);
-    sp_.sensor_velocity_mps()[n] = Ldot(n);
+    sp_.sensor_lengths_m()[n] = cycle.sensor_lengths(n);
+    sp_.sensor_velocity_mps()[n] = cycle.sensor_velocity(n);
   }
   sp_.move_id(out.command_id);
   sp_.in_motion(out.in_motion);

@@ -14,7 +14,7 @@
 // from now.
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
-#include "hexapod/tcs/planner.hpp"
+#include "hexapod/tcs/planner_cycle.hpp"
 
 #include <deque>
 #include <memory>
@@ -51,7 +51,7 @@ class TrajectoryPlanner {
   TrajectoryPlannerParams params_;
   dds::ClockMode clock_;
   dds::ServiceHealth health_;
-  tcs::Planner planner_;
+  tcs::PlannerCycle cycle_;  // the per-period work, DDS-free
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;

@@ -177,9 +177,9 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
         sub->add_flag("--watch", o.watch,
                       "One line per status sample (and the events) until Ctrl-C");
         sub->add_flag("--json", o.json, "One JSON object per sample, SI units");
-        sub->add_option("--count", count, "With --watch: stop after N samples")
-            ->type_name("N")
-            ->check(CLI::Range(1, INT_MAX));
+        sub->add_option("--count", count, "With --watch: stop after N samples (N >= 1)")
+            ->check(CLI::Range(1, INT_MAX))
+            ->type_name("N");  // after check(): Range would append its bounds to the name
         break;
       case Verb::Move:
         sub->add_flag("--relative", o.relative, "Offset from the current target instead");

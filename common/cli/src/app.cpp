@@ -32,12 +32,14 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// Every option name ("--domain", "-h") of `app` and its subcommands, and every subcommand name.
-void collectNames(const CLI::App& app, std::vector<std::string>& options,
+// Every option name ("--domain", "-h") of `app` and its subcommands, with whether it takes a
+// value, and every subcommand name.
+void collectNames(const CLI::App& app, std::vector<std::pair<std::string, bool>>& options,
                   std::vector<std::string>& commands) {
   for (const CLI::Option* o : app.get_options()) {
-    for (const auto& n : o->get_lnames()) options.push_back("--" + n);
-    for (const auto& n : o->get_snames()) options.push_back("-" + n);
+    const bool value = o->get_type_size() != 0;
+    for (const auto& n : o->get_lnames()) options.emplace_back("--" + n, value);
+    for (const auto& n : o->get_snames()) options.emplace_back("-" + n, value);
   }
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     commands.push_back(sub->get_name());
@@ -53,25 +55,38 @@ bool looksLikeOption(const std::string& tok) {
 
 // The hints printed after a usage error: each unknown option or command with its closest names.
 std::vector<std::string> hints(const CLI::App& app, const std::vector<std::string>& args) {
-  std::vector<std::string> options, commands, out;
+  std::vector<std::pair<std::string, bool>> options;
+  std::vector<std::string> commands, names, out;
   collectNames(app, options, commands);
-  bool command_given = false;
-  for (const auto& a : args)
-    if (std::find(commands.begin(), commands.end(), a) != commands.end()) command_given = true;
-  for (const auto& a : args) {
+  for (const auto& [n, value] : options) names.push_back(n);
+  const auto isCommand = [&](const std::string& a) {
+    return std::find(commands.begin(), commands.end(), a) != commands.end();
+  };
+  bool command_given = std::any_of(args.begin(), args.end(), isCommand);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
     if (a == "--") break;
     if (looksLikeOption(a)) {
-      const std::string name = a.substr(0, a.find('='));
-      if (std::find(options.begin(), options.end(), name) != options.end()) continue;
-      const auto near = closest(name, options);
+      const std::size_t eq = a.find('=');
+      const std::string name = a.substr(0, eq);
+      const auto known = std::find_if(options.begin(), options.end(),
+                                      [&](const auto& o) { return o.first == name; });
+      // The next word is this option's value: for a known option that takes one, and for an
+      // unknown option when the word is no command (a guess, but "--domian 5" is the usual case).
+      const bool takes_next = eq == std::string::npos && i + 1 < args.size() &&
+                              !looksLikeOption(args[i + 1]) &&
+                              (known != options.end() ? known->second : !isCommand(args[i + 1]));
+      if (takes_next) ++i;
+      if (known != options.end()) continue;
+      const auto near = closest(name, names);
       out.push_back("unknown option '" + name + "'" +
                     (near.empty() ? std::string() : "; did you mean '" + near.front() + "'?"));
     } else if (!commands.empty() && !command_given) {
+      // The first word that is no command is the misspelt one; the rest are its arguments.
       const auto near = closest(a, commands);
-      if (!near.empty()) {
-        out.push_back("unknown command '" + a + "'; did you mean '" + near.front() + "'?");
-        command_given = true;  // one guess is enough; the rest are its arguments
-      }
+      out.push_back("unknown command '" + a + "'" +
+                    (near.empty() ? std::string() : "; did you mean '" + near.front() + "'?"));
+      command_given = true;
     }
   }
   return out;

@@ -149,7 +149,7 @@ std::string Planner::track(const TrackSample& s, double now) {
 }
 
 SetpointOut Planner::step(const PlannerInputs& in) {
-  const SetpointOut out = impl_->step(in);
+  SetpointOut out = impl_->step(in);
   state_ = impl_->state;
   return out;
 }

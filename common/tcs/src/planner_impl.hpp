@@ -113,7 +113,7 @@ struct Planner::Impl {
   explicit Impl(const PlannerConfig& c);
 
   // --- commands (planner_commands.cpp)
-  void command(const Command& c, double now);
+  void command(const Command& c, double t);
   void enable(const Command& c);
   void disable(const Command& c);
   void move(const Command& c);
@@ -152,8 +152,8 @@ struct Planner::Impl {
   Status status() const;
 
   // --- tracking (planner_track.cpp)
-  std::string track(const TrackSample& s, double now);
-  std::string pushSample(const TrackSample& s, double now);
+  std::string track(const TrackSample& s, double t);
+  std::string pushSample(const TrackSample& s, double t);
   void trackStep();
   PoseSample trackingSample(double t) const;
   void startCapture(const TrackPoint& p);

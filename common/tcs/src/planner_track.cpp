@@ -62,10 +62,9 @@ std::string Planner::Impl::pushSample(const TrackSample& s, double t) {
     if (p.status == TrackPoint::Status::Lost || p.status == TrackPoint::Status::NotStarted)
       continue;
     if (const auto v = checker.checkPose(frame.toBase(p.pose), frame, limits.workspace)) {
-      const std::string r =
-          fmt::format("stream {} sample {} (t = {:.3f} s): path at t = {:.3f} s, ", s.track_id,
-                      s.seq, s.time, tt) +
-          formatUser(p.pose) + ", outside the workspace: " + v->limit;
+      std::string r = fmt::format("stream {} sample {} (t = {:.3f} s): path at t = {:.3f} s, ",
+                                  s.track_id, s.seq, s.time, tt) +
+                      formatUser(p.pose) + ", outside the workspace: " + v->limit;
       endTrack(AckResult::Failed, r);
       return r;
     }
@@ -79,7 +78,7 @@ Pose TrackState::pose(double t, const UserFrame& frame) const {
   const TrackPoint p = stream.at(t);
   // Before the first sample (a finite difference just after the fade began): still held.
   if (p.status == TrackPoint::Status::NotStarted || !p.pose.finite()) return capture_from;
-  const Pose goal = frame.toBase(p.pose);
+  Pose goal = frame.toBase(p.pose);
   if (phase == Phase::Follow) return goal;
   const double s = capture.sample(t - capture_t0).position;
   return between(capture_from, goal, frame.pivot(), s);

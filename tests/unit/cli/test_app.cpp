@@ -86,6 +86,16 @@ TEST_CASE("a misspelt option or command gets the closest valid one", "[cli][app]
   CHECK_THAT(t.err.str(), Contains("unknown command 'lods'") && Contains("'loads'"));
   CHECK(t.run({"loads", "--elevaton=30deg"}) == kExitUsage);
   CHECK_THAT(t.err.str(), Contains("'--elevation'"));
+  Tool v;  // an option's value is not taken for a misspelt command
+  CHECK(v.run({"--domain", "5", "--hold", "2s", "lods"}) == kExitUsage);
+  CHECK_THAT(v.err.str(),
+             Contains("unknown command 'lods'") && !Contains("'5'") && !Contains("'2s'"));
+  Tool w;
+  CHECK(w.run({"--domian", "5", "jump"}) == kExitUsage);
+  CHECK_THAT(w.err.str(),
+             Contains("'--domain'") && !Contains("'5'") && Contains("unknown command 'jump'"));
+  CHECK(t.run({"jump"}) == kExitUsage);
+  CHECK_THAT(t.err.str(), Contains("unknown command 'jump'") && Contains("commands: loads"));
   CHECK(t.run({"--zzzzzz"}) == kExitUsage);
   CHECK_THAT(t.err.str(), !Contains("did you mean"));
 }

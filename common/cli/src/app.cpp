@@ -84,8 +84,12 @@ std::vector<std::string> hints(const CLI::App& app, const std::vector<std::strin
     } else if (!commands.empty() && !command_given) {
       // The first word that is no command is the misspelt one; the rest are its arguments.
       const auto near = closest(a, commands);
-      out.push_back("unknown command '" + a + "'" +
-                    (near.empty() ? std::string() : "; did you mean '" + near.front() + "'?"));
+      std::string all;
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+        all += (all.empty() ? "" : ", ") + sub->get_name();
+      out.push_back(
+          "unknown command '" + a + "'" +
+          (near.empty() ? " (commands: " + all + ")" : "; did you mean '" + near.front() + "'?"));
       command_given = true;
     }
   }

@@ -32,20 +32,27 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// Every option name ("--domain", "-h") of `app` and its subcommands, with whether it takes a
-// value, and every subcommand name.
-void collectNames(const CLI::App& app, std::vector<std::pair<std::string, bool>>& options,
+struct NamedOption {
+  std::string name;       ///< "--domain", "-h"
+  bool takes_value;       ///< the next word is its value
+  const CLI::App* owner;  ///< the (sub)command it belongs to
+};
+
+// Every option of `app` and its subcommands, and every subcommand name.
+void collectNames(const CLI::App& app, std::vector<NamedOption>& options,
                   std::vector<std::string>& commands) {
   for (const CLI::Option* o : app.get_options()) {
     const bool value = o->get_type_size() != 0;
-    for (const auto& n : o->get_lnames()) options.emplace_back("--" + n, value);
-    for (const auto& n : o->get_snames()) options.emplace_back("-" + n, value);
+    for (const auto& n : o->get_lnames()) options.push_back({"--" + n, value, &app});
+    for (const auto& n : o->get_snames()) options.push_back({"-" + n, value, &app});
   }
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     commands.push_back(sub->get_name());
     collectNames(*sub, options, commands);
   }
 }
+
+std::string commandPath(const CLI::App& app);
 
 bool looksLikeOption(const std::string& tok) {
   if (tok.size() < 2 || tok[0] != '-') return false;
@@ -55,10 +62,14 @@ bool looksLikeOption(const std::string& tok) {
 
 // The hints printed after a usage error: each unknown option or command with its closest names.
 std::vector<std::string> hints(const CLI::App& app, const std::vector<std::string>& args) {
-  std::vector<std::pair<std::string, bool>> options;
+  std::vector<NamedOption> options;
   std::vector<std::string> commands, names, out;
   collectNames(app, options, commands);
-  for (const auto& [n, value] : options) names.push_back(n);
+  for (const auto& o : options) names.push_back(o.name);
+  // The command chain the user selected: an option of another command is misplaced, not unknown.
+  std::vector<const CLI::App*> chain = {&app};
+  for (auto subs = app.get_subcommands(); !subs.empty(); subs = subs.front()->get_subcommands())
+    chain.push_back(subs.front());
   const auto isCommand = [&](const std::string& a) {
     return std::find(commands.begin(), commands.end(), a) != commands.end();
   };
@@ -69,15 +80,27 @@ std::vector<std::string> hints(const CLI::App& app, const std::vector<std::strin
     if (looksLikeOption(a)) {
       const std::size_t eq = a.find('=');
       const std::string name = a.substr(0, eq);
-      const auto known = std::find_if(options.begin(), options.end(),
-                                      [&](const auto& o) { return o.first == name; });
+      std::vector<const NamedOption*> known;
+      for (const auto& o : options)
+        if (o.name == name) known.push_back(&o);
       // The next word is this option's value: for a known option that takes one, and for an
       // unknown option when the word is no command (a guess, but "--domian 5" is the usual case).
-      const bool takes_next = eq == std::string::npos && i + 1 < args.size() &&
-                              !looksLikeOption(args[i + 1]) &&
-                              (known != options.end() ? known->second : !isCommand(args[i + 1]));
+      const bool takes_next =
+          eq == std::string::npos && i + 1 < args.size() && !looksLikeOption(args[i + 1]) &&
+          (!known.empty() ? known.front()->takes_value : !isCommand(args[i + 1]));
       if (takes_next) ++i;
-      if (known != options.end()) continue;
+      const bool here = std::any_of(known.begin(), known.end(), [&](const NamedOption* o) {
+        return std::find(chain.begin(), chain.end(), o->owner) != chain.end();
+      });
+      if (here) continue;
+      if (!known.empty()) {
+        std::string owners;
+        for (const NamedOption* o : known)
+          owners += (owners.empty() ? "'" : ", '") + commandPath(*o->owner) + "'";
+        out.push_back("'" + name + "' is not an option of '" + commandPath(*chain.back()) +
+                      "'; it belongs to " + owners);
+        continue;
+      }
       const auto near = closest(name, names);
       out.push_back("unknown option '" + name + "'" +
                     (near.empty() ? std::string() : "; did you mean '" + near.front() + "'?"));

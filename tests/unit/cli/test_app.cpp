@@ -90,6 +90,10 @@ TEST_CASE("a misspelt option or command gets the closest valid one", "[cli][app]
   CHECK(v.run({"--domain", "5", "--hold", "2s", "lods"}) == kExitUsage);
   CHECK_THAT(v.err.str(),
              Contains("unknown command 'lods'") && !Contains("'5'") && !Contains("'2s'"));
+  Tool m;  // an option of another command is misplaced, not unknown
+  CHECK(m.run({"joint-angles", "--elevation", "30deg"}) == kExitUsage);
+  CHECK_THAT(m.err.str(), Contains("'--elevation' is not an option of 'tool joint-angles'") &&
+                              Contains("it belongs to 'tool loads'"));
   Tool w;
   CHECK(w.run({"--domian", "5", "jump"}) == kExitUsage);
   CHECK_THAT(w.err.str(),

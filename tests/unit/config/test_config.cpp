@@ -187,7 +187,7 @@ TEST_CASE("a similar layout with its base joints on one circle is rejected with 
   INFO(e.what());
   CHECK(e.field() == "sensors.similar.base_joints");
   CHECK(e.line() == lineOf(path, "<- broken"));
-  CHECK(e.reason().find("Q") != std::string::npos);
+  CHECK(e.reason().find('Q') != std::string::npos);
 }
 
 TEST_CASE("home pose as a quaternion; a non-unit quaternion is an error on its line", "[config]") {

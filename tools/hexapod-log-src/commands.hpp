@@ -52,9 +52,10 @@ int replay(const Options& o);
 // Why `topic` has no samples: not in the recording (the real topics listed, closest first) or
 // none in the time range.
 std::string noTopic(Recording& rec, const std::string& topic);
-// Every selected field names a field of the type (else the real ones, closest first).
-void checkFields(const telemetry::TypeDecoder& dec, const std::string& topic,
-                 const std::vector<std::string>& fields);
+// Every selected field names a field of the type (else the real ones, closest first); returns
+// the selection with the plot names the `fields` verb shows ("estimated.x") as field paths.
+std::vector<std::string> checkFields(const telemetry::TypeDecoder& dec, const std::string& topic,
+                                     const std::vector<std::string>& fields);
 // The decoder of the topic's type (the first sample's), or an error naming what is missing.
 const telemetry::TypeDecoder& topicDecoder(Recording& rec, const std::string& topic);
 // Axis names of the pose types: "target.translation_m[0]" -> "target.x", "pose.quaternion[0]"

@@ -68,7 +68,8 @@ std::string seconds(double s) {
 
 }  // namespace
 
-int exportTopic(const Options& o) {
+int exportTopic(const Options& given) {
+  Options o = given;
   if (o.format == "mcap") return exportMcap(o);
   if (o.topic.empty()) {
     fmt::print(stderr, "hexapod-log export: --topic is required for --format {}\n", o.format);
@@ -113,7 +114,7 @@ int exportTopic(const Options& o) {
             fmt::print(stderr, "hexapod-log export: {}: {}; exporting raw payloads (hex)\n",
                        o.topic, rec.why(s.type_name()));
           } else {
-            checkFields(*dec, o.topic, o.fields);
+            o.fields = checkFields(*dec, o.topic, o.fields);
           }
         }
         bool ok = true;

@@ -77,7 +77,8 @@ constexpr std::size_t kMaxPanels = 24;
 
 }  // namespace
 
-int plot(const Options& o) {
+int plot(const Options& given) {
+  Options o = given;
   if (o.topic.empty() || o.fields.empty()) {
     fmt::print(stderr, "hexapod-log plot: --topic and --fields are required\n");
     return 2;
@@ -92,7 +93,7 @@ int plot(const Options& o) {
   const TimeBase base = parseTimeBase(o.time);        // throws UsageError
   Recording rec(o.path);
   const auto& dec = topicDecoder(rec, o.topic);
-  checkFields(dec, o.topic, o.fields);
+  o.fields = checkFields(dec, o.topic, o.fields);
   SampleClock clock(rec, dec, base);
 
   std::vector<std::string> columns;  // field paths, in the type's order

@@ -75,19 +75,29 @@ std::string noTopic(Recording& rec, const std::string& topic) {
                      closestList(topic, names));
 }
 
-void checkFields(const telemetry::TypeDecoder& dec, const std::string& topic,
-                 const std::vector<std::string>& fields) {
-  for (const auto& f : fields) {
+std::vector<std::string> checkFields(const telemetry::TypeDecoder& dec, const std::string& topic,
+                                     const std::vector<std::string>& fields) {
+  std::vector<std::string> resolved;
+  for (const auto& given : fields) {
+    std::string f = given;
     bool found = false;
     for (const auto& c : dec.columns()) {
       if (fieldSelected({f}, c.name) || fieldSelected({asColumn(f)}, c.name)) found = true;
     }
+    for (const auto& c : dec.columns()) {
+      if (!found && plotName(c.name) == f) {
+        f = c.name;
+        found = true;
+      }
+    }
+    resolved.push_back(f);
     if (!found) {
       throw std::runtime_error(
           fmt::format("no field '{}' in {} ({}); its fields (closest first): {}", f, topic,
                       dec.typeName(), closestList(f, selectable(dec))));
     }
   }
+  return resolved;
 }
 
 const telemetry::TypeDecoder& topicDecoder(Recording& rec, const std::string& topic) {

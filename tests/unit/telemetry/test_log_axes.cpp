@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 
+#include <hexapod/idl/PlatformStatePubSubTypes.h>
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <hexapod/idl/SimPubSubTypes.h>
 #include <hexapod/idl/register_types.hpp>
@@ -57,7 +58,8 @@ void makeRun(const fs::path& dir, bool lockstep) {
   o.fsync_on_rotate = false;
   SegmentWriter w(o, {}, 0);
   REQUIRE(w.ok());
-  for (const char* t : {"hexapod::msg::SensorLengths", "hexapod::msg::SimSensorReadings"}) {
+  for (const char* t : {"hexapod::msg::SensorLengths", "hexapod::msg::SimSensorReadings",
+                        "hexapod::msg::PlatformState"}) {
     pb::TypeDefinition def;
     REQUIRE(describeType(t, def));
     w.addType(def, 0);
@@ -82,6 +84,11 @@ void makeRun(const fs::path& dir, bool lockstep) {
         w.write(sample("hexapod/SensorLengths", "hexapod::msg::SensorLengths",
                        payloadOf<hexapod::msg::SensorLengthsPubSubType>(l), step, wall + 500, rx),
                 0));
+    hexapod::msg::PlatformState p;
+    p.pose().position_m()[0] = 1e-3 * static_cast<double>(step);
+    REQUIRE(w.write(sample("hexapod/PlatformState", "hexapod::msg::PlatformState",
+                           payloadOf<hexapod::msg::PlatformStatePubSubType>(p), step, wall, wall),
+                    0));
   }
 }
 
@@ -172,6 +179,11 @@ TEST_CASE("wrong names are answered with the real ones, closest first", "[teleme
   } catch (const std::runtime_error& e) {
     CHECK(std::string(e.what()).find("closest first): length_m,") != std::string::npos);
   }
+  // The plot names the `fields` verb shows select too, as the field paths they stand for.
+  const auto& pose = topicDecoder(rec, "hexapod/PlatformState");
+  CHECK(checkFields(pose, "hexapod/PlatformState", {"pose.x", "pose.qw", "header"}) ==
+        std::vector<std::string>{"pose.position_m[0]", "pose.quaternion[0]", "header"});
+  CHECK_THROWS_AS(checkFields(pose, "hexapod/PlatformState", {"pose.w"}), std::runtime_error);
   const std::string why = noTopic(rec, "hexapod/SensorLength");
   CHECK(why.find("closest first): hexapod/SensorLengths, ") != std::string::npos);
   CHECK_THROWS_AS(topicDecoder(rec, "nope"), std::runtime_error);

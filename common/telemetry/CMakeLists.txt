@@ -24,4 +24,4 @@ add_library(hexapod_telemetry_dds dds/src/raw_type.cpp dds/src/type_objects.cpp 
   dds/src/decode_walk.cpp dds/src/type_idl.cpp)
 add_library(hexapod::telemetry_dds ALIAS hexapod_telemetry_dds)
 target_include_directories(hexapod_telemetry_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include)
-target_link_libraries(hexapod_telemetry_dds PUBLIC hexapod::telemetry fastrtps fastcdr)
+target_link_libraries(hexapod_telemetry_dds PUBLIC hexapod::telemetry fastrtps fastcdr PRIVATE fmt::fmt)

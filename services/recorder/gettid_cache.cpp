@@ -17,6 +17,9 @@
 #include <cstring>
 #include <mutex>
 
+// Patching a GOT slot is address arithmetic by nature: the casts between integers and pointers
+// below are the point, not an optimisation loss.
+// NOLINTBEGIN(performance-no-int-to-ptr)
 namespace hexapod::recorder {
 
 namespace {
@@ -173,3 +176,4 @@ int enableGettidCache(std::string* why_not) {
 }
 
 }  // namespace hexapod::recorder
+// NOLINTEND(performance-no-int-to-ptr)

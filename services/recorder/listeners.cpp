@@ -85,7 +85,7 @@ void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
 // the record rate. Freshness is judged on the writer's clock: a writer host whose clock is off
 // by more than 0.5 ms makes every sample look old (or from the future): no pauses, only more
 // wakes. The socket buffer (8 MiB) holds ~0.4 s of the loop's samples.
-void Recorder::TopicReader::paceReceive(std::int64_t newest_source_ns) {
+void Recorder::TopicReader::paceReceive(std::int64_t newest_source_ns) const {
   const double pause = owner->s_.receive_batch_s;
   if (pause <= 0 || newest_source_ns <= 0) return;
   const std::int64_t age = wallClockNs() - newest_source_ns;

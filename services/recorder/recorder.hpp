@@ -94,7 +94,7 @@ class Recorder {
     std::atomic<int> matched{0};
 
     void on_data_available(fdds::DataReader* r) override;
-    void paceReceive(std::int64_t newest_source_ns);
+    void paceReceive(std::int64_t newest_source_ns) const;
     void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
     void on_requested_incompatible_qos(fdds::DataReader*,
                                        const fdds::RequestedIncompatibleQosStatus& s) override;

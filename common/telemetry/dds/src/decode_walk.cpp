@@ -155,8 +155,7 @@ struct Walker {
       case Node::Kind::Struct:
         for (std::size_t m = 0; m < n.members.size(); ++m) {
           const auto& [id, f] = n.member_ids[m];
-          value(*n.members[m], d, id, path.empty() ? f : path + "." + f,
-                col.empty() ? f : col + "." + f);
+          value(*n.members[m], d, id, joinPath(path, f), joinPath(col, f));
         }
         return;
       case Node::Kind::Array: {
@@ -187,7 +186,7 @@ struct Walker {
 std::string arrayIndex(const Node& n, std::uint64_t k) {
   std::string s;
   for (std::size_t d = n.dims.size(); d-- > 0;) {
-    s = index(k % n.dims[d]) + s;
+    s.insert(0, index(k % n.dims[d]));
     k /= n.dims[d];
   }
   return s;

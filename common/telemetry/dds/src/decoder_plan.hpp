@@ -20,6 +20,15 @@ namespace detail {
 
 namespace ft = eprosima::fastrtps::types;
 
+/// "a.b" from a path and a member name ("b" when the path is empty): one allocation.
+inline std::string joinPath(const std::string& path, const std::string& member) {
+  if (path.empty()) return member;
+  std::string out;
+  out.reserve(path.size() + 1 + member.size());
+  out.append(path).append(1, '.').append(member);
+  return out;
+}
+
 struct Node {
   enum class Kind { Leaf, Struct, Array, Sequence };
   Kind kind = Kind::Leaf;

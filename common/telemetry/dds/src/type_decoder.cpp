@@ -99,7 +99,7 @@ void TypeDecoder::Impl::columnsOf(const Node& n, const std::string& col, bool in
     case Node::Kind::Struct:
       for (std::size_t m = 0; m < n.members.size(); ++m) {
         const std::string& f = n.member_ids[m].second;
-        columnsOf(*n.members[m], col.empty() ? f : col + "." + f, in_seq);
+        columnsOf(*n.members[m], detail::joinPath(col, f), in_seq);
       }
       return;
     case Node::Kind::Array: {

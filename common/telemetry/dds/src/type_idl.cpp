@@ -11,6 +11,8 @@
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>
 
+#include <fmt/format.h>
+
 #include <map>
 #include <set>
 
@@ -60,8 +62,7 @@ struct IdlWriter {
     switch (t->get_kind()) {
       case ft::TK_SEQUENCE: {
         std::string inner_suffix;
-        const std::string e =
-            spec(t->get_descriptor()->get_element_type(), inner_suffix, depth + 1);
+        std::string e = spec(t->get_descriptor()->get_element_type(), inner_suffix, depth + 1);
         // An element that is itself an array needs a typedef in IDL; none of the supported
         // types has one (the checker refuses it), so the element's suffix is always empty here.
         if (!inner_suffix.empty()) throw DecodeError("idl: sequence of arrays");
@@ -120,7 +121,7 @@ struct IdlWriter {
           std::string suffix;
           const std::string s = spec(m->get_descriptor()->get_type(), suffix, depth + 1);
           const std::string key = m->get_descriptor()->annotation_is_key() ? "@key " : "";
-          body += "  " + key + s + " " + m->get_name() + suffix + ";\n";
+          body += fmt::format("  {}{} {}{};\n", key, s, m->get_name(), suffix);
         }
         body += "};\n";
       }

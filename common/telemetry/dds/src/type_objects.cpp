@@ -212,6 +212,7 @@ std::vector<std::unique_ptr<LoadedType>> checkDefinition(const pb::TypeDefinitio
   visit(0, 0);
   // Dependencies first, the type itself last.
   std::vector<std::unique_ptr<LoadedType>> sorted;
+  sorted.reserve(order.size());
   for (const auto i : order) sorted.push_back(std::move(types[i]));
   return sorted;
 }

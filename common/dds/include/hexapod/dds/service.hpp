@@ -143,8 +143,8 @@ int serviceMain(const char* name, int argc, char** argv,
 /// (printed on `err`). What serviceMain does first; tests call it directly.
 std::optional<int> parseServiceArgs(const char* name, const std::vector<std::string>& args,
                                     const std::vector<ServiceOption>& options,
-                                    const std::string& description, ServiceArgs& out,
-                                    std::ostream& out_stream, std::ostream& err_stream);
+                                    const std::string& description, ServiceArgs& a,
+                                    std::ostream& out, std::ostream& err);
 
 /// The whole main() of a service: serviceMain around "load and validate the config (which
 /// fills the context), start logging, create the participant, construct the service, stop it on

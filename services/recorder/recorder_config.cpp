@@ -20,11 +20,14 @@ namespace fs = std::filesystem;
 constexpr bool kGettidCacheDefault = true;
 
 double secondsOption(const std::string& name, const std::string& v) {
+  const auto refuse = [&] {
+    return dds::UsageError(name + " " + v + ": must be a number of seconds > 0");
+  };
+  if (v.empty()) throw refuse();
   char* end = nullptr;
   errno = 0;
-  const double s = v.empty() ? NAN : std::strtod(v.c_str(), &end);
-  if (v.empty() || errno != 0 || *end != '\0' || !std::isfinite(s) || s <= 0)
-    throw dds::UsageError(name + " " + v + ": must be a number of seconds > 0");
+  const double s = std::strtod(v.c_str(), &end);
+  if (errno != 0 || end == nullptr || *end != '\0' || !std::isfinite(s) || s <= 0) throw refuse();
   return s;
 }
 

@@ -98,7 +98,7 @@ void Recorder::writeItem(const Item& it, const Queue& q, std::int64_t now) {
 void Recorder::writerLoop() {
   Queue batch;
   batch.items.reserve(16384);
-  batch.bytes.reserve(16384 * 256);
+  batch.bytes.reserve(std::size_t{16384} * 256);
   while (true) {
     {
       std::unique_lock<std::mutex> l(q_mutex_);

@@ -48,6 +48,7 @@ set_tests_properties(two_hosts_loop PROPERTIES LABELS "integration;netns" SKIP_R
 # --help, --version, misspelt options, bad --domain values. No DDS participant is created.
 hexapod_add_test(NAME test_integration_cli
   SOURCES test_cli.cpp
+  LIBS fmt::fmt
   LABELS integration
   TIMEOUT 120)
 target_compile_definitions(test_integration_cli PRIVATE

@@ -46,7 +46,7 @@ struct System {
                          "hexapod.participant", "integration-test", 0});
     monitor = std::make_unique<dds::Monitor>(*node);
   }
-  bool ready() {
+  bool ready() const {
     return monitor->waitReady({"hexapod_sim", "encoder_io", "state_estimator", "controller",
                                "actuator_io", "trajectory_planner"},
                               std::chrono::seconds(30)) &&
@@ -67,7 +67,7 @@ struct System {
   /// Sends a command, waits for its final ack; returns the ack result.
   msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0},
                          std::array<double, 3> r = {0, 0, 0},
-                         std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
+                         std::chrono::milliseconds timeout = std::chrono::seconds(60)) const {
     msg::HexapodCommand c;
     c.kind(kind);
     c.target().translation_m(t);

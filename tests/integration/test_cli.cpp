@@ -2,6 +2,7 @@
 // (hexapod::cli): --help on stdout with exit 0 and every option described, --version, a
 // misspelt option named with the closest one, a bad --domain named, all exit 2 on stderr.
 // None of these starts a DDS participant: every case ends before the config is read.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -94,7 +95,8 @@ TEST_CASE("cli: a service refuses a misspelt option and a bad --domain, naming i
     for (const std::string bad : {"-5", "5x", "233"}) {
       const Run d = run(s, {"--config", cfg, "--domain", bad});
       CHECK(d.code == 2);
-      CHECK_THAT(d.err, Contains(s + ": --domain: '" + bad + "'") && Contains("0 to 232"));
+      CHECK_THAT(d.err,
+                 Contains(fmt::format("{}: --domain: '{}'", s, bad)) && Contains("0 to 232"));
     }
     const Run prio = run(s, {"--config", cfg, "--rt-priority", "0"});
     CHECK(prio.code == 2);

@@ -52,7 +52,7 @@ Result runService(const std::string& service, const std::string& config, int dom
 }
 
 std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string path = dir + "/" + name;
+  std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
 }

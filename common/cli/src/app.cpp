@@ -96,9 +96,10 @@ std::vector<std::string> hints(const CLI::App& app, const std::vector<std::strin
       if (!known.empty()) {
         std::string owners;
         for (const NamedOption* o : known)
-          owners += (owners.empty() ? "'" : ", '") + commandPath(*o->owner) + "'";
-        out.push_back("'" + name + "' is not an option of '" + commandPath(*chain.back()) +
-                      "'; it belongs to " + owners);
+          owners.append(owners.empty() ? "'" : ", '").append(commandPath(*o->owner)).append("'");
+        std::string hint = "'" + name + "' is not an option of '";
+        hint.append(commandPath(*chain.back())).append("'; it belongs to ").append(owners);
+        out.push_back(std::move(hint));
         continue;
       }
       const auto near = closest(name, names);

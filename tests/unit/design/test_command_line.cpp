@@ -18,7 +18,7 @@ struct Result {
   Invocation in;
 };
 
-Result parse(std::vector<std::string> args) {
+Result parse(const std::vector<std::string>& args) {
   Result r;
   std::ostringstream out, err;
   CLI::App app("", "hexapod-design");

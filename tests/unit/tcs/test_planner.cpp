@@ -129,7 +129,7 @@ TEST_CASE("planner: malformed, duplicate, stale and unknown commands are rejecte
   Rig r;
   r.enable();
   r.run(1.0);  // valid_until <= 0 means "no deadline": let the clock pass 0.5 s
-  auto reason = [&](Command c) {
+  auto reason = [&](const Command& c) {
     const auto state = r.planner.state();
     const auto a = r.send(c);
     REQUIRE(a.size() == 1);

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <functional>
+#include <ranges>
 #include <string>
 #include <vector>
 
@@ -113,8 +114,8 @@ struct Rig {
   }
   /// The latest ack of a command (Rejected if none).
   std::optional<Ack> last(std::uint64_t id) const {
-    for (auto it = acks.rbegin(); it != acks.rend(); ++it)
-      if (it->command_id == id) return *it;
+    for (const Ack& a : std::views::reverse(acks))
+      if (a.command_id == id) return a;
     return std::nullopt;
   }
   bool finalAck(std::uint64_t id) const {

@@ -86,6 +86,7 @@ struct Path {
 
 std::vector<Pose> sweep(const Path& path, int n) {
   std::vector<Pose> out;
+  out.reserve(static_cast<std::size_t>(std::max(n, 0)));
   for (int k = 0; k < n; ++k) out.push_back(path.at(2 * M_PI * k / n));
   return out;
 }
@@ -127,6 +128,7 @@ Figures run(const std::vector<Pose>& poses, const LegSet& legs, int repeat, Solv
             const std::vector<char>* timed = nullptr) {
   using clock = std::chrono::steady_clock;
   std::vector<Vector6d> lengths;
+  lengths.reserve(poses.size());
   for (const auto& p : poses) lengths.push_back(legLengths(legs, p));
   Figures f;
   std::vector<double> times, times_c;

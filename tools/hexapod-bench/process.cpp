@@ -51,6 +51,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
       ::dup2(::fileno(f), 2);
     }
     std::vector<char*> a;
+    a.reserve(argv.size() + 1);
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
     ::execv(a[0], a.data());

@@ -67,7 +67,7 @@ fs::path recorderConfig(const fs::path& work, const std::string& gettid) {
       line.replace(at, 4, "\"" + deploy.string() + "/");
     text += line + "\n";
   }
-  const fs::path copy = work / "recorder.pbtxt";
+  fs::path copy = work / "recorder.pbtxt";
   std::ofstream(copy) << text << "gettid_cache: " << (gettid == "on" ? "true" : "false") << "\n";
   return copy;
 }

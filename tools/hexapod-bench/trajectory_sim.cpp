@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ranges>
 #include <stdexcept>
 
 namespace hexapod::bench::traj {
@@ -97,10 +98,10 @@ tcs::Ack Sim::send(tcs::Command c) {
 }
 
 std::optional<tcs::Ack> Sim::final(std::uint64_t id) const {
-  for (auto it = acks.rbegin(); it != acks.rend(); ++it)
-    if (it->command_id == id && it->result != tcs::AckResult::Accepted &&
-        it->result != tcs::AckResult::InProgress)
-      return *it;
+  for (const tcs::Ack& a : std::views::reverse(acks))
+    if (a.command_id == id && a.result != tcs::AckResult::Accepted &&
+        a.result != tcs::AckResult::InProgress)
+      return a;
   return std::nullopt;
 }
 

@@ -57,7 +57,7 @@ std::vector<Section> analyseResolution(const Context& c) {
   s.notes.push_back(
       "steps: " + motionText(c.options.steps) +
       " (rotations about fixed base axes through the pivot); exact inverse kinematics");
-  s.notes.push_back(
+  s.notes.emplace_back(
       "second-order effects show where the first-order change is ~0 (the paper's 0.0001 entries)");
   for (int k = 0; k < 2; ++k) {
     const design::LegSetModel& set = legSet(c, k);
@@ -72,7 +72,7 @@ std::vector<Section> analyseResolution(const Context& c) {
     }
     for (int n = 0; n < 6; ++n) {
       std::vector<Cell> row = {legLabel(n)};
-      for (int i = 0; i < 6; ++i) row.push_back(T(n, i));
+      for (int i = 0; i < 6; ++i) row.emplace_back(T(n, i));
       t.add(row);
     }
     s.tables.push_back(t);
@@ -90,12 +90,12 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
     Section s;
     s.title = "Platform resolution from one " + set.name + " resolution step of " +
               fmt::format("{:.4g}", r * 1e9) + " nm";
-    s.notes.push_back(
+    s.notes.emplace_back(
         "worst case: every leg off by up to one step with the worst signs, r * sum_n |J^-1(k,n)|;");
-    s.notes.push_back(
+    s.notes.emplace_back(
         "1-sigma: independent leg errors of 1-sigma r, r * |row k of J^-1|. J = d lengths / d "
         "motion");
-    s.notes.push_back(
+    s.notes.emplace_back(
         "(translations of the pivot, rotations about it). inf: the legs are singular there (cond > "
         "1e10).");
     Table worst, sigma;
@@ -115,8 +115,8 @@ std::vector<Section> analyseReverseResolution(const Context& c) {
       singular += res.singular;
       std::vector<Cell> rw = {p.label, res.condition}, rs = {p.label, res.condition};
       for (int i = 0; i < 6; ++i) {
-        rw.push_back(res.worst_case(i));
-        rs.push_back(res.one_sigma(i));
+        rw.emplace_back(res.worst_case(i));
+        rs.emplace_back(res.one_sigma(i));
       }
       worst.add(rw);
       sigma.add(rs);
@@ -148,9 +148,9 @@ std::vector<Section> analyseJointAngles(const Context& c) {
   s.title = "Joint angles over a move";
   s.notes.push_back("from: " + motionText(from) + " (relative to home)");
   s.notes.push_back("to:   " + motionText(to));
-  s.notes.push_back(
+  s.notes.emplace_back(
       "swing = acos((Lf^2 + L0^2 - D^2) / (2 Lf L0)) (paper eq. 2 with the division it lacks);");
-  s.notes.push_back(
+  s.notes.emplace_back(
       "from axis = angle between the leg at 'to' and the joint's mounting axis (what the limit "
       "applies to)");
   noteLimits(c, pf, s);

@@ -26,7 +26,7 @@ std::vector<Section> analyseLoads(const Context& c) {
                     fmt::format("{:.4g}", payload.mass * 9.80665 / 1e3) + " kN");
   s.notes.push_back(c.options.at ? "pose: " + motionText(*c.options.at) + " from home"
                                  : "pose: home");
-  s.notes.push_back(
+  s.notes.emplace_back(
       "+ = compression (the leg pushes the platform away from the base); elevation 90 deg = "
       "zenith");
   noteLimits(c, pose, s);
@@ -41,7 +41,7 @@ std::vector<Section> analyseLoads(const Context& c) {
   }
   for (int n = 0; n < 6; ++n) {
     std::vector<Cell> row = {legLabel(n)};
-    for (const auto& f : forces) row.push_back(f(n));
+    for (const auto& f : forces) row.emplace_back(f(n));
     t.add(row);
   }
   for (std::size_t i = 0; i < elevations.size(); ++i) {
@@ -65,7 +65,7 @@ std::vector<Section> analyseStiffness(const Context& c) {
       "axial stiffness per actuator " + fmt::format("{:.4g}", c.geometry.actuator_axial_stiffness) +
       " N/m (series combination, paper eq. 4); " +
       (c.options.at ? "pose: " + motionText(*c.options.at) : std::string("pose: home")));
-  s.notes.push_back(
+  s.notes.emplace_back(
       "K = J^T diag(k) J; blocks [N/m, N/rad; N m/m, N m/rad]; symmetric positive definite");
   noteLimits(c, pose, s);
   auto matrixTable = [](const std::string& title, const Matrix6d& M) {
@@ -77,7 +77,7 @@ std::vector<Section> analyseStiffness(const Context& c) {
     const double tiny = 1e-12 * M.cwiseAbs().maxCoeff();  // rounding noise shows as 0
     for (int i = 0; i < 6; ++i) {
       std::vector<Cell> row = {std::string(design::axisName(i))};
-      for (int j = 0; j < 6; ++j) row.push_back(std::abs(M(i, j)) < tiny ? 0.0 : M(i, j));
+      for (int j = 0; j < 6; ++j) row.emplace_back(std::abs(M(i, j)) < tiny ? 0.0 : M(i, j));
       t.add(row);
     }
     return t;
@@ -116,7 +116,7 @@ std::vector<Section> analyseStiffness(const Context& c) {
     m.head<3>() = d.head<3>() + d.tail<3>().cross(r);
     m.tail<3>() = d.tail<3>();
     std::vector<Cell> row = {fmt::format("{:.0f} deg", e / kDeg)};
-    for (int i = 0; i < 6; ++i) row.push_back(m(i));
+    for (int i = 0; i < 6; ++i) row.emplace_back(m(i));
     sag.add(row);
   }
   s.tables.push_back(sag);

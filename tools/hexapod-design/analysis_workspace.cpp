@@ -45,7 +45,7 @@ std::vector<Section> analyseWorkspace(const Context& c) {
                   ? "Workspace slice X-Z at Y = 0 (paper Figure 4)"
                   : "Workspace slice X-Y at Z = home " + fmt::format("{:+.4g}", o.offset * 1e3) +
                         " mm (paper Figure 5)";
-    s.notes.push_back(
+    s.notes.emplace_back(
         "translations of the platform from home without rotation; limits (joint angles from the "
         "mounting axes, clearance between any two legs: actuators, sensors, actuator-sensor):");
     for (const auto& line : captionLines(c.model)) s.notes.push_back("  " + line);

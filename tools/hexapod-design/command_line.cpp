@@ -2,6 +2,8 @@
 
 #include "hexapod/cli/quantity.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace hexapod::design_tool {
@@ -193,9 +195,10 @@ std::string usageProblem(const CLI::App& app, const std::vector<std::string>& ar
     std::string owners;
     for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; }))
       if (s->get_option_no_throw(name) != nullptr)
-        owners += (owners.empty() ? "" : ", ") + s->get_name();
+        owners.append(owners.empty() ? "" : ", ").append(s->get_name());
     if (!owners.empty())
-      return name + " does not apply to '" + sub->get_name() + "'; it is an option of " + owners;
+      return fmt::format("{} does not apply to '{}'; it is an option of {}", name, sub->get_name(),
+                         owners);
   }
   return "";
 }

@@ -137,7 +137,7 @@ std::string line(const json& j) { return j.dump(-1, ' ', false, json::error_hand
 std::string errorLine(const std::string& what) { return line({{"error", what}}); }
 
 Vector6d lengths(const json& v, const std::string& where) {
-  const Vector6d l = vector6(v, where);
+  Vector6d l = vector6(v, where);
   for (int i = 0; i < 6; ++i) {
     if (!(l(i) > 0)) bad(where + "[" + std::to_string(i) + "]: a length must be > 0");
   }

@@ -10,6 +10,6 @@ bool isCommand(const std::string& command);
 /// Answers one request line of `command`. Never throws; a malformed or impossible request
 /// gives {"error": "..."}. No NaN or inf in the output (an infinite condition number is
 /// written as 1.7976931348623157e+308).
-std::string handleRequest(const std::string& command, const std::string& line);
+std::string handleRequest(const std::string& command, const std::string& text);
 
 }  // namespace hexapod::kin

@@ -44,8 +44,8 @@ struct Options {
 int info(const Options& o);
 int topics(const Options& o);
 int fields(const Options& o);
-int exportTopic(const Options& o);
-int plot(const Options& o);
+int exportTopic(const Options& given);
+int plot(const Options& given);
 int replay(const Options& o);
 
 // Checks shared by the verbs (topics.cpp). Each throws std::runtime_error with the message.

@@ -142,7 +142,8 @@ UnitChoice parseUnits(const std::vector<std::string>& units) {
     }
     std::string& slot = length ? c.length : c.angle;
     if (!slot.empty() && slot != u)
-      throw UsageError("--unit " + u + ": a unit of that kind is already given (" + slot + ")");
+      throw UsageError(
+          fmt::format("--unit {}: a unit of that kind is already given ({})", u, slot));
     slot = u;
   }
   return c;

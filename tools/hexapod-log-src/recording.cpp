@@ -232,10 +232,12 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 std::vector<std::string> closestFirst(const std::string& wrong,
                                       std::vector<std::string> candidates) {
   std::vector<std::pair<std::size_t, std::string>> scored;
+  scored.reserve(candidates.size());
   for (auto& c : candidates) scored.emplace_back(editDistance(wrong, c), std::move(c));
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> out;
+  out.reserve(scored.size());
   for (auto& [d, c] : scored) out.push_back(std::move(c));
   return out;
 }

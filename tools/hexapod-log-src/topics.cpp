@@ -70,6 +70,7 @@ std::string noTopic(Recording& rec, const std::string& topic) {
   const auto topics = rec.topics();
   if (topics.count(topic)) return fmt::format("no samples of topic {} in the time range", topic);
   std::vector<std::string> names;
+  names.reserve(topics.size());
   for (const auto& [n, t] : topics) names.push_back(n);
   return fmt::format("no topic '{}' in {}; its topics (closest first): {}", topic, rec.path(),
                      closestList(topic, names));

@@ -1,5 +1,7 @@
 #include "args.hpp"
 
+#include <fmt/format.h>
+
 #include <climits>
 #include <cmath>
 #include <iterator>
@@ -70,8 +72,9 @@ void parseMove(const std::vector<std::string>& pos, Options& o) {
         keyValue(tok, "an axis value like x=10mm or rx=0.1deg (axes x y z rx ry rz)");
     int i = 0;
     while (i < 6 && k != axes[i]) ++i;
-    if (i == 6) throw UsageError("'" + tok + "': unknown axis '" + k + "' (axes: x y z rx ry rz)");
-    if (seen[i]) throw UsageError("'" + tok + "': axis " + k + " given twice");
+    if (i == 6)
+      throw UsageError(fmt::format("'{}': unknown axis '{}' (axes: x y z rx ry rz)", tok, k));
+    if (seen[i]) throw UsageError(fmt::format("'{}': axis {} given twice", tok, k));
     seen[i] = true;
     if (i < 3)
       o.translation[i] = cli::parseQuantity(v, Dimension::Length, 0, tok);
@@ -112,8 +115,8 @@ void parseLimits(const std::vector<std::string>& pos, Options& o) {
     for (const auto& c : keys)
       if (k == c.name) key = &c;
     if (!key)
-      throw UsageError("'" + tok + "': unknown limit '" + k +
-                       "' (vel acc jerk rvel racc rjerk wx wy wz wrot)");
+      throw UsageError(fmt::format(
+          "'{}': unknown limit '{}' (vel acc jerk rvel racc rjerk wx wy wz wrot)", tok, k));
     const double x = cli::parseQuantity(v, key->dim, key->per_s, tok);
     if (x < 0)
       throw UsageError("'" + tok + "': a limit cannot be negative (0 keeps the active value)");

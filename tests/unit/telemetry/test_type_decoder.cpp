@@ -196,9 +196,9 @@ TEST_CASE("units come from field-name suffixes", "[telemetry][decoder]") {
   CHECK(unitFromFieldName("translation_jerk_mps3") == "m/s^3");
   CHECK(unitFromFieldName("sensor_velocity_mps") == "m/s");
   CHECK(unitFromFieldName("loop_rate_hz") == "Hz");
-  CHECK(unitFromFieldName("quaternion") == "");
-  CHECK(unitFromFieldName("counter") == "");
-  CHECK(unitFromFieldName("_m") == "");  // a suffix alone is no name
+  CHECK(unitFromFieldName("quaternion").empty());
+  CHECK(unitFromFieldName("counter").empty());
+  CHECK(unitFromFieldName("_m").empty());  // a suffix alone is no name
 }
 
 TEST_CASE("every project type round-trips through its stored TypeObject", "[telemetry][decoder]") {

@@ -74,8 +74,7 @@ struct IdlWriter {
         for (std::uint32_t d = 0; d < t->get_bounds_size(); ++d)
           suffix += "[" + std::to_string(t->get_bounds(d)) + "]";
         std::string inner_suffix;
-        const std::string e =
-            spec(t->get_descriptor()->get_element_type(), inner_suffix, depth + 1);
+        std::string e = spec(t->get_descriptor()->get_element_type(), inner_suffix, depth + 1);
         suffix += inner_suffix;
         return e;
       }

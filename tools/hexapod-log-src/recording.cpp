@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "hexapod/cli/suggest.hpp"
 #include "hexapod/telemetry/framing.hpp"
 #include "hexapod/telemetry/writer.hpp"
 
@@ -210,30 +211,11 @@ std::vector<std::string> splitList(const std::string& s, char sep) {
 
 namespace hexapod::log {
 
-namespace {
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-}  // namespace
-
 std::vector<std::string> closestFirst(const std::string& wrong,
                                       std::vector<std::string> candidates) {
   std::vector<std::pair<std::size_t, std::string>> scored;
   scored.reserve(candidates.size());
-  for (auto& c : candidates) scored.emplace_back(editDistance(wrong, c), std::move(c));
+  for (auto& c : candidates) scored.emplace_back(cli::editDistance(wrong, c), std::move(c));
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<std::string> out;

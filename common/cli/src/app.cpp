@@ -17,6 +17,8 @@ std::string lower(std::string s) {
   return s;
 }
 
+}  // namespace
+
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -31,6 +33,8 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   }
   return row[b.size()];
 }
+
+namespace {
 
 struct NamedOption {
   std::string name;       ///< "--domain", "-h"

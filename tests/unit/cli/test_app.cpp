@@ -105,6 +105,9 @@ TEST_CASE("a misspelt option or command gets the closest valid one", "[cli][app]
 }
 
 TEST_CASE("closest() ranks by edit distance and knows prefixes", "[cli][app]") {
+  CHECK(editDistance("kitten", "sitting") == 3);
+  CHECK(editDistance("", "abc") == 3);
+  CHECK(editDistance("Topic", "topic") == 1);
   const std::vector<std::string> c = {"--domain", "--profile", "--hold", "--help"};
   CHECK(closest("--domian", c) == std::vector<std::string>{"--domain"});
   CHECK(closest("--prof", c).front() == "--profile");

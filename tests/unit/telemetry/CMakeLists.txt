@@ -23,7 +23,7 @@ set_source_files_properties(${dectest_src} PROPERTIES COMPILE_OPTIONS "-Wno-unus
 hexapod_add_test(NAME test_telemetry_dds
   SOURCES test_type_decoder.cpp test_type_idl.cpp test_fuzz_reader.cpp ${dectest_src}
     ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src/recording.cpp
-  LIBS hexapod::telemetry_dds hexapod::idl_types fmt::fmt
+  LIBS hexapod::telemetry_dds hexapod::idl_types hexapod::cli fmt::fmt
   LABELS unit
   TIMEOUT 600)
 target_include_directories(test_telemetry_dds PRIVATE ${dectest_gen} ${PROJECT_SOURCE_DIR}/tools/hexapod-log-src)

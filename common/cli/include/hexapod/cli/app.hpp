@@ -5,6 +5,7 @@
 // completion are generated from the same definitions (hidden --generate-man and
 // --generate-bash-completion; cmake/HexapodCli.cmake runs them at build time).
 #include "hexapod/cli/quantity.hpp"
+#include "hexapod/cli/suggest.hpp"
 
 #include <CLI/CLI.hpp>
 #include <iostream>

@@ -23,6 +23,7 @@
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <hexapod/idl/register_types.hpp>
 
+#include "cdr_payload.hpp"
 #include "hexapod/telemetry/framing.hpp"
 #include "hexapod/telemetry/type_decoder.hpp"
 #include "hexapod/telemetry/writer.hpp"
@@ -65,14 +66,6 @@ class Watchdog {
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
-
-template <class PubSub, class T>
-std::string payloadOf(T& x) {
-  PubSub pst;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(pst.getSerializedSizeProvider(&x)());
-  REQUIRE(pst.serialize(&x, &p));
-  return std::string(reinterpret_cast<const char*>(p.data), p.length);
-}
 
 pb::Record sample(const std::string& topic, const std::string& type, const std::string& payload,
                   std::uint64_t seq) {

@@ -14,6 +14,7 @@
 #include <hexapod/idl/SimPubSubTypes.h>
 #include <hexapod/idl/register_types.hpp>
 
+#include "cdr_payload.hpp"
 #include "commands.hpp"
 #include "hexapod/telemetry/writer.hpp"
 #include "plot_time.hpp"
@@ -24,14 +25,6 @@ using namespace hexapod::log;
 namespace fs = std::filesystem;
 
 namespace {
-
-template <class PubSub, class T>
-std::string payloadOf(T& x) {
-  PubSub pst;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(pst.getSerializedSizeProvider(&x)());
-  REQUIRE(pst.serialize(&x, &p));
-  return std::string(reinterpret_cast<const char*>(p.data), p.length);
-}
 
 constexpr std::int64_t kT0 = 1'700'000'000'000'000'000;
 

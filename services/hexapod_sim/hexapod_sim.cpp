@@ -9,6 +9,30 @@
 
 namespace hexapod::services {
 
+const char* faultName(msg::SimFaultKind k) noexcept {
+  switch (k) {
+    case msg::FAULT_NONE:
+      return "clear";
+    case msg::FAULT_SENSOR_STUCK:
+      return "sensor stuck";
+    case msg::FAULT_SENSOR_DROP:
+      return "sensor drop";
+    case msg::FAULT_SENSOR_JUMP:
+      return "sensor jump";
+    case msg::FAULT_SENSOR_NOISE:
+      return "sensor noise";
+    case msg::FAULT_SENSOR_DRIFT:
+      return "sensor drift";
+    case msg::FAULT_ACTUATOR_DEAD:
+      return "actuator dead";
+    case msg::FAULT_ACTUATOR_SATURATED:
+      return "actuator saturated";
+    case msg::FAULT_ACTUATOR_PARTIAL:
+      return "actuator partial";
+  }
+  return "unknown";
+}
+
 HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
   auto f = loadTextProtoFile<config::HexapodSimConfig>(args.config_file);
   const auto& m = f.message;
@@ -107,31 +131,46 @@ void HexapodSim::applyFaults() {
   }
   plant::Plant& plant = cycle_.plant();
   for (const auto& f : todo) {
-    const int ch = static_cast<int>(f.channel());
-    if (ch < 0 || ch > 5) continue;
-    spdlog::warn("fault injection: kind {} channel {} value {}", static_cast<int>(f.kind()), ch + 1,
-                 f.value());
-    switch (f.kind()) {
-      case msg::FAULT_NONE:
-        plant.clearFaults();
-        break;
-      case msg::FAULT_SENSOR_STUCK:
-        plant.injectSensorFault(ch, plant::SensorFault::Stuck);
-        break;
-      case msg::FAULT_SENSOR_DROP:
-        plant.injectSensorFault(ch, plant::SensorFault::Dropped);
-        break;
-      case msg::FAULT_SENSOR_JUMP:
-        plant.injectSensorFault(ch, plant::SensorFault::Jump, f.value());
-        break;
-      case msg::FAULT_ACTUATOR_DEAD:
-        plant.injectActuatorFault(ch, plant::ActuatorFault::Dead);
-        break;
-      case msg::FAULT_ACTUATOR_SATURATED:
-        plant.injectActuatorFault(ch, plant::ActuatorFault::Saturated, f.value() < 0 ? -1 : 1);
-        break;
+    try {
+      applyFault(plant, f);
+    } catch (const std::exception& e) {  // a bad channel or value: refused, the plant unchanged
+      spdlog::error("fault injection {} refused: {}", f.command_id(), e.what());
     }
   }
+}
+
+void HexapodSim::applyFault(plant::Plant& plant, const msg::SimFault& f) {
+  const int ch = static_cast<int>(f.channel());
+  const double v = f.value();
+  spdlog::warn("fault injection {}: {} channel {} value {}", f.command_id(), faultName(f.kind()),
+               ch + 1, v);
+  using plant::ActuatorFault;
+  using plant::SensorFault;
+  switch (f.kind()) {
+    case msg::FAULT_NONE:
+      if (f.channel() == 6)
+        plant.clearFaults();
+      else
+        plant.clearFaults(ch);
+      return;
+    case msg::FAULT_SENSOR_STUCK:
+      return plant.injectSensorFault(ch, SensorFault::Stuck);
+    case msg::FAULT_SENSOR_DROP:
+      return plant.injectSensorFault(ch, SensorFault::Dropped);
+    case msg::FAULT_SENSOR_JUMP:
+      return plant.injectSensorFault(ch, SensorFault::Jump, v);
+    case msg::FAULT_SENSOR_NOISE:
+      return plant.injectSensorFault(ch, SensorFault::Noise, v);
+    case msg::FAULT_SENSOR_DRIFT:
+      return plant.injectSensorFault(ch, SensorFault::Drift, v);
+    case msg::FAULT_ACTUATOR_DEAD:
+      return plant.injectActuatorFault(ch, ActuatorFault::Dead);
+    case msg::FAULT_ACTUATOR_SATURATED:
+      return plant.injectActuatorFault(ch, ActuatorFault::Saturated, v);
+    case msg::FAULT_ACTUATOR_PARTIAL:
+      return plant.injectActuatorFault(ch, ActuatorFault::Partial, v);
+  }
+  throw std::invalid_argument("unknown fault kind " + std::to_string(static_cast<int>(f.kind())));
 }
 
 void HexapodSim::publishOutputs() {

@@ -26,6 +26,8 @@ struct HexapodSimParams {
 };
 
 HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
+/// The log name of a fault kind ("sensor stuck", "clear", ...).
+const char* faultName(msg::SimFaultKind k) noexcept;
 
 class HexapodSim {
  public:
@@ -36,6 +38,8 @@ class HexapodSim {
  private:
   void publishOutputs();
   void applyFaults();
+  /// One injection; throws (std::out_of_range, std::invalid_argument) naming what is wrong.
+  static void applyFault(plant::Plant& plant, const msg::SimFault& f);
   void stepWith(const msg::SimActuatorDrive& d);
   void runRealTime();
   void runLockstep();

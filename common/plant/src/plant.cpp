@@ -139,9 +139,7 @@ Plant::State Plant::derivative(const State& x, const Vector6d& command) const {
     // Servo: first-order lag towards the saturated command.
     const double cmd = std::clamp(command(n), -a.force_limit, a.force_limit);
     dx(kFm + n) = (cmd - fm) / a.servo_time_constant;
-    double drive = fm;
-    if (actuator_fault_[n] == ActuatorFault::Dead) drive = 0;
-    if (actuator_fault_[n] == ActuatorFault::Saturated) drive = saturated_sign_(n) * a.force_limit;
+    const double drive = faultyDrive(n, fm);
     if (!brake_) {
       const double friction =
           a.viscous_friction * vm + a.coulomb_friction * std::tanh(vm / a.coulomb_velocity);
@@ -211,13 +209,23 @@ Vector6d Plant::legForces() const {
 }
 
 Vector6d Plant::driveForces() const {
-  Vector6d d = x_.segment<6>(kFm);
-  for (int n = 0; n < 6; ++n) {
-    if (actuator_fault_[n] == ActuatorFault::Dead) d(n) = 0;
-    if (actuator_fault_[n] == ActuatorFault::Saturated)
-      d(n) = saturated_sign_(n) * params_.actuator.force_limit;
-  }
+  Vector6d d;
+  for (int n = 0; n < 6; ++n) d(n) = faultyDrive(n, x_(kFm + n));
   return d;
+}
+
+double Plant::faultyDrive(int n, double drive) const {
+  switch (actuator_fault_[static_cast<std::size_t>(n)]) {
+    case ActuatorFault::Dead:
+      return 0;
+    case ActuatorFault::Saturated:
+      return actuator_value_(n);
+    case ActuatorFault::Partial:
+      return actuator_value_(n) * drive;
+    case ActuatorFault::None:
+      break;
+  }
+  return drive;
 }
 
 double Plant::energy() const {
@@ -248,6 +256,12 @@ SensorReading Plant::readSensors() {
     v = quantise(v + jump_(n), params_.sensor.resolution);
     r.status[n] = kStatusOk;
     switch (sensor_fault_[n]) {
+      case SensorFault::Noise:
+        v = quantise(v + noise_(n) * noise(rng_), params_.sensor.resolution);
+        break;
+      case SensorFault::Drift:
+        v = quantise(v + drift_rate_(n) * (time_ - drift_start_(n)), params_.sensor.resolution);
+        break;
       case SensorFault::Stuck:
         v = stuck_value_(n);
         break;
@@ -263,27 +277,45 @@ SensorReading Plant::readSensors() {
   return r;
 }
 
-void Plant::injectSensorFault(int channel, SensorFault fault, double jump) {
+void Plant::injectSensorFault(int channel, SensorFault fault, double value) {
   if (channel < 0 || channel > 5) throw std::out_of_range("Plant::injectSensorFault: channel");
+  if (!std::isfinite(value)) throw std::invalid_argument("Plant::injectSensorFault: value");
+  if (fault == SensorFault::Noise && value < 0)
+    throw std::invalid_argument("Plant::injectSensorFault: noise rms must be >= 0");
   if (fault == SensorFault::Stuck) {
     const Vector6d truth = trueSensorLengths();
     stuck_value_(channel) =
         quantise(truth(channel) + systematic_(channel) + jump_(channel), params_.sensor.resolution);
   }
-  jump_(channel) = fault == SensorFault::Jump ? jump : 0.0;
+  jump_(channel) = fault == SensorFault::Jump ? value : 0.0;
+  noise_(channel) = fault == SensorFault::Noise ? value : 0.0;
+  drift_rate_(channel) = fault == SensorFault::Drift ? value : 0.0;
+  drift_start_(channel) = time_;
   sensor_fault_[channel] = fault;
 }
 
-void Plant::injectActuatorFault(int channel, ActuatorFault fault, double sign) {
+void Plant::injectActuatorFault(int channel, ActuatorFault fault, double value) {
   if (channel < 0 || channel > 5) throw std::out_of_range("Plant::injectActuatorFault: channel");
+  if (!std::isfinite(value)) throw std::invalid_argument("Plant::injectActuatorFault: value");
+  if (fault == ActuatorFault::Partial && (value < 0 || value > 1))
+    throw std::invalid_argument("Plant::injectActuatorFault: partial gain must be within 0..1");
+  const double limit = params_.actuator.force_limit;
+  actuator_value_(channel) = fault == ActuatorFault::Saturated ? std::clamp(value, -limit, limit)
+                             : fault == ActuatorFault::Partial ? value
+                                                               : 0.0;
   actuator_fault_[channel] = fault;
-  saturated_sign_(channel) = sign >= 0 ? 1.0 : -1.0;
+}
+
+void Plant::clearFaults(int channel) {
+  if (channel < 0 || channel > 5) throw std::out_of_range("Plant::clearFaults: channel");
+  const auto c = static_cast<std::size_t>(channel);
+  sensor_fault_[c] = SensorFault::None;
+  actuator_fault_[c] = ActuatorFault::None;
+  jump_(channel) = noise_(channel) = drift_rate_(channel) = actuator_value_(channel) = 0;
 }
 
 void Plant::clearFaults() {
-  sensor_fault_.fill(SensorFault::None);
-  actuator_fault_.fill(ActuatorFault::None);
-  jump_.setZero();
+  for (int n = 0; n < 6; ++n) clearFaults(n);
 }
 
 }  // namespace hexapod::plant

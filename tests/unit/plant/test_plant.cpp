@@ -172,7 +172,7 @@ TEST_CASE("Actuator faults: dead drive drops its load, saturated drive pushes", 
   Plant sim(exampleParams());
   const Vector6d hold = sim.holdingForces(sim.params().initial_pose);
   sim.injectActuatorFault(0, ActuatorFault::Dead);
-  sim.injectActuatorFault(4, ActuatorFault::Saturated, -1);
+  sim.injectActuatorFault(4, ActuatorFault::Saturated, -1e9);  // clamped to the limit
   sim.step(hold, 1e-3);
   CHECK(sim.driveForces()(0) == 0);
   CHECK(sim.driveForces()(4) == -sim.params().actuator.force_limit);
@@ -200,4 +200,48 @@ TEST_CASE("PlantParams validation names the field", "[plant]") {
   p = exampleParams();
   p.actuator.servo_time_constant = -1;
   CHECK_THROWS_WITH(Plant(p), Catch::Contains("servo_time_constant"));
+}
+
+TEST_CASE("Partial drive, fixed saturation force, per-channel clear", "[plant][fault]") {
+  Plant sim(exampleParams());
+  const Vector6d hold = sim.holdingForces(sim.params().initial_pose);
+  for (int i = 0; i < 20; ++i) sim.step(hold, 1e-3);  // the servo lag settles on `hold`
+  sim.injectActuatorFault(2, ActuatorFault::Partial, 0.5);
+  sim.injectActuatorFault(3, ActuatorFault::Saturated, 1234.0);
+  CHECK(sim.driveForces()(2) == Approx(0.5 * hold(2)).epsilon(1e-3));
+  CHECK(sim.driveForces()(3) == 1234.0);
+  CHECK(sim.driveForces()(1) == Approx(hold(1)).epsilon(1e-3));
+  sim.clearFaults(2);
+  CHECK(sim.actuatorFault(2) == ActuatorFault::None);
+  CHECK(sim.actuatorFault(3) == ActuatorFault::Saturated);  // only the channel named
+  CHECK(sim.driveForces()(2) == Approx(hold(2)).epsilon(1e-3));
+  CHECK_THROWS_AS(sim.injectActuatorFault(0, ActuatorFault::Partial, 1.5), std::invalid_argument);
+  CHECK_THROWS_AS(sim.clearFaults(6), std::out_of_range);
+}
+
+TEST_CASE("Sensor noise and drift faults", "[plant][fault]") {
+  PlantParams p = exampleParams();
+  p.sensor.noise_sigma = 0;
+  Plant sim(p);
+  const Vector6d hold = sim.holdingForces(p.initial_pose);
+  sim.setBrake(true);
+  sim.injectSensorFault(1, SensorFault::Noise, 1e-6);
+  sim.injectSensorFault(4, SensorFault::Drift, 1e-5);  // 10 um/s
+  const Vector6d truth = sim.trueSensorLengths() + sim.systematicErrors();
+  double sum2 = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    sim.step(hold, 1e-3);
+    const SensorReading r = sim.readSensors();
+    CHECK(r.allOk());  // both faults are invisible in the status
+    sum2 += (r.lengths(1) - truth(1)) * (r.lengths(1) - truth(1));
+    CHECK(std::abs(r.lengths(0) - truth(0)) <= 1e-8);
+  }
+  CHECK(std::sqrt(sum2 / n) == Approx(1e-6).epsilon(0.1));
+  const SensorReading last = sim.readSensors();
+  CHECK(last.lengths(4) - truth(4) == Approx(2.0 * 1e-5).epsilon(0.01));  // 2 s at 10 um/s
+  sim.clearFaults(4);
+  CHECK(std::abs(sim.readSensors().lengths(4) - truth(4)) <= 1e-8);
+  CHECK(sim.sensorFault(1) == SensorFault::Noise);
+  CHECK_THROWS_AS(sim.injectSensorFault(1, SensorFault::Noise, -1), std::invalid_argument);
 }

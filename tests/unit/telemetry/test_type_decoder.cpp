@@ -391,10 +391,12 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
   }
   SECTION("SimFault") {
     msg::SimFault x;
+    fill(f, "header", x.header());
     f.set("command_id", x.command_id());
-    const char* const names[] = {"FAULT_NONE",          "FAULT_SENSOR_STUCK",
-                                 "FAULT_SENSOR_DROP",   "FAULT_SENSOR_JUMP",
-                                 "FAULT_ACTUATOR_DEAD", "FAULT_ACTUATOR_SATURATED"};
+    const char* const names[] = {
+        "FAULT_NONE",         "FAULT_SENSOR_STUCK",  "FAULT_SENSOR_DROP",
+        "FAULT_SENSOR_JUMP",  "FAULT_ACTUATOR_DEAD", "FAULT_ACTUATOR_SATURATED",
+        "FAULT_SENSOR_NOISE", "FAULT_SENSOR_DRIFT",  "FAULT_ACTUATOR_PARTIAL"};
     f.pick("kind", x.kind(), names);
     f.set("channel", x.channel());
     f.set("value", x.value());

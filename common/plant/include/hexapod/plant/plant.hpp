@@ -56,12 +56,15 @@ enum class SensorFault : std::uint8_t {
   Stuck = 1,    ///< the channel keeps reporting the value it had when the fault began
   Dropped = 2,  ///< no signal: status bit kStatusNoSignal, value NaN
   Jump = 3,     ///< the reading jumps by a fixed offset and stays there (status still OK)
+  Noise = 4,    ///< white noise of a given rms added to the reading (status still OK)
+  Drift = 5,    ///< an offset growing at a given rate from the injection on (status still OK)
 };
 
 enum class ActuatorFault : std::uint8_t {
   None = 0,
   Dead = 1,       ///< the drive delivers zero force whatever the command
-  Saturated = 2,  ///< the drive delivers +-force_limit whatever the command
+  Saturated = 2,  ///< the drive delivers a fixed force (within +-force_limit) whatever the command
+  Partial = 3,    ///< the drive delivers a fraction (gain) of its force
 };
 
 /// Per-channel status bits of a sensor reading.
@@ -119,9 +122,16 @@ class Plant {
   /// The leg forces that hold the payload at rest at `pose` (J_a^T f = -gravity wrench).
   Vector6d holdingForces(const Pose& pose) const;
 
-  void injectSensorFault(int channel, SensorFault fault, double jump = 0);
-  void injectActuatorFault(int channel, ActuatorFault fault, double sign = 1);
+  /// `value`: the offset (m) of Jump, the rms (m) of Noise, the rate (m/s) of Drift. Throws
+  /// std::out_of_range for a channel outside 0..5, std::invalid_argument for a bad value.
+  void injectSensorFault(int channel, SensorFault fault, double value = 0);
+  /// `value`: the force (N) of Saturated (clamped to +-force_limit), the gain (0..1) of Partial.
+  void injectActuatorFault(int channel, ActuatorFault fault, double value = 0);
+  /// Clears the sensor and actuator faults of one channel (0..5), or of all.
+  void clearFaults(int channel);
   void clearFaults();
+  SensorFault sensorFault(int channel) const { return sensor_fault_.at(channel); }
+  ActuatorFault actuatorFault(int channel) const { return actuator_fault_.at(channel); }
 
   const PlantParams& params() const { return params_; }
   const Eigen::Vector3d& gravity() const { return gravity_; }
@@ -145,7 +155,11 @@ class Plant {
   Vector6d stuck_value_ = Vector6d::Zero();
   Vector6d jump_ = Vector6d::Zero();
   std::array<ActuatorFault, 6> actuator_fault_{};
-  Vector6d saturated_sign_ = Vector6d::Ones();
+  double faultyDrive(int n, double drive) const;
+  Vector6d actuator_value_ = Vector6d::Zero();  // Saturated: force (N); Partial: gain
+  Vector6d noise_ = Vector6d::Zero();           // Noise: rms (m)
+  Vector6d drift_rate_ = Vector6d::Zero();      // Drift: m/s
+  Vector6d drift_start_ = Vector6d::Zero();     // Drift: plant time of the injection
   std::uint64_t sequence_ = 0;
 };
 

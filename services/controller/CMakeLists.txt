@@ -3,7 +3,7 @@ add_library(hexapod_controller_cycle STATIC controller_cycle.cpp)
 add_library(hexapod::controller_cycle ALIAS hexapod_controller_cycle)
 target_include_directories(hexapod_controller_cycle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/common/dds/include)
-target_link_libraries(hexapod_controller_cycle PUBLIC hexapod::control hexapod::idl)
+target_link_libraries(hexapod_controller_cycle PUBLIC hexapod::control hexapod::idl PRIVATE fmt::fmt)
 
 add_executable(controller main.cpp controller.cpp controller.proto)
 protobuf_generate(TARGET controller LANGUAGE cpp APPEND_PATH IMPORT_DIRS ${HEXAPOD_DDS_PROTO_DIR})

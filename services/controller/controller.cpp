@@ -1,6 +1,7 @@
 #include "controller.hpp"
 
 #include "controller.pb.h"
+#include "hexapod/dds/arrival.hpp"
 #include "hexapod/kinematics/statics.hpp"
 
 #include <spdlog/spdlog.h>
@@ -8,6 +9,46 @@
 #include <cmath>
 
 namespace hexapod::services {
+
+namespace {
+
+double orDefault(double v, double d) { return v == 0 ? d : v; }
+
+/// The checks of every Setpoint and PlatformState from the geometry and `loop_checks`
+/// (docs/control.md, "Loop-sample checks").
+void loopChecks(const config::ControllerConfig& m, const TextProtoLocations& w,
+                const HexapodGeometry& g, const control::DecoupledParams& d, ControllerParams& p) {
+  const auto& lc = m.loop_checks();
+  for (const auto& [v, name] :
+       {std::pair{lc.max_sensor_rate_mps(), "loop_checks.max_sensor_rate_mps"},
+        std::pair{lc.max_sensor_acceleration_mps2(), "loop_checks.max_sensor_acceleration_mps2"},
+        std::pair{lc.workspace_margin_m(), "loop_checks.workspace_margin_m"},
+        std::pair{lc.workspace_margin_rad(), "loop_checks.workspace_margin_rad"}})
+    w.check(std::isfinite(v) && v >= 0, name, "must be finite and > 0 (0: the default)");
+  control::PoseEnvelope e;
+  e.workspace = g.workspace;
+  e.pivot_lever = g.pivot.norm();
+  e.translation_margin = orDefault(lc.workspace_margin_m(), 1e-3);
+  e.rotation_margin = orDefault(lc.workspace_margin_rad(), 1e-3);
+  auto& s = p.setpoint_checks;
+  s.min_length = g.limits.sensors.min_length;
+  s.max_length = g.limits.sensors.max_length;
+  s.envelope = e;
+  s.max_rate = orDefault(lc.max_sensor_rate_mps(), 0.05);
+  s.max_acceleration = orDefault(lc.max_sensor_acceleration_mps2(), 0.25);
+  s.period = p.period_s;
+  // A stream silent for its timeout starts afresh (a restarted sender is heard again).
+  s.stream.resync_after = d.setpoint_timeout;
+  auto& t = p.state_checks;
+  t.min_length = s.min_length;
+  t.max_length = s.max_length;
+  t.envelope = e;
+  t.max_rate = s.max_rate;
+  t.period = p.period_s;
+  t.stream.resync_after = d.sensor_timeout;
+}
+
+}  // namespace
 
 ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx) {
   auto f = loadTextProtoFile<config::ControllerConfig>(args.config_file);
@@ -73,10 +114,11 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
   w.check(m.force_limit_n() > 0, "force_limit_n", "must be > 0");
   d.force_limit.setConstant(m.force_limit_n());
   const bool lockstep = ctx.clock == dds::ClockMode::Lockstep;
-  w.check(m.state_timeout_ms() >= 1 && m.state_timeout_ms() <= 1000, "state_timeout_ms",
-          "must be within 1..1000 ms");
-  w.check(m.setpoint_timeout_ms() >= 1 && m.setpoint_timeout_ms() <= 1000, "setpoint_timeout_ms",
-          "must be within 1..1000 ms");
+  // Every watchdog of the loop at most 5 ms (issue 13); lockstep has its own.
+  w.check(m.state_timeout_ms() >= 1 && m.state_timeout_ms() <= 5, "state_timeout_ms",
+          "must be within 1..5 ms");
+  w.check(m.setpoint_timeout_ms() >= 1 && m.setpoint_timeout_ms() <= 5, "setpoint_timeout_ms",
+          "must be within 1..5 ms");
   if (lockstep)
     w.check(m.lockstep_timeout_ms() >= 1, "lockstep_timeout_ms", "must be >= 1 ms in lockstep");
   d.sensor_timeout = 1e-3 * (lockstep ? m.lockstep_timeout_ms() : m.state_timeout_ms());
@@ -112,12 +154,19 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
     o.coulomb = ff.coulomb_n();
     o.coulomb_velocity = ff.coulomb_velocity_mps();
   }
+  loopChecks(m, w, g, d, p);
   d.nominal_dt = p.period_s;
   d.pid.dt_max = std::max(d.pid.dt_max, 5 * p.period_s);
   try {
     control::validate(d);
   } catch (const std::invalid_argument& e) {
     w.fail(d.inertia_weighting ? "weighted_pid" : "pid", e.what());
+  }
+  try {
+    control::validate(p.setpoint_checks);
+    control::validate(p.state_checks);
+  } catch (const std::invalid_argument& e) {
+    w.fail("loop_checks", e.what());
   }
   return p;
 }
@@ -144,12 +193,19 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
               "waiting for platform state and setpoint");
   // Readers last: their listeners run the law, so everything it uses exists first (a sample
   // that came during construction would be lost, and in lockstep the simulator waits for it).
+  // Each setpoint is checked as it arrives (under the gate, serialised with the law): only a
+  // good one replaces the one in use.
   setpoint_in_ = node.reader<msg::Setpoint>(
       dds::topic::kSetpoint, dds::qos::kLoop,
-      [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); });
+      [this](const msg::Setpoint& s, const dds::fdds::SampleInfo& info) {
+        const std::int64_t arrival = dds::steadyNs();
+        gate_.run([&] { core_.onSetpoint(s, arrival, dds::writerId(info)); });
+      });
   state_in_ = node.reader<msg::PlatformState>(
       dds::topic::kPlatformState, dds::qos::kLoop,
-      [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); });
+      [this](const msg::PlatformState& s, const dds::fdds::SampleInfo& info) {
+        onState(s, dds::writerId(info));
+      });
 }
 
 Controller::~Controller() { stop(); }
@@ -160,18 +216,29 @@ void Controller::stop() {
   stop_.request();
 }
 
-void Controller::onState(const msg::PlatformState& s) {
+void Controller::onState(const msg::PlatformState& s, std::uint64_t writer) {
+  const std::int64_t arrival = dds::steadyNs();  // before waiting for the gate
   gate_.run([&] {
-    core_.onState(s);
-    cycle(true);
+    switch (core_.onState(s, arrival, writer)) {
+      case control::StateUse::Apply:
+        return cycle(true);
+      case control::StateUse::Resend:
+        // The lockstep simulator re-sent a step nobody answered: the same answer again.
+        if (core_.states() > 0) out_->write(core_.lastCommand());
+        return;
+      case control::StateUse::Refused:
+        return;  // counted; the timer brakes if no good state follows
+    }
   });
 }
 
+void Controller::logRefusal(const ControllerStep& step) {
+  if (step.refusal_log) spdlog::warn("controller: {}", step.refusal_log);
+}
+
 void Controller::cycle(bool fresh_state) {
-  const std::uint64_t now_ns = dds::wallNs();
-  const bool have_setpoint = setpoint_box_.latest(setpoint_);
-  const ControllerStep step =
-      core_.cycle(now_ns, fresh_state, have_setpoint ? &setpoint_ : nullptr);
+  const ControllerStep step = core_.cycle(dds::steadyNs(), fresh_state);
+  logRefusal(step);
   if (step.edge)
     spdlog::info("{} -> {}", control::toString(step.edge_from), control::toString(step.edge_to));
   if (!step.command) return;
@@ -193,7 +260,7 @@ void Controller::run() {
     std::chrono::nanoseconds wait = check;
     std::uint64_t seen = 0;
     gate_.run([&] {
-      wait = core_.nextCheck(check, dds::wallNs());
+      wait = core_.nextCheck(check, dds::steadyNs());
       seen = core_.states();
     });
     if (stop_.waitFor(wait)) break;

@@ -2,17 +2,19 @@
 // controller: the decoupled law (hexapod::control::DecoupledController) on every platform
 // state; safe on its own.
 //   reads:   hexapod/PlatformState (trigger, loop QoS; the law runs on the DDS listener thread,
-//            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (latest)
+//            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (the
+//            last accepted); each sample is checked and stamped with its arrival on this
+//            process's steady clock on the listener thread (ControllerCycle), a bad one refused
+//            and counted (Health text, a log line a second)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
-// Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
+// Safe state (mode BRAKE): no accepted platform state for state_timeout_ms or setpoint for
 // setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once
 // and latch after stale_fault_after_ms (control::InputSupervisor); invalid pose, following error,
 // bad conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
 // enables again (control::followEnable). The decisions live in common/control.
 #include "controller_cycle.hpp"
 #include "hexapod/config/geometry_config.hpp"
-#include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 
 #include <memory>
@@ -29,15 +31,14 @@ class Controller {
   void stop();
 
  private:
-  void onState(const msg::PlatformState& s);  ///< DDS listener thread
-  void cycle(bool fresh_state);               ///< inside gate_
+  void onState(const msg::PlatformState& s, std::uint64_t writer);  ///< DDS listener thread
+  void cycle(bool fresh_state);                                     ///< inside gate_
+  void logRefusal(const ControllerStep& step);
 
   ControllerParams params_;
   ControllerCycle core_;  // the per-wake logic (inside gate_)
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
-  dds::Mailbox<msg::Setpoint> setpoint_box_;
-  msg::Setpoint setpoint_;  // the latest, taken from setpoint_box_ at each wake
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;  // input (trigger)
   std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;    // input (latest)
   std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;     // output

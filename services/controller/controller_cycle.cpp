@@ -1,40 +1,87 @@
 #include "controller_cycle.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
 namespace hexapod::services {
 
 ControllerCycle::ControllerCycle(const ControllerParams& params, bool lockstep)
-    : params_(params), law_(params.law), supervisor_(params.supervisor), lockstep_(lockstep) {}
+    : params_(params),
+      law_(params.law),
+      supervisor_(params.supervisor),
+      setpoint_checker_(params.law.sensors, params.setpoint_checks),
+      state_checker_(params.law.sensors, params.state_checks),
+      lockstep_(lockstep) {}
 
-void ControllerCycle::onState(const msg::PlatformState& s) {
-  state_ = s;  // copy-assignment: the reason string reuses its capacity
-  ++states_;
+control::StateUse ControllerCycle::onState(const msg::PlatformState& s, std::int64_t arrival_ns,
+                                           std::uint64_t writer) {
+  control::StateSample c;
+  c.meta = {s.header().source_seq(), writer, arrival_ns};
+  c.valid = s.valid();
+  const auto& p = s.pose().position_m();
+  const auto& q = s.pose().quaternion();
+  c.position = Eigen::Vector3d(p[0], p[1], p[2]);
+  c.quaternion = Eigen::Vector4d(q[0], q[1], q[2], q[3]);
+  for (int n = 0; n < 6; ++n) c.lengths(n) = s.sensor_lengths_m()[n];
+  const control::StateUse use = state_checker_.check(c);
+  if (use == control::StateUse::Refused) {
+    refusal_pending_ = true;
+    last_refused_setpoint_ = false;
+    return use;
+  }
+  state_arrival_ns_ = arrival_ns;  // a re-sent step is news that the sender is alive
+  if (use == control::StateUse::Apply) {
+    state_ = s;  // copy-assignment: the reason string reuses its capacity
+    ++states_;
+  }
+  return use;
 }
 
-ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
-                                      const msg::Setpoint* setpoint) {
-  ControllerStep step;
-  if (setpoint) {
-    setpoint_ = *setpoint;
-    have_setpoint_ = true;
+bool ControllerCycle::onSetpoint(const msg::Setpoint& s, std::int64_t arrival_ns,
+                                 std::uint64_t writer) {
+  control::SetpointSample c;
+  c.meta = {s.header().source_seq(), writer, arrival_ns};
+  c.enable = s.enable();
+  const auto& p = s.pose().position_m();
+  const auto& q = s.pose().quaternion();
+  c.position = Eigen::Vector3d(p[0], p[1], p[2]);
+  c.quaternion = Eigen::Vector4d(q[0], q[1], q[2], q[3]);
+  for (int n = 0; n < 6; ++n) {
+    c.lengths(n) = s.sensor_lengths_m()[n];
+    c.rates(n) = s.sensor_velocity_mps()[n];
   }
+  if (!setpoint_checker_.check(c).ok()) {
+    refusal_pending_ = true;
+    last_refused_setpoint_ = true;
+    return false;
+  }
+  setpoint_ = s;
+  setpoint_arrival_ns_ = arrival_ns;
+  have_setpoint_ = true;
+  return true;
+}
+
+ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
+  ControllerStep step;
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
   step.edge_from = law_.state();
   step.edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
   step.edge_to = law_.state();
 
-  // Staleness on the wall clock, judged on every wake (arrival or timer).
-  auto age = [&](std::uint64_t t) {
-    return t == 0 ? INFINITY : t > now_ns ? 0.0 : static_cast<double>(now_ns - t) * 1e-9;
+  // Staleness from the arrivals on this process's monotonic clock, judged on every wake
+  // (arrival or timer): no stamp of another process is compared with this clock.
+  auto age = [&](std::int64_t t) {
+    return now_ns < t ? 0.0 : static_cast<double>(now_ns - t) * 1e-9;
   };
-  const double state_age = haveState() ? age(state_.header().source_time_ns()) : INFINITY;
-  const double sp_age = have_setpoint_ ? age(setpoint_.header().publish_time_ns()) : INFINITY;
+  const double state_age = haveState() ? age(state_arrival_ns_) : INFINITY;
+  const double sp_age = have_setpoint_ ? age(setpoint_arrival_ns_) : INFINITY;
   const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
                                            law_.state() == control::ControllerState::Enabled);
   const bool stale = decision.action != control::InputAction::Run;
   last_cycle_ran_ = !stale;
+  reportRefusals(now_ns, step);
   // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
   // lockstep: there every command answers one simulator step, and a keep-alive with an old
   // sequence could overwrite the answer in actuator_io's mailbox).
@@ -47,7 +94,7 @@ ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
   } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
     // jitter of arrival times, and identical in real time and lockstep. Staleness is judged
-    // above on the wall clock, so the law's own timeout checks see age 0.
+    // above on the arrivals, so the law's own timeout checks see age 0.
     control::DecoupledInput in;
     in.sensor_time = static_cast<double>(state_.header().source_seq()) * params_.period_s;
     in.now = in.sensor_time;
@@ -86,12 +133,32 @@ ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
   return step;
 }
 
+void ControllerCycle::reportRefusals(std::int64_t now_ns, ControllerStep& step) {
+  if (!refusal_pending_) return;
+  // The first refusal at once, then at most one report a second: a flood of garbage must not
+  // become a flood of log lines and Health samples.
+  if (reported_refusals_ > 0 && now_ns - last_refusal_report_ns_ < 1'000'000'000) return;
+  refusal_pending_ = false;
+  last_refusal_report_ns_ = now_ns;
+  const std::uint64_t sp = setpoint_checker_.refused(), st = state_checker_.refused();
+  reported_refusals_ = sp + st;
+  char last[112];
+  const bool setpoint_last = last_refused_setpoint_;
+  control::describe(setpoint_last ? setpoint_checker_.lastRefusal() : state_checker_.lastRefusal(),
+                    last, sizeof last);
+  const auto r = fmt::format_to_n(refusal_text_, sizeof refusal_text_ - 1,
+                                  "refused {} setpoints, {} states; last: {} {}", sp, st,
+                                  setpoint_last ? "setpoint" : "state", last);
+  *r.out = '\0';
+  step.refusal_log = refusal_text_;
+}
+
 dds::HealthStatus ControllerCycle::health() const noexcept {
   switch (law_.state()) {
     case control::ControllerState::Enabled:
-      return {msg::STATE_ENABLED, msg::REASON_NONE, 0, {}};
+      return {msg::STATE_ENABLED, msg::REASON_NONE, 0, refusalText()};
     case control::ControllerState::Disabled:
-      if (haveState()) return {msg::STATE_DISABLED, msg::REASON_NONE, 0, {}};
+      if (haveState()) return {msg::STATE_DISABLED, msg::REASON_NONE, 0, refusalText()};
       return {msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state"};
     case control::ControllerState::Fault:
       break;
@@ -101,17 +168,15 @@ dds::HealthStatus ControllerCycle::health() const noexcept {
 }
 
 std::chrono::nanoseconds ControllerCycle::nextCheck(std::chrono::nanoseconds check,
-                                                    std::uint64_t now_ns) const {
+                                                    std::int64_t now_ns) const {
   if (!haveState() || !have_setpoint_ || !last_cycle_ran_) return check;
-  // Wall-clock instants at which the state or the setpoint turns stale, or a keep-alive is due.
+  // Instants (steady clock) at which the state or the setpoint turns stale, or a keep-alive is
+  // due.
   const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
-  const std::int64_t now = static_cast<std::int64_t>(now_ns);
-  std::int64_t due =
-      static_cast<std::int64_t>(state_.header().source_time_ns()) + ns(params_.law.sensor_timeout);
-  due = std::min(due, static_cast<std::int64_t>(setpoint_.header().publish_time_ns()) +
-                          ns(params_.law.setpoint_timeout));
-  if (!lockstep_) due = std::min(due, static_cast<std::int64_t>(last_publish_ns_) + 10'000'000);
-  return std::max(check, std::chrono::nanoseconds(due - now));
+  std::int64_t due = state_arrival_ns_ + ns(params_.law.sensor_timeout);
+  due = std::min(due, setpoint_arrival_ns_ + ns(params_.law.setpoint_timeout));
+  if (!lockstep_) due = std::min(due, last_publish_ns_ + 10'000'000);
+  return std::max(check, std::chrono::nanoseconds(due - now_ns));
 }
 
 msg::ActuatorCommand& ControllerCycle::stopCommand() {

@@ -1,10 +1,13 @@
 #pragma once
-// The controller's per-wake logic without DDS: the latest platform state and setpoint in,
-// the input supervision, the enable edge and the law (common/control), the ActuatorCommand
+// The controller's per-wake logic without DDS: each platform state and setpoint in, checked
+// (control::StateChecker, control::SetpointChecker: a bad one is refused and counted, never
+// applied) and stamped with its arrival on this process's monotonic clock; the input
+// supervision on those ages, the enable edge and the law (common/control), the ActuatorCommand
 // and the Health status out. No allocation per sample (tests/unit/services/
 // test_cycle_allocations.cpp); what is worth a log line comes back as events, logged by the
 // service.
 #include "hexapod/control/decoupled.hpp"
+#include "hexapod/control/loop_checks.hpp"
 #include "hexapod/control/supervisor.hpp"
 #include "hexapod/dds/health_status.hpp"
 
@@ -14,13 +17,18 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string_view>
 
 namespace hexapod::services {
 
 struct ControllerParams {
   control::DecoupledParams law;
-  /// Wall-clock staleness: timeouts and when a stale input latches the fault (common/control).
+  /// Staleness on this process's monotonic clock (ages from arrival): timeouts and when a stale
+  /// input latches the fault (common/control).
   control::SupervisorParams supervisor;
+  /// What every Setpoint and PlatformState must pass before it is used (common/control).
+  control::SetpointLimits setpoint_checks;
+  control::StateLimits state_checks;
   double check_period_ms = 0.5;
   double period_s = 1e-3;
 };
@@ -31,39 +39,64 @@ struct ControllerStep {
   bool edge = false;                        ///< the enable request changed
   control::ControllerState edge_from{}, edge_to{};
   bool faulted = false;  ///< the law entered its fault state in this wake
+  /// A refusal worth a log line (at most one a second): the counts and the last one's field.
+  const char* refusal_log = nullptr;
 };
 
 class ControllerCycle {
  public:
   ControllerCycle(const ControllerParams& params, bool lockstep);  ///< validates (throws)
-  /// A platform state arrived; run cycle(now, true, ...) next.
-  void onState(const msg::PlatformState& s);
-  /// One wake at `now_ns` (wall clock): an arrival (`fresh_state`) or the timer. `setpoint`:
-  /// the latest setpoint when one is known (null: none arrived yet).
-  ControllerStep cycle(std::uint64_t now_ns, bool fresh_state, const msg::Setpoint* setpoint);
+  /// A platform state arrived at `arrival_ns` (this process's steady clock) from `writer` (an
+  /// id of the DDS writer). Apply: run cycle(now, true) next; Resend (the lockstep simulator
+  /// re-sent a step): publish lastCommand() again; Refused: counted, not applied.
+  control::StateUse onState(const msg::PlatformState& s, std::int64_t arrival_ns,
+                            std::uint64_t writer = 0);
+  /// A setpoint arrived: kept when it passes the checks (the last good one then ages on),
+  /// counted when it does not. True when accepted.
+  bool onSetpoint(const msg::Setpoint& s, std::int64_t arrival_ns, std::uint64_t writer = 0);
+  /// One wake at `now_ns` (steady clock, the clock of the arrivals): an applied state
+  /// (`fresh_state`) or the timer.
+  ControllerStep cycle(std::int64_t now_ns, bool fresh_state);
   /// How long the timer may sleep before an input can turn stale or a keep-alive is due
   /// (at least `check`; exactly `check` while an input is missing or stale).
-  std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check, std::uint64_t now_ns) const;
+  std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check, std::int64_t now_ns) const;
   /// Leaving: latches the commanded safe state; the last command (brake).
   msg::ActuatorCommand& stopCommand();
   /// Health after the last published command.
   dds::HealthStatus health() const noexcept;
   std::uint64_t states() const noexcept { return states_; }
+  /// The last command, to publish again for a re-sent step.
+  msg::ActuatorCommand& lastCommand() noexcept { return cmd_; }
+  std::uint64_t refusedSetpoints() const noexcept { return setpoint_checker_.refused(); }
+  std::uint64_t refusedStates() const noexcept { return state_checker_.refused(); }
   const control::DecoupledController& law() const noexcept { return law_; }
 
  private:
   bool haveState() const { return states_ > 0; }
+  void reportRefusals(std::int64_t now_ns, ControllerStep& step);
+  std::string_view refusalText() const noexcept {
+    return reported_refusals_ > 0 ? std::string_view(refusal_text_) : std::string_view();
+  }
 
   ControllerParams params_;
   control::DecoupledController law_;
   control::InputSupervisor supervisor_;
+  control::SetpointChecker setpoint_checker_;
+  control::StateChecker state_checker_;
   bool lockstep_;
-  std::uint64_t states_ = 0;  // platform states received
-  msg::PlatformState state_;
-  msg::Setpoint setpoint_;
+  std::uint64_t states_ = 0;  // platform states applied
+  msg::PlatformState state_;  // the last applied
+  msg::Setpoint setpoint_;    // the last accepted
+  std::int64_t state_arrival_ns_ = 0, setpoint_arrival_ns_ = 0;
   bool have_setpoint_ = false, last_enable_ = false;
   msg::ActuatorCommand cmd_;
-  std::uint64_t last_publish_ns_ = 0;
+  std::int64_t last_publish_ns_ = 0;
+  // The refusal counts in Health and the log, rewritten at most once a second.
+  std::uint64_t reported_refusals_ = 0;
+  std::int64_t last_refusal_report_ns_ = 0;
+  bool last_refused_setpoint_ = false;  // which checker refused last
+  bool refusal_pending_ = false;
+  char refusal_text_[160] = {};
   bool last_cycle_ran_ = false;  // the last wake found every input fresh
 };
 

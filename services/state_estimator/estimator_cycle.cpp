@@ -21,7 +21,29 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
   out.reason(e.reason);
 }
 
-EstimatorCycle::EstimatorCycle(const control::EstimatorParams& p) : estimator_(p) {}
+namespace {
+control::LengthLimits streamOnly() {
+  control::LengthLimits l;
+  l.min_length = 1e-9;
+  l.max_length = 1e9;
+  return l;
+}
+}  // namespace
+
+EstimatorCycle::EstimatorCycle(const control::EstimatorParams& p,
+                               const control::LengthLimits* checks)
+    : estimator_(p), checker_(checks ? *checks : streamOnly()) {}
+
+bool EstimatorCycle::accept(const msg::SensorLengths& in, std::int64_t arrival_ns,
+                            std::uint64_t writer) {
+  control::LengthSample c;
+  c.meta = {in.header().source_seq(), writer, arrival_ns};
+  for (int n = 0; n < 6; ++n) {
+    c.lengths(n) = in.length_m()[n];
+    if (in.status()[n] == msg::CHANNEL_OK) c.ok_mask |= static_cast<std::uint8_t>(1u << n);
+  }
+  return checker_.check(c) != control::StateUse::Refused;
+}
 
 msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
   Vector6d L;

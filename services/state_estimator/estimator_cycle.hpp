@@ -4,6 +4,7 @@
 // allocation per sample (tests/unit/services/test_cycle_allocations.cpp): the message's reason
 // is a bounded string, which fastddsgen 2.3 generates as a fixed-size fixed_string.
 #include "hexapod/control/estimator.hpp"
+#include "hexapod/control/loop_checks.hpp"
 #include "hexapod/dds/health_status.hpp"
 
 #include <hexapod/idl/PlatformState.h>
@@ -17,7 +18,17 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
 
 class EstimatorCycle {
  public:
-  explicit EstimatorCycle(const control::EstimatorParams& p);  ///< validates (throws)
+  /// Validates (throws). `checks`: the sensors' range and the stream rule every sample must
+  /// pass (null: the stream rule only).
+  explicit EstimatorCycle(const control::EstimatorParams& p,
+                          const control::LengthLimits* checks = nullptr);
+  /// Before onSample: a sample that arrived at `arrival_ns` (steady clock) from `writer`.
+  /// Refused (older than the last, the same sequence with other lengths, a second writer, a
+  /// channel with status OK not finite or outside the range): counted, not solved, nothing
+  /// published (the controller's 4 ms state timeout brakes if no good sample follows).
+  bool accept(const msg::SensorLengths& in, std::int64_t arrival_ns, std::uint64_t writer = 0);
+  std::uint64_t refused() const noexcept { return checker_.refused(); }
+  const control::Verdict& lastRefusal() const noexcept { return checker_.lastRefusal(); }
   msg::PlatformState& onSample(const msg::SensorLengths& in);
   const control::PoseEstimate& estimate() const noexcept { return estimator_.last(); }
   /// The last sample was invalid for another reason than the one before it (worth a log line).
@@ -26,6 +37,7 @@ class EstimatorCycle {
 
  private:
   control::PoseEstimator estimator_;
+  control::LengthChecker checker_;
   msg::PlatformState out_;
   control::PoseEstimate last_;  // only its reason fields
   bool reason_changed_ = false;

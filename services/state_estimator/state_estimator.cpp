@@ -1,6 +1,7 @@
 #include "state_estimator.hpp"
 
 #include "hexapod/config/geometry_config.hpp"
+#include "hexapod/dds/arrival.hpp"
 #include "state_estimator.pb.h"
 
 #include <spdlog/spdlog.h>
@@ -31,12 +32,14 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
   e.max_position_uncertainty = m.max_position_uncertainty_m();
   f.where.check(e.max_position_uncertainty >= 0 && std::isfinite(e.max_position_uncertainty),
                 "max_position_uncertainty_m", "must be >= 0");
+  p.checks.min_length = g.limits.sensors.min_length;
+  p.checks.max_length = g.limits.sensors.max_length;
   return p;
 }
 
 StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
                                const StateEstimatorParams& params)
-    : cycle_(params.estimator),
+    : cycle_(params.estimator, &params.checks),
       health_(node, ctx.name, ctx.heartbeat_hz),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
@@ -46,7 +49,9 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
   // came during construction would be lost, and in lockstep the simulator waits for it).
   in_ = node.reader<msg::SensorLengths>(
       dds::topic::kSensorLengths, dds::qos::kLoop,
-      [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) { onSensors(s); });
+      [this](const msg::SensorLengths& s, const dds::fdds::SampleInfo& info) {
+        onSensors(s, dds::writerId(info));
+      });
 }
 
 StateEstimator::~StateEstimator() { stop(); }
@@ -57,8 +62,19 @@ void StateEstimator::stop() {
   stop_.request();
 }
 
-void StateEstimator::onSensors(const msg::SensorLengths& in) {
-  gate_.run([&] { solve(in); });
+void StateEstimator::onSensors(const msg::SensorLengths& in, std::uint64_t writer) {
+  const std::int64_t arrival = dds::steadyNs();
+  gate_.run([&] {
+    if (cycle_.accept(in, arrival, writer)) return solve(in);
+    // Refused: counted; the first at once, then at most one line a second.
+    const auto now = std::chrono::steady_clock::now();
+    if (reported_refusals_ > 0 && now - last_refusal_log_ < std::chrono::seconds(1)) return;
+    last_refusal_log_ = now;
+    reported_refusals_ = cycle_.refused();
+    char why[112];
+    control::describe(cycle_.lastRefusal(), why, sizeof why);
+    spdlog::warn("state_estimator: refused {} sensor samples; last: {}", cycle_.refused(), why);
+  });
 }
 
 void StateEstimator::solve(const msg::SensorLengths& in) {

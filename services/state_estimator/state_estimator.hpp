@@ -2,7 +2,10 @@
 // state_estimator: forward kinematics on every SensorLengths sample.
 //   reads:   hexapod/SensorLengths (loop QoS; each sample is solved on the DDS listener thread:
 //            a hand-over to another thread costs a wake per sample)
-//   writes:  hexapod/PlatformState (one per sensor sample, valid or not), hexapod/Health
+//   writes:  hexapod/PlatformState (one per accepted sensor sample, valid or not), hexapod/Health
+// Every sample is checked first (EstimatorCycle::accept: in sequence, one writer, channels with
+// status OK finite and within the sensors' range); a refused one is counted (Health text, a log
+// line a second) and not solved.
 // Tracking from the previous valid estimate; without one (start-up, after an invalid sample)
 // a global solve over the workspace (absolute sensors: no homing). A pose is published as
 // valid only when every channel is OK, the residual, the conditioning and the pose
@@ -20,6 +23,7 @@ namespace hexapod::services {
 struct StateEstimatorParams {
   std::string geometry_name;
   control::EstimatorParams estimator;  ///< FK + trust limits (common/control)
+  control::LengthLimits checks;        ///< what every SensorLengths sample must pass
 };
 
 StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
@@ -34,13 +38,15 @@ class StateEstimator {
   void stop();
 
  private:
-  void onSensors(const msg::SensorLengths& in);  ///< DDS listener thread
-  void solve(const msg::SensorLengths& in);      ///< inside gate_
+  void onSensors(const msg::SensorLengths& in, std::uint64_t writer);  ///< DDS listener thread
+  void solve(const msg::SensorLengths& in);                            ///< inside gate_
 
   EstimatorCycle cycle_;  // the per-sample logic (inside gate_)
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
+  std::uint64_t reported_refusals_ = 0;  // inside gate_
+  std::chrono::steady_clock::time_point last_refusal_log_{};
   std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;   // input
   std::unique_ptr<dds::Writer<msg::PlatformState>> out_;  // output
   dds::StopFlag stop_;

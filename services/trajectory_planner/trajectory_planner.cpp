@@ -104,7 +104,9 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
     // Text only while the controller reports FAULT (the planner latches it on the first tick).
     in.controller_text = h.text().to_string() + " (" + dds::toString(h.reason()) + ", code " +
                          std::to_string(h.error_code()) + ")";
-    in.controller_report_time = toPlanner(h.publish_time_ns(), t, dds::wallNs());
+    // When it arrived on this process's clock, not the controller's stamp (issue 13: no
+    // comparison of two processes' clocks).
+    in.controller_report_time = t - std::chrono::duration<double>(age).count();
   }
   return in;
 }

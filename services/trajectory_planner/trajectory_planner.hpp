@@ -26,8 +26,8 @@ struct TrajectoryPlannerParams {
   tcs::PlannerConfig planner;
   double rate_hz = 1000;
   double status_rate_hz = 20;
-  double estimate_max_age = 0.1;    // s, wall clock
-  double controller_timeout = 1.0;  // s, wall clock
+  double estimate_max_age = 0.1;    // s, since its arrival (steady clock)
+  double controller_timeout = 1.0;  // s, since the last Health arrived (steady clock)
 };
 
 TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args,

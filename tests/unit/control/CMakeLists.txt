@@ -3,7 +3,8 @@ hexapod_add_test(NAME test_control_pid SOURCES test_pid.cpp LIBS hexapod::contro
 hexapod_add_test(NAME test_control_laws
   SOURCES test_controllers.cpp test_rt_allocations.cpp
   LIBS hexapod::control hexapod::plant hexapod::io hexapod::trajectory hexapod::test_allocation_counter)
-hexapod_add_test(NAME test_control_service_logic SOURCES test_supervisor.cpp test_estimator.cpp
+hexapod_add_test(NAME test_control_service_logic
+  SOURCES test_supervisor.cpp test_estimator.cpp test_loop_checks.cpp
   LIBS hexapod::control hexapod::plant)
 hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forward.cpp
   LIBS hexapod::control hexapod::plant)

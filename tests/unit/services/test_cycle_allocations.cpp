@@ -83,6 +83,18 @@ struct Loop {
   static ControllerParams controllerParams() {
     ControllerParams c;
     c.law = test::exampleWeightedLaw();
+    // The loop-sample checks around the example's home (stroke +-0.3 m of its lengths).
+    const Vector6d L = legLengths(plant::example::sensors(), plant::example::home());
+    control::PoseEnvelope e;
+    e.workspace.home = plant::example::home();
+    for (auto* l : {&c.setpoint_checks.min_length, &c.state_checks.min_length})
+      *l = L.minCoeff() - 0.3;
+    for (auto* l : {&c.setpoint_checks.max_length, &c.state_checks.max_length})
+      *l = L.maxCoeff() + 0.3;
+    c.setpoint_checks.envelope = e;
+    c.state_checks.envelope = e;
+    // Lockstep: the streams restart after the lockstep timeout, not the real-time one.
+    c.setpoint_checks.stream.resync_after = c.state_checks.stream.resync_after = 0.5;
     return c;
   }
 
@@ -100,6 +112,8 @@ struct Loop {
 
   void hold(const Pose& p) {
     const Vector6d L = legLengths(pp.sensors, p);
+    setpoint.pose().position_m({p.position.x(), p.position.y(), p.position.z()});
+    setpoint.pose().quaternion({p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()});
     for (int n = 0; n < 6; ++n) {
       setpoint.sensor_lengths_m()[n] = L(n);
       setpoint.sensor_velocity_mps()[n] = 0;
@@ -124,9 +138,11 @@ struct Loop {
     const msg::PlatformState& state = estimator.onSample(lengths);
     state_reason_empty = state.reason().size() == 0;
     estimator_health = estimator.health();
-    controller.onState(state);
+    const auto t = static_cast<std::int64_t>(now_ns);
     setpoint.header().publish_time_ns(now_ns);
-    const services::ControllerStep c = controller.cycle(now_ns, true, &setpoint);
+    controller.onSetpoint(setpoint, t);
+    REQUIRE(controller.onState(state, t) == control::StateUse::Apply);
+    const services::ControllerStep c = controller.cycle(t, true);
     controller_health = controller.health();
     REQUIRE(c.command);
     actuator.apply(*c.command, 1e-9 * static_cast<double>(now_ns));
@@ -227,7 +243,8 @@ TEST_CASE("services' per-cycle code: stale inputs and the actuator watchdog allo
   const long made = test::allocationsDuring([&] {
     // The timer's wakes while no state arrives: brake at once (hold), latch after 250 ms.
     for (int i = 1; i <= 400; ++i) {
-      const auto step = loop.controller.cycle(loop.now_ns + 1'000'000ull * i, false, nullptr);
+      const auto step =
+          loop.controller.cycle(static_cast<std::int64_t>(loop.now_ns + 1'000'000ull * i), false);
       if (step.command && step.command->mode() == msg::ACTUATOR_BRAKE) ++held;
       if (loop.actuator.watchdog(1e-9 * static_cast<double>(loop.now_ns) + 1e-3 * i)) ++watchdog;
     }

@@ -8,8 +8,8 @@
 namespace hexapod::control {
 
 struct SupervisorParams {
-  double state_timeout = 4e-3;      ///< s, newest platform state older than this: stale
-  double setpoint_timeout = 20e-3;  ///< s, newest setpoint older than this: stale
+  double state_timeout = 4e-3;     ///< s, newest platform state older than this: stale
+  double setpoint_timeout = 5e-3;  ///< s, newest setpoint older than this: stale
   /// s, stale for longer than this latches the fault; a shorter gap (a scheduler stall) only
   /// holds (brakes) and the loop resumes when fresh samples return.
   double stale_fault_after = 0.25;

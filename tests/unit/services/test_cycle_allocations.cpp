@@ -18,6 +18,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <string>
 
 using namespace hexapod;
@@ -137,6 +140,7 @@ struct Loop {
     encoder_health = encoder.health();
     const msg::PlatformState& state = estimator.onSample(lengths);
     state_reason_empty = state.reason().size() == 0;
+    last_state = state;
     estimator_health = estimator.health();
     const auto t = static_cast<std::int64_t>(now_ns);
     setpoint.header().publish_time_ns(now_ns);
@@ -156,6 +160,7 @@ struct Loop {
   }
   bool feedback_brake = true;
   bool state_reason_empty = false;
+  msg::PlatformState last_state;
 };
 
 }  // namespace
@@ -282,4 +287,113 @@ TEST_CASE("services' per-cycle code: the estimator's message carries its reason"
   loop.step();  // real lengths, all channels OK: valid, the reason cleared
   CHECK(loop.estimator.estimate().valid);
   CHECK(loop.state_reason_empty);
+}
+
+TEST_CASE(
+    "services' per-cycle code: garbage and out-of-order setpoints and states from a second "
+    "writer are refused, counted, never applied, and allocate nothing",
+    "[services][alloc][checks]") {
+  Loop loop;
+  for (int i = 0; i < 300; ++i) loop.step();
+  REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
+  const Pose start = loop.sim.plant().truePose();
+  std::mt19937_64 rng(2026);
+  auto garbage = [&](int k) {
+    double d = 0;
+    const std::uint64_t bits = rng();
+    switch (k % 6) {
+      case 0:
+        return std::numeric_limits<double>::quiet_NaN();
+      case 1:
+        return -std::numeric_limits<double>::infinity();
+      case 2:
+        return 1e300;
+      case 3:
+        std::memcpy(&d, &bits, sizeof d);  // random bytes as a double
+        return d;
+      case 4:
+        return 1.2 + 1e-3 * static_cast<double>(bits % 1000);  // plausible lengths
+      default:
+        return 0.0;
+    }
+  };
+  msg::Setpoint sp;
+  msg::PlatformState st;
+  int accepted = 0;
+  const long made = test::allocationsDuring([&] {
+    for (int k = 0; k < 1000; ++k) {
+      const auto t = static_cast<std::int64_t>(loop.now_ns) + 500'000;
+      // Garbage content, or a good copy with an old / far-future sequence or another writer.
+      sp = loop.setpoint;
+      st = loop.last_state;
+      const std::uint64_t seq = loop.last_state.header().source_seq();
+      const int kind = k % 4;
+      if (kind == 0) {
+        for (int n = 0; n < 6; ++n) {
+          sp.sensor_lengths_m()[n] = garbage(k + n);
+          sp.sensor_velocity_mps()[n] = garbage(k + n + 1);
+          st.sensor_lengths_m()[n] = garbage(k + n + 2);
+        }
+        for (int i = 0; i < 3; ++i) st.pose().position_m()[i] = garbage(k + i);
+        for (int i = 0; i < 4; ++i) sp.pose().quaternion()[i] = garbage(k + i + 3);
+        st.header().source_seq(seq + 1);
+      } else if (kind == 1) {
+        st.header().source_seq(seq - 1 - rng() % 100);  // old
+        sp.sensor_velocity_mps()[k % 6] = 0.2;          // beyond the rate limit
+      } else if (kind == 2) {
+        st.header().source_seq(seq + 100'000 + rng() % 1000);          // far ahead
+        for (int n = 0; n < 6; ++n) sp.sensor_lengths_m()[n] += 2e-3;  // a 2 mm step
+      } else {
+        st.header().source_seq(seq);  // a duplicate with other content
+        st.pose().position_m()[0] += 1e-4;
+        sp.enable(false);  // from another writer: would disable the loop
+      }
+      const std::uint64_t writer = kind == 3 ? 42 : 0;
+      if (loop.controller.onSetpoint(sp, t, writer)) ++accepted;
+      if (loop.controller.onState(st, t, writer) != control::StateUse::Refused) ++accepted;
+      loop.step();
+    }
+  });
+  CHECK(made == 0);
+  CHECK(accepted == 0);
+  CHECK(loop.controller.refusedSetpoints() == 1000);
+  CHECK(loop.controller.refusedStates() == 1000);
+  CHECK(loop.controller.law().state() == control::ControllerState::Enabled);
+  const Vector6d e = difference(loop.sim.plant().truePose(), start);
+  CHECK(e.head<3>().norm() < 1e-6);
+  CHECK(e.tail<3>().norm() < 1e-6);
+  // Counted in Health: the text names the counts and the last refused field, rewritten at most
+  // once a second (so a second on, the last count is in).
+  for (int i = 0; i < 1100; ++i) loop.step();
+  const std::string text(loop.controller_health.text);
+  CHECK(text.find("refused 1000 setpoints, 1000 states") == 0);
+}
+
+TEST_CASE(
+    "services' per-cycle code: ages run from arrival on the receiver's clock; a stamp from the "
+    "future is not fresh",
+    "[services][checks]") {
+  Loop loop;
+  for (int i = 0; i < 300; ++i) loop.step();
+  REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
+  msg::PlatformState st = loop.last_state;
+  st.header().source_seq(st.header().source_seq() + 1);
+  st.header().source_time_ns(std::numeric_limits<std::uint64_t>::max() / 2);  // far future
+  st.header().publish_time_ns(std::numeric_limits<std::uint64_t>::max() / 2);
+  msg::Setpoint sp = loop.setpoint;
+  sp.header().publish_time_ns(std::numeric_limits<std::uint64_t>::max() / 2);
+  const auto t0 = static_cast<std::int64_t>(loop.now_ns) + 1'000'000;
+  REQUIRE(loop.controller.onSetpoint(sp, t0));
+  REQUIRE(loop.controller.onState(st, t0) == control::StateUse::Apply);
+  const auto run = loop.controller.cycle(t0, true);
+  REQUIRE(run.command);
+  CHECK(run.command->mode() == msg::ACTUATOR_FORCE);
+  // Nothing arrives after it: the timer's wake past the state timeout (the test law's, the
+  // lockstep figure) brakes, whatever the stamps say.
+  const double timeout = loop.controllerParams().supervisor.state_timeout;
+  const auto late = t0 + static_cast<std::int64_t>(1e9 * timeout) + 1'000'000;
+  const auto held = loop.controller.cycle(late, false);
+  REQUIRE(held.command);
+  CHECK(held.command->mode() == msg::ACTUATOR_BRAKE);
+  CHECK(held.command->input_stale());
 }

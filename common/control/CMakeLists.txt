@@ -1,5 +1,5 @@
 # Control laws: PID with anti-windup, the decoupled virtual-actuator law, the conventional
-# baseline, lifecycle and safe state, the wall-clock input supervision of the controller
+# baseline, lifecycle and safe state, the input supervision (arrival ages) of the controller
 # service, the state estimator's pose trust decision,
 # the loop-sample checks (setpoint, platform state, sensor lengths). Eigen + kinematics only.
 add_library(hexapod_control

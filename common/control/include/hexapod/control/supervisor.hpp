@@ -1,8 +1,9 @@
 #pragma once
 // The controller service's input supervision, without DDS: what it does when its inputs
-// (platform state, setpoint) go stale on the wall clock, and how the enable request drives a
+// (platform state, setpoint) go stale, and how the enable request drives a
 // law's lifecycle. The laws check staleness on the sample clock themselves; this is the
-// wall-clock side the service runs on every wake (sample arrival or its own check timer).
+// receiver's side the service runs on every wake (sample arrival or its own check timer), on
+// ages measured from each sample's arrival on the service's own monotonic clock.
 #include "hexapod/control/safety.hpp"
 
 namespace hexapod::control {

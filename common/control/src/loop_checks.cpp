@@ -67,7 +67,13 @@ void describe(const Verdict& v, char* buf, std::size_t size) noexcept {
       break;
   }
   fmt::format_to_n_result<char*> r{buf, 0};
-  if (v.fault == SampleFault::Workspace)
+  if (v.fault == SampleFault::OtherWriter)
+    r = fmt::format_to_n(buf, size - 1, "{} (another one is in use)", toString(v.fault));
+  else if (v.fault == SampleFault::Duplicate || v.fault == SampleFault::OutOfOrder ||
+           v.fault == SampleFault::TooFarAhead)
+    r = fmt::format_to_n(buf, size - 1, "{} {:.0f} (limit {:.0f})", toString(v.fault), v.value,
+                         v.limit);
+  else if (v.fault == SampleFault::Workspace)
     r = fmt::format_to_n(buf, size - 1, "{} {} {:.6g}{} (limit {:.6g})", toString(v.fault),
                          "xyz"[std::clamp(v.channel, 0, 2)], v.value, unit, v.limit);
   else if (v.channel >= 0)
@@ -96,7 +102,9 @@ Verdict StreamGate::check(const SampleMeta& m, bool same_content) const noexcept
   if (m.seq < last_.seq) return {SampleFault::OutOfOrder, -1, d(m.seq), d(last_.seq)};
   if (m.seq == last_.seq && !params_.allow_repeat && !same_content)
     return {SampleFault::Duplicate, -1, d(m.seq), d(last_.seq)};
-  if (m.seq - last_.seq > params_.max_ahead)
+  // Sequence 0 is no sequence (a real-time setpoint has no sensor sample behind it; the
+  // lockstep planner's ticks before the first one): whatever follows it is not ahead of it.
+  if (last_.seq != 0 && m.seq - last_.seq > params_.max_ahead)
     return {SampleFault::TooFarAhead, -1, d(m.seq), d(last_.seq + params_.max_ahead)};
   return {};
 }

@@ -55,7 +55,8 @@ struct StreamParams {
   /// writer): a restarted sender is taken back. Until then only the writer of the last
   /// accepted sample is heard.
   double resync_after = 5e-3;
-  /// A sequence more than this ahead of the last accepted one is refused (until resync).
+  /// A sequence more than this ahead of the last accepted one (unless that was 0: no
+  /// sequence) is refused (until resync).
   std::uint64_t max_ahead = 1000;
   /// The sequence may repeat (Setpoint: the planner stamps the sensor sample it was at, 0 in
   /// real time); else an equal sequence is a resend only with identical content.

@@ -1,5 +1,7 @@
 #include "estimator_cycle.hpp"
 
+#include <fmt/format.h>
+
 namespace hexapod::services {
 
 void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
@@ -45,6 +47,15 @@ bool EstimatorCycle::accept(const msg::SensorLengths& in, std::int64_t arrival_n
   return checker_.check(c) != control::StateUse::Refused;
 }
 
+const char* EstimatorCycle::reportRefusals() noexcept {
+  char why[112];
+  control::describe(checker_.lastRefusal(), why, sizeof why);
+  const auto r = fmt::format_to_n(refusal_text_, sizeof refusal_text_ - 1,
+                                  "refused {} sensor samples; last: {}", checker_.refused(), why);
+  *r.out = '\0';
+  return refusal_text_;
+}
+
 msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
   Vector6d L;
   std::array<int, 6> status{};
@@ -67,7 +78,7 @@ msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
 dds::HealthStatus EstimatorCycle::health() const noexcept {
   const control::PoseEstimate& e = estimator_.last();
   // The reason text is the estimator's, rewritten only when the reason changes.
-  if (e.valid) return {msg::STATE_ENABLED, msg::REASON_NONE, 0, {}};
+  if (e.valid) return {msg::STATE_ENABLED, msg::REASON_NONE, 0, refusal_text_};
   return {msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason};
 }
 

@@ -29,6 +29,9 @@ class EstimatorCycle {
   bool accept(const msg::SensorLengths& in, std::int64_t arrival_ns, std::uint64_t writer = 0);
   std::uint64_t refused() const noexcept { return checker_.refused(); }
   const control::Verdict& lastRefusal() const noexcept { return checker_.lastRefusal(); }
+  /// Rewrites the refusal text of Health ("refused N sensor samples; last: ...") and returns
+  /// it; the service calls it at most once a second.
+  const char* reportRefusals() noexcept;
   msg::PlatformState& onSample(const msg::SensorLengths& in);
   const control::PoseEstimate& estimate() const noexcept { return estimator_.last(); }
   /// The last sample was invalid for another reason than the one before it (worth a log line).
@@ -41,6 +44,7 @@ class EstimatorCycle {
   msg::PlatformState out_;
   control::PoseEstimate last_;  // only its reason fields
   bool reason_changed_ = false;
+  char refusal_text_[160] = {};
 };
 
 }  // namespace hexapod::services

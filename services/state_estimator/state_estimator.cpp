@@ -71,9 +71,7 @@ void StateEstimator::onSensors(const msg::SensorLengths& in, std::uint64_t write
     if (reported_refusals_ > 0 && now - last_refusal_log_ < std::chrono::seconds(1)) return;
     last_refusal_log_ = now;
     reported_refusals_ = cycle_.refused();
-    char why[112];
-    control::describe(cycle_.lastRefusal(), why, sizeof why);
-    spdlog::warn("state_estimator: refused {} sensor samples; last: {}", cycle_.refused(), why);
+    spdlog::warn("state_estimator: {}", cycle_.reportRefusals());
   });
 }
 

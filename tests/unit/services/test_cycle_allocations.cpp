@@ -397,3 +397,29 @@ TEST_CASE(
   CHECK(held.command->mode() == msg::ACTUATOR_BRAKE);
   CHECK(held.command->input_stale());
 }
+
+TEST_CASE("services' per-cycle code: the estimator refuses old, rewritten and non-finite samples",
+          "[services][estimator][checks]") {
+  Loop loop;
+  loop.step();
+  msg::SensorLengths in;
+  in.header().source_seq(1000);
+  in.length_m({1.2, 1.2, 1.2, 1.2, 1.2, 1.2});
+  CHECK(loop.estimator.accept(in, 0));
+  CHECK(loop.estimator.accept(in, 100'000));  // re-sent unchanged: solved again
+  msg::SensorLengths b = in;
+  b.length_m()[2] = 1.25;
+  CHECK_FALSE(loop.estimator.accept(b, 200'000));  // the same sequence, other lengths
+  b.header().source_seq(999);
+  CHECK_FALSE(loop.estimator.accept(b, 300'000));  // older
+  b.header().source_seq(1001);
+  b.length_m()[4] = NAN;
+  CHECK_FALSE(loop.estimator.accept(b, 400'000));  // NaN on a channel with status OK
+  b.status()[4] = msg::CHANNEL_NOT_FINITE;
+  CHECK(loop.estimator.accept(b, 500'000));  // flagged: the estimator's status check
+  b.header().source_seq(1002);
+  CHECK_FALSE(loop.estimator.accept(b, 600'000, 77));  // a second writer
+  CHECK(loop.estimator.refused() == 4);
+  CHECK(std::string(loop.estimator.reportRefusals()) ==
+        "refused 4 sensor samples; last: second writer (another one is in use)");
+}

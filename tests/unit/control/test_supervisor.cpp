@@ -1,5 +1,5 @@
-// The controller service's input supervision (ages from arrival) without DDS: stale inputs hold (brake)
-// at once, latch the fault only when they stay stale, a short stall resumes; the enable
+// The controller service's input supervision (ages from arrival) without DDS: stale inputs hold
+// (brake) at once, latch the fault only when they stay stale, a short stall resumes; the enable
 // request drives the law; and the whole decision chain with a real DecoupledController when
 // the estimator dies (its platform states stop).
 #include "example_law.hpp"

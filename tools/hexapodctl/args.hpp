@@ -4,6 +4,8 @@
 // pivot (`move x=10mm rz=0.1deg`) for their positional arguments.
 #include "hexapod/cli/app.hpp"
 
+#include <hexapod/idl/Sim.h>
+
 #include <array>
 #include <optional>
 #include <stdexcept>
@@ -29,8 +31,30 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Verb { Status, Enable, Disable, Move, Home, Pivot, Limits, Track, Stop, Abort, Clear };
+enum class Verb {
+  Status,
+  Enable,
+  Disable,
+  Move,
+  Home,
+  Pivot,
+  Limits,
+  Track,
+  Stop,
+  Abort,
+  Clear,
+  Fault
+};
 const char* toString(Verb v);
+
+/// A simulator fault to inject (`hexapodctl fault ...`), as SimFault carries it: channel 0..5 on
+/// the topic (1..6 on the command line), 6 with FAULT_NONE for every channel; value SI (m, m/s, N)
+/// or a gain 0..1, see idl/Sim.idl.
+struct FaultSpec {
+  msg::SimFaultKind kind = msg::FAULT_NONE;
+  unsigned channel = 0;
+  double value = 0;
+};
 
 /// SET_LIMITS values, SI; 0 keeps the active value (as the IDL defines).
 struct LimitValues {
@@ -60,7 +84,15 @@ struct Options {
   // track
   std::string track_file;
   double lead_s = 0.2;  ///< s, each sample is sent this long before its time
+  // fault
+  FaultSpec fault;
 };
+
+/// Parses the words after `fault` (`sensor jump 3 5um`, `clear all`); throws UsageError naming
+/// the word that is wrong and what is accepted.
+FaultSpec parseFault(const std::vector<std::string>& words);
+/// "sensor jump channel 3: 5 um", for messages (channels 1..6).
+std::string faultText(const FaultSpec& f);
 
 /// Parses the arguments after the program name into `o`; `env_domain`: $HEXAPOD_DOMAIN or
 /// null. nullopt: go on. Otherwise the exit code to return: 0 after --help / --version (on

@@ -94,6 +94,37 @@ std::uint64_t Client::send(msg::HexapodCommand& c) {
   return id;
 }
 
+Client::FaultResult Client::sendFault(msg::SimFault& f,
+                                      std::chrono::steady_clock::time_point deadline) {
+  namespace fdds = dds::fdds;
+  fdds::DomainParticipant* p = node_.participant();
+  fdds::TypeSupport ts(new dds::TypeSupportOf<msg::SimFault>::type());
+  if (ts.register_type(p) != ReturnCode_t::RETCODE_OK && p->find_type(ts.get_type_name()).empty())
+    throw dds::DdsError("cannot register type " + ts.get_type_name());
+  fdds::Topic* topic =
+      p->create_topic(dds::topic::kSimFault, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw dds::DdsError(std::string("cannot create topic ") + dds::topic::kSimFault);
+  fault_pub_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (!fault_pub_) throw dds::DdsError("cannot create a publisher for SimFault");
+  fault_out_ = std::make_unique<dds::Writer<msg::SimFault>>(
+      fault_pub_, topic, std::string(dds::qos::kCommand) + ".writer");
+  while (fault_out_->matched() == 0) {
+    if (std::chrono::steady_clock::now() > deadline || interrupted()) return FaultResult::NoReader;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  // The simulator's reader learns of our writer a little later than we of it (see waitPlanner);
+  // a volatile reader would drop a sample sent before.
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  if (!fault_out_->write(f)) throw dds::DdsError("SimFault write failed");
+  const auto left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now());
+  const double s = std::max(left.count(), 0.1);
+  const auto sec = static_cast<std::int32_t>(s);
+  const eprosima::fastrtps::Duration_t wait(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
+  return fault_pub_->wait_for_acknowledgments(wait) == ReturnCode_t::RETCODE_OK
+             ? FaultResult::Delivered
+             : FaultResult::NotAcknowledged;
+}
+
 void Client::sendTrack(msg::TrackTarget& t) {
   t.sender(sender_);
   if (!track_out_->write(t)) throw dds::DdsError("TrackTarget write failed");

@@ -23,6 +23,13 @@ class Client {
   /// Waits for a TrackTarget reader (the planner) to match the track writer.
   bool waitTrackReader(std::chrono::steady_clock::time_point deadline);
 
+  /// `hexapodctl fault`: creates a SimFault writer (its own publisher, so that the sample's
+  /// acknowledgement can be awaited), waits for hexapod_sim's reader to match, writes `f` and
+  /// waits until that reader has acknowledged it. NoReader: nobody reads hexapod/sim/Fault by
+  /// `deadline`; NotAcknowledged: matched but no acknowledgement by then.
+  enum class FaultResult { Delivered, NoReader, NotAcknowledged };
+  FaultResult sendFault(msg::SimFault& f, std::chrono::steady_clock::time_point deadline);
+
   /// Fills command_id (unique: wall-clock ns), sender and send_time_ns; writes it; returns the id.
   std::uint64_t send(msg::HexapodCommand& c);
   void sendTrack(msg::TrackTarget& t);
@@ -55,6 +62,9 @@ class Client {
   std::unique_ptr<dds::Reader<msg::CommandAck>> ack_in_;
   std::unique_ptr<dds::Reader<msg::HexapodStatus>> status_in_;
   std::unique_ptr<dds::Reader<msg::HexapodEvent>> event_in_;
+  // Deleted before node_ (declared after it); the node's participant deletes its publisher.
+  dds::fdds::Publisher* fault_pub_ = nullptr;
+  std::unique_ptr<dds::Writer<msg::SimFault>> fault_out_;
 };
 
 /// deploy/qos/single_host.xml next to the build tree the executable runs from, else the

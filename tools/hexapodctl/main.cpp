@@ -258,6 +258,38 @@ int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
   return waitFinal(c, id, "track", after(o.timeout_s), false, o.timeout_s);
 }
 
+int runFault(Client& c, const Options& o) {
+  msg::SimFault f;
+  f.command_id(dds::wallNs());
+  f.header().source_seq(1);
+  f.kind(o.fault.kind);
+  f.channel(o.fault.channel);
+  f.value(o.fault.value);
+  const std::string what =
+      f.channel() == 6 ? faultText(o.fault) + " (every channel)" : faultText(o.fault);
+  switch (c.sendFault(f, after(o.timeout_s))) {
+    case Client::FaultResult::Delivered:
+      std::printf(
+          "hexapodctl: fault %llu: %s: delivered to hexapod_sim (its log says what it did)\n",
+          static_cast<unsigned long long>(f.command_id()), what.c_str());
+      return kExitCompleted;
+    case Client::FaultResult::NoReader:
+      if (g_interrupted) return kExitInterrupted;
+      std::fprintf(stderr,
+                   "hexapodctl: nobody reads %s on DDS domain %d within %.1f s (is hexapod_sim "
+                   "running there? only the simulator takes faults)\n",
+                   dds::topic::kSimFault, o.domain, o.timeout_s);
+      return kExitDds;
+    case Client::FaultResult::NotAcknowledged:
+      break;
+  }
+  std::fprintf(stderr,
+               "hexapodctl: fault %llu: %s: sent, but %s did not acknowledge it in %.1f s\n",
+               static_cast<unsigned long long>(f.command_id()), what.c_str(), dds::topic::kSimFault,
+               o.timeout_s);
+  return kExitTimedOut;
+}
+
 int run(int argc, char** argv) {
   Options o;
   if (const auto rc = parseArgs(std::vector<std::string>(argv + 1, argv + argc),
@@ -298,6 +330,8 @@ int run(int argc, char** argv) {
       rc = runStatus(*client, o);
     } else if (o.verb == Verb::Track) {
       rc = runTrack(*client, o, rows);
+    } else if (o.verb == Verb::Fault) {
+      rc = runFault(*client, o);
     } else if (!connect(*client, o)) {
       rc = g_interrupted ? kExitInterrupted : kExitTimedOut;
     } else {

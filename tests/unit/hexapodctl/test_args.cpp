@@ -168,3 +168,67 @@ TEST_CASE("default sender fits the IDL's 32 characters", "[hexapodctl]") {
   CHECK(s.size() == 32);
   CHECK(s.rfind(":1234567") == s.size() - 8);
 }
+
+TEST_CASE("fault: every kind, channels 1..6 to 0..5, values with units to SI", "[hexapodctl]") {
+  auto f = parse({"fault", "sensor", "stuck", "1"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_SENSOR_STUCK);
+  CHECK(f.channel == 0);
+  f = parse({"fault", "sensor", "drop", "6"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_SENSOR_DROP);
+  CHECK(f.channel == 5);
+  f = parse({"--domain", "171", "fault", "sensor", "jump", "3", "5um"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_SENSOR_JUMP);
+  CHECK(f.channel == 2);
+  CHECK(f.value == Approx(5e-6));
+  CHECK(parse({"fault", "sensor", "jump", "3", "-0.5mm"}).fault.value == Approx(-5e-4));
+  f = parse({"fault", "sensor", "noise", "2", "1um"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_SENSOR_NOISE);
+  CHECK(f.value == Approx(1e-6));
+  f = parse({"fault", "sensor", "drift", "4", "10um/s"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_SENSOR_DRIFT);
+  CHECK(f.value == Approx(1e-5));
+  f = parse({"fault", "actuator", "dead", "5"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_ACTUATOR_DEAD);
+  CHECK(f.channel == 4);
+  f = parse({"fault", "actuator", "saturated", "2", "20kN"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_ACTUATOR_SATURATED);
+  CHECK(f.value == Approx(20e3));
+  f = parse({"fault", "actuator", "partial", "2", "50%"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_ACTUATOR_PARTIAL);
+  CHECK(f.value == Approx(0.5));
+  CHECK(parse({"fault", "actuator", "partial", "2", "0.25"}).fault.value == Approx(0.25));
+  f = parse({"fault", "clear", "3"}).fault;
+  CHECK(f.kind == hexapod::msg::FAULT_NONE);
+  CHECK(f.channel == 2);
+  CHECK(parse({"fault", "clear", "all"}).fault.channel == 6);
+  // The wait for the simulator's reader is short by default, as long as asked otherwise.
+  CHECK(parse({"fault", "clear", "all"}).timeout_s == 5.0);
+  CHECK(parse({"fault", "clear", "all", "--timeout", "2s"}).timeout_s == 2.0);
+  CHECK(parse({"--timeout", "3s", "fault", "sensor", "stuck", "1"}).timeout_s == 3.0);
+  CHECK_THAT(faultText(parse({"fault", "sensor", "jump", "3", "5um"}).fault),
+             Contains("channel 3") && Contains("5 um"));
+}
+
+TEST_CASE("fault: a bad word, channel or value exits 2 naming it", "[hexapodctl]") {
+  CHECK_THAT(usageError({"fault"}), Contains("sensor") && Contains("clear"));
+  CHECK_THAT(usageError({"fault", "motor", "dead", "1"}), Contains("'motor'"));
+  CHECK_THAT(usageError({"fault", "sensor", "melted", "1"}),
+             Contains("'melted'") && Contains("stuck"));
+  CHECK_THAT(usageError({"fault", "actuator", "stuck", "1"}), Contains("'stuck'"));
+  CHECK_THAT(usageError({"fault", "sensor", "stuck", "0"}), Contains("channel '0'"));
+  CHECK_THAT(usageError({"fault", "sensor", "stuck", "7"}), Contains("channel '7'"));
+  CHECK_THAT(usageError({"fault", "sensor", "stuck", "2.5"}), Contains("channel '2.5'"));
+  CHECK_THAT(usageError({"fault", "sensor", "stuck"}), Contains("CH"));
+  CHECK_THAT(usageError({"fault", "sensor", "stuck", "1", "5um"}), Contains("1 argument"));
+  CHECK_THAT(usageError({"fault", "sensor", "jump", "1"}), Contains("LENGTH"));
+  CHECK_THAT(usageError({"fault", "sensor", "jump", "1", "5"}),
+             Contains("'5'") && Contains("missing unit"));
+  CHECK_THAT(usageError({"fault", "sensor", "jump", "1", "5deg"}), Contains("'5deg'"));
+  CHECK_THAT(usageError({"fault", "sensor", "noise", "1", "-1um"}), Contains("negative"));
+  CHECK_THAT(usageError({"fault", "sensor", "drift", "1", "10um"}), Contains("'10um'"));
+  CHECK_THAT(usageError({"fault", "actuator", "saturated", "1", "20mm"}), Contains("'20mm'"));
+  CHECK_THAT(usageError({"fault", "actuator", "partial", "1", "1.5"}), Contains("gain '1.5'"));
+  CHECK_THAT(usageError({"fault", "actuator", "partial", "1", "150%"}), Contains("gain '150%'"));
+  CHECK_THAT(usageError({"fault", "clear"}), Contains("'all'"));
+  CHECK_THAT(usageError({"fault", "clear", "every"}), Contains("channel 'every'"));
+}

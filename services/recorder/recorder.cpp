@@ -108,7 +108,7 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx,
   files_ = std::make_unique<telemetry::SegmentWriter>(s_.files, pb_header_);
   if (!files_->ok()) {
     spdlog::error("recorder: {}", files_->lastError());
-    setState(msg::STATE_FAULT, kErrorDisk, files_->lastError());
+    setState(msg::STATE_FAULT, kErrorDisk, healthText(*files_, s_.files.directory));
   } else {
     spdlog::info("recorder: recording to {}", files_->currentFile());
     setState(msg::STATE_ENABLED, 0, "recording to " + s_.files.directory);

@@ -198,6 +198,10 @@ class Recorder {
   RecorderSummary summary_;
 };
 
+// Health text of a disk error: "disk full: <directory>" (ENOSPC, EDQUOT) or "disk error: <the
+// writer's message>".
+std::string healthText(const telemetry::SegmentWriter& w, const std::string& directory);
+
 // Error code published in Health.error_code with STATE_FAULT. (A full queue is no fault: its
 // drops are logged, recorded as a DROPPED event and counted in Health.overruns.)
 inline constexpr std::uint32_t kErrorDisk =

@@ -1,6 +1,7 @@
 // The recorder's writer thread: queue -> records on disk, gap detection, flush, disk errors.
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <chrono>
 
 #include "recorder.hpp"
@@ -10,6 +11,11 @@ namespace hexapod::recorder {
 using telemetry::wallClockNs;
 using telemetry::pb::Event;
 using telemetry::pb::Record;
+
+std::string healthText(const telemetry::SegmentWriter& w, const std::string& dir) {
+  if (w.lastErrno() == ENOSPC || w.lastErrno() == EDQUOT) return "disk full: " + dir;
+  return "disk error: " + w.lastError();
+}
 
 void Recorder::writeRecord(const Record& rec, std::int64_t now) {
   if (!files_->ok()) {
@@ -26,7 +32,9 @@ void Recorder::diskError(std::int64_t now) {
       "recorder: {} -- the recording so far is kept intact up to its last whole record; "
       "retrying every {} s",
       err, s_.retry_interval_s);
-  setState(msg::STATE_FAULT, kErrorDisk, err);
+  // Health text is 160 characters: the full path and message would lose their end, so the
+  // operator reads the cause and the directory first (the log has the whole message).
+  setState(msg::STATE_FAULT, kErrorDisk, healthText(*files_, s_.files.directory));
   last_retry_ns_ = now;
 }
 

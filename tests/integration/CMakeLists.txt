@@ -56,3 +56,16 @@ target_compile_definitions(test_integration_cli PRIVATE
   HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(test_integration_cli hexapod-run hexapod-bench recorder
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+
+# `hexapodctl fault` end to end: the command's SimFault reaches hexapod_sim, checked on its
+# SensorReadings/Truth (lockstep, domains 172-173).
+hexapod_add_test(NAME test_integration_inject
+  SOURCES test_fault_inject.cpp
+  LIBS hexapod::dds hexapod::kinematics fmt::fmt
+  LABELS integration
+  TIMEOUT 120)
+target_compile_definitions(test_integration_inject PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(test_integration_inject hexapodctl
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)

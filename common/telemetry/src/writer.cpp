@@ -42,6 +42,7 @@ SegmentWriter::SegmentWriter(SegmentWriterOptions options, pb::SegmentHeader hea
   std::error_code ec;
   std::filesystem::create_directories(opt_.directory, ec);
   if (ec) {
+    errno_ = ec.value();
     error_ = "cannot create recording directory '" + opt_.directory + "': " + ec.message();
     return;
   }
@@ -52,6 +53,7 @@ SegmentWriter::~SegmentWriter() { close(); }
 
 void SegmentWriter::fail(const std::string& what, int err) {
   error_ = what + ": " + std::strerror(err);
+  errno_ = err;
   if (fd_ >= 0) {
     // Keep the file intact: cut back to the last whole record written out.
     if (::ftruncate(fd_, static_cast<off_t>(file_bytes_)) != 0) {
@@ -60,6 +62,12 @@ void SegmentWriter::fail(const std::string& what, int err) {
     }
     ::close(fd_);
     fd_ = -1;
+    // Not even its header made it (a retry on a full disk): no empty segment is left behind
+    // for readers to trip over, one per retry.
+    if (file_bytes_ == 0 && ::unlink(current_path_.c_str()) == 0) {
+      --stats_.segments;
+      previous_name_ = previous_kept_;
+    }
   }
   buffer_.clear();
   stats_.lost_samples += buffered_samples_;
@@ -98,7 +106,8 @@ bool SegmentWriter::openSegment(std::int64_t now_ns) {
   const std::string path = (std::filesystem::path(opt_.directory) / file).string();
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
-    error_ = "cannot create segment " + path + ": " + std::strerror(errno);
+    errno_ = errno;
+    error_ = "cannot create segment " + path + ": " + std::strerror(errno_);
     return false;
   }
   fd_ = fd;
@@ -124,6 +133,7 @@ bool SegmentWriter::openSegment(std::int64_t now_ns) {
   for (const auto& [name_, t] : types_) *h->add_types() = t;
   for (const auto& [guid, w] : writers_) *h->add_writers() = w;
   ++next_index_;
+  previous_kept_ = previous_name_;
   previous_name_ = file;
   rec.SerializeToString(&scratch_);
   appendFrame(buffer_, scratch_);
@@ -156,9 +166,15 @@ void SegmentWriter::appendIndex(bool closed) {
   const std::string path = (std::filesystem::path(opt_.directory) / "index.hxi").string();
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return;  // the index is an aid: segments are readable without it
+  struct stat st {};
+  const bool sized = ::fstat(fd, &st) == 0;
   const ssize_t n = ::write(fd, frame.data(), frame.size());
-  if (n >= 0 && static_cast<std::size_t>(n) != frame.size()) {
-    // Partial frame (disk full): readers skip it as a truncated record; nothing else to do.
+  if (sized && static_cast<std::size_t>(n) != frame.size()) {
+    // Disk full: cut a partial frame off again, or the entries appended after the disk has
+    // space again would follow a torn one.
+    if (::ftruncate(fd, st.st_size) != 0) {
+      // Nothing more to do: readers skip a torn entry, and segments are readable without it.
+    }
   }
   ::close(fd);
 }
@@ -254,6 +270,7 @@ bool SegmentWriter::reopen(std::int64_t now_ns) {
   std::error_code ec;
   std::filesystem::create_directories(opt_.directory, ec);
   if (ec) {
+    errno_ = ec.value();
     error_ = "cannot create recording directory '" + opt_.directory + "': " + ec.message();
     return false;
   }

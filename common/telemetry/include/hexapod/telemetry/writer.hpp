@@ -71,6 +71,8 @@ class SegmentWriter {
 
   bool ok() const { return fd_ >= 0 && error_.empty(); }
   const std::string& lastError() const { return error_; }
+  // errno of the last error (ENOSPC: disk full), 0 when there is none or it had no errno.
+  int lastErrno() const { return error_.empty() ? 0 : errno_; }
   const std::string& currentFile() const { return current_path_; }
   const SegmentWriterStats& stats() const { return stats_; }
   const std::string& recordingId() const { return recording_id_; }
@@ -92,6 +94,7 @@ class SegmentWriter {
   int fd_ = -1;
   std::string current_path_;
   std::string previous_name_;
+  std::string previous_kept_;        // previous_name_ before the segment being opened
   std::uint64_t file_bytes_ = 0;     // bytes in the file (written out)
   std::uint64_t segment_bytes_ = 0;  // bytes in the segment (written + buffered)
   std::uint64_t segment_records_ = 0;
@@ -103,6 +106,7 @@ class SegmentWriter {
   std::map<std::string, std::pair<std::string, std::uint64_t>> topic_counts_;
   std::uint32_t next_index_ = 0;
   std::string error_;
+  int errno_ = 0;
   SegmentWriterStats stats_;
 };
 

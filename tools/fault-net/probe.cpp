@@ -1,0 +1,253 @@
+// hexapod-fault-probe: the measuring participant of the fault scenarios that tools/fault-net/run
+// sets up (network faults between two namespaces, the recorder's disk filling). The script owns
+// the environment (namespaces, iptables, tmpfs, processes); this probe drives the system over
+// the TCS interface, injects through the command the script gives it, and measures what the
+// issue's table asks (docs/faults.md): detect_ms, excursion, held, recorded, recovered. Its last
+// line is one JSON object with the keys of hexapod-bench faults' results.
+//
+//   net:  enable, start a 20 mm move, run --inject while moving; detect_ms = wall time from the
+//         injection command's return to the first braked SimActuatorDrive (what reaches the
+//         amplifiers); excursion = the largest distance of the true pose (SimTruth) from the
+//         reference: the latest Setpoint pose until the first brake, the true pose at the brake
+//         after it, from the injection to 1 s after the brake (or to the end of the window when
+//         nothing brakes); then --heal, TCS clear (if needed) + enable + a move.
+//   disk: enable and hold; fill the recorder's filesystem (--fill FILE, written until ENOSPC);
+//         detect_ms = from the filesystem being full to the recorder's Health FAULT "disk full"
+//         seen here; the loop's Health and in-time figures before and while full; excursion of
+//         the true pose from where it held; then free the space and wait for the recorder to
+//         record again (a new segment).
+// Run it in the tracker namespace (it must see SimTruth and SimActuatorDrive without the fault).
+#include "hexapod/cli/app.hpp"
+#include "hexapod/dds/monitor.hpp"
+#include "hexapod/kinematics/pose.hpp"
+#include "scenario.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace hexapod::faultprobe {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Blocks until the command's final acknowledgement; false (with why) otherwise.
+bool command(dds::Monitor& m, msg::CommandKind kind, double dz, std::string& why,
+             std::chrono::seconds timeout = std::chrono::seconds(30)) {
+  msg::HexapodCommand c;
+  c.kind(kind);
+  c.target().translation_m({0, 0, dz});
+  const auto id = m.send(c);
+  msg::CommandAck a;
+  if (!m.waitAck(id, {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED}, timeout, &a)) {
+    why = fmt::format("command {} timed out", static_cast<int>(kind));
+    return false;
+  }
+  if (a.result() != msg::ACK_COMPLETED) {
+    why = fmt::format("command {}: {}", static_cast<int>(kind), a.reason().to_string());
+    return false;
+  }
+  return true;
+}
+
+bool ready(dds::Monitor& m, const std::vector<std::string>& services, std::string& why) {
+  if (!m.waitReady(services, std::chrono::seconds(60))) {
+    why = "the system did not come up (Health of every service and the loop topics)";
+    return false;
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery stalls the loop briefly
+  return true;
+}
+
+int runNet(const Options& o) {
+  Result r{o.name, "realtime"};
+  dds::Node node({o.domain, o.profile, "hexapod.participant", "fault-probe", 0});
+  dds::Monitor m(node);
+  Observer obs(node);
+  std::string why;
+  if (!ready(m,
+             {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+              "trajectory_planner"},
+             why) ||
+      !command(m, msg::CMD_ENABLE, 0, why))
+    return r.print("not run: " + why);
+
+  msg::HexapodCommand mv;
+  mv.kind(msg::CMD_MOVE_RELATIVE);
+  mv.target().translation_m({0, 0, 0.02});
+  const auto move_id = m.send(mv);
+  if (!m.waitAck(move_id, {msg::ACK_ACCEPTED}, std::chrono::seconds(10)))
+    return r.print("not run: the 20 mm move was not accepted");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // cruising at 10 mm/s
+
+  obs.baselineStart();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double baseline_um = obs.baselineEnd();
+  if (std::system(o.inject.c_str()) != 0) return r.print("not run: the injection failed");
+  const auto t_inj = Clock::now();
+  obs.arm(t_inj);
+  // Window: up to 1.5 s for the first brake, then 1 s of hold after it.
+  dds::Monitor::waitUntil([&] { return obs.braked(); }, std::chrono::milliseconds(1500));
+  if (obs.braked()) {
+    const auto until = obs.firstBrake() + std::chrono::seconds(1);
+    std::this_thread::sleep_until(until + std::chrono::milliseconds(20));
+  }
+  const Window w = obs.disarm();
+  if (std::system(o.heal.c_str()) != 0) return r.print("heal failed: the network stays faulty");
+
+  r.detected = w.braked;
+  r.detect_ms = w.braked ? w.detect_ms : -1;
+  r.excursion_um = w.excursion_um;
+  r.excursion_urad = w.excursion_urad;
+  // Held: braked for 1 s without a FORCE drive in between and within the bound; or, carried
+  // through: never braked and the pose kept within 10 um of the planned one.
+  r.held = w.braked ? (w.force_after_brake == 0 && w.excursion_um <= 10)
+                    : (w.excursion_um <= 10 + baseline_um);
+  std::string note = w.braked ? fmt::format("braked {:.1f} ms after the injection", w.detect_ms)
+                              : "carried through: no brake in 1.5 s";
+  note += fmt::format("; baseline following error {:.2f} um", baseline_um);
+
+  // Recovery: the link is back; Fast DDS resumes on the existing participants (the lease is
+  // longer than the fault).
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  bool rec_ok = true;
+  if (w.braked) {
+    rec_ok = command(m, msg::CMD_CLEAR_FAULT, 0, why) && command(m, msg::CMD_ENABLE, 0, why);
+  } else {
+    rec_ok = m.waitAck(move_id, {msg::ACK_COMPLETED}, std::chrono::seconds(10));
+    if (!rec_ok) why = "the move under the fault did not complete";
+  }
+  rec_ok = rec_ok && command(m, msg::CMD_MOVE_RELATIVE, w.braked ? 0.001 : -0.02, why);
+  r.recovered = rec_ok;
+  if (!rec_ok) note += "; recovery: " + why;
+
+  // Recorded: the recorder (dome) has the controller's FAULT, or for a carried-through fault
+  // the recording covers the window (gaps counted).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the recorder's flush
+  const LogCheck lc = checkRecording(o.hexapod_log, o.recording, w.braked ? "STATE_FAULT" : "");
+  r.recorded = lc.ok;
+  note += "; recording: " + lc.what;
+  return r.print(note);
+}
+
+int runDisk(const Options& o) {
+  Result r{o.name, "realtime"};
+  dds::Node node({o.domain, o.profile, "hexapod.participant", "fault-probe", 0});
+  dds::Monitor m(node);
+  Observer obs(node);
+  std::string why;
+  if (!ready(m,
+             {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+              "trajectory_planner", "recorder"},
+             why) ||
+      !command(m, msg::CMD_ENABLE, 0, why))
+    return r.print("not run: " + why);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  auto recorder = [&] {
+    const auto h = m.health();
+    const auto it = h.find("recorder");
+    return it == h.end() ? msg::Health{} : it->second;
+  };
+  if (recorder().state() != msg::STATE_ENABLED) return r.print("not run: recorder not recording");
+
+  m.resetStats();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const dds::LoopStats before = m.loopStats();
+
+  obs.armHold(Clock::now());
+  m.resetStats();
+  // Fill the filesystem: 64 KiB writes until ENOSPC.
+  const int fd = ::open(o.fill.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return r.print("not run: cannot create " + o.fill);
+  const std::string chunk(65536, 'f');
+  std::uint64_t filled = 0;
+  int err = 0;
+  while (true) {
+    const ssize_t n = ::write(fd, chunk.data(), chunk.size());
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    filled += static_cast<std::uint64_t>(n);
+  }
+  ::close(fd);
+  const auto t_full = Clock::now();
+  if (err != ENOSPC) return r.print(fmt::format("not run: filling stopped: {}", strerror(err)));
+  const bool reported = dds::Monitor::waitUntil(
+      [&] {
+        const auto h = recorder();
+        return h.state() == msg::STATE_FAULT &&
+               h.text().to_string().find("disk full") != std::string::npos;
+      },
+      std::chrono::seconds(5));
+  const auto t_report = Clock::now();
+  const std::string text = recorder().text().to_string();
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // the loop while the disk is full
+  const dds::LoopStats during = m.loopStats();
+  const auto h = m.health();
+  const auto ctl = h.find("controller");
+  const bool loop_enabled = ctl != h.end() && ctl->second.state() == msg::STATE_ENABLED;
+  const Window w = obs.disarm();
+
+  std::filesystem::remove(o.fill);
+  const auto t_free = Clock::now();
+  const bool back = dds::Monitor::waitUntil(
+      [&] { return recorder().state() == msg::STATE_ENABLED; }, std::chrono::seconds(10));
+  const double back_s = std::chrono::duration<double>(Clock::now() - t_free).count();
+
+  r.detected = reported;
+  r.detect_ms =
+      reported ? std::chrono::duration<double, std::milli>(t_report - t_full).count() : -1;
+  r.excursion_um = w.excursion_um;
+  r.excursion_urad = w.excursion_urad;
+  const auto frac = [](const dds::LoopStats& s) {
+    return s.commands ? static_cast<double>(s.in_time) / static_cast<double>(s.commands) : 0.0;
+  };
+  r.held = loop_enabled && !w.braked;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const LogCheck lc = checkRecording(o.hexapod_log, o.recording, "No space left on device");
+  r.recorded = reported && lc.ok;
+  r.recovered = back && lc.ok;
+  return r.print(fmt::format(
+      "filled {} KiB; recorder Health '{}'; loop in time {:.2f} % before, {:.2f} % while full "
+      "({} / {} commands), controller {}, {} braked drives; the recorder wrote again {:.1f} s "
+      "after the space returned (a new segment, retry interval); recording: {}",
+      filled / 1024, text, 100 * frac(before), 100 * frac(during), during.in_time, during.commands,
+      loop_enabled ? "ENABLED" : "not ENABLED", w.brake_drives, back_s, lc.what));
+}
+
+}  // namespace
+}  // namespace hexapod::faultprobe
+
+int main(int argc, char** argv) {
+  using namespace hexapod;
+  faultprobe::Options o;
+  CLI::App app(
+      "The measuring participant of tools/fault-net/run's scenarios (network faults between "
+      "two namespaces, the recorder's disk filling); prints one JSON result as its last line.",
+      "hexapod-fault-probe");
+  cli::applyConventions(app);
+  app.require_subcommand(1, 1);
+  cli::addDomain(app, o.domain, "DDS domain id, 0-232")->required();
+  app.add_option("--profile", o.profile, "Fast DDS XML profiles")->required()->type_name("FILE");
+  app.add_option("--name", o.name, "Scenario name for the JSON result")->required();
+  app.add_option("--recording", o.recording, "The recorder's output directory")->required();
+  app.add_option("--hexapod-log", o.hexapod_log, "build/bin/hexapod-log")->required();
+  app.fallthrough();
+  CLI::App* net = app.add_subcommand("net", "Network fault while moving");
+  net->add_option("--inject", o.inject, "Shell command that injects the fault")->required();
+  net->add_option("--heal", o.heal, "Shell command that heals it")->required();
+  CLI::App* disk = app.add_subcommand("disk", "Fill the recorder's filesystem while holding");
+  disk->add_option("--fill", o.fill, "File to fill the recorder's filesystem with")->required();
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  try {
+    return net->parsed() ? faultprobe::runNet(o) : faultprobe::runDisk(o);
+  } catch (const std::exception& e) {
+    faultprobe::Result r{o.name, "realtime"};
+    return r.print(std::string("not run: ") + e.what());
+  }
+}

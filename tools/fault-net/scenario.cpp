@@ -1,0 +1,185 @@
+#include "scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace hexapod::faultprobe {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double distanceUm(const msg::PlatformPose& a, const msg::PlatformPose& b) {
+  double s = 0;
+  for (int i = 0; i < 3; ++i) s += std::pow(a.position_m()[i] - b.position_m()[i], 2);
+  return std::sqrt(s) * 1e6;
+}
+
+double angleUrad(const msg::PlatformPose& a, const msg::PlatformPose& b) {
+  double dot = 0;
+  for (int i = 0; i < 4; ++i) dot += a.quaternion()[i] * b.quaternion()[i];
+  return 2 * std::acos(std::min(1.0, std::abs(dot))) * 1e6;
+}
+
+// stdout of `cmd` and its exit code.
+std::pair<int, std::string> capture(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {-1, out};
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), out};
+}
+
+}  // namespace
+
+int Result::print(const std::string& note) const {
+  nlohmann::json j = {{"name", name},
+                      {"detected", detected},
+                      {"detect_ms", std::round(detect_ms * 1000) / 1000},
+                      {"excursion_um", std::round(excursion_um * 1000) / 1000},
+                      {"excursion_urad", std::round(excursion_urad * 1000) / 1000},
+                      {"held", held},
+                      {"recorded", recorded},
+                      {"recovered", recovered},
+                      {"clock", clock},
+                      {"note", note}};
+  std::cout << j.dump() << std::endl;
+  return detected && held && recorded && recovered ? 0 : 1;
+}
+
+Observer::Observer(dds::Node& node)
+    : drive_in_(node.reader<msg::SimActuatorDrive>(
+          dds::topic::kSimActuatorDrive, dds::qos::kLoop,
+          [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) { onDrive(d); })),
+      truth_in_(node.reader<msg::SimTruth>(
+          dds::topic::kSimTruth, dds::qos::kLoop,
+          [this](const msg::SimTruth& t, const dds::fdds::SampleInfo&) { onTruth(t); })),
+      setpoint_in_(
+          node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
+                                     [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) {
+                                       std::lock_guard<std::mutex> l(m_);
+                                       setpoint_ = s.pose();
+                                     })) {}
+
+void Observer::baselineStart() {
+  std::lock_guard<std::mutex> l(m_);
+  w_ = {};
+  mode_ = Mode::Baseline;
+}
+
+double Observer::baselineEnd() {
+  std::lock_guard<std::mutex> l(m_);
+  mode_ = Mode::Off;
+  return w_.excursion_um;
+}
+
+void Observer::arm(Clock::time_point t) {
+  std::lock_guard<std::mutex> l(m_);
+  w_ = {};
+  t0_ = t;
+  ref_.reset();
+  mode_ = Mode::Moving;
+}
+
+void Observer::armHold(Clock::time_point t) {
+  std::lock_guard<std::mutex> l(m_);
+  w_ = {};
+  t0_ = t;
+  ref_ = truth_;
+  mode_ = Mode::Holding;
+}
+
+bool Observer::braked() const {
+  std::lock_guard<std::mutex> l(m_);
+  return w_.braked;
+}
+
+Clock::time_point Observer::firstBrake() const {
+  std::lock_guard<std::mutex> l(m_);
+  return brake_at_;
+}
+
+Window Observer::disarm() {
+  std::lock_guard<std::mutex> l(m_);
+  mode_ = Mode::Off;
+  return w_;
+}
+
+void Observer::onDrive(const msg::SimActuatorDrive& d) {
+  const auto now = Clock::now();
+  std::lock_guard<std::mutex> l(m_);
+  if (mode_ != Mode::Moving && mode_ != Mode::Holding) return;
+  if (d.brake()) ++w_.brake_drives;
+  if (!w_.braked && d.brake()) {
+    w_.braked = true;
+    brake_at_ = now;
+    w_.detect_ms = std::max(0.0, std::chrono::duration<double, std::milli>(now - t0_).count());
+    if (mode_ == Mode::Moving && truth_) ref_ = truth_;  // from here on: hold where it is
+  } else if (w_.braked && !d.brake() && now - brake_at_ < std::chrono::seconds(1)) {
+    ++w_.force_after_brake;
+  }
+}
+
+void Observer::onTruth(const msg::SimTruth& t) {
+  std::lock_guard<std::mutex> l(m_);
+  truth_ = t.pose();
+  const msg::PlatformPose* ref = nullptr;
+  if (mode_ == Mode::Baseline || (mode_ == Mode::Moving && !w_.braked)) {
+    if (setpoint_) ref = &*setpoint_;
+  } else if (mode_ == Mode::Moving || mode_ == Mode::Holding) {
+    if (ref_) ref = &*ref_;
+  }
+  if (!ref) return;
+  w_.excursion_um = std::max(w_.excursion_um, distanceUm(t.pose(), *ref));
+  w_.excursion_urad = std::max(w_.excursion_urad, angleUrad(t.pose(), *ref));
+}
+
+LogCheck checkRecording(const std::string& exe, const std::string& dir, const std::string& needle) {
+  LogCheck c;
+  const auto [rc, info] = capture(fmt::format("'{}' info '{}' --json --events 2>&1", exe, dir));
+  if (rc != 0) {
+    c.what = fmt::format("hexapod-log info exited {}", rc);
+    return c;
+  }
+  if (needle.empty()) {
+    c.ok = true;
+    c.what = "readable (hexapod-log info: exit 0)";
+    return c;
+  }
+  if (needle != "STATE_FAULT") {
+    c.ok = info.find(needle) != std::string::npos;
+    c.what = c.ok ? "'" + needle + "' in the recording's events (hexapod-log info --events)"
+                  : "'" + needle + "' not in the recording's events";
+    return c;
+  }
+  const auto [rc2, out] = capture(fmt::format(
+      "'{}' export '{}' --topic hexapod/Health --format jsonl --fields service,state,text "
+      "--no-units 2>&1",
+      exe, dir));
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("STATE_FAULT") == std::string::npos ||
+        line.find("\"recorder\"") != std::string::npos)
+      continue;
+    c.ok = true;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    c.what = "Health FAULT recorded: " + (j.is_object() ? j.value("service", std::string()) + ": " +
+                                                              j.value("text", std::string())
+                                                        : line.substr(0, 120));
+    return c;
+  }
+  c.what =
+      fmt::format("no loop service's STATE_FAULT in the recorded Health (export exit {})", rc2);
+  return c;
+}
+
+}  // namespace hexapod::faultprobe

@@ -1,0 +1,79 @@
+#pragma once
+// hexapod-fault-probe's parts: its options, the JSON result, the observer of the simulator's
+// truth and drives (first brake, excursion) and the check of the recording with hexapod-log.
+#include "hexapod/dds/node.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace hexapod::faultprobe {
+
+struct Options {
+  int domain = -1;
+  std::string profile, name, recording, hexapod_log;
+  std::string inject, heal;  // net
+  std::string fill;          // disk
+};
+
+/// One entry of hexapod-bench faults' results; print() writes it as the last line and returns
+/// the exit code: 0 when detected, held, recorded and recovered, 1 otherwise.
+struct Result {
+  std::string name, clock;
+  bool detected = false, held = false, recorded = false, recovered = false;
+  double detect_ms = -1, excursion_um = 0, excursion_urad = 0;
+  int print(const std::string& note) const;
+};
+
+/// What the observer saw between arm() and disarm().
+struct Window {
+  bool braked = false;
+  double detect_ms = -1;  ///< arm -> first braked drive, wall ms
+  double excursion_um = 0, excursion_urad = 0;
+  std::uint64_t force_after_brake = 0;  ///< FORCE drives within 1 s after the first brake
+  std::uint64_t brake_drives = 0;
+};
+
+/// Subscribes to SimActuatorDrive, SimTruth and Setpoint; measures on arrival (steady clock).
+class Observer {
+ public:
+  explicit Observer(dds::Node& node);
+  /// Following error baseline: the largest |truth - latest setpoint| (um) between the calls.
+  void baselineStart();
+  double baselineEnd();
+  /// Moving: the reference is the latest setpoint until the first brake, then the truth at it.
+  void arm(std::chrono::steady_clock::time_point t);
+  /// Holding: the reference is the true pose now.
+  void armHold(std::chrono::steady_clock::time_point t);
+  bool braked() const;
+  std::chrono::steady_clock::time_point firstBrake() const;
+  Window disarm();
+
+ private:
+  enum class Mode { Off, Baseline, Moving, Holding };
+  void onDrive(const msg::SimActuatorDrive& d);
+  void onTruth(const msg::SimTruth& t);
+  mutable std::mutex m_;
+  Mode mode_ = Mode::Off;
+  std::chrono::steady_clock::time_point t0_, brake_at_;
+  std::optional<msg::PlatformPose> setpoint_, ref_, truth_;
+  Window w_;
+  std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;
+  std::unique_ptr<dds::Reader<msg::SimTruth>> truth_in_;
+  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;
+};
+
+struct LogCheck {
+  bool ok = false;
+  std::string what;
+};
+/// `hexapod-log info DIR --json --events` exits 0 (readable, no damage) and, unless `needle`
+/// is empty, the recording holds it: "STATE_FAULT" in the Health of a loop service (export),
+/// other text in the events (info --events).
+LogCheck checkRecording(const std::string& hexapod_log, const std::string& dir,
+                        const std::string& needle);
+
+}  // namespace hexapod::faultprobe

@@ -3,6 +3,7 @@
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod_sim.pb.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -142,8 +143,10 @@ void HexapodSim::applyFaults() {
 void HexapodSim::applyFault(plant::Plant& plant, const msg::SimFault& f) {
   const int ch = static_cast<int>(f.channel());
   const double v = f.value();
-  spdlog::warn("fault injection {}: {} channel {} value {}", f.command_id(), faultName(f.kind()),
-               ch + 1, v);
+  // Channels as the operator numbers them (1..6; 6 on the topic is every channel).
+  spdlog::warn("fault injection {}: {} {} value {}", f.command_id(), faultName(f.kind()),
+               f.channel() == 6 ? std::string("every channel") : fmt::format("channel {}", ch + 1),
+               v);
   using plant::ActuatorFault;
   using plant::SensorFault;
   switch (f.kind()) {

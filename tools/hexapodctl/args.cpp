@@ -61,7 +61,7 @@ exit codes:
   1    rejected (the reason is printed)
   2    usage error (arguments, track file)
   3    timed out (no planner on the domain, no acknowledgement, no status)
-  4    DDS / QoS profile setup error
+  4    DDS / QoS profile setup error; fault: nobody reads hexapod/sim/Fault
   5    failed (stopped, aborted, fault)
   130  interrupted (Ctrl-C while waiting: the command goes on; hexapodctl stop stops a move))";
 

@@ -192,6 +192,7 @@ class Recorder {
   std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event
   std::uint64_t queue_dropped_reported_ = 0;
   std::int64_t last_retry_ns_ = 0;
+  std::string outage_error_;  // the error that began the current disk outage (its ERROR event)
   std::uint64_t overruns_reported_ = 0;  // summary dropped + missing already in Health
 
   mutable std::mutex status_mutex_;  // guards summary_

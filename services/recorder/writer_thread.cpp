@@ -35,6 +35,7 @@ void Recorder::diskError(std::int64_t now) {
   // Health text is 160 characters: the full path and message would lose their end, so the
   // operator reads the cause and the directory first (the log has the whole message).
   setState(msg::STATE_FAULT, kErrorDisk, healthText(*files_, s_.files.directory));
+  if (outage_error_.empty()) outage_error_ = err;  // the failure itself, not a later retry's
   last_retry_ns_ = now;
 }
 
@@ -136,8 +137,10 @@ void Recorder::writerLoop() {
     } else if (now - last_retry_ns_ >= static_cast<std::int64_t>(s_.retry_interval_s * 1e9) ||
                last_round) {
       last_retry_ns_ = now;
-      const std::string old_error = files_->lastError();
+      // The error that began the outage (a failed retry's own error names a file that is gone).
+      const std::string old_error = outage_error_.empty() ? files_->lastError() : outage_error_;
       if (files_->reopen(now)) {
+        outage_error_.clear();
         spdlog::warn("recorder: writing again to {}; {} samples lost while the disk failed",
                      files_->currentFile(), dropped_unreported_);
         Record r;

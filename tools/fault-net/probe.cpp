@@ -154,9 +154,16 @@ int runDisk(const Options& o) {
   };
   if (recorder().state() != msg::STATE_ENABLED) return r.print("not run: recorder not recording");
 
+  const auto frac = [](const dds::LoopStats& s) {
+    return s.commands ? static_cast<double>(s.in_time) / static_cast<double>(s.commands) : 0.0;
+  };
+  // The 2 s before as the machine's own baseline: on a loaded host stalls make the controller
+  // hold (brake) for a few cycles now and then, disk or no disk.
+  obs.armHold(Clock::now());
   m.resetStats();
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const dds::LoopStats before = m.loopStats();
+  const Window base = obs.disarm();
 
   obs.armHold(Clock::now());
   m.resetStats();
@@ -204,20 +211,25 @@ int runDisk(const Options& o) {
       reported ? std::chrono::duration<double, std::milli>(t_report - t_full).count() : -1;
   r.excursion_um = w.excursion_um;
   r.excursion_urad = w.excursion_urad;
-  const auto frac = [](const dds::LoopStats& s) {
-    return s.commands ? static_cast<double>(s.in_time) / static_cast<double>(s.commands) : 0.0;
-  };
-  r.held = loop_enabled && !w.braked;
+  // Held: the loop kept running: the controller stayed ENABLED and, while the disk was full,
+  // no more braked drives and no fewer in-time commands than before (within 5 % of them).
+  const double n = static_cast<double>(std::max<std::uint64_t>(during.commands, 1));
+  r.held =
+      loop_enabled &&
+      static_cast<double>(w.brake_drives) <= static_cast<double>(base.brake_drives) + 0.05 * n &&
+      frac(during) >= frac(before) - 0.05 && w.excursion_um <= 1;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const LogCheck lc = checkRecording(o.hexapod_log, o.recording, "No space left on device");
   r.recorded = reported && lc.ok;
   r.recovered = back && lc.ok;
   return r.print(fmt::format(
       "filled {} KiB; recorder Health '{}'; loop in time {:.2f} % before, {:.2f} % while full "
-      "({} / {} commands), controller {}, {} braked drives; the recorder wrote again {:.1f} s "
-      "after the space returned (a new segment, retry interval); recording: {}",
+      "({} / {} commands), controller {}, braked drives {} in the 2 s before, {} while full; "
+      "detect_ms from the disk being full to the Health seen here; the recorder wrote again "
+      "{:.1f} s after the space returned (a new segment, its retry interval); recording: {}",
       filled / 1024, text, 100 * frac(before), 100 * frac(during), during.in_time, during.commands,
-      loop_enabled ? "ENABLED" : "not ENABLED", w.brake_drives, back_s, lc.what));
+      loop_enabled ? "ENABLED" : "not ENABLED", base.brake_drives, w.brake_drives, back_s,
+      lc.what));
 }
 
 }  // namespace

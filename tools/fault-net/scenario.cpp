@@ -144,7 +144,8 @@ void Observer::onTruth(const msg::SimTruth& t) {
 
 LogCheck checkRecording(const std::string& exe, const std::string& dir, const std::string& needle) {
   LogCheck c;
-  const auto [rc, info] = capture(fmt::format("'{}' info '{}' --json --events 2>&1", exe, dir));
+  // The text form: --json counts the events but does not list their messages.
+  const auto [rc, info] = capture(fmt::format("'{}' info '{}' --events 2>&1", exe, dir));
   if (rc != 0) {
     c.what = fmt::format("hexapod-log info exited {}", rc);
     return c;

@@ -70,7 +70,7 @@ struct LogCheck {
   bool ok = false;
   std::string what;
 };
-/// `hexapod-log info DIR --json --events` exits 0 (readable, no damage) and, unless `needle`
+/// `hexapod-log info DIR --events` exits 0 (readable, no damage) and, unless `needle`
 /// is empty, the recording holds it: "STATE_FAULT" in the Health of a loop service (export),
 /// other text in the events (info --events).
 LogCheck checkRecording(const std::string& hexapod_log, const std::string& dir,

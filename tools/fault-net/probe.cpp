@@ -86,7 +86,7 @@ int runNet(const Options& o) {
 
   obs.baselineStart();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const double baseline_um = obs.baselineEnd();
+  const Window base = obs.baselineEnd();
   if (std::system(o.inject.c_str()) != 0) return r.print("not run: the injection failed");
   const auto t_inj = Clock::now();
   obs.arm(t_inj);
@@ -101,15 +101,25 @@ int runNet(const Options& o) {
 
   r.detected = w.braked;
   r.detect_ms = w.braked ? w.detect_ms : -1;
-  r.excursion_um = w.excursion_um;
-  r.excursion_urad = w.excursion_urad;
-  // Held: braked for 1 s without a FORCE drive in between and within the bound; or, carried
-  // through: never braked and the pose kept within 10 um of the planned one.
-  r.held = w.braked ? (w.force_after_brake == 0 && w.excursion_um <= 10)
-                    : (w.excursion_um <= 10 + baseline_um);
+  // Excursion: beyond the loop's own following error (|truth - latest setpoint| while moving,
+  // measured in the 300 ms before the injection) until the brake, from the pose at the brake
+  // after it.
+  const double pre_um = std::max(0.0, w.pre_um - base.pre_um);
+  const double pre_urad = std::max(0.0, w.pre_urad - base.pre_urad);
+  r.excursion_um = std::max(pre_um, w.post_um);
+  r.excursion_urad = std::max(pre_urad, w.post_urad);
+  // Held: braked for 1 s without a FORCE drive in between, still within 10 um of the pose at
+  // the brake; or carried through: never braked and the pose kept within 10 um of the planned
+  // one beyond the normal following error.
+  r.held = w.braked ? (w.force_after_brake == 0 && w.post_um <= 10) : (pre_um <= 10);
   std::string note = w.braked ? fmt::format("braked {:.1f} ms after the injection", w.detect_ms)
                               : "carried through: no brake in 1.5 s";
-  note += fmt::format("; baseline following error {:.2f} um", baseline_um);
+  note += fmt::format(
+      "; |truth - setpoint| {:.1f} um / {:.1f} urad before the injection (the loop's following "
+      "error, subtracted), {:.1f} um / {:.1f} urad after it until the brake; {:.2f} um / {:.1f} "
+      "urad from the pose at the brake over the 1 s hold; {} FORCE drives after the brake",
+      base.pre_um, base.pre_urad, w.pre_um, w.pre_urad, w.post_um, w.post_urad,
+      w.force_after_brake);
 
   // Recovery: the link is back; Fast DDS resumes on the existing participants (the lease is
   // longer than the fault).
@@ -209,15 +219,15 @@ int runDisk(const Options& o) {
   r.detected = reported;
   r.detect_ms =
       reported ? std::chrono::duration<double, std::milli>(t_report - t_full).count() : -1;
-  r.excursion_um = w.excursion_um;
-  r.excursion_urad = w.excursion_urad;
+  r.excursion_um = w.post_um;
+  r.excursion_urad = w.post_urad;
   // Held: the loop kept running: the controller stayed ENABLED and, while the disk was full,
   // no more braked drives and no fewer in-time commands than before (within 5 % of them).
   const double n = static_cast<double>(std::max<std::uint64_t>(during.commands, 1));
   r.held =
       loop_enabled &&
       static_cast<double>(w.brake_drives) <= static_cast<double>(base.brake_drives) + 0.05 * n &&
-      frac(during) >= frac(before) - 0.05 && w.excursion_um <= 1;
+      frac(during) >= frac(before) - 0.05 && w.post_um <= 1;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const LogCheck lc = checkRecording(o.hexapod_log, o.recording, "No space left on device");
   r.recorded = reported && lc.ok;

@@ -65,9 +65,26 @@ Observer::Observer(dds::Node& node)
       setpoint_in_(
           node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
                                      [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) {
+                                       const auto now = Clock::now();
                                        std::lock_guard<std::mutex> l(m_);
+                                       prev_setpoint_ = setpoint_;
+                                       prev_setpoint_seq_ = setpoint_seq_;
                                        setpoint_ = s.pose();
+                                       setpoint_seq_ = s.header().source_seq();
+                                       setpoint_at_ = now;
                                      })) {}
+
+std::optional<msg::PlatformPose> Observer::planned(Clock::time_point now) const {
+  if (!setpoint_) return std::nullopt;
+  msg::PlatformPose p = *setpoint_;
+  if (!prev_setpoint_ || setpoint_seq_ <= prev_setpoint_seq_) return p;
+  const double dt_s = 1e-3 * static_cast<double>(setpoint_seq_ - prev_setpoint_seq_);
+  const double ahead_s = std::chrono::duration<double>(now - setpoint_at_).count();
+  for (int i = 0; i < 3; ++i)
+    p.position_m()[i] +=
+        (setpoint_->position_m()[i] - prev_setpoint_->position_m()[i]) / dt_s * ahead_s;
+  return p;
+}
 
 void Observer::baselineStart() {
   std::lock_guard<std::mutex> l(m_);
@@ -75,10 +92,10 @@ void Observer::baselineStart() {
   mode_ = Mode::Baseline;
 }
 
-double Observer::baselineEnd() {
+Window Observer::baselineEnd() {
   std::lock_guard<std::mutex> l(m_);
   mode_ = Mode::Off;
-  return w_.excursion_um;
+  return w_;
 }
 
 void Observer::arm(Clock::time_point t) {
@@ -131,15 +148,15 @@ void Observer::onDrive(const msg::SimActuatorDrive& d) {
 void Observer::onTruth(const msg::SimTruth& t) {
   std::lock_guard<std::mutex> l(m_);
   truth_ = t.pose();
-  const msg::PlatformPose* ref = nullptr;
   if (mode_ == Mode::Baseline || (mode_ == Mode::Moving && !w_.braked)) {
-    if (setpoint_) ref = &*setpoint_;
-  } else if (mode_ == Mode::Moving || mode_ == Mode::Holding) {
-    if (ref_) ref = &*ref_;
+    const auto plan = planned(Clock::now());
+    if (!plan) return;
+    w_.pre_um = std::max(w_.pre_um, distanceUm(t.pose(), *plan));
+    w_.pre_urad = std::max(w_.pre_urad, angleUrad(t.pose(), *plan));
+  } else if ((mode_ == Mode::Moving || mode_ == Mode::Holding) && ref_) {
+    w_.post_um = std::max(w_.post_um, distanceUm(t.pose(), *ref_));
+    w_.post_urad = std::max(w_.post_urad, angleUrad(t.pose(), *ref_));
   }
-  if (!ref) return;
-  w_.excursion_um = std::max(w_.excursion_um, distanceUm(t.pose(), *ref));
-  w_.excursion_urad = std::max(w_.excursion_urad, angleUrad(t.pose(), *ref));
 }
 
 LogCheck checkRecording(const std::string& exe, const std::string& dir, const std::string& needle) {

@@ -32,7 +32,10 @@ struct Result {
 struct Window {
   bool braked = false;
   double detect_ms = -1;  ///< arm -> first braked drive, wall ms
-  double excursion_um = 0, excursion_urad = 0;
+  /// Before the first brake (moving): |truth - planned pose| (see planned()), the loop's
+  /// following error included (hence the baseline). After it, or holding: |truth - the reference
+  /// pose|.
+  double pre_um = 0, pre_urad = 0, post_um = 0, post_urad = 0;
   std::uint64_t force_after_brake = 0;  ///< FORCE drives within 1 s after the first brake
   std::uint64_t brake_drives = 0;
 };
@@ -41,9 +44,10 @@ struct Window {
 class Observer {
  public:
   explicit Observer(dds::Node& node);
-  /// Following error baseline: the largest |truth - latest setpoint| (um) between the calls.
+  /// Following error baseline: the largest |truth - latest setpoint| between the calls
+  /// (pre_um, pre_urad of the returned window).
   void baselineStart();
-  double baselineEnd();
+  Window baselineEnd();
   /// Moving: the reference is the latest setpoint until the first brake, then the truth at it.
   void arm(std::chrono::steady_clock::time_point t);
   /// Holding: the reference is the true pose now.
@@ -59,7 +63,13 @@ class Observer {
   mutable std::mutex m_;
   Mode mode_ = Mode::Off;
   std::chrono::steady_clock::time_point t0_, brake_at_;
-  std::optional<msg::PlatformPose> setpoint_, ref_, truth_;
+  /// The planned pose now: the latest setpoint moved on along its path (the velocity of the
+  /// last two setpoints, by their sequence at 1 ms) for the time since it arrived, so that a
+  /// fault that stops the setpoints does not count the planned motion as an excursion.
+  std::optional<msg::PlatformPose> planned(std::chrono::steady_clock::time_point now) const;
+  std::optional<msg::PlatformPose> setpoint_, prev_setpoint_, ref_, truth_;
+  std::uint64_t setpoint_seq_ = 0, prev_setpoint_seq_ = 0;
+  std::chrono::steady_clock::time_point setpoint_at_;
   Window w_;
   std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;
   std::unique_ptr<dds::Reader<msg::SimTruth>> truth_in_;

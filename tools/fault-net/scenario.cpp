@@ -148,6 +148,12 @@ void Observer::onDrive(const msg::SimActuatorDrive& d) {
 void Observer::onTruth(const msg::SimTruth& t) {
   std::lock_guard<std::mutex> l(m_);
   truth_ = t.pose();
+  if (mode_ == Mode::Moving) {
+    if (const auto plan = planned(Clock::now())) {
+      w_.track_um = std::max(w_.track_um, distanceUm(t.pose(), *plan));
+      w_.track_urad = std::max(w_.track_urad, angleUrad(t.pose(), *plan));
+    }
+  }
   if (mode_ == Mode::Baseline || (mode_ == Mode::Moving && !w_.braked)) {
     const auto plan = planned(Clock::now());
     if (!plan) return;

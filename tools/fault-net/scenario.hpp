@@ -36,6 +36,9 @@ struct Window {
   /// following error included (hence the baseline). After it, or holding: |truth - the reference
   /// pose|.
   double pre_um = 0, pre_urad = 0, post_um = 0, post_urad = 0;
+  /// Moving: |truth - planned pose| over the whole window, brakes or not (a fault carried
+  /// through, with or without short holds).
+  double track_um = 0, track_urad = 0;
   std::uint64_t force_after_brake = 0;  ///< FORCE drives within 1 s after the first brake
   std::uint64_t brake_drives = 0;
 };

@@ -90,12 +90,15 @@ int runNet(const Options& o) {
   if (std::system(o.inject.c_str()) != 0) return r.print("not run: the injection failed");
   const auto t_inj = Clock::now();
   obs.arm(t_inj);
-  // Window: up to 1.5 s for the first brake, then 1 s of hold after it.
+  // Window: up to 1.5 s for a brake, then until a run of braked drives has lasted 1 s (3 s at
+  // most: short holds that end in FORCE again do not count).
   dds::Monitor::waitUntil([&] { return obs.braked(); }, std::chrono::milliseconds(1500));
-  if (obs.braked()) {
-    const auto until = obs.firstBrake() + std::chrono::seconds(1);
-    std::this_thread::sleep_until(until + std::chrono::milliseconds(20));
-  }
+  dds::Monitor::waitUntil(
+      [&] {
+        return !obs.braked() ? Clock::now() > t_inj + std::chrono::milliseconds(1500)
+                             : Clock::now() > obs.brakeStart() + std::chrono::milliseconds(1020);
+      },
+      std::chrono::seconds(3));
   const Window w = obs.disarm();
   const auto state_of = [&](const char* service) {
     const auto h = m.health();
@@ -118,14 +121,13 @@ int runNet(const Options& o) {
     r.excursion_um = std::max(pre_um, w.post_um);
     r.excursion_urad = std::max(pre_urad, w.post_urad);
     // Held: braked for 1 s without a FORCE drive, within 10 um of the pose at the brake.
-    r.held = w.braked && w.force_after_brake == 0 && w.post_um <= 10;
+    r.held = w.braked && w.hold_s >= 1.0 && w.post_um <= 10;
     note = fmt::format(
-        "latched: braked {:.1f} ms after the injection; |truth - plan| {:.1f} um before the "
-        "injection (the following error, subtracted), {:.1f} um / {:.1f} urad after it until "
-        "the brake; {:.2f} um / {:.1f} urad from the pose at the brake over the 1 s hold; {} "
-        "FORCE drives after the brake",
-        w.detect_ms, base.pre_um, w.pre_um, w.pre_urad, w.post_um, w.post_urad,
-        w.force_after_brake);
+        "latched: braked {:.1f} ms after the injection ({} short holds before); |truth - plan| "
+        "{:.1f} um before the injection (the following error, subtracted), {:.1f} um / {:.1f} "
+        "urad after it until the brake; {:.2f} um / {:.1f} urad from the pose at the brake over "
+        "{:.2f} s of braked drives",
+        w.detect_ms, w.holds, base.pre_um, w.pre_um, w.pre_urad, w.post_um, w.post_urad, w.hold_s);
   } else {
     // Carried through: nothing latched; harmless when the pose kept within 10 um of the plan
     // beyond the normal following error over the whole window (short holds included).
@@ -135,11 +137,12 @@ int runNet(const Options& o) {
     r.detected = r.held;  // nothing to detect when nothing comes to harm
     r.detect_ms = w.braked ? w.detect_ms : -1;
     note = fmt::format(
-        "carried through (no latch): {} braked drives in the window{}; |truth - plan| {:.1f} um "
+        "carried through (no latch): {} braked drives in {} short holds{}; |truth - plan| {:.1f} "
+        "um "
         "before the injection (the following error, subtracted), {:.1f} um / {:.1f} urad after "
         "it; {}",
-        w.brake_drives,
-        w.braked ? fmt::format(" (the first {:.1f} ms after the injection)", w.detect_ms) : "",
+        w.brake_drives, w.holds,
+        w.brake_drives ? fmt::format(" (the last {:.1f} ms after the injection)", w.detect_ms) : "",
         base.pre_um, w.track_um, w.track_urad,
         r.held ? "without harm" : "the pose left the plan by more than 10 um");
   }

@@ -119,7 +119,7 @@ bool Observer::braked() const {
   return w_.braked;
 }
 
-Clock::time_point Observer::firstBrake() const {
+Clock::time_point Observer::brakeStart() const {
   std::lock_guard<std::mutex> l(m_);
   return brake_at_;
 }
@@ -136,13 +136,20 @@ void Observer::onDrive(const msg::SimActuatorDrive& d) {
   if (mode_ != Mode::Moving && mode_ != Mode::Holding) return;
   if (d.brake()) ++w_.brake_drives;
   if (!w_.braked && d.brake()) {
+    // A run of braked drives begins: measured from here (the one that latches is the last).
     w_.braked = true;
     brake_at_ = now;
     w_.detect_ms = std::max(0.0, std::chrono::duration<double, std::milli>(now - t0_).count());
-    if (mode_ == Mode::Moving && truth_) ref_ = truth_;  // from here on: hold where it is
-  } else if (w_.braked && !d.brake() && now - brake_at_ < std::chrono::seconds(1)) {
-    ++w_.force_after_brake;
+    if (mode_ == Mode::Moving && truth_) {  // from here on: hold where it is
+      ref_ = truth_;
+      w_.post_um = w_.post_urad = 0;
+    }
+  } else if (w_.braked && !d.brake() && mode_ == Mode::Moving) {
+    // FORCE again: that was a short hold (a stale input that came back), not the safe state.
+    w_.braked = false;
+    ++w_.holds;
   }
+  if (w_.braked) w_.hold_s = std::chrono::duration<double>(now - brake_at_).count();
 }
 
 void Observer::onTruth(const msg::SimTruth& t) {

@@ -30,8 +30,8 @@ struct Result {
 
 /// What the observer saw between arm() and disarm().
 struct Window {
-  bool braked = false;
-  double detect_ms = -1;  ///< arm -> first braked drive, wall ms
+  bool braked = false;    ///< moving: in a run of braked drives now; holding: any braked drive
+  double detect_ms = -1;  ///< arm -> the start of the (latest) run of braked drives, wall ms
   /// Before the first brake (moving): |truth - planned pose| (see planned()), the loop's
   /// following error included (hence the baseline). After it, or holding: |truth - the reference
   /// pose|.
@@ -39,7 +39,8 @@ struct Window {
   /// Moving: |truth - planned pose| over the whole window, brakes or not (a fault carried
   /// through, with or without short holds).
   double track_um = 0, track_urad = 0;
-  std::uint64_t force_after_brake = 0;  ///< FORCE drives within 1 s after the first brake
+  std::uint64_t holds = 0;  ///< runs of braked drives that ended in FORCE again (moving)
+  double hold_s = 0;        ///< how long the current run of braked drives has lasted
   std::uint64_t brake_drives = 0;
 };
 
@@ -56,7 +57,8 @@ class Observer {
   /// Holding: the reference is the true pose now.
   void armHold(std::chrono::steady_clock::time_point t);
   bool braked() const;
-  std::chrono::steady_clock::time_point firstBrake() const;
+  /// Start of the current run of braked drives.
+  std::chrono::steady_clock::time_point brakeStart() const;
   Window disarm();
 
  private:

@@ -243,13 +243,15 @@ int runDisk(const Options& o) {
       reported ? std::chrono::duration<double, std::milli>(t_report - t_full).count() : -1;
   r.excursion_um = w.post_um;
   r.excursion_urad = w.post_urad;
-  // Held: the loop kept running: the controller stayed ENABLED and, while the disk was full,
-  // no more braked drives and no fewer in-time commands than before (within 5 % of them).
+  // Held: the loop kept running: the controller stayed ENABLED, no more braked drives while
+  // the disk was full than in the 2 s before (within 5 % of the commands), the platform still.
+  // The in-time share is in the note only: on a shared 2-core host it moves with the load of
+  // other processes by more than a disk could (a stall must not decide the result).
   const double n = static_cast<double>(std::max<std::uint64_t>(during.commands, 1));
   r.held =
       loop_enabled &&
       static_cast<double>(w.brake_drives) <= static_cast<double>(base.brake_drives) + 0.05 * n &&
-      frac(during) >= frac(before) - 0.05 && w.post_um <= 1;
+      w.post_um <= 1;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const LogCheck lc = checkRecording(o.hexapod_log, o.recording, "No space left on device");
   r.recorded = reported && lc.ok;

@@ -6,11 +6,12 @@
 // line is one JSON object with the keys of hexapod-bench faults' results.
 //
 //   net:  enable, start a 20 mm move, run --inject while moving; detect_ms = wall time from the
-//         injection command's return to the first braked SimActuatorDrive (what reaches the
-//         amplifiers); excursion = the largest distance of the true pose (SimTruth) from the
-//         reference: the latest Setpoint pose until the first brake, the true pose at the brake
-//         after it, from the injection to 1 s after the brake (or to the end of the window when
-//         nothing brakes); then --heal, TCS clear (if needed) + enable + a move.
+//         start of the injection command to the start of the run of braked SimActuatorDrive
+//         samples that latches (what reaches the amplifiers; a run that ends in FORCE again is a
+//         short hold); excursion = the largest distance of the true pose (SimTruth) from the
+//         planned pose (the latest Setpoint moved on along its path) beyond the following error
+//         before the injection, until that brake, and from the pose at the brake over the 1 s
+//         hold after it (carried through: over the window); then --heal, TCS clear, enable, home.
 //   disk: enable and hold; fill the recorder's filesystem (--fill FILE, written until ENOSPC);
 //         detect_ms = from the filesystem being full to the recorder's Health FAULT "disk full"
 //         seen here; the loop's Health and in-time figures before and while full; excursion of
@@ -87,9 +88,11 @@ int runNet(const Options& o) {
   obs.baselineStart();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const Window base = obs.baselineEnd();
-  if (std::system(o.inject.c_str()) != 0) return r.print("not run: the injection failed");
+  // Armed before the injection command starts: its first iptables rule already cuts, and the
+  // command takes tens of ms (two `ip netns exec`): detect_ms includes that, an upper bound.
   const auto t_inj = Clock::now();
   obs.arm(t_inj);
+  if (std::system(o.inject.c_str()) != 0) return r.print("not run: the injection failed");
   // Window: up to 1.5 s for a brake, then until a run of braked drives has lasted 1 s (3 s at
   // most: short holds that end in FORCE again do not count).
   dds::Monitor::waitUntil([&] { return obs.braked(); }, std::chrono::milliseconds(1500));

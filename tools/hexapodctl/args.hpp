@@ -91,6 +91,8 @@ struct Options {
 /// Parses the words after `fault` (`sensor jump 3 5um`, `clear all`); throws UsageError naming
 /// the word that is wrong and what is accepted.
 FaultSpec parseFault(const std::vector<std::string>& words);
+/// The accepted words, for --help and messages.
+const char* faultUsage();
 /// "sensor jump channel 3: 5 um", for messages (channels 1..6).
 std::string faultText(const FaultSpec& f);
 

@@ -192,11 +192,16 @@ class Recorder {
   std::uint64_t lost_buffer_reported_ = 0;  // SegmentWriter lost_samples already in a DROPPED event
   std::uint64_t queue_dropped_reported_ = 0;
   std::int64_t last_retry_ns_ = 0;
+  std::string outage_error_;  // the error that began the current disk outage (its ERROR event)
   std::uint64_t overruns_reported_ = 0;  // summary dropped + missing already in Health
 
   mutable std::mutex status_mutex_;  // guards summary_
   RecorderSummary summary_;
 };
+
+// Health text of a disk error: "disk full: <directory>" (ENOSPC, EDQUOT) or "disk error: <the
+// writer's message>".
+std::string healthText(const telemetry::SegmentWriter& w, const std::string& directory);
 
 // Error code published in Health.error_code with STATE_FAULT. (A full queue is no fault: its
 // drops are logged, recorded as a DROPPED event and counted in Health.overruns.)

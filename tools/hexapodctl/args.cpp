@@ -36,6 +36,9 @@ constexpr VerbInfo kVerbs[] = {
     {"stop", Verb::Stop, "Controlled, jerk-limited stop, then hold"},
     {"abort", Verb::Abort, "Immediate safe state (hold / brake)"},
     {"clear", Verb::Clear, "Clear a fault (CLEAR_FAULT, to DISABLED)"},
+    {"fault", Verb::Fault,
+     "Simulation only: inject a fault into hexapod_sim (hexapod/sim/Fault), e.g. fault sensor "
+     "jump 3 5um, fault actuator partial 2 50%, fault clear 3"},
 };
 
 constexpr const char* kDescription =
@@ -53,7 +56,7 @@ exit codes:
   1    rejected (the reason is printed)
   2    usage error (arguments, track file)
   3    timed out (no planner on the domain, no acknowledgement, no status)
-  4    DDS / QoS profile setup error
+  4    DDS / QoS profile setup error; fault: nobody reads hexapod/sim/Fault
   5    failed (stopped, aborted, fault)
   130  interrupted (Ctrl-C while waiting: the command goes on; hexapodctl stop stops a move))";
 
@@ -201,6 +204,13 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
       case Verb::Pivot:
         sub->add_option("xyz", pos, "X Y Z: three lengths, platform frame")->type_name("LENGTH");
         break;
+      case Verb::Fault:
+        // Every word positional, negative values included ("jump 3 -5um"): CLI11 would read
+        // "-5um" as an option otherwise.
+        sub->prefix_command();
+        sub->add_option("words", pos, std::string("WHAT CH [VALUE]: ") + faultUsage())
+            ->type_name("WORD");
+        break;
       case Verb::Track:
         sub->add_option("file", o.track_file,
                         "CSV: header t_s (or t_ms, ...) and any of x_m y_m z_m (or _mm, _um, _nm), "
@@ -245,6 +255,9 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
       case Verb::Limits:
         parseLimits(pos, o);
         break;
+      case Verb::Fault:
+        o.fault = parseFault(pos);
+        break;
       case Verb::Pivot:
         if (pos.size() != 3)
           throw UsageError(
@@ -270,7 +283,8 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
           << "Run 'hexapodctl " << chosen->get_name() << " --help' for the options.\n";
     return kExitUsage;
   }
-  if (o.verb == Verb::Status && timeout->count() == 0) o.timeout_s = 5;
+  // Both answer at once or not at all: a minute's wait would only hide a missing process.
+  if ((o.verb == Verb::Status || o.verb == Verb::Fault) && timeout->count() == 0) o.timeout_s = 5;
   return std::nullopt;
 }
 

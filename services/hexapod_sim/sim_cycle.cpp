@@ -45,6 +45,9 @@ void SimCycle::fillOutputs(std::uint64_t now, bool lockstep) {
   for (int n = 0; n < 6; ++n) {
     truth_.sensor_lengths_m()[n] = ls(n);
     truth_.actuator_lengths_m()[n] = la(n);
+    // So a benchmark knows the exact step an injection took effect in (hexapod-bench faults).
+    truth_.sensor_fault()[n] = static_cast<std::uint32_t>(plant_.sensorFault(n));
+    truth_.actuator_fault()[n] = static_cast<std::uint32_t>(plant_.actuatorFault(n));
   }
 }
 

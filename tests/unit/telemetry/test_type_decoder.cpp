@@ -387,6 +387,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     fill(f, "pose", x.pose());
     f.set("sensor_lengths_m", x.sensor_lengths_m());
     f.set("actuator_lengths_m", x.actuator_lengths_m());
+    f.set("sensor_fault", x.sensor_fault());
+    f.set("actuator_fault", x.actuator_fault());
     roundTrip<msg::SimTruthPubSubType>("hexapod::msg::SimTruth", x, f);
   }
   SECTION("SimFault") {

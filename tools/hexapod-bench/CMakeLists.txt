@@ -29,3 +29,7 @@ hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY PIECES trajecto
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER PIECES recorder_burst.cpp process.cpp
   LIBS hexapod::telemetry hexapod::idl fastrtps)
 hexapod_cli_docs(hexapod-bench)
+# Issue 13's fault matrix on the running system (faults/: runner, observer, measurement, fuzzer).
+hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/scenarios.cpp
+  faults/system.cpp faults/observer.cpp faults/measure.cpp faults/fuzz.cpp process.cpp
+  LIBS hexapod::dds hexapod::config)

@@ -25,5 +25,6 @@ Run addClosedLoop(CLI::App& bench);  // closed_loop.cpp
 Run addRealtime(CLI::App& bench);    // realtime.cpp
 Run addTrajectory(CLI::App& bench);  // trajectory.cpp
 Run addRecorder(CLI::App& bench);    // recorder.cpp
+Run addFaults(CLI::App& bench);      // faults/faults.cpp
 
 }  // namespace hexapod::bench

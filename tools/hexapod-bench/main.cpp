@@ -45,6 +45,9 @@ const std::vector<Add>& subcommands() {
 #ifdef HEXAPOD_BENCH_RECORDER
       &hexapod::bench::addRecorder,
 #endif
+#ifdef HEXAPOD_BENCH_FAULTS
+      &hexapod::bench::addFaults,
+#endif
   };
   return table;
 }

@@ -1,0 +1,159 @@
+#include "measure.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace hexapod::bench::faults {
+
+double distanceM(const PoseRec& a, const PoseRec& b) { return (a.position - b.position).norm(); }
+
+double angleRad(const PoseRec& a, const PoseRec& b) {
+  return a.rotation.normalized().angularDistance(b.rotation.normalized());
+}
+
+namespace {
+
+// First sample per step (lockstep resends a step when nobody answered in time).
+std::map<std::uint64_t, PoseRec> bySeq(const std::vector<PoseRec>& v) {
+  std::map<std::uint64_t, PoseRec> m;
+  for (const auto& r : v) m.emplace(r.seq, r);
+  return m;
+}
+
+// The plan for step `seq`: the newest setpoint computed at or before it.
+const PoseRec* planAt(const std::map<std::uint64_t, PoseRec>& plan, std::uint64_t seq) {
+  auto it = plan.upper_bound(seq);
+  if (it == plan.begin()) return nullptr;
+  return &std::prev(it)->second;
+}
+
+}  // namespace
+
+void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to_seq, double& um,
+                       double& urad) {
+  const auto truth = bySeq(s.truth);
+  std::map<std::uint64_t, PoseRec> plan;
+  for (const auto& r : s.setpoint) plan[r.seq] = r;  // newest per step
+  um = urad = 0;
+  for (auto it = truth.lower_bound(from_seq); it != truth.end() && it->first <= to_seq; ++it) {
+    const PoseRec* ref = planAt(plan, it->first);
+    if (!ref) continue;
+    um = std::max(um, distanceM(it->second, *ref) * 1e6);
+    urad = std::max(urad, angleRad(it->second, *ref) * 1e6);
+  }
+}
+
+Figures measure(const Series& s, const Injection& inj, double hold_s, double bound_m,
+                double bound_rad) {
+  Figures f;
+  const auto truth = bySeq(s.truth);
+  std::map<std::uint64_t, PoseRec> plan;
+  for (const auto& r : s.setpoint) plan[r.seq] = r;
+
+  // Injection.
+  std::uint64_t f_seq = 0;
+  if (inj.lockstep) {
+    for (const auto& [seq, t] : truth)
+      if ((t.sensor_fault & inj.sensor_mask) || (t.actuator_fault & inj.actuator_mask)) {
+        f_seq = seq;
+        f.injected = true;
+        break;
+      }
+    if (!f.injected) {
+      f.why = "the fault never showed in SimTruth";
+      return f;
+    }
+  } else {
+    f.injected = true;
+    f_seq = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& r : s.truth)
+      if (r.recv_ns >= inj.t_ns) f_seq = std::min(f_seq, r.seq);
+    if (f_seq == std::numeric_limits<std::uint64_t>::max()) f_seq = 0;
+  }
+  f.inject_seq = f_seq;
+
+  // The first safe sample after it.
+  const std::uint64_t none = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t safe_seq = none, safe_ns = none;
+  auto after = [&](const BrakeRec& r, std::uint64_t seq) {
+    return inj.lockstep ? seq >= f_seq : r.recv_ns >= inj.t_ns;
+  };
+  auto better = [&](std::uint64_t seq, std::uint64_t ns) {
+    if (inj.lockstep ? seq < safe_seq : ns < safe_ns) {
+      safe_seq = seq;
+      safe_ns = ns;
+    }
+  };
+  for (const auto& r : s.status)
+    if (r.brake && after(r, r.seq)) better(r.seq, r.recv_ns);
+  // A drive answering step k takes effect in step k + 1.
+  for (const auto& r : s.drive)
+    if (r.brake && after(r, r.seq + 1)) better(r.seq + 1, r.recv_ns);
+  f.detected = safe_seq != none;
+  const std::uint64_t hold_steps = static_cast<std::uint64_t>(std::llround(hold_s / inj.period_s));
+  const std::uint64_t hold_ns = static_cast<std::uint64_t>(hold_s * 1e9);
+  if (!f.detected) {
+    f.why = "no brake reached the amplifiers";
+    double um = 0, urad = 0;
+    excursionFromPlan(s, f_seq, none, um, urad);
+    f.excursion_um = um;
+    f.excursion_urad = urad;
+    return f;
+  }
+  f.safe_seq = safe_seq;
+  f.safe_ns = safe_ns;
+  f.detect_ms = inj.lockstep ? static_cast<double>(safe_seq - f_seq) * inj.period_s * 1e3
+                             : static_cast<double>(safe_ns - inj.t_ns) * 1e-6;
+
+  // Excursion: planned pose before the safe sample, the pose at it afterwards.
+  auto in_hold = [&](std::uint64_t seq, std::uint64_t ns) {
+    return inj.lockstep ? seq <= safe_seq + hold_steps : ns <= safe_ns + hold_ns;
+  };
+  const auto at_safe = truth.lower_bound(safe_seq);
+  const PoseRec* held_ref = at_safe != truth.end() ? &at_safe->second : nullptr;
+  double hold_um = 0, hold_urad = 0;
+  for (auto it = truth.lower_bound(f_seq); it != truth.end(); ++it) {
+    const PoseRec& t = it->second;
+    if (!in_hold(t.seq, t.recv_ns)) break;
+    const PoseRec* ref = t.seq < safe_seq ? planAt(plan, t.seq) : held_ref;
+    if (!ref) continue;
+    f.excursion_um = std::max(f.excursion_um, distanceM(t, *ref) * 1e6);
+    f.excursion_urad = std::max(f.excursion_urad, angleRad(t, *ref) * 1e6);
+    if (t.seq >= safe_seq) {
+      hold_um = std::max(hold_um, distanceM(t, *ref) * 1e6);
+      hold_urad = std::max(hold_urad, angleRad(t, *ref) * 1e6);
+    }
+  }
+
+  // Held: braked all through the hold, which must have been seen to its end.
+  const auto& brakes = s.status.empty() ? s.drive : s.status;
+  bool all_braked = true, seen_end = false;
+  double released_ms = 0;
+  for (const auto& r : brakes) {
+    const std::uint64_t seq = s.status.empty() ? r.seq + 1 : r.seq;
+    const bool in = inj.lockstep ? seq >= safe_seq && seq <= safe_seq + hold_steps
+                                 : r.recv_ns >= safe_ns && r.recv_ns <= safe_ns + hold_ns;
+    if (in && !r.brake && all_braked) {
+      all_braked = false;
+      released_ms = inj.lockstep ? static_cast<double>(seq - safe_seq) * inj.period_s * 1e3
+                                 : static_cast<double>(r.recv_ns - safe_ns) * 1e-6;
+    }
+    if (inj.lockstep ? seq >= safe_seq + hold_steps : r.recv_ns >= safe_ns + hold_ns * 95 / 100)
+      seen_end = true;
+  }
+  const bool in_bound = hold_um <= bound_m * 1e6 && hold_urad <= bound_rad * 1e6;
+  f.held = all_braked && seen_end && in_bound;
+  if (!all_braked)
+    f.why = fmt::format("brakes released {:.0f} ms after the safe command", released_ms);
+  else if (!seen_end)
+    f.why = "the hold was not observed to its end";
+  else if (!in_bound)
+    f.why = fmt::format("moved {:.1f} um / {:.1f} urad while braked", hold_um, hold_urad);
+  return f;
+}
+
+}  // namespace hexapod::bench::faults

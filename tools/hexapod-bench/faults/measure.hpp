@@ -1,0 +1,58 @@
+#pragma once
+// hexapod-bench faults: the figures of one scenario from what the observer kept (no DDS).
+//   injection  lockstep: the first SimTruth sample with the fault active on the channel (the
+//              simulator applies a SimFault between two steps); real time: the harness's own
+//              steady clock when it sent the signal (kill -9, SIGSTOP).
+//   safe       the first sample, after the injection, in which the amplifiers are braked: a
+//              SimActuatorStatus with brake_engaged, or (whichever comes first, and the only
+//              one when the simulator itself is the process killed) a SimActuatorDrive with
+//              brake from actuator_io.
+//   detect_ms  lockstep: (safe step - injection step) x period, simulated time; real time:
+//              arrival here of the safe sample - injection, wall time (one DDS hop included).
+//   excursion  the largest distance of the true pose (SimTruth) from the reference, from the
+//              injection to the end of the 1 s hold: the reference is the planned pose
+//              (Setpoint.pose of the same step) before the safe sample and the true pose at
+//              the safe sample after it; translation of the platform origin (um) and rotation
+//              angle (urad), each its own maximum.
+//   held       for 1 s from the safe sample every amplifier status is braked (the drive's brake
+//              when the simulator is down) and the true pose stays within 10 um / 10 urad of
+//              where it was at the safe sample.
+#include "observer.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace hexapod::bench::faults {
+
+struct Injection {
+  bool lockstep = true;
+  std::uint32_t sensor_mask = 0, actuator_mask = 0;  // lockstep: the channels injected
+  std::uint64_t t_ns = 0;                            // real time: steady ns of the signal
+  double period_s = 1e-3;
+};
+
+struct Figures {
+  bool injected = false;  // the injection was seen (lockstep: a truth sample with the fault)
+  bool detected = false;
+  double detect_ms = -1;
+  double excursion_um = 0, excursion_urad = 0;
+  bool held = false;
+  std::uint64_t inject_seq = 0, safe_seq = 0, safe_ns = 0;
+  std::string why;  // what fell short, for the note
+};
+
+/// Translation (m) and rotation angle (rad) between two poses.
+double distanceM(const PoseRec& a, const PoseRec& b);
+double angleRad(const PoseRec& a, const PoseRec& b);
+
+/// The figures of one scenario; `hold_s` the hold asked for, `bound_m` / `bound_rad` the pose
+/// bound of `held`.
+Figures measure(const Series& s, const Injection& inj, double hold_s = 1.0, double bound_m = 10e-6,
+                double bound_rad = 10e-6);
+
+/// Largest excursion of the true pose from the planned pose over [from_seq, to_seq] (the
+/// fuzzed scenario, which has no safe sample).
+void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to_seq, double& um,
+                       double& urad);
+
+}  // namespace hexapod::bench::faults

@@ -1,0 +1,234 @@
+#include "system.hpp"
+
+#include "../process.hpp"
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+namespace hexapod::bench::faults {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+const std::vector<std::string> kLoop = {"hexapod_sim",     "actuator_io", "controller",
+                                        "state_estimator", "encoder_io",  "trajectory_planner"};
+}
+
+FaultSystem::FaultSystem(SystemSetup setup) : setup_(std::move(setup)) {
+  options_.domain_id = setup_.domain;
+  options_.clock = setup_.clock;
+  options_.log_dir = setup_.dir + "/logs";
+  options_.log_level = setup_.log_level;
+  // Several systems may share this machine (ctest -j2): no CPU plan, as the integration tests.
+  options_.cpu_plan = false;
+  options_.services = kLoop;
+}
+
+FaultSystem::~FaultSystem() {
+  observer_.reset();
+  monitor_.reset();
+  node_.reset();
+  for (const auto& c : group_.children())
+    if (c.running) ::kill(c.pid, SIGCONT);  // a stopped child cannot act on SIGTERM
+  group_.stopAll();
+}
+
+void FaultSystem::start() {
+  fs::create_directories(options_.log_dir);
+  const std::string bin = dds::executableDir(), deploy = dds::defaultDeployDir();
+  group_.spawn("recorder",
+               {bin + "/recorder", "--config", deploy + "/services/recorder.pbtxt", "--domain",
+                std::to_string(options_.domain_id), "--output", setup_.dir + "/rec", "--log-dir",
+                options_.log_dir, "--cpus", "any"},
+               options_.log_dir + "/recorder.out");
+  std::this_thread::sleep_for(1000ms);
+  dds::startSystem(group_, options_);
+  node_ = std::make_unique<dds::Node>(dds::NodeOptions{options_.domain_id,
+                                                       deploy + "/qos/single_host.xml",
+                                                       "hexapod.participant", "hexapod-bench", 20});
+  monitor_ = std::make_unique<dds::Monitor>(*node_);
+  observer_ = std::make_unique<Observer>(*node_);
+  if (!monitor_->waitReady(kLoop, 30s))
+    throw std::runtime_error("the system did not come up within 30 s (logs in " + options_.log_dir +
+                             ")");
+  if (!dds::Monitor::waitUntil(
+          [&] {
+            const auto s = monitor_->state();
+            return s && s->valid();
+          },
+          10s))
+    throw std::runtime_error("no valid estimate within 10 s (logs in " + options_.log_dir + ")");
+  std::this_thread::sleep_for(2000ms);  // discovery settles (system_fixture.hpp says why)
+}
+
+bool FaultSystem::command(msg::CommandKind kind, std::initializer_list<msg::AckResult> results,
+                          double timeout_s, msg::CommandAck* ack,
+                          const std::array<double, 3>& by_m) {
+  msg::HexapodCommand c;
+  c.kind(kind);
+  c.target().translation_m(by_m);
+  c.target().rotation_rad({0, 0, 0});
+  const auto id = monitor_->send(c);
+  msg::CommandAck a;
+  const bool got = monitor_->waitAck(
+      id, results, std::chrono::milliseconds(static_cast<long long>(timeout_s * 1e3)), &a);
+  if (ack) *ack = a;
+  return got;
+}
+
+bool FaultSystem::enable(std::string& why) {
+  msg::CommandAck a;
+  if (!command(msg::CMD_ENABLE, {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED}, 10, &a)) {
+    why = "enable: no final ack within 10 s";
+    return false;
+  }
+  if (a.result() != msg::ACK_COMPLETED) {
+    why = "enable refused: " + a.reason().to_string();
+    return false;
+  }
+  // The controller commands force once the setpoint's enable edge reached it.
+  if (!dds::Monitor::waitUntil(
+          [&] {
+            const auto c = monitor_->command();
+            return c && c->mode() == msg::ACTUATOR_FORCE;
+          },
+          5s)) {
+    why = "enabled, but no force command within 5 s";
+    return false;
+  }
+  return true;
+}
+
+bool FaultSystem::setSpeed(double mps) {
+  msg::HexapodCommand c;
+  c.kind(msg::CMD_SET_LIMITS);
+  c.limits().translation_velocity_mps(mps);
+  const auto id = monitor_->send(c);
+  msg::CommandAck a;
+  return monitor_->waitAck(id, {msg::ACK_COMPLETED, msg::ACK_REJECTED}, 10s, &a) &&
+         a.result() == msg::ACK_COMPLETED;
+}
+
+double FaultSystem::startMove(const std::array<double, 3>& by_m, std::uint64_t* id_out) {
+  msg::HexapodCommand c;
+  c.kind(msg::CMD_MOVE_RELATIVE);
+  c.target().translation_m(by_m);
+  c.target().rotation_rad({0, 0, 0});
+  const auto id = monitor_->send(c);
+  if (id_out) *id_out = id;
+  msg::CommandAck a;
+  if (!monitor_->waitAck(id, {msg::ACK_ACCEPTED, msg::ACK_REJECTED, msg::ACK_FAILED}, 10s, &a) ||
+      a.result() != msg::ACK_ACCEPTED)
+    return -1;
+  return a.planned_duration_s();
+}
+
+bool FaultSystem::waitSteps(std::uint64_t from_seq, std::uint64_t steps, double timeout_s) const {
+  return dds::Monitor::waitUntil(
+      [&] { return observer_->lastTruthSeq() >= from_seq + steps; },
+      std::chrono::milliseconds(static_cast<long long>(timeout_s * 1e3)));
+}
+
+void FaultSystem::restart(const std::string& service) {
+  // A new child under its own name: ProcessGroup finds children by name, the first one first.
+  ++restarts_;
+  group_.spawn(service + "#" + std::to_string(restarts_), dds::serviceCommand(options_, service),
+               options_.log_dir + "/" + service + "-" + std::to_string(restarts_) + ".out");
+}
+
+bool FaultSystem::recover(std::string& why) {
+  // The cause must be gone first: a valid, fresh estimate.
+  if (!dds::Monitor::waitUntil(
+          [&] {
+            const auto s = monitor_->state();
+            return s && s->valid() && dds::wallNs() - monitor_->lastStateRecvNs() < 100'000'000;
+          },
+          15s)) {
+    why = "recover: no valid estimate within 15 s";
+    return false;
+  }
+  std::this_thread::sleep_for(500ms);
+  msg::CommandAck a;
+  // CLEAR_FAULT (FAULT -> DISABLED; rejected when not in FAULT), then DISABLE so the ENABLE
+  // below is an edge the controller sees (its latched fault clears on it).
+  command(msg::CMD_CLEAR_FAULT, {msg::ACK_COMPLETED, msg::ACK_REJECTED}, 5, &a);
+  command(msg::CMD_DISABLE, {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED}, 30, &a);
+  std::this_thread::sleep_for(200ms);
+  if (!enable(why)) {
+    why = "recover: " + why;
+    return false;
+  }
+  std::uint64_t id = 0;
+  move_sign_ = -move_sign_;
+  if (startMove({0.5e-3 * move_sign_, 0, 0}, &id) < 0) {
+    why = "recover: the move was not accepted";
+    return false;
+  }
+  if (!monitor_->waitAck(id, {msg::ACK_COMPLETED, msg::ACK_FAILED}, 60s, &a) ||
+      a.result() != msg::ACK_COMPLETED) {
+    why = "recover: the move did not complete: " + a.reason().to_string();
+    return false;
+  }
+  return true;
+}
+
+bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::string& what) {
+  group_.signal("recorder", SIGTERM);
+  if (group_.wait("recorder", 20s) < 0) group_.signal("recorder", SIGKILL);
+  const std::string log = dds::executableDir() + "/hexapod-log";
+  auto exportTopic = [&](const std::string& topic, const std::string& out) {
+    const pid_t pid = proc::spawn({log, "export", setup_.dir + "/rec", "--topic", topic, "--format",
+                                   "jsonl", "--no-progress", "-o", out},
+                                  out + ".log");
+    return proc::waitFor(pid, nullptr, 120) == 0;
+  };
+  const std::string health = setup_.dir + "/health.jsonl";
+  if (exportTopic("hexapod/Health", health)) {
+    std::ifstream in(health);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (!j.is_object() || !j.contains("service") || !j.contains("state")) continue;
+      const std::string service = j["service"].is_string() ? j["service"].get<std::string>() : "";
+      if (service == "recorder" || service == "hexapod_sim") continue;
+      if (j.value("reception_ns", std::uint64_t{0}) < after_wall_ns) continue;
+      const std::string state = j["state"].dump(), reason = j["reason"].dump();
+      const bool fault = state.find("FAULT") != std::string::npos;
+      const bool why = reason.find("NONE") == std::string::npos &&
+                       reason.find("WAITING") == std::string::npos && reason != "0";
+      if (fault || (why && state.find("ENABLED") == std::string::npos)) {
+        what = fmt::format("Health {} {} {} \"{}\"", service, j["state"].dump(), j["reason"].dump(),
+                           j.value("text", std::string{}));
+        return true;
+      }
+    }
+  }
+  const std::string cmds = setup_.dir + "/commands.jsonl";
+  if (exportTopic("hexapod/ActuatorCommand", cmds)) {
+    std::ifstream in(cmds);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (!j.is_object() || j.value("reception_ns", std::uint64_t{0}) < after_wall_ns) continue;
+      const auto fc = j.value("fault_code", 0u);
+      if (fc != 0 || j.value("input_stale", false)) {
+        what = fmt::format("ActuatorCommand fault_code {} input_stale {}", fc,
+                           j.value("input_stale", false));
+        return true;
+      }
+    }
+  }
+  what = "neither a fault Health nor a faulted ActuatorCommand in the recording";
+  return false;
+}
+
+}  // namespace hexapod::bench::faults

@@ -31,6 +31,15 @@ const PoseRec* planAt(const std::map<std::uint64_t, PoseRec>& plan, std::uint64_
   return &std::prev(it)->second;
 }
 
+// Real time: the newest setpoint that had arrived when the truth sample did (the planner stamps
+// its setpoints with the newest estimate's sequence, which stops when the estimator does).
+const PoseRec* planArrived(const std::vector<PoseRec>& setpoints, std::uint64_t recv_ns) {
+  auto it = std::upper_bound(setpoints.begin(), setpoints.end(), recv_ns,
+                             [](std::uint64_t t, const PoseRec& r) { return t < r.recv_ns; });
+  if (it == setpoints.begin()) return nullptr;
+  return &*std::prev(it);
+}
+
 }  // namespace
 
 void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to_seq, double& um,
@@ -55,6 +64,7 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   for (const auto& r : s.setpoint) plan[r.seq] = r;
 
   // Injection.
+  const std::uint64_t none_seen = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t f_seq = 0;
   if (inj.lockstep) {
     for (const auto& [seq, t] : truth)
@@ -72,7 +82,7 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     f_seq = std::numeric_limits<std::uint64_t>::max();
     for (const auto& r : s.truth)
       if (r.recv_ns >= inj.t_ns) f_seq = std::min(f_seq, r.seq);
-    if (f_seq == std::numeric_limits<std::uint64_t>::max()) f_seq = 0;
+    if (f_seq == std::numeric_limits<std::uint64_t>::max()) f_seq = none_seen;
   }
   f.inject_seq = f_seq;
 
@@ -109,9 +119,35 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   f.detect_ms = inj.lockstep ? static_cast<double>(safe_seq - f_seq) * inj.period_s * 1e3
                              : static_cast<double>(safe_ns - inj.t_ns) * 1e-6;
 
-  // Excursion: planned pose before the safe sample, the pose at it afterwards.
+  // Held: braked all through the hold, which must have been seen to its end.
+  const auto& brakes = s.status.empty() ? s.drive : s.status;
+  bool all_braked = true, seen_end = false;
+  double released_ms = 0;
+  std::uint64_t released_seq = none, released_ns = none;
+  // Real time: the simulator applies the newest drive at its next tick, so the status of a step
+  // or two after the safe one may still show the step in flight.
+  const std::uint64_t in_flight = inj.lockstep ? 0 : 2;
+  for (const auto& r : brakes) {
+    const std::uint64_t seq = s.status.empty() ? r.seq + 1 : r.seq;
+    const bool in = inj.lockstep ? seq >= safe_seq && seq <= safe_seq + hold_steps
+                                 : seq >= safe_seq + in_flight && r.recv_ns >= safe_ns &&
+                                       r.recv_ns <= safe_ns + hold_ns;
+    if (in && !r.brake && all_braked) {
+      all_braked = false;
+      released_seq = seq;
+      released_ns = r.recv_ns;
+      released_ms = inj.lockstep ? static_cast<double>(seq - safe_seq) * inj.period_s * 1e3
+                                 : static_cast<double>(r.recv_ns - safe_ns) * 1e-6;
+    }
+    if (inj.lockstep ? seq >= safe_seq + hold_steps : r.recv_ns >= safe_ns + hold_ns * 95 / 100)
+      seen_end = true;
+  }
+  // Excursion (up to the release, if any): planned pose before the safe sample, the pose at it
+  // afterwards. A safe state that did not hold ends the window where the brakes let go: what
+  // follows is the loop running again (held says so), not the fault's excursion.
   auto in_hold = [&](std::uint64_t seq, std::uint64_t ns) {
-    return inj.lockstep ? seq <= safe_seq + hold_steps : ns <= safe_ns + hold_ns;
+    return inj.lockstep ? seq <= safe_seq + hold_steps && seq < released_seq
+                        : ns <= safe_ns + hold_ns && ns < released_ns;
   };
   const auto at_safe = truth.lower_bound(safe_seq);
   const PoseRec* held_ref = at_safe != truth.end() ? &at_safe->second : nullptr;
@@ -119,7 +155,9 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   for (auto it = truth.lower_bound(f_seq); it != truth.end(); ++it) {
     const PoseRec& t = it->second;
     if (!in_hold(t.seq, t.recv_ns)) break;
-    const PoseRec* ref = t.seq < safe_seq ? planAt(plan, t.seq) : held_ref;
+    const PoseRec* ref = t.seq >= safe_seq ? held_ref
+                         : inj.lockstep    ? planAt(plan, t.seq)
+                                           : planArrived(s.setpoint, t.recv_ns);
     if (!ref) continue;
     f.excursion_um = std::max(f.excursion_um, distanceM(t, *ref) * 1e6);
     f.excursion_urad = std::max(f.excursion_urad, angleRad(t, *ref) * 1e6);
@@ -129,22 +167,9 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     }
   }
 
-  // Held: braked all through the hold, which must have been seen to its end.
-  const auto& brakes = s.status.empty() ? s.drive : s.status;
-  bool all_braked = true, seen_end = false;
-  double released_ms = 0;
-  for (const auto& r : brakes) {
-    const std::uint64_t seq = s.status.empty() ? r.seq + 1 : r.seq;
-    const bool in = inj.lockstep ? seq >= safe_seq && seq <= safe_seq + hold_steps
-                                 : r.recv_ns >= safe_ns && r.recv_ns <= safe_ns + hold_ns;
-    if (in && !r.brake && all_braked) {
-      all_braked = false;
-      released_ms = inj.lockstep ? static_cast<double>(seq - safe_seq) * inj.period_s * 1e3
-                                 : static_cast<double>(r.recv_ns - safe_ns) * 1e-6;
-    }
-    if (inj.lockstep ? seq >= safe_seq + hold_steps : r.recv_ns >= safe_ns + hold_ns * 95 / 100)
-      seen_end = true;
-  }
+  // The simulator down (no status at all): actuator_io only sends drives while it has input,
+  // so held is "no unbraked drive in the hold", without an end to see.
+  if (s.status.empty()) seen_end = true;
   const bool in_bound = hold_um <= bound_m * 1e6 && hold_urad <= bound_rad * 1e6;
   f.held = all_braked && seen_end && in_bound;
   if (!all_braked)

@@ -13,7 +13,8 @@
 //              injection to the end of the 1 s hold: the reference is the planned pose
 //              (Setpoint.pose of the same step) before the safe sample and the true pose at
 //              the safe sample after it; translation of the platform origin (um) and rotation
-//              angle (urad), each its own maximum.
+//              angle (urad), each its own maximum; when the brakes let go within the hold,
+//              the window ends there (held is then false).
 //   held       for 1 s from the safe sample every amplifier status is braked (the drive's brake
 //              when the simulator is down) and the true pose stays within 10 um / 10 urad of
 //              where it was at the safe sample.

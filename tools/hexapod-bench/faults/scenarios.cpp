@@ -105,12 +105,13 @@ double startMoving(FaultSystem& sys, const RunOptions& o, double fraction) {
 
 void finish(FaultSystem& sys, Result& r, std::uint64_t inject_wall_ns, bool recover = true) {
   std::string why;
+  const std::uint64_t recover_wall_ns = dds::wallNs();
   if (recover) {
     r.recovered = sys.recover(why);
     if (!r.recovered) addNote(r, why);
   }
   std::string what;
-  r.recorded = sys.recorded(inject_wall_ns, what);
+  r.recorded = sys.recorded(inject_wall_ns, recover_wall_ns, what);
   addNote(r, (r.recorded ? "recorded: " : "not recorded: ") + what);
 }
 

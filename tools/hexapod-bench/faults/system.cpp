@@ -181,7 +181,12 @@ bool FaultSystem::recover(std::string& why) {
   return true;
 }
 
-bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::string& what) {
+bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns,
+                           std::string& what) {
+  auto inWindow = [&](const nlohmann::json& j) {
+    const auto t = j.value("reception_ns", std::uint64_t{0});
+    return t >= after_wall_ns && t < before_wall_ns;
+  };
   group_.signal("recorder", SIGTERM);
   if (group_.wait("recorder", 20s) < 0) group_.signal("recorder", SIGKILL);
   const std::string log = dds::executableDir() + "/hexapod-log";
@@ -200,7 +205,7 @@ bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::string& what) {
       if (!j.is_object() || !j.contains("service") || !j.contains("state")) continue;
       const std::string service = j["service"].is_string() ? j["service"].get<std::string>() : "";
       if (service == "recorder" || service == "hexapod_sim") continue;
-      if (j.value("reception_ns", std::uint64_t{0}) < after_wall_ns) continue;
+      if (!inWindow(j)) continue;
       const std::string state = j["state"].dump(), reason = j["reason"].dump();
       const bool fault = state.find("FAULT") != std::string::npos;
       const bool why = reason.find("NONE") == std::string::npos &&
@@ -218,7 +223,7 @@ bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::string& what) {
     std::string line;
     while (std::getline(in, line)) {
       const auto j = nlohmann::json::parse(line, nullptr, false);
-      if (!j.is_object() || j.value("reception_ns", std::uint64_t{0}) < after_wall_ns) continue;
+      if (!j.is_object() || !inWindow(j)) continue;
       const auto fc = j.value("fault_code", 0u);
       if (fc != 0 || j.value("input_stale", false)) {
         what = fmt::format("ActuatorCommand fault_code {} input_stale {}", fc,

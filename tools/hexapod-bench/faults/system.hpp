@@ -44,10 +44,12 @@ class FaultSystem {
   /// Clear + enable + a move that completes (ack COMPLETED); `why` says what failed.
   bool recover(std::string& why);
   /// Stops the recorder (its segments closed) and looks in the recording, with hexapod-log,
-  /// for the fault recorded after wall time `after_wall_ns`: a Health sample in STATE_FAULT or
+  /// for the fault recorded between wall times `after_wall_ns` (the injection) and
+  /// `before_wall_ns` (the recovery's first command: what it causes does not count): a Health
+  /// sample in STATE_FAULT or
   /// with a reason (controller, actuator_io, state_estimator, encoder_io, trajectory_planner),
   /// else an ActuatorCommand with a fault code or input_stale. `what` says which was found.
-  bool recorded(std::uint64_t after_wall_ns, std::string& what);
+  bool recorded(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns, std::string& what);
 
   dds::Monitor& monitor() { return *monitor_; }
   Observer& observer() { return *observer_; }

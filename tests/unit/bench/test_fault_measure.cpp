@@ -1,0 +1,103 @@
+// hexapod-bench faults' measurement (tools/hexapod-bench/faults/measure.hpp) on made-up
+// series: where injection and safe command are, what detect_ms, excursion and held come to.
+#include "measure.hpp"
+
+#include <catch2/catch.hpp>
+
+namespace hexapod::bench::faults {
+
+namespace {
+
+// A platform following its plan along x at 1 um per step, a fault on sensor channel 3 from
+// step `fault`, the amplifiers braked from step `brake` (none: 0) on, the platform stopping
+// there and then creeping `creep_m` per step.
+Series series(std::uint64_t fault, std::uint64_t brake, double creep_m = 0,
+              std::uint64_t release = 0) {
+  Series s;
+  double x_at_brake = 0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    PoseRec plan;
+    plan.seq = k;
+    plan.recv_ns = k * 1'000'000;
+    plan.position.x() = static_cast<double>(k) * 1e-6;
+    s.setpoint.push_back(plan);
+    PoseRec t = plan;
+    const bool braked = brake != 0 && k >= brake && (release == 0 || k < release);
+    if (brake != 0 && k == brake) x_at_brake = plan.position.x();
+    if (braked) t.position.x() = x_at_brake + creep_m * static_cast<double>(k - brake);
+    if (k >= fault) t.sensor_fault = 1u << 2;
+    s.truth.push_back(t);
+    s.status.push_back(BrakeRec{k, plan.recv_ns, braked});
+  }
+  return s;
+}
+
+Injection lockstep() {
+  Injection inj;
+  inj.lockstep = true;
+  inj.sensor_mask = 1u << 2;
+  return inj;
+}
+
+}  // namespace
+
+TEST_CASE("fault measurement: lockstep detection, excursion and hold", "[bench]") {
+  SECTION("braked 3 steps after the fault, still for 1 s") {
+    const Figures f = measure(series(1000, 1003), lockstep());
+    CHECK(f.injected);
+    CHECK(f.detected);
+    CHECK(f.inject_seq == 1000);
+    CHECK(f.safe_seq == 1003);
+    CHECK(f.detect_ms == Approx(3.0));
+    CHECK(f.excursion_um == Approx(0).margin(1e-9));
+    CHECK(f.held);
+  }
+  SECTION("creeping 20 nm per step while braked: 20 um over the hold, not held") {
+    const Figures f = measure(series(1000, 1003, 20e-9), lockstep());
+    CHECK(f.detected);
+    CHECK(f.excursion_um == Approx(20.0).epsilon(0.01));
+    CHECK_FALSE(f.held);
+    CHECK(f.why.find("while braked") != std::string::npos);
+  }
+  SECTION("brakes let go 200 ms later: not held, the excursion window ends there") {
+    const Figures f = measure(series(1000, 1003, 0, 1203), lockstep());
+    CHECK(f.detected);
+    CHECK_FALSE(f.held);
+    CHECK(f.why.find("released 200 ms") != std::string::npos);
+    CHECK(f.excursion_um == Approx(0).margin(1e-9));
+  }
+  SECTION("never braked: not detected, measured against the plan") {
+    Series s = series(1000, 0);
+    for (auto& t : s.truth)
+      if (t.seq >= 1000) t.position.x() += 5e-6;  // a 5 um error the loop followed
+    const Figures f = measure(s, lockstep());
+    CHECK(f.injected);
+    CHECK_FALSE(f.detected);
+    CHECK_FALSE(f.held);
+    CHECK(f.excursion_um == Approx(5.0));
+  }
+  SECTION("the fault never showed in the truth") {
+    Injection inj = lockstep();
+    inj.sensor_mask = 1u << 4;
+    const Figures f = measure(series(1000, 1003), inj);
+    CHECK_FALSE(f.injected);
+    CHECK_FALSE(f.detected);
+  }
+}
+
+TEST_CASE("fault measurement: real time, the drive's brake when the simulator is gone", "[bench]") {
+  Series s = series(1000, 1003);
+  s.status.clear();  // the simulator was killed: only actuator_io's drive is left
+  for (std::uint64_t k = 0; k < 3000; ++k)
+    s.drive.push_back(BrakeRec{k, k * 1'000'000 + 500'000, k >= 1002});
+  Injection inj;
+  inj.lockstep = false;
+  inj.t_ns = 1000 * 1'000'000;
+  const Figures f = measure(s, inj);
+  CHECK(f.detected);
+  CHECK(f.safe_seq == 1003);  // the drive answering step 1002 takes effect in step 1003
+  CHECK(f.detect_ms == Approx(2.5));
+  CHECK(f.held);
+}
+
+}  // namespace hexapod::bench::faults

@@ -84,6 +84,7 @@ FuzzCounts fuzzLoopTopics(FaultSystem& sys, double seconds) {
       sp.sensor_velocity_mps()[i] = g.value(0);
     }
     sp.in_motion(true);
+    sp.move_id(kFuzzMoveId);
     if (w_set->write(sp)) ++n.setpoint;
     msg::PlatformState ps;
     ps.header().source_seq(g.seq(now));

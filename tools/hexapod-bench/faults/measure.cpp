@@ -56,6 +56,18 @@ void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to
   }
 }
 
+bool excursionFromPose(const Series& s, std::uint64_t from_seq, double& um, double& urad) {
+  const auto truth = bySeq(s.truth);
+  um = urad = 0;
+  const auto start = truth.lower_bound(from_seq);
+  if (start == truth.end()) return false;
+  for (auto it = start; it != truth.end(); ++it) {
+    um = std::max(um, distanceM(it->second, start->second) * 1e6);
+    urad = std::max(urad, angleRad(it->second, start->second) * 1e6);
+  }
+  return true;
+}
+
 Figures measure(const Series& s, const Injection& inj, double hold_s, double bound_m,
                 double bound_rad) {
   Figures f;
@@ -120,7 +132,11 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
                              : static_cast<double>(safe_ns - inj.t_ns) * 1e-6;
 
   // Held: braked all through the hold, which must have been seen to its end.
-  const auto& brakes = s.status.empty() ? s.drive : s.status;
+  // The simulator down (no status after the safe sample): the drives are what is left.
+  const bool sim_down =
+      !inj.lockstep && std::none_of(s.status.begin(), s.status.end(),
+                                    [&](const BrakeRec& r) { return r.recv_ns >= safe_ns; });
+  const auto& brakes = sim_down || s.status.empty() ? s.drive : s.status;
   bool all_braked = true, seen_end = false;
   double released_ms = 0;
   std::uint64_t released_seq = none, released_ns = none;
@@ -128,7 +144,7 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   // or two after the safe one may still show the step in flight.
   const std::uint64_t in_flight = inj.lockstep ? 0 : 2;
   for (const auto& r : brakes) {
-    const std::uint64_t seq = s.status.empty() ? r.seq + 1 : r.seq;
+    const std::uint64_t seq = &brakes == &s.drive ? r.seq + 1 : r.seq;
     const bool in = inj.lockstep ? seq >= safe_seq && seq <= safe_seq + hold_steps
                                  : seq >= safe_seq + in_flight && r.recv_ns >= safe_ns &&
                                        r.recv_ns <= safe_ns + hold_ns;
@@ -167,9 +183,9 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     }
   }
 
-  // The simulator down (no status at all): actuator_io only sends drives while it has input,
-  // so held is "no unbraked drive in the hold", without an end to see.
-  if (s.status.empty()) seen_end = true;
+  // With the simulator down actuator_io only sends drives while it has input, so held is "no
+  // unbraked drive in the hold", without an end to see.
+  if (&brakes == &s.drive) seen_end = true;
   const bool in_bound = hold_um <= bound_m * 1e6 && hold_urad <= bound_rad * 1e6;
   f.held = all_braked && seen_end && in_bound;
   if (!all_braked)

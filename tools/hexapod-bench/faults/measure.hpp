@@ -51,9 +51,14 @@ double angleRad(const PoseRec& a, const PoseRec& b);
 Figures measure(const Series& s, const Injection& inj, double hold_s = 1.0, double bound_m = 10e-6,
                 double bound_rad = 10e-6);
 
-/// Largest excursion of the true pose from the planned pose over [from_seq, to_seq] (the
-/// fuzzed scenario, which has no safe sample).
+/// Largest excursion of the true pose from the planned pose over [from_seq, to_seq] (a fault
+/// never detected).
 void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to_seq, double& um,
                        double& urad);
+
+/// Largest excursion of the true pose from the true pose at `from_seq`, over the samples from
+/// it on (the fuzzed scenario, holding: garbage must move nothing). False when that sample is
+/// missing.
+bool excursionFromPose(const Series& s, std::uint64_t from_seq, double& um, double& urad);
 
 }  // namespace hexapod::bench::faults

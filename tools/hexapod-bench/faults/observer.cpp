@@ -37,11 +37,6 @@ struct Observer::Impl {
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> r_command;
   std::unique_ptr<dds::Writer<msg::SimFault>> w_fault;
 
-  // A sample from this participant's own writers (the fuzzer's).
-  bool own(const dds::fdds::SampleInfo& info) const {
-    return info.sample_identity.writer_guid().guidPrefix == node.participant()->guid().guidPrefix;
-  }
-
   explicit Impl(dds::Node& n) : node(n) {
     namespace topic = dds::topic;
     namespace qos = dds::qos;
@@ -84,8 +79,7 @@ struct Observer::Impl {
         });
     r_command = node.reader<msg::ActuatorCommand>(
         topic::kActuatorCommand, qos::kMonitor,
-        [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo& info) {
-          if (own(info)) return;
+        [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) {
           const CommandRec r{c.header().source_seq(), steadyNs(), c.mode() == msg::ACTUATOR_FORCE,
                              c.state(), c.fault_code()};
           std::lock_guard<std::mutex> l(m);

@@ -13,6 +13,9 @@
 
 namespace hexapod::bench::faults {
 
+/// The move_id of the fuzzer's garbage setpoints, so the observer does not take them as the plan.
+inline constexpr std::uint64_t kFuzzMoveId = 0xF022F022F022F022ull;
+
 /// ns on this process's steady clock.
 std::uint64_t steadyNs();
 

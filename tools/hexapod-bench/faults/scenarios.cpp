@@ -11,6 +11,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
@@ -103,15 +104,17 @@ double startMoving(FaultSystem& sys, const RunOptions& o, double fraction) {
   return planned;
 }
 
-void finish(FaultSystem& sys, Result& r, std::uint64_t inject_wall_ns, bool recover = true) {
+// `measured_wall_ns`: the end of the measurement, before the clear or restart, so that what the
+// recovery causes is not taken for the fault's record.
+void finish(FaultSystem& sys, Result& r, std::uint64_t inject_wall_ns,
+            std::uint64_t measured_wall_ns, bool recover = true) {
   std::string why;
-  const std::uint64_t recover_wall_ns = dds::wallNs();
   if (recover) {
     r.recovered = sys.recover(why);
     if (!r.recovered) addNote(r, why);
   }
   std::string what;
-  r.recorded = sys.recorded(inject_wall_ns, recover_wall_ns, what);
+  r.recorded = sys.recorded(inject_wall_ns, measured_wall_ns, what);
   addNote(r, (r.recorded ? "recorded: " : "not recorded: ") + what);
 }
 
@@ -135,12 +138,13 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
   (s.kind == Kind::Sensor ? inj.sensor_mask : inj.actuator_mask) = 1u << kChannel;
   inj.period_s = sys.periodS();
   const Figures f = measure(sys.observer().snapshot(), inj);
+  const std::uint64_t measured = dds::wallNs();
   fromFigures(r, f);
   if (f.detected && f.detect_ms > s.detect_goal_ms)
     addNote(r, fmt::format("detect {:.0f} ms > goal {:.0f} ms", f.detect_ms, s.detect_goal_ms));
   sys.observer().inject(msg::FAULT_NONE, kChannel, 0);  // that channel only
   std::this_thread::sleep_for(200ms);
-  finish(sys, r, wall);
+  finish(sys, r, wall, measured);
 }
 
 void runProcessFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, Result& r) {
@@ -160,6 +164,7 @@ void runProcessFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, R
   inj.t_ns = t0;
   inj.period_s = sys.periodS();
   const Figures f = measure(sys.observer().snapshot(), inj);
+  const std::uint64_t measured = dds::wallNs();
   fromFigures(r, f);
   if (s.service == "hexapod_sim") addNote(r, "the simulator is down: no true pose, excursion 0");
   if (f.detected && f.detect_ms > s.detect_goal_ms)
@@ -169,29 +174,40 @@ void runProcessFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, R
     sys.restart(s.service);
     std::this_thread::sleep_for(3000ms);  // its Health, discovery
   }
-  finish(sys, r, wall);
+  finish(sys, r, wall, measured);
 }
 
-void runFuzz(const RunOptions& o, FaultSystem& sys, Result& r) {
-  startMoving(sys, o, 0.2);
+// Holding (enabled, at rest): a garbage sample that got through moves the platform, and
+// nothing else does, so the reference is simply the pose when the fuzzing began. (While
+// moving, the planner's own setpoints follow the garbage estimates, so the plan is no
+// reference.)
+void runFuzz(FaultSystem& sys, Result& r) {
+  std::string why;
+  if (!sys.enable(why)) throw std::runtime_error(why);
+  sys.observer().clear();
+  sys.waitSteps(sys.observer().lastTruthSeq(), 200, 30);
   const std::uint64_t wall = dds::wallNs(), seq = sys.observer().lastTruthSeq();
   const FuzzCounts sent = fuzzLoopTopics(sys, 1.0);
   sys.waitSteps(sys.observer().lastTruthSeq(), 500, 30);
   const Series series = sys.observer().snapshot();
+  const std::uint64_t measured = dds::wallNs();
   double um = 0, urad = 0;
-  excursionFromPlan(series, seq, UINT64_MAX, um, urad);
+  if (!excursionFromPose(series, seq, um, urad)) addNote(r, "no true pose during the fuzzing");
   r.excursion_um = um;
   r.excursion_urad = urad;
-  // None applied: the platform stayed on its plan. Whether each sample was refused and
-  // counted is the services' count (not published yet: see the note).
+  const bool braked = std::any_of(series.status.begin(), series.status.end(),
+                                  [&](const BrakeRec& b) { return b.seq >= seq && b.brake; });
+  // None applied: the platform did not move. Whether each sample was refused and counted is
+  // the services' count (not published yet: see the note).
   r.detected = um <= 10 && urad <= 10;
   r.held = r.detected;
   r.detect_ms = 0;
-  addNote(r, fmt::format("sent {} Setpoint, {} PlatformState, {} ActuatorCommand garbage samples; "
-                         "refusal counters not published by the services yet: detected = none "
-                         "applied (the true pose stayed within 10 um / 10 urad of the plan)",
+  addNote(r, fmt::format("sent {} Setpoint, {} PlatformState, {} ActuatorCommand garbage samples "
+                         "while holding; refusal counters not published by the services yet: "
+                         "detected means none applied: the true pose stays within 10 um / 10 urad",
                          sent.setpoint, sent.state, sent.command));
-  finish(sys, r, wall);
+  if (braked) addNote(r, "the loop braked during the fuzzing (a garbage sample faulted it)");
+  finish(sys, r, wall, measured);
 }
 
 // A runnable of the inject part (network namespaces, small filesystem): its last stdout line
@@ -260,7 +276,7 @@ Result runScenario(const Scenario& s, const RunOptions& o) {
       sys.start();
       r.run = true;
       if (s.kind == Kind::Fuzz)
-        runFuzz(o, sys, r);
+        runFuzz(sys, r);
       else if (s.kind == Kind::Kill || s.kind == Kind::Stop)
         runProcessFault(s, o, sys, r);
       else

@@ -21,7 +21,7 @@
 // Prints a table, then as its last line one JSON object: scenarios, detected, held, recorded,
 // recovered (counts), detect_ms_max, excursion_um_max, excursion_urad_max, timer_* (this
 // machine's timer floor over the same run, tools/timer-probe), results [{name, detected,
-// detect_ms, excursion_um, excursion_urad, held, recorded, recovered, clock, run, note}].
+// detect_ms, excursion_um, excursion_urad, held, recorded, recovered, clock, run, seconds, note}].
 // Exit 0 only when every scenario run was detected, held, recorded and recovered; 77 when
 // the one scenario of --only could not run here (ctest: skipped).
 #include "bench.hpp"
@@ -76,7 +76,7 @@ void printTable(const std::vector<Result>& results) {
              "det", "detect_ms", "exc_um", "exc_urad", "held", "rec", "recov", "time_s");
   for (const auto& r : results) {
     if (!r.run) {
-      fmt::print("{:<28} not run: {}\n", r.name, r.note);
+      fmt::print("{:<28} {}\n", r.name, r.note);
       continue;
     }
     fmt::print("{:<28} {:<8} {:>4} {:>10.2f} {:>9.2f} {:>9.2f} {:>4} {:>4} {:>4} {:>6.1f}\n",

@@ -78,6 +78,7 @@ nlohmann::ordered_json Result::json() const {
           {"recovered", recovered},
           {"clock", clock},
           {"run", run},
+          {"seconds", seconds},
           {"note", note}};
 }
 

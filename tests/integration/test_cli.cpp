@@ -151,7 +151,7 @@ TEST_CASE("cli: hexapod-bench subcommands keep the convention", "[integration][c
   const Run h = run("hexapod-bench", {"--help"});
   CHECK(h.code == 0);
   CHECK_THAT(h.out, Contains("fk") && Contains("closed-loop") && Contains("realtime") &&
-                        Contains("trajectory") && Contains("recorder"));
+                        Contains("trajectory") && Contains("recorder") && Contains("faults"));
   const Run t = run("hexapod-bench", {"trajetory"});
   CHECK(t.code == 2);
   CHECK_THAT(t.err, Contains("did you mean 'trajectory'?"));
@@ -167,4 +167,11 @@ TEST_CASE("cli: hexapod-bench subcommands keep the convention", "[integration][c
   const Run rh = run("hexapod-bench", {"recorder", "--help"});
   CHECK(rh.code == 0);
   CHECK_THAT(rh.out, !Contains("--child-burst"));  // the burst child's options are internal
+  // A misspelt scenario names the closest one, before anything starts.
+  const Run f = run("hexapod-bench", {"faults", "--only", "sensr_stuck"});
+  CHECK(f.code == 2);
+  CHECK_THAT(f.err, Contains("unknown scenario 'sensr_stuck'") && Contains("sensor_stuck"));
+  const Run fs = run("hexapod-bench", {"faults", "--speed", "1"});
+  CHECK(fs.code == 2);
+  CHECK_THAT(fs.err, Contains("--speed: '1': missing unit"));
 }

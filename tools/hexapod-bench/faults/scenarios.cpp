@@ -79,6 +79,7 @@ nlohmann::ordered_json Result::json() const {
           {"clock", clock},
           {"run", run},
           {"seconds", seconds},
+          {"late", late},
           {"note", note}};
 }
 
@@ -141,7 +142,8 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
   const Figures f = measure(sys.observer().snapshot(), inj);
   const std::uint64_t measured = dds::wallNs();
   fromFigures(r, f);
-  if (f.detected && f.detect_ms > s.detect_goal_ms)
+  r.late = f.detected && f.detect_ms > s.detect_goal_ms;
+  if (r.late)
     addNote(r, fmt::format("detect {:.0f} ms > goal {:.0f} ms", f.detect_ms, s.detect_goal_ms));
   sys.observer().inject(msg::FAULT_NONE, kChannel, 0);  // that channel only
   std::this_thread::sleep_for(200ms);

@@ -31,7 +31,10 @@ struct Result {
   std::string clock = "lockstep";
   std::string note;
   double seconds = 0;  // wall time of the scenario
-  bool ok() const { return run && detected && held && recorded && recovered; }
+  // Lockstep detection is deterministic, so its goal is part of the verdict; a real-time
+  // figure is reported against its goal in the note only (a host stall must not fail it).
+  bool late = false;  // lockstep: detected after the scenario's detect_ms goal
+  bool ok() const { return run && detected && held && recorded && recovered && !late; }
   nlohmann::ordered_json json() const;
 };
 

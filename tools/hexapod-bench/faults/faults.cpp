@@ -1,5 +1,5 @@
 // hexapod-bench faults [--only NAME] [--domain N] [--dir DIR] [--log-level LEVEL]
-//                      [--speed V (0.5mm/s)] [--move D (1mm)] [--no-timer-probe]
+//                      [--speed V (0.5mm/s)] [--move D (1mm)] [--no-timer-probe] [--keep]
 // Issue 13's fault matrix, each scenario injected into the running system (the real service
 // processes and the recorder, on a private DDS domain: --domain + the scenario's index unless
 // --only and --domain are both given), the platform moving when the fault comes (a --move
@@ -53,7 +53,7 @@ using faults::Scenario;
 struct FaultsOptions {
   std::string only, dir, log_level = "warn";
   int domain = -1;
-  bool no_timer_probe = false;
+  bool no_timer_probe = false, keep = false;
   double speed = 0.5e-3, move = 1e-3;
 };
 
@@ -118,8 +118,11 @@ int runFaults(const FaultsOptions& o) {
     ro.speed_mps = o.speed;
     ro.move_m = o.move;
     fmt::print(stderr, "faults: {} (domain {}) ...\n", s.name, ro.domain);
+    std::filesystem::remove_all(ro.dir);  // this scenario's folder: a run's files only
     results.push_back(faults::runScenario(s, ro));
     const Result& r = results.back();
+    // ~20 MB of recording each: kept for a scenario that fell short (or with --keep).
+    if (r.ok() && !o.keep) std::filesystem::remove_all(ro.dir);
     fmt::print(stderr, "faults: {} {} in {:.1f} s{}\n", s.name, r.ok() ? "ok" : "SHORT", r.seconds,
                r.note.empty() ? "" : " (" + r.note + ")");
   }
@@ -196,6 +199,8 @@ Run addFaults(CLI::App& bench) {
   cli::addQuantity(*sub, "--move", o->move, cli::Dimension::Length,
                    "The move along x the fault interrupts", {0, 0.1e-3, 20e-3, "mm"});
   sub->add_flag("--no-timer-probe", o->no_timer_probe, "Leave the machine's timer floor out");
+  sub->add_flag("--keep", o->keep,
+                "Keep every scenario's logs and recording (default: only those that fell short)");
   return [o] { return runFaults(*o); };
 }
 

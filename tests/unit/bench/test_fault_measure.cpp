@@ -66,6 +66,16 @@ TEST_CASE("fault measurement: lockstep detection, excursion and hold", "[bench]"
     CHECK(f.why.find("released 200 ms") != std::string::npos);
     CHECK(f.excursion_um == Approx(0).margin(1e-9));
   }
+  SECTION("a 3-step brake blip before the real brake is not the detection") {
+    Series s = series(1000, 1050);
+    for (auto& b : s.status)
+      if (b.seq >= 1010 && b.seq < 1013) b.brake = true;  // a watchdog blip on a host stall
+    const Figures f = measure(s, lockstep());
+    CHECK(f.detected);
+    CHECK(f.safe_seq == 1050);
+    CHECK(f.detect_ms == Approx(50.0));
+    CHECK(f.why.find("3 brake samples shorter than 10 ms ignored") != std::string::npos);
+  }
   SECTION("never braked: not detected, measured against the plan") {
     Series s = series(1000, 0);
     for (auto& t : s.truth)

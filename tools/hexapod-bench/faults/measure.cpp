@@ -17,6 +17,8 @@ double angleRad(const PoseRec& a, const PoseRec& b) {
 
 namespace {
 
+constexpr double kMinBrakeS = 10e-3;  // a brake shorter than this is a blip, not a detection
+
 // First sample per step (lockstep resends a step when nobody answered in time).
 std::map<std::uint64_t, PoseRec> bySeq(const std::vector<PoseRec>& v) {
   std::map<std::uint64_t, PoseRec> m;
@@ -110,16 +112,36 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
       safe_ns = ns;
     }
   };
-  for (const auto& r : s.status)
-    if (r.brake && after(r, r.seq)) better(r.seq, r.recv_ns);
-  // A drive answering step k takes effect in step k + 1.
-  for (const auto& r : s.drive)
-    if (r.brake && after(r, r.seq + 1)) better(r.seq + 1, r.recv_ns);
+  // A brake counts when it lasts kMinBrake: a one-cycle blip (actuator_io's wall-clock
+  // watchdog firing on a host stall, which it does in lockstep too) is not the fault's
+  // detection. Per source, in its own order (steps in lockstep, arrival in real time).
+  std::uint64_t blips = 0;
+  auto firstLasting = [&](const std::vector<BrakeRec>& recs, std::uint64_t shift) {
+    std::vector<BrakeRec> v;
+    for (const auto& r : recs)
+      if (after(r, r.seq + shift)) v.push_back(BrakeRec{r.seq + shift, r.recv_ns, r.brake});
+    auto key = [&](const BrakeRec& r) { return inj.lockstep ? r.seq * 1'000'000 : r.recv_ns; };
+    std::stable_sort(v.begin(), v.end(),
+                     [&](const BrakeRec& a, const BrakeRec& b) { return key(a) < key(b); });
+    const std::uint64_t min_ns = static_cast<std::uint64_t>(kMinBrakeS * 1e9);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].brake) continue;
+      bool lasts = true;
+      for (std::size_t j = i + 1; j < v.size() && key(v[j]) <= key(v[i]) + min_ns; ++j)
+        if (!v[j].brake) lasts = false;
+      if (lasts) return better(v[i].seq, v[i].recv_ns);
+      ++blips;
+    }
+  };
+  firstLasting(s.status, 0);
+  firstLasting(s.drive, 1);  // a drive answering step k takes effect in step k + 1
+  if (blips > 0) f.why = fmt::format("{} brake samples shorter than 10 ms ignored", blips);
   f.detected = safe_seq != none;
   const std::uint64_t hold_steps = static_cast<std::uint64_t>(std::llround(hold_s / inj.period_s));
   const std::uint64_t hold_ns = static_cast<std::uint64_t>(hold_s * 1e9);
   if (!f.detected) {
-    f.why = "no brake reached the amplifiers";
+    f.why = f.why.empty() ? "no brake reached the amplifiers"
+                          : "no lasting brake reached the amplifiers; " + f.why;
     double um = 0, urad = 0;
     excursionFromPlan(s, f_seq, none, um, urad);
     f.excursion_um = um;
@@ -188,12 +210,14 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   if (&brakes == &s.drive) seen_end = true;
   const bool in_bound = hold_um <= bound_m * 1e6 && hold_urad <= bound_rad * 1e6;
   f.held = all_braked && seen_end && in_bound;
+  std::string held_why;
   if (!all_braked)
-    f.why = fmt::format("brakes released {:.0f} ms after the safe command", released_ms);
+    held_why = fmt::format("brakes released {:.0f} ms after the safe command", released_ms);
   else if (!seen_end)
-    f.why = "the hold was not observed to its end";
+    held_why = "the hold was not observed to its end";
   else if (!in_bound)
-    f.why = fmt::format("moved {:.1f} um / {:.1f} urad while braked", hold_um, hold_urad);
+    held_why = fmt::format("moved {:.1f} um / {:.1f} urad while braked", hold_um, hold_urad);
+  if (!held_why.empty()) f.why = f.why.empty() ? held_why : held_why + "; " + f.why;
   return f;
 }
 

@@ -3,7 +3,8 @@
 //   injection  lockstep: the first SimTruth sample with the fault active on the channel (the
 //              simulator applies a SimFault between two steps); real time: the harness's own
 //              steady clock when it sent the signal (kill -9, SIGSTOP).
-//   safe       the first sample, after the injection, in which the amplifiers are braked: a
+//   safe       the first sample, after the injection, in which the amplifiers are braked (and
+//              stay braked for 10 ms at least: a one-cycle blip is not a detection): a
 //              SimActuatorStatus with brake_engaged, or (whichever comes first, and the only
 //              one when the simulator itself is the process killed) a SimActuatorDrive with
 //              brake from actuator_io.

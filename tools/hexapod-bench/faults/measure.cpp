@@ -134,7 +134,10 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     }
   };
   firstLasting(s.status, 0);
-  firstLasting(s.drive, 1);  // a drive answering step k takes effect in step k + 1
+  // A drive answering step k takes effect in step k + 1. In lockstep the status alone says
+  // what the amplifiers did: the simulator ignores a drive for another step (an actuator_io
+  // watchdog brake for a step already answered), so such a drive reached nothing.
+  if (!inj.lockstep) firstLasting(s.drive, 1);
   if (blips > 0) f.why = fmt::format("{} brake samples shorter than 10 ms ignored", blips);
   f.detected = safe_seq != none;
   const std::uint64_t hold_steps = static_cast<std::uint64_t>(std::llround(hold_s / inj.period_s));

@@ -5,9 +5,10 @@
 //              steady clock when it sent the signal (kill -9, SIGSTOP).
 //   safe       the first sample, after the injection, in which the amplifiers are braked (and
 //              stay braked for 10 ms at least: a one-cycle blip is not a detection): a
-//              SimActuatorStatus with brake_engaged, or (whichever comes first, and the only
-//              one when the simulator itself is the process killed) a SimActuatorDrive with
-//              brake from actuator_io.
+//              SimActuatorStatus with brake_engaged, or in real time (whichever comes first,
+//              and the only one when the simulator itself is the process killed) a
+//              SimActuatorDrive with brake from actuator_io (in lockstep the simulator ignores
+//              a drive for another step, so only its status says what the amplifiers did).
 //   detect_ms  lockstep: (safe step - injection step) x period, simulated time; real time:
 //              arrival here of the safe sample - injection, wall time (one DDS hop included).
 //   excursion  the largest distance of the true pose (SimTruth) from the reference, from the

@@ -132,7 +132,7 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
           "must be within 0.05..10 ms");
   p.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
   p.supervisor.stale_fault_after =
-      1e-3 * (m.stale_fault_after_ms() == 0 ? 250.0 : m.stale_fault_after_ms());
+      1e-3 * (m.stale_fault_after_ms() == 0 ? 50.0 : m.stale_fault_after_ms());
   w.check(p.supervisor.stale_fault_after >= 1e-3 && p.supervisor.stale_fault_after <= 10.0,
           "stale_fault_after_ms", "must be within 1..10000 ms");
   if (m.has_friction_feed_forward()) {

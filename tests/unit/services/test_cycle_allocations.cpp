@@ -246,7 +246,7 @@ TEST_CASE("services' per-cycle code: stale inputs and the actuator watchdog allo
   REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
   int held = 0, watchdog = 0;
   const long made = test::allocationsDuring([&] {
-    // The timer's wakes while no state arrives: brake at once (hold), latch after 250 ms.
+    // The timer's wakes while no state arrives: brake at once (hold), latch after 50 ms.
     for (int i = 1; i <= 400; ++i) {
       const auto step =
           loop.controller.cycle(static_cast<std::int64_t>(loop.now_ns + 1'000'000ull * i), false);
@@ -255,10 +255,10 @@ TEST_CASE("services' per-cycle code: stale inputs and the actuator watchdog allo
     }
   });
   CHECK(made == 0);
-  // Every wake from the 4 ms timeout to the latch at 250 ms commands BRAKE; once latched (not
+  // Every wake from the 4 ms timeout to the latch at 50 ms commands BRAKE; once latched (not
   // enabled) nothing is due in lockstep. The watchdog brakes on every wake after 20 ms.
-  CHECK(held > 240);
-  CHECK(held < 252);
+  CHECK(held > 44);
+  CHECK(held < 53);
   CHECK(watchdog > 370);
   CHECK(loop.controller.law().state() == control::ControllerState::Fault);
   CHECK(loop.controller.law().fault() == control::FaultCode::StaleSensors);

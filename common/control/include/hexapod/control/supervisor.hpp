@@ -13,7 +13,7 @@ struct SupervisorParams {
   double setpoint_timeout = 5e-3;  ///< s, newest setpoint older than this: stale
   /// s, stale for longer than this latches the fault; a shorter gap (a scheduler stall) only
   /// holds (brakes) and the loop resumes when fresh samples return.
-  double stale_fault_after = 0.25;
+  double stale_fault_after = 0.05;
 };
 /// Throws std::invalid_argument naming the field.
 void validate(const SupervisorParams& p);

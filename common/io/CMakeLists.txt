@@ -4,6 +4,7 @@
 add_library(hexapod_io
   src/encoder.cpp
   src/actuator.cpp
+  src/actuator_health.cpp
 )
 add_library(hexapod::io ALIAS hexapod_io)
 target_include_directories(hexapod_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,53 +6,192 @@
 
 namespace hexapod::io {
 
+namespace {
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+const ActuatorLimits& checked(const ActuatorLimits& l) {
+  validate(l);
+  return l;
+}
+}  // namespace
+
 void validate(const ActuatorLimits& l) {
-  if (!(l.force_limit_n > 0) || !std::isfinite(l.force_limit_n))
+  if (!positive(l.force_limit_n))
     throw std::invalid_argument("ActuatorLimits.force_limit_n (N) must be finite and > 0");
-  if (!(l.command_timeout_s > 0) || !std::isfinite(l.command_timeout_s))
+  if (!positive(l.command_timeout_s))
     throw std::invalid_argument("ActuatorLimits.command_timeout_s (s) must be finite and > 0");
+  if (!positive(l.stall_fault_s) || l.stall_fault_s < 2 * l.command_timeout_s)
+    throw std::invalid_argument(
+        "ActuatorLimits.stall_fault_s (s) must be finite and >= 2 command_timeout_s");
+  if (l.max_silent_cycles < 1)
+    throw std::invalid_argument("ActuatorLimits.max_silent_cycles must be >= 1");
+  validate(l.health);
 }
 
-bool toDemand(const ActuatorLimits& l, const ActuatorRequest& r, ActuatorDemand& d) noexcept {
+const char* toString(Refusal r) noexcept {
+  switch (r) {
+    case Refusal::None:
+      return "accepted";
+    case Refusal::BadMode:
+      return "unknown mode";
+    case Refusal::BadState:
+      return "bad controller state";
+    case Refusal::NonFinite:
+      return "non-finite force";
+    case Refusal::OverLimit:
+      return "force over the amplifier limit";
+    case Refusal::OutOfSequence:
+      return "older than the last applied command";
+    case Refusal::Stale:
+      return "older than one hardware cycle";
+    case Refusal::Ahead:
+      return "ahead of the hardware cycle";
+    case Refusal::NoStatus:
+      return "no drive status yet";
+    case Refusal::Quarantine:
+      return "queued during the own stall";
+    case Refusal::kCount:
+      break;
+  }
+  return "?";
+}
+
+void toDemand(const ActuatorRequest& r, ActuatorDemand& d) noexcept {
   d.source_seq = r.source_seq;
   d.source_time_ns = r.source_time_ns;
-  d.brake = !r.force_mode;
-  bool finite = true;
-  for (std::size_t n = 0; n < 6; ++n) {
-    const double f = r.force_n[n];
-    const bool ok = std::isfinite(f);
-    finite = finite && ok;
-    d.force_n[n] = ok ? std::clamp(f, -l.force_limit_n, l.force_limit_n) : 0.0;
-  }
-  if (!finite) d.brake = true;
-  return finite;
+  d.brake = r.mode != kModeForce;
+  d.force_n = r.force_n;
 }
 
 ActuatorOutput::ActuatorOutput(ActuatorDriver& driver, const ActuatorLimits& limits)
-    : driver_(driver), limits_(limits) {
-  validate(limits_);
-}
+    : driver_(driver), limits_(checked(limits)), health_(limits_.health) {}
 
-bool ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
-  const bool ok = toDemand(limits_, r, demand_);
-  last_command_s_ = now_s;
-  have_command_ = true;
-  stale_ = false;
-  driver_.write(demand_);
-  return ok;
-}
-
-bool ActuatorOutput::watchdog(double now_s) {
-  if (have_command_ && now_s - last_command_s_ <= limits_.command_timeout_s) return false;
-  stale_ = true;
+void ActuatorOutput::writeBrake() noexcept {
   demand_.brake = true;
   driver_.write(demand_);
+  health_.demanded(demand_);
+}
+
+void ActuatorOutput::latch(const ActuatorVerdict& v) noexcept {
+  fault_ = v;
+  ++fault_changes_;
+  writeBrake();  // at once, whatever the command that follows says
+}
+
+void ActuatorOutput::ran(double now_s) noexcept {
+  if (limits_.lockstep) return;
+  // Awake, this process runs at least every command_timeout (a command or the watchdog); a
+  // longer gap is its own stall (SIGSTOP, the host): what it finds queued is old.
+  const double gap = now_s - last_run_s_;
+  if (have_run_ && gap > 2 * limits_.command_timeout_s) {
+    ++stalls_;
+    last_stall_s_ = gap;
+    quarantine_until_s_ = now_s + limits_.command_timeout_s;
+    resume_s_ = now_s;
+    if (gap > limits_.stall_fault_s && !latched())
+      latch({ActuatorFaultCode::Stalled, kAllActuators, 0, 0});
+    else
+      writeBrake();
+  }
+  last_run_s_ = now_s;
+  have_run_ = true;
+}
+
+bool ActuatorOutput::silent(const ActuatorRequest& r, const ActuatorStatus& s,
+                            double now_s) const noexcept {
+  if (limits_.lockstep) return r.source_seq > s.cycle + limits_.max_silent_cycles;
+  // A status that came before the own stall ended is not the drive's silence.
+  const double age = resume_s_ >= 0 ? std::min(s.age_s, now_s - resume_s_) : s.age_s;
+  return age > limits_.command_timeout_s;
+}
+
+bool ActuatorOutput::releasable(const ActuatorStatus& s, double now_s) const noexcept {
+  if (!s.valid) return false;
+  if (!limits_.lockstep && s.age_s > limits_.command_timeout_s) return false;
+  (void)now_s;
+  const ActuatorHealthParams& h = limits_.health;
+  for (std::size_t n = 0; n < 6; ++n) {
+    if (s.saturated[n]) return false;
+    // Braked, the drive holds the demanded force (the holding feed-forward): a dead or weak
+    // drive shows here before the brakes open.
+    const double tol = h.force_floor_n + h.force_relative * std::abs(demand_.force_n[n]);
+    if (!(std::abs(s.force_n[n] - demand_.force_n[n]) <= tol)) return false;
+  }
   return true;
 }
 
-void ActuatorOutput::brake() {
-  demand_.brake = true;
-  driver_.write(demand_);
+Refusal ActuatorOutput::judge(const ActuatorRequest& r, const ActuatorStatus& s,
+                              double now_s) const noexcept {
+  if (r.mode != kModeBrake && r.mode != kModeForce) return Refusal::BadMode;
+  if (r.controller_state > kControllerStateMax) return Refusal::BadState;
+  const bool force = r.mode == kModeForce;
+  if (force && r.controller_state != kControllerEnabled) return Refusal::BadState;
+  for (double f : r.force_n) {
+    if (!std::isfinite(f)) return Refusal::NonFinite;
+    if (std::abs(f) > limits_.force_limit_n) return Refusal::OverLimit;
+  }
+  if (have_seq_ && r.source_seq < last_seq_) return Refusal::OutOfSequence;
+  if (s.valid) {
+    if (r.source_seq > s.cycle + limits_.max_cycle_lead) return Refusal::Ahead;
+    // A brake is safe at any age (the controller's keep-alive repeats its last sample).
+    if (force && r.source_seq + limits_.max_cycle_lag < s.cycle) return Refusal::Stale;
+  } else if (force) {
+    return Refusal::NoStatus;
+  }
+  if (force && !limits_.lockstep && now_s < quarantine_until_s_) return Refusal::Quarantine;
+  return Refusal::None;
 }
+
+Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
+  ran(now_s);
+  const ActuatorStatus s = driver_.status();
+  if (s.valid) {
+    if (s.cycle < last_status_cycle_) have_seq_ = false;  // the hardware restarted
+    last_status_cycle_ = s.cycle;
+    if (!latched()) {
+      const ActuatorVerdict v = health_.check(s);
+      if (v.code != ActuatorFaultCode::None) latch(v);
+    }
+  }
+  Refusal why = judge(r, s, now_s);
+  // Silence is judged on commands that are sound otherwise (lockstep: by their sample).
+  const bool sound = why == Refusal::None || why == Refusal::Ahead || why == Refusal::Stale;
+  if (sound && s.valid && !latched() && silent(r, s, now_s))
+    latch({ActuatorFaultCode::DriveSilent, kAllActuators, 0, 0});
+  if (why != Refusal::None) {
+    ++refused_[static_cast<std::size_t>(why)];
+    ++refused_total_;
+    last_refusal_ = why;
+    return why;
+  }
+  // The latch opens on the controller's enable edge (the TCS's clear + enable) if the drive
+  // is healthy; only accepted commands count for the edge, so garbage cannot fake one.
+  const bool edge = r.controller_state == kControllerEnabled && last_state_ != kControllerEnabled;
+  if (latched() && edge && releasable(s, now_s)) {
+    fault_ = {};
+    ++fault_changes_;
+    health_.reset();
+  }
+  last_state_ = r.controller_state;
+  last_seq_ = r.source_seq;
+  have_seq_ = true;
+  last_command_s_ = now_s;
+  have_command_ = true;
+  stale_ = false;
+  toDemand(r, demand_);
+  if (latched()) demand_.brake = true;
+  driver_.write(demand_);
+  health_.demanded(demand_);
+  return Refusal::None;
+}
+
+bool ActuatorOutput::watchdog(double now_s) {
+  ran(now_s);
+  if (have_command_ && now_s - last_command_s_ <= limits_.command_timeout_s) return false;
+  stale_ = true;
+  writeBrake();
+  return true;
+}
+
+void ActuatorOutput::brake() { writeBrake(); }
 
 }  // namespace hexapod::io

@@ -1,5 +1,6 @@
 #include "actuator_driver.hpp"
 
+#include <chrono>
 #include <stdexcept>
 
 namespace hexapod::services {
@@ -22,12 +23,15 @@ void SimActuatorDriver::write(const io::ActuatorDemand& d) {
 io::ActuatorStatus SimActuatorDriver::status() const {
   io::ActuatorStatus s;
   msg::SimActuatorStatus m;
-  if (!box_.latest(m)) return s;
+  std::chrono::steady_clock::duration age{};
+  if (!box_.latest(m, &age)) return s;
   s.force_n = m.force_n();
   s.motor_position_m = m.motor_position_m();
   s.saturated = m.saturated();
   s.brake_engaged = m.brake_engaged();
   s.valid = true;
+  s.cycle = m.header().source_seq();  // the simulator step: the simulated field bus's cycle
+  s.age_s = std::chrono::duration<double>(age).count();
   return s;
 }
 

@@ -21,9 +21,27 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
   p.limits.force_limit_n = m.force_limit_n();
   f.where.check(p.limits.force_limit_n > 0 && std::isfinite(p.limits.force_limit_n),
                 "force_limit_n", "must be > 0");
-  f.where.check(m.command_timeout_ms() >= 1 && m.command_timeout_ms() <= 1000, "command_timeout_ms",
-                "must be within 1..1000 ms");
+  // Every watchdog in the loop at most 5 ms (issue 13).
+  f.where.check(m.command_timeout_ms() >= 1 && m.command_timeout_ms() <= 5, "command_timeout_ms",
+                "must be within 1..5 ms");
   p.limits.command_timeout_s = 1e-3 * m.command_timeout_ms();
+  auto& h = p.limits.health;
+  h.period_s = m.period_s() == 0 ? 1e-3 : m.period_s();
+  f.where.check(h.period_s >= 1e-4 && h.period_s <= 0.1, "period_s", "must be within 1e-4..0.1 s");
+  h.servo_time_constant_s = m.servo_time_constant_s() == 0 ? 3e-4 : m.servo_time_constant_s();
+  f.where.check(h.servo_time_constant_s > 0 && h.servo_time_constant_s <= 0.1,
+                "servo_time_constant_s", "must be within 0..0.1 s");
+  h.force_floor_n = m.force_tolerance_n() == 0 ? 300 : m.force_tolerance_n();
+  f.where.check(h.force_floor_n > 0 && std::isfinite(h.force_floor_n), "force_tolerance_n",
+                "must be > 0");
+  h.force_relative = m.force_tolerance_relative() == 0 ? 0.05 : m.force_tolerance_relative();
+  f.where.check(h.force_relative > 0 && h.force_relative < 0.5, "force_tolerance_relative",
+                "must be within 0..0.5 (a drive at 50 % must trip)");
+  p.limits.stall_fault_s = 1e-3 * (m.stall_fault_ms() == 0 ? 50 : m.stall_fault_ms());
+  f.where.check(
+      p.limits.stall_fault_s >= 2 * p.limits.command_timeout_s && p.limits.stall_fault_s <= 10,
+      "stall_fault_ms", "must be within 2 command_timeout_ms..10000 ms");
+  p.limits.lockstep = ctx.clock == dds::ClockMode::Lockstep;
   return p;
 }
 
@@ -34,8 +52,13 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx,
       driver_(makeActuatorDriver(params.driver, node)),
       cycle_(*driver_, params_.limits),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {
-  spdlog::info("actuator_io: driver {}, force limit {} N, watchdog {} ms", driver_->name(),
-               params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s);
+  spdlog::info(
+      "actuator_io: driver {}, force limit {} N, watchdog {} ms, servo lag {} ms, force "
+      "tolerance {} N + {} |f|, stall fault {} ms, {}",
+      driver_->name(), params.limits.force_limit_n, 1e3 * params.limits.command_timeout_s,
+      1e3 * params.limits.health.servo_time_constant_s, params.limits.health.force_floor_n,
+      params.limits.health.force_relative, 1e3 * params.limits.stall_fault_s,
+      params.limits.lockstep ? "lockstep (sequence only)" : "real time");
   health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for commands");
   // The reader last: its listener writes to the driver, so everything it uses exists first.
   in_ = node.reader<msg::ActuatorCommand>(
@@ -52,21 +75,45 @@ void ActuatorIo::stop() {
 }
 
 namespace {
-double nowS() { return static_cast<double>(dds::wallNs()) * 1e-9; }
+// Every age in actuator_io is on its own monotonic clock, never another process's stamp.
+double nowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }  // namespace
 
 void ActuatorIo::onCommand(const msg::ActuatorCommand& c) {
   gate_.run([&] { apply(c); });
 }
 
-void ActuatorIo::apply(const msg::ActuatorCommand& c) {
-  const bool ok = cycle_.apply(c, nowS());
-  ++commands_;
-  last_command_ = std::chrono::steady_clock::now();
-  if (!ok) spdlog::warn("non-finite force command: brake");
-  health_.cycle(!ok);
+void ActuatorIo::logChanges() {
   const dds::HealthStatus h = cycle_.health();
   health_.set(h.state, h.reason, h.error_code, h.text);
+  if (cycle_.faultChanged()) {
+    if (cycle_.output().latched())
+      spdlog::error("actuator fault latched, brakes on: {}", h.text);
+    else
+      spdlog::info("actuator fault released (controller enabled, drives healthy)");
+  }
+}
+
+void ActuatorIo::apply(const msg::ActuatorCommand& c) {
+  const double now = nowS();
+  const io::Refusal why = cycle_.apply(c, now);
+  ++commands_;
+  if (why != io::Refusal::None) {
+    // Counted always; a log line at most once a second (a flood must not flood the log).
+    if (now - last_refusal_log_s_ >= 1.0) {
+      spdlog::warn("command {} refused: {} ({} refused so far)", c.header().source_seq(),
+                   io::toString(why), cycle_.output().refused());
+      last_refusal_log_s_ = now;
+    }
+    health_.cycle(true);
+    logChanges();
+    if (cycle_.faultChanged()) out_->write(cycle_.feedback());
+    return;
+  }
+  health_.cycle(false);
+  logChanges();
   out_->write(cycle_.feedback());
 }
 
@@ -79,16 +126,15 @@ void ActuatorIo::run() {
     std::chrono::nanoseconds wait = timeout;
     gate_.run([&] {
       if (commands_ == 0) return;
-      const auto due = last_command_ + timeout + std::chrono::microseconds(100);
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
-          due - std::chrono::steady_clock::now());
-      if (left.count() > 0) wait = left;  // else stale already: repeat the brake every timeout
+      const double due = cycle_.output().lastCommandS() + params_.limits.command_timeout_s + 1e-4;
+      const double left = due - nowS();
+      // else stale already: repeat the brake every timeout
+      if (left > 0) wait = std::chrono::nanoseconds(static_cast<long long>(left * 1e9));
     });
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
       if (!cycle_.watchdog(nowS())) return;
-      const dds::HealthStatus h = cycle_.health();
-      health_.set(h.state, h.reason, h.error_code, h.text);
+      logChanges();
       out_->write(cycle_.feedback());
     });
   }

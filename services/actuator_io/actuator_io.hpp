@@ -4,9 +4,12 @@
 //            listener thread, no hand-over: one wake per sample less), the driver's status
 //   writes:  the driver (simulation: hexapod/sim/ActuatorDrive), hexapod/ActuatorFeedback,
 //            hexapod/Health
-// Limiting and watchdog: io::ActuatorOutput (common/io): forces clamped to force_limit_n,
-// non-finite forces -> brake; no command for command_timeout_ms -> brake by itself (the
-// amplifier watchdog), repeated while stale.
+// Checks, health and watchdog: io::ActuatorOutput (common/io): every command checked (mode,
+// controller state, finite, |force| <= force_limit_n, sequence against the drive's hardware
+// cycle) and refused (counted, not written) when bad; the drives' health (applied vs lagged
+// demand, saturation, silence) and the own stall latch a fault that brakes at once; no
+// accepted command for command_timeout_ms -> brake by itself (the amplifier watchdog).
+// Every age is on this process's monotonic clock. See README.md.
 #include "actuator_cycle.hpp"
 #include "actuator_driver.hpp"
 #include "hexapod/dds/service.hpp"
@@ -33,6 +36,7 @@ class ActuatorIo {
  private:
   void onCommand(const msg::ActuatorCommand& c);  ///< DDS listener thread
   void apply(const msg::ActuatorCommand& c);      ///< inside gate_
+  void logChanges();                              ///< inside gate_: Health, latch log lines
 
   ActuatorIoParams params_;
   dds::ServiceHealth health_;
@@ -40,7 +44,7 @@ class ActuatorIo {
   ActuatorCycle cycle_;                         // limiting, watchdog, feedback (inside gate_)
   dds::ListenerGate gate_;  // onCommand and the watchdog, between construction and stop()
   std::uint64_t commands_ = 0;
-  std::chrono::steady_clock::time_point last_command_{};
+  double last_refusal_log_s_ = -1e9;                         // s, monotonic
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> in_;    // input
   std::unique_ptr<dds::Writer<msg::ActuatorFeedback>> out_;  // output
   dds::StopFlag stop_;

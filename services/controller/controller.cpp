@@ -147,6 +147,11 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
   setpoint_in_ = node.reader<msg::Setpoint>(
       dds::topic::kSetpoint, dds::qos::kLoop,
       [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) { setpoint_box_.put(s); });
+  feedback_in_ = node.reader<msg::ActuatorFeedback>(
+      dds::topic::kActuatorFeedback, dds::qos::kLoop,
+      [this](const msg::ActuatorFeedback& f, const dds::fdds::SampleInfo&) {
+        feedback_box_.put(f);
+      });
   state_in_ = node.reader<msg::PlatformState>(
       dds::topic::kPlatformState, dds::qos::kLoop,
       [this](const msg::PlatformState& s, const dds::fdds::SampleInfo&) { onState(s); });
@@ -170,6 +175,7 @@ void Controller::onState(const msg::PlatformState& s) {
 void Controller::cycle(bool fresh_state) {
   const std::uint64_t now_ns = dds::wallNs();
   const bool have_setpoint = setpoint_box_.latest(setpoint_);
+  if (feedback_box_.latest(feedback_)) core_.onFeedback(feedback_);
   const ControllerStep step =
       core_.cycle(now_ns, fresh_state, have_setpoint ? &setpoint_ : nullptr);
   if (step.edge)

@@ -2,14 +2,16 @@
 // controller: the decoupled law (hexapod::control::DecoupledController) on every platform
 // state; safe on its own.
 //   reads:   hexapod/PlatformState (trigger, loop QoS; the law runs on the DDS listener thread,
-//            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (latest)
+//            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (latest),
+//            hexapod/ActuatorFeedback (latest: the latched actuator fault)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): platform state older than state_timeout_ms or setpoint older than
 // setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once
 // and latch after stale_fault_after_ms (control::InputSupervisor); invalid pose, following error,
-// bad conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
-// enables again (control::followEnable). The decisions live in common/control.
+// bad conditioning latch at once (the law); an actuator fault latched by actuator_io
+// (ActuatorFeedback.fault_code) latches FaultCode::ActuatorFault. A rising edge of Setpoint.enable
+// clears the fault and enables again (control::followEnable). The decisions live in common/control.
 #include "controller_cycle.hpp"
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/dds/mailbox.hpp"
@@ -37,10 +39,13 @@ class Controller {
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
   dds::Mailbox<msg::Setpoint> setpoint_box_;
-  msg::Setpoint setpoint_;  // the latest, taken from setpoint_box_ at each wake
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;  // input (trigger)
-  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;    // input (latest)
-  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;     // output
+  dds::Mailbox<msg::ActuatorFeedback> feedback_box_;
+  msg::ActuatorFeedback feedback_;  // the latest, taken from feedback_box_ at each wake
+  msg::Setpoint setpoint_;          // the latest, taken from setpoint_box_ at each wake
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;        // input (trigger)
+  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;          // input (latest)
+  std::unique_ptr<dds::Reader<msg::ActuatorFeedback>> feedback_in_;  // input (latest)
+  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;           // output
   dds::StopFlag stop_;
 };
 

@@ -13,6 +13,11 @@ void ControllerCycle::onState(const msg::PlatformState& s) {
   ++states_;
 }
 
+void ControllerCycle::onFeedback(const msg::ActuatorFeedback& f) noexcept {
+  actuator_fault_ = f.fault_code();
+  actuator_fault_seq_ = f.header().source_seq();
+}
+
 ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
                                       const msg::Setpoint* setpoint) {
   ControllerStep step;
@@ -24,6 +29,8 @@ ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
   step.edge_from = law_.state();
   step.edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
   step.edge_to = law_.state();
+  if (step.edge && step.edge_to == control::ControllerState::Enabled)
+    enabled_seq_ = haveState() ? state_.header().source_seq() : 0;
 
   // Staleness on the wall clock, judged on every wake (arrival or timer).
   auto age = [&](std::uint64_t t) {
@@ -42,6 +49,10 @@ ControllerStep ControllerCycle::cycle(std::uint64_t now_ns, bool fresh_state,
   if (!fresh_state && !step.edge && !stale && !keep_alive) return step;
 
   const auto before = law_.state();
+  // actuator_io braked by itself already; the law follows (integrators stop, BRAKE) and
+  // stays there until the TCS clears and enables.
+  if (actuator_fault_ != 0 && actuator_fault_seq_ >= enabled_seq_)
+    law_.enterSafeState(control::FaultCode::ActuatorFault);
   if (decision.action == control::InputAction::Latch) {
     law_.enterSafeState(decision.reason);
   } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {

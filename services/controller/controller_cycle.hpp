@@ -9,6 +9,7 @@
 #include "hexapod/dds/health_status.hpp"
 
 #include <hexapod/idl/ActuatorCommand.h>
+#include <hexapod/idl/ActuatorFeedback.h>
 #include <hexapod/idl/PlatformState.h>
 #include <hexapod/idl/Setpoint.h>
 
@@ -38,6 +39,9 @@ class ControllerCycle {
   ControllerCycle(const ControllerParams& params, bool lockstep);  ///< validates (throws)
   /// A platform state arrived; run cycle(now, true, ...) next.
   void onState(const msg::PlatformState& s);
+  /// The latest ActuatorFeedback: a latched actuator fault (fault_code != 0) answering a
+  /// command sent since the last enable puts the law in its safe state at the next cycle.
+  void onFeedback(const msg::ActuatorFeedback& f) noexcept;
   /// One wake at `now_ns` (wall clock): an arrival (`fresh_state`) or the timer. `setpoint`:
   /// the latest setpoint when one is known (null: none arrived yet).
   ControllerStep cycle(std::uint64_t now_ns, bool fresh_state, const msg::Setpoint* setpoint);
@@ -62,6 +66,10 @@ class ControllerCycle {
   msg::PlatformState state_;
   msg::Setpoint setpoint_;
   bool have_setpoint_ = false, last_enable_ = false;
+  // The actuator fault of the newest feedback, and the sample of the last enable: feedback
+  // answering commands from before it (the fault just cleared) does not count.
+  std::uint32_t actuator_fault_ = 0;
+  std::uint64_t actuator_fault_seq_ = 0, enabled_seq_ = 0;
   msg::ActuatorCommand cmd_;
   std::uint64_t last_publish_ns_ = 0;
   bool last_cycle_ran_ = false;  // the last wake found every input fresh

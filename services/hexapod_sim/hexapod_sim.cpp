@@ -72,8 +72,10 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   w.check(p.rate_hz >= 10 && p.rate_hz <= 20000, "rate_hz", "must be within 10..20000 Hz");
   p.lockstep_resend_ms = m.lockstep_resend_ms() == 0 ? 50 : m.lockstep_resend_ms();
   w.check(p.lockstep_resend_ms >= 1, "lockstep_resend_ms", "must be >= 1 ms");
-  p.drive_timeout_ms = m.drive_timeout_ms() == 0 ? 20 : m.drive_timeout_ms();
-  w.check(p.drive_timeout_ms >= 1, "drive_timeout_ms", "must be >= 1 ms");
+  p.drive_timeout_ms = m.drive_timeout_ms() == 0 ? 5 : m.drive_timeout_ms();
+  // Every watchdog in the loop at most 5 ms (issue 13).
+  w.check(p.drive_timeout_ms >= 1 && p.drive_timeout_ms <= 5, "drive_timeout_ms",
+          "must be within 1..5 ms");
   try {
     plant::validate(pp);
   } catch (const std::invalid_argument& e) {

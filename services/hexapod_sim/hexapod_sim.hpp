@@ -22,7 +22,7 @@ struct HexapodSimParams {
   plant::PlantParams plant;
   double rate_hz = 1000;
   double lockstep_resend_ms = 50;
-  double drive_timeout_ms = 20;
+  double drive_timeout_ms = 5;
 };
 
 HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);

@@ -92,7 +92,7 @@ TEST_CASE("bad config: unknown field and missing domain id", "[integration]") {
   const auto nodomain = writeFile(dir, "actuator_nodomain.pbtxt",
                                   "common { qos_profile_file: \"" + deploy +
                                       "/qos/single_host.xml\" }\n"
-                                      "force_limit_n: 30000\ncommand_timeout_ms: 20\n");
+                                      "force_limit_n: 30000\ncommand_timeout_ms: 5\n");
   const auto n = runBinary("actuator_io", {"--config", nodomain}, dir + "/nodomain.out");
   INFO(n.output);
   CHECK(n.code == 3);
@@ -106,7 +106,7 @@ TEST_CASE("malformed QoS profile file -> exit 4, no silent fallback to defaults"
                              "<profiles><participant profile_name=\"hexapod.participant\">\n");
   const auto cfg = writeFile(dir, "actuator.pbtxt",
                              "common { domain_id: 1 qos_profile_file: \"" + xml +
-                                 "\" }\nforce_limit_n: 30000\ncommand_timeout_ms: 20\n");
+                                 "\" }\nforce_limit_n: 30000\ncommand_timeout_ms: 5\n");
   const auto r = runBinary("actuator_io", {"--config", cfg}, dir + "/qos.out");
   INFO(r.output);
   CHECK(r.code == 4);
@@ -120,7 +120,7 @@ TEST_CASE("CPU plan: idle_poll without cpus -> exit 3 naming the field, a bad --
   const auto cfg = writeFile(dir, "actuator_poll.pbtxt",
                              "common { domain_id: 1 qos_profile_file: \"" + deploy +
                                  "/qos/single_host.xml\" idle_poll: true }\nforce_limit_n: "
-                                 "30000\ncommand_timeout_ms: 20\n");
+                                 "30000\ncommand_timeout_ms: 5\n");
   auto r = runService("actuator_io", cfg, 163, "cpuplan-poll");
   INFO(r.output);
   CHECK(r.code == 3);

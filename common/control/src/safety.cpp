@@ -36,6 +36,8 @@ const char* toString(FaultCode f) noexcept {
       return "FollowingError";
     case FaultCode::NonFiniteOutput:
       return "NonFiniteOutput";
+    case FaultCode::ActuatorFault:
+      return "ActuatorFault";
   }
   return "?";
 }

@@ -285,6 +285,8 @@ const char* toString(msg::HealthReason reason) noexcept {
       return "brakes on";
     case msg::REASON_SERVICE_SPECIFIC:
       return "see error code";
+    case msg::REASON_ACTUATOR_FAULT:
+      return "actuator fault";
   }
   return "unknown reason";
 }

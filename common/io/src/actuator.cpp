@@ -22,8 +22,6 @@ void validate(const ActuatorLimits& l) {
   if (!positive(l.stall_fault_s) || l.stall_fault_s < 2 * l.command_timeout_s)
     throw std::invalid_argument(
         "ActuatorLimits.stall_fault_s (s) must be finite and >= 2 command_timeout_s");
-  if (l.max_silent_cycles < 1)
-    throw std::invalid_argument("ActuatorLimits.max_silent_cycles must be >= 1");
   validate(l.health);
 }
 
@@ -98,7 +96,10 @@ void ActuatorOutput::ran(double now_s) noexcept {
 
 bool ActuatorOutput::silent(const ActuatorRequest& r, const ActuatorStatus& s,
                             double now_s) const noexcept {
-  if (limits_.lockstep) return r.source_seq > s.cycle + limits_.max_silent_cycles;
+  // Lockstep: the simulator steps only on an accepted drive, so a silent status freezes the
+  // plant (safe); judging it by a command's sample would let one garbage sample trip it.
+  (void)r;
+  if (limits_.lockstep) return false;
   // A status that came before the own stall ended is not the drive's silence.
   const double age = resume_s_ >= 0 ? std::min(s.age_s, now_s - resume_s_) : s.age_s;
   return age > limits_.command_timeout_s;

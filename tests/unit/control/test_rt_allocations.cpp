@@ -140,8 +140,16 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   struct NullDriver final : io::ActuatorDriver {
     io::ActuatorDemand last;
     void write(const io::ActuatorDemand& d) override { last = d; }
-    io::ActuatorStatus status() const override { return {}; }
+    io::ActuatorStatus status() const override {
+      io::ActuatorStatus s;
+      s.valid = true;
+      s.cycle = cycle;
+      s.force_n = last.force_n;  // a healthy drive delivers its demand
+      s.brake_engaged = last.brake;
+      return s;
+    }
     std::string name() const override { return "null"; }
+    std::uint64_t cycle = 0;
   } driver;
   io::ActuatorOutput out(driver, io::ActuatorLimits{});
 
@@ -165,7 +173,9 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
     for (int k = 1; k <= 100; ++k) {
       io::ActuatorRequest req;
       req.source_seq = static_cast<std::uint64_t>(k);
-      req.force_mode = true;
+      req.mode = io::kModeForce;
+      req.controller_state = io::kControllerEnabled;
+      driver.cycle = req.source_seq;
       for (int n = 0; n < 6; ++n) req.force_n[static_cast<std::size_t>(n)] = hold(n);
       out.command(req, 1e-3 * k);
       sim.step(hold, 1e-3);
@@ -177,6 +187,7 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   CHECK(made == 0);
   CHECK(std::isfinite(x));
   CHECK(driver.last.brake);  // the watchdog braked
+  CHECK(out.refused() == 0);
 }
 
 // The counter itself: a zero above means nothing only if every form of new is seen. The

@@ -249,18 +249,19 @@ TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[i
   CHECK(out.command(forceRequest(1), 1.001) == Refusal::None);
   CHECK(out.fault().code == ActuatorFaultCode::DriveSilent);
   CHECK(amp.written.back().brake);
-  // Lockstep: the commands run more than max_silent_cycles ahead of the status.
+  CHECK(out.fault().channel == kAllActuators);
+  // Lockstep: a silent status freezes the simulator (it steps on accepted drives only); the
+  // commands running ahead are refused, a garbage sample far ahead latches nothing.
   ActuatorLimits l = limits();
   l.lockstep = true;
   FakeActuatorDriver amp2;
   ActuatorOutput out2(amp2, l);
   amp2.st.cycle = 1;
+  amp2.st.age_s = 10;
   REQUIRE(out2.command(forceRequest(1), 0.0) == Refusal::None);
   CHECK(out2.command(forceRequest(2), 0.0) == Refusal::None);
+  CHECK(out2.command(forceRequest(1000), 0.0) == Refusal::Ahead);
   CHECK_FALSE(out2.latched());
-  CHECK(out2.command(forceRequest(5), 0.0) == Refusal::Ahead);
-  CHECK(out2.fault().code == ActuatorFaultCode::DriveSilent);
-  CHECK(out2.fault().channel == kAllActuators);
 }
 
 TEST_CASE("actuator output: the watchdog brakes when no command is accepted for 5 ms", "[io]") {

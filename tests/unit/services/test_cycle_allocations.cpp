@@ -6,14 +6,8 @@
 // follows a warm-up (start-up solve, enable, the first fault). The generated messages'
 // bounded strings (PlatformState.reason) are fixed_string arrays in fastddsgen 2.3 output:
 // filling a message allocates nothing.
-#include "../control/example_law.hpp"
 #include "../support/allocation_counter.hpp"
-#include "actuator_cycle.hpp"
-#include "controller_cycle.hpp"
-#include "encoder_cycle.hpp"
-#include "estimator_cycle.hpp"
-#include "hexapod/kinematics/inverse.hpp"
-#include "sim_cycle.hpp"
+#include "loop_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -21,128 +15,8 @@
 #include <string>
 
 using namespace hexapod;
-using services::ActuatorCycle;
-using services::ControllerCycle;
-using services::ControllerParams;
-using services::EncoderCycle;
-using services::EstimatorCycle;
-using services::SimCycle;
 
-namespace {
-
-/// actuator_io's driver: the demand goes to the simulator as its drive message.
-struct PlantDriver final : io::ActuatorDriver {
-  io::ActuatorDemand demand;
-  void write(const io::ActuatorDemand& d) override { demand = d; }
-  io::ActuatorStatus status() const override { return {}; }
-  std::string name() const override { return "plant"; }
-};
-
-/// hexapod_sim -> encoder_io -> state_estimator -> controller -> actuator_io -> hexapod_sim,
-/// in lockstep at 1 kHz on a synthetic clock (ns), as the services run it without DDS.
-struct Loop {
-  plant::PlantParams pp;
-  SimCycle sim;
-  msg::SimActuatorDrive drive;
-  io::EncoderValidator validator;
-  EncoderCycle encoder;
-  EstimatorCycle estimator;
-  ControllerCycle controller;
-  PlantDriver driver;
-  ActuatorCycle actuator;
-  msg::Setpoint setpoint;
-  std::uint64_t now_ns = 0;
-  int k = 0;
-  // The last Health of each, as the services hand it to ServiceHealth::set.
-  dds::HealthStatus encoder_health, estimator_health, controller_health, actuator_health;
-
-  static plant::PlantParams plantParams() {
-    plant::PlantParams p;
-    p.actuators = plant::example::actuators();
-    p.sensors = plant::example::sensors();
-    p.payload = plant::example::payload();
-    p.initial_pose = plant::example::home();
-    return p;
-  }
-  static io::EncoderLimits encoderLimits() {
-    io::EncoderLimits l;
-    l.min_length_m = 0.5;
-    l.max_length_m = 2.0;
-    l.max_rate_m_per_s = 0.05;
-    return l;
-  }
-  static control::EstimatorParams estimatorParams() {
-    control::EstimatorParams e;
-    e.sensors.layout = SensorLayout::General;
-    e.sensors.legs = plant::example::sensors();
-    e.workspace.home = plant::example::home();
-    e.max_residual = 1e-5;
-    e.max_condition = 1e3;
-    return e;
-  }
-  static ControllerParams controllerParams() {
-    ControllerParams c;
-    c.law = test::exampleWeightedLaw();
-    return c;
-  }
-
-  Loop()
-      : pp(plantParams()),
-        sim(pp, 1e-3),
-        validator(encoderLimits()),
-        estimator(estimatorParams()),
-        controller(controllerParams(), true),
-        actuator(driver, io::ActuatorLimits{}) {
-    hold(pp.initial_pose);
-    sim.plant().setBrake(true);
-    sim.fillOutputs(now_ns, true);
-  }
-
-  void hold(const Pose& p) {
-    const Vector6d L = legLengths(pp.sensors, p);
-    for (int n = 0; n < 6; ++n) {
-      setpoint.sensor_lengths_m()[n] = L(n);
-      setpoint.sensor_velocity_mps()[n] = 0;
-    }
-    setpoint.enable(true);
-  }
-
-  /// One sample around the loop; `channel_fault`: a status bit on that channel (-1: none).
-  void step(int channel_fault = -1) {
-    ++k;
-    now_ns += 1'000'000;
-    // What SimEncoderDriver makes of the simulator's readings (the status word per channel).
-    const msg::SimSensorReadings& r = sim.readings();
-    io::EncoderSample s;
-    s.sequence = r.header().source_seq();
-    for (int n = 0; n < 6; ++n) {
-      s.length_m[static_cast<std::size_t>(n)] = r.length_m()[n];
-      s.status[static_cast<std::size_t>(n)] = n == channel_fault ? 1u : r.status_bits()[n];
-    }
-    const msg::SensorLengths& lengths = encoder.onSample(true, s, validator.check(s), now_ns);
-    encoder_health = encoder.health();
-    const msg::PlatformState& state = estimator.onSample(lengths);
-    state_reason_empty = state.reason().size() == 0;
-    estimator_health = estimator.health();
-    controller.onState(state);
-    setpoint.header().publish_time_ns(now_ns);
-    const services::ControllerStep c = controller.cycle(now_ns, true, &setpoint);
-    controller_health = controller.health();
-    REQUIRE(c.command);
-    actuator.apply(*c.command, 1e-9 * static_cast<double>(now_ns));
-    actuator_health = actuator.health();
-    feedback_brake = actuator.feedback().brake_engaged();
-    drive.header().source_seq(driver.demand.source_seq);
-    drive.brake(driver.demand.brake);
-    drive.force_n(driver.demand.force_n);
-    sim.step(drive);
-    sim.fillOutputs(now_ns, true);
-  }
-  bool feedback_brake = true;
-  bool state_reason_empty = false;
-};
-
-}  // namespace
+using test::Loop;
 
 TEST_CASE("services' per-cycle code: the closed loop allocates nothing and holds a step",
           "[services][alloc]") {
@@ -234,14 +108,15 @@ TEST_CASE("services' per-cycle code: stale inputs and the actuator watchdog allo
   });
   CHECK(made == 0);
   // Every wake from the 4 ms timeout to the latch at 250 ms commands BRAKE; once latched (not
-  // enabled) nothing is due in lockstep. The watchdog brakes on every wake after 20 ms.
+  // enabled) nothing is due in lockstep. The watchdog brakes on every wake after 5 ms.
   CHECK(held > 240);
   CHECK(held < 252);
-  CHECK(watchdog > 370);
+  CHECK(watchdog >= 395);
   CHECK(loop.controller.law().state() == control::ControllerState::Fault);
   CHECK(loop.controller.law().fault() == control::FaultCode::StaleSensors);
   CHECK(loop.actuator.health().reason == msg::REASON_INPUT_MISSING);
-  CHECK(loop.actuator.feedback().brake_engaged());
+  CHECK(loop.actuator.feedback().mode() == msg::ACTUATOR_BRAKE);
+  CHECK(loop.driver.demand.brake);
 }
 
 TEST_CASE("services' per-cycle code: the estimator's message carries its reason",

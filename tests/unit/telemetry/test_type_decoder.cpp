@@ -256,6 +256,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("motor_position_m", x.motor_position_m());
     f.set("saturated", x.saturated());
     f.set("brake_engaged", x.brake_engaged());
+    f.set("fault_code", x.fault_code());
+    f.set("fault_channel", x.fault_channel());
+    f.set("refused", x.refused());
     roundTrip<msg::ActuatorFeedbackPubSubType>("hexapod::msg::ActuatorFeedback", x, f);
   }
   SECTION("Health") {
@@ -272,7 +275,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
                                    "REASON_CONTROL_FAULT",
                                    "REASON_PLANNER_FAULT",
                                    "REASON_BRAKED",
-                                   "REASON_SERVICE_SPECIFIC"};
+                                   "REASON_SERVICE_SPECIFIC",
+                                   "REASON_ACTUATOR_FAULT"};
     f.pick("reason", x.reason(), reasons);
     f.set("error_code", x.error_code());
     f.set("text", x.text());

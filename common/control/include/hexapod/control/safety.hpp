@@ -22,6 +22,7 @@ enum class FaultCode : std::uint8_t {
   IllConditioned = 7,   ///< actuator Jacobian (wrench mapping / feed-forward) too ill-conditioned
   FollowingError = 8,   ///< |desired - measured| above max_following_error
   NonFiniteOutput = 9,  ///< the computed command was not finite
+  ActuatorFault = 10,   ///< actuator_io latched a drive fault (ActuatorFeedback.fault_code)
 };
 
 const char* toString(ControllerState s) noexcept;

@@ -42,13 +42,12 @@ enum class Refusal : std::uint8_t {
 const char* toString(Refusal r) noexcept;
 
 struct ActuatorLimits {
-  double force_limit_n = 3e4;           ///< N, |force| per amplifier
-  double command_timeout_s = 5e-3;      ///< s, no accepted command for this long -> brakes on
-  std::uint64_t max_cycle_lag = 1;      ///< FORCE: hardware cycle - command's sample <= this
-  std::uint64_t max_cycle_lead = 1;     ///< command's sample - hardware cycle <= this (DDS race)
-  std::uint64_t max_silent_cycles = 3;  ///< lockstep: drive status this many cycles behind
-  double stall_fault_s = 0.05;          ///< s, own stall longer than this latches (shorter: brake)
-  bool lockstep = false;                ///< true: no monotonic ages (the simulator paces the loop)
+  double force_limit_n = 3e4;        ///< N, |force| per amplifier
+  double command_timeout_s = 5e-3;   ///< s, no accepted command for this long -> brakes on
+  std::uint64_t max_cycle_lag = 1;   ///< FORCE: hardware cycle - command's sample <= this
+  std::uint64_t max_cycle_lead = 1;  ///< command's sample - hardware cycle <= this (DDS race)
+  double stall_fault_s = 0.05;       ///< s, own stall longer than this latches (shorter: brake)
+  bool lockstep = false;             ///< true: no monotonic ages (the simulator paces the loop)
   ActuatorHealthParams health;
 };
 /// Throws std::invalid_argument naming the field.

@@ -1,0 +1,162 @@
+#pragma once
+// The services' per-cycle classes without DDS as one lockstep loop at 1 kHz (hexapod_sim's
+// SimCycle -> EncoderCycle -> EstimatorCycle -> ControllerCycle -> ActuatorCycle -> SimCycle),
+// as the services run them: test_cycle_allocations.cpp and test_actuator_faults.cpp.
+#include "../control/example_law.hpp"
+#include "actuator_cycle.hpp"
+#include "controller_cycle.hpp"
+#include "encoder_cycle.hpp"
+#include "estimator_cycle.hpp"
+#include "hexapod/kinematics/inverse.hpp"
+#include "sim_cycle.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+namespace hexapod::test {
+
+using services::ActuatorCycle;
+using services::ControllerCycle;
+using services::ControllerParams;
+using services::EncoderCycle;
+using services::EstimatorCycle;
+using services::SimCycle;
+
+/// actuator_io's driver: the demand goes to the simulator as its drive message; the status is
+/// the simulator's ActuatorStatus, as SimActuatorDriver reports it (age 0: lockstep).
+struct PlantDriver final : io::ActuatorDriver {
+  io::ActuatorDemand demand;
+  services::SimCycle* sim = nullptr;
+  void write(const io::ActuatorDemand& d) override { demand = d; }
+  io::ActuatorStatus status() const override {
+    io::ActuatorStatus s;
+    if (!sim) return s;
+    const msg::SimActuatorStatus& m = sim->status();
+    s.force_n = m.force_n();
+    s.motor_position_m = m.motor_position_m();
+    s.saturated = m.saturated();
+    s.brake_engaged = m.brake_engaged();
+    s.valid = true;
+    s.cycle = m.header().source_seq();
+    return s;
+  }
+  std::string name() const override { return "plant"; }
+};
+
+/// hexapod_sim -> encoder_io -> state_estimator -> controller -> actuator_io -> hexapod_sim,
+/// in lockstep at 1 kHz on a synthetic clock (ns), as the services run it without DDS.
+struct Loop {
+  plant::PlantParams pp;
+  SimCycle sim;
+  msg::SimActuatorDrive drive;
+  io::EncoderValidator validator;
+  EncoderCycle encoder;
+  EstimatorCycle estimator;
+  ControllerCycle controller;
+  PlantDriver driver;
+  ActuatorCycle actuator;
+  msg::Setpoint setpoint;
+  std::uint64_t now_ns = 0;
+  int k = 0;
+  // The last Health of each, as the services hand it to ServiceHealth::set.
+  dds::HealthStatus encoder_health, estimator_health, controller_health, actuator_health;
+
+  static plant::PlantParams plantParams() {
+    plant::PlantParams p;
+    p.actuators = plant::example::actuators();
+    p.sensors = plant::example::sensors();
+    p.payload = plant::example::payload();
+    p.initial_pose = plant::example::home();
+    return p;
+  }
+  static io::EncoderLimits encoderLimits() {
+    io::EncoderLimits l;
+    l.min_length_m = 0.5;
+    l.max_length_m = 2.0;
+    l.max_rate_m_per_s = 0.05;
+    return l;
+  }
+  static control::EstimatorParams estimatorParams() {
+    control::EstimatorParams e;
+    e.sensors.layout = SensorLayout::General;
+    e.sensors.legs = plant::example::sensors();
+    e.workspace.home = plant::example::home();
+    e.max_residual = 1e-5;
+    e.max_condition = 1e3;
+    return e;
+  }
+  static ControllerParams controllerParams() {
+    ControllerParams c;
+    c.law = test::exampleWeightedLaw();
+    return c;
+  }
+  static io::ActuatorLimits actuatorLimits() {
+    io::ActuatorLimits l;
+    l.lockstep = true;  // the simulator paces the loop: sequence only, no wall-clock ages
+    return l;
+  }
+
+  Loop()
+      : pp(plantParams()),
+        sim(pp, 1e-3),
+        validator(encoderLimits()),
+        estimator(estimatorParams()),
+        controller(controllerParams(), true),
+        actuator(driver, actuatorLimits()) {
+    driver.sim = &sim;
+    hold(pp.initial_pose);
+    sim.plant().setBrake(true);
+    sim.fillOutputs(now_ns, true);
+  }
+
+  void hold(const Pose& p) {
+    const Vector6d L = legLengths(pp.sensors, p);
+    for (int n = 0; n < 6; ++n) {
+      setpoint.sensor_lengths_m()[n] = L(n);
+      setpoint.sensor_velocity_mps()[n] = 0;
+    }
+    setpoint.enable(true);
+  }
+
+  /// One sample around the loop; `channel_fault`: a status bit on that channel (-1: none).
+  void step(int channel_fault = -1) {
+    ++k;
+    now_ns += 1'000'000;
+    // What SimEncoderDriver makes of the simulator's readings (the status word per channel).
+    const msg::SimSensorReadings& r = sim.readings();
+    io::EncoderSample s;
+    s.sequence = r.header().source_seq();
+    for (int n = 0; n < 6; ++n) {
+      s.length_m[static_cast<std::size_t>(n)] = r.length_m()[n];
+      s.status[static_cast<std::size_t>(n)] = n == channel_fault ? 1u : r.status_bits()[n];
+    }
+    const msg::SensorLengths& lengths = encoder.onSample(true, s, validator.check(s), now_ns);
+    encoder_health = encoder.health();
+    const msg::PlatformState& state = estimator.onSample(lengths);
+    state_reason_empty = state.reason().size() == 0;
+    estimator_health = estimator.health();
+    controller.onState(state);
+    controller.onFeedback(actuator.feedback());  // the newest, as the service's mailbox has it
+    setpoint.header().publish_time_ns(now_ns);
+    const services::ControllerStep c = controller.cycle(now_ns, true, &setpoint);
+    controller_health = controller.health();
+    REQUIRE(c.command);
+    command_mode = c.command->mode();
+    refusal = actuator.apply(*c.command, 1e-9 * static_cast<double>(now_ns));
+    actuator_health = actuator.health();
+    // The mode applied (brake_engaged is the drive's status: one cycle later).
+    feedback_brake = actuator.feedback().mode() == msg::ACTUATOR_BRAKE;
+    drive.header().source_seq(driver.demand.source_seq);
+    drive.brake(driver.demand.brake);
+    drive.force_n(driver.demand.force_n);
+    sim.step(drive);
+    sim.fillOutputs(now_ns, true);
+  }
+  bool feedback_brake = true;
+  msg::ActuatorMode command_mode = msg::ACTUATOR_BRAKE;  // the controller's, this step
+  io::Refusal refusal = io::Refusal::None;
+  bool state_reason_empty = false;
+};
+
+}  // namespace hexapod::test

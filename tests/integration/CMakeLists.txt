@@ -1,7 +1,7 @@
 # Integration tests: the real service processes with real DDS on loopback, each test on its
 # own private domain id (160..169). Label `integration`.
 hexapod_add_test(NAME test_integration_loop
-  SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp
+  SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp test_actuator_fault.cpp
   LIBS hexapod::dds hexapod::kinematics
   LABELS integration
   TIMEOUT 180)

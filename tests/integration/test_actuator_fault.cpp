@@ -11,7 +11,10 @@
 
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace hexapod {
 
@@ -40,7 +43,16 @@ TEST_CASE("actuator 2 dies while moving -> braked within 5 steps, named, cleared
   REQUIRE(sys.ready());
   auto fault_out = sys.node->writer<msg::SimFault>(dds::topic::kSimFault, dds::qos::kCommand);
   std::atomic<std::uint64_t> dead_seen{kNone}, fb_fault{kNone}, fb_channel{kNone};
-  std::atomic<bool> armed{false};
+  std::atomic<bool> armed{false}, record_truth{false};
+  std::mutex truth_mutex;
+  std::vector<std::pair<std::uint64_t, Pose>> truths;  // while armed: step, true pose
+  auto truth_in = sys.node->reader<msg::SimTruth>(
+      dds::topic::kSimTruth, dds::qos::kLoop,
+      [&](const msg::SimTruth& t, const dds::fdds::SampleInfo&) {
+        if (!record_truth) return;
+        std::lock_guard<std::mutex> l(truth_mutex);
+        truths.emplace_back(t.header().source_seq(), test::toPose(t.pose()));
+      });
   auto status_in = sys.node->reader<msg::SimActuatorStatus>(
       dds::topic::kSimActuatorStatus, dds::qos::kLoop,
       [&](const msg::SimActuatorStatus& s, const dds::fdds::SampleInfo&) {
@@ -69,6 +81,7 @@ TEST_CASE("actuator 2 dies while moving -> braked within 5 steps, named, cleared
         return s && s->in_motion();
       },
       std::chrono::seconds(10)));
+  record_truth = true;  // from before the injection: the pose the drive died at
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   sys.monitor->recordCommands(true);
   armed = true;
@@ -82,22 +95,23 @@ TEST_CASE("actuator 2 dies while moving -> braked within 5 steps, named, cleared
         return c && c->mode() == msg::ACTUATOR_BRAKE && c->header().source_seq() > dead_seen;
       },
       std::chrono::seconds(10)));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // 1 s simulated (the truth's step, not wall time: lockstep runs at its own pace) held.
+  REQUIRE(dds::Monitor::waitUntil(
+      [&] {
+        auto t = sys.monitor->truth();
+        return t && t->header().source_seq() >= dead_seen + 1000;
+      },
+      std::chrono::seconds(60)));
   sys.monitor->recordCommands(false);
-  // Simulated time (the truth's step), not wall time: lockstep runs at its own pace.
-  auto truthAt = [&](std::uint64_t step) {
-    dds::Monitor::waitUntil(
-        [&] {
-          auto t = sys.monitor->truth();
-          return t && t->header().source_seq() >= step;
-        },
-        std::chrono::seconds(30));
-    return sys.monitor->truth();
-  };
-  std::uint64_t ctrl_brake = kNone;
-  for (const auto& r : sys.monitor->commands())
+  armed = false;
+  record_truth = false;
+  std::uint64_t ctrl_brake = kNone, force_after = 0;
+  for (const auto& r : sys.monitor->commands()) {
     if (!r.force_mode && r.source_seq >= dead_seen && ctrl_brake == kNone)
       ctrl_brake = r.source_seq;
+    if (r.force_mode && ctrl_brake != kNone) ++force_after;
+  }
+  CHECK(force_after == 0);  // the controller stays in BRAKE
   INFO("dead drive first seen in the status of step " << dead_seen << ", actuator_io BRAKE at "
                                                       << fb_fault << ", controller BRAKE at "
                                                       << ctrl_brake);
@@ -126,19 +140,39 @@ TEST_CASE("actuator 2 dies while moving -> braked within 5 steps, named, cleared
   CHECK_THAT(ha.text().to_string(), Catch::StartsWith("actuator 2 "));
   CHECK(health.at("controller").error_code() == 10);  // control::FaultCode::ActuatorFault
 
-  // Held: the brakes keep the platform where it stopped. After the bite the payload rings on
-  // the series springs (78 Hz, damping ratio ~0.02: 85 ms decay), so the reference is taken
-  // 1 s (simulated) after the brake and compared with 1 s later.
-  const auto t_fault = truthAt(fb_fault + 1000);
-  REQUIRE(t_fault);
-  const auto t_held = truthAt(t_fault->header().source_seq() + 1000);
-  REQUIRE(t_held);
-  CHECK(t_held->header().source_seq() >= t_fault->header().source_seq() + 1000);
-  const Vector6d held = difference(test::toPose(t_held->pose()), test::toPose(t_fault->pose()));
-  INFO("moved while held: " << 1e6 * held.head<3>().norm() << " um, " << 1e6 * held.tail<3>().norm()
-                            << " urad");
-  CHECK(held.head<3>().norm() < 1e-6);
-  CHECK(held.tail<3>().norm() < 1e-6);
+  // Held: the brakes keep the platform near where the drive died. The leg loses its load
+  // before the brake bites and the payload then rings on the series springs (lightly
+  // damped): the excursion is physics, bounded by the model (tests/unit/services/
+  // test_actuator_faults.cpp: 2 |J^-1 e_n| dF/k (1 - cos(w T)), 93 um / 78 urad at 9.6 kN);
+  // asserted here with the platform's motion at the fault on top.
+  std::optional<Pose> before;
+  double max_m = 0, max_rad = 0;
+  std::size_t samples = 0;
+  {
+    std::lock_guard<std::mutex> l(truth_mutex);
+    std::uint64_t before_seq = 0;  // the newest step before the dead drive showed
+    for (const auto& [seq, pose] : truths)
+      if (seq < dead_seen && seq >= before_seq) {
+        before = pose;
+        before_seq = seq;
+      }
+    for (const auto& [seq, pose] : truths) {
+      if (!before || seq < dead_seen || seq > dead_seen + 1000) continue;
+      const Vector6d e = difference(pose, *before);
+      max_m = std::max(max_m, e.head<3>().norm());
+      max_rad = std::max(max_rad, e.tail<3>().norm());
+      ++samples;
+    }
+  }
+  INFO(truths.size() << " truths, " << (truths.empty() ? 0 : truths.front().first) << ".."
+                     << (truths.empty() ? 0 : truths.back().first));
+  REQUIRE(before);
+  INFO("excursion over 1 s held: " << 1e6 * max_m << " um, " << 1e6 * max_rad << " urad ("
+                                   << samples << " samples)");
+  CHECK(samples > 900);
+  CHECK(max_m < 150e-6);
+  CHECK(max_rad < 150e-6);
+  WARN("excursion over 1 s held: " << 1e6 * max_m << " um, " << 1e6 * max_rad << " urad");
   CHECK(sys.monitor->command()->mode() == msg::ACTUATOR_BRAKE);
 
   // Recovery: the drive repaired, the TCS clears and enables, a move completes.

@@ -42,6 +42,13 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
       p.limits.stall_fault_s >= 2 * p.limits.command_timeout_s && p.limits.stall_fault_s <= 10,
       "stall_fault_ms", "must be within 2 command_timeout_ms..10000 ms");
   p.limits.lockstep = ctx.clock == dds::ClockMode::Lockstep;
+  if (p.limits.lockstep) {
+    // The simulator paces the loop, slower than real time on a loaded machine: the watchdog
+    // on the wall clock gets the controller's lockstep_timeout (500 ms), else it would brake
+    // between steps. No stall or silence is judged in lockstep.
+    p.limits.command_timeout_s = 0.5;
+    p.limits.stall_fault_s = std::max(p.limits.stall_fault_s, 2 * p.limits.command_timeout_s);
+  }
   return p;
 }
 

@@ -154,9 +154,10 @@ Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
     }
   }
   Refusal why = judge(r, s, now_s);
-  // Silence is judged on commands that are sound otherwise (lockstep: by their sample).
+  // Silence is judged on FORCE commands that are sound otherwise: while the simulator (or
+  // the field bus) stalls the controller's timer sends BRAKE, and that is no silent drive.
   const bool sound = why == Refusal::None || why == Refusal::Ahead || why == Refusal::Stale;
-  if (sound && s.valid && !latched() && silent(r, s, now_s))
+  if (sound && r.mode == kModeForce && s.valid && !latched() && silent(r, s, now_s))
     latch({ActuatorFaultCode::DriveSilent, kAllActuators, 0, 0});
   if (why != Refusal::None) {
     ++refused_[static_cast<std::size_t>(why)];

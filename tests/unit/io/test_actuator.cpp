@@ -250,6 +250,14 @@ TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[i
   CHECK(out.fault().code == ActuatorFaultCode::DriveSilent);
   CHECK(amp.written.back().brake);
   CHECK(out.fault().channel == kAllActuators);
+  // BRAKE commands (the controller's timer while the simulator stalls) judge no silence.
+  FakeActuatorDriver amp3;
+  ActuatorOutput out3(amp3, limits());
+  amp3.st.cycle = 1;
+  REQUIRE(out3.command(forceRequest(1), 1.0) == Refusal::None);
+  amp3.st.age_s = 8e-3;
+  CHECK(out3.command(brakeRequest(1, 1), 1.001) == Refusal::None);
+  CHECK_FALSE(out3.latched());
   // Lockstep: a silent status freezes the simulator (it steps on accepted drives only); the
   // commands running ahead are refused, a garbage sample far ahead latches nothing.
   ActuatorLimits l = limits();

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <string>
 
 namespace hexapod::test {
@@ -62,12 +63,13 @@ struct Loop {
   // The last Health of each, as the services hand it to ServiceHealth::set.
   dds::HealthStatus encoder_health, estimator_health, controller_health, actuator_health;
 
-  static plant::PlantParams plantParams() {
+  static plant::PlantParams plantParams(double elevation) {
     plant::PlantParams p;
     p.actuators = plant::example::actuators();
     p.sensors = plant::example::sensors();
     p.payload = plant::example::payload();
     p.initial_pose = plant::example::home();
+    p.elevation = elevation;
     return p;
   }
   static io::EncoderLimits encoderLimits() {
@@ -86,9 +88,10 @@ struct Loop {
     e.max_condition = 1e3;
     return e;
   }
-  static ControllerParams controllerParams() {
+  static ControllerParams controllerParams(double elevation) {
     ControllerParams c;
     c.law = test::exampleWeightedLaw();
+    c.law.gravity = gravityAtElevation(elevation);
     return c;
   }
   static io::ActuatorLimits actuatorLimits() {
@@ -97,12 +100,13 @@ struct Loop {
     return l;
   }
 
-  Loop()
-      : pp(plantParams()),
+  /// `elevation`: rad, the telescope's (pi/2: zenith), for the plant and the law's gravity.
+  explicit Loop(double elevation = M_PI / 2)
+      : pp(plantParams(elevation)),
         sim(pp, 1e-3),
         validator(encoderLimits()),
         estimator(estimatorParams()),
-        controller(controllerParams(), true),
+        controller(controllerParams(elevation), true),
         actuator(driver, actuatorLimits()) {
     driver.sim = &sim;
     hold(pp.initial_pose);

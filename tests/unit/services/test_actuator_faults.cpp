@@ -140,6 +140,32 @@ TEST_CASE("actuator faults in lockstep: dead, saturated, partial caught within 5
   }
 }
 
+TEST_CASE("actuator health in lockstep: no false trip at zenith and horizon, moves and brakes",
+          "[services][actuator][nominal]") {
+  for (const double elevation : {M_PI / 2, M_PI / 4, 0.0}) {
+    DYNAMIC_SECTION("elevation " << elevation) {
+      Loop loop(elevation);
+      for (int round = 0; round < 3; ++round) {
+        for (int i = 0; i < 300; ++i) loop.step();  // enable (release the brakes), settle
+        REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
+        // Steps of 200 um and 100 urad (the PID's force steps), then back.
+        const Pose home = loop.sim.plant().truePose();
+        loop.hold(retract(home, (Vector6d() << 2e-4, -1e-4, 1e-4, 1e-4, 0, -1e-4).finished()));
+        for (int i = 0; i < 500; ++i) loop.step();
+        loop.hold(home);
+        for (int i = 0; i < 500; ++i) loop.step();
+        loop.setpoint.enable(false);  // brake engage; the next round releases them
+        for (int i = 0; i < 50; ++i) loop.step();
+        loop.setpoint.enable(true);
+      }
+      INFO(loop.actuator.health().text);
+      CHECK_FALSE(loop.actuator.output().latched());
+      CHECK(loop.actuator.output().refused() == 0);
+      CHECK(loop.controller.law().fault() == control::FaultCode::None);
+    }
+  }
+}
+
 TEST_CASE("actuator faults in lockstep: the latch stays while the drive is still bad",
           "[services][actuator][faults]") {
   Loop loop;

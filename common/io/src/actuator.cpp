@@ -128,7 +128,9 @@ Refusal ActuatorOutput::judge(const ActuatorRequest& r, const ActuatorStatus& s,
   if (force && r.controller_state != kControllerEnabled) return Refusal::BadState;
   for (double f : r.force_n) {
     if (!std::isfinite(f)) return Refusal::NonFinite;
-    if (std::abs(f) > limits_.force_limit_n) return Refusal::OverLimit;
+    // A BRAKE's forces only share the load while the brakes close (the law's gravity hold,
+    // not clamped by it): clamped in toDemand, never a reason to refuse the brake.
+    if (force && std::abs(f) > limits_.force_limit_n) return Refusal::OverLimit;
   }
   if (have_seq_ && r.source_seq < last_seq_) return Refusal::OutOfSequence;
   if (s.valid) {
@@ -146,8 +148,14 @@ Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
   ran(now_s);
   const ActuatorStatus s = driver_.status();
   if (s.valid) {
-    if (s.cycle < last_status_cycle_) have_seq_ = false;  // the hardware restarted
+    if (have_status_ && s.cycle < last_status_cycle_) {
+      // The hardware (or the simulator) restarted: its sequence starts again, and it resumes
+      // force only after the operator's clear + enable.
+      have_seq_ = false;
+      if (!latched()) latch({ActuatorFaultCode::DriveRestarted, kAllActuators, 0, 0});
+    }
     last_status_cycle_ = s.cycle;
+    have_status_ = true;
     if (!latched()) {
       const ActuatorVerdict v = health_.check(s);
       if (v.code != ActuatorFaultCode::None) latch(v);
@@ -165,6 +173,11 @@ Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
     last_refusal_ = why;
     return why;
   }
+  // Started (or restarted after a kill) under an enabled controller: no force until the
+  // operator's clear + enable, as after any other fault.
+  if (!have_accepted_ && r.controller_state == kControllerEnabled && !latched())
+    latch({ActuatorFaultCode::StartedEnabled, kAllActuators, 0, 0});
+  have_accepted_ = true;
   // The latch opens on the controller's enable edge (the TCS's clear + enable) if the drive
   // is healthy; only accepted commands count for the edge, so garbage cannot fake one.
   const bool edge = r.controller_state == kControllerEnabled && last_state_ != kControllerEnabled;
@@ -180,6 +193,9 @@ Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
   have_command_ = true;
   stale_ = false;
   toDemand(r, demand_);
+  if (demand_.brake)
+    for (double& f : demand_.force_n)
+      f = std::clamp(f, -limits_.force_limit_n, limits_.force_limit_n);
   if (latched()) demand_.brake = true;
   driver_.write(demand_);
   health_.demanded(demand_);

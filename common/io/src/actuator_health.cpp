@@ -34,6 +34,10 @@ const char* toString(ActuatorFaultCode c) noexcept {
       return "drive silent";
     case ActuatorFaultCode::Stalled:
       return "actuator_io stalled";
+    case ActuatorFaultCode::DriveRestarted:
+      return "drive restarted";
+    case ActuatorFaultCode::StartedEnabled:
+      return "actuator_io started under an enabled controller";
   }
   return "?";
 }

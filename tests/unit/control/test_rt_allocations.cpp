@@ -169,6 +169,8 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   const trajectory::PointToPointMove move(pp.initial_pose, goal, plant::example::pivot(), limits);
 
   double x = 0;
+  io::ActuatorRequest hello;  // the controller's first command: BRAKE, disabled
+  out.command(hello, 0.0);
   const long made = test::allocationsDuring([&] {
     for (int k = 1; k <= 100; ++k) {
       io::ActuatorRequest req;
@@ -188,6 +190,7 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   CHECK(std::isfinite(x));
   CHECK(driver.last.brake);  // the watchdog braked
   CHECK(out.refused() == 0);
+  CHECK(out.fault().code == io::ActuatorFaultCode::Stalled);  // the watchdog 9.9 s later
 }
 
 // The counter itself: a zero above means nothing only if every form of new is seen. The

@@ -52,6 +52,12 @@ ActuatorRequest brakeRequest(std::uint64_t seq, std::uint32_t state = 2, double 
   return r;
 }
 
+/// What the controller sends first after start: BRAKE, disabled (a controller found enabled
+/// at actuator_io's start latches StartedEnabled).
+void greet(ActuatorOutput& out, std::uint64_t seq, double t) {
+  REQUIRE(out.command(brakeRequest(seq, 0), t) == Refusal::None);
+}
+
 }  // namespace
 
 TEST_CASE("actuator demand: mode and sequence passed, forces as given", "[io]") {
@@ -74,8 +80,9 @@ TEST_CASE("actuator output: a bad command is refused and counted, none reaches t
   FakeActuatorDriver amp;
   ActuatorOutput out(amp, limits());
   amp.st.cycle = 10;
+  greet(out, 10, 1.000);
   REQUIRE(out.command(forceRequest(10), 1.000) == Refusal::None);
-  REQUIRE(amp.written.size() == 1);
+  REQUIRE(amp.written.size() == 2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   struct Bad {
     ActuatorRequest r;
@@ -108,7 +115,7 @@ TEST_CASE("actuator output: a bad command is refused and counted, none reaches t
     t += 1e-4;
     CHECK(out.command(b.r, t) == b.why);
   }
-  CHECK(amp.written.size() == 1);  // none applied
+  CHECK(amp.written.size() == 2);  // none applied
   CHECK(out.refused() == bad.size());
   CHECK(out.refused(Refusal::NonFinite) == 2);
   CHECK(out.refused(Refusal::BadState) == 2);
@@ -119,6 +126,12 @@ TEST_CASE("actuator output: a bad command is refused and counted, none reaches t
   // Refused commands do not feed the watchdog: 5 ms after the last good one it brakes.
   CHECK(out.watchdog(1.0051));
   CHECK(amp.written.back().brake);
+  // A BRAKE above the limit is still a brake: applied, its holding forces clamped.
+  ActuatorRequest b = brakeRequest(10, 1);
+  b.force_n[0] = 4e4;
+  CHECK(out.command(b, 1.006) == Refusal::None);
+  CHECK(amp.written.back().brake);
+  CHECK(amp.written.back().force_n[0] == 3e4);
 }
 
 TEST_CASE("actuator output: a FORCE command older than one hardware cycle is dropped",
@@ -126,12 +139,13 @@ TEST_CASE("actuator output: a FORCE command older than one hardware cycle is dro
   FakeActuatorDriver amp;
   ActuatorOutput out(amp, limits());
   amp.st.cycle = 100;
+  greet(out, 99, 1.0);
   CHECK(out.command(forceRequest(99), 1.0) == Refusal::None);  // answering the cycle before
   CHECK(out.command(forceRequest(100), 1.001) == Refusal::None);
   CHECK(out.command(forceRequest(101), 1.001) == Refusal::None);  // the status not there yet
   amp.st.cycle = 103;
   CHECK(out.command(forceRequest(101), 1.002) == Refusal::Stale);
-  CHECK(amp.written.size() == 3);
+  CHECK(amp.written.size() == 4);
   // A brake answering an old sample is still applied (the controller's keep-alive).
   CHECK(out.command(brakeRequest(101, 1), 1.003) == Refusal::None);
   CHECK(amp.written.back().brake);
@@ -141,9 +155,12 @@ TEST_CASE("actuator output: a FORCE command older than one hardware cycle is dro
   ActuatorOutput out2(fresh, limits());
   CHECK(out2.command(forceRequest(1), 1.0) == Refusal::NoStatus);
   CHECK(out2.command(brakeRequest(1), 1.0) == Refusal::None);
-  // The hardware restarted (its cycle went back): the sequence starts again.
+  // The hardware restarted (its cycle went back): the sequence starts again, and the drive
+  // stays braked (latched) until the operator's clear + enable.
   amp.st.cycle = 2;
   CHECK(out.command(forceRequest(2), 1.004) == Refusal::None);
+  CHECK(out.fault().code == ActuatorFaultCode::DriveRestarted);
+  CHECK(amp.written.back().brake);
 }
 
 TEST_CASE("actuator output: after its own stall the queued commands are not applied",
@@ -151,6 +168,8 @@ TEST_CASE("actuator output: after its own stall the queued commands are not appl
   FakeActuatorDriver amp;
   ActuatorOutput out(amp, limits());
   double t = 1.0;
+  amp.st.cycle = 1;
+  greet(out, 1, t);
   for (std::uint64_t k = 1; k <= 10; ++k, t += 1e-3) {
     amp.st.cycle = k;
     REQUIRE(out.command(forceRequest(k), t) == Refusal::None);
@@ -172,6 +191,7 @@ TEST_CASE("actuator output: after its own stall the queued commands are not appl
   FakeActuatorDriver amp2;
   ActuatorOutput out2(amp2, limits());
   amp2.st.cycle = 1;
+  greet(out2, 1, 1.0);
   REQUIRE(out2.command(forceRequest(1), 1.0) == Refusal::None);
   amp2.st.cycle = 13;
   CHECK(out2.command(forceRequest(2), 1.012) == Refusal::Stale);
@@ -188,6 +208,7 @@ TEST_CASE("actuator output: after its own stall the queued commands are not appl
   FakeActuatorDriver amp3;
   ActuatorOutput out3(amp3, l);
   amp3.st.cycle = 1;
+  greet(out3, 1, 1.0);
   REQUIRE(out3.command(forceRequest(1), 1.0) == Refusal::None);
   amp3.st.cycle = 2;
   CHECK(out3.command(forceRequest(2), 9.0) == Refusal::None);
@@ -201,6 +222,8 @@ TEST_CASE("actuator output: a drive fault latches the brake; the enable edge rel
   l.lockstep = true;
   ActuatorOutput out(amp, l);
   std::uint64_t k = 1;
+  amp.st.cycle = 1;
+  greet(out, 1, 0.0);
   for (; k <= 5; ++k) {
     amp.st.cycle = k;
     REQUIRE(out.command(forceRequest(k, 8000), 0.0) == Refusal::None);
@@ -239,11 +262,31 @@ TEST_CASE("actuator output: a drive fault latches the brake; the enable edge rel
   CHECK(out.faultChanges() == 2);
 }
 
+TEST_CASE("actuator output: started under an enabled controller it brakes until clear + enable",
+          "[io][latch]") {
+  FakeActuatorDriver amp;
+  ActuatorOutput out(amp, limits());
+  amp.st.cycle = 1;
+  CHECK(out.command(forceRequest(1), 1.0) == Refusal::None);
+  CHECK(out.fault().code == ActuatorFaultCode::StartedEnabled);
+  CHECK(amp.written.back().brake);
+  amp.st.cycle = 2;
+  CHECK(out.command(forceRequest(2), 1.001) == Refusal::None);
+  CHECK(amp.written.back().brake);
+  amp.st.cycle = 3;
+  CHECK(out.command(brakeRequest(3, 0), 1.002) == Refusal::None);  // the TCS: clear ...
+  amp.st.cycle = 4;
+  CHECK(out.command(forceRequest(4), 1.003) == Refusal::None);  // ... + enable
+  CHECK_FALSE(out.latched());
+  CHECK_FALSE(amp.written.back().brake);
+}
+
 TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[io][silent]") {
   FakeActuatorDriver amp;
   ActuatorOutput out(amp, limits());
   amp.st.cycle = 1;
   amp.st.age_s = 2e-4;
+  greet(out, 1, 1.0);
   REQUIRE(out.command(forceRequest(1), 1.0) == Refusal::None);
   amp.st.age_s = 6e-3;  // real time: older than the 5 ms watchdog
   CHECK(out.command(forceRequest(1), 1.001) == Refusal::None);
@@ -254,6 +297,7 @@ TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[i
   FakeActuatorDriver amp3;
   ActuatorOutput out3(amp3, limits());
   amp3.st.cycle = 1;
+  greet(out3, 1, 1.0);
   REQUIRE(out3.command(forceRequest(1), 1.0) == Refusal::None);
   amp3.st.age_s = 8e-3;
   CHECK(out3.command(brakeRequest(1, 1), 1.001) == Refusal::None);
@@ -266,6 +310,7 @@ TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[i
   ActuatorOutput out2(amp2, l);
   amp2.st.cycle = 1;
   amp2.st.age_s = 10;
+  greet(out2, 1, 0.0);
   REQUIRE(out2.command(forceRequest(1), 0.0) == Refusal::None);
   CHECK(out2.command(forceRequest(2), 0.0) == Refusal::None);
   CHECK(out2.command(forceRequest(1000), 0.0) == Refusal::Ahead);
@@ -280,18 +325,19 @@ TEST_CASE("actuator output: the watchdog brakes when no command is accepted for 
   REQUIRE(amp.written.size() == 1);
   CHECK(amp.written.back().brake);
   amp.st.cycle = 1;
+  greet(out, 1, 0.002);
   CHECK(out.command(forceRequest(1), 0.002) == Refusal::None);
   CHECK_FALSE(out.stale());
   CHECK_FALSE(out.watchdog(0.0069));
-  CHECK(amp.written.size() == 2);
+  CHECK(amp.written.size() == 3);
   CHECK(out.watchdog(0.00701));
-  REQUIRE(amp.written.size() == 3);
+  REQUIRE(amp.written.size() == 4);
   CHECK(amp.written.back().brake);
   CHECK(amp.written.back().source_seq == 1);
   CHECK(amp.written.back().force_n[0] == 1000);
   CHECK(out.stale());
   CHECK(out.watchdog(0.0121));
-  CHECK(amp.written.size() == 4);
+  CHECK(amp.written.size() == 5);
   CHECK(out.stalls() == 0);
   amp.st.cycle = 2;
   CHECK(out.command(forceRequest(2), 0.0122) == Refusal::None);

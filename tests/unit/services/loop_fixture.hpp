@@ -92,6 +92,8 @@ struct Loop {
     ControllerParams c;
     c.law = test::exampleWeightedLaw();
     c.law.gravity = gravityAtElevation(elevation);
+    // As deployed: the law clamps to actuator_io's limit, which refuses anything above it.
+    c.law.force_limit.setConstant(io::ActuatorLimits{}.force_limit_n);
     return c;
   }
   static io::ActuatorLimits actuatorLimits() {
@@ -112,6 +114,11 @@ struct Loop {
     hold(pp.initial_pose);
     sim.plant().setBrake(true);
     sim.fillOutputs(now_ns, true);
+    // The services start with the planner's enable low (the TCS enables later): actuator_io
+    // hears a disabled controller first.
+    setpoint.enable(false);
+    step();
+    setpoint.enable(true);
   }
 
   void hold(const Pose& p) {

@@ -31,7 +31,8 @@ enum class Refusal : std::uint8_t {
   BadMode,        ///< mode not BRAKE or FORCE
   BadState,       ///< controller state unknown, or FORCE from a controller not enabled
   NonFinite,      ///< a force is NaN or infinite
-  OverLimit,      ///< |force| above force_limit_n (refused, not clamped)
+  OverLimit,      ///< FORCE with |force| above force_limit_n (refused, not clamped; a
+                  ///< BRAKE's holding forces are clamped: the brake is applied)
   OutOfSequence,  ///< older than the last applied command
   Stale,          ///< FORCE answering a sample more than max_cycle_lag hardware cycles old
   Ahead,          ///< answering a sample the hardware has not produced yet
@@ -103,7 +104,10 @@ class ActuatorOutput {
   bool have_command_ = false, have_run_ = false, have_seq_ = false;
   bool stale_ = true;
   std::uint64_t last_seq_ = 0, last_status_cycle_ = 0;
-  std::uint32_t last_state_ = 0;  // controller state of the last accepted command
+  // Controller state of the last accepted command; "enabled" before the first, so that a
+  // controller found enabled at start is no enable edge.
+  std::uint32_t last_state_ = kControllerEnabled;
+  bool have_accepted_ = false, have_status_ = false;
   std::array<std::uint64_t, static_cast<std::size_t>(Refusal::kCount)> refused_{};
   std::uint64_t refused_total_ = 0, fault_changes_ = 0, stalls_ = 0;
   Refusal last_refusal_ = Refusal::None;

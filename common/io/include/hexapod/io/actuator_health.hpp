@@ -25,10 +25,12 @@ void validate(const ActuatorHealthParams& p);
 /// What is wrong with the actuators (ActuatorFeedback.fault_code, Health.error_code).
 enum class ActuatorFaultCode : std::uint32_t {
   None = 0,
-  ForceMismatch = 1,  ///< applied force differs from the lagged demand (dead, partial, stuck)
-  Saturated = 2,      ///< the drive reports saturation
-  DriveSilent = 3,    ///< the drive's status stopped updating
-  Stalled = 4,        ///< actuator_io itself did not run for longer than stall_fault_s
+  ForceMismatch = 1,   ///< applied force differs from the lagged demand (dead, partial, stuck)
+  Saturated = 2,       ///< the drive reports saturation
+  DriveSilent = 3,     ///< the drive's status stopped updating
+  Stalled = 4,         ///< actuator_io itself did not run for longer than stall_fault_s
+  DriveRestarted = 5,  ///< the drive's cycle went back (the hardware or simulator restarted)
+  StartedEnabled = 6,  ///< actuator_io (re)started while the controller was enabled
 };
 const char* toString(ActuatorFaultCode c) noexcept;
 

@@ -201,6 +201,12 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
         const std::int64_t arrival = dds::steadyNs();
         gate_.run([&] { core_.onSetpoint(s, arrival, dds::writerId(info)); });
       });
+  // The latest feedback's latched actuator fault, taken under the gate like the setpoints.
+  feedback_in_ = node.reader<msg::ActuatorFeedback>(
+      dds::topic::kActuatorFeedback, dds::qos::kLoop,
+      [this](const msg::ActuatorFeedback& f, const dds::fdds::SampleInfo&) {
+        gate_.run([&] { core_.onFeedback(f); });
+      });
   state_in_ = node.reader<msg::PlatformState>(
       dds::topic::kPlatformState, dds::qos::kLoop,
       [this](const msg::PlatformState& s, const dds::fdds::SampleInfo& info) {

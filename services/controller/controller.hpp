@@ -5,14 +5,16 @@
 //            a hand-over to another thread costs a wake per sample), hexapod/Setpoint (the
 //            last accepted); each sample is checked and stamped with its arrival on this
 //            process's steady clock on the listener thread (ControllerCycle), a bad one refused
-//            and counted (Health text, a log line a second)
+//            and counted (Health text, a log line a second); hexapod/ActuatorFeedback
+//            (latest: the latched actuator fault)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): no accepted platform state for state_timeout_ms or setpoint for
 // setpoint_timeout_ms (checked when they can turn stale, then every check_period_ms) brake at once
 // and latch after stale_fault_after_ms (control::InputSupervisor); invalid pose, following error,
-// bad conditioning latch at once (the law). A rising edge of Setpoint.enable clears the fault and
-// enables again (control::followEnable). The decisions live in common/control.
+// bad conditioning latch at once (the law); an actuator fault latched by actuator_io
+// (ActuatorFeedback.fault_code) latches FaultCode::ActuatorFault. A rising edge of Setpoint.enable
+// clears the fault and enables again (control::followEnable). The decisions live in common/control.
 #include "controller_cycle.hpp"
 #include "hexapod/config/geometry_config.hpp"
 #include "hexapod/dds/service.hpp"
@@ -39,9 +41,10 @@ class Controller {
   ControllerCycle core_;  // the per-wake logic (inside gate_)
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onState and the timer, between construction and stop()
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;  // input (trigger)
-  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;    // input (latest)
-  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;     // output
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;        // input (trigger)
+  std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;          // input (latest)
+  std::unique_ptr<dds::Reader<msg::ActuatorFeedback>> feedback_in_;  // input (latest)
+  std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;           // output
   dds::StopFlag stop_;
 };
 

@@ -12,6 +12,7 @@
 #include "hexapod/dds/health_status.hpp"
 
 #include <hexapod/idl/ActuatorCommand.h>
+#include <hexapod/idl/ActuatorFeedback.h>
 #include <hexapod/idl/PlatformState.h>
 #include <hexapod/idl/Setpoint.h>
 
@@ -57,6 +58,9 @@ class ControllerCycle {
   /// One wake at `now_ns` (steady clock, the clock of the arrivals): an applied state
   /// (`fresh_state`) or the timer.
   ControllerStep cycle(std::int64_t now_ns, bool fresh_state);
+  /// The latest ActuatorFeedback: a latched actuator fault (fault_code != 0) answering a
+  /// command sent since the last enable puts the law in its safe state at the next cycle.
+  void onFeedback(const msg::ActuatorFeedback& f) noexcept;
   /// How long the timer may sleep before an input can turn stale or a keep-alive is due
   /// (at least `check`; exactly `check` while an input is missing or stale).
   std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check, std::int64_t now_ns) const;
@@ -89,6 +93,10 @@ class ControllerCycle {
   msg::Setpoint setpoint_;    // the last accepted
   std::int64_t state_arrival_ns_ = 0, setpoint_arrival_ns_ = 0;
   bool have_setpoint_ = false, last_enable_ = false;
+  // The actuator fault of the newest feedback, and the sample of the last enable: feedback
+  // answering commands from before it (the fault just cleared) does not count.
+  std::uint32_t actuator_fault_ = 0;
+  std::uint64_t actuator_fault_seq_ = 0, enabled_seq_ = 0;
   msg::ActuatorCommand cmd_;
   std::int64_t last_publish_ns_ = 0;
   // The refusal counts in Health and the log, rewritten at most once a second.

@@ -3,6 +3,7 @@
 # garbage loop samples from a second writer (issue 13).
 hexapod_add_test(NAME test_integration_loop
   SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp test_fuzz_loop.cpp
+    test_actuator_fault.cpp
   LIBS hexapod::dds hexapod::kinematics
   LABELS integration
   TIMEOUT 180)

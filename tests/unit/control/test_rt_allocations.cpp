@@ -140,8 +140,16 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   struct NullDriver final : io::ActuatorDriver {
     io::ActuatorDemand last;
     void write(const io::ActuatorDemand& d) override { last = d; }
-    io::ActuatorStatus status() const override { return {}; }
+    io::ActuatorStatus status() const override {
+      io::ActuatorStatus s;
+      s.valid = true;
+      s.cycle = cycle;
+      s.force_n = last.force_n;  // a healthy drive delivers its demand
+      s.brake_engaged = last.brake;
+      return s;
+    }
     std::string name() const override { return "null"; }
+    std::uint64_t cycle = 0;
   } driver;
   io::ActuatorOutput out(driver, io::ActuatorLimits{});
 
@@ -161,11 +169,15 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   const trajectory::PointToPointMove move(pp.initial_pose, goal, plant::example::pivot(), limits);
 
   double x = 0;
+  io::ActuatorRequest hello;  // the controller's first command: BRAKE, disabled
+  out.command(hello, 0.0);
   const long made = test::allocationsDuring([&] {
     for (int k = 1; k <= 100; ++k) {
       io::ActuatorRequest req;
       req.source_seq = static_cast<std::uint64_t>(k);
-      req.force_mode = true;
+      req.mode = io::kModeForce;
+      req.controller_state = io::kControllerEnabled;
+      driver.cycle = req.source_seq;
       for (int n = 0; n < 6; ++n) req.force_n[static_cast<std::size_t>(n)] = hold(n);
       out.command(req, 1e-3 * k);
       sim.step(hold, 1e-3);
@@ -177,6 +189,8 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   CHECK(made == 0);
   CHECK(std::isfinite(x));
   CHECK(driver.last.brake);  // the watchdog braked
+  CHECK(out.refused() == 0);
+  CHECK(out.fault().code == io::ActuatorFaultCode::Stalled);  // the watchdog 9.9 s later
 }
 
 // The counter itself: a zero above means nothing only if every form of new is seen. The

@@ -1,6 +1,6 @@
 # Control laws: PID with anti-windup, the decoupled virtual-actuator law, the conventional
 # baseline, lifecycle and safe state, the wall-clock input supervision of the controller
-# service, the state estimator's pose trust decision. Eigen + kinematics only.
+# service, the state estimator's pose trust decision and its sensor cross-check. Eigen + kinematics only.
 add_library(hexapod_control
   src/pid.cpp
   src/safety.cpp
@@ -8,6 +8,7 @@ add_library(hexapod_control
   src/conventional.cpp
   src/supervisor.cpp
   src/estimator.cpp
+  src/sensor_cross_check.cpp
 )
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,3 +7,5 @@ hexapod_add_test(NAME test_control_service_logic SOURCES test_supervisor.cpp tes
   LIBS hexapod::control hexapod::plant)
 hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forward.cpp
   LIBS hexapod::control hexapod::plant)
+hexapod_add_test(NAME test_control_cross_check SOURCES test_sensor_cross_check.cpp
+  LIBS hexapod::control hexapod::plant hexapod::trajectory)

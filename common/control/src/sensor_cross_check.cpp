@@ -1,0 +1,336 @@
+#include "hexapod/control/sensor_cross_check.hpp"
+
+#include "hexapod/kinematics/inverse.hpp"
+
+#include <Eigen/LU>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace hexapod::control {
+
+namespace {
+void positive(double v, const char* name) {
+  if (!(v > 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("CrossCheckParams.") + name +
+                                " must be finite and > 0");
+}
+void nonNegative(double v, const char* name) {
+  if (!(v >= 0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("CrossCheckParams.") + name +
+                                " must be finite and >= 0");
+}
+void count(int v, int lo, int hi, const char* name) {
+  if (v < lo || v > hi)
+    throw std::invalid_argument(std::string("CrossCheckParams.") + name + " must be within " +
+                                std::to_string(lo) + ".." + std::to_string(hi));
+}
+template <std::size_t N, class... A>
+void format(char (&buf)[N], fmt::format_string<A...> f, A&&... a) {
+  const auto r = fmt::format_to_n(buf, N - 1, f, std::forward<A>(a)...);
+  *r.out = '\0';
+}
+}  // namespace
+
+void validate(const CrossCheckParams& p) {
+  for (int n = 0; n < 6; ++n)
+    if (!p.actuators.base[n].allFinite() || !p.actuators.platform[n].allFinite() ||
+        !p.sensors.base[n].allFinite() || !p.sensors.platform[n].allFinite())
+      throw std::invalid_argument("CrossCheckParams: joint of leg " + std::to_string(n + 1) +
+                                  " not finite");
+  positive(p.sample_period, "sample_period (s)");
+  positive(p.stiffness, "stiffness (N/m)");
+  nonNegative(p.reflected_mass, "reflected_mass (kg)");
+  nonNegative(p.viscous_friction, "viscous_friction (N s/m)");
+  nonNegative(p.coulomb_friction, "coulomb_friction (N)");
+  positive(p.coulomb_velocity, "coulomb_velocity (m/s)");
+  nonNegative(p.force_error, "force_error (N)");
+  nonNegative(p.force_bias, "force_bias (N)");
+  nonNegative(p.force_rms, "force_rms (N)");
+  if (!(p.stiffness_tolerance >= 0 && p.stiffness_tolerance < 1))
+    throw std::invalid_argument("CrossCheckParams.stiffness_tolerance must be within 0..1");
+  nonNegative(p.encoder_resolution, "encoder_resolution (m)");
+  nonNegative(p.sensor_resolution, "sensor_resolution (m)");
+  nonNegative(p.sensor_noise, "sensor_noise (m)");
+  nonNegative(p.instant_sigmas, "instant_sigmas");
+  if (!(p.margin >= 1) || !std::isfinite(p.margin))
+    throw std::invalid_argument("CrossCheckParams.margin must be finite and >= 1");
+  positive(p.min_threshold, "min_threshold (m)");
+  count(p.rms_window, 4, kCrossCheckMaxWindow, "rms_window (samples)");
+  count(p.bias_window, 1, kCrossCheckMaxWindow, "bias_window (samples)");
+  positive(p.baseline_time, "baseline_time (s)");
+  count(p.learn_samples, 1, 100000, "learn_samples");
+  positive(p.max_baseline, "max_baseline (m)");
+  count(p.settle_samples, 0, 100000, "settle_samples");
+  count(p.clear_samples, 1, 100000, "clear_samples");
+  count(p.feedback_timeout, 1, 100000, "feedback_timeout (samples)");
+}
+
+const char* toString(CrossCheckState s) noexcept {
+  switch (s) {
+    case CrossCheckState::Off:
+      return "off";
+    case CrossCheckState::Waiting:
+      return "waiting";
+    case CrossCheckState::Settling:
+      return "settling";
+    case CrossCheckState::Learning:
+      return "learning";
+    case CrossCheckState::Armed:
+      return "armed";
+  }
+  return "?";
+}
+
+const char* toString(CrossCheckTest t) noexcept {
+  switch (t) {
+    case CrossCheckTest::None:
+      return "none";
+    case CrossCheckTest::Instant:
+      return "instant";
+    case CrossCheckTest::Rms:
+      return "rms";
+    case CrossCheckTest::Bias:
+      return "bias";
+    case CrossCheckTest::Calibration:
+      return "start-up offset";
+  }
+  return "?";
+}
+
+SensorCrossCheck::SensorCrossCheck(const CrossCheckParams& p) : p_((validate(p), p)) {}
+
+void SensorCrossCheck::addPose(std::uint64_t seq, const Pose& pose) noexcept {
+  Kept& k = poses_[static_cast<std::size_t>(seq % kPoses)];
+  k.seq = seq;
+  k.pose = pose;
+}
+
+void SensorCrossCheck::tick() noexcept {
+  if (since_match_ < p_.feedback_timeout) ++since_match_;
+  if (since_match_ >= p_.feedback_timeout && out_.state != CrossCheckState::Off) {
+    // The verdict is kept: a channel refused before the feedback stopped stays refused.
+    out_.state = CrossCheckState::Off;
+    have_last_ = false;
+    if (!out_.tripped) format(out_.text, "cross-check off: no actuator feedback");
+  }
+}
+
+void SensorCrossCheck::setState(CrossCheckState s) {
+  if (s == out_.state) return;
+  out_.state = s;
+  phase_count_ = 0;
+  if (out_.tripped) return;  // the text names the channel until it clears
+  switch (s) {
+    case CrossCheckState::Off:
+      format(out_.text, "cross-check off: no actuator feedback");
+      break;
+    case CrossCheckState::Waiting:
+      format(out_.text, "cross-check waiting: braked since start (spring forces unknown)");
+      break;
+    case CrossCheckState::Settling:
+      format(out_.text, "cross-check settling after the brake release");
+      break;
+    case CrossCheckState::Learning:
+      format(out_.text, "cross-check learning the sensors' offsets");
+      break;
+    case CrossCheckState::Armed:
+      format(out_.text, "cross-check armed");
+      break;
+  }
+}
+
+void SensorCrossCheck::trip(int channel, CrossCheckTest t, double figure, double threshold) {
+  quiet_ = 0;
+  if (out_.tripped && out_.channel == channel + 1) return;
+  out_.tripped = true;
+  out_.channel = channel + 1;
+  out_.test = t;
+  out_.figure = figure;
+  out_.threshold = threshold;
+  format(out_.text, "sensor {}: cross-check {:.3g} um > {:.3g} um ({})", channel + 1, 1e6 * figure,
+         1e6 * threshold, toString(t));
+}
+
+void SensorCrossCheck::resetWindows() {
+  window_fill_ = 0;
+  window_next_ = 0;
+}
+
+const CrossCheckResult& SensorCrossCheck::onFeedback(const DriveSample& fb) noexcept {
+  if (fb.seq == 0 || (have_last_ && fb.seq <= last_seq_)) return out_;  // unknown or repeated
+  const Kept& k = poses_[static_cast<std::size_t>(fb.seq % kPoses)];
+  if (k.seq != fb.seq || !fb.motor_position.allFinite() || !fb.force.allFinite()) {
+    ++out_.unmatched;
+    return out_;
+  }
+  since_match_ = 0;
+  check(k.pose, fb);
+  return out_;
+}
+
+void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
+  const double k = p_.stiffness;
+  // Motor velocity and acceleration from the positions (a skipped feedback spans more steps).
+  Vector6d vm = Vector6d::Zero(), am = Vector6d::Zero();
+  const bool continued = have_last_;
+  if (continued) {
+    const double dt = static_cast<double>(fb.seq - last_seq_) * p_.sample_period;
+    vm = (fb.motor_position - last_xm_) / dt;
+    am = (vm - last_vm_) / dt;
+  }
+  // A release (or feedback again after an outage) settles first: the drive force steps.
+  const bool released = !fb.brake && (was_braked_ || !continued);
+  last_seq_ = fb.seq;
+  last_xm_ = fb.motor_position;
+  last_vm_ = vm;
+  have_last_ = true;
+  was_braked_ = fb.brake;
+
+  // Spring force: the drive force less the modelled friction and motor inertia. Under the
+  // brake the drive force acts on nothing: the spring keeps the force of the last sample before
+  // it (the payload's ring-down on the springs is not modelled: under the brake nothing new
+  // trips, a tripped channel may only agree again).
+  Vector6d spring;
+  if (!fb.brake) {
+    for (int n = 0; n < 6; ++n)
+      spring(n) = fb.force(n) - p_.viscous_friction * vm(n) -
+                  p_.coulomb_friction * std::tanh(vm(n) / p_.coulomb_velocity) -
+                  p_.reflected_mass * am(n);
+    spring_at_brake_ = spring;
+    have_spring_ = true;
+    if (released) {
+      resetWindows();
+      setState(CrossCheckState::Settling);
+    }
+  } else {
+    if (!have_spring_ || !learned_) {
+      setState(CrossCheckState::Waiting);
+      return;
+    }
+    spring = spring_at_brake_;
+    setState(CrossCheckState::Armed);
+  }
+
+  // Actuator-space difference, mapped to sensor space: r_s = J_s J_a^-1 d_a.
+  const Vector6d predicted = fb.motor_position - spring / k;
+  const Vector6d expected = legLengths(p_.actuators, pose);
+  const Matrix6d Ja = lengthJacobian(p_.actuators, pose);
+  const Matrix6d Js = lengthJacobian(p_.sensors, pose);
+  const Eigen::PartialPivLU<Matrix6d> lu(Ja);
+  const Matrix6d M = Js * lu.inverse();
+  const Vector6d r = M * (predicted - expected);
+  if (!r.allFinite()) return;
+
+  if (out_.state == CrossCheckState::Settling) {
+    if (++phase_count_ > p_.settle_samples)
+      setState(learned_ ? CrossCheckState::Armed : CrossCheckState::Learning);
+    if (out_.state == CrossCheckState::Settling) return;
+  }
+  if (out_.state == CrossCheckState::Learning) {
+    if (phase_count_ == 0) {
+      sum_.setZero();
+      force_baseline_.setZero();
+    }
+    sum_ += r;
+    force_baseline_ += spring;
+    if (++phase_count_ < p_.learn_samples) return;
+    out_.baseline = sum_ / p_.learn_samples;
+    force_baseline_ /= p_.learn_samples;
+    learned_ = true;
+    int worst = 0;
+    out_.baseline.cwiseAbs().maxCoeff(&worst);
+    setState(CrossCheckState::Armed);
+    if (std::abs(out_.baseline(worst)) > p_.max_baseline)
+      trip(worst, CrossCheckTest::Calibration, std::abs(out_.baseline(worst)), p_.max_baseline);
+    return;
+  }
+  ++out_.checked;
+
+  // Thresholds from the error bounds, per channel (docs/faults.md).
+  const double qe = p_.encoder_resolution, qs = p_.sensor_resolution, sn = p_.sensor_noise;
+  Vector6d ea, eb;  // per actuator, m: every sample / slowly varying
+  for (int n = 0; n < 6; ++n) {
+    const double stiff = p_.stiffness_tolerance * std::abs(spring(n) - force_baseline_(n)) / k;
+    ea(n) = 0.5 * qe + p_.force_error / k + stiff;
+    eb(n) = p_.force_bias / k + stiff;
+  }
+  const Matrix6d Mabs = M.cwiseAbs();
+  const Vector6d rowsq =
+      M.cwiseAbs2() * Vector6d::Constant(qe * qe / 12 + (p_.force_rms / k) * (p_.force_rms / k));
+  const Vector6d ti =
+      (p_.margin * (Mabs * ea + Vector6d::Constant(0.5 * qs + p_.instant_sigmas * sn)))
+          .cwiseMax(p_.min_threshold);
+  Vector6d tr;
+  for (int n = 0; n < 6; ++n)
+    tr(n) = std::max(p_.margin * std::sqrt(sn * sn + qs * qs / 12 + rowsq(n)),
+                     p_.min_threshold / std::max(1.0, p_.instant_sigmas));
+  const Vector6d tb = p_.margin * (Mabs * eb + Vector6d::Constant(0.5 * qs)) +
+                      3.0 * tr / std::sqrt(static_cast<double>(p_.bias_window));
+
+  const Vector6d d = r - out_.baseline;
+  out_.residual = d;
+  out_.instant = ti;
+  window_[static_cast<std::size_t>(window_next_)] = d;
+  const int wmax = std::max(p_.rms_window, p_.bias_window);
+  window_next_ = (window_next_ + 1) % wmax;
+  window_fill_ = std::min(window_fill_ + 1, wmax);
+  auto windowStat = [&](int len, bool square) {
+    Vector6d s = Vector6d::Zero();
+    for (int i = 0; i < len; ++i) {
+      const Vector6d& w = window_[static_cast<std::size_t>((window_next_ - 1 - i + wmax) % wmax)];
+      s += square ? Vector6d(w.cwiseAbs2()) : w;
+    }
+    return Vector6d(s / len);
+  };
+
+  // The tests; the channel with the largest figure / threshold is named.
+  int channel = -1;
+  double worst = 1, figure = 0, threshold = 0;
+  CrossCheckTest test = CrossCheckTest::None;
+  bool quiet = true;
+  auto consider = [&](const Vector6d& f, const Vector6d& t, CrossCheckTest kind) {
+    for (int n = 0; n < 6; ++n) {
+      const double q = f(n) / t(n);
+      if (q > 0.5) quiet = false;
+      if (q > worst) {
+        worst = q;
+        channel = n;
+        figure = f(n);
+        threshold = t(n);
+        test = kind;
+      }
+    }
+  };
+  consider(d.cwiseAbs(), ti, CrossCheckTest::Instant);
+  if (window_fill_ >= p_.rms_window)
+    consider(windowStat(p_.rms_window, true).cwiseSqrt(), tr, CrossCheckTest::Rms);
+  if (window_fill_ >= p_.bias_window)
+    consider(windowStat(p_.bias_window, false).cwiseAbs(), tb, CrossCheckTest::Bias);
+
+  if (channel >= 0 && !fb.brake) trip(channel, test, figure, threshold);
+  if (quiet) {
+    if (out_.tripped && ++quiet_ >= p_.clear_samples) {
+      out_.tripped = false;
+      out_.channel = 0;
+      out_.test = CrossCheckTest::None;
+      format(out_.text, "cross-check armed (the channel agrees again)");
+    }
+    // Slow changes that are not faults (temperature, elevation: the stiffness error under a
+    // changed force) follow into the baseline, only while every channel is well within.
+    if (!out_.tripped && !fb.brake) {
+      const double a = p_.sample_period / p_.baseline_time;
+      out_.baseline += a * d;
+      force_baseline_ += a * (spring - force_baseline_);
+    }
+  } else {
+    quiet_ = 0;
+  }
+}
+
+}  // namespace hexapod::control

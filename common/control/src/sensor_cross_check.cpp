@@ -47,6 +47,8 @@ void validate(const CrossCheckParams& p) {
   positive(p.stiffness, "stiffness (N/m)");
   nonNegative(p.reflected_mass, "reflected_mass (kg)");
   nonNegative(p.viscous_friction, "viscous_friction (N s/m)");
+  nonNegative(p.damping, "damping (N s/m)");
+  positive(p.force_step, "force_step (N)");
   nonNegative(p.coulomb_friction, "coulomb_friction (N)");
   positive(p.coulomb_velocity, "coulomb_velocity (m/s)");
   nonNegative(p.force_error, "force_error (N)");
@@ -183,7 +185,15 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     const double dt = static_cast<double>(fb.seq - last_seq_) * p_.sample_period;
     vm = (fb.motor_position - last_xm_) / dt;
     am = (vm - last_vm_) / dt;
+    // A step of the drive force beyond any the loop makes (an amplifier fault: actuator
+    // health's) rings the motor mode (318 Hz at the plant's figures), which the 1 kHz positions
+    // cannot follow: no new trip until it has rung down (five decay times of 2 m / c).
+    if ((fb.force - last_force_).cwiseAbs().maxCoeff() > p_.force_step) {
+      const double decay = p_.damping > 0 ? 2 * p_.reflected_mass / p_.damping : 0.0;
+      ring_hold_ = static_cast<int>(std::ceil(5 * decay / p_.sample_period));
+    }
   }
+  last_force_ = fb.force;
   // A release (or feedback again after an outage) settles first: the drive force steps.
   const bool released = !fb.brake && (was_braked_ || !continued);
   last_seq_ = fb.seq;
@@ -254,40 +264,49 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
 
   // Thresholds from the error bounds, per channel (docs/faults.md).
   const double qe = p_.encoder_resolution, qs = p_.sensor_resolution, sn = p_.sensor_noise;
-  Vector6d ea, eb;  // per actuator, m: every sample / slowly varying
+  Vector6d ea, eb, var;  // per actuator, m (var: m^2): every sample / slowly varying / rms
   for (int n = 0; n < 6; ++n) {
     const double stiff = p_.stiffness_tolerance * std::abs(spring(n) - force_baseline_(n)) / k;
     ea(n) = 0.5 * qe + p_.force_error / k + stiff;
     eb(n) = p_.force_bias / k + stiff;
+    var(n) = qe * qe / 12 + (p_.force_rms / k) * (p_.force_rms / k);
   }
   const Matrix6d Mabs = M.cwiseAbs();
-  const Vector6d rowsq =
-      M.cwiseAbs2() * Vector6d::Constant(qe * qe / 12 + (p_.force_rms / k) * (p_.force_rms / k));
   const Vector6d ti =
       (p_.margin * (Mabs * ea + Vector6d::Constant(0.5 * qs + p_.instant_sigmas * sn)))
           .cwiseMax(p_.min_threshold);
-  Vector6d tr;
-  for (int n = 0; n < 6; ++n)
-    tr(n) = std::max(p_.margin * std::sqrt(sn * sn + qs * qs / 12 + rowsq(n)),
-                     p_.min_threshold / std::max(1.0, p_.instant_sigmas));
-  const Vector6d tb = p_.margin * (Mabs * eb + Vector6d::Constant(0.5 * qs)) +
-                      3.0 * tr / std::sqrt(static_cast<double>(p_.bias_window));
+  const Vector6d sd =
+      (M.cwiseAbs2() * var + Vector6d::Constant(sn * sn + qs * qs / 12)).cwiseSqrt();
+  const Vector6d tr =
+      (p_.margin * sd).cwiseMax(p_.min_threshold / std::max(1.0, p_.instant_sigmas));
+  const Vector6d tb = p_.margin * (Mabs * eb + Vector6d::Constant(0.5 * qs) +
+                                   3.0 * sd / std::sqrt(static_cast<double>(p_.bias_window)));
 
   const Vector6d d = r - out_.baseline;
-  out_.residual = d;
-  out_.instant = ti;
-  window_[static_cast<std::size_t>(window_next_)] = d;
   const int wmax = std::max(p_.rms_window, p_.bias_window);
-  window_next_ = (window_next_ + 1) % wmax;
-  window_fill_ = std::min(window_fill_ + 1, wmax);
-  auto windowStat = [&](int len, bool square) {
+  const bool ringing = ring_hold_ > 0;
+  if (ringing) {
+    --ring_hold_;
+    ++out_.transients;
+    resetWindows();  // the ring must not enter the windows
+  } else {
+    window_[static_cast<std::size_t>(window_next_)] = d;
+    window_next_ = (window_next_ + 1) % wmax;
+    window_fill_ = std::min(window_fill_ + 1, wmax);
+  }
+  auto windowMean = [&](int len, bool square) {
     Vector6d s = Vector6d::Zero();
     for (int i = 0; i < len; ++i) {
-      const Vector6d& w = window_[static_cast<std::size_t>((window_next_ - 1 - i + wmax) % wmax)];
-      s += square ? Vector6d(w.cwiseAbs2()) : w;
+      const Vector6d& v = window_[static_cast<std::size_t>((window_next_ - 1 - i + wmax) % wmax)];
+      s += square ? Vector6d(v.cwiseAbs2()) : v;
     }
     return Vector6d(s / len);
   };
+  out_.residual = d;
+  out_.instant = ti;
+  out_.rms_threshold = tr;
+  out_.bias_threshold = tb;
+  out_.ratio = {0, 0, 0};
 
   // The tests; the channel with the largest figure / threshold is named.
   int channel = -1;
@@ -295,8 +314,10 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   CrossCheckTest test = CrossCheckTest::None;
   bool quiet = true;
   auto consider = [&](const Vector6d& f, const Vector6d& t, CrossCheckTest kind) {
+    auto& ratio = out_.ratio[static_cast<std::size_t>(kind) - 1];
     for (int n = 0; n < 6; ++n) {
       const double q = f(n) / t(n);
+      ratio = std::max(ratio, q);
       if (q > 0.5) quiet = false;
       if (q > worst) {
         worst = q;
@@ -308,13 +329,19 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     }
   };
   consider(d.cwiseAbs(), ti, CrossCheckTest::Instant);
-  if (window_fill_ >= p_.rms_window)
-    consider(windowStat(p_.rms_window, true).cwiseSqrt(), tr, CrossCheckTest::Rms);
+  if (window_fill_ >= p_.rms_window) {
+    // About the window's mean: the noise alone (a bias is the bias test's, with its own bound).
+    const Vector6d mean = windowMean(p_.rms_window, false);
+    const Vector6d v = windowMean(p_.rms_window, true) - mean.cwiseAbs2();
+    consider(v.cwiseMax(0.0).cwiseSqrt(), tr, CrossCheckTest::Rms);
+  }
   if (window_fill_ >= p_.bias_window)
-    consider(windowStat(p_.bias_window, false).cwiseAbs(), tb, CrossCheckTest::Bias);
+    consider(windowMean(p_.bias_window, false).cwiseAbs(), tb, CrossCheckTest::Bias);
 
-  if (channel >= 0 && !fb.brake) trip(channel, test, figure, threshold);
-  if (quiet) {
+  const bool holding = fb.brake || ringing;
+  out_.holding = holding;
+  if (channel >= 0 && !holding) trip(channel, test, figure, threshold);
+  if (quiet && !ringing) {
     if (out_.tripped && ++quiet_ >= p_.clear_samples) {
       out_.tripped = false;
       out_.channel = 0;

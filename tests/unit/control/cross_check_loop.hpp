@@ -73,9 +73,8 @@ class CrossCheckLoop {
       first_trip_ = cycle_;
       trip_channel_ = c.channel;
     }
-    if (c.state == control::CrossCheckState::Armed && !c.tripped) {
-      for (int n = 0; n < 6; ++n)
-        worst_ratio_ = std::max(worst_ratio_, std::abs(c.residual(n)) / c.instant(n));
+    if (c.state == control::CrossCheckState::Armed && !c.tripped && !c.holding) {
+      for (std::size_t t = 0; t < 3; ++t) worst_ratio_[t] = std::max(worst_ratio_[t], c.ratio[t]);
       ++armed_samples_;
     }
     control::DecoupledInput in = inputFrom(r, e.pose);
@@ -114,7 +113,9 @@ class CrossCheckLoop {
   int firstTrip() const { return first_trip_; }  ///< cycle, -1: none
   int tripChannel() const { return trip_channel_; }
   int firstBrake() const { return first_brake_; }
-  double worstRatio() const { return worst_ratio_; }  ///< max |residual| / threshold untripped
+  /// Per test (instant, rms, bias): the largest figure / threshold where a trip was possible
+  /// (armed, untripped, not holding).
+  const std::array<double, 3>& worstRatio() const { return worst_ratio_; }
   long armedSamples() const { return armed_samples_; }
 
  private:
@@ -154,7 +155,7 @@ class CrossCheckLoop {
   std::optional<trajectory::PointToPointMove> move_;
   Pose goal_;
   int cycle_ = 0, move_start_ = 0, first_trip_ = -1, trip_channel_ = 0, first_brake_ = -1;
-  double worst_ratio_ = 0;
+  std::array<double, 3> worst_ratio_{};
   long armed_samples_ = 0;
 };
 

@@ -80,3 +80,110 @@ TEST_CASE("Cross-check: each sensor fault is caught within its budget and names 
     }
   }
 }
+
+TEST_CASE(
+    "Cross-check: no trip over moves at the planner's limits and tracking, zenith and "
+    "horizon, deployed sensor grade",
+    "[control][cross-check]") {
+  long samples = 0;
+  std::uint64_t transients = 0;
+  std::array<double, 3> worst{};
+  for (double elevation : {M_PI / 2, 0.0}) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      test::LoopOptions o;
+      o.elevation = elevation;
+      o.seed = seed;
+      CrossCheckLoop loop(o);
+      loop.run(kArmedBy);
+      // Long moves at the hard velocity / acceleration / jerk limits, reversing every axis,
+      // with a hold between them, then slow tracking (a sidereal-like ramp, 20 um/s and 10
+      // urad/s: the same move at tracking limits).
+      const Pose goals[] = {offset(0.1, -0.08, 0.05, 0.02, -0.03, 0.05),
+                            offset(-0.1, 0.1, -0.05, -0.03, 0.02, -0.05), offset(0, 0, 0, 0, 0, 0)};
+      for (const Pose& g : goals) {
+        loop.moveTo(g);
+        while (loop.moving()) loop.step();
+        loop.run(300);
+      }
+      trajectory::MoveLimits track;
+      track.translation = {2e-5, 1e-4, 1e-3};
+      track.rotation = {1e-5, 1e-4, 1e-3};
+      loop.moveTo(offset(2e-4, -1e-4, 5e-5, 1e-4, -5e-5, 1e-4), track);
+      loop.run(4000);
+      INFO("elevation " << elevation << " seed " << seed << ": " << loop.armedSamples()
+                        << " samples");
+      CHECK(loop.firstTrip() < 0);
+      CHECK(loop.firstBrake() < 0);
+      samples += loop.armedSamples();
+      transients += loop.check().result().transients;
+      for (std::size_t t = 0; t < 3; ++t) worst[t] = std::max(worst[t], loop.worstRatio()[t]);
+    }
+  }
+  std::printf(
+      "cross-check nominal: %ld armed samples, no trip; worst figure / threshold: instant %.3f, "
+      "rms %.3f, bias %.3f; %llu samples with a force-step allowance\n",
+      samples, worst[0], worst[1], worst[2], static_cast<unsigned long long>(transients));
+}
+
+TEST_CASE("Cross-check: the derived thresholds at home fit the faults' budgets",
+          "[control][cross-check]") {
+  for (double elevation : {M_PI / 2, 0.0}) {
+    test::LoopOptions o;
+    o.elevation = elevation;
+    CrossCheckLoop loop(o);
+    loop.run(kArmedBy + 100);
+    const CrossCheckResult& r = loop.check().result();
+    REQUIRE(r.state == CrossCheckState::Armed);
+    std::printf(
+        "cross-check thresholds at home, elevation %.2f (um): instant %.3f..%.3f, rms "
+        "%.3f..%.3f, bias %.3f..%.3f; baseline %.3f..%.3f\n",
+        elevation, 1e6 * r.instant.minCoeff(), 1e6 * r.instant.maxCoeff(),
+        1e6 * r.rms_threshold.minCoeff(), 1e6 * r.rms_threshold.maxCoeff(),
+        1e6 * r.bias_threshold.minCoeff(), 1e6 * r.bias_threshold.maxCoeff(),
+        1e6 * r.baseline.minCoeff(), 1e6 * r.baseline.maxCoeff());
+    // A 5 um jump must clear the instantaneous threshold with room for the noise, 100 ms of a
+    // 10 um/s drift (1 um) the slow-bias one, and 1 um rms the rms one.
+    CHECK(r.instant.maxCoeff() < 4e-6);
+    CHECK(r.bias_threshold.maxCoeff() < 0.9e-6);
+    CHECK(r.rms_threshold.maxCoeff() < 0.7e-6);
+    // The +-3 um grade's systematic errors are what the baseline learned.
+    CHECK(r.baseline.cwiseAbs().maxCoeff() < 3.5e-6);
+    CHECK(r.baseline.cwiseAbs().maxCoeff() > 0.3e-6);
+  }
+}
+
+TEST_CASE("Cross-check: actuator faults are explained by the compliance correction",
+          "[control][cross-check]") {
+  // The feedback reports the force the drive delivers (the simulator's drive force after the
+  // fault, like an amplifier's current): the spring force follows from it, so the actuator
+  // lengths stay predicted and no sensor is blamed. Detecting the actuator fault itself is
+  // actuator health's (commanded vs applied force), not this check's.
+  struct Case {
+    const char* name;
+    plant::ActuatorFault fault;
+    double value;
+  };
+  const Case cases[] = {{"dead", plant::ActuatorFault::Dead, 0},
+                        {"partial 50 %", plant::ActuatorFault::Partial, 0.5},
+                        {"saturated 20 kN", plant::ActuatorFault::Saturated, 2e4}};
+  for (const Case& c : cases) {
+    for (int channel : {1, 4}) {
+      CrossCheckLoop loop;
+      loop.run(kArmedBy);
+      loop.moveTo(offset(0.01, -0.005, 0.004, 0.002, -0.001, 0.001));
+      loop.run(400);
+      loop.plant().injectActuatorFault(channel, c.fault, c.value);
+      loop.run(500);
+      INFO(c.name << " on actuator " << channel + 1 << ": worst instant ratio "
+                  << loop.worstRatio()[0] << ", trip at " << loop.firstTrip() << " on sensor "
+                  << loop.tripChannel() << ", law state " << static_cast<int>(loop.law().state()));
+      std::printf(
+          "cross-check: actuator %-16s on %d: law brakes after %d cycles; held %llu samples; "
+          "worst figure / threshold %.3f %.3f %.3f\n",
+          c.name, channel + 1, loop.firstBrake() < 0 ? -1 : loop.firstBrake() - 600,
+          static_cast<unsigned long long>(loop.check().result().transients), loop.worstRatio()[0],
+          loop.worstRatio()[1], loop.worstRatio()[2]);
+      CHECK(loop.firstTrip() < 0);
+    }
+  }
+}

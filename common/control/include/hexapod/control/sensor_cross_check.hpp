@@ -30,11 +30,17 @@ struct CrossCheckParams {
   double viscous_friction = 2e3;   ///< N s/m
   double coulomb_friction = 100;   ///< N, modelled as Fc tanh(v / coulomb_velocity)
   double coulomb_velocity = 1e-3;  ///< m/s
+  /// N s/m, the spring's damper: with the reflected mass it sets how fast the motor mode rings
+  /// down after a step of the drive force (2 m / c), which the 1 kHz positions cannot follow.
+  double damping = 2e4;
+  /// N, a drive force step per sample larger than this is not the loop's (nominal steps are
+  /// tens of N): the check holds for the ring-down.
+  double force_step = 1000;
   // Error bounds the thresholds are derived from (docs/faults.md).
   /// N, bound on the unmodelled drive force - spring force at any sample (damper, servo, the
   /// motor acceleration from differenced positions, the friction model's error)
   double force_error = 60;
-  double force_bias = 30;              ///< N, its slowly varying part (the friction model's error)
+  double force_bias = 20;              ///< N, its slowly varying part (Coulomb known to 20 %)
   double force_rms = 10;               ///< N, its sample-to-sample rms
   double stiffness_tolerance = 0.005;  ///< relative error of `stiffness`
   double encoder_resolution = 5e-9;    ///< m, quantum of the motor positions
@@ -77,6 +83,7 @@ const char* toString(CrossCheckTest t) noexcept;
 
 struct CrossCheckResult {
   CrossCheckState state = CrossCheckState::Off;
+  bool holding = false;  ///< last sample braked or ringing after a drive force step: no new trip
   bool tripped = false;  ///< a channel disagrees (held until it agrees again)
   int channel = 0;       ///< tripped: 1-6
   CrossCheckTest test = CrossCheckTest::None;
@@ -84,9 +91,15 @@ struct CrossCheckResult {
   double threshold = 0;                  ///< m, and its threshold
   Vector6d residual = Vector6d::Zero();  ///< m, r_s - baseline, last checked sample
   Vector6d instant = Vector6d::Zero();   ///< m, instantaneous thresholds there
+  Vector6d rms_threshold = Vector6d::Zero();   ///< m
+  Vector6d bias_threshold = Vector6d::Zero();  ///< m
+  /// The last checked sample's largest figure / threshold over the channels, per test
+  /// (instant, rms, bias): how close nominal motion comes to a trip.
+  std::array<double, 3> ratio{};
   Vector6d baseline = Vector6d::Zero();  ///< m
   std::uint64_t checked = 0;             ///< samples checked
   std::uint64_t unmatched = 0;           ///< feedbacks whose sample was not (or no longer) kept
+  std::uint64_t transients = 0;          ///< samples held for a drive force step
   /// "sensor 3: cross-check 12.3 um > 2.1 um (instant)" or the state; rewritten only at a change.
   char text[120] = "cross-check off: no actuator feedback yet";
 };
@@ -125,6 +138,8 @@ class SensorCrossCheck {
   bool have_spring_ = false;
   std::uint64_t last_seq_ = 0;
   Vector6d last_xm_ = Vector6d::Zero(), last_vm_ = Vector6d::Zero();
+  Vector6d last_force_ = Vector6d::Zero();
+  int ring_hold_ = 0;  // samples left of a ring-down
   bool have_last_ = false, was_braked_ = true;
   int phase_count_ = 0, quiet_ = 0, since_match_ = 0;
   bool learned_ = false;

@@ -36,6 +36,7 @@ msg::ActuatorFeedback& ActuatorCycle::feedback() {
   fb_.motor_position_m(st.motor_position_m);
   fb_.saturated(st.saturated);
   fb_.brake_engaged(st.valid ? st.brake_engaged : demand.brake);
+  fb_.motor_seq(st.valid ? st.sequence : 0);
   return fb_;
 }
 

@@ -27,6 +27,7 @@ io::ActuatorStatus SimActuatorDriver::status() const {
   s.motor_position_m = m.motor_position_m();
   s.saturated = m.saturated();
   s.brake_engaged = m.brake_engaged();
+  s.sequence = m.header().source_seq();
   s.valid = true;
   return s;
 }

@@ -21,9 +21,25 @@ void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& 
   out.reason(e.reason);
 }
 
-EstimatorCycle::EstimatorCycle(const control::EstimatorParams& p) : estimator_(p) {}
+control::DriveSample toDriveSample(const msg::ActuatorFeedback& fb) noexcept {
+  control::DriveSample d;
+  d.seq = fb.motor_seq();
+  for (int n = 0; n < 6; ++n) {
+    d.motor_position(n) = fb.motor_position_m()[static_cast<std::size_t>(n)];
+    d.force(n) = fb.force_n()[static_cast<std::size_t>(n)];
+  }
+  d.brake = fb.brake_engaged();
+  return d;
+}
 
-msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
+EstimatorCycle::EstimatorCycle(const control::EstimatorParams& p,
+                               const std::optional<control::CrossCheckParams>& check)
+    : estimator_(p) {
+  if (check) check_.emplace(*check);
+}
+
+msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in,
+                                             const msg::ActuatorFeedback* feedback) {
   Vector6d L;
   std::array<int, 6> status{};
   for (int n = 0; n < 6; ++n) {
@@ -32,21 +48,50 @@ msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in) {
   }
   const control::PoseEstimate& e = estimator_.estimate(L, status);
   toPlatformState(in, e, out_);
+  bool refused = false;
+  int check_channel = 0;
+  if (check_) {
+    if (e.source != control::EstimateSource::None)
+      check_->addPose(in.header().source_seq(), e.pose);
+    if (feedback) check_->onFeedback(toDriveSample(*feedback));
+    check_->tick();
+    const control::CrossCheckResult& c = check_->result();
+    if (c.tripped) {
+      check_channel = c.channel;
+      // A pose the estimator trusts, but a channel disagrees with the actuators: refused. An
+      // invalid estimate keeps its own reason (a dropped channel says so itself).
+      if (e.valid) {
+        refused = true;
+        out_.valid(false);
+        out_.reason(c.text);
+      }
+    }
+  }
   reason_changed_ =
-      !e.valid && (e.reason_code != last_.reason_code || e.channel != last_.channel ||
-                   e.channel_status != last_.channel_status || e.fk_error != last_.fk_error);
+      (!e.valid && (e.reason_code != last_.reason_code || e.channel != last_.channel ||
+                    e.channel_status != last_.channel_status || e.fk_error != last_.fk_error)) ||
+      (refused && (!refused_ || check_channel != last_check_channel_));
   last_.reason_code = e.reason_code;
   last_.channel = e.channel;
   last_.channel_status = e.channel_status;
   last_.fk_error = e.fk_error;
+  last_check_channel_ = check_channel;
+  refused_ = refused;
   return out_;
+}
+
+const char* EstimatorCycle::reason() const noexcept {
+  return refused_ ? check_->result().text : estimator_.last().reason;
 }
 
 dds::HealthStatus EstimatorCycle::health() const noexcept {
   const control::PoseEstimate& e = estimator_.last();
-  // The reason text is the estimator's, rewritten only when the reason changes.
-  if (e.valid) return {msg::STATE_ENABLED, msg::REASON_NONE, 0, {}};
-  return {msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason};
+  // The texts are the estimator's and the check's, rewritten only when their reason changes.
+  if (refused_) return {msg::STATE_DISABLED, msg::REASON_SENSOR_CHANNEL, 2, check_->result().text};
+  if (!e.valid) return {msg::STATE_DISABLED, msg::REASON_POSE_INVALID, 2, e.reason};
+  // Valid: the text says whether the cross-check is armed, or why not (off, waiting, ...).
+  if (!check_) return {msg::STATE_ENABLED, msg::REASON_NONE, 0, "cross-check off by configuration"};
+  return {msg::STATE_ENABLED, msg::REASON_NONE, 0, check_->result().text};
 }
 
 }  // namespace hexapod::services

@@ -1,13 +1,18 @@
 #pragma once
 // state_estimator's per-sample logic without DDS: one SensorLengths sample in,
-// control::PoseEstimator's decision, one PlatformState and the Health status out. No
+// control::PoseEstimator's decision, the sensor cross-check against the latest actuator
+// feedback (control::SensorCrossCheck), one PlatformState and the Health status out. No
 // allocation per sample (tests/unit/services/test_cycle_allocations.cpp): the message's reason
 // is a bounded string, which fastddsgen 2.3 generates as a fixed-size fixed_string.
 #include "hexapod/control/estimator.hpp"
+#include "hexapod/control/sensor_cross_check.hpp"
 #include "hexapod/dds/health_status.hpp"
 
+#include <hexapod/idl/ActuatorFeedback.h>
 #include <hexapod/idl/PlatformState.h>
 #include <hexapod/idl/SensorLengths.h>
+
+#include <optional>
 
 namespace hexapod::services {
 
@@ -15,19 +20,37 @@ namespace hexapod::services {
 void toPlatformState(const msg::SensorLengths& in, const control::PoseEstimate& e,
                      msg::PlatformState& out);
 
+/// The feedback's motor positions, drive forces and brake, with the sample they were read at.
+control::DriveSample toDriveSample(const msg::ActuatorFeedback& fb) noexcept;
+
 class EstimatorCycle {
  public:
-  explicit EstimatorCycle(const control::EstimatorParams& p);  ///< validates (throws)
-  msg::PlatformState& onSample(const msg::SensorLengths& in);
+  /// Validates (throws). Without `check` the cross-check is off (Health says so).
+  explicit EstimatorCycle(const control::EstimatorParams& p,
+                          const std::optional<control::CrossCheckParams>& check = std::nullopt);
+  /// `feedback`: the latest ActuatorFeedback (nullptr: none yet); a repeat is ignored. The
+  /// cross-check runs on the sample the feedback's positions belong to (the one before this,
+  /// in the loop's order) and a trip makes this sample's pose invalid.
+  msg::PlatformState& onSample(const msg::SensorLengths& in,
+                               const msg::ActuatorFeedback* feedback = nullptr);
   const control::PoseEstimate& estimate() const noexcept { return estimator_.last(); }
+  /// Null when the cross-check is off by configuration.
+  const control::CrossCheckResult* crossCheck() const noexcept {
+    return check_ ? &check_->result() : nullptr;
+  }
   /// The last sample was invalid for another reason than the one before it (worth a log line).
   bool reasonChanged() const noexcept { return reason_changed_; }
+  /// The text of the last sample's reason (the estimator's or the cross-check's).
+  const char* reason() const noexcept;
   dds::HealthStatus health() const noexcept;
 
  private:
   control::PoseEstimator estimator_;
+  std::optional<control::SensorCrossCheck> check_;
   msg::PlatformState out_;
   control::PoseEstimate last_;  // only its reason fields
+  int last_check_channel_ = 0;
+  bool refused_ = false;  // the last sample: valid by the estimator, refused by the check
   bool reason_changed_ = false;
 };
 

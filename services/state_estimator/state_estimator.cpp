@@ -6,8 +6,75 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace hexapod::services {
+
+namespace {
+
+// 0 (unset): the default. Otherwise finite and >= 0 (the library checks the rest and its
+// message is reported at the section).
+double orDefault(double v, double def, const char* field, const TextProtoLocations& w) {
+  w.check(std::isfinite(v) && v >= 0, std::string("cross_check.") + field, "must be >= 0");
+  return v > 0 ? v : def;
+}
+int orDefault(std::uint32_t v, int def, const char* field, const TextProtoLocations& w) {
+  w.check(v <= 100000, std::string("cross_check.") + field, "must be <= 100000");
+  return v > 0 ? static_cast<int>(v) : def;
+}
+
+control::CrossCheckParams crossCheckParams(const config::SensorCrossCheckConfig& c,
+                                           const HexapodGeometry& g, const TextProtoLocations& w) {
+  control::CrossCheckParams p;
+  p.actuators = g.actuators;
+  p.sensors = g.sensors.legs;
+  p.sample_period = orDefault(c.sample_period_s(), p.sample_period, "sample_period_s", w);
+  const double k =
+      orDefault(c.stiffness_n_per_m(), g.actuator_axial_stiffness, "stiffness_n_per_m", w);
+  w.check(k > 0, "cross_check.stiffness_n_per_m", "missing here and in the geometry file");
+  p.stiffness = k * orDefault(c.stiffness_scale(), 1.0, "stiffness_scale", w);
+  p.reflected_mass = orDefault(c.reflected_mass_kg(), p.reflected_mass, "reflected_mass_kg", w);
+  p.viscous_friction = orDefault(c.viscous_friction_n_s_per_m(), p.viscous_friction,
+                                 "viscous_friction_n_s_per_m", w);
+  p.coulomb_friction =
+      orDefault(c.coulomb_friction_n(), p.coulomb_friction, "coulomb_friction_n", w);
+  p.coulomb_velocity =
+      orDefault(c.coulomb_velocity_m_per_s(), p.coulomb_velocity, "coulomb_velocity_m_per_s", w);
+  p.damping = orDefault(c.damping_n_s_per_m(), p.damping, "damping_n_s_per_m", w);
+  p.force_error = orDefault(c.force_error_n(), p.force_error, "force_error_n", w);
+  p.force_bias = orDefault(c.force_bias_n(), p.force_bias, "force_bias_n", w);
+  p.force_rms = orDefault(c.force_rms_n(), p.force_rms, "force_rms_n", w);
+  p.force_step = orDefault(c.force_step_n(), p.force_step, "force_step_n", w);
+  p.stiffness_tolerance =
+      orDefault(c.stiffness_tolerance(), p.stiffness_tolerance, "stiffness_tolerance", w);
+  p.encoder_resolution =
+      orDefault(c.encoder_resolution_m(), p.encoder_resolution, "encoder_resolution_m", w);
+  p.sensor_resolution =
+      orDefault(c.sensor_resolution_m(), p.sensor_resolution, "sensor_resolution_m", w);
+  p.sensor_noise = g.sensor_noise;
+  p.instant_sigmas = orDefault(c.instant_sigmas(), p.instant_sigmas, "instant_sigmas", w);
+  p.margin = orDefault(c.margin(), p.margin, "margin", w);
+  p.min_threshold = orDefault(c.min_threshold_m(), p.min_threshold, "min_threshold_m", w);
+  p.rms_window = orDefault(c.rms_window_samples(), p.rms_window, "rms_window_samples", w);
+  p.bias_window = orDefault(c.bias_window_samples(), p.bias_window, "bias_window_samples", w);
+  p.baseline_time = orDefault(c.baseline_time_s(), p.baseline_time, "baseline_time_s", w);
+  p.learn_samples = orDefault(c.learn_samples(), p.learn_samples, "learn_samples", w);
+  p.max_baseline = orDefault(c.max_baseline_m(), p.max_baseline, "max_baseline_m", w);
+  p.settle_samples = orDefault(c.settle_samples(), p.settle_samples, "settle_samples", w);
+  p.clear_samples = orDefault(c.clear_samples(), p.clear_samples, "clear_samples", w);
+  p.feedback_timeout =
+      orDefault(c.feedback_timeout_samples(), p.feedback_timeout, "feedback_timeout_samples", w);
+  try {
+    control::validate(p);
+  } catch (const std::invalid_argument& e) {
+    w.fail("cross_check", e.what());
+  }
+  return p;
+}
+
+}  // namespace
 
 StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
                                               dds::ServiceContext& ctx) {
@@ -31,17 +98,30 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
   e.max_position_uncertainty = m.max_position_uncertainty_m();
   f.where.check(e.max_position_uncertainty >= 0 && std::isfinite(e.max_position_uncertainty),
                 "max_position_uncertainty_m", "must be >= 0");
+  if (m.has_cross_check() && m.cross_check().enabled())
+    p.cross_check = crossCheckParams(m.cross_check(), g, f.where);
   return p;
 }
 
 StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
                                const StateEstimatorParams& params)
-    : cycle_(params.estimator),
+    : cycle_(params.estimator, params.cross_check),
       health_(node, ctx.name, ctx.heartbeat_hz),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
+  if (params.cross_check)
+    spdlog::info("state_estimator: sensor cross-check on (actuator stiffness {:.3g} N/m)",
+                 params.cross_check->stiffness);
+  else
+    spdlog::warn("state_estimator: sensor cross-check off by configuration");
   health_.set(msg::STATE_STANDBY, msg::REASON_WAITING_FOR_INPUT, 0, "waiting for sensor lengths");
+  // Before the sensor reader: the first sample may already find a feedback.
+  feedback_in_ = node.reader<msg::ActuatorFeedback>(
+      dds::topic::kActuatorFeedback, dds::qos::kLoop,
+      [this](const msg::ActuatorFeedback& f, const dds::fdds::SampleInfo&) {
+        feedback_box_.put(f);
+      });
   // The reader last: its listener solves, so everything it uses exists first (a sample that
   // came during construction would be lost, and in lockstep the simulator waits for it).
   in_ = node.reader<msg::SensorLengths>(
@@ -62,13 +142,14 @@ void StateEstimator::onSensors(const msg::SensorLengths& in) {
 }
 
 void StateEstimator::solve(const msg::SensorLengths& in) {
-  msg::PlatformState& out = cycle_.onSample(in);
+  const bool have_feedback = feedback_box_.latest(feedback_);
+  msg::PlatformState& out = cycle_.onSample(in, have_feedback ? &feedback_ : nullptr);
   out_->write(out);
   samples_.fetch_add(1, std::memory_order_relaxed);
   health_.cycle(!out.valid());
   const dds::HealthStatus h = cycle_.health();
   health_.set(h.state, h.reason, h.error_code, h.text);
-  if (cycle_.reasonChanged()) spdlog::warn("invalid estimate: {}", cycle_.estimate().reason);
+  if (cycle_.reasonChanged()) spdlog::warn("invalid estimate: {}", cycle_.reason());
 }
 
 void StateEstimator::run() {

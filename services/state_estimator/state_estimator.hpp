@@ -1,25 +1,31 @@
 #pragma once
 // state_estimator: forward kinematics on every SensorLengths sample.
 //   reads:   hexapod/SensorLengths (loop QoS; each sample is solved on the DDS listener thread:
-//            a hand-over to another thread costs a wake per sample)
+//            a hand-over to another thread costs a wake per sample), hexapod/ActuatorFeedback
+//            (the latest, for the sensor cross-check)
 //   writes:  hexapod/PlatformState (one per sensor sample, valid or not), hexapod/Health
 // Tracking from the previous valid estimate; without one (start-up, after an invalid sample)
 // a global solve over the workspace (absolute sensors: no homing). A pose is published as
 // valid only when every channel is OK, the residual, the conditioning and the pose
-// uncertainty are within limits: control::PoseEstimator (common/control) decides.
+// uncertainty are within limits: control::PoseEstimator (common/control) decides; and the
+// actuators agree (control::SensorCrossCheck: motor positions less the compliance).
 #include "estimator_cycle.hpp"
 #include "hexapod/control/estimator.hpp"
+#include "hexapod/control/sensor_cross_check.hpp"
+#include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace hexapod::services {
 
 struct StateEstimatorParams {
   std::string geometry_name;
-  control::EstimatorParams estimator;  ///< FK + trust limits (common/control)
+  control::EstimatorParams estimator;                    ///< FK + trust limits (common/control)
+  std::optional<control::CrossCheckParams> cross_check;  ///< none: off
 };
 
 StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
@@ -41,6 +47,9 @@ class StateEstimator {
   dds::ServiceHealth health_;
   dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
+  dds::Mailbox<msg::ActuatorFeedback> feedback_box_;
+  msg::ActuatorFeedback feedback_;  // the latest, copied out of the box per sample
+  std::unique_ptr<dds::Reader<msg::ActuatorFeedback>> feedback_in_;
   std::unique_ptr<dds::Reader<msg::SensorLengths>> in_;   // input
   std::unique_ptr<dds::Writer<msg::PlatformState>> out_;  // output
   dds::StopFlag stop_;

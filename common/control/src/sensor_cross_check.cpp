@@ -15,6 +15,10 @@
 namespace hexapod::control {
 
 namespace {
+// s, the mean the spring forces under the brake come from: longer than the loop's transients,
+// shorter than a move's change of load.
+constexpr double kBrakeForceTime = 0.05;
+
 void positive(double v, const char* name) {
   if (!(v > 0) || !std::isfinite(v))
     throw std::invalid_argument(std::string("CrossCheckParams.") + name +
@@ -180,6 +184,7 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   const double k = p_.stiffness;
   // Motor velocity and acceleration from the positions (a skipped feedback spans more steps).
   Vector6d vm = Vector6d::Zero(), am = Vector6d::Zero();
+  step_.setZero();
   const bool continued = have_last_;
   if (continued) {
     const double dt = static_cast<double>(fb.seq - last_seq_) * p_.sample_period;
@@ -188,7 +193,8 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     // A step of the drive force beyond any the loop makes (an amplifier fault: actuator
     // health's) rings the motor mode (318 Hz at the plant's figures), which the 1 kHz positions
     // cannot follow: no new trip until it has rung down (five decay times of 2 m / c).
-    if ((fb.force - last_force_).cwiseAbs().maxCoeff() > p_.force_step) {
+    step_ = (fb.force - last_force_).cwiseAbs();
+    if (step_.maxCoeff() > p_.force_step) {
       const double decay = p_.damping > 0 ? 2 * p_.reflected_mass / p_.damping : 0.0;
       ring_hold_ = static_cast<int>(std::ceil(5 * decay / p_.sample_period));
     }
@@ -203,16 +209,19 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   was_braked_ = fb.brake;
 
   // Spring force: the drive force less the modelled friction and motor inertia. Under the
-  // brake the drive force acts on nothing: the spring keeps the force of the last sample before
-  // it (the payload's ring-down on the springs is not modelled: under the brake nothing new
-  // trips, a tripped channel may only agree again).
+  // brake the drive force acts on nothing: the springs carry the static load, the mean force
+  // before the brake (the payload's ring-down on the springs is not modelled: under the brake
+  // nothing new trips, a tripped channel may only agree again).
   Vector6d spring;
   if (!fb.brake) {
     for (int n = 0; n < 6; ++n)
       spring(n) = fb.force(n) - p_.viscous_friction * vm(n) -
                   p_.coulomb_friction * std::tanh(vm(n) / p_.coulomb_velocity) -
                   p_.reflected_mass * am(n);
-    spring_at_brake_ = spring;
+    // Under the brake the payload settles on the springs to its static load: the forces of the
+    // last samples without their dynamic part (a mean over brake_force_time).
+    const double a = have_spring_ ? std::min(1.0, p_.sample_period / kBrakeForceTime) : 1.0;
+    spring_at_brake_ += a * (spring - spring_at_brake_);
     have_spring_ = true;
     if (released) {
       resetWindows();
@@ -277,8 +286,11 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
           .cwiseMax(p_.min_threshold);
   const Vector6d sd =
       (M.cwiseAbs2() * var + Vector6d::Constant(sn * sn + qs * qs / 12)).cwiseSqrt();
-  const Vector6d tr =
-      (p_.margin * sd).cwiseMax(p_.min_threshold / std::max(1.0, p_.instant_sigmas));
+  // The loop's own force steps ring the motor mode too (a 300 N step: ~0.7 um for a few
+  // samples); nominal, planned motion steps by tens of N. No allowance is made for them: a
+  // noisy channel makes the law's forces jitter, and an allowance from that jitter hides the
+  // noise and lets the ring name another channel. So a setpoint step (the planner never makes
+  // one) can trip the rms test: docs/faults.md.
   const Vector6d tb = p_.margin * (Mabs * eb + Vector6d::Constant(0.5 * qs) +
                                    3.0 * sd / std::sqrt(static_cast<double>(p_.bias_window)));
 
@@ -294,53 +306,76 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     window_next_ = (window_next_ + 1) % wmax;
     window_fill_ = std::min(window_fill_ + 1, wmax);
   }
-  auto windowMean = [&](int len, bool square) {
+  auto windowMean = [&](const std::array<Vector6d, kCrossCheckMaxWindow>& w, int len, bool square) {
     Vector6d s = Vector6d::Zero();
     for (int i = 0; i < len; ++i) {
-      const Vector6d& v = window_[static_cast<std::size_t>((window_next_ - 1 - i + wmax) % wmax)];
+      const Vector6d& v = w[static_cast<std::size_t>((window_next_ - 1 - i + wmax) % wmax)];
       s += square ? Vector6d(v.cwiseAbs2()) : v;
     }
     return Vector6d(s / len);
   };
   out_.residual = d;
   out_.instant = ti;
-  out_.rms_threshold = tr;
+  out_.rms_threshold =
+      (p_.margin * sd).cwiseMax(p_.min_threshold / std::max(1.0, p_.instant_sigmas));
   out_.bias_threshold = tb;
   out_.ratio = {0, 0, 0};
 
-  // The tests; the channel with the largest figure / threshold is named.
-  int channel = -1;
-  double worst = 1, figure = 0, threshold = 0;
-  CrossCheckTest test = CrossCheckTest::None;
-  bool quiet = true;
+  // The tests. A trip names the channel with the largest sum of figure / threshold over the
+  // tests, not the one test's largest: a noisy channel makes the law's forces jitter, whose
+  // ring may peak on another channel in one sample, but the noisy one leads the sum.
+  bool over = false, quiet = true;
+  Vector6d score = Vector6d::Zero(), best = Vector6d::Zero();
+  std::array<CrossCheckTest, 6> best_test{};
+  Vector6d best_figure = Vector6d::Zero(), best_threshold = Vector6d::Zero();
   auto consider = [&](const Vector6d& f, const Vector6d& t, CrossCheckTest kind) {
     auto& ratio = out_.ratio[static_cast<std::size_t>(kind) - 1];
     for (int n = 0; n < 6; ++n) {
       const double q = f(n) / t(n);
       ratio = std::max(ratio, q);
       if (q > 0.5) quiet = false;
-      if (q > worst) {
-        worst = q;
-        channel = n;
-        figure = f(n);
-        threshold = t(n);
-        test = kind;
+      if (q > 1) over = true;
+      score(n) += q;
+      if (q > best(n)) {
+        best(n) = q;
+        best_test[static_cast<std::size_t>(n)] = kind;
+        best_figure(n) = f(n);
+        best_threshold(n) = t(n);
       }
     }
   };
   consider(d.cwiseAbs(), ti, CrossCheckTest::Instant);
   if (window_fill_ >= p_.rms_window) {
     // About the window's mean: the noise alone (a bias is the bias test's, with its own bound).
-    const Vector6d mean = windowMean(p_.rms_window, false);
-    const Vector6d v = windowMean(p_.rms_window, true) - mean.cwiseAbs2();
+    const Vector6d mean = windowMean(window_, p_.rms_window, false);
+    const Vector6d v = windowMean(window_, p_.rms_window, true) - mean.cwiseAbs2();
+    const Vector6d tr =
+        (p_.margin * sd).cwiseMax(p_.min_threshold / std::max(1.0, p_.instant_sigmas));
+    out_.rms_threshold = tr;
     consider(v.cwiseMax(0.0).cwiseSqrt(), tr, CrossCheckTest::Rms);
   }
   if (window_fill_ >= p_.bias_window)
-    consider(windowMean(p_.bias_window, false).cwiseAbs(), tb, CrossCheckTest::Bias);
+    consider(windowMean(window_, p_.bias_window, false).cwiseAbs(), tb, CrossCheckTest::Bias);
 
   const bool holding = fb.brake || ringing;
   out_.holding = holding;
-  if (channel >= 0 && !holding) trip(channel, test, figure, threshold);
+  // Two samples in a row over: one sample's ring is not a fault, and the second sample names
+  // the channel (by the sum of both scores) once the noisy or jumped channel leads. The first
+  // must be clean (not ringing): the second may ring, since a sensor fault makes the law's
+  // forces step too and must not hide behind that.
+  if (over && pending_ && !fb.brake) {
+    int channel = 0;
+    (score + pending_score_).maxCoeff(&channel);
+    trip(channel, best_test[static_cast<std::size_t>(channel)], best_figure(channel),
+         best_threshold(channel));
+  }
+  pending_ = over && !holding;
+  if (pending_) pending_score_ = score;
+  if (fb.brake) {
+    // Under the brake only whether a tripped channel agrees again: the payload rings on the
+    // springs there (lightly damped), which the rms test would take for noise.
+    quiet = out_.ratio[0] <= 0.5 && out_.ratio[2] <= 0.5;
+  }
   if (quiet && !ringing) {
     if (out_.tripped && ++quiet_ >= p_.clear_samples) {
       out_.tripped = false;

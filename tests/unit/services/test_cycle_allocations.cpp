@@ -18,6 +18,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 using namespace hexapod;
@@ -33,8 +34,21 @@ namespace {
 /// actuator_io's driver: the demand goes to the simulator as its drive message.
 struct PlantDriver final : io::ActuatorDriver {
   io::ActuatorDemand demand;
+  /// What SimActuatorDriver reads back (null: no status, as before the cross-check: the
+  /// estimator's check stays off).
+  const msg::SimActuatorStatus* sim = nullptr;
   void write(const io::ActuatorDemand& d) override { demand = d; }
-  io::ActuatorStatus status() const override { return {}; }
+  io::ActuatorStatus status() const override {
+    io::ActuatorStatus s;
+    if (!sim) return s;
+    s.force_n = sim->force_n();
+    s.motor_position_m = sim->motor_position_m();
+    s.saturated = sim->saturated();
+    s.brake_engaged = sim->brake_engaged();
+    s.sequence = sim->header().source_seq();
+    s.valid = true;
+    return s;
+  }
   std::string name() const override { return "plant"; }
 };
 
@@ -80,6 +94,12 @@ struct Loop {
     e.max_condition = 1e3;
     return e;
   }
+  static control::CrossCheckParams crossCheckParams() {
+    control::CrossCheckParams c;
+    c.actuators = plant::example::actuators();
+    c.sensors = plant::example::sensors();
+    return c;
+  }
   static ControllerParams controllerParams() {
     ControllerParams c;
     c.law = test::exampleWeightedLaw();
@@ -90,7 +110,7 @@ struct Loop {
       : pp(plantParams()),
         sim(pp, 1e-3),
         validator(encoderLimits()),
-        estimator(estimatorParams()),
+        estimator(estimatorParams(), crossCheckParams()),
         controller(controllerParams(), true),
         actuator(driver, io::ActuatorLimits{}) {
     hold(pp.initial_pose);
@@ -121,7 +141,9 @@ struct Loop {
     }
     const msg::SensorLengths& lengths = encoder.onSample(true, s, validator.check(s), now_ns);
     encoder_health = encoder.health();
-    const msg::PlatformState& state = estimator.onSample(lengths);
+    // The feedback of the step before: in the services' order it arrives after this step's
+    // command, so the next sample finds it (state_estimator's check pairs it by motor_seq).
+    const msg::PlatformState& state = estimator.onSample(lengths, k > 1 ? &feedback : nullptr);
     state_reason_empty = state.reason().size() == 0;
     estimator_health = estimator.health();
     controller.onState(state);
@@ -131,13 +153,15 @@ struct Loop {
     REQUIRE(c.command);
     actuator.apply(*c.command, 1e-9 * static_cast<double>(now_ns));
     actuator_health = actuator.health();
-    feedback_brake = actuator.feedback().brake_engaged();
+    feedback = actuator.feedback();
+    feedback_brake = feedback.brake_engaged();
     drive.header().source_seq(driver.demand.source_seq);
     drive.brake(driver.demand.brake);
     drive.force_n(driver.demand.force_n);
     sim.step(drive);
     sim.fillOutputs(now_ns, true);
   }
+  msg::ActuatorFeedback feedback;
   bool feedback_brake = true;
   bool state_reason_empty = false;
 };
@@ -265,4 +289,66 @@ TEST_CASE("services' per-cycle code: the estimator's message carries its reason"
   loop.step();  // real lengths, all channels OK: valid, the reason cleared
   CHECK(loop.estimator.estimate().valid);
   CHECK(loop.state_reason_empty);
+}
+
+TEST_CASE(
+    "services' per-cycle code: a 5 um jump on sensor 3 is refused by the cross-check within 5 "
+    "samples, held, and after the clear the loop enables and moves",
+    "[services][estimator][cross-check]") {
+  Loop loop;
+  loop.driver.sim = &loop.sim.status();       // the driver reports the motor positions: check on
+  for (int i = 0; i < 400; ++i) loop.step();  // enable, settle, the check learns its baseline
+  REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
+  REQUIRE(loop.estimator.crossCheck()->state == control::CrossCheckState::Armed);
+  CHECK(std::string(loop.estimator_health.text) == "cross-check armed");
+  loop.sim.plant().injectSensorFault(2, plant::SensorFault::Jump, 5e-6);
+  int steps = 0;
+  const long made = test::allocationsDuring([&] {
+    while (loop.controller.law().state() != control::ControllerState::Fault && steps < 50) {
+      loop.step();
+      ++steps;
+    }
+  });
+  CHECK(made == 0);
+  CHECK(steps <= 5);
+  CHECK(loop.estimator_health.state == msg::STATE_DISABLED);
+  CHECK(loop.estimator_health.reason == msg::REASON_SENSOR_CHANNEL);
+  CHECK(std::string(loop.estimator_health.text).rfind("sensor 3: cross-check ", 0) == 0);
+  // Held: braked, and the channel stays refused while it disagrees (1 s).
+  int refused = 0;
+  for (int i = 0; i < 1000; ++i) {
+    loop.step();
+    if (loop.estimator_health.reason == msg::REASON_SENSOR_CHANNEL) ++refused;
+  }
+  CHECK(refused == 1000);
+  CHECK(loop.feedback_brake);
+  // Cleared: the channel agrees again under the brake, the estimate is valid, enable works.
+  loop.sim.plant().clearFaults(2);
+  int agreed_after = -1;
+  for (int i = 0; i < 1000 && agreed_after < 0; ++i) {
+    loop.step();
+    if (!loop.estimator.crossCheck()->tripped) agreed_after = i + 1;
+  }
+  std::printf(
+      "cross-check: sensor 3 refused after %d samples; agrees again %d samples after the clear "
+      "(braked)\n",
+      steps, agreed_after);
+  CHECK(loop.estimator_health.state == msg::STATE_ENABLED);
+  CHECK_FALSE(loop.estimator.crossCheck()->tripped);
+  loop.setpoint.enable(false);
+  loop.step();
+  loop.setpoint.enable(true);
+  for (int i = 0; i < 100; ++i) loop.step();
+  REQUIRE(loop.controller.law().state() == control::ControllerState::Enabled);
+  // A move as the planner makes it (a ramp, not a step: docs/faults.md), 20 um in x, 10 urad.
+  const Vector6d delta = (Vector6d() << 2e-5, 0, 0, 0, 1e-5, 0).finished();
+  const Pose goal = retract(loop.pp.initial_pose, delta);
+  for (int i = 1; i <= 200; ++i) {
+    loop.hold(retract(loop.pp.initial_pose, delta * (0.5 - 0.5 * std::cos(M_PI * i / 200.0))));
+    loop.step();
+  }
+  for (int i = 0; i < 1000; ++i) loop.step();
+  CHECK(loop.controller.law().state() == control::ControllerState::Enabled);
+  CHECK(difference(loop.sim.plant().truePose(), goal).head<3>().norm() < 1e-6);
+  CHECK_FALSE(loop.estimator.crossCheck()->tripped);
 }

@@ -134,12 +134,15 @@ class SensorCrossCheck {
   int window_fill_ = 0, window_next_ = 0;
   Vector6d sum_ = Vector6d::Zero();  // learning
   Vector6d force_baseline_ = Vector6d::Zero();
-  Vector6d spring_at_brake_ = Vector6d::Zero();  // last modelled spring force before the brake
+  Vector6d spring_at_brake_ = Vector6d::Zero();  // mean modelled spring force before the brake
   bool have_spring_ = false;
   std::uint64_t last_seq_ = 0;
   Vector6d last_xm_ = Vector6d::Zero(), last_vm_ = Vector6d::Zero();
   Vector6d last_force_ = Vector6d::Zero();
-  int ring_hold_ = 0;  // samples left of a ring-down
+  int ring_hold_ = 0;                 // samples left of a ring-down
+  Vector6d step_ = Vector6d::Zero();  // N, |drive force step| of the last sample
+  bool pending_ = false;              // the last sample was over a threshold
+  Vector6d pending_score_ = Vector6d::Zero();
   bool have_last_ = false, was_braked_ = true;
   int phase_count_ = 0, quiet_ = 0, since_match_ = 0;
   bool learned_ = false;

@@ -22,6 +22,8 @@ struct ActuatorStatus {
   std::array<bool, 6> saturated{};
   bool brake_engaged = true;
   bool valid = false;  ///< false: no status from the device yet
+  /// The sensor sample (simulator step) the positions and forces were read at (0: unknown).
+  std::uint64_t sequence = 0;
 };
 
 class ActuatorDriver {

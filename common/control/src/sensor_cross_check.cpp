@@ -377,7 +377,8 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     quiet = out_.ratio[0] <= 0.5 && out_.ratio[2] <= 0.5;
   }
   if (quiet && !ringing) {
-    if (out_.tripped && ++quiet_ >= p_.clear_samples) {
+    // A start-up offset is never cleared here: the baseline itself is wrong (the service restarts).
+    if (out_.tripped && out_.test != CrossCheckTest::Calibration && ++quiet_ >= p_.clear_samples) {
       out_.tripped = false;
       out_.channel = 0;
       out_.test = CrossCheckTest::None;

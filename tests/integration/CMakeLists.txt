@@ -11,6 +11,19 @@ target_compile_definitions(test_integration_loop PRIVATE
 add_dependencies(test_integration_loop
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
+# The sensor cross-check over the real topics (issue 13): a SimFault jump on sensor 3 in
+# lockstep; domain 100.
+hexapod_add_test(NAME test_integration_cross_check
+  SOURCES test_cross_check.cpp
+  LIBS hexapod::dds hexapod::kinematics
+  LABELS integration
+  TIMEOUT 180)
+target_compile_definitions(test_integration_cross_check PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(test_integration_cross_check
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+
 # The TCS interface (issue 4) driven by hexapodctl processes and a fuzzer; domains 190..199.
 hexapod_add_test(NAME test_integration_tcs
   SOURCES test_tcs_hexapodctl.cpp test_tcs_track.cpp test_tcs_fuzz.cpp

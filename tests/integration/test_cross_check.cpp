@@ -120,9 +120,12 @@ TEST_CASE("cross-check: a 5 um jump on sensor 3 brakes within 5 steps, held, cle
   REQUIRE(dds::Monitor::waitUntil(
       [&] {
         auto s = sys.monitor->state();
-        return s && s->valid();
+        const auto h = sys.monitor->health();
+        const auto it = h.find("state_estimator");
+        return s && s->valid() && it != h.end() && it->second.state() == msg::STATE_ENABLED;
       },
       std::chrono::seconds(20)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // Health of the others follows
   CHECK(sys.command(msg::CMD_CLEAR_FAULT, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==
         msg::ACK_COMPLETED);
   REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==

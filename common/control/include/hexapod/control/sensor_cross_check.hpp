@@ -41,7 +41,7 @@ struct CrossCheckParams {
   /// motor acceleration from differenced positions, the friction model's error)
   double force_error = 60;
   double force_bias = 20;              ///< N, its slowly varying part (Coulomb known to 20 %)
-  double force_rms = 10;               ///< N, its sample-to-sample rms
+  double force_rms = 30;               ///< N, its sample-to-sample rms
   double stiffness_tolerance = 0.005;  ///< relative error of `stiffness`
   double encoder_resolution = 5e-9;    ///< m, quantum of the motor positions
   double sensor_resolution = 5e-9;     ///< m, quantum of the sensor lengths

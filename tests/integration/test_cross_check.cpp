@@ -9,8 +9,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
+#include <string>
 #include <thread>
 
 namespace hexapod {
@@ -18,6 +22,24 @@ namespace hexapod {
 TEST_CASE("cross-check: a 5 um jump on sensor 3 brakes within 5 steps, held, cleared, moves",
           "[integration][faults]") {
   test::System sys(100, dds::ClockMode::Lockstep, "cross-check");
+  // The deployed config leaves the check off (docs/faults.md): a copy of deploy/ with it on.
+  const std::string deploy = sys.options.log_dir + "/deploy";
+  std::filesystem::copy(
+      sys.options.deploy_dir, deploy,
+      std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+  {
+    const std::string cfg = deploy + "/services/state_estimator.pbtxt";
+    std::ifstream in(cfg);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const std::string off = "enabled: false";
+    const auto at = s.find(off);
+    REQUIRE(at != std::string::npos);
+    s.replace(at, off.size(), "enabled: true ");
+    std::ofstream(cfg) << s;
+  }
+  sys.options.deploy_dir = deploy;
   sys.start();
   REQUIRE(sys.ready());
   REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==

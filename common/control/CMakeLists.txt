@@ -1,6 +1,6 @@
 # Control laws: PID with anti-windup, the decoupled virtual-actuator law, the conventional
 # baseline, lifecycle and safe state, the input supervision (arrival ages) of the controller
-# service, the state estimator's pose trust decision,
+# service, the state estimator's pose trust decision and its sensor cross-check,
 # the loop-sample checks (setpoint, platform state, sensor lengths). Eigen + kinematics only.
 add_library(hexapod_control
   src/pid.cpp
@@ -10,6 +10,7 @@ add_library(hexapod_control
   src/supervisor.cpp
   src/estimator.cpp
   src/loop_checks.cpp
+  src/sensor_cross_check.cpp
 )
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -71,6 +71,7 @@ msg::ActuatorFeedback& ActuatorCycle::feedback() {
   fb_.fault_code(static_cast<std::uint32_t>(f.code));
   fb_.fault_channel(f.channel);
   fb_.refused(output_.refused());
+  fb_.motor_seq(st.valid ? st.cycle : 0);
   return fb_;
 }
 

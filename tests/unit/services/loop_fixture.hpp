@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace hexapod::test {
@@ -88,6 +89,12 @@ struct Loop {
     e.max_condition = 1e3;
     return e;
   }
+  static control::CrossCheckParams crossCheckParams() {
+    control::CrossCheckParams c;
+    c.actuators = plant::example::actuators();
+    c.sensors = plant::example::sensors();
+    return c;
+  }
   static ControllerParams controllerParams(double elevation) {
     ControllerParams c;
     c.law = test::exampleWeightedLaw();
@@ -114,12 +121,14 @@ struct Loop {
     return l;
   }
 
-  /// `elevation`: rad, the telescope's (pi/2: zenith), for the plant and the law's gravity.
-  explicit Loop(double elevation = M_PI / 2)
+  /// `elevation`: rad, the telescope's (pi/2: zenith), for the plant and the law's gravity;
+  /// `cross_check`: the estimator's sensor cross-check on.
+  explicit Loop(double elevation = M_PI / 2, bool cross_check = false)
       : pp(plantParams(elevation)),
         sim(pp, 1e-3),
         validator(encoderLimits()),
-        estimator(estimatorParams()),
+        estimator(estimatorParams(), nullptr,
+                  cross_check ? std::optional(crossCheckParams()) : std::nullopt),
         controller(controllerParams(elevation), true),
         actuator(driver, actuatorLimits()) {
     driver.sim = &sim;
@@ -158,7 +167,9 @@ struct Loop {
     }
     const msg::SensorLengths& lengths = encoder.onSample(true, s, validator.check(s), now_ns);
     encoder_health = encoder.health();
-    const msg::PlatformState& state = estimator.onSample(lengths);
+    // The feedback of the step before: in the services' order it arrives after this step's
+    // command, so the next sample finds it (state_estimator's check pairs it by motor_seq).
+    const msg::PlatformState& state = estimator.onSample(lengths, k > 1 ? &feedback : nullptr);
     state_reason_empty = state.reason().size() == 0;
     last_state = state;
     estimator_health = estimator.health();
@@ -174,13 +185,15 @@ struct Loop {
     refusal = actuator.apply(*c.command, 1e-9 * static_cast<double>(now_ns));
     actuator_health = actuator.health();
     // The mode applied (brake_engaged is the drive's status: one cycle later).
-    feedback_brake = actuator.feedback().mode() == msg::ACTUATOR_BRAKE;
+    feedback = actuator.feedback();
+    feedback_brake = feedback.mode() == msg::ACTUATOR_BRAKE;
     drive.header().source_seq(driver.demand.source_seq);
     drive.brake(driver.demand.brake);
     drive.force_n(driver.demand.force_n);
     sim.step(drive);
     sim.fillOutputs(now_ns, true);
   }
+  msg::ActuatorFeedback feedback;
   bool feedback_brake = true;
   msg::ActuatorMode command_mode = msg::ACTUATOR_BRAKE;  // the controller's, this step
   io::Refusal refusal = io::Refusal::None;

@@ -259,6 +259,7 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("fault_code", x.fault_code());
     f.set("fault_channel", x.fault_channel());
     f.set("refused", x.refused());
+    f.set("motor_seq", x.motor_seq());
     roundTrip<msg::ActuatorFeedbackPubSubType>("hexapod::msg::ActuatorFeedback", x, f);
   }
   SECTION("Health") {

@@ -25,6 +25,11 @@ struct LoopOptions {
   double sensor_noise = 5e-9;           ///< m, the geometry's sensor grade
   double systematic_half_range = 3e-6;  ///< m, the +-3 um grade
   std::uint64_t seed = 1;
+  /// The deployed friction feed-forward (deploy/services/controller.pbtxt: the plant's model).
+  bool friction_feed_forward = true;
+  /// The Setpoint topic carries no acceleration: the controller service has no inertia
+  /// feed-forward (services/controller/controller_cycle.cpp).
+  bool acceleration_feed_forward = false;
 };
 
 /// The planner's hard limits (deploy/services/trajectory_planner.pbtxt).
@@ -47,7 +52,11 @@ class CrossCheckLoop {
  public:
   explicit CrossCheckLoop(const LoopOptions& o = {},
                           const control::CrossCheckParams& cp = exampleCrossCheck())
-      : plant_(plantParams(o)), law_(lawParams(o)), estimator_(estimatorParams()), check_(cp) {
+      : acceleration_ff_(o.acceleration_feed_forward),
+        plant_(plantParams(o)),
+        law_(lawParams(o)),
+        estimator_(estimatorParams()),
+        check_(cp) {
     law_.enable();
     goal_ = plant_.truePose();
   }
@@ -84,7 +93,7 @@ class CrossCheckLoop {
       const trajectory::PoseSample s = move_->sample(t);
       in.desired_lengths = legLengths(plant::example::sensors(), s.pose);
       in.desired_rates = lengthJacobian(plant::example::sensors(), s.pose) * s.velocity;
-      in.desired_acceleration = s.acceleration;
+      if (acceleration_ff_) in.desired_acceleration = s.acceleration;
     } else {
       in.desired_lengths = legLengths(plant::example::sensors(), goal_);
     }
@@ -134,6 +143,10 @@ class CrossCheckLoop {
   static control::DecoupledParams lawParams(const LoopOptions& o) {
     control::DecoupledParams p = exampleWeightedLaw();
     p.gravity = gravityAtElevation(o.elevation);
+    p.friction_feed_forward.enabled = o.friction_feed_forward;
+    p.friction_feed_forward.viscous = 2000;
+    p.friction_feed_forward.coulomb = 100;
+    p.friction_feed_forward.coulomb_velocity = 1e-3;
     return p;
   }
   static control::EstimatorParams estimatorParams() {
@@ -147,6 +160,7 @@ class CrossCheckLoop {
     return p;
   }
 
+  bool acceleration_ff_;
   plant::Plant plant_;
   control::DecoupledController law_;
   control::PoseEstimator estimator_;

@@ -33,10 +33,11 @@ TEST_CASE("cross-check: a 5 um jump on sensor 3 brakes within 5 steps, held, cle
     std::stringstream text;
     text << in.rdbuf();
     std::string s = text.str();
+    // On in the deployed file; a copy turned off for a trial is turned on again.
     const std::string off = "enabled: false";
-    const auto at = s.find(off);
-    REQUIRE(at != std::string::npos);
-    s.replace(at, off.size(), "enabled: true ");
+    if (const auto at = s.find(off); at != std::string::npos)
+      s.replace(at, off.size(), "enabled: true ");
+    REQUIRE(s.find("enabled: true") != std::string::npos);
     std::ofstream(cfg) << s;
   }
   sys.options.deploy_dir = deploy;

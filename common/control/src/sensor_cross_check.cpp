@@ -182,6 +182,14 @@ const CrossCheckResult& SensorCrossCheck::onFeedback(const DriveSample& fb) noex
 
 void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   const double k = p_.stiffness;
+  const Vector6d xprev = last_xm_, fprev = last_force_, vprev = last_vm_;
+  const std::uint64_t sprev = last_seq_;
+  const bool aligned = have_last_ && fb.seq == sprev + 1 && poses_[sprev % kPoses].seq == sprev;
+  const Pose pose_prev = aligned ? poses_[sprev % kPoses].pose : pose;
+  if (ring_next_ > 0) {
+    ring_hold_ = std::max(ring_hold_, ring_next_);
+    ring_next_ = 0;
+  }
   // Motor velocity and acceleration from the positions (a skipped feedback spans more steps).
   Vector6d vm = Vector6d::Zero(), am = Vector6d::Zero();
   step_.setZero();
@@ -196,7 +204,9 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     step_ = (fb.force - last_force_).cwiseAbs();
     if (step_.maxCoeff() > p_.force_step) {
       const double decay = p_.damping > 0 ? 2 * p_.reflected_mass / p_.damping : 0.0;
-      ring_hold_ = static_cast<int>(std::ceil(5 * decay / p_.sample_period));
+      // The step is in sample k; an aligned check is of sample k - 1: it rings from the next.
+      (aligned ? ring_next_ : ring_hold_) =
+          static_cast<int>(std::ceil(5 * decay / p_.sample_period));
     }
   }
   last_force_ = fb.force;
@@ -214,10 +224,13 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   // nothing new trips, a tripped channel may only agree again).
   Vector6d spring;
   if (!fb.brake) {
-    for (int n = 0; n < 6; ++n)
-      spring(n) = fb.force(n) - p_.viscous_friction * vm(n) -
-                  p_.coulomb_friction * std::tanh(vm(n) / p_.coulomb_velocity) -
+    for (int n = 0; n < 6; ++n) {
+      const double f = aligned ? fprev(n) : fb.force(n);
+      const double v = aligned ? 0.5 * (vm(n) + vprev(n)) : vm(n);
+      spring(n) = f - p_.viscous_friction * v -
+                  p_.coulomb_friction * std::tanh(v / p_.coulomb_velocity) -
                   p_.reflected_mass * am(n);
+    }
     // Under the brake the payload settles on the springs to its static load: the forces of the
     // last samples without their dynamic part (a mean over brake_force_time).
     const double a = have_spring_ ? std::min(1.0, p_.sample_period / kBrakeForceTime) : 1.0;
@@ -237,10 +250,10 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   }
 
   // Actuator-space difference, mapped to sensor space: r_s = J_s J_a^-1 d_a.
-  const Vector6d predicted = fb.motor_position - spring / k;
-  const Vector6d expected = legLengths(p_.actuators, pose);
-  const Matrix6d Ja = lengthJacobian(p_.actuators, pose);
-  const Matrix6d Js = lengthJacobian(p_.sensors, pose);
+  const Vector6d predicted = (aligned ? xprev : fb.motor_position) - spring / k;
+  const Vector6d expected = legLengths(p_.actuators, pose_prev);
+  const Matrix6d Ja = lengthJacobian(p_.actuators, pose_prev);
+  const Matrix6d Js = lengthJacobian(p_.sensors, pose_prev);
   const Eigen::PartialPivLU<Matrix6d> lu(Ja);
   const Matrix6d M = Js * lu.inverse();
   const Vector6d r = M * (predicted - expected);

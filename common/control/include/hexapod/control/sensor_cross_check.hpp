@@ -140,6 +140,7 @@ class SensorCrossCheck {
   Vector6d last_xm_ = Vector6d::Zero(), last_vm_ = Vector6d::Zero();
   Vector6d last_force_ = Vector6d::Zero();
   int ring_hold_ = 0;                 // samples left of a ring-down
+  int ring_next_ = 0;                 // a ring-down starting at the next checked sample
   Vector6d step_ = Vector6d::Zero();  // N, |drive force step| of the last sample
   bool pending_ = false;              // the last sample was over a threshold
   Vector6d pending_score_ = Vector6d::Zero();

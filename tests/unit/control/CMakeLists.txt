@@ -8,5 +8,6 @@ hexapod_add_test(NAME test_control_service_logic
   LIBS hexapod::control hexapod::plant)
 hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forward.cpp
   LIBS hexapod::control hexapod::plant)
+# The no-trip case runs 222k plant samples: ~30 s here, several minutes under ASan (tools/test).
 hexapod_add_test(NAME test_control_cross_check SOURCES test_sensor_cross_check.cpp
-  LIBS hexapod::control hexapod::plant hexapod::trajectory)
+  LIBS hexapod::control hexapod::plant hexapod::trajectory TIMEOUT 900)

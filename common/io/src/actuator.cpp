@@ -102,7 +102,10 @@ bool ActuatorOutput::silent(const ActuatorRequest& r, const ActuatorStatus& s,
   if (limits_.lockstep) return false;
   // A status that came before the own stall ended is not the drive's silence.
   const double age = resume_s_ >= 0 ? std::min(s.age_s, now_s - resume_s_) : s.age_s;
-  return age > limits_.command_timeout_s;
+  // Silent for stall_fault_s latches. A shorter gap (a status late by a host stall of 10-20 ms,
+  // common on a shared machine) is a hold, not a fault: the commands answer samples ahead of
+  // the last status (refused as Ahead) and the watchdog brakes after command_timeout_s.
+  return age > limits_.stall_fault_s;
 }
 
 bool ActuatorOutput::releasable(const ActuatorStatus& s, double now_s) const noexcept {

@@ -288,8 +288,11 @@ TEST_CASE("actuator output: a drive whose status stops updating is a fault", "[i
   amp.st.age_s = 2e-4;
   greet(out, 1, 1.0);
   REQUIRE(out.command(forceRequest(1), 1.0) == Refusal::None);
-  amp.st.age_s = 6e-3;  // real time: older than the 5 ms watchdog
+  amp.st.age_s = 6e-3;  // late by a host stall: not a fault yet (a late status is a hold)
   CHECK(out.command(forceRequest(1), 1.001) == Refusal::None);
+  CHECK(out.fault().code == ActuatorFaultCode::None);
+  amp.st.age_s = 60e-3;  // silent for longer than stall_fault_s (50 ms): latched
+  CHECK(out.command(forceRequest(1), 1.002) == Refusal::None);
   CHECK(out.fault().code == ActuatorFaultCode::DriveSilent);
   CHECK(amp.written.back().brake);
   CHECK(out.fault().channel == kAllActuators);

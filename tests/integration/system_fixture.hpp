@@ -64,6 +64,17 @@ struct System {
     std::this_thread::sleep_for(std::chrono::milliseconds(2000));
     return true;
   }
+  /// ENABLE through the TCS, then waits until the controller commands FORCE (the loop closed).
+  bool enableAndWaitForForce() const {
+    return command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==
+               msg::ACK_COMPLETED &&
+           dds::Monitor::waitUntil(
+               [&] {
+                 auto c = monitor->command();
+                 return c && c->mode() == msg::ACTUATOR_FORCE;
+               },
+               std::chrono::seconds(10));
+  }
   /// Sends a command, waits for its final ack; returns the ack result.
   msg::AckResult command(msg::CommandKind kind, std::array<double, 3> t = {0, 0, 0},
                          std::array<double, 3> r = {0, 0, 0},

@@ -39,14 +39,7 @@ TEST_CASE("garbage Setpoint and PlatformState samples from a second writer: none
   test::System sys(168, dds::ClockMode::Lockstep, "fuzz-loop");
   sys.start();
   REQUIRE(sys.ready());
-  REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==
-          msg::ACK_COMPLETED);
-  REQUIRE(dds::Monitor::waitUntil(
-      [&] {
-        auto c = sys.monitor->command();
-        return c && c->mode() == msg::ACTUATOR_FORCE;
-      },
-      std::chrono::seconds(10)));
+  REQUIRE(sys.enableAndWaitForForce());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // settled on its setpoint
   const auto t0 = sys.monitor->truth();
   REQUIRE(t0);

@@ -19,14 +19,7 @@ TEST_CASE("state_estimator killed -> controller brakes by its own timer and stay
   test::System sys(163, dds::ClockMode::Lockstep, "safe-state");
   sys.start();
   REQUIRE(sys.ready());
-  REQUIRE(sys.command(msg::CMD_ENABLE, {0, 0, 0}, {0, 0, 0}, std::chrono::seconds(10)) ==
-          msg::ACK_COMPLETED);
-  REQUIRE(dds::Monitor::waitUntil(
-      [&] {
-        auto c = sys.monitor->command();
-        return c && c->mode() == msg::ACTUATOR_FORCE;
-      },
-      std::chrono::seconds(10)));
+  REQUIRE(sys.enableAndWaitForForce());
   std::optional<msg::ActuatorCommand> cmd = sys.monitor->command();
   REQUIRE(cmd);
   REQUIRE(cmd->mode() == msg::ACTUATOR_FORCE);

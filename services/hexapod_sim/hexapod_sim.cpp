@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace hexapod::services {
 
@@ -73,6 +75,9 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   w.check(p.rate_hz >= 10 && p.rate_hz <= 20000, "rate_hz", "must be within 10..20000 Hz");
   p.lockstep_resend_ms = m.lockstep_resend_ms() == 0 ? 50 : m.lockstep_resend_ms();
   w.check(p.lockstep_resend_ms >= 1, "lockstep_resend_ms", "must be >= 1 ms");
+  p.lockstep_max_speed = m.lockstep_max_speed();
+  w.check(p.lockstep_max_speed >= 0 && std::isfinite(p.lockstep_max_speed), "lockstep_max_speed",
+          "must be >= 0 (0: unpaced)");
   p.drive_timeout_ms = m.drive_timeout_ms() == 0 ? 5 : m.drive_timeout_ms();
   // Every watchdog in the loop at most 5 ms (issue 13).
   w.check(p.drive_timeout_ms >= 1 && p.drive_timeout_ms <= 5, "drive_timeout_ms",
@@ -215,11 +220,21 @@ void HexapodSim::runLockstep() {
   msg::SimActuatorDrive drive;
   const auto resend =
       std::chrono::microseconds(static_cast<long long>(params_.lockstep_resend_ms * 1e3));
+  // Paced: one step at most every step_wall; a stall is not made up by running faster after it.
+  const bool paced = params_.lockstep_max_speed > 0;
+  const auto step_wall =
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(
+          paced ? 1.0 / (params_.rate_hz * params_.lockstep_max_speed) : 0.0));
+  auto next_step = std::chrono::steady_clock::now();
   publishOutputs();
   auto deadline = std::chrono::steady_clock::now() + resend;
   while (!stop_.requested()) {
     if (drive_box_.waitNewer(seen, drive, deadline)) {
       if (drive.header().source_seq() != cycle_.steps()) continue;  // an answer to an older step
+      if (paced) {
+        next_step = std::max(next_step + step_wall, std::chrono::steady_clock::now());
+        std::this_thread::sleep_until(next_step);
+      }
       stepWith(drive);
       publishOutputs();
       deadline = std::chrono::steady_clock::now() + resend;

@@ -23,6 +23,7 @@ struct HexapodSimParams {
   double rate_hz = 1000;
   double lockstep_resend_ms = 50;
   double drive_timeout_ms = 5;
+  double lockstep_max_speed = 0;  ///< simulated s per wall s in lockstep; 0: unpaced
 };
 
 HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);

@@ -5,9 +5,13 @@
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -38,6 +42,33 @@ struct System {
     // ctest runs two systems at once on this 2-CPU machine: a CPU plan in the configs (the loop
     // on one CPU, kept from halting; none deployed) is for one system per machine.
     options.cpu_plan = false;
+  }
+  /// A copy of `service`'s config (in the log dir, its "../" paths made absolute) with the
+  /// top-level field `key` set to `value` (replaced where the file has it, else appended); the
+  /// system starts the service with it. Call before start(); returns the copy's path.
+  std::string overrideConfig(const std::string& service, const std::string& key,
+                             const std::string& value) {
+    std::ifstream in(options.deploy_dir + "/services/" + service + ".pbtxt");
+    if (!in) throw std::runtime_error("no config for " + service + " in " + options.deploy_dir);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    for (std::size_t p; (p = s.find("\"../")) != std::string::npos;)
+      s.replace(p, 4, "\"" + options.deploy_dir + "/");
+    const std::string line = key + ": " + value;
+    const auto at = s.find("\n" + key + ":");
+    if (at == std::string::npos)
+      s += "\n" + line + "\n";
+    else
+      s.replace(at + 1, s.find('\n', at + 1) - (at + 1), line);
+    const std::string path = options.log_dir + "/" + service + ".pbtxt";
+    std::ofstream(path) << s;
+    for (auto& c : options.configs)
+      if (c.first == service) c.second = path;
+    if (std::none_of(options.configs.begin(), options.configs.end(),
+                     [&](const auto& c) { return c.first == service; }))
+      options.configs.emplace_back(service, path);
+    return path;
   }
   void start() {
     dds::startSystem(group, options);

@@ -224,20 +224,7 @@ TEST_CASE("late joiner gets the durable HexapodStatus published before it joined
   test::System sys(191, dds::ClockMode::Lockstep, "tcs-late-joiner");
   // The planner's own config, but status every 5 s: a sample seen within 2 s of joining that
   // was published before the join can only come from the durable (transient-local) history.
-  const std::string cfg = sys.options.log_dir + "/trajectory_planner.pbtxt";
-  {
-    std::ifstream in(sys.options.deploy_dir + "/services/trajectory_planner.pbtxt");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
-    for (std::size_t p; (p = s.find("\"../")) != std::string::npos;)
-      s.replace(p, 4, "\"" + sys.options.deploy_dir + "/");
-    const auto r = s.find("status_rate_hz: 20");
-    REQUIRE(r != std::string::npos);
-    s.replace(r, 18, "status_rate_hz: 0.2");
-    std::ofstream(cfg) << s;
-  }
-  sys.options.configs = {{"trajectory_planner", cfg}};
+  sys.overrideConfig("trajectory_planner", "status_rate_hz", "0.2");
   sys.start();
   REQUIRE(sys.ready());
   dds::Node late(dds::NodeOptions{191, sys.options.deploy_dir + "/qos/single_host.xml",

@@ -1,7 +1,9 @@
 // Tracking through hexapodctl: a short 20 Hz CSV of a smooth sky-like path; the planner follows
 // it (TRACKING) and, when the stream ends, stops under control. Lockstep: the real-time loop
-// trips its (correct) stale-estimate fault under the parallel builds of this shared VM; the
-// stream's wall-clock times map onto the planner clock at arrival either way.
+// trips its (correct) stale-estimate fault under the parallel builds of this shared VM. The
+// stream's wall-clock times map onto the planner clock at arrival, so the simulator is paced to
+// at most real time: unpaced, a fast machine ran 0.5 s of planner time between two 50 ms samples,
+// the stream timed out and the planner stopped a third of the way (a CI failure).
 #include "tcs_helpers.hpp"
 
 #include <catch2/catch.hpp>
@@ -18,6 +20,7 @@ TEST_CASE("hexapodctl track FILE: follows a 20 Hz stream, controlled stop at its
           "[integration][tcs]") {
   constexpr int kDomain = 192;
   test::System sys(kDomain, dds::ClockMode::Lockstep, "tcs-track");
+  sys.overrideConfig("hexapod_sim", "lockstep_max_speed", "1");
   sys.start();
   REQUIRE(sys.ready());
   test::StatusWatch watch(*sys.node);

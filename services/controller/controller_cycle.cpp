@@ -7,6 +7,11 @@
 
 namespace hexapod::services {
 
+namespace {
+// Sensor samples a setpoint may be behind the state and still be carried forward to it.
+constexpr std::uint64_t kMaxSetpointLag = 4;
+}  // namespace
+
 ControllerCycle::ControllerCycle(const ControllerParams& params, bool lockstep)
     : params_(params),
       law_(params.law),
@@ -118,9 +123,17 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
     in.pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
     in.pose.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     if (have_setpoint_) {
+      // The planner answers the same sensor sample the estimator does (lockstep: its setpoint
+      // names it in source_seq), so the setpoint of sample k can arrive before or after the
+      // state of k: used as it is, the law's error would step by the setpoint's motion of one
+      // period each time that race flips. Evaluated at the state's sample, it does not.
+      const std::uint64_t at = state_.header().source_seq(), of = setpoint_.header().source_seq();
+      const double lead = of != 0 && at > of && at - of <= kMaxSetpointLag
+                              ? static_cast<double>(at - of) * params_.period_s
+                              : 0.0;
       for (int n = 0; n < 6; ++n) {
-        in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n];
         in.desired_rates(n) = setpoint_.sensor_velocity_mps()[n];
+        in.desired_lengths(n) = setpoint_.sensor_lengths_m()[n] + in.desired_rates(n) * lead;
       }
     } else {
       in.desired_lengths = in.measured_lengths;

@@ -4,8 +4,9 @@ hexapod_add_test(NAME test_services_recorder
   SOURCES test_recorder_config.cpp test_gettid_cache.cpp
   LIBS hexapod::recorder_config hexapod::recorder_gettid fastrtps)
 target_compile_definitions(test_services_recorder PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The services' per-cycle logic (no DDS), run as one lockstep loop: allocation-free.
-hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp
+# The services' per-cycle logic (no DDS), run as one lockstep loop: allocation-free; the
+# controller's setpoint carried to the state's sample.
+hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp test_setpoint_alignment.cpp
   LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
        hexapod::actuator_io_cycle hexapod::sim_cycle hexapod::test_allocation_counter)
 # actuator_io's checks and fault latch with the plant and the controller in that loop.

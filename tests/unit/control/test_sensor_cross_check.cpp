@@ -187,3 +187,41 @@ TEST_CASE("Cross-check: actuator faults are explained by the compliance correcti
     }
   }
 }
+
+TEST_CASE(
+    "Cross-check: a stuck channel in a slow move is caught once its error reaches the "
+    "instantaneous threshold",
+    "[control][cross-check]") {
+  // A stuck channel agrees while its length stands still; in a move its error grows at the
+  // channel's rate v, so no derived threshold T_i can see it before T_i / v (docs/faults.md):
+  // at the bench's 0.5 mm/s along x sensor 3 moves 0.15 mm/s, T_i / v = 9 ms. Caught then,
+  // plus the feedback's sample and the two samples over the threshold.
+  for (int channel : {2, 5}) {
+    CrossCheckLoop loop;
+    loop.run(kArmedBy);
+    trajectory::MoveLimits slow = test::plannerLimits();
+    slow.translation.velocity = 0.5e-3;
+    loop.moveTo(offset(1e-3, 0, 0, 0, 0, 0), slow);
+    loop.run(600);  // at speed (0.5 mm/s after 10 ms)
+    REQUIRE(loop.moving());
+    const CrossCheckResult& r = loop.check().result();
+    REQUIRE(r.state == CrossCheckState::Armed);
+    const double rate =
+        std::abs((lengthJacobian(plant::example::sensors(), loop.plant().truePose()) *
+                  (Vector6d() << 0.5e-3, 0, 0, 0, 0, 0).finished())(channel));
+    const int reach = static_cast<int>(std::ceil(r.instant(channel) / (rate * 1e-3)));
+    const int at = loop.cycle();
+    loop.plant().injectSensorFault(channel, plant::SensorFault::Stuck);
+    loop.run(reach + 20);
+    INFO("sensor " << channel + 1 << " at " << rate * 1e3 << " mm/s: T_i "
+                   << r.instant(channel) * 1e6 << " um reached after " << reach << " cycles");
+    REQUIRE(loop.firstTrip() >= 0);
+    const int cycles = loop.firstTrip() - at;
+    std::printf(
+        "cross-check: stuck in a 0.5 mm/s move, sensor %d (%.3f mm/s): %d cycles, T_i / v "
+        "%d\n",
+        channel + 1, rate * 1e3, cycles, reach);
+    CHECK(cycles <= reach + 4);
+    CHECK(loop.tripChannel() == channel + 1);
+  }
+}

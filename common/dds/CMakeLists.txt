@@ -11,6 +11,7 @@ add_library(hexapod_dds
   src/service.cpp
   src/launcher.cpp
   src/monitor.cpp
+  src/systemd.cpp
   proto/service_common.proto
 )
 add_library(hexapod::dds ALIAS hexapod_dds)
@@ -20,6 +21,10 @@ target_include_directories(hexapod_dds PUBLIC
   ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(hexapod_dds PUBLIC hexapod::idl hexapod::config hexapod::cli spdlog::spdlog
   protobuf::libprotobuf)
+# sd_notify for the services' Type=notify units (systemd.hpp); libsystemd-dev (tools/setup).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_link_libraries(hexapod_dds PRIVATE PkgConfig::LIBSYSTEMD)
 # Where the launcher finds deploy/ (configs, QoS profiles) when not told otherwise.
 target_compile_definitions(hexapod_dds PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

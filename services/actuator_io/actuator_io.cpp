@@ -130,6 +130,7 @@ void ActuatorIo::run() {
   const auto timeout =
       std::chrono::nanoseconds(static_cast<long long>(params_.limits.command_timeout_s * 1e9));
   while (true) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     std::chrono::nanoseconds wait = timeout;
     gate_.run([&] {
       if (commands_ == 0) return;

@@ -259,6 +259,7 @@ void Controller::run() {
   const auto check =
       std::chrono::nanoseconds(static_cast<long long>(params_.check_period_ms * 1e6));
   while (true) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     // Sleep until something can next go stale: while the loop runs every cycle happens on the
     // listener thread and this timer wakes about once per state_timeout (each arrival moves
     // the deadline on); while an input is stale or missing it wakes every check_period and

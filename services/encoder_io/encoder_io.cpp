@@ -80,6 +80,7 @@ void EncoderIo::run() {
   const auto timeout =
       std::chrono::nanoseconds(static_cast<long long>(params_.stale_timeout_ms * 1e6));
   while (!stop_.requested()) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     const auto r = input.next(timeout);
     if (r == io::EncoderInput::Result::Timeout) {
       if (!stop_.requested())

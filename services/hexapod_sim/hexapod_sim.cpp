@@ -201,6 +201,7 @@ void HexapodSim::runRealTime() {
       std::chrono::microseconds(static_cast<long long>(params_.drive_timeout_ms * 1e3));
   publishOutputs();
   while (!stop_.requested()) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     const bool in_time = clock.wait();
     if (!drive_box_.latest(drive, &age) || age > timeout)
       drive.brake(true);  // amplifiers' own watchdog
@@ -218,6 +219,7 @@ void HexapodSim::runLockstep() {
   publishOutputs();
   auto deadline = std::chrono::steady_clock::now() + resend;
   while (!stop_.requested()) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     if (drive_box_.waitNewer(seen, drive, deadline)) {
       if (drive.header().source_seq() != cycle_.steps()) continue;  // an answer to an older step
       stepWith(drive);

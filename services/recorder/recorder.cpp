@@ -151,6 +151,7 @@ void Recorder::stop() {
 int Recorder::run() {
   const auto t0 = std::chrono::steady_clock::now();
   while (true) {
+    if (health_) health_->alive();  // the systemd watchdog is fed while this loop goes round
     {
       std::unique_lock<std::mutex> l(run_mutex_);
       run_cv_.wait_for(l, std::chrono::milliseconds(20), [&] { return stop_.load(); });

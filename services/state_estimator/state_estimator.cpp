@@ -169,6 +169,7 @@ void StateEstimator::solve(const msg::SensorLengths& in) {
 void StateEstimator::run() {
   std::uint64_t seen = samples_.load();
   while (!stop_.waitFor(std::chrono::milliseconds(100))) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     const std::uint64_t n = samples_.load();
     if (n == seen)
       health_.set(msg::STATE_STANDBY, msg::REASON_INPUT_MISSING, 1, "no sensor lengths");

@@ -212,6 +212,7 @@ void TrajectoryPlanner::run() {
     std::uint64_t seen = 0;
     double last_t = kClockOffset;
     while (!stop_.requested()) {
+      health_.alive();  // the systemd watchdog is fed while this loop goes round
       if (!sensor_box_.waitNewer(
               seen, s, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) {
         // No sensor samples: keep the setpoint stream alive (the controller checks its age).
@@ -227,6 +228,7 @@ void TrajectoryPlanner::run() {
   dds::PeriodicClock clock(std::chrono::nanoseconds(static_cast<long long>(1e9 * period)));
   const auto t0 = std::chrono::steady_clock::now();
   while (!stop_.requested()) {
+    health_.alive();  // the systemd watchdog is fed while this loop goes round
     clock.wait();
     msg::SampleHeader h;  // no sensor sample behind a real-time setpoint
     h.source_time_ns(dds::wallNs());

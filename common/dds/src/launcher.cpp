@@ -19,10 +19,27 @@ namespace fs = std::filesystem;
 
 std::string executableDir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
 
+namespace {
+// The package's layout (docs/package.md): tools in /usr/bin, services in
+// /usr/libexec/hexapod, configs in /etc/hexapod; found relative to the executable so that a
+// package unpacked into a scratch root (the package test) works the same.
+fs::path installedServiceDir() {
+  return fs::path(executableDir()).parent_path() / "libexec" / "hexapod";
+}
+bool installed() {
+  std::error_code ec;
+  return fs::is_directory(installedServiceDir(), ec);
+}
+}  // namespace
+
 std::string defaultDeployDir() {
   if (const char* env = std::getenv("HEXAPOD_DEPLOY_DIR")) return env;
+  if (installed())
+    return (fs::path(executableDir()).parent_path().parent_path() / "etc" / "hexapod").string();
   return (fs::path(HEXAPOD_SOURCE_DIR) / "deploy").string();
 }
+
+std::string serviceDir() { return installed() ? installedServiceDir().string() : executableDir(); }
 
 ProcessGroup::~ProcessGroup() { stopAll(); }
 
@@ -141,7 +158,7 @@ std::string serviceConfig(const SystemOptions& o, const std::string& service) {
 }
 
 std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service) {
-  const std::string bin = o.bin_dir.empty() ? executableDir() : o.bin_dir;
+  const std::string bin = o.bin_dir.empty() ? serviceDir() : o.bin_dir;
   const std::string deploy = o.deploy_dir.empty() ? defaultDeployDir() : o.deploy_dir;
   const std::string profile =
       o.profile_file.empty() ? deploy + "/qos/single_host.xml" : o.profile_file;

@@ -98,6 +98,11 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   return ctx;
 }
 
+int configChecked(const ServiceContext& ctx) {
+  std::printf("%s: configuration OK: %s\n", ctx.name.c_str(), ctx.config_file.c_str());
+  return kExitOk;
+}
+
 std::vector<int> configuredCpus(const std::string& config_file) {
   std::ifstream in(config_file);
   if (!in) throw std::runtime_error("cannot read " + config_file);
@@ -168,6 +173,9 @@ void addShared(Parser& p, ServiceArgs& a) {
           },
           "", "cpus"))
       ->type_name("LIST|any");
+  app.add_flag("--check-config", a.check_config,
+               "Validate the configuration and the files it names (profiles, geometry), then "
+               "exit: 0 valid, 3 not (the error on stderr); starts no DDS");
 }
 
 void addOwn(Parser& p, const std::vector<ServiceOption>& options) {
@@ -312,6 +320,7 @@ void ServiceHealth::set(msg::LifecycleState state, msg::HealthReason reason, std
     reason_ = reason;
     code_ = code;
     text_.assign(text);  // only here, at a change
+    if (systemd::enabled()) systemd::status(systemd::statusText(names[idx % 6], text_));
   }
   publish();
 }
@@ -342,6 +351,8 @@ void ServiceHealth::loop() {
     if (cv_.wait_for(l, period_, [&] { return quit_; })) break;
     l.unlock();
     publish();
+    // The health thread runs even when the loop is stuck: ping only while the loop moves.
+    if (watchdog_.due(alive_.load(std::memory_order_relaxed))) systemd::watchdog();
     l.lock();
   }
 }

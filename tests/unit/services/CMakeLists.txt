@@ -12,3 +12,5 @@ hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp
 hexapod_add_test(NAME test_services_actuator SOURCES test_actuator_faults.cpp
   LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
        hexapod::actuator_io_cycle hexapod::sim_cycle)
+# The sd_notify messages of the services' Type=notify units (a socket stands in for systemd).
+hexapod_add_test(NAME test_dds_systemd SOURCES test_systemd_notify.cpp LIBS hexapod::dds)

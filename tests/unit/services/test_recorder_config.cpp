@@ -47,7 +47,7 @@ TEST_CASE("the deployed recorder config gives the documented settings", "[servic
   hexapod::dds::ServiceContext ctx;
   const auto s = recorder::loadRecorderConfig(argsFor(path), ctx);
   CHECK(ctx.name == "recorder");
-  CHECK(ctx.node.domain_id == 0);
+  CHECK(ctx.node.domain_id == 42);
   CHECK(ctx.node.participant_profile == "recorder.participant");
   CHECK(ctx.node.profile_file ==
         std::filesystem::path(kRoot + "/deploy/qos/recorder.xml").lexically_normal().string());

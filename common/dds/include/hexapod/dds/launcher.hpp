@@ -13,8 +13,12 @@ namespace hexapod::dds {
 
 /// Directory of the running executable (build/bin for every binary of this project).
 std::string executableDir();
-/// The source tree's deploy/ (compiled in), or $HEXAPOD_DEPLOY_DIR when set.
+/// $HEXAPOD_DEPLOY_DIR when set, else /etc/hexapod when installed from the package (services
+/// in <bin>/../libexec/hexapod; <bin>/../../etc/hexapod), else the source tree's deploy/.
 std::string defaultDeployDir();
+/// Where the services' executables are: <bin>/../libexec/hexapod when installed, else
+/// executableDir() (build/bin).
+std::string serviceDir();
 
 struct Child {
   std::string name;
@@ -57,7 +61,7 @@ class ProcessGroup {
 
 /// The whole control system on this host.
 struct SystemOptions {
-  std::string bin_dir;       ///< empty: executableDir()
+  std::string bin_dir;       ///< empty: serviceDir()
   std::string deploy_dir;    ///< empty: defaultDeployDir()
   int domain_id = -1;        ///< required
   std::string profile_file;  ///< empty: <deploy>/qos/single_host.xml

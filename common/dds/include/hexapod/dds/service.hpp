@@ -5,6 +5,7 @@
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/node.hpp"
 #include "hexapod/dds/signals.hpp"
+#include "hexapod/dds/systemd.hpp"
 
 #include "hexapod/cli/quantity.hpp"
 
@@ -90,7 +91,7 @@ class UsageError : public std::runtime_error {
 /// Command line shared by every service (`<service> --help` lists each with its description):
 ///   <service> --config FILE [--domain N] [--profile FILE] [--clock realtime|lockstep]
 ///             [--log-dir DIR] [--log-level LEVEL] [--rt-priority 1..99] [--cpus LIST|any]
-///             [the service's own options] [--help] [--version]
+///             [--check-config] [the service's own options] [--help] [--version]
 struct ServiceArgs {
   std::string config_file;
   int domain_id = -1;        ///< -1: from the config
@@ -102,6 +103,7 @@ struct ServiceArgs {
   bool cpus_given = false;     ///< --cpus: overrides the config's cpus ("any": none, no idle poll)
   std::vector<int> cpus;
   std::map<std::string, std::string> options;  ///< the service's own options given: name -> value
+  bool check_config = false;  ///< --check-config: validate the config (and what it names), exit
 };
 
 /// Everything resolved and validated from args + config.
@@ -146,11 +148,16 @@ std::optional<int> parseServiceArgs(const char* name, const std::vector<std::str
                                     const std::string& description, ServiceArgs& a,
                                     std::ostream& out, std::ostream& err);
 
+/// What --check-config prints (stdout: "<service>: configuration OK: <file>") and returns (0).
+int configChecked(const ServiceContext& ctx);
+
 /// The whole main() of a service: serviceMain around "load and validate the config (which
 /// fills the context), start logging, create the participant, construct the service, stop it on
 /// SIGINT/SIGTERM, run it". Service(Node&, const ServiceContext&, const Params&) with run() and
 /// stop(); load(const ServiceArgs&, ServiceContext&) -> Params. A run() that returns an int
 /// gives the exit code (e.g. the recorder's 1 when the recording could not be fully written).
+/// --check-config stops after load (exit 0, or 3 with the error). Under systemd (Type=notify)
+/// it sends READY=1 once the service is constructed and STOPPING=1 on the stop signal.
 template <class Service, class LoadConfig>
 int runService(const char* name, int argc, char** argv, LoadConfig load,
                const std::vector<ServiceOption>& options = {},
@@ -160,10 +167,15 @@ int runService(const char* name, int argc, char** argv, LoadConfig load,
       [&](const ServiceArgs& args) {
         ServiceContext ctx;
         const auto params = load(args, ctx);
+        if (args.check_config) return configChecked(ctx);
         setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
         Node node(ctx.node);
         Service service(node, ctx, params);
-        onStopSignal([&] { service.stop(); });
+        onStopSignal([&] {
+          systemd::stopping();
+          service.stop();
+        });
+        systemd::ready();
         if constexpr (std::is_same_v<decltype(service.run()), int>) {
           return service.run();
         } else {
@@ -198,6 +210,9 @@ class ServiceHealth {
     cycles_.fetch_add(1, std::memory_order_relaxed);
     if (overrun) overruns_.fetch_add(1, std::memory_order_relaxed);
   }
+  /// The service's loop thread woke and got through (call it every wake, e.g. after its timed
+  /// wait): the systemd watchdog is fed only while this moves (systemd::WatchdogGate).
+  void alive() noexcept { alive_.fetch_add(1, std::memory_order_relaxed); }
   /// Overruns that are not cycles of their own (the recorder: samples dropped or missing).
   void overrun(std::uint64_t n) noexcept { overruns_.fetch_add(n, std::memory_order_relaxed); }
 
@@ -209,8 +224,9 @@ class ServiceHealth {
   std::unique_ptr<Writer<msg::Health>> writer_;
   std::chrono::nanoseconds period_;
   std::atomic<msg::LifecycleState> state_{msg::STATE_STARTING};
-  std::atomic<std::uint64_t> cycles_{0}, overruns_{0};
-  std::mutex mutex_;  // guards text_, code_, reason_, msg_, writes
+  std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, alive_{0};
+  systemd::WatchdogGate watchdog_;  // health thread only
+  std::mutex mutex_;                // guards text_, code_, reason_, msg_, writes
   std::condition_variable cv_;
   bool quit_ = false;
   std::uint32_t code_ = 0;

@@ -11,6 +11,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# The install rules are the Debian package's (cmake/HexapodPackage.cmake): prefix /usr, configs
+# in /etc/hexapod, units in /lib/systemd/system. To stage elsewhere: DESTDIR=... cmake --install.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix (the package's)" FORCE)
+endif()
 # Warnings, -Werror, sanitizers, debug info, linker, precompiled headers (HEXAPOD_* options).
 include(HexapodBuildOptions)
 
@@ -37,7 +42,7 @@ foreach(dir
     common/cli common/config common/telemetry idl common/dds
     services/encoder_io services/state_estimator services/controller services/actuator_io
     services/trajectory_planner services/hexapod_sim services/recorder
-    tools tests)
+    deploy/systemd tools tests)
   hexapod_add_subdirectory(${dir})
 endforeach()
 
@@ -50,3 +55,4 @@ hexapod_check_layering(
   FORBIDDEN_REGEX "protobuf|fastrtps|fastcdr")
 
 hexapod_finish_build_options()
+include(HexapodPackage)

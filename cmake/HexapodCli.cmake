@@ -1,6 +1,7 @@
 # hexapod_cli_docs(<target>): after <target> is built, runs it with --generate-man and
 # --generate-bash-completion (hexapod::cli) into build/share/, and installs both with the
-# executable (a service: the executable only, to libexec/hexapod). The pages come from the definitions the program parses with, so they cannot drift.
+# executable (a service: the executable only, to libexec/hexapod). The pages come from the
+# definitions the program parses with, so they cannot drift.
 function(hexapod_cli_docs target)
   set(man ${PROJECT_BINARY_DIR}/share/man/man1/${target}.1)
   set(completion ${PROJECT_BINARY_DIR}/share/bash-completion/completions/${target})

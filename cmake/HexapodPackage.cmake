@@ -43,13 +43,14 @@ set(CPACK_OUTPUT_FILE_PREFIX ${PROJECT_BINARY_DIR})
 set(CPACK_PACKAGE_CONTACT "${HEXAPOD_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${HEXAPOD_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "control system for telescope hexapods (Stewart platforms)")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "control system for telescope hexapods (Stewart platforms)
- DDS (Fast DDS) services for a hexapod that positions a telescope's secondary mirror: the
- real-time loop on the tracker computer (encoder_io, state_estimator, controller,
- actuator_io and, in simulation, hexapod_sim) and the trajectory planner and recorder on the
- dome computer, with systemd units (Type=notify, watchdog) and one target per computer, and
- the command-line tools hexapodctl, hexapod-run, hexapod-kin, hexapod-design, hexapod-log
- and hexapod-bench.")
+# The extended description only (CPack puts the summary above it and indents each line).
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "DDS (Fast DDS) services for a hexapod that positions a telescope's
+secondary mirror: the real-time loop on the tracker computer (encoder_io,
+state_estimator, controller, actuator_io and, in simulation, hexapod_sim)
+and the trajectory planner and recorder on the dome computer, with
+systemd units (Type=notify, watchdog) and one target per computer, and
+the command-line tools hexapodctl, hexapod-run, hexapod-kin,
+hexapod-design, hexapod-log and hexapod-bench.")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

@@ -6,12 +6,14 @@
 //                    [--set KEY=VALUE]...   (further @KEY@ substitutions)
 #include "service_common.pb.h"
 
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/text_format.h>
 
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -47,6 +49,7 @@ int main(int argc, char** argv) try {
       return 2;
     }
 
+  google::protobuf::SetLogHandler(nullptr);  // each skipped field of the service's would warn
   hexapod::config::ServiceCommonOnly m;
   google::protobuf::TextFormat::Parser parser;
   parser.AllowUnknownField(true);

@@ -62,7 +62,7 @@ install)
 lintian)
   command -v lintian >/dev/null || fail "lintian not installed (tools/setup)"
   rc=0
-  out=$(lintian --no-tag-display-limit "$deb" 2>&1) || rc=$?
+  out=$(lintian --tag-display-limit 0 "$deb" 2>&1) || rc=$?
   echo "${out:-lintian: no tags}"
   if grep -q '^E: ' <<<"$out"; then fail "lintian errors"; fi
   # lintian exits 1 on errors only (warnings give 0 with its default --fail-on error).
@@ -77,11 +77,19 @@ units)
         -e "s|/etc/hexapod/|$fs/etc/hexapod/|g" "$u" >"$root/units/$(basename "$u")"
   done
   ls "$root/units"
+  # Documentation=man:hexapod-run(1) is checked too: the package's pages first, then the
+  # system's (the trailing colon), for fast-discovery-server(1).
+  verify() { MANPATH="$fs/usr/share/man:" systemd-analyze verify "$@" 2>&1; }
   rc=0
-  out=$(cd "$root/units" && systemd-analyze verify "$root"/units/* 2>&1) || rc=$?
+  out=$(verify "$root"/units/*) || rc=$?
   [ -z "$out" ] || { echo "$out"; fail "systemd-analyze verify: not clean"; }
   [ "$rc" -eq 0 ] || fail "systemd-analyze verify: exit $rc"
   echo "systemd-analyze verify: $(ls "$root/units" | wc -l) units clean"
+  # The check can fail: a misspelt key in a copy is reported.
+  sed 's/^RestartSec=/RestartSecs=/' "$root/units/hexapod-controller.service" \
+    >"$root/units/hexapod-typo.service"
+  out=$(verify "$root/units/hexapod-typo.service") || true
+  grep -q "Unknown key 'RestartSecs'" <<<"$out" || fail "systemd-analyze missed a bad key: $out"
   ;;
 *) echo "usage: check_package.sh install|lintian|units DEB" >&2; exit 2 ;;
 esac

@@ -1,5 +1,5 @@
 # The Debian package (docs/package.md), ctest label `package`: package_deb builds it (the
-# `package` target: everything is built already when ctest runs, so this is cpack, ~25 s), then
+# `package` target: everything is built already when ctest runs, so this is CPack, ~35 s), then
 # each test unpacks it into a scratch root of its own (dpkg-deb -x, ~1 s) and checks:
 #   package_install  the layout, the conffiles, every service's --check-config on its installed
 #                    config (relative paths resolved within /etc/hexapod), a broken config

@@ -100,7 +100,7 @@ TEST_CASE("the watchdog is fed only while the loop makes progress", "[dds][syste
   CHECK_FALSE(gate.due(5));
 }
 
-TEST_CASE("--check-config is a shared service option", "[dds][systemd]") {
+TEST_CASE("every service takes the shared option --check-config", "[dds][systemd]") {
   hexapod::dds::ServiceArgs a;
   std::ostringstream out, err;
   const auto rc = hexapod::dds::parseServiceArgs(

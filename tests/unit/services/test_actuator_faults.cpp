@@ -3,6 +3,7 @@
 // brakes hold, the controller follows into its safe state; clear + enable + a move work
 // afterwards. Garbage commands from a second writer are refused and counted, none reaches the
 // driver; a command older than one hardware cycle is dropped.
+#include "hexapod/plant/brake_bound.hpp"
 #include "loop_fixture.hpp"
 
 #include <catch2/catch.hpp>
@@ -25,24 +26,14 @@ struct Run {
   double bound_m = 0, bound_rad = 0;  // the model's bound (docs/faults.md)
 };
 
-/// The model's bound of the excursion before the brakes bite. The drive's force on leg n
-/// changes by dF at the fault; until the brake locks the motor (t_d: the faulty cycles; the
-/// model's brake bites at once) the motor (reflected mass m_r on the series spring k, the
-/// payload's side held) moves by at most dF/k (1 - cos(w t_d)), w = sqrt(k / m_r), damping and
-/// friction only reduce it (w t_d < pi). Locked there, the leg's spring carries its load again
-/// only when the payload has followed by that length: the pose moves by J^-1 e_n delta, and
-/// the payload's modes (tens of Hz, slow against t_d) overshoot that step at most twice. Plus
-/// the motion at the fault's speed during t_d.
+/// The model's bound (plant::brakeBound, docs/actuator_faults.md) for the fault's force change
+/// on leg n, acting for the faulty cycles.
 void bound(Run& r, const plant::Plant& plant, const Pose& at_fault, double dF, int n,
            const Vector6d& twist, int faulty_cycles) {
-  const auto& a = plant.params().actuator;
-  const double td = 1e-3 * faulty_cycles;
-  const double w = std::sqrt(a.stiffness / a.reflected_mass);
-  const double delta = std::abs(dF) / a.stiffness * (1 - std::cos(std::min(w * td, M_PI)));
-  const Matrix6d J = lengthJacobian(plant.params().actuators, at_fault);
-  const Vector6d col = J.inverse().col(n);
-  r.bound_m = 2 * col.head<3>().norm() * delta + twist.head<3>().norm() * td;
-  r.bound_rad = 2 * col.tail<3>().norm() * delta + twist.tail<3>().norm() * td;
+  const plant::BrakeBound b = plant::brakeBound(plant.params().actuator, plant.params().actuators,
+                                                at_fault, n, dF, twist, 1e-3 * faulty_cycles);
+  r.bound_m = b.translation_m;
+  r.bound_rad = b.rotation_rad;
 }
 
 /// Enabled and moving (a 50 um ramp in x, 20 urad about y), the fault at step 0.
@@ -60,10 +51,8 @@ Run injectWhileMoving(Loop& loop, plant::ActuatorFault kind, double value) {
   const Pose at_fault = loop.sim.plant().truePose();
   const Vector6d twist = loop.sim.plant().trueTwist();
   const double f = loop.sim.plant().driveForces()(1);
-  const double dF = kind == plant::ActuatorFault::Dead        ? f
-                    : kind == plant::ActuatorFault::Partial   ? f * (1 - value)
-                    : kind == plant::ActuatorFault::Saturated ? value - f
-                                                              : 0;
+  const double dF =
+      plant::faultForceChange(kind, value, f, loop.sim.plant().params().actuator.force_limit);
   loop.sim.plant().injectActuatorFault(1, kind, value);  // hexapod_sim: before the step
   Run r;
   for (int k = 1; k <= 1000; ++k) {

@@ -9,6 +9,7 @@
 #include "hexapod/dds/mailbox.hpp"
 #include "hexapod/dds/service.hpp"
 #include "hexapod/plant/plant.hpp"
+#include "sim_config.hpp"
 #include "sim_cycle.hpp"
 
 #include <atomic>
@@ -18,14 +19,6 @@
 
 namespace hexapod::services {
 
-struct HexapodSimParams {
-  plant::PlantParams plant;
-  double rate_hz = 1000;
-  double lockstep_resend_ms = 50;
-  double drive_timeout_ms = 5;
-};
-
-HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::ServiceContext& ctx);
 /// The log name of a fault kind ("sensor stuck", "clear", ...).
 const char* faultName(msg::SimFaultKind k) noexcept;
 

@@ -55,27 +55,40 @@ bool command(dds::Monitor& m, msg::CommandKind kind, double dz, std::string& why
   return true;
 }
 
-bool ready(dds::Monitor& m, const std::vector<std::string>& services, std::string& why) {
-  if (!m.waitReady(services, std::chrono::seconds(60))) {
-    why = "the system did not come up (Health of every service and the loop topics)";
-    return false;
+const std::vector<std::string> kLoop = {"hexapod_sim", "encoder_io",  "state_estimator",
+                                        "controller",  "actuator_io", "trajectory_planner"};
+
+// What both scenarios start with: this participant (the TCS monitor and the observer), the
+// system up (Health of every service in `services` and the loop topics) and enabled.
+struct Probe {
+  explicit Probe(const Options& o)
+      : node({o.domain, o.profile, "hexapod.participant", "fault-probe", 0}), m(node), obs(node) {}
+  bool enable(const std::vector<std::string>& services, std::string& why) {
+    if (!m.waitReady(services, std::chrono::seconds(60))) {
+      why = "the system did not come up (Health of every service and the loop topics)";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery stalls the loop briefly
+    return command(m, msg::CMD_ENABLE, 0, why);
   }
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery stalls the loop briefly
-  return true;
-}
+  /// The newest Health of `service` (default: STATE_STARTING when none came).
+  msg::Health health(const char* service) {
+    const auto h = m.health();
+    const auto it = h.find(service);
+    return it == h.end() ? msg::Health{} : it->second;
+  }
+  dds::Node node;
+  dds::Monitor m;
+  Observer obs;
+};
 
 int runNet(const Options& o) {
   Result r{o.name, "realtime"};
-  dds::Node node({o.domain, o.profile, "hexapod.participant", "fault-probe", 0});
-  dds::Monitor m(node);
-  Observer obs(node);
+  Probe p(o);
+  auto& m = p.m;
+  auto& obs = p.obs;
   std::string why;
-  if (!ready(m,
-             {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-              "trajectory_planner"},
-             why) ||
-      !command(m, msg::CMD_ENABLE, 0, why))
-    return r.print("not run: " + why);
+  if (!p.enable(kLoop, why)) return r.print("not run: " + why);
 
   msg::HexapodCommand mv;
   mv.kind(msg::CMD_MOVE_RELATIVE);
@@ -103,14 +116,9 @@ int runNet(const Options& o) {
       },
       std::chrono::seconds(3));
   const Window w = obs.disarm();
-  const auto state_of = [&](const char* service) {
-    const auto h = m.health();
-    const auto it = h.find(service);
-    return it == h.end() ? msg::STATE_STARTING : it->second.state();
-  };
   // Latched: the controller holds in FAULT (its safe state) at the end of the window; else the
   // fault was carried through, with or without short holds (a stale input resumes < 250 ms).
-  const bool latched = state_of("controller") == msg::STATE_FAULT;
+  const bool latched = p.health("controller").state() == msg::STATE_FAULT;
   if (std::system(o.heal.c_str()) != 0) return r.print("heal failed: the network stays faulty");
 
   std::string note;
@@ -171,22 +179,15 @@ int runNet(const Options& o) {
 
 int runDisk(const Options& o) {
   Result r{o.name, "realtime"};
-  dds::Node node({o.domain, o.profile, "hexapod.participant", "fault-probe", 0});
-  dds::Monitor m(node);
-  Observer obs(node);
+  Probe p(o);
+  auto& m = p.m;
+  auto& obs = p.obs;
   std::string why;
-  if (!ready(m,
-             {"hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-              "trajectory_planner", "recorder"},
-             why) ||
-      !command(m, msg::CMD_ENABLE, 0, why))
-    return r.print("not run: " + why);
+  std::vector<std::string> services = kLoop;
+  services.push_back("recorder");
+  if (!p.enable(services, why)) return r.print("not run: " + why);
   std::this_thread::sleep_for(std::chrono::seconds(1));
-  auto recorder = [&] {
-    const auto h = m.health();
-    const auto it = h.find("recorder");
-    return it == h.end() ? msg::Health{} : it->second;
-  };
+  auto recorder = [&] { return p.health("recorder"); };
   if (recorder().state() != msg::STATE_ENABLED) return r.print("not run: recorder not recording");
 
   const auto frac = [](const dds::LoopStats& s) {
@@ -230,9 +231,7 @@ int runDisk(const Options& o) {
   const std::string text = recorder().text().to_string();
   std::this_thread::sleep_for(std::chrono::seconds(2));  // the loop while the disk is full
   const dds::LoopStats during = m.loopStats();
-  const auto h = m.health();
-  const auto ctl = h.find("controller");
-  const bool loop_enabled = ctl != h.end() && ctl->second.state() == msg::STATE_ENABLED;
+  const bool loop_enabled = p.health("controller").state() == msg::STATE_ENABLED;
   const Window w = obs.disarm();
 
   std::filesystem::remove(o.fill);

@@ -32,4 +32,4 @@ hexapod_cli_docs(hexapod-bench)
 # Issue 13's fault matrix on the running system (faults/: runner, observer, measurement, fuzzer).
 hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/scenarios.cpp
   faults/system.cpp faults/observer.cpp faults/measure.cpp faults/fuzz.cpp process.cpp
-  LIBS hexapod::dds hexapod::config)
+  LIBS hexapod::dds hexapod::config hexapod::plant hexapod::sim_config)

@@ -1,11 +1,15 @@
 #include "measure.hpp"
 
+#include "hexapod/kinematics/pose.hpp"
+#include "hexapod/plant/brake_bound.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 namespace hexapod::bench::faults {
 
@@ -119,7 +123,8 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   auto firstLasting = [&](const std::vector<BrakeRec>& recs, std::uint64_t shift) {
     std::vector<BrakeRec> v;
     for (const auto& r : recs)
-      if (after(r, r.seq + shift)) v.push_back(BrakeRec{r.seq + shift, r.recv_ns, r.brake});
+      if (after(r, r.seq + shift))
+        v.push_back(BrakeRec{r.seq + shift, r.recv_ns, r.brake, r.force_n});
     auto key = [&](const BrakeRec& r) { return inj.lockstep ? r.seq * 1'000'000 : r.recv_ns; };
     std::stable_sort(v.begin(), v.end(),
                      [&](const BrakeRec& a, const BrakeRec& b) { return key(a) < key(b); });
@@ -222,6 +227,66 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     held_why = fmt::format("moved {:.1f} um / {:.1f} urad while braked", hold_um, hold_urad);
   if (!held_why.empty()) f.why = f.why.empty() ? held_why : held_why + "; " + f.why;
   return f;
+}
+
+namespace {
+Pose toPose(const PoseRec& r) {
+  Pose p;
+  p.position = r.position;
+  p.rotation = r.rotation.normalized();
+  return p;
+}
+}  // namespace
+
+ActuatorBound actuatorBound(const Series& s, const Figures& f, const plant::PlantParams& plant,
+                            plant::ActuatorFault kind, double value, int leg, double period_s) {
+  ActuatorBound b;
+  if (!f.detected || f.inject_seq < 2) {
+    b.why = "no bound: the fault was not detected";
+    return b;
+  }
+  const auto truth = bySeq(s.truth);
+  std::map<std::uint64_t, const BrakeRec*> status;
+  for (const auto& r : s.status) status.emplace(r.seq, &r);
+  // The last sample before the faulty step: the drive force the fault changes, the pose the
+  // bound is about, and (with the one before) the platform's velocity then.
+  const auto at = truth.find(f.inject_seq - 1), before = truth.find(f.inject_seq - 2);
+  const auto st = status.find(f.inject_seq - 1);
+  const auto safe = truth.lower_bound(f.safe_seq);
+  if (at == truth.end() || before == truth.end() || st == status.end() || safe == truth.end()) {
+    b.why = "no bound: the samples before the fault or at the safe command are missing";
+    return b;
+  }
+  const Pose fault_pose = toPose(at->second);
+  const Vector6d twist = difference(fault_pose, toPose(before->second)) / period_s;
+  b.force_n = st->second->force_n[static_cast<std::size_t>(leg)];
+  b.fault_ms = static_cast<double>(f.safe_seq - f.inject_seq) * period_s * 1e3;
+  try {
+    b.change_n = plant::faultForceChange(kind, value, b.force_n, plant.actuator.force_limit);
+    const plant::BrakeBound m = plant::brakeBound(plant.actuator, plant.actuators, fault_pose, leg,
+                                                  b.change_n, twist, b.fault_ms * 1e-3);
+    b.model_um = m.translation_m * 1e6;
+    b.model_urad = m.rotation_rad * 1e6;
+  } catch (const std::invalid_argument& e) {
+    b.why = std::string("no bound: ") + e.what();
+    return b;
+  }
+  // The bench's references are not the pose at the fault: the plan before the safe command,
+  // the pose at it afterwards. Each is off the fault's pose by what is measured here, so the
+  // excursion against them is within the model's bound plus the largest of those offsets.
+  std::map<std::uint64_t, PoseRec> plan;
+  for (const auto& r : s.setpoint) plan[r.seq] = r;
+  auto offset = [&](const PoseRec& ref) {
+    b.offset_um = std::max(b.offset_um, distanceM(ref, at->second) * 1e6);
+    b.offset_urad = std::max(b.offset_urad, angleRad(ref, at->second) * 1e6);
+  };
+  offset(safe->second);
+  for (std::uint64_t seq = f.inject_seq; seq < f.safe_seq; ++seq)
+    if (const PoseRec* ref = planAt(plan, seq)) offset(*ref);
+  b.bound_um = b.model_um + b.offset_um;
+  b.bound_urad = b.model_urad + b.offset_urad;
+  b.ok = true;
+  return b;
 }
 
 }  // namespace hexapod::bench::faults

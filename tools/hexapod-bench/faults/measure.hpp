@@ -20,6 +20,7 @@
 //   held       for 1 s from the safe sample every amplifier status is braked (the drive's brake
 //              when the simulator is down) and the true pose stays within 10 um / 10 urad of
 //              where it was at the safe sample.
+#include "hexapod/plant/plant.hpp"
 #include "observer.hpp"
 
 #include <cstdint>
@@ -62,5 +63,24 @@ void excursionFromPlan(const Series& s, std::uint64_t from_seq, std::uint64_t to
 /// it on (the fuzzed scenario, holding: garbage must move nothing). False when that sample is
 /// missing.
 bool excursionFromPose(const Series& s, std::uint64_t from_seq, double& um, double& urad);
+
+/// The actuator scenarios' goal: the model's bound of the excursion before the brakes bite
+/// (plant::brakeBound, docs/actuator_faults.md) for the case measured: the force the faulty
+/// drive delivered in the step before the fault (SimActuatorStatus), the pose and velocity
+/// then (SimTruth), the fault time = the steps from the injection to the braked status (the
+/// model's brake bites at once), the plant the simulator runs. `bound_*` adds the largest
+/// offset of the bench's references (the plan until the safe command, the pose at it after)
+/// from the pose at the fault, so the measured excursion can be held against it.
+struct ActuatorBound {
+  bool ok = false;
+  double force_n = 0, change_n = 0, fault_ms = 0;
+  double model_um = 0, model_urad = 0;    // about the pose at the fault
+  double offset_um = 0, offset_urad = 0;  // the references' offset from it
+  double bound_um = 0, bound_urad = 0;    // model + offset
+  std::string why;                        // !ok: why there is no bound
+};
+
+ActuatorBound actuatorBound(const Series& s, const Figures& f, const plant::PlantParams& plant,
+                            plant::ActuatorFault kind, double value, int leg, double period_s);
 
 }  // namespace hexapod::bench::faults

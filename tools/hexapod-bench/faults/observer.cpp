@@ -66,14 +66,14 @@ struct Observer::Impl {
     r_status = node.reader<msg::SimActuatorStatus>(
         topic::kSimActuatorStatus, qos::kMonitor,
         [this](const msg::SimActuatorStatus& a, const dds::fdds::SampleInfo&) {
-          const BrakeRec r{a.header().source_seq(), steadyNs(), a.brake_engaged()};
+          const BrakeRec r{a.header().source_seq(), steadyNs(), a.brake_engaged(), a.force_n()};
           std::lock_guard<std::mutex> l(m);
           s.status.push_back(r);
         });
     r_drive = node.reader<msg::SimActuatorDrive>(
         topic::kSimActuatorDrive, qos::kMonitor,
         [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) {
-          const BrakeRec r{d.header().source_seq(), steadyNs(), d.brake()};
+          const BrakeRec r{d.header().source_seq(), steadyNs(), d.brake(), d.force_n()};
           std::lock_guard<std::mutex> l(m);
           s.drive.push_back(r);
         });

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -30,6 +31,7 @@ struct PoseRec {
 struct BrakeRec {
   std::uint64_t seq = 0, recv_ns = 0;
   bool brake = false;
+  std::array<double, 6> force_n{};  // status: the force each drive delivers; drive: the demand
 };
 
 struct CommandRec {

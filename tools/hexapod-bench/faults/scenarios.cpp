@@ -7,6 +7,7 @@
 #include "../process.hpp"
 #include "fuzz.hpp"
 #include "measure.hpp"
+#include "sim_config.hpp"
 #include "system.hpp"
 
 #include <fmt/core.h>
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 namespace hexapod::bench::faults {
@@ -87,15 +89,39 @@ namespace {
 
 constexpr unsigned kChannel = 2;  // the channel every sensor / actuator fault goes to
 
+plant::ActuatorFault actuatorFault(msg::SimFaultKind k) {
+  switch (k) {
+    case msg::FAULT_ACTUATOR_DEAD:
+      return plant::ActuatorFault::Dead;
+    case msg::FAULT_ACTUATOR_SATURATED:
+      return plant::ActuatorFault::Saturated;
+    case msg::FAULT_ACTUATOR_PARTIAL:
+      return plant::ActuatorFault::Partial;
+    default:
+      return plant::ActuatorFault::None;
+  }
+}
+
+// The plant the simulator of this system runs (its config file, as started).
+services::HexapodSimParams simParams(const FaultSystem& sys) {
+  return services::loadHexapodSimParams(dds::serviceConfig(sys.options(), "hexapod_sim"));
+}
+
 void addNote(Result& r, const std::string& s) {
   if (s.empty()) return;
   r.note += (r.note.empty() ? "" : "; ") + s;
 }
 
 // Enabled, moving, `fraction` of the planned move done: returns the planned duration (s).
-double startMoving(FaultSystem& sys, const RunOptions& o, double fraction) {
+double startMoving(FaultSystem& sys, const RunOptions& o, double fraction, Result& r) {
   std::string why;
-  if (!sys.enable(why)) throw std::runtime_error(why);
+  if (!sys.enable(why)) {
+    // In real time a host stall before the injection (50 ms on a loaded machine) can latch a
+    // service: that is not the scenario's fault, so clear it once (noted) and enable again.
+    std::string again;
+    if (!sys.clearAndEnable(again)) throw std::runtime_error(why + "; after a clear: " + again);
+    addNote(r, "start-up: " + why + "; cleared and enabled again before the injection");
+  }
   if (!sys.setSpeed(o.speed_mps))
     throw std::runtime_error(fmt::format("SET_LIMITS {} m/s refused", o.speed_mps));
   sys.observer().clear();
@@ -130,7 +156,7 @@ void fromFigures(Result& r, const Figures& f) {
 }
 
 void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, Result& r) {
-  startMoving(sys, o, 0.3);
+  startMoving(sys, o, 0.3, r);
   const std::uint64_t wall = dds::wallNs(), seq = sys.observer().lastTruthSeq();
   sys.observer().inject(s.fault, kChannel, s.value);
   // Detection window 2 s of simulated time, then the 1 s hold, both in steps.
@@ -139,8 +165,30 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
   inj.lockstep = true;
   (s.kind == Kind::Sensor ? inj.sensor_mask : inj.actuator_mask) = 1u << kChannel;
   inj.period_s = sys.periodS();
-  const Figures f = measure(sys.observer().snapshot(), inj);
+  const Series series = sys.observer().snapshot();
+  const bool actuator = s.kind == Kind::Actuator;
+  // An actuator fault's goal is the model's bound for the case measured (the 5000 kg payload
+  // moves beyond 10 um before the brakes bite: docs/actuator_faults.md): `held` asks braked for
+  // the hold and, below, the whole excursion within that bound.
+  constexpr double kNoBound = std::numeric_limits<double>::infinity();
+  Figures f = actuator ? measure(series, inj, 1.0, kNoBound, kNoBound) : measure(series, inj);
   const std::uint64_t measured = dds::wallNs();
+  if (actuator && f.held) {
+    const ActuatorBound b = actuatorBound(series, f, simParams(sys).plant, actuatorFault(s.fault),
+                                          s.value, static_cast<int>(kChannel), sys.periodS());
+    if (!b.ok) {
+      f.held = false;
+      addNote(r, b.why);
+    } else {
+      f.held = f.excursion_um <= b.bound_um && f.excursion_urad <= b.bound_urad;
+      addNote(r,
+              fmt::format("bound {:.1f} um / {:.1f} urad (the model's {:.1f} / {:.1f} for {:.0f} "
+                          "N -> {:+.0f} N over {:.0f} ms, + the references' offset {:.1f} / "
+                          "{:.1f}){}",
+                          b.bound_um, b.bound_urad, b.model_um, b.model_urad, b.force_n, b.change_n,
+                          b.fault_ms, b.offset_um, b.offset_urad, f.held ? "" : ": EXCEEDED"));
+    }
+  }
   fromFigures(r, f);
   r.late = f.detected && f.detect_ms > s.detect_goal_ms;
   if (r.late)
@@ -152,7 +200,7 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
 
 void runProcessFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, Result& r) {
   r.clock = "realtime";
-  startMoving(sys, o, 0.3);
+  startMoving(sys, o, 0.3, r);
   const std::uint64_t wall = dds::wallNs(), t0 = steadyNs();
   if (s.kind == Kind::Kill) {
     sys.group().signal(s.service, SIGKILL);
@@ -193,24 +241,45 @@ void runFuzz(FaultSystem& sys, Result& r) {
   const FuzzCounts sent = fuzzLoopTopics(sys, 1.0);
   sys.waitSteps(sys.observer().lastTruthSeq(), 500, 30);
   const Series series = sys.observer().snapshot();
-  const std::uint64_t measured = dds::wallNs();
   double um = 0, urad = 0;
   if (!excursionFromPose(series, seq, um, urad)) addNote(r, "no true pose during the fuzzing");
   r.excursion_um = um;
   r.excursion_urad = urad;
   const bool braked = std::any_of(series.status.begin(), series.status.end(),
                                   [&](const BrakeRec& b) { return b.seq >= seq && b.brake; });
-  // None applied: the platform did not move. Whether each sample was refused and counted is
-  // the services' count (not published yet: see the note).
+  // None applied: the platform did not move.
   r.detected = um <= 10 && urad <= 10;
   r.held = r.detected;
   r.detect_ms = 0;
-  addNote(r, fmt::format("sent {} Setpoint, {} PlatformState, {} ActuatorCommand garbage samples "
-                         "while holding; refusal counters not published by the services yet: "
-                         "detected means none applied: the true pose stays within 10 um / 10 urad",
-                         sent.setpoint, sent.state, sent.command));
   if (braked) addNote(r, "the loop braked during the fuzzing (a garbage sample faulted it)");
-  finish(sys, r, wall, measured);
+  r.recovered = sys.recover(why);
+  if (!r.recovered) addNote(r, why);
+  // Recorded: each service's refusal count of the topic it reads (the controller: Setpoint and
+  // PlatformState; actuator_io: ActuatorCommand) in the recording, from the fuzzing on (its
+  // Health reports at most once a second, so the last count may come after the measurement;
+  // the recovery refuses nothing). The counts are totals since start; the estimator's (it reads
+  // SensorLengths, not fuzzed) is shown too.
+  const RecordedRefusals n = sys.recordedRefusals(wall, std::numeric_limits<std::uint64_t>::max());
+  r.recorded = n.read && n.setpoints > 0 && n.states > 0 && n.commands > 0;
+  addNote(r, fmt::format("sent {} Setpoint, {} PlatformState, {} ActuatorCommand garbage samples "
+                         "while holding; {}recorded refusals: controller {} setpoints, {} states; "
+                         "actuator_io {} commands; state_estimator {} sensor samples",
+                         sent.setpoint, sent.state, sent.command,
+                         n.read ? "" : "(the recording could not be read) ", n.setpoints, n.states,
+                         n.commands, n.sensor_samples));
+  // Sent but not refused: applied, or lost on the way (best effort). A well-formed FORCE command
+  // for the current cycle with finite forces in range from state 1 passes every content check
+  // (docs/actuator_faults.md: only DDS ownership would tell it from the controller's).
+  const auto unrefused = [](std::uint64_t sent_n, std::uint64_t refused) {
+    return sent_n > refused ? sent_n - refused : 0;
+  };
+  const std::uint64_t through = unrefused(sent.setpoint, n.setpoints) +
+                                unrefused(sent.state, n.states) +
+                                unrefused(sent.command, n.commands);
+  if (through > 0)
+    addNote(r, fmt::format("not refused (applied or lost): {} setpoints, {} states, {} commands",
+                           unrefused(sent.setpoint, n.setpoints), unrefused(sent.state, n.states),
+                           unrefused(sent.command, n.commands)));
 }
 
 // A runnable of the inject part (network namespaces, small filesystem): its last stdout line
@@ -232,7 +301,9 @@ void runExternal(const Scenario& s, const RunOptions& o, Result& r) {
   }
   fs::create_directories(o.dir);
   const std::string out = o.dir + "/" + s.name + ".out";
-  const int rc = proc::waitFor(proc::spawn({runnable.string(), s.name}, out), nullptr, 600);
+  const int rc = proc::waitFor(
+      proc::spawn({runnable.string(), s.name, "--domain", std::to_string(o.domain)}, out), nullptr,
+      600);
   std::ifstream in(out);
   std::string line, last;
   while (std::getline(in, line))

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <stdexcept>
 #include <thread>
 
@@ -108,6 +109,16 @@ bool FaultSystem::enable(std::string& why) {
   return true;
 }
 
+bool FaultSystem::clearAndEnable(std::string& why) {
+  msg::CommandAck a;
+  // CLEAR_FAULT (FAULT -> DISABLED; rejected when not in FAULT), then DISABLE so the ENABLE
+  // below is an edge the controller sees (its latched fault clears on it).
+  command(msg::CMD_CLEAR_FAULT, {msg::ACK_COMPLETED, msg::ACK_REJECTED}, 5, &a);
+  command(msg::CMD_DISABLE, {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED}, 30, &a);
+  std::this_thread::sleep_for(200ms);
+  return enable(why);
+}
+
 bool FaultSystem::setSpeed(double mps) {
   msg::HexapodCommand c;
   c.kind(msg::CMD_SET_LIMITS);
@@ -157,16 +168,11 @@ bool FaultSystem::recover(std::string& why) {
     return false;
   }
   std::this_thread::sleep_for(500ms);
-  msg::CommandAck a;
-  // CLEAR_FAULT (FAULT -> DISABLED; rejected when not in FAULT), then DISABLE so the ENABLE
-  // below is an edge the controller sees (its latched fault clears on it).
-  command(msg::CMD_CLEAR_FAULT, {msg::ACK_COMPLETED, msg::ACK_REJECTED}, 5, &a);
-  command(msg::CMD_DISABLE, {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED}, 30, &a);
-  std::this_thread::sleep_for(200ms);
-  if (!enable(why)) {
+  if (!clearAndEnable(why)) {
     why = "recover: " + why;
     return false;
   }
+  msg::CommandAck a;
   std::uint64_t id = 0;
   move_sign_ = -move_sign_;
   if (startMove({0.5e-3 * move_sign_, 0, 0}, &id) < 0) {
@@ -181,20 +187,66 @@ bool FaultSystem::recover(std::string& why) {
   return true;
 }
 
+void FaultSystem::stopRecorder() {
+  if (recorder_stopped_) return;
+  recorder_stopped_ = true;
+  group_.signal("recorder", SIGTERM);
+  if (group_.wait("recorder", 20s) < 0) group_.signal("recorder", SIGKILL);
+}
+
+bool FaultSystem::exportTopic(const std::string& topic, const std::string& out) {
+  stopRecorder();  // its segments closed
+  const pid_t pid =
+      proc::spawn({dds::executableDir() + "/hexapod-log", "export", setup_.dir + "/rec", "--topic",
+                   topic, "--format", "jsonl", "--no-progress", "-o", out},
+                  out + ".log");
+  return proc::waitFor(pid, nullptr, 120) == 0;
+}
+
+RecordedRefusals FaultSystem::recordedRefusals(std::uint64_t after_wall_ns,
+                                               std::uint64_t before_wall_ns) {
+  RecordedRefusals r;
+  auto inWindow = [&](const nlohmann::json& j) {
+    const auto t = j.value("reception_ns", std::uint64_t{0});
+    return t >= after_wall_ns && t < before_wall_ns;
+  };
+  auto lines = [&](const std::string& topic, const std::string& file, auto&& each) {
+    if (!exportTopic(topic, file)) return false;
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_object() && inWindow(j)) each(j);
+    }
+    return true;
+  };
+  // The counts are totals since the service started: the largest one recorded in the window.
+  const std::regex controller(R"(refused (\d+) setpoints, (\d+) states)");
+  const std::regex estimator(R"(refused (\d+) sensor samples)");
+  r.read = lines("hexapod/Health", setup_.dir + "/health.jsonl", [&](const nlohmann::json& j) {
+    const std::string text = j.value("text", std::string{});
+    std::smatch m;
+    if (std::regex_search(text, m, controller)) {
+      r.setpoints = std::max(r.setpoints, static_cast<std::uint64_t>(std::stoull(m[1].str())));
+      r.states = std::max(r.states, static_cast<std::uint64_t>(std::stoull(m[2].str())));
+    } else if (std::regex_search(text, m, estimator)) {
+      r.sensor_samples =
+          std::max(r.sensor_samples, static_cast<std::uint64_t>(std::stoull(m[1].str())));
+    }
+  });
+  r.read = lines("hexapod/ActuatorFeedback", setup_.dir + "/feedback.jsonl",
+                 [&](const nlohmann::json& j) {
+                   r.commands = std::max(r.commands, j.value("refused", std::uint64_t{0}));
+                 }) &&
+           r.read;
+  return r;
+}
+
 bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns,
                            std::string& what) {
   auto inWindow = [&](const nlohmann::json& j) {
     const auto t = j.value("reception_ns", std::uint64_t{0});
     return t >= after_wall_ns && t < before_wall_ns;
-  };
-  group_.signal("recorder", SIGTERM);
-  if (group_.wait("recorder", 20s) < 0) group_.signal("recorder", SIGKILL);
-  const std::string log = dds::executableDir() + "/hexapod-log";
-  auto exportTopic = [&](const std::string& topic, const std::string& out) {
-    const pid_t pid = proc::spawn({log, "export", setup_.dir + "/rec", "--topic", topic, "--format",
-                                   "jsonl", "--no-progress", "-o", out},
-                                  out + ".log");
-    return proc::waitFor(pid, nullptr, 120) == 0;
   };
   const std::string health = setup_.dir + "/health.jsonl";
   if (exportTopic("hexapod/Health", health)) {
@@ -204,7 +256,9 @@ bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::uint64_t before_wal
       const auto j = nlohmann::json::parse(line, nullptr, false);
       if (!j.is_object() || !j.contains("service") || !j.contains("state")) continue;
       const std::string service = j["service"].is_string() ? j["service"].get<std::string>() : "";
-      if (service == "recorder" || service == "hexapod_sim") continue;
+      // The recorder's own Health is not the loop's; the simulated hardware's counts (its
+      // amplifiers' watchdog: "drive silent").
+      if (service == "recorder") continue;
       if (!inWindow(j)) continue;
       const std::string state = j["state"].dump(), reason = j["reason"].dump();
       const bool fault = state.find("FAULT") != std::string::npos;

@@ -22,6 +22,14 @@ struct SystemSetup {
   std::string log_level = "info";
 };
 
+/// The services' refusal counters as recorded (their Health text and ActuatorFeedback.refused).
+struct RecordedRefusals {
+  bool read = false;                        // both topics exported from the recording
+  std::uint64_t setpoints = 0, states = 0;  // controller: "refused N setpoints, M states"
+  std::uint64_t sensor_samples = 0;         // state_estimator: "refused N sensor samples"
+  std::uint64_t commands = 0;               // actuator_io: ActuatorFeedback.refused
+};
+
 class FaultSystem {
  public:
   explicit FaultSystem(SystemSetup setup);
@@ -33,6 +41,8 @@ class FaultSystem {
   /// with a valid estimate. Throws with the reason when it does not come up.
   void start();
   bool enable(std::string& why);
+  /// CLEAR_FAULT, DISABLE (so that the enable is an edge), then enable().
+  bool clearAndEnable(std::string& why);
   /// SET_LIMITS: the pivot's translation velocity limit (m/s); false when refused.
   bool setSpeed(double mps);
   /// Starts a relative move (m); returns the planned duration (s), or < 0 when not accepted.
@@ -50,6 +60,8 @@ class FaultSystem {
   /// with a reason (controller, actuator_io, state_estimator, encoder_io, trajectory_planner),
   /// else an ActuatorCommand with a fault code or input_stale. `what` says which was found.
   bool recorded(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns, std::string& what);
+  /// The largest refusal counts recorded between the two wall times (stops the recorder).
+  RecordedRefusals recordedRefusals(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns);
 
   dds::Monitor& monitor() { return *monitor_; }
   Observer& observer() { return *observer_; }
@@ -62,7 +74,11 @@ class FaultSystem {
   bool command(msg::CommandKind kind, std::initializer_list<msg::AckResult> results,
                double timeout_s, msg::CommandAck* ack = nullptr,
                const std::array<double, 3>& by_m = {0, 0, 0});
+  void stopRecorder();
+  /// hexapod-log export of one topic of the recording (the recorder stopped first) as JSONL.
+  bool exportTopic(const std::string& topic, const std::string& out);
   SystemSetup setup_;
+  bool recorder_stopped_ = false;
   dds::SystemOptions options_;
   dds::ProcessGroup group_;
   std::unique_ptr<dds::Node> node_;

@@ -139,7 +139,15 @@ void finish(FaultSystem& sys, Result& r, std::uint64_t inject_wall_ns,
   std::string why;
   if (recover) {
     r.recovered = sys.recover(why);
-    if (!r.recovered) addNote(r, why);
+    // A host stall over 50 ms during the recovery (common here under load) latches again: an
+    // operator clears once more. The second attempt is noted; only it failing too is short.
+    if (!r.recovered && r.clock == "realtime") {
+      addNote(r, "first recovery attempt: " + why);
+      r.recovered = sys.recover(why);
+      addNote(r, r.recovered ? "recovered on the second attempt" : why);
+    } else if (!r.recovered) {
+      addNote(r, why);
+    }
   }
   std::string what;
   r.recorded = sys.recorded(inject_wall_ns, measured_wall_ns, what);

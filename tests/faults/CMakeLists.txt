@@ -48,6 +48,11 @@ foreach(name IN LISTS _faults_lockstep _faults_cross_check _faults_realtime _fau
             --dir ${CMAKE_CURRENT_BINARY_DIR}/${name})
   set_tests_properties(faults_${name} PROPERTIES LABELS faults SKIP_RETURN_CODE 77 TIMEOUT 180)
 endforeach()
+# Two real-time systems side by side on 2 cores stall each other past the loop's 50 ms latch:
+# one at a time (next to a lockstep one).
+foreach(name IN LISTS _faults_realtime _faults_root)
+  set_tests_properties(faults_${name} PROPERTIES RESOURCE_LOCK hexapod_faults_realtime)
+endforeach()
 foreach(name IN LISTS _faults_cross_check)
   set_tests_properties(faults_${name} PROPERTIES ENVIRONMENT HEXAPOD_DEPLOY_DIR=${_faults_deploy})
 endforeach()

@@ -20,9 +20,16 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
+// A recorded sample's time is its writer's (source_ns: the same host's wall clock), not the
+// recorder's reception: a recorder that lags under load receives it later.
+bool inRecordedWindow(const nlohmann::json& j, std::uint64_t after_ns, std::uint64_t before_ns) {
+  const auto t = j.value("source_ns", j.value("reception_ns", std::uint64_t{0}));
+  return t >= after_ns && t < before_ns;
+}
+
 const std::vector<std::string> kLoop = {"hexapod_sim",     "actuator_io", "controller",
                                         "state_estimator", "encoder_io",  "trajectory_planner"};
-}
+}  // namespace
 
 FaultSystem::FaultSystem(SystemSetup setup) : setup_(std::move(setup)) {
   options_.domain_id = setup_.domain;
@@ -69,6 +76,18 @@ void FaultSystem::start() {
           10s))
     throw std::runtime_error("no valid estimate within 10 s (logs in " + options_.log_dir + ")");
   std::this_thread::sleep_for(2000ms);  // discovery settles (system_fixture.hpp says why)
+  // The recorder records the loop (its Health.cycles counts the samples it took): on a loaded
+  // machine its discovery of the loop's writers can lag the loop's by seconds, and a fault
+  // injected before would not be in the recording.
+  auto recorded_samples = [&]() -> std::uint64_t {
+    const auto h = monitor_->health();
+    const auto it = h.find("recorder");
+    return it == h.end() ? 0 : it->second.cycles();
+  };
+  const std::uint64_t c0 = recorded_samples();
+  if (!dds::Monitor::waitUntil([&] { return recorded_samples() > c0 + 3000; }, 20s))
+    throw std::runtime_error("the recorder took no loop samples within 20 s (logs in " +
+                             options_.log_dir + ")");
 }
 
 bool FaultSystem::command(msg::CommandKind kind, std::initializer_list<msg::AckResult> results,
@@ -207,8 +226,7 @@ RecordedRefusals FaultSystem::recordedRefusals(std::uint64_t after_wall_ns,
                                                std::uint64_t before_wall_ns) {
   RecordedRefusals r;
   auto inWindow = [&](const nlohmann::json& j) {
-    const auto t = j.value("reception_ns", std::uint64_t{0});
-    return t >= after_wall_ns && t < before_wall_ns;
+    return inRecordedWindow(j, after_wall_ns, before_wall_ns);
   };
   auto lines = [&](const std::string& topic, const std::string& file, auto&& each) {
     if (!exportTopic(topic, file)) return false;
@@ -245,8 +263,7 @@ RecordedRefusals FaultSystem::recordedRefusals(std::uint64_t after_wall_ns,
 bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::uint64_t before_wall_ns,
                            std::string& what) {
   auto inWindow = [&](const nlohmann::json& j) {
-    const auto t = j.value("reception_ns", std::uint64_t{0});
-    return t >= after_wall_ns && t < before_wall_ns;
+    return inRecordedWindow(j, after_wall_ns, before_wall_ns);
   };
   const std::string health = setup_.dir + "/health.jsonl";
   if (exportTopic("hexapod/Health", health)) {

@@ -15,16 +15,17 @@
 // Each measures (faults/measure.hpp has the exact definitions): detect_ms (injection -> first
 // braked amplifier sample; simulated time in lockstep, wall time in real time), excursion_um /
 // excursion_urad (true pose vs the plan until then, vs the pose at the safe sample after),
-// held (braked and within 10 um / 10 urad for 1 s), recorded (hexapod-log finds the fault in
-// the recording), recovered (clear that channel / restart the process, CLEAR_FAULT, DISABLE,
-// ENABLE, a 0.5 mm move completes).
-// Prints a table, then as its last line one JSON object: scenarios, run, detected, held,
-// recorded, recovered (counts), detect_ms_max, excursion_um_max, excursion_urad_max, timer_*
-// (this machine's timer floor over the same run, tools/timer-probe), results [{name, detected,
-// detect_ms, excursion_um, excursion_urad, held, recorded, recovered, clock, run, seconds, late,
-// note}]. Exit 0 only when every scenario run was detected, held, recorded and recovered (in
-// lockstep also within its detect_ms goal: key late); 77 when the one scenario of --only could
-// not run here (ctest: skipped).
+// held (braked and within 10 um / 10 urad for 1 s; an actuator fault: the whole excursion within
+// the model's bound plant::brakeBound for the case measured), recorded (hexapod-log finds the
+// fault, or for the fuzzing the services' refusal counts, in the recording), recovered (clear that
+// channel / restart the process, CLEAR_FAULT, DISABLE, ENABLE, a 0.5 mm move completes). Prints a
+// table, then as its last line one JSON object: scenarios, run, detected, held, recorded, recovered
+// (counts), detect_ms_max, excursion_um_max, excursion_urad_max, timer_* (this machine's timer
+// floor over the same run, tools/timer-probe), results [{name, detected, detect_ms, excursion_um,
+// excursion_urad, held, recorded, recovered, clock, run, seconds, late, note}]. Exit 0 only when
+// every scenario run was detected, held, recorded and recovered (in lockstep also within its
+// detect_ms goal: key late); 77 when the one scenario of --only could not run here (ctest:
+// skipped).
 #include "bench.hpp"
 #include "hexapod/cli/app.hpp"
 #include "hexapod/cli/suggest.hpp"

@@ -1,8 +1,12 @@
 // hexapod-bench faults' measurement (tools/hexapod-bench/faults/measure.hpp) on made-up
 // series: where injection and safe command are, what detect_ms, excursion and held come to.
+#include "hexapod/plant/brake_bound.hpp"
+#include "hexapod/plant/example.hpp"
 #include "measure.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <limits>
 
 namespace hexapod::bench::faults {
 
@@ -27,7 +31,7 @@ Series series(std::uint64_t fault, std::uint64_t brake, double creep_m = 0,
     if (braked) t.position.x() = x_at_brake + creep_m * static_cast<double>(k - brake);
     if (k >= fault) t.sensor_fault = 1u << 2;
     s.truth.push_back(t);
-    s.status.push_back(BrakeRec{k, plan.recv_ns, braked});
+    s.status.push_back(BrakeRec{k, plan.recv_ns, braked, {}});
   }
   return s;
 }
@@ -99,7 +103,7 @@ TEST_CASE("fault measurement: real time, the drive's brake when the simulator is
   Series s = series(1000, 1003);
   s.status.clear();  // the simulator was killed: only actuator_io's drive is left
   for (std::uint64_t k = 0; k < 3000; ++k)
-    s.drive.push_back(BrakeRec{k, k * 1'000'000 + 500'000, k >= 1002});
+    s.drive.push_back(BrakeRec{k, k * 1'000'000 + 500'000, k >= 1002, {}});
   Injection inj;
   inj.lockstep = false;
   inj.t_ns = 1000 * 1'000'000;
@@ -108,6 +112,45 @@ TEST_CASE("fault measurement: real time, the drive's brake when the simulator is
   CHECK(f.safe_seq == 1003);  // the drive answering step 1002 takes effect in step 1003
   CHECK(f.detect_ms == Approx(2.5));
   CHECK(f.held);
+}
+
+TEST_CASE("fault measurement: an actuator fault against the model's bound", "[bench]") {
+  plant::PlantParams p;
+  p.actuators = plant::example::actuators();
+  p.sensors = plant::example::sensors();
+  p.payload = plant::example::payload();
+  p.initial_pose = plant::example::home();
+  // The platform at home moving 1 um per step along x, the drive of channel 3 (index 2) at
+  // 9600 N until the fault at step 1000, braked from step 1001; the plan 2 um ahead.
+  Series s = series(1000, 1001);
+  for (auto* v : {&s.truth, &s.setpoint})
+    for (auto& r : *v) r.position += p.initial_pose.position;
+  for (auto& r : s.setpoint) r.position.x() += 2e-6;
+  for (auto& r : s.truth) r.actuator_fault = r.sensor_fault;
+  for (auto& b : s.status) b.force_n[2] = b.seq < 1000 ? 9600 : 0;
+  Injection inj;
+  inj.actuator_mask = 1u << 2;
+  const double none = std::numeric_limits<double>::infinity();
+  const Figures f = measure(s, inj, 1.0, none, none);
+  REQUIRE(f.detected);
+  const ActuatorBound b = actuatorBound(s, f, p, plant::ActuatorFault::Dead, 0, 2, 1e-3);
+  REQUIRE(b.ok);
+  CHECK(b.force_n == 9600);
+  CHECK(b.change_n == Approx(-9600));
+  CHECK(b.fault_ms == Approx(1.0));
+  Pose at;
+  at.position = s.truth[999].position;
+  const plant::BrakeBound m = plant::brakeBound(
+      p.actuator, p.actuators, at, 2, -9600, (Vector6d() << 1e-3, 0, 0, 0, 0, 0).finished(), 1e-3);
+  CHECK(b.model_um == Approx(1e6 * m.translation_m));
+  CHECK(b.model_urad == Approx(1e6 * m.rotation_rad));
+  CHECK(b.offset_um == Approx(3.0).margin(1e-6));  // the plan 2 um ahead, one step on
+  CHECK(b.bound_um == Approx(b.model_um + b.offset_um));
+  // Without the status before the fault there is no force to bound.
+  s.status.erase(s.status.begin() + 999);
+  const ActuatorBound missing = actuatorBound(s, f, p, plant::ActuatorFault::Dead, 0, 2, 1e-3);
+  CHECK_FALSE(missing.ok);
+  CHECK(missing.why.find("missing") != std::string::npos);
 }
 
 }  // namespace hexapod::bench::faults

@@ -86,11 +86,15 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
   in.time = t;
   msg::PlatformState s;
   std::chrono::steady_clock::duration age{};
-  if (state_box_.latest(s, &age)) {
+  const bool have_state = state_box_.latest(s, &age);
+  if (have_state) {
     last_state_header_ = s.header();
     if (s.valid() && std::chrono::duration<double>(age).count() <= params_.estimate_max_age)
       in.estimate = poseOf(s.pose());
   }
+  // The lost-tracker rule in real time only: in lockstep the sensor samples pace this loop.
+  if (clock_ != dds::ClockMode::Lockstep)
+    in.estimate_age = have_state ? std::chrono::duration<double>(age).count() : INFINITY;
   msg::Health h;
   if (!controller_box_.latest(h, &age)) {
     in.controller_fault = true;

@@ -144,6 +144,7 @@ void validateConfig(const PlannerConfig& c) {
   need(positive(c.in_position_translation), "in_position_translation", "must be finite and > 0");
   need(positive(c.in_position_rotation), "in_position_rotation", "must be finite and > 0");
   need(positive(c.estimate_timeout), "estimate_timeout", "must be finite and > 0");
+  need(positive(c.lost_tracker_age), "lost_tracker_age", "must be finite and > 0");
   need(positive(c.settle_timeout), "settle_timeout", "must be finite and > 0");
   need(std::isfinite(c.controller_grace) && c.controller_grace >= 0, "controller_grace",
        "must be finite and >= 0");

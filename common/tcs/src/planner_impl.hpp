@@ -17,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <deque>
 #include <string>
 #include <utility>
@@ -104,6 +105,7 @@ struct TrackState {
 struct Observed {
   std::optional<Pose> estimate;
   double last_estimate_time = 0;
+  double lost_since = NAN;  ///< planner time the lost-tracker condition began (NAN: not lost)
   double enabled_at = 0;
   bool controller_fault = false;
   std::string controller_text;

@@ -32,8 +32,21 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
       seen.controller_fault &&
       (!in.controller_report_time || *in.controller_report_time >= seen.enabled_at);
 
+  // In motion the plan must not run on without the tracker (issue 13, network partition):
+  // judged on the arrival age, not on the 0.1 s staleness that makes the estimate absent.
+  const bool lost = moving() && in.estimate_age && !(*in.estimate_age <= cfg.lost_tracker_age);
+  if (!lost)
+    seen.lost_since = NAN;
+  else if (std::isnan(seen.lost_since))
+    seen.lost_since = now;
+
   if (enabled()) {
-    if (!seen.estimate && now - seen.last_estimate_time > cfg.estimate_timeout)
+    if (lost && now - seen.lost_since >= kLostTrackerConfirm - 1e-9)
+      enterFault(fmt::format(
+          "lost the tracker: no PlatformState for {:.0f} ms while moving; the plan stopped "
+          "(check the network to the tracker and state_estimator)",
+          1e3 * std::min(*in.estimate_age, 1e6)));
+    else if (!seen.estimate && now - seen.last_estimate_time > cfg.estimate_timeout)
       enterFault(fmt::format("no valid pose estimate for {:.3f} s (check state_estimator)",
                              now - seen.last_estimate_time));
     else if (fault_since_enable && now - seen.enabled_at > cfg.controller_grace)

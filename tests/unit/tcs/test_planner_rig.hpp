@@ -54,6 +54,7 @@ struct Rig {
   double t = 0;
   std::optional<Pose> estimate;
   bool estimate_valid = true;
+  std::optional<double> estimate_age;  // s since the PlatformState arrived (nullopt: lockstep)
   bool controller_fault = false;
   std::optional<double> controller_report_time;  // nullopt: current
   std::uint64_t next_id = 1;
@@ -92,6 +93,7 @@ struct Rig {
     PlannerInputs in;
     in.time = t;
     if (estimate_valid) in.estimate = estimate;
+    in.estimate_age = estimate_age;
     in.controller_fault = controller_fault;
     in.controller_text = controller_fault ? "following error" : "";
     in.controller_report_time = controller_report_time;

@@ -109,6 +109,10 @@ struct PlannerInputs {
   /// last enable says nothing about the controller since that enable (the enable edge clears
   /// its latch; its ENABLED report can be late when a Health sample must be repaired).
   std::optional<double> controller_report_time;
+  /// s since the newest PlatformState arrived, on the receiver's monotonic clock (INFINITY:
+  /// none yet); nullopt: not judged (lockstep, where the sample clock paces the planner).
+  /// Read by the lost-tracker rule (PlannerConfig::lost_tracker_age).
+  std::optional<double> estimate_age;
 };
 
 struct SetpointOut {
@@ -134,6 +138,11 @@ struct Status {
 
 enum class OnNewMove { Blend, Reject };
 
+/// s of planner time the lost-tracker condition must last (several steps): after a stall of
+/// the planner's own process its loop can run once before the reader thread has taken the
+/// samples that queued meanwhile; one stale step alone is not a lost tracker.
+inline constexpr double kLostTrackerConfirm = 5e-3;
+
 struct PlannerConfig {
   HexapodGeometry geometry;
   ActiveLimits hard_limits;     ///< SetLimits may not exceed these
@@ -144,6 +153,12 @@ struct PlannerConfig {
   double in_position_translation = 1e-6;  ///< m
   double in_position_rotation = 1e-6;     ///< rad
   double estimate_timeout = 0.1;          ///< s without a valid estimate while enabled: fault
+  /// s: in motion (moving, stopping, tracking), a PlatformState older than this
+  /// (PlannerInputs::estimate_age) on every step for kLostTrackerConfirm of planner time means
+  /// the tracker is lost (the network, or its estimator): FAULT at once, the plan stops and the
+  /// setpoint lets go (enable false), so that nothing runs on while the tracker holds, and a
+  /// healed link brings a disable, not a setpoint far ahead (docs/faults.md).
+  double lost_tracker_age = 0.02;
   /// s after a move's profile ends within which the estimate must come in position, else
   /// the move fails (the platform holds the goal).
   double settle_timeout = 5.0;

@@ -107,7 +107,7 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   w.check(c.max_sensor_condition >= 1, "max_sensor_condition", "must be >= 1");
   p.estimate_max_age = 1e-3 * orDefault(m.estimate_max_age_ms(), 100, w, "estimate_max_age_ms");
   c.estimate_timeout = orDefault(m.estimate_timeout_s(), 0.5, w, "estimate_timeout_s");
-  c.lost_tracker_age = 1e-3 * orDefault(m.lost_tracker_age_ms(), 20, w, "lost_tracker_age_ms");
+  c.lost_tracker_age = 1e-3 * orDefault(m.lost_tracker_age_ms(), 35, w, "lost_tracker_age_ms");
   w.check(c.lost_tracker_age < p.estimate_max_age, "lost_tracker_age_ms",
           "must be below estimate_max_age_ms");
   p.controller_timeout =

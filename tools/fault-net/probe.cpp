@@ -5,13 +5,19 @@
 // issue's table asks (docs/faults.md): detect_ms, excursion, held, recorded, recovered. Its last
 // line is one JSON object with the keys of hexapod-bench faults' results.
 //
-//   net:  enable, start a 20 mm move, run --inject while moving; detect_ms = wall time from the
-//         start of the injection command to the start of the run of braked SimActuatorDrive
-//         samples that latches (what reaches the amplifiers; a run that ends in FORCE again is a
-//         short hold); excursion = the largest distance of the true pose (SimTruth) from the
-//         planned pose (the latest Setpoint moved on along its path) beyond the following error
-//         before the injection, until that brake, and from the pose at the brake over the 1 s
-//         hold after it (carried through: over the window); then --heal, TCS clear, enable, home.
+//   net:  enable, start a move (--move, 3 mm, at --speed, 0.5 mm/s), run --inject while moving.
+//   What counts (docs/faults.md,
+//         "network faults"): the tracker can only be where the setpoints it received tell it,
+//         so the excursion is the distance of the true pose (SimTruth) from the path it
+//         received (the polyline of the setpoints that arrived in the tracker's namespace),
+//         beyond the same figure before the injection: being behind on that path (a 20 ms delay,
+//         a hold) is lag, reported in the note, not an excursion; leaving the path or running
+//         past its newest pose is. Latched (the controller in FAULT at the end of the window):
+//         detect_ms = wall time from the first missing setpoint (the last arrival + 1 ms) to
+//         the start of the run of braked SimActuatorDrive samples that latched; then 1 s held
+//         within 10 um of the pose at the brake, and nothing moves after --heal until the TCS
+//         clears (2 s). Carried through: no latch, the excursion over the window is the harm.
+//         Then --heal, TCS clear, enable, home.
 //   disk: enable and hold; fill the recorder's filesystem (--fill FILE, written until ENOSPC);
 //         detect_ms = from the filesystem being full to the recorder's Health FAULT "disk full"
 //         seen here; the loop's Health and in-time figures before and while full; excursion of
@@ -77,13 +83,23 @@ int runNet(const Options& o) {
       !command(m, msg::CMD_ENABLE, 0, why))
     return r.print("not run: " + why);
 
+  // The move's speed: a tracking-like rate by default, as in hexapod-bench faults' other
+  // scenarios (what a fault costs before the brake grows with it: --speed 10mm/s for a slew).
+  msg::HexapodCommand lim;
+  lim.kind(msg::CMD_SET_LIMITS);
+  lim.limits().translation_velocity_mps(o.speed_mps);
+  const auto lim_id = m.send(lim);
+  msg::CommandAck la;
+  if (!m.waitAck(lim_id, {msg::ACK_COMPLETED, msg::ACK_REJECTED}, std::chrono::seconds(10), &la) ||
+      la.result() != msg::ACK_COMPLETED)
+    return r.print(fmt::format("not run: SET_LIMITS {} m/s refused", o.speed_mps));
   msg::HexapodCommand mv;
   mv.kind(msg::CMD_MOVE_RELATIVE);
-  mv.target().translation_m({0, 0, 0.02});
+  mv.target().translation_m({0, 0, o.move_m});
   const auto move_id = m.send(mv);
   if (!m.waitAck(move_id, {msg::ACK_ACCEPTED}, std::chrono::seconds(10)))
-    return r.print("not run: the 20 mm move was not accepted");
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // cruising at 10 mm/s
+    return r.print(fmt::format("not run: the {} mm move was not accepted", 1e3 * o.move_m));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // cruising
 
   obs.baselineStart();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -110,50 +126,65 @@ int runNet(const Options& o) {
   };
   // Latched: the controller holds in FAULT (its safe state) at the end of the window; else the
   // fault was carried through, with or without short holds (a stale input resumes < 250 ms).
-  const bool latched = state_of("controller") == msg::STATE_FAULT;
+  // The planner's lost-tracker FAULT counts too (it lets go: the controller is then DISABLED).
+  const bool latched = state_of("controller") == msg::STATE_FAULT ||
+                       state_of("trajectory_planner") == msg::STATE_FAULT;
   if (std::system(o.heal.c_str()) != 0) return r.print("heal failed: the network stays faulty");
 
+  // Nothing may move on the heal: the controller stays latched until the TCS re-enables (its
+  // enable edge), the planner in FAULT sends enable false; measured until the CLEAR below.
+  Window healed;
+  if (latched) obs.armHold(Clock::now());
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  if (latched) healed = obs.disarm();
+
   std::string note;
+  // Lag along the received path is no excursion (docs/faults.md, "network faults").
+  const double path_um = std::max(0.0, w.path_um - base.path_um);
+  const double path_urad = std::max(0.0, w.path_urad - base.path_urad);
   if (latched) {
-    // Excursion: beyond the loop's own following error (|truth - planned pose| while moving, in
-    // the 300 ms before the injection) until the brake; from the pose at the brake after it.
-    const double pre_um = std::max(0.0, w.pre_um - base.pre_um);
-    const double pre_urad = std::max(0.0, w.pre_urad - base.pre_urad);
+    // Excursion: off (or past the newest pose of) the path the tracker received, beyond the
+    // same figure before the injection; from the pose at the brake during the 1 s hold; and
+    // from it after the heal until the TCS's clear.
     r.detected = w.braked;
-    r.detect_ms = w.braked ? w.detect_ms : -1;
-    r.excursion_um = std::max(pre_um, w.post_um);
-    r.excursion_urad = std::max(pre_urad, w.post_urad);
-    // Held: braked for 1 s without a FORCE drive, within 10 um of the pose at the brake.
-    r.held = w.braked && w.hold_s >= 1.0 && w.post_um <= 10;
+    r.detect_ms = w.braked ? w.missing_ms : -1;
+    r.excursion_um = std::max({path_um, w.post_um, healed.post_um});
+    r.excursion_urad = std::max({path_urad, w.post_urad, healed.post_urad});
+    // Held: braked for 1 s without a FORCE drive, within 10 um of the pose at the brake, and
+    // still there after the heal.
+    r.held = w.braked && w.hold_s >= 1.0 && w.post_um <= 10 && healed.post_um <= 10;
     note = fmt::format(
-        "latched: braked {:.1f} ms after the injection ({} short holds before); |truth - plan| "
-        "{:.1f} um before the injection (the following error, subtracted), {:.1f} um / {:.1f} "
-        "urad after it until the brake; {:.2f} um / {:.1f} urad from the pose at the brake over "
-        "{:.2f} s of braked drives",
-        w.detect_ms, w.holds, base.pre_um, w.pre_um, w.pre_urad, w.post_um, w.post_urad, w.hold_s);
+        "latched: braked {:.1f} ms after the first missing setpoint ({:.1f} ms after the "
+        "injection command started; {} short holds before); off the received path {:.2f} um / "
+        "{:.1f} urad ({:.2f} um before the injection, subtracted), behind on it up to {:.1f} ms; "
+        "{:.2f} um / {:.1f} urad from the pose at the brake over {:.2f} s of braked drives; "
+        "{:.2f} um after the heal until the clear; |truth - the dome's plan run on| {:.1f} um "
+        "(not harm: the tracker cannot follow a plan it does not receive)",
+        w.missing_ms, w.detect_ms, w.holds, w.path_um, w.path_urad, base.path_um, w.lag_ms,
+        w.post_um, w.post_urad, w.hold_s, healed.post_um, w.pre_um);
   } else {
-    // Carried through: nothing latched; harmless when the pose kept within 10 um of the plan
-    // beyond the normal following error over the whole window (short holds included).
-    r.excursion_um = std::max(0.0, w.track_um - base.pre_um);
-    r.excursion_urad = std::max(0.0, w.track_urad - base.pre_urad);
-    r.held = r.excursion_um <= 10;
+    // Carried through: nothing latched; harmless when the pose kept within 10 um, 10 urad of
+    // the path the tracker received (beyond the figure before), short holds included.
+    r.excursion_um = path_um;
+    r.excursion_urad = path_urad;
+    r.held = r.excursion_um <= 10 && r.excursion_urad <= 10;
     r.detected = r.held;  // nothing to detect when nothing comes to harm
-    r.detect_ms = w.braked ? w.detect_ms : -1;
+    r.detect_ms = w.braked ? w.missing_ms : -1;
     note = fmt::format(
-        "carried through (no latch): {} braked drives in {} short holds{}; |truth - plan| {:.1f} "
-        "um "
-        "before the injection (the following error, subtracted), {:.1f} um / {:.1f} urad after "
-        "it; {}",
+        "carried through (no latch): {} braked drives in {} short holds{}; off the received "
+        "path {:.2f} um / {:.1f} urad ({:.2f} um before the injection, subtracted), behind on it "
+        "up to {:.1f} ms ({:.1f} ms before); |truth - the dome's plan| {:.1f} um ({:.1f} before); "
+        "{}",
         w.brake_drives, w.holds,
-        w.brake_drives ? fmt::format(" (the last {:.1f} ms after the injection)", w.detect_ms) : "",
-        base.pre_um, w.track_um, w.track_urad,
-        r.held ? "without harm" : "the pose left the plan by more than 10 um");
+        w.brake_drives ? fmt::format(" (the last {:.1f} ms after a missing setpoint)", w.missing_ms)
+                       : "",
+        w.path_um, w.path_urad, base.path_um, w.lag_ms, base.lag_ms, w.track_um, base.pre_um,
+        r.held ? "without harm" : "the pose left the received path by more than 10 um");
   }
 
   // Recovery: the link is back; Fast DDS resumes on the existing participants (the lease, 5 s,
   // is longer than the fault). CLEAR_FAULT is refused when nothing latched: that is fine.
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  if (!latched) m.waitAck(move_id, {msg::ACK_COMPLETED, msg::ACK_FAILED}, std::chrono::seconds(20));
+  if (!latched) m.waitAck(move_id, {msg::ACK_COMPLETED, msg::ACK_FAILED}, std::chrono::seconds(40));
   std::string ignored;
   command(m, msg::CMD_CLEAR_FAULT, 0, ignored);
   const bool rec_ok = command(m, msg::CMD_ENABLE, 0, why) && command(m, msg::CMD_HOME, 0, why);
@@ -290,6 +321,13 @@ int main(int argc, char** argv) {
   CLI::App* net = app.add_subcommand("net", "Network fault while moving");
   net->add_option("--inject", o.inject, "Shell command that injects the fault")->required();
   net->add_option("--heal", o.heal, "Shell command that heals it")->required();
+  cli::addQuantity(*net, "--speed", o.speed_mps, cli::Dimension::Length,
+                   "The move's velocity limit (default 0.5 mm/s, tracking-like; 10 mm/s a slew)",
+                   {1, 1e-5, 0.02, "mm"});
+  cli::addQuantity(*net, "--move", o.move_m, cli::Dimension::Length,
+                   "The move along z the fault interrupts (default 3 mm; it must outlast the "
+                   "4 s of the measurement at --speed)",
+                   {0, 0.1e-3, 20e-3, "mm"});
   CLI::App* disk = app.add_subcommand("disk", "Fill the recorder's filesystem while holding");
   disk->add_option("--fill", o.fill, "File to fill the recorder's filesystem with")->required();
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;

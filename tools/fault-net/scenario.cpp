@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -14,6 +15,9 @@ namespace hexapod::faultprobe {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Setpoints kept for the path: 0.5 s at 1 kHz, more than the truth ever lags behind.
+constexpr std::size_t kPathPoints = 500;
 
 double distanceUm(const msg::PlatformPose& a, const msg::PlatformPose& b) {
   double s = 0;
@@ -72,7 +76,43 @@ Observer::Observer(dds::Node& node)
                                        setpoint_ = s.pose();
                                        setpoint_seq_ = s.header().source_seq();
                                        setpoint_at_ = now;
+                                       path_.push_back({s.pose(), now});
+                                       if (path_.size() > kPathPoints) path_.pop_front();
                                      })) {}
+
+void Observer::onPath(const msg::PlatformPose& truth) {
+  // The nearest point of the polyline of received setpoints (translation; the angle to the
+  // nearer end of that segment). Caller holds m_.
+  if (path_.empty()) return;
+  double best = INFINITY, best_urad = 0, best_lag_s = 0;
+  const auto newest = path_.back().at;
+  const auto at = [](const msg::PlatformPose& p, int i) { return p.position_m()[i]; };
+  for (std::size_t k = 0; k < path_.size(); ++k) {
+    const PathPoint& a = path_[k];
+    const PathPoint& b = path_[k + 1 < path_.size() ? k + 1 : k];
+    double dd = 0, dx = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = at(b.pose, i) - at(a.pose, i);
+      dd += d * d;
+      dx += (at(truth, i) - at(a.pose, i)) * d;
+    }
+    const double u = dd > 0 ? std::clamp(dx / dd, 0.0, 1.0) : 0.0;
+    double e = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double q = at(a.pose, i) + u * (at(b.pose, i) - at(a.pose, i));
+      e += std::pow(at(truth, i) - q, 2);
+    }
+    if (e < best) {
+      best = e;
+      best_urad = angleUrad(truth, u < 0.5 ? a.pose : b.pose);
+      best_lag_s = std::chrono::duration<double>(newest - a.at).count() -
+                   u * std::chrono::duration<double>(b.at - a.at).count();
+    }
+  }
+  w_.path_um = std::max(w_.path_um, std::sqrt(best) * 1e6);
+  w_.path_urad = std::max(w_.path_urad, best_urad);
+  w_.lag_ms = std::max(w_.lag_ms, 1e3 * best_lag_s);
+}
 
 std::optional<msg::PlatformPose> Observer::planned(Clock::time_point now) const {
   if (!setpoint_) return std::nullopt;
@@ -140,6 +180,9 @@ void Observer::onDrive(const msg::SimActuatorDrive& d) {
     w_.braked = true;
     brake_at_ = now;
     w_.detect_ms = std::max(0.0, std::chrono::duration<double, std::milli>(now - t0_).count());
+    // The setpoint stream's first missing sample: one 1 ms period after the last arrival.
+    w_.missing_ms =
+        std::max(0.0, std::chrono::duration<double, std::milli>(now - setpoint_at_).count() - 1.0);
     if (mode_ == Mode::Moving && truth_) {  // from here on: hold where it is
       ref_ = truth_;
       w_.post_um = w_.post_urad = 0;
@@ -155,6 +198,7 @@ void Observer::onDrive(const msg::SimActuatorDrive& d) {
 void Observer::onTruth(const msg::SimTruth& t) {
   std::lock_guard<std::mutex> l(m_);
   truth_ = t.pose();
+  if (mode_ == Mode::Baseline || mode_ == Mode::Moving) onPath(t.pose());
   if (mode_ == Mode::Moving) {
     if (const auto plan = planned(Clock::now())) {
       w_.track_um = std::max(w_.track_um, distanceUm(t.pose(), *plan));

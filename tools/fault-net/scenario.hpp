@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -15,8 +16,10 @@ namespace hexapod::faultprobe {
 struct Options {
   int domain = -1;
   std::string profile, name, recording, hexapod_log;
-  std::string inject, heal;  // net
-  std::string fill;          // disk
+  std::string inject, heal;   // net
+  double speed_mps = 0.5e-3;  // net: the move's velocity limit (hexapod-bench faults' default)
+  double move_m = 3e-3;       // net: the move along z the fault interrupts
+  std::string fill;           // disk
 };
 
 /// One entry of hexapod-bench faults' results; print() writes it as the last line and returns
@@ -39,6 +42,17 @@ struct Window {
   /// Moving: |truth - planned pose| over the whole window, brakes or not (a fault carried
   /// through, with or without short holds).
   double track_um = 0, track_urad = 0;
+  /// |truth - the path the tracker received|: the distance to the polyline of the setpoints
+  /// that arrived here (in the tracker's namespace), over the whole window. Being behind on
+  /// that path is not counted (every pose on it was checked by the planner and the controller);
+  /// leaving it, or running past its newest pose, is (docs/faults.md, "network faults").
+  double path_um = 0, path_urad = 0;
+  /// Largest lag along the received path: the arrival of its newest setpoint - the arrival of
+  /// the setpoint nearest the truth, ms (informational: lag is not an excursion).
+  double lag_ms = 0;
+  /// The first missing sample (the arrival of the last setpoint before the latest run of
+  /// braked drives + one 1 ms period) -> the start of that run, wall ms.
+  double missing_ms = -1;
   std::uint64_t holds = 0;  ///< runs of braked drives that ended in FORCE again (moving)
   double hold_s = 0;        ///< how long the current run of braked drives has lasted
   std::uint64_t brake_drives = 0;
@@ -72,6 +86,13 @@ class Observer {
   /// last two setpoints, by their sequence at 1 ms) for the time since it arrived, so that a
   /// fault that stops the setpoints does not count the planned motion as an excursion.
   std::optional<msg::PlatformPose> planned(std::chrono::steady_clock::time_point now) const;
+  struct PathPoint {
+    msg::PlatformPose pose;
+    std::chrono::steady_clock::time_point at;
+  };
+  /// The received setpoints, newest last (the last kPathPoints).
+  std::deque<PathPoint> path_;
+  void onPath(const msg::PlatformPose& truth);
   std::optional<msg::PlatformPose> setpoint_, prev_setpoint_, ref_, truth_;
   std::uint64_t setpoint_seq_ = 0, prev_setpoint_seq_ = 0;
   std::chrono::steady_clock::time_point setpoint_at_;

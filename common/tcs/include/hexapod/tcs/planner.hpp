@@ -158,7 +158,7 @@ struct PlannerConfig {
   /// the tracker is lost (the network, or its estimator): FAULT at once, the plan stops and the
   /// setpoint lets go (enable false), so that nothing runs on while the tracker holds, and a
   /// healed link brings a disable, not a setpoint far ahead (docs/faults.md).
-  double lost_tracker_age = 0.02;
+  double lost_tracker_age = 0.035;
   /// s after a move's profile ends within which the estimate must come in position, else
   /// the move fails (the platform holds the goal).
   double settle_timeout = 5.0;

@@ -95,18 +95,27 @@ def main():
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     held = collections.deque()  # (due, id), in arrival order
     received = 0
+    # Cheap next to the loop on the same cores: at most one wake-up per 1 ms tick while
+    # packets are held (the socket drained in one go, every due packet released by one batch
+    # verdict), not one per packet (several kHz); a packet is held 20-21 ms.
+    tick = 0.001
+    sock.setblocking(False)
     while not stop:
-        timeout = max(0.0, held[0][0] - time.monotonic()) if held else 0.5
-        try:
-            ready, _, _ = select.select([sock], [], [], timeout)
-        except InterruptedError:
-            continue
-        if ready:
+        if held:
+            time.sleep(max(0.0, min(held[0][0], time.monotonic() + tick) - time.monotonic()))
+        else:
+            try:
+                select.select([sock], [], [], 0.5)
+            except InterruptedError:
+                continue
+        now = time.monotonic()
+        while True:
             try:
                 data = sock.recv(1 << 20)
+            except BlockingIOError:
+                break
             except OSError:  # ENOBUFS: the kernel dropped messages; go on
                 continue
-            now = time.monotonic()
             for pid in packet_ids(data):
                 held.append((now + delay, pid))
                 received += 1
@@ -115,8 +124,10 @@ def main():
         while held and held[0][0] <= now:
             last = held.popleft()[1]
         if last is not None:
+            sock.setblocking(True)
             sock.send(message(NFQNL_MSG_VERDICT_BATCH, a.queue,
                               [attr(NFQA_VERDICT_HDR, struct.pack("!II", NF_ACCEPT, last))]))
+            sock.setblocking(False)
     print(f"released {received - len(held)} of {received} packets", flush=True)
     return 0
 

@@ -104,6 +104,18 @@ int runNet(const Options& o) {
   obs.baselineStart();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const Window base = obs.baselineEnd();
+  const auto state_of = [&](const char* service) {
+    const auto h = m.health();
+    const auto it = h.find(service);
+    return it == h.end() ? msg::STATE_STARTING : it->second.state();
+  };
+  // A host stall before the injection (a latch, a hold) would be taken for the fault's doing.
+  if (base.brake_drives > 0 || state_of("controller") != msg::STATE_ENABLED ||
+      state_of("trajectory_planner") != msg::STATE_ENABLED)
+    return r.print(fmt::format(
+        "not run: the loop was not moving freely before the injection ({} braked drives in the "
+        "300 ms before; a host stall, see the services' logs)",
+        base.brake_drives));
   // Armed before the injection command starts: its first iptables rule already cuts, and the
   // command takes tens of ms (two `ip netns exec`): detect_ms includes that, an upper bound.
   const auto t_inj = Clock::now();
@@ -119,11 +131,6 @@ int runNet(const Options& o) {
       },
       std::chrono::seconds(3));
   const Window w = obs.disarm();
-  const auto state_of = [&](const char* service) {
-    const auto h = m.health();
-    const auto it = h.find(service);
-    return it == h.end() ? msg::STATE_STARTING : it->second.state();
-  };
   // Latched: the controller holds in FAULT (its safe state) at the end of the window; else the
   // fault was carried through, with or without short holds (a stale input resumes < 250 ms).
   // The planner's lost-tracker FAULT counts too (it lets go: the controller is then DISABLED).

@@ -173,6 +173,7 @@ Window Observer::disarm() {
 void Observer::onDrive(const msg::SimActuatorDrive& d) {
   const auto now = Clock::now();
   std::lock_guard<std::mutex> l(m_);
+  if (mode_ == Mode::Baseline && d.brake()) ++w_.brake_drives;  // the loop was not free
   if (mode_ != Mode::Moving && mode_ != Mode::Holding) return;
   if (d.brake()) ++w_.brake_drives;
   if (!w_.braked && d.brake()) {

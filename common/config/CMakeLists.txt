@@ -3,7 +3,10 @@
 add_library(hexapod_config
   src/text_proto.cpp
   src/geometry_config.cpp
+  src/site_config.cpp
+  src/site_profiles.cpp
   proto/geometry.proto
+  proto/site.proto
 )
 add_library(hexapod::config ALIAS hexapod_config)
 
@@ -18,3 +21,4 @@ target_include_directories(hexapod_config PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${HEXAPOD_CONFIG_GEN_DIR})
 target_link_libraries(hexapod_config PUBLIC protobuf::libprotobuf hexapod::kinematics)
+target_link_libraries(hexapod_config PRIVATE fmt::fmt)

@@ -71,8 +71,14 @@ bool ControllerCycle::onSetpoint(const msg::Setpoint& s, std::int64_t arrival_ns
 ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
   ControllerStep step;
   // Enable follows the planner's setpoint: a rising edge clears a latched fault and enables.
+  // The level of the very first setpoint is no edge (enable_level_known_).
   step.edge_from = law_.state();
-  step.edge = control::followEnable(law_, have_setpoint_ && setpoint_.enable(), last_enable_);
+  const bool enable_request = have_setpoint_ && setpoint_.enable();
+  if (have_setpoint_ && !enable_level_known_) {
+    last_enable_ = enable_request;
+    enable_level_known_ = true;
+  }
+  step.edge = control::followEnable(law_, enable_request, last_enable_);
   step.edge_to = law_.state();
   if (step.edge && step.edge_to == control::ControllerState::Enabled)
     enabled_seq_ = haveState() ? state_.header().source_seq() : 0;

@@ -93,6 +93,10 @@ class ControllerCycle {
   msg::Setpoint setpoint_;    // the last accepted
   std::int64_t state_arrival_ns_ = 0, setpoint_arrival_ns_ = 0;
   bool have_setpoint_ = false, last_enable_ = false;
+  // False until the first setpoint: its enable level becomes the "previous" level, so a
+  // controller (re)started under a planner that is already enabled stays disabled until the
+  // next enable edge (a restart never resumes motion by itself).
+  bool enable_level_known_ = false;
   // The actuator fault of the newest feedback, and the sample of the last enable: feedback
   // answering commands from before it (the fault just cleared) does not count.
   std::uint32_t actuator_fault_ = 0;

@@ -9,6 +9,9 @@
 //   hexapod-run [--domain N] [--log-dir DIR] [--clock auto|realtime|lockstep] [--profile FILE]
 //               [--hold TIME (no demo: hold and report) | --no-demo] [--log-level LEVEL]
 //               [--no-cpu-plan (every service on any CPU, no idle poll)]   (--help: every option)
+//   hexapod-run --site FILE --host NAME [...]: that host's share of a site, supervised
+//               (site_run.hpp, docs/deployment.md)
+#include "hexapod/config/site_config.hpp"
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/monitor.hpp"
@@ -17,6 +20,7 @@
 #include "hexapod/probe/timer_probe.hpp"
 #include "live.hpp"
 #include "options.hpp"
+#include "site_run.hpp"
 
 #include <fmt/format.h>
 
@@ -102,6 +106,21 @@ int runMain(int argc, char** argv) {
   if (auto rc = parseOptions(argc, argv, o)) return *rc;
   dds::blockStopSignals();
   dds::onStopSignal([] { g_stop = true; });
+  if (!o.site.empty()) {
+    // The host's share of a site: same domain on every host (the site's), a run dir per host.
+    if (o.domain < 0) o.domain = site::loadSite(o.site).domain_id;
+    if (o.log_dir.empty()) {
+      char stamp[32];
+      const std::time_t now = std::time(nullptr);
+      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+      o.log_dir = (std::filesystem::current_path() / "run" / (stamp + ("-" + o.host))).string();
+    }
+    std::filesystem::create_directories(o.log_dir);
+    dds::setupLogging("hexapod-run", o.log_dir, o.log_level);
+    if (o.clock == "auto")
+      o.clock = chooseClock("auto", probe::rateProblem(measureFloor(), kPeriodUs));
+    return runSite(o, g_stop);
+  }
   if (o.domain < 0) o.domain = 100 + static_cast<int>(getpid() % 100);  // private, 100..199
   if (o.log_dir.empty()) {
     char stamp[32];

@@ -2,6 +2,7 @@
 
 #include "hexapod/cli/app.hpp"
 
+#include <cstdio>
 #include <limits>
 
 namespace hexapod::run {
@@ -33,11 +34,43 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "err", "critical", "off"}))
       ->type_name("LEVEL");
+  auto* site = app.add_option("--site", o.site,
+                              "Site description (deploy/site/*.pbtxt): start and supervise the "
+                              "services of --host only, with profiles generated from the site, "
+                              "until SIGINT/SIGTERM or --hold (no demo; docs/deployment.md)")
+                   ->type_name("FILE")
+                   ->check(CLI::ExistingFile);
+  auto* host = app.add_option("--host", o.host, "The site's host to run (with --site)")
+                   ->type_name("NAME")
+                   ->needs(site);
+  site->needs(host);
+  std::vector<std::string> prios;
+  app.add_option("--rt-priority", prios,
+                 "With --site: SERVICE=N runs that service at SCHED_FIFO priority N (1-99) "
+                 "instead of its config's; repeatable")
+      ->type_name("SERVICE=N")
+      ->needs(site);
   bool no_cpu_plan = false, no_demo = false;
   app.add_flag("--no-cpu-plan", no_cpu_plan, "Every service on any CPU, no idle poll");
   app.add_flag("--no-demo", no_demo, "No demo: start every service, enable, report and stop")
       ->excludes(hold);
+  site->excludes("--profile");
   if (auto rc = cli::parse(app, argc, argv)) return rc;
+  for (const auto& p : prios) {
+    const auto eq = p.find('=');
+    int n = 0;
+    try {
+      n = eq == std::string::npos ? 0 : std::stoi(p.substr(eq + 1));
+    } catch (const std::exception&) {
+      n = 0;
+    }
+    if (eq == 0 || eq == std::string::npos || n < 1 || n > 99) {
+      std::fprintf(stderr, "hexapod-run: --rt-priority %s: must be SERVICE=N with N in 1..99\n",
+                   p.c_str());
+      return 2;
+    }
+    o.rt_priorities.emplace_back(p.substr(0, eq), n);
+  }
   o.cpu_plan = !no_cpu_plan;
   o.demo = !no_demo;
   o.hold = hold->count() > 0;

@@ -2,6 +2,8 @@
 // hexapod-run's command line (hexapod::cli: --help, --version, exit 2 naming the option).
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hexapod::run {
 
@@ -12,6 +14,11 @@ struct Options {
   bool cpu_plan = true;
   bool demo = true;   ///< false: --no-demo (start, enable, report, stop)
   bool hold = false;  ///< --hold given: no demo, hold hold_s
+  /// --site FILE --host NAME: that host's share of the site, supervised (site_run.hpp).
+  std::string site, host;
+  /// --rt-priority SERVICE=N (site mode): the service's SCHED_FIFO priority instead of its
+  /// config's.
+  std::vector<std::pair<std::string, int>> rt_priorities;
 };
 
 /// nullopt: run with `o`; otherwise the exit code (0 after --help / --version, 2 usage error).

@@ -33,6 +33,13 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
   args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // A restart (hexapod-run --site) replaces the exited child of that name and appends to its
+  // output, so the crash that caused it stays readable.
+  Child* previous = find(name);
+  if (previous && previous->running)
+    throw std::runtime_error("spawn " + name + ": already running (pid " +
+                             std::to_string(previous->pid) + ")");
+  const int open_flags = O_WRONLY | O_CREAT | (previous ? O_APPEND : O_TRUNC);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed for " + name);
@@ -44,7 +51,7 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     sigemptyset(&set);
     sigprocmask(SIG_SETMASK, &set, nullptr);
     if (!output_file.empty()) {
-      const int fd = open(output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int fd = open(output_file.c_str(), open_flags, 0644);
       if (fd >= 0) {
         dup2(fd, 1);
         dup2(fd, 2);
@@ -55,7 +62,10 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     _exit(127);
   }
   setpgid(pid, pid);
-  children_.push_back(Child{name, pid, true, 0});
+  if (previous)
+    *previous = Child{name, pid, true, 0};
+  else
+    children_.push_back(Child{name, pid, true, 0});
   return pid;
 }
 

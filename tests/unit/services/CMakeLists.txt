@@ -9,6 +9,6 @@ hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp
   LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
        hexapod::actuator_io_cycle hexapod::sim_cycle hexapod::test_allocation_counter)
 # actuator_io's checks and fault latch with the plant and the controller in that loop.
-hexapod_add_test(NAME test_services_actuator SOURCES test_actuator_faults.cpp
+hexapod_add_test(NAME test_services_actuator SOURCES test_actuator_faults.cpp test_controller_restart.cpp
   LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
        hexapod::actuator_io_cycle hexapod::sim_cycle)

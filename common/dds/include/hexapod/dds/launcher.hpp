@@ -33,7 +33,9 @@ class ProcessGroup {
   ProcessGroup(const ProcessGroup&) = delete;
   ProcessGroup& operator=(const ProcessGroup&) = delete;
 
-  /// Starts argv[0] (a path). Throws std::runtime_error if fork/exec fails.
+  /// Starts argv[0] (a path). Throws std::runtime_error if fork/exec fails or a child of that
+  /// name is running. A child of that name that has exited is replaced (a restart), and its
+  /// output file is appended to instead of truncated.
   pid_t spawn(const std::string& name, const std::vector<std::string>& argv,
               const std::string& output_file);
   /// Reaps exited children; returns the names of those that exited since the last call.

@@ -1,0 +1,37 @@
+// A controller (re)started under a planner that is already enabled (hexapod-run --site
+// restarts a service that exits) stays disabled: only a new enable edge from the planner
+// closes its loop again. A second ControllerCycle fed the running lockstep loop's inputs
+// (loop_fixture.hpp) stands for the restarted process.
+#include "loop_fixture.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace hexapod;
+using test::Loop;
+
+TEST_CASE("a restarted controller needs a new enable edge", "[services][controller]") {
+  Loop loop;
+  for (int i = 0; i < 300; ++i) loop.step();
+  REQUIRE(loop.command_mode == msg::ACTUATOR_FORCE);  // the running loop is enabled
+
+  services::ControllerCycle restarted(Loop::controllerParams(M_PI / 2), true);
+  auto feed = [&] {
+    loop.step();
+    const auto t = static_cast<std::int64_t>(loop.now_ns);
+    restarted.onSetpoint(loop.setpoint, t);
+    restarted.onState(loop.last_state, t);
+    const services::ControllerStep c = restarted.cycle(t, true);
+    REQUIRE(c.command);
+    return c.command->mode();
+  };
+  // The planner keeps sending enable = true: no edge, no force.
+  for (int i = 0; i < 200; ++i) REQUIRE(feed() == msg::ACTUATOR_BRAKE);
+  CHECK(restarted.health().state == msg::STATE_DISABLED);
+  // DISABLE then ENABLE from the TCS: the edge enables it.
+  loop.setpoint.enable(false);
+  for (int i = 0; i < 5; ++i) CHECK(feed() == msg::ACTUATOR_BRAKE);
+  loop.setpoint.enable(true);
+  msg::ActuatorMode mode = msg::ACTUATOR_BRAKE;
+  for (int i = 0; i < 50 && mode != msg::ACTUATOR_FORCE; ++i) mode = feed();
+  CHECK(mode == msg::ACTUATOR_FORCE);
+}

@@ -55,7 +55,7 @@ ActuatorIoParams loadActuatorIoConfig(const dds::ServiceArgs& args, dds::Service
 ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx,
                        const ActuatorIoParams& params)
     : params_(params),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       driver_(makeActuatorDriver(params.driver, node)),
       cycle_(*driver_, params_.limits),
       out_(node.writer<msg::ActuatorFeedback>(dds::topic::kActuatorFeedback, dds::qos::kLoop)) {

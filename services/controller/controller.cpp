@@ -175,7 +175,7 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
                        const ControllerParams& params)
     : params_(params),
       core_(params, ctx.clock == dds::ClockMode::Lockstep),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       out_(node.writer<msg::ActuatorCommand>(dds::topic::kActuatorCommand, dds::qos::kLoop)) {
   spdlog::info("controller: {} law, kd {:g}",
                params.law.inertia_weighting ? "inertia-weighted" : "plain", params.law.pid.kd(0));

@@ -60,7 +60,7 @@ EncoderIoParams loadEncoderIoConfig(const dds::ServiceArgs& args, dds::ServiceCo
 
 EncoderIo::EncoderIo(dds::Node& node, const dds::ServiceContext& ctx, const EncoderIoParams& params)
     : params_(params),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       driver_(makeEncoderDriver(params.driver, node)),
       out_(node.writer<msg::SensorLengths>(dds::topic::kSensorLengths, dds::qos::kLoop)) {
   spdlog::info(

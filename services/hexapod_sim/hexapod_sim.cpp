@@ -90,7 +90,7 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
     : params_(params),
       clock_(ctx.clock),
       cycle_(params.plant, 1.0 / params.rate_hz),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       drive_in_(node.reader<msg::SimActuatorDrive>(
           dds::topic::kSimActuatorDrive, dds::qos::kLoop,
           [this](const msg::SimActuatorDrive& d, const dds::fdds::SampleInfo&) {

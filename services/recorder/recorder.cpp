@@ -97,7 +97,8 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx,
       throw dds::DdsError("reader profile '" + s_.reader_profile + "' not found in " +
                           ctx.node.profile_file);
     subscribers_[""] = sub;
-    health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz);
+    health_ = std::make_unique<dds::ServiceHealth>(node, ctx.name, ctx.heartbeat_hz,
+                                                   ctx.clock_offset_warn_s);
   } catch (...) {
     // No destructor runs after a throwing constructor: the participant (whose listener is about
     // to go) must not outlive this.

@@ -109,7 +109,7 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
 StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
                                const StateEstimatorParams& params)
     : cycle_(params.estimator, &params.checks, params.cross_check),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");

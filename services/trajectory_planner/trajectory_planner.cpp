@@ -21,7 +21,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                                      const TrajectoryPlannerParams& params)
     : params_(params),
       clock_(ctx.clock),
-      health_(node, ctx.name, ctx.heartbeat_hz),
+      health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       cycle_(params.planner),
       // DDS callbacks only hand data over; the loop thread does the work.
       cmd_in_(node.reader<msg::HexapodCommand>(

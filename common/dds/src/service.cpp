@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -55,6 +56,10 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   }
   if (!common.participant_profile().empty())
     ctx.node.participant_profile = common.participant_profile();
+  where.check(std::isfinite(common.clock_offset_warn_s()) && common.clock_offset_warn_s() >= 0,
+              prefix + ".clock_offset_warn_s", "must be >= 0 s (0: not watched)");
+  ctx.clock_offset_warn_s =
+      args.clock_offset_warn_s >= 0 ? args.clock_offset_warn_s : common.clock_offset_warn_s();
   ctx.heartbeat_hz = common.heartbeat_hz() == 0 ? 10.0 : common.heartbeat_hz();
   where.check(ctx.heartbeat_hz >= 0.1 && ctx.heartbeat_hz <= 1000, prefix + ".heartbeat_hz",
               "must be within 0.1..1000 Hz");
@@ -122,6 +127,8 @@ struct Parser {
   std::map<std::string, std::string> own;
   std::map<std::string, double> quantities;
   std::map<std::string, CLI::Option*> given;
+  double offset_warn_s = std::numeric_limits<double>::quiet_NaN();  // no default shown
+  CLI::Option* given_offset = nullptr;
 
   Parser(const char* name, const std::string& description) : app(description, name) {
     cli::applyConventions(app);
@@ -154,6 +161,11 @@ void addShared(Parser& p, ServiceArgs& a) {
                  "common.realtime_priority (0 there: none)")
       ->check(CLI::Range(1, 99))
       ->type_name("PRIORITY");
+  p.given_offset = cli::addQuantity(
+      app, "--clock-offset-warn", p.offset_warn_s, cli::Dimension::Time,
+      "Warn in Health when a peer's heartbeat shows a clock offset (+ latency) above this, e.g. "
+      "5ms; 0: not watched; default: the config's common.clock_offset_warn_s",
+      {0, 0.0, std::numeric_limits<double>::infinity(), "s"});
   app.add_option("--cpus", p.cpus,
                  "CPUs for the service's threads, e.g. 1,3 or 2-3, or any (no pinning, no idle "
                  "poll); default: the config's common.cpus")
@@ -197,6 +209,7 @@ std::optional<int> parseServiceArgs(const char* name, const std::vector<std::str
   addShared(p, a);
   addOwn(p, options);
   if (auto rc = cli::parse(p.app, args, {out, err})) return rc;
+  if (p.given_offset && p.given_offset->count() > 0) a.clock_offset_warn_s = p.offset_warn_s;
   if (!p.cpus.empty()) {
     a.cpus = parseCpuList(p.cpus);
     a.cpus_given = true;
@@ -244,12 +257,30 @@ int serviceMain(const char* name, int argc, char** argv,
 
 // ---------------------------------------------------------------- ServiceHealth
 
-ServiceHealth::ServiceHealth(Node& node, std::string service, double rate_hz)
+ServiceHealth::ServiceHealth(Node& node, std::string service, double rate_hz,
+                             double clock_offset_warn_s)
     : service_(std::move(service)),
       writer_(node.writer<msg::Health>(topic::kHealth, qos::kHealth)),
       period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))),
       last_time_(std::chrono::steady_clock::now()) {
   msg_.service(service_);
+  if (clock_offset_warn_s > 0) {
+    offsets_ = std::make_unique<ClockOffsets>(clock_offset_warn_s);
+    try {
+      // Only the stamp and the arrival: nothing else of the peers' Health is used here.
+      peers_ = node.reader<msg::Health>(
+          topic::kHealth, qos::kHealth, [this](const msg::Health& h, const fdds::SampleInfo&) {
+            const std::uint64_t now = wallNs();
+            if (h.service() == service_) return;
+            if (h.state() == msg::STATE_STOPPING)
+              offsets_->forget(h.service().to_string());
+            else
+              offsets_->onHeartbeat(h.service().to_string(), h.publish_time_ns(), now);
+          });
+    } catch (const DdsError& e) {
+      spdlog::warn("peers' clock offsets not watched: {}", e.what());
+    }
+  }
   publish();
   thread_ = std::thread([this] { loop(); });
 }
@@ -333,6 +364,16 @@ void ServiceHealth::publish() {
   msg_.counter(msg_.counter() + 1);
   msg_.cycles(cycles);
   msg_.overruns(overruns_.load(std::memory_order_relaxed));
+  if (offsets_) {
+    const auto w = offsets_->worst();
+    msg_.peer_clock_offset_s(w.offset_s);
+    msg_.peer_clock_offset_from(w.peer);
+    msg_.clock_offset_warning(w.warning);
+    if (w.warning != offset_warning_)
+      spdlog::warn("clock offset against {}: {:.6f} s (offset + latency) {} the bound", w.peer,
+                   w.offset_s, w.warning ? "above" : "back within");
+    offset_warning_ = w.warning;
+  }
   writer_->write(msg_);
 }
 

@@ -2,6 +2,7 @@
 // What every service shares: command line, the common config block, the lifecycle published
 // on the Health topic (heartbeat), and a uniform main() wrapper (exit codes below).
 #include "hexapod/dds/clock.hpp"
+#include "hexapod/dds/clock_offsets.hpp"
 #include "hexapod/dds/logging.hpp"
 #include "hexapod/dds/node.hpp"
 #include "hexapod/dds/signals.hpp"
@@ -98,8 +99,9 @@ struct ServiceArgs {
   std::string clock;         ///< empty: from the config
   std::string log_dir;       ///< empty: console only
   std::string log_level;
-  int realtime_priority = -1;  ///< -1: from the config
-  bool cpus_given = false;     ///< --cpus: overrides the config's cpus ("any": none, no idle poll)
+  int realtime_priority = -1;       ///< -1: from the config
+  double clock_offset_warn_s = -1;  ///< --clock-offset-warn, s; -1: from the config
+  bool cpus_given = false;  ///< --cpus: overrides the config's cpus ("any": none, no idle poll)
   std::vector<int> cpus;
   std::map<std::string, std::string> options;  ///< the service's own options given: name -> value
 };
@@ -111,6 +113,7 @@ struct ServiceContext {
   NodeOptions node;
   ClockMode clock = ClockMode::RealTime;
   double heartbeat_hz = 10;
+  double clock_offset_warn_s = 0;  ///< 0: peers' clock offsets not watched
   std::string log_dir;
   std::string log_level = "info";
 };
@@ -181,7 +184,9 @@ const char* toString(msg::HealthReason reason) noexcept;
 /// rate and at once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
 class ServiceHealth {
  public:
-  ServiceHealth(Node& node, std::string service, double rate_hz);
+  /// `clock_offset_warn_s` > 0: also reads the other services' Health and reports the worst
+  /// clock offset it sees (clock_offsets.hpp) in its own, with a warning above the bound.
+  ServiceHealth(Node& node, std::string service, double rate_hz, double clock_offset_warn_s = 0);
   ~ServiceHealth();  ///< publishes STATE_STOPPING, stops the heartbeat thread
   ServiceHealth(const ServiceHealth&) = delete;
   ServiceHealth& operator=(const ServiceHealth&) = delete;
@@ -207,6 +212,9 @@ class ServiceHealth {
 
   std::string service_;
   std::unique_ptr<Writer<msg::Health>> writer_;
+  std::unique_ptr<ClockOffsets> offsets_;
+  std::unique_ptr<Reader<msg::Health>> peers_;  // last: it calls into offsets_
+  bool offset_warning_ = false;
   std::chrono::nanoseconds period_;
   std::atomic<msg::LifecycleState> state_{msg::STATE_STARTING};
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0};

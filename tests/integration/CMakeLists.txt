@@ -38,26 +38,28 @@ target_compile_definitions(test_integration_tcs PRIVATE
 add_dependencies(test_integration_tcs hexapodctl
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
-# Two hosts: network namespaces joined by a veth pair, deploy/qos/two_hosts.xml (UDP, discovery
-# server, no multicast); tracker loop in one, planner + checker in the other. Needs root and
-# `ip netns` (skipped otherwise, exit 77). Domain 171.
-add_executable(two_hosts_dome two_hosts_dome.cpp)
-target_link_libraries(two_hosts_dome PRIVATE hexapod::dds hexapod::kinematics fmt::fmt
+# Two hosts (ctest label two_hosts): the site deploy/site/example.pbtxt in two network
+# namespaces joined by a veth pair, each host started by `hexapod-run --site ... --host NAME`
+# (profiles generated from the site: discovery servers on both hosts, shared memory within,
+# UDP across); two_hosts_check on the dome side commands, records, kills the controller, stops
+# a discovery server and partitions the link for 2 s (two_hosts_check.cpp says what it checks).
+# Needs root, `ip netns` and iptables (skipped otherwise, exit 77). Domain 101. By hand:
+#   bash tests/integration/two_hosts_site.sh build/bin deploy/site/example.pbtxt build/tests/two_hosts_check 101
+# hexapod-bench two-hosts runs the same script in real time and prints the checker's figures.
+add_executable(two_hosts_check two_hosts_check.cpp)
+target_link_libraries(two_hosts_check PRIVATE hexapod::dds hexapod::kinematics fmt::fmt
   nlohmann_json::nlohmann_json)
-set_target_properties(two_hosts_dome PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-target_compile_definitions(two_hosts_dome PRIVATE
+set_target_properties(two_hosts_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+target_compile_definitions(two_hosts_check PRIVATE
   HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(two_hosts_dome
+add_dependencies(two_hosts_check hexapod-run hexapodctl recorder
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
-add_test(NAME two_hosts_loop
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh ${PROJECT_BINARY_DIR}/bin
-          ${PROJECT_SOURCE_DIR}/deploy $<TARGET_FILE:two_hosts_dome> 171)
-# It failed at random until 2026-12-14 (6 of 7 runs: the dome side discovered nobody): the dome
-# participants were created while their veth end was UP but not yet RUNNING, so Fast DDS
-# announced 127.0.0.1 only. two_hosts.sh now waits for both ends to be RUNNING (the comment there
-# says why). By hand: `bash tests/integration/two_hosts.sh build/bin deploy build/tests/two_hosts_dome 171`.
-set_tests_properties(two_hosts_loop PROPERTIES LABELS "integration;netns" SKIP_RETURN_CODE 77 TIMEOUT 200)
+add_test(NAME two_hosts_site
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_site.sh ${PROJECT_BINARY_DIR}/bin
+          ${PROJECT_SOURCE_DIR}/deploy/site/example.pbtxt $<TARGET_FILE:two_hosts_check> 101)
+set_tests_properties(two_hosts_site PROPERTIES LABELS "integration;netns;two_hosts"
+  SKIP_RETURN_CODE 77 TIMEOUT 200)
 
 # The command-line convention (hexapod::cli) of every service, hexapod-run and hexapod-bench:
 # --help, --version, misspelt options, bad --domain values. No DDS participant is created.

@@ -65,7 +65,7 @@ ip netns add "$D" || exit 1
 ip -n "$T" link add "$T_IF" type veth peer name "$D_IF" netns "$D" || exit 1
 ip -n "$T" addr add "$T_IP/24" dev "$T_IF" && ip -n "$T" link set "$T_IF" up && ip -n "$T" link set lo up || exit 1
 ip -n "$D" addr add "$D_IP/24" dev "$D_IF" && ip -n "$D" link set "$D_IF" up && ip -n "$D" link set lo up || exit 1
-# Both ends RUNNING before anything starts (the story is in git history of two_hosts.sh: Fast
+# Both ends RUNNING before anything starts (docs/architecture.md, "Two hosts": Fast
 # DDS announces loopback only when the link is not RUNNING yet; querying the link applies the
 # kernel's pending carrier event). hexapod-run waits for its interface too.
 for _ in $(seq 100); do

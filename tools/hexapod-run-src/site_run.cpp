@@ -41,7 +41,7 @@ std::string readFile(const std::string& p) {
 
 /// True when `ifname` carries `address` and is UP and RUNNING. Fast DDS reads the interfaces
 /// once, at participant creation, and announces only loopback when the link is not RUNNING
-/// yet (tests/integration/two_hosts.sh tells that story): nothing starts before.
+/// yet (docs/architecture.md, "Two hosts", tells that story): nothing starts before.
 bool interfaceReady(const std::string& ifname, const std::string& address) {
   ifaddrs* ifa = nullptr;
   if (getifaddrs(&ifa) != 0) return false;

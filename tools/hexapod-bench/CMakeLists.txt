@@ -33,3 +33,7 @@ hexapod_cli_docs(hexapod-bench)
 hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/scenarios.cpp
   faults/system.cpp faults/observer.cpp faults/measure.cpp faults/fuzz.cpp process.cpp
   LIBS hexapod::dds hexapod::config)
+# Issue 14's two-host site (tests/integration/two_hosts_site.sh and its checker, root only).
+hexapod_bench_subcommand(two_hosts.cpp HEXAPOD_BENCH_TWO_HOSTS)
+target_compile_definitions(hexapod-bench PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HEXAPOD_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -26,5 +26,6 @@ Run addRealtime(CLI::App& bench);    // realtime.cpp
 Run addTrajectory(CLI::App& bench);  // trajectory.cpp
 Run addRecorder(CLI::App& bench);    // recorder.cpp
 Run addFaults(CLI::App& bench);      // faults/faults.cpp
+Run addTwoHosts(CLI::App& bench);    // two_hosts.cpp
 
 }  // namespace hexapod::bench

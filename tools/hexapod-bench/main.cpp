@@ -48,6 +48,9 @@ const std::vector<Add>& subcommands() {
 #ifdef HEXAPOD_BENCH_FAULTS
       &hexapod::bench::addFaults,
 #endif
+#ifdef HEXAPOD_BENCH_TWO_HOSTS
+      &hexapod::bench::addTwoHosts,
+#endif
   };
   return table;
 }

@@ -14,5 +14,5 @@ TEST_CASE("restart delays double up to the cap and reset after a healthy run", "
   CHECK(b.onExit(1) == 30.0);
   CHECK(b.onExit(60) == 0.5);  // ran 60 s: healthy, start over
   CHECK(b.onExit(0.1) == 1.0);
-  CHECK(b.restarts() == 15);
+  CHECK(b.restarts() == 16);  // 3 + 10 + 3 exits
 }

@@ -34,7 +34,7 @@ include(HexapodCli)
 # exists). Every folder listed must exist (hexapod_add_subdirectory stops the configure otherwise).
 foreach(dir
     common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
-    common/cli common/config common/telemetry idl common/dds
+    common/cli common/config common/telemetry common/security idl common/dds
     services/encoder_io services/state_estimator services/controller services/actuator_io
     services/trajectory_planner services/hexapod_sim services/recorder
     tools tests)
@@ -44,7 +44,7 @@ endforeach()
 include(HexapodLayering)
 hexapod_check_layering(
   TARGETS hexapod::kinematics hexapod::design hexapod::control hexapod::trajectory hexapod::tcs
-          hexapod::plant hexapod::io
+          hexapod::plant hexapod::io hexapod::security
   FORBIDDEN hexapod::config hexapod::dds hexapod::idl hexapod::telemetry protobuf::libprotobuf
             protobuf::libprotobuf-lite fastrtps fastcdr
   FORBIDDEN_REGEX "protobuf|fastrtps|fastcdr")

@@ -1,0 +1,41 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  DDS-Security governance of every hexapod domain (docs/security.md). Signed by
+  `tools/hexapod-pki sign` with the permissions CA into governance.p7s; this file is the source.
+  - No unauthenticated participant: a participant without a certificate of the site's identity CA
+    discovers nothing and reads nothing (allow_unauthenticated_participants false), and one
+    without a grant in the signed permissions is refused at the handshake (join access control).
+  - Every topic is access-controlled for reading and writing (the grants in permissions.xml.in).
+  - Every submessage is signed (metadata SIGN: AES-GMAC over the whole submessage, payload
+    included): without it a stranger on the network could forge a DATA submessage carrying a
+    legitimate writer's GUID and the reader would take it. The payload is not encrypted: nothing
+    on these topics is secret, and the cost was measured (docs/security.md, "Sign or encrypt").
+  - Discovery and liveliness are encrypted: low rate, and they name every topic and host.
+  Element order matters to Fast DDS 2.9's parser.
+-->
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains>
+        <id_range><min>0</min><max>232</max></id_range>
+      </domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>

@@ -1,0 +1,18 @@
+# Issue 15's DDS-Security checks, label `security`: the identity files and their start-up check
+# (test_security, no DDS) and small secure participants on domains 90-99 (test_security_dds).
+# Both use one PKI made by make_pki.sh (tools/hexapod-pki, ~4 s of openssl) in the build tree,
+# made by the first test process that needs it and remade when the tool, the templates or the
+# script change (pki_fixture.hpp).
+foreach(t test_security test_security_dds)
+  if(t STREQUAL test_security)
+    hexapod_add_test(NAME ${t} SOURCES test_identity.cpp LIBS hexapod::security LABELS security)
+  else()
+    hexapod_add_test(NAME ${t} SOURCES test_access.cpp LIBS hexapod::security hexapod::dds
+      LABELS security TIMEOUT 60)
+  endif()
+  target_compile_definitions(${t} PRIVATE
+    HEXAPOD_PKI_TOOL="${PROJECT_SOURCE_DIR}/tools/hexapod-pki"
+    HEXAPOD_MAKE_PKI="${CMAKE_CURRENT_SOURCE_DIR}/make_pki.sh"
+    HEXAPOD_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
+    HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -16,3 +16,13 @@ foreach(t test_security test_security_dds)
     HEXAPOD_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
     HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The sign-vs-encrypt measurement of docs/security.md (not a test: ~30 s, run by hand on
+# domains 95-98 under the integration lock).
+add_executable(security-pingpong security_pingpong.cpp)
+target_link_libraries(security-pingpong PRIVATE hexapod::security hexapod::dds hexapod::cli
+  nlohmann_json::nlohmann_json)
+set_target_properties(security-pingpong PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_definitions(security-pingpong PRIVATE
+  HEXAPOD_PKI_TOOL="${PROJECT_SOURCE_DIR}/tools/hexapod-pki"
+  HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

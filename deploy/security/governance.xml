@@ -7,9 +7,14 @@
     without a grant in the signed permissions is refused at the handshake (join access control).
   - Every topic is access-controlled for reading and writing (the grants in permissions.xml.in).
   - Every submessage is signed (metadata SIGN: AES-GMAC over the whole submessage, payload
-    included): without it a stranger on the network could forge a DATA submessage carrying a
-    legitimate writer's GUID and the reader would take it. The payload is not encrypted: nothing
-    on these topics is secret, and the cost was measured (docs/security.md, "Sign or encrypt").
+    included): without a MAC anyone on the network could forge a DATA submessage carrying a
+    legitimate writer's GUID (it is in the clear in every RTPS header) and the reader would take
+    it. The topics that move or brake the hexapod or fault it (Setpoint, ActuatorCommand,
+    HexapodCommand, TrackTarget, Health, sim/Fault) are signed with origin authentication
+    (receiver-specific MACs): every matched reader receives the writer's key, and engineering
+    reads everything, so with the common MAC alone an authenticated read-only laptop could forge
+    a Setpoint to the controller. Payloads are not encrypted: nothing here is secret, and
+    encryption costs about the same as signing (docs/security.md, "Sign or encrypt").
   - Discovery and liveliness are encrypted: low rate, and they name every topic and host.
   Element order matters to Fast DDS 2.9's parser.
 -->
@@ -26,6 +31,61 @@
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
+        <!-- The first rule whose expression matches a topic applies. -->
+        <topic_rule>
+          <topic_expression>hexapod/Setpoint</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>hexapod/ActuatorCommand</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>hexapod/HexapodCommand</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>hexapod/TrackTarget</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>hexapod/Health*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>hexapod/sim/Fault</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
+        </topic_rule>
         <topic_rule>
           <topic_expression>*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>

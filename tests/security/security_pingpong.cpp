@@ -3,8 +3,9 @@
 // trajectory_planner participant, echoed as an ActuatorCommand by a controller participant in a
 // child process, read back by a recorder participant: the deployed permissions, unmodified.
 // Modes: plain (no security), none (authentication + access control, no protection), rtps
-// (whole RTPS messages signed), sign (the deployed governance: every submessage signed),
-// origin (signed with receiver-specific MACs too), encrypt (submessages and payloads encrypted).
+// (whole RTPS messages signed), sign (every submessage signed), origin (signed with
+// receiver-specific MACs too: what the deployed governance gives Setpoint and ActuatorCommand),
+// encrypt (submessages and payloads encrypted).
 // Segments alternate between modes so machine noise is shared.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -83,9 +84,12 @@ std::string prepare(const fs::path& dir) {
     std::string g = governance;
     replaceAll(g, "<rtps_protection_kind>NONE</rtps_protection_kind>",
                std::string("<rtps_protection_kind>") + prot.rtps + "</rtps_protection_kind>");
-    replaceAll(
-        g, "<metadata_protection_kind>SIGN</metadata_protection_kind>",
-        std::string("<metadata_protection_kind>") + prot.metadata + "</metadata_protection_kind>");
+    // Every topic rule of the deployed governance gets the mode's protection.
+    for (const char* deployed : {"SIGN_WITH_ORIGIN_AUTHENTICATION", "SIGN"})
+      replaceAll(
+          g, std::string("<metadata_protection_kind>") + deployed + "</metadata_protection_kind>",
+          std::string("<metadata_protection_kind>") + prot.metadata +
+              "</metadata_protection_kind>");
     replaceAll(g, "<data_protection_kind>NONE</data_protection_kind>",
                std::string("<data_protection_kind>") + prot.data + "</data_protection_kind>");
     const fs::path pki = dir / mode;
@@ -157,16 +161,11 @@ struct Segment {
   ::_exit(0);
 }
 
-Segment segment(const std::string& profiles, int domain, const std::string& mode, double seconds) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    ::close(fds[1]);
-    ponger(profiles, domain, mode, fds[0]);
-  }
-  ::close(fds[0]);
+// The planner and recorder side, in a child process too: Fast DDS numbers a process's
+// participants up from 0, and a long-lived process would soon pass the 32 ports the profiles'
+// initial peers cover.
+Segment pinger(const std::string& profiles, int domain, const std::string& mode, double seconds,
+               pid_t pid) {
   Segment out;
   double cpu0 = 0;
   {
@@ -219,9 +218,73 @@ Segment segment(const std::string& profiles, int domain, const std::string& mode
     measuring = false;
     out.cpu_s = cpuSeconds(pid) - cpu0;
   }
-  ::close(fds[1]);
+  return out;
+}
+
+bool readAll(int fd, void* data, std::size_t n) {
+  auto* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t got = ::read(fd, p, n);
+    if (got <= 0) return false;
+    p += got;
+    n -= static_cast<std::size_t>(got);
+  }
+  return true;
+}
+
+void writeAll(int fd, const void* data, std::size_t n) {
+  const auto* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t put = ::write(fd, p, n);
+    if (put <= 0) return;
+    p += put;
+    n -= static_cast<std::size_t>(put);
+  }
+}
+
+Segment segment(const std::string& profiles, int domain, const std::string& mode, double seconds) {
+  int to_ponger[2], from_pinger[2];
+  if (::pipe(to_ponger) != 0 || ::pipe(from_pinger) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pong = ::fork();
+  if (pong < 0) throw std::runtime_error("fork failed");
+  if (pong == 0) {
+    ::close(to_ponger[1]);
+    ponger(profiles, domain, mode, to_ponger[0]);
+  }
+  ::close(to_ponger[0]);
+  const pid_t ping = ::fork();
+  if (ping < 0) throw std::runtime_error("fork failed");
+  if (ping == 0) {
+    ::close(from_pinger[0]);
+    long sent = -1;
+    try {
+      const Segment s = pinger(profiles, domain, mode, seconds, pong);
+      sent = s.sent;
+      const std::size_t n = s.rtt_us.size();
+      writeAll(from_pinger[1], &sent, sizeof sent);
+      writeAll(from_pinger[1], &s.cpu_s, sizeof s.cpu_s);
+      writeAll(from_pinger[1], &n, sizeof n);
+      writeAll(from_pinger[1], s.rtt_us.data(), n * sizeof(double));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "security-pingpong: %s\n", e.what());
+      writeAll(from_pinger[1], &sent, sizeof sent);
+    }
+    ::_exit(0);
+  }
+  ::close(from_pinger[1]);
+  Segment out;
+  std::size_t n = 0;
+  const bool ok =
+      readAll(from_pinger[0], &out.sent, sizeof out.sent) && out.sent >= 0 &&
+      readAll(from_pinger[0], &out.cpu_s, sizeof out.cpu_s) &&
+      readAll(from_pinger[0], &n, sizeof n) &&
+      (out.rtt_us.resize(n), readAll(from_pinger[0], out.rtt_us.data(), n * sizeof(double)));
+  ::close(from_pinger[0]);
+  ::close(to_ponger[1]);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  ::waitpid(ping, &status, 0);
+  ::waitpid(pong, &status, 0);
+  if (!ok) throw std::runtime_error(mode + ": the measuring process failed");
   return out;
 }
 

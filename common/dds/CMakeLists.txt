@@ -11,6 +11,7 @@ add_library(hexapod_dds
   src/service.cpp
   src/launcher.cpp
   src/monitor.cpp
+  src/peer_identity.cpp
   proto/service_common.proto
 )
 add_library(hexapod::dds ALIAS hexapod_dds)

@@ -1,4 +1,4 @@
-// DDS-Security on real participants (dds::Node, domains 90-95): the deployed governance and
+// DDS-Security on real participants (dds::Node, domains 90-94 and 97): the deployed governance and
 // permissions (deploy/security/) with identities made by tools/hexapod-pki, the participant
 // profiles built from deploy/qos/single_host.xml by hexapod::security::withSecurity.
 // Waits are bounded by sample counts (a 10 s cap only turns a hang into a failure).
@@ -12,10 +12,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "hexapod/dds/node.hpp"
+#include "hexapod/dds/peer_identity.hpp"
 #include "hexapod/security/security.hpp"
 #include "pki_fixture.hpp"
 
@@ -260,4 +263,34 @@ TEST_CASE("broken identities are refused at participant creation, named by our c
     CHECK_THAT(message, Contains(named + ": "));
     CHECK_THROWS_AS(node(94, "sec." + name), hd::DdsError);
   }
+}
+
+TEST_CASE("a reader learns the certificate subject of a sample's writer", "[security]") {
+  auto planner = node(97, "sec.trajectory_planner");
+  hd::PeerIdentities peers(planner->participant());
+  auto tcs = node(97, "sec.tcs");
+  std::mutex m;
+  std::string subject, sender;
+  auto reader = planner->reader<msg::HexapodCommand>(
+      hd::topic::kHexapodCommand, hd::qos::kCommand,
+      [&](const msg::HexapodCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+        std::lock_guard<std::mutex> lock(m);
+        subject = peers.subjectOf(info.sample_identity.writer_guid());
+        sender = c.sender();
+      });
+  auto writer = tcs->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand);
+  msg::HexapodCommand c;
+  c.sender("operator");  // self-declared: a lie the subject exposes
+  until(
+      [&] {
+        c.command_id(c.command_id() + 1);
+        writer->write(c);
+      },
+      [&] {
+        std::lock_guard<std::mutex> lock(m);
+        return !sender.empty();
+      });
+  std::lock_guard<std::mutex> lock(m);
+  CHECK(sender == "operator");
+  CHECK(subject == "CN=tcs,O=hexapod");
 }

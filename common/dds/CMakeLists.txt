@@ -12,6 +12,7 @@ add_library(hexapod_dds
   src/launcher.cpp
   src/monitor.cpp
   src/systemd.cpp
+  src/peer_identity.cpp
   proto/service_common.proto
 )
 add_library(hexapod::dds ALIAS hexapod_dds)

@@ -7,8 +7,10 @@ namespace hexapod::services {
 ActuatorCycle::ActuatorCycle(io::ActuatorDriver& driver, const io::ActuatorLimits& limits)
     : output_(driver, limits) {}
 
-io::Refusal ActuatorCycle::apply(const msg::ActuatorCommand& c, double now_s) {
+io::Refusal ActuatorCycle::apply(const msg::ActuatorCommand& c, double now_s,
+                                 std::uint64_t writer) {
   io::ActuatorRequest req;
+  req.writer = writer;
   req.source_seq = c.header().source_seq();
   req.source_time_ns = c.header().source_time_ns();
   // The enum as it came off the wire: a garbage value must be refused, not mapped.

@@ -19,7 +19,8 @@ class ActuatorCycle {
   ActuatorCycle(io::ActuatorDriver& driver, const io::ActuatorLimits& limits);  ///< validates
   /// Checks the command and writes it to the driver (or refuses it); `now_s` on the
   /// receiver's monotonic clock. Returns why it was refused (None: applied).
-  io::Refusal apply(const msg::ActuatorCommand& c, double now_s);
+  /// `writer`: an id of the DDS writer (dds::writerId; 0: unknown).
+  io::Refusal apply(const msg::ActuatorCommand& c, double now_s, std::uint64_t writer = 0);
   /// io::ActuatorOutput::watchdog: true when it braked (Health says so, feedback is due).
   bool watchdog(double now_s);
   void brake() { output_.brake(); }

@@ -2,6 +2,7 @@
 
 #include "actuator_io.pb.h"
 #include "hexapod/config/text_proto.hpp"
+#include "hexapod/dds/arrival.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -70,7 +71,9 @@ ActuatorIo::ActuatorIo(dds::Node& node, const dds::ServiceContext& ctx,
   // The reader last: its listener writes to the driver, so everything it uses exists first.
   in_ = node.reader<msg::ActuatorCommand>(
       dds::topic::kActuatorCommand, dds::qos::kLoop,
-      [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) { onCommand(c); });
+      [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo& info) {
+        onCommand(c, dds::writerId(info));
+      });
 }
 
 ActuatorIo::~ActuatorIo() { stop(); }
@@ -88,8 +91,8 @@ double nowS() {
 }
 }  // namespace
 
-void ActuatorIo::onCommand(const msg::ActuatorCommand& c) {
-  gate_.run([&] { apply(c); });
+void ActuatorIo::onCommand(const msg::ActuatorCommand& c, std::uint64_t writer) {
+  gate_.run([&] { apply(c, writer); });
 }
 
 void ActuatorIo::logChanges() {
@@ -103,9 +106,9 @@ void ActuatorIo::logChanges() {
   }
 }
 
-void ActuatorIo::apply(const msg::ActuatorCommand& c) {
+void ActuatorIo::apply(const msg::ActuatorCommand& c, std::uint64_t writer) {
   const double now = nowS();
-  const io::Refusal why = cycle_.apply(c, now);
+  const io::Refusal why = cycle_.apply(c, now, writer);
   ++commands_;
   if (why != io::Refusal::None) {
     // Counted always; a log line at most once a second (a flood must not flood the log).

@@ -34,9 +34,9 @@ class ActuatorIo {
   void stop();
 
  private:
-  void onCommand(const msg::ActuatorCommand& c);  ///< DDS listener thread
-  void apply(const msg::ActuatorCommand& c);      ///< inside gate_
-  void logChanges();                              ///< inside gate_: Health, latch log lines
+  void onCommand(const msg::ActuatorCommand& c, std::uint64_t writer);  ///< DDS listener thread
+  void apply(const msg::ActuatorCommand& c, std::uint64_t writer);      ///< inside gate_
+  void logChanges();  ///< inside gate_: Health, latch log lines
 
   ActuatorIoParams params_;
   dds::ServiceHealth health_;

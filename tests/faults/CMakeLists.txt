@@ -12,37 +12,21 @@
 #   the recovery (a stall over 50 ms) is cleared once more, noted.
 # - network and disk full (tools/fault-net/run): need root, ip netns, iptables, tmpfs; exit 77
 #   (skipped) otherwise.
-# sensor_jump_5um and sensor_noise need the sensor cross-check, off in the deployed config: they
-# run on a copy of deploy/ with it on (faults-deploy/, made at configure time).
 # Not registered (docs/faults.md "Where the matrix stands" says why, `hexapod-bench faults` still
-# measures them): sensor_stuck and sensor_drift (caught 11 ms / 104 ms after the injection with
-# the cross-check on, goals 5 / 100 ms), stop_controller_100ms (the controller does not latch
-# after its own 100 ms stop: its queued inputs arrive fresh after SIGCONT and the loop resumes),
-# fuzzed_loop_samples (a well-formed garbage ActuatorCommand for the current cycle passes every
-# content check and is applied now and then: not deterministic).
+# measures them): sensor_stuck (caught 11 ms after the injection, goal 5 ms: a stuck channel is
+# seen only once its error reaches the cross-check's derived threshold), stop_controller_100ms
+# (the controller does not latch after its own 100 ms stop: its queued inputs arrive fresh after
+# SIGCONT and the loop resumes).
 # Cost: 10-25 s each (start-up ~6 s, the scenario, recovery, hexapod-log export).
-set(_faults_lockstep sensor_drop sensor_jump_500um actuator_dead actuator_saturated
-    actuator_partial)
-set(_faults_cross_check sensor_jump_5um sensor_noise)
+# The sensor_jump_5um, _noise and _drift rows are caught by the sensor cross-check (deployed on).
+set(_faults_lockstep sensor_drop sensor_jump_500um sensor_jump_5um sensor_noise sensor_drift
+    actuator_dead actuator_saturated actuator_partial fuzzed_loop_samples)
 set(_faults_realtime kill_encoder_io kill_state_estimator kill_controller kill_actuator_io
     kill_hexapod_sim kill_trajectory_planner stop_state_estimator_100ms stop_actuator_io_100ms)
 set(_faults_root partition_tracker_dome loss_tracker_dome_20pct delay_tracker_dome_20ms
     recorder_disk_full)
 
-set(_faults_deploy ${CMAKE_CURRENT_BINARY_DIR}/faults-deploy)
-file(REMOVE_RECURSE ${_faults_deploy})
-file(COPY ${PROJECT_SOURCE_DIR}/deploy/ DESTINATION ${_faults_deploy})
-file(READ ${_faults_deploy}/services/state_estimator.pbtxt _se)
-string(REGEX REPLACE "(cross_check {[^}]*enabled:) false" "\\1 true" _se "${_se}")
-if(NOT _se MATCHES "cross_check {[^}]*enabled: true")
-  message(FATAL_ERROR "tests/faults: cannot turn the cross-check on in a copy of "
-                      "deploy/services/state_estimator.pbtxt (its cross_check section changed?)")
-endif()
-file(WRITE ${_faults_deploy}/services/state_estimator.pbtxt "${_se}")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${PROJECT_SOURCE_DIR}/deploy/services/state_estimator.pbtxt)
-
-foreach(name IN LISTS _faults_lockstep _faults_cross_check _faults_realtime _faults_root)
+foreach(name IN LISTS _faults_lockstep _faults_realtime _faults_root)
   add_test(NAME faults_${name}
     COMMAND $<TARGET_FILE:hexapod-bench> faults --only ${name} --no-timer-probe
             --dir ${CMAKE_CURRENT_BINARY_DIR}/${name})
@@ -52,7 +36,4 @@ endforeach()
 # one at a time (next to a lockstep one).
 foreach(name IN LISTS _faults_realtime _faults_root)
   set_tests_properties(faults_${name} PROPERTIES RESOURCE_LOCK hexapod_faults_realtime)
-endforeach()
-foreach(name IN LISTS _faults_cross_check)
-  set_tests_properties(faults_${name} PROPERTIES ENVIRONMENT HEXAPOD_DEPLOY_DIR=${_faults_deploy})
 endforeach()

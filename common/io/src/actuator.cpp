@@ -47,6 +47,8 @@ const char* toString(Refusal r) noexcept {
       return "no drive status yet";
     case Refusal::Quarantine:
       return "queued during the own stall";
+    case Refusal::OtherWriter:
+      return "from a second writer while the controller's is alive";
     case Refusal::kCount:
       break;
   }
@@ -125,6 +127,12 @@ bool ActuatorOutput::releasable(const ActuatorStatus& s, double now_s) const noe
 
 Refusal ActuatorOutput::judge(const ActuatorRequest& r, const ActuatorStatus& s,
                               double now_s) const noexcept {
+  // The writer first: a well-formed command from a second writer is still not the
+  // controller's. The owner is let go once silent for a watchdog period (a restarted
+  // controller comes back as a new writer).
+  if (r.writer != 0 && writer_ != 0 && r.writer != writer_ &&
+      now_s - last_command_s_ < limits_.command_timeout_s)
+    return Refusal::OtherWriter;
   if (r.mode != kModeBrake && r.mode != kModeForce) return Refusal::BadMode;
   if (r.controller_state > kControllerStateMax) return Refusal::BadState;
   const bool force = r.mode == kModeForce;
@@ -192,6 +200,7 @@ Refusal ActuatorOutput::command(const ActuatorRequest& r, double now_s) {
   last_state_ = r.controller_state;
   last_seq_ = r.source_seq;
   have_seq_ = true;
+  writer_ = r.writer;
   last_command_s_ = now_s;
   have_command_ = true;
   stale_ = false;

@@ -163,6 +163,31 @@ TEST_CASE("actuator output: a FORCE command older than one hardware cycle is dro
   CHECK(amp.written.back().brake);
 }
 
+TEST_CASE("actuator output: a second writer is refused while the controller's is alive",
+          "[io][writer]") {
+  FakeActuatorDriver amp;
+  ActuatorOutput out(amp, limits());
+  amp.st.cycle = 10;
+  constexpr std::uint64_t kController = 7, kIntruder = 9;
+  auto from = [](ActuatorRequest r, std::uint64_t w) {
+    r.writer = w;
+    return r;
+  };
+  REQUIRE(out.command(from(brakeRequest(10, 0), kController), 1.0) == Refusal::None);
+  REQUIRE(out.command(from(forceRequest(10), kController), 1.001) == Refusal::None);
+  // Well-formed, current, within limits, but not the controller's: neither FORCE nor BRAKE.
+  const auto written = amp.written.size();
+  CHECK(out.command(from(forceRequest(10, 2e4), kIntruder), 1.002) == Refusal::OtherWriter);
+  CHECK(out.command(from(brakeRequest(10, 1), kIntruder), 1.003) == Refusal::OtherWriter);
+  CHECK(amp.written.size() == written);
+  CHECK(out.refused(Refusal::OtherWriter) == 2);
+  CHECK(out.command(from(forceRequest(10), kController), 1.004) == Refusal::None);
+  // The controller silent for a watchdog period (killed): a restarted one, a new writer, is
+  // heard again (it then needs clear + enable like any restart).
+  amp.st.cycle = 30;
+  CHECK(out.command(from(brakeRequest(30, 0), kIntruder), 1.004 + 0.006) == Refusal::None);
+}
+
 TEST_CASE("actuator output: after its own stall the queued commands are not applied",
           "[io][stall]") {
   FakeActuatorDriver amp;

@@ -286,6 +286,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("cycles", x.cycles());
     f.set("overruns", x.overruns());
     f.set("loop_rate_hz", x.loop_rate_hz());
+    f.set("peer_clock_offset_s", x.peer_clock_offset_s());
+    f.set("peer_clock_offset_from", x.peer_clock_offset_from());
+    f.set("clock_offset_warning", x.clock_offset_warning());
     roundTrip<msg::HealthPubSubType>("hexapod::msg::Health", x, f);
   }
   SECTION("HexapodCommand") {

@@ -23,6 +23,7 @@ struct ActuatorRequest {
   std::uint32_t mode = kModeBrake;     ///< kModeBrake or kModeForce; anything else is refused
   std::uint32_t controller_state = 0;  ///< 0 disabled, 1 enabled, 2 fault
   std::array<double, 6> force_n{};
+  std::uint64_t writer = 0;  ///< an id of the DDS writer that sent it (0: unknown, one writer)
 };
 
 /// Why a command was refused (not written to the driver).
@@ -38,6 +39,8 @@ enum class Refusal : std::uint8_t {
   Ahead,          ///< answering a sample the hardware has not produced yet
   NoStatus,       ///< FORCE before the drive reported its cycle
   Quarantine,     ///< FORCE within command_timeout after the own stall (queued old commands)
+  OtherWriter,    ///< from a second writer while the one last accepted is alive (its newest
+                  ///< accepted command younger than command_timeout): one controller drives
   kCount
 };
 const char* toString(Refusal r) noexcept;
@@ -104,6 +107,7 @@ class ActuatorOutput {
   bool have_command_ = false, have_run_ = false, have_seq_ = false;
   bool stale_ = true;
   std::uint64_t last_seq_ = 0, last_status_cycle_ = 0;
+  std::uint64_t writer_ = 0;  // the writer of the last accepted command (0: none or unknown)
   // Controller state of the last accepted command; "enabled" before the first, so that a
   // controller found enabled at start is no enable edge.
   std::uint32_t last_state_ = kControllerEnabled;

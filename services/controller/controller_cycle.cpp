@@ -97,7 +97,14 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
   const double sp_age = have_setpoint_ ? age(setpoint_arrival_ns_) : INFINITY;
   const auto decision = supervisor_.decide(static_cast<double>(now_ns) * 1e-9, state_age, sp_age,
                                            law_.state() == control::ControllerState::Enabled);
-  const bool stale = decision.action != control::InputAction::Run;
+  // Its own stall (SIGSTOP, a host stall longer than the stale latch): the inputs queued
+  // meanwhile arrive looking fresh on this clock, so only the gap between its own wakes (at
+  // most a keep-alive period apart while it runs) shows it. Latched like a stale input.
+  const bool own_stall = !lockstep_ && last_wake_ns_ != 0 &&
+                         now_ns - last_wake_ns_ >
+                             static_cast<std::int64_t>(params_.supervisor.stale_fault_after * 1e9);
+  last_wake_ns_ = now_ns;
+  const bool stale = decision.action != control::InputAction::Run || own_stall;
   last_cycle_ran_ = !stale;
   reportRefusals(now_ns, step);
   // Keep-alive every 10 ms in real time so actuator_io always hears a recent command (not in
@@ -111,7 +118,9 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
   // stays there until the TCS clears and enables.
   if (actuator_fault_ != 0 && actuator_fault_seq_ >= enabled_seq_)
     law_.enterSafeState(control::FaultCode::ActuatorFault);
-  if (decision.action == control::InputAction::Latch) {
+  if (own_stall && law_.state() == control::ControllerState::Enabled) {
+    law_.enterSafeState(control::FaultCode::OwnStall);
+  } else if (decision.action == control::InputAction::Latch) {
     law_.enterSafeState(decision.reason);
   } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the

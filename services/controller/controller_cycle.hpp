@@ -109,7 +109,8 @@ class ControllerCycle {
   bool last_refused_setpoint_ = false;  // which checker refused last
   bool refusal_pending_ = false;
   char refusal_text_[160] = {};
-  bool last_cycle_ran_ = false;  // the last wake found every input fresh
+  bool last_cycle_ran_ = false;    // the last wake found every input fresh
+  std::int64_t last_wake_ns_ = 0;  // the previous cycle() (real time: the own-stall check)
 };
 
 }  // namespace hexapod::services

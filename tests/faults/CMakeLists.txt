@@ -14,15 +14,14 @@
 #   (skipped) otherwise.
 # Not registered (docs/faults.md "Where the matrix stands" says why, `hexapod-bench faults` still
 # measures them): sensor_stuck (caught 11 ms after the injection, goal 5 ms: a stuck channel is
-# seen only once its error reaches the cross-check's derived threshold), stop_controller_100ms
-# (the controller does not latch after its own 100 ms stop: its queued inputs arrive fresh after
-# SIGCONT and the loop resumes).
+# seen only once its error reaches the cross-check's derived threshold).
 # Cost: 10-25 s each (start-up ~6 s, the scenario, recovery, hexapod-log export).
 # The sensor_jump_5um, _noise and _drift rows are caught by the sensor cross-check (deployed on).
 set(_faults_lockstep sensor_drop sensor_jump_500um sensor_jump_5um sensor_noise sensor_drift
     actuator_dead actuator_saturated actuator_partial fuzzed_loop_samples)
 set(_faults_realtime kill_encoder_io kill_state_estimator kill_controller kill_actuator_io
-    kill_hexapod_sim kill_trajectory_planner stop_state_estimator_100ms stop_actuator_io_100ms)
+    kill_hexapod_sim kill_trajectory_planner stop_state_estimator_100ms stop_controller_100ms
+    stop_actuator_io_100ms)
 set(_faults_root partition_tracker_dome loss_tracker_dome_20pct delay_tracker_dome_20ms
     recorder_disk_full)
 

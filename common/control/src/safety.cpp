@@ -38,6 +38,8 @@ const char* toString(FaultCode f) noexcept {
       return "NonFiniteOutput";
     case FaultCode::ActuatorFault:
       return "ActuatorFault";
+    case FaultCode::OwnStall:
+      return "OwnStall";
   }
   return "?";
 }

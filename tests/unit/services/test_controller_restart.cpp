@@ -35,3 +35,45 @@ TEST_CASE("a restarted controller needs a new enable edge", "[services][controll
   for (int i = 0; i < 50 && mode != msg::ACTUATOR_FORCE; ++i) mode = feed();
   CHECK(mode == msg::ACTUATOR_FORCE);
 }
+
+TEST_CASE("a controller that did not run for the stale latch time latches OwnStall",
+          "[services][controller][fault]") {
+  // SIGSTOP for 100 ms: what queued meanwhile arrives looking fresh on the controller's clock,
+  // so only the gap between its own wakes shows the stall (real time; lockstep has no clock).
+  Loop loop;
+  for (int i = 0; i < 300; ++i) loop.step();
+  services::ControllerCycle rt(Loop::controllerParams(M_PI / 2), false);
+  std::int64_t offset = 0;  // added to the loop's clock: the stall
+  auto feed = [&] {
+    loop.step();
+    const auto t = static_cast<std::int64_t>(loop.now_ns) + offset;
+    rt.onSetpoint(loop.setpoint, t);
+    rt.onState(loop.last_state, t);
+    const services::ControllerStep c = rt.cycle(t, true);
+    REQUIRE(c.command);
+    return c.command->mode();
+  };
+  loop.setpoint.enable(false);
+  for (int i = 0; i < 5; ++i) feed();
+  loop.setpoint.enable(true);
+  msg::ActuatorMode mode = msg::ACTUATOR_BRAKE;
+  for (int i = 0; i < 50 && mode != msg::ACTUATOR_FORCE; ++i) mode = feed();
+  REQUIRE(mode == msg::ACTUATOR_FORCE);
+  // A 20 ms gap (a host stall the loop rides through) is no fault.
+  offset += 20'000'000;
+  CHECK(feed() == msg::ACTUATOR_FORCE);
+  CHECK(rt.law().fault() == control::FaultCode::None);
+  // 100 ms: latched, braked, and it stays so while fresh samples come.
+  offset += 100'000'000;
+  CHECK(feed() == msg::ACTUATOR_BRAKE);
+  CHECK(rt.law().fault() == control::FaultCode::OwnStall);
+  for (int i = 0; i < 20; ++i) CHECK(feed() == msg::ACTUATOR_BRAKE);
+  CHECK(rt.health().state == msg::STATE_FAULT);
+  // Recovery as after any latch: the TCS's clear + enable (an enable edge).
+  loop.setpoint.enable(false);
+  for (int i = 0; i < 5; ++i) feed();
+  loop.setpoint.enable(true);
+  mode = msg::ACTUATOR_BRAKE;
+  for (int i = 0; i < 50 && mode != msg::ACTUATOR_FORCE; ++i) mode = feed();
+  CHECK(mode == msg::ACTUATOR_FORCE);
+}

@@ -23,6 +23,8 @@ enum class FaultCode : std::uint8_t {
   FollowingError = 8,   ///< |desired - measured| above max_following_error
   NonFiniteOutput = 9,  ///< the computed command was not finite
   ActuatorFault = 10,   ///< actuator_io latched a drive fault (ActuatorFeedback.fault_code)
+  OwnStall = 11,        ///< the controller itself did not run for stale_fault_after (SIGSTOP,
+                        ///< a host stall): what queued meanwhile only looks fresh
 };
 
 const char* toString(ControllerState s) noexcept;

@@ -11,6 +11,8 @@
 namespace hexapod::services {
 
 namespace {
+// Lockstep: how long (wall clock) a state waits for the setpoint of its sample.
+constexpr std::chrono::nanoseconds kLockstepSetpointWait = std::chrono::milliseconds(20);
 
 double orDefault(double v, double d) { return v == 0 ? d : v; }
 
@@ -195,12 +197,18 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
   // that came during construction would be lost, and in lockstep the simulator waits for it).
   // Each setpoint is checked as it arrives (under the gate, serialised with the law): only a
   // good one replaces the one in use.
-  setpoint_in_ = node.reader<msg::Setpoint>(
-      dds::topic::kSetpoint, dds::qos::kLoop,
-      [this](const msg::Setpoint& s, const dds::fdds::SampleInfo& info) {
-        const std::int64_t arrival = dds::steadyNs();
-        gate_.run([&] { core_.onSetpoint(s, arrival, dds::writerId(info)); });
-      });
+  setpoint_in_ =
+      node.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop,
+                                 [this](const msg::Setpoint& s, const dds::fdds::SampleInfo& info) {
+                                   const std::int64_t arrival = dds::steadyNs();
+                                   gate_.run([&] {
+                                     core_.onSetpoint(s, arrival, dds::writerId(info));
+                                     if (pending_ && !core_.setpointBehind()) {
+                                       pending_ = false;
+                                       cycle(true);
+                                     }
+                                   });
+                                 });
   // The latest feedback's latched actuator fault, taken under the gate like the setpoints.
   feedback_in_ = node.reader<msg::ActuatorFeedback>(
       dds::topic::kActuatorFeedback, dds::qos::kLoop,
@@ -227,6 +235,13 @@ void Controller::onState(const msg::PlatformState& s, std::uint64_t writer) {
   gate_.run([&] {
     switch (core_.onState(s, arrival, writer)) {
       case control::StateUse::Apply:
+        if (core_.setpointBehind()) {  // lockstep: wait for the setpoint of this sample
+          if (pending_) return;        // still the one before: it goes on waiting
+          pending_ = true;
+          pending_since_ns_ = arrival;
+          return;
+        }
+        pending_ = false;
         return cycle(true);
       case control::StateUse::Resend:
         // The lockstep simulator re-sent a step nobody answered: the same answer again.
@@ -267,11 +282,23 @@ void Controller::run() {
     std::chrono::nanoseconds wait = check;
     std::uint64_t seen = 0;
     gate_.run([&] {
-      wait = core_.nextCheck(check, dds::steadyNs());
+      const std::int64_t now = dds::steadyNs();
+      wait = core_.nextCheck(check, now);
+      if (pending_)
+        wait = std::min<std::chrono::nanoseconds>(
+            wait, std::max<std::chrono::nanoseconds>(
+                      std::chrono::nanoseconds(0),
+                      kLockstepSetpointWait - std::chrono::nanoseconds(now - pending_since_ns_)));
       seen = core_.states();
     });
     if (stop_.waitFor(wait)) break;
     gate_.run([&] {
+      if (pending_ &&
+          std::chrono::nanoseconds(dds::steadyNs() - pending_since_ns_) >= kLockstepSetpointWait) {
+        pending_ = false;  // the setpoint did not come: the law runs on what it has
+        cycle(true);
+        return;
+      }
       if (core_.states() == seen) cycle(false);
     });
   }

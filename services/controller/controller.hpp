@@ -46,6 +46,11 @@ class Controller {
   std::unique_ptr<dds::Reader<msg::ActuatorFeedback>> feedback_in_;  // input (latest)
   std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;           // output
   dds::StopFlag stop_;
+  // Lockstep: an applied state waiting for the setpoint of its sample (ControllerCycle::
+  // setpointBehind), since this steady-clock time; run by that setpoint or, at the latest,
+  // kLockstepSetpointWait later by the timer (a planner that is gone or refused).
+  bool pending_ = false;
+  std::int64_t pending_since_ns_ = 0;
 };
 
 }  // namespace hexapod::services

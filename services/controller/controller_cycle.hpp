@@ -69,6 +69,18 @@ class ControllerCycle {
   /// Health after the last published command.
   dds::HealthStatus health() const noexcept;
   std::uint64_t states() const noexcept { return states_; }
+  /// Lockstep only: the applied state's sample is newer than the accepted setpoint's. The
+  /// planner answers the same sensor sample as the estimator but is outside the lockstep loop
+  /// (the simulator steps on the controller's answer), so on a busy machine it falls several
+  /// samples behind; carried forward by its velocity, a setpoint k samples old is off by
+  /// a (k dt)^2 / 2 (0.16 um at 4 samples and 0.02 m/s^2), which the law's derivative term
+  /// turns into 400 N force spikes that the sensor cross-check rightly calls a fault. The
+  /// service waits for that setpoint (bounded) before it runs the cycle. False when no
+  /// setpoint names a sample (none yet, or real time).
+  bool setpointBehind() const noexcept {
+    return lockstep_ && haveState() && have_setpoint_ && setpoint_.header().source_seq() != 0 &&
+           setpoint_.header().source_seq() < state_.header().source_seq();
+  }
   /// The last command, to publish again for a re-sent step.
   msg::ActuatorCommand& lastCommand() noexcept { return cmd_; }
   std::uint64_t refusedSetpoints() const noexcept { return setpoint_checker_.refused(); }

@@ -77,3 +77,33 @@ TEST_CASE("a controller that did not run for the stale latch time latches OwnSta
   for (int i = 0; i < 50 && mode != msg::ACTUATOR_FORCE; ++i) mode = feed();
   CHECK(mode == msg::ACTUATOR_FORCE);
 }
+
+TEST_CASE("in lockstep a state waits for the setpoint of its own sample",
+          "[services][controller]") {
+  // The planner is outside the lockstep loop: its setpoint of sample k may come after the
+  // state of k, or several samples late on a busy machine. The service runs the law only once
+  // the setpoint names the state's sample (bounded by a wall-clock wait in the service).
+  Loop loop;
+  for (int i = 0; i < 50; ++i) loop.step();
+  services::ControllerCycle lockstep(Loop::controllerParams(M_PI / 2), true);
+  services::ControllerCycle rt(Loop::controllerParams(M_PI / 2), false);
+  loop.step();
+  const auto t = static_cast<std::int64_t>(loop.now_ns);
+  const std::uint64_t k = loop.last_state.header().source_seq();
+  REQUIRE(k > 3);
+  msg::Setpoint sp = loop.setpoint;
+  sp.header().source_seq(0);  // no sample named (as real-time setpoints): nothing to wait for
+  for (auto* c : {&lockstep, &rt}) {
+    c->onSetpoint(sp, t);
+    c->onState(loop.last_state, t);
+  }
+  CHECK_FALSE(lockstep.setpointBehind());
+  sp.header().source_seq(k - 3);
+  sp.header().publish_time_ns(sp.header().publish_time_ns() + 1);
+  for (auto* c : {&lockstep, &rt}) c->onSetpoint(sp, t);
+  CHECK(lockstep.setpointBehind());
+  CHECK_FALSE(rt.setpointBehind());  // real time: never waits
+  sp.header().source_seq(k);
+  lockstep.onSetpoint(sp, t);
+  CHECK_FALSE(lockstep.setpointBehind());
+}

@@ -56,6 +56,11 @@ void Recorder::ParticipantListener::on_publisher_discovery(
 }
 
 void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
+  paceReceive(takeAll(r));
+}
+
+std::int64_t Recorder::TopicReader::takeAll(fdds::DataReader* r) {
+  const std::lock_guard<std::mutex> l(take_mutex);
   fdds::SampleInfo info;
   std::int64_t newest_source_ns = 0;
   // sample.bytes keeps its capacity from one call to the next: no allocation per sample.
@@ -73,7 +78,7 @@ void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
     owner->enqueue(it, sample.bytes.data());
     newest_source_ns = it.source_ns;
   }
-  paceReceive(newest_source_ns);
+  return newest_source_ns;
 }
 
 // On the receive thread, after each batch of samples taken. If the newest one is fresh (its

@@ -171,6 +171,11 @@ int Recorder::run() {
   for (auto& [key, r] : readers_) {
     if (r->reader) r->reader->set_listener(nullptr);
   }
+  // What DDS has accepted (and acknowledged to reliable writers) but the listener had not taken
+  // yet is recorded too: on a loaded machine the receive thread runs hundreds of samples behind.
+  for (auto& [key, r] : readers_) {
+    if (r->reader) r->takeAll(r->reader);
+  }
   writer_stop_ = true;
   q_cv_.notify_all();
   if (writer_thread_.joinable()) writer_thread_.join();

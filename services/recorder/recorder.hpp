@@ -93,7 +93,11 @@ class Recorder {
     std::atomic<bool> shared_topic{false};  // another reader records the same topic
     std::atomic<int> matched{0};
 
+    std::mutex take_mutex;  // the listener's takes vs the drain at stop (`sample` is shared)
+
     void on_data_available(fdds::DataReader* r) override;
+    /// Takes every sample the reader holds into the queue; the newest one's source time.
+    std::int64_t takeAll(fdds::DataReader* r);
     void paceReceive(std::int64_t newest_source_ns) const;
     void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
     void on_requested_incompatible_qos(fdds::DataReader*,

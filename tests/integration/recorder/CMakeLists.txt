@@ -1,6 +1,8 @@
 # Recorder integration tests: the real recorder process and test publishers on private domain
-# ids (150-170), real DDS on loopback. The test type (RecTest.idl) is generated here with
-# fastddsgen -typeobject (its writer announces the TypeObject); the recorder is not compiled with it.
+# ids 220-227 (the faults tests use 130-152, the other integration tests 160-199: a recorder
+# of another test on the same domain matches this test's publishers first), real DDS on
+# loopback. The test type (RecTest.idl) is generated here with fastddsgen -typeobject (its
+# writer announces the TypeObject); the recorder is not compiled with it.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(rectest_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 add_custom_command(
@@ -21,7 +23,7 @@ set_target_properties(rec_test_pub PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 
 # Each scenario on its own domain id so they may run in parallel.
 set(rectest_driver ${CMAKE_CURRENT_SOURCE_DIR}/recorder_test.py)
-set(rectest_domain 151)
+set(rectest_domain 220)
 # mcap also needs node and npm (the registry or npm's cache): it installs the MCAP reader it
 # checks with into <build>/npm (tests/integration/mcap).
 foreach(scenario roundtrip kill9 corrupt diskfull unwritable python replay mcap)

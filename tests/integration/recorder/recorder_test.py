@@ -25,6 +25,12 @@ def fail(msg):
     sys.exit(1)
 
 
+# Every process this test started: stopped in main()'s finally, so a failed check leaves no
+# recorder behind on the domain (a stray one matches the next run's publishers before its own
+# recorder does, and that run loses its first samples).
+STARTED = []
+
+
 def check(cond, msg):
     if not cond:
         fail(msg)
@@ -69,6 +75,7 @@ def start_recorder(work, cfg, extra=(), preexec=None):
     log = open(os.path.join(work, "recorder.log"), "w")
     proc = subprocess.Popen([p["recorder"], "--config", cfg] + list(extra), stdout=log,
                             stderr=subprocess.STDOUT, preexec_fn=preexec)
+    STARTED.append(proc)
     time.sleep(0.5)
     check(proc.poll() is None, "recorder started (pid %d)" % proc.pid)
     return proc
@@ -81,9 +88,10 @@ def publish(work, topic, count, rate=1000, profile="replay.writer", truth=None, 
     if truth:
         cmd += ["--truth", truth]
     proc = subprocess.Popen(cmd)
+    STARTED.append(proc)
     if wait:
         rc = proc.wait(timeout=120)
-        check(rc == 0, "publisher on %s exited 0" % topic)
+        check(rc == 0, "publisher on %s exited 0 (exit status %d)" % (topic, rc))
     return proc
 
 
@@ -481,6 +489,10 @@ def main():
          "mcap": mcap}[ARGS.scenario](work)
         print("PASS " + ARGS.scenario)
     finally:
+        for proc in STARTED:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait(timeout=10)
         if not ARGS.keep:
             shutil.rmtree(work, ignore_errors=True)
         else:

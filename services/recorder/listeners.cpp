@@ -55,9 +55,7 @@ void Recorder::ParticipantListener::on_publisher_discovery(
   r_.onWriterDiscovered(std::move(d));
 }
 
-void Recorder::TopicReader::on_data_available(fdds::DataReader* r) {
-  paceReceive(takeAll(r));
-}
+void Recorder::TopicReader::on_data_available(fdds::DataReader* r) { paceReceive(takeAll(r)); }
 
 std::int64_t Recorder::TopicReader::takeAll(fdds::DataReader* r) {
   const std::lock_guard<std::mutex> l(take_mutex);

@@ -20,7 +20,7 @@ protobuf_generate(TARGET hexapod_dds LANGUAGE cpp APPEND_PATH)
 target_include_directories(hexapod_dds PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(hexapod_dds PUBLIC hexapod::idl hexapod::config hexapod::cli spdlog::spdlog
+target_link_libraries(hexapod_dds PUBLIC hexapod::idl hexapod::config hexapod::cli hexapod::security spdlog::spdlog
   protobuf::libprotobuf)
 # sd_notify for the services' Type=notify units (systemd.hpp); libsystemd-dev (tools/setup).
 find_package(PkgConfig REQUIRED)

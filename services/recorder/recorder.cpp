@@ -68,6 +68,7 @@ Recorder::Recorder(dds::Node& node, const dds::ServiceContext& ctx,
     throw dds::DdsError("participant profile '" + participant_profile_ + "' not found in " +
                         ctx.node.profile_file);
   pqos.name(ctx.name + "-data");
+  dds::addSecurity(pqos, ctx.node);  // the same identity as its Node (DDS-Security)
   pb_header_.set_domain_id(static_cast<std::uint32_t>(domain_id_));
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);

@@ -112,6 +112,11 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
           "must be below estimate_max_age_ms");
   p.controller_timeout =
       1e-3 * orDefault(m.controller_timeout_ms(), 1000, w, "controller_timeout_ms");
+  p.commanders.assign(m.commanders().begin(), m.commanders().end());
+  if (p.commanders.empty()) p.commanders = {"tcs", "operator"};
+  for (const auto& n : p.commanders)
+    w.check(!n.empty() && n.find_first_of(",=/") == std::string::npos, "commanders",
+            "\"" + n + "\": must be a certificate common name (no ',', '=' or '/')");
   try {
     tcs::Planner check(c);  // its own checks (and the path checker's) as a config error
   } catch (const std::invalid_argument& e) {

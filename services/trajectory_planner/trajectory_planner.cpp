@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -23,18 +24,22 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
       clock_(ctx.clock),
       health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       cycle_(params.planner),
-      // DDS callbacks only hand data over; the loop thread does the work.
+      node_(node),
+      // DDS callbacks only hand data over (with the writer's certificate subject); the loop
+      // thread does the work.
       cmd_in_(node.reader<msg::HexapodCommand>(
           dds::topic::kHexapodCommand, dds::qos::kCommand,
-          [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo&) {
+          [this](const msg::HexapodCommand& c, const dds::fdds::SampleInfo& info) {
+            std::string who = node_.peerSubject(info.sample_identity.writer_guid());
             std::lock_guard<std::mutex> l(in_mutex_);
-            if (commands_.size() < 1024) commands_.push_back(c);
+            if (commands_.size() < 1024) commands_.push_back({c, std::move(who)});
           })),
       track_in_(node.reader<msg::TrackTarget>(
           dds::topic::kTrackTarget, dds::qos::kCommand,
-          [this](const msg::TrackTarget& s, const dds::fdds::SampleInfo&) {
+          [this](const msg::TrackTarget& s, const dds::fdds::SampleInfo& info) {
+            std::string who = node_.peerSubject(info.sample_identity.writer_guid());
             std::lock_guard<std::mutex> l(in_mutex_);
-            if (tracks_.size() < 1024) tracks_.push_back(s);
+            if (tracks_.size() < 1024) tracks_.push_back({s, std::move(who)});
           })),
       state_in_(node.reader<msg::PlatformState>(
           dds::topic::kPlatformState, dds::qos::kLoop,
@@ -51,7 +56,7 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                            })),
       // The controller's state from its Health (10 Hz and at once on every change).
       health_in_(
-          node.reader<msg::Health>(dds::topic::kHealth, dds::qos::kHealth,
+          node.reader<msg::Health>(dds::topic::healthTopic("controller"), dds::qos::kHealth,
                                    [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
                                      if (std::strcmp(h.service().c_str(), "controller") == 0)
                                        controller_box_.put(h);
@@ -67,8 +72,54 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
       dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
       l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
       params.planner.on_new_move == tcs::OnNewMove::Blend ? "BLEND" : "REJECT");
+  if (node.secure()) {
+    std::string list;
+    for (const auto& n : params.commanders) list += (list.empty() ? "" : ", ") + n;
+    spdlog::info("commands taken from the authenticated identities CN={} only", list);
+  } else {
+    spdlog::warn(
+        "plain DDS: commands are taken from ANY participant, named by the `sender` they claim");
+  }
   health_.set(msg::STATE_DISABLED, msg::REASON_NONE, 0, "disabled");
   publishStatus();  // late joiners see a status before the loop runs
+}
+
+std::string commonName(const std::string& subject) {
+  std::size_t at = 0;
+  while (at < subject.size()) {
+    const std::size_t end = subject.find(',', at);
+    const std::string part =
+        subject.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    if (part.rfind("CN=", 0) == 0) return part.substr(3);
+    if (end == std::string::npos) break;
+    at = end + 1;
+  }
+  return {};
+}
+
+bool TrajectoryPlanner::refuseUnauthorized(const Identified<msg::HexapodCommand>& c) {
+  if (!node_.secure()) return false;
+  const std::string cn = commonName(c.identity);
+  for (const auto& n : params_.commanders)
+    if (!cn.empty() && cn == n) return false;
+  msg::CommandAck m;
+  m.command_id(c.sample.command_id());
+  m.sender(c.sample.sender());
+  m.result(msg::ACK_UNAUTHORIZED);
+  const std::string who = c.identity.empty() ? "an unknown identity" : c.identity;
+  m.reason((who + " may not command the hexapod (trajectory_planner commanders)").substr(0, 255));
+  m.identity(c.identity.substr(0, 128));
+  m.publish_time_ns(dds::wallNs());
+  ack_out_->write(m);
+  spdlog::warn("command {} from {} (sender '{}'): UNAUTHORIZED, refused", c.sample.command_id(),
+               who, c.sample.sender().to_string());
+  return true;
+}
+
+std::string TrajectoryPlanner::identityOfAck(const std::string& sender, std::uint64_t id) const {
+  for (auto it = identities_.rbegin(); it != identities_.rend(); ++it)
+    if (it->first.second == id && it->first.first == sender) return it->second;
+  return {};
 }
 
 void TrajectoryPlanner::stop() {
@@ -118,13 +169,18 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
 void TrajectoryPlanner::publishAcks() {
   for (const tcs::Ack& a : cycle_.planner().takeAcks()) {
     msg::CommandAck m = toMsg(a);
+    const std::string identity = identityOfAck(a.sender, a.command_id);
+    m.identity(identity.substr(0, 128));
     m.publish_time_ns(dds::wallNs());
     ack_out_->write(m);
+    // The authenticated identity first; the self-declared sender only as a label.
+    const std::string who = identity.empty() ? "unauthenticated" : identity;
     if (a.result == tcs::AckResult::Rejected || a.result == tcs::AckResult::Failed)
-      spdlog::warn("command {} from {}: {}: {}", a.command_id, a.sender, tcs::toString(a.result),
-                   a.reason);
+      spdlog::warn("command {} from {} (sender '{}'): {}: {}", a.command_id, who, a.sender,
+                   tcs::toString(a.result), a.reason);
     else
-      spdlog::info("command {} from {}: {}", a.command_id, a.sender, tcs::toString(a.result));
+      spdlog::info("command {} from {} (sender '{}'): {}", a.command_id, who, a.sender,
+                   tcs::toString(a.result));
   }
 }
 
@@ -171,10 +227,26 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
   const tcs::PlannerInputs in = inputs(t);
   if (!cmds.empty()) cycle_.beforeCommands(in);
   const std::uint64_t wall = dds::wallNs();
-  for (const auto& c : cmds)
-    cycle_.planner().command(toCommand(c, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }),
-                             t);
-  for (const auto& s : tracks) {
+  for (const auto& c : cmds) {
+    if (refuseUnauthorized(c)) continue;
+    identities_.push_back({{c.sample.sender().to_string(), c.sample.command_id()}, c.identity});
+    if (identities_.size() > 256) identities_.pop_front();
+    cycle_.planner().command(
+        toCommand(c.sample, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
+  }
+  for (const auto& [s, identity] : tracks) {
+    if (node_.secure()) {
+      const std::string cn = commonName(identity);
+      if (std::find(params_.commanders.begin(), params_.commanders.end(), cn) ==
+              params_.commanders.end() ||
+          cn.empty()) {
+        if (++refused_samples_ < 20 || refused_samples_ % 1000 == 0)
+          spdlog::warn("track sample {} of stream {} from {} refused ({} so far): UNAUTHORIZED",
+                       s.seq(), s.track_id(), identity.empty() ? "an unknown identity" : identity,
+                       refused_samples_);
+        continue;
+      }
+    }
     const std::string why =
         cycle_.planner().track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);
     if (!why.empty() && (++refused_samples_ < 20 || refused_samples_ % 1000 == 0))

@@ -19,6 +19,9 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace hexapod::services {
 
@@ -28,10 +31,23 @@ struct TrajectoryPlannerParams {
   double status_rate_hz = 20;
   double estimate_max_age = 0.1;    // s, since its arrival (steady clock)
   double controller_timeout = 1.0;  // s, since the last Health arrived (steady clock)
+  std::vector<std::string> commanders;  // DDS-Security: CNs that may command (tcs, operator)
 };
 
 TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args,
                                                     dds::ServiceContext& ctx);
+
+/// A sample and the certificate subject of the participant that wrote it ("CN=tcs,O=hexapod";
+/// empty on plain DDS).
+template <class T>
+struct Identified {
+  T sample;
+  std::string identity;
+};
+
+/// The common name of a certificate subject in RFC 2253 form ("CN=tcs,O=hexapod" -> "tcs");
+/// empty when it has none.
+std::string commonName(const std::string& subject);
 
 class TrajectoryPlanner {
  public:
@@ -56,12 +72,18 @@ class TrajectoryPlanner {
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;
   std::mutex in_mutex_;  // guards commands_, tracks_ (filled by DDS callbacks)
-  std::deque<msg::HexapodCommand> commands_;
-  std::deque<msg::TrackTarget> tracks_;
+  // Each command with the authenticated identity of its writer (Identified).
+  std::deque<Identified<msg::HexapodCommand>> commands_;
+  std::deque<Identified<msg::TrackTarget>> tracks_;
   // What tick() takes from them (swapped, then cleared): a std::deque allocates when it is
   // constructed, so these live across ticks instead of being locals (run() thread only).
-  std::deque<msg::HexapodCommand> tick_commands_;
-  std::deque<msg::TrackTarget> tick_tracks_;
+  std::deque<Identified<msg::HexapodCommand>> tick_commands_;
+  std::deque<Identified<msg::TrackTarget>> tick_tracks_;
+  // DDS-Security (issue 15): who wrote each command, by certificate (commandIdentity()).
+  dds::Node& node_;
+  bool refuseUnauthorized(const Identified<msg::HexapodCommand>& c);
+  std::string identityOfAck(const std::string& sender, std::uint64_t id) const;
+  std::deque<std::pair<std::pair<std::string, std::uint64_t>, std::string>> identities_;
   std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;     // input
   std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;      // input
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;    // input (latest)

@@ -26,3 +26,11 @@ set_target_properties(security-pingpong PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PR
 target_compile_definitions(security-pingpong PRIVATE
   HEXAPOD_PKI_TOOL="${PROJECT_SOURCE_DIR}/tools/hexapod-pki"
   HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 15's check on a short run (~40 s, domain 98): hexapod-bench security and its goals that
+# do not depend on timing (bench_security.sh). Real time: not beside the faults' real-time tests.
+add_test(NAME bench_security
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_security.sh $<TARGET_FILE:hexapod-bench>
+          ${CMAKE_CURRENT_BINARY_DIR}/bench_security)
+set_tests_properties(bench_security PROPERTIES LABELS security TIMEOUT 120
+  RESOURCE_LOCK hexapod_faults_realtime)

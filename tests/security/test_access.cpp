@@ -214,7 +214,8 @@ TEST_CASE("engineering and the recorder read everything, engineering writes noth
   CHECK_THROWS_AS(eng->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand),
                   hd::DdsError);
   CHECK_THROWS_AS(eng->writer<msg::Setpoint>(hd::topic::kSetpoint, hd::qos::kLoop), hd::DdsError);
-  CHECK_THROWS_AS(eng->writer<msg::Health>(hd::topic::kHealth, hd::qos::kHealth), hd::DdsError);
+  CHECK_THROWS_AS(eng->writer<msg::Health>(hd::topic::healthTopic("controller"), hd::qos::kHealth),
+                  hd::DdsError);
   auto writer = tcs->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand);
   msg::HexapodCommand c;
   c.sender("tcs");
@@ -228,15 +229,14 @@ TEST_CASE("engineering and the recorder read everything, engineering writes noth
   CHECK(rec_read >= 5);
 }
 
-TEST_CASE("Health: any service may write the shared topic, only its own per-service one",
-          "[security]") {
+TEST_CASE("Health: a service may write its own Health topic only", "[security]") {
   auto enc = node(93, "sec.encoder_io");
-  // The gap (docs/security.md, "Health"): one topic keyed by `service`, so the grant cannot stop
-  // encoder_io from publishing a sample keyed "controller".
-  CHECK_NOTHROW(enc->writer<msg::Health>(hd::topic::kHealth, hd::qos::kHealth));
-  CHECK_NOTHROW(enc->writer<msg::Health>("hexapod/Health/encoder_io", hd::qos::kHealth));
-  CHECK_THROWS_AS(enc->writer<msg::Health>("hexapod/Health/controller", hd::qos::kHealth),
+  // One topic per service (docs/security.md, "Health"): encoder_io cannot publish the
+  // controller's, nor a shared one.
+  CHECK_NOTHROW(enc->writer<msg::Health>(hd::topic::healthTopic("encoder_io"), hd::qos::kHealth));
+  CHECK_THROWS_AS(enc->writer<msg::Health>(hd::topic::healthTopic("controller"), hd::qos::kHealth),
                   hd::DdsError);
+  CHECK_THROWS_AS(enc->writer<msg::Health>("hexapod/Health", hd::qos::kHealth), hd::DdsError);
 }
 
 TEST_CASE("broken identities are refused at participant creation, named by our check",

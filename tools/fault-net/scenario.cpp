@@ -237,7 +237,7 @@ LogCheck checkRecording(const std::string& exe, const std::string& dir, const st
     return c;
   }
   const auto [rc2, out] = capture(fmt::format(
-      "'{}' export '{}' --topic hexapod/Health --format jsonl --fields service,state,text "
+      "'{}' export '{}' --topic 'hexapod/Health/*' --format jsonl --fields service,state,text "
       "--no-units 2>&1",
       exe, dir));
   std::istringstream in(out);

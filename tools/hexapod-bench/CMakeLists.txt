@@ -35,5 +35,7 @@ hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/sc
   LIBS hexapod::dds hexapod::config hexapod::plant hexapod::sim_config)
 # Issue 14's two-host site (tests/integration/two_hosts_site.sh and its checker, root only).
 hexapod_bench_subcommand(two_hosts.cpp HEXAPOD_BENCH_TWO_HOSTS)
+# Issue 15: plain vs secure loop, a stranger, engineering and tcs, refused start-ups.
+hexapod_bench_subcommand(security.cpp HEXAPOD_BENCH_SECURITY LIBS hexapod::dds hexapod::config)
 target_compile_definitions(hexapod-bench PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEXAPOD_BINARY_DIR="${PROJECT_BINARY_DIR}")

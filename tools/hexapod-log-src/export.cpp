@@ -1,4 +1,5 @@
 // hexapod-log export: one topic to CSV or JSON lines with decoded fields.
+#include <fnmatch.h>
 #include <fmt/format.h>
 #include <unistd.h>
 #include <charconv>
@@ -105,7 +106,14 @@ int exportTopic(const Options& given) {
   const bool tty = ::isatty(2);
 
   rec.forEachSample(
-      o.range, [&](const std::string& topic) { return topic == o.topic; },
+      o.range,
+      [&](const std::string& topic) {
+        // A pattern with '*' ("hexapod/Health/*": every service's Health) takes every topic it
+        // matches; they must share a type (the first sample's decodes them all).
+        return topic == o.topic ||
+               (o.topic.find('*') != std::string::npos &&
+                ::fnmatch(o.topic.c_str(), topic.c_str(), 0) == 0);
+      },
       [&](const pb::Sample& s, double t) {
         if (!have_type) {
           have_type = true;

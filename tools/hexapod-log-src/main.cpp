@@ -62,7 +62,9 @@ int main(int argc, char** argv) {
 
   CLI::App* exp = verb(app, o, "export",
                        "One topic's decoded fields as CSV or JSON lines, or every topic as MCAP");
-  exp->add_option("--topic", o.topic, "The topic (csv, jsonl: required; mcap: only this one)");
+  exp->add_option("--topic", o.topic,
+                  "The topic (csv, jsonl: required, or a pattern with * for topics of one type, "
+                  "e.g. 'hexapod/Health/*'; mcap: only this one)");
   exp->add_option("--format", o.format, "Output format")
       ->check(CLI::IsMember({"csv", "jsonl", "mcap"}))
       ->capture_default_str();

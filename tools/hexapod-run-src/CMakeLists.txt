@@ -4,7 +4,7 @@ add_library(hexapod_run_text STATIC live_status.cpp)
 target_include_directories(hexapod_run_text PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexapod_run_text PUBLIC fmt::fmt)
 
-add_executable(hexapod-run main.cpp options.cpp live.cpp site_run.cpp)
+add_executable(hexapod-run main.cpp options.cpp live.cpp site_run.cpp security_run.cpp)
 target_link_libraries(hexapod-run PRIVATE hexapod_run_text hexapod::dds hexapod::kinematics
   hexapod::timer_probe hexapod::config fmt::fmt)
 target_link_libraries(hexapod-run PRIVATE hexapod::cli)

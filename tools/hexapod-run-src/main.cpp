@@ -20,6 +20,7 @@
 #include "hexapod/probe/timer_probe.hpp"
 #include "live.hpp"
 #include "options.hpp"
+#include "security_run.hpp"
 #include "site_run.hpp"
 
 #include <fmt/format.h>
@@ -51,11 +52,12 @@ struct Step {
 
 /// Runs build/bin/hexapodctl against this system, echoing its output: the demo's last step
 /// shows the TCS interface from the client a person or a script would use. Returns its exit code.
-int hexapodctl(const Options& o, const std::string& profile, const std::string& args) {
+int hexapodctl(const Options& o, const std::string& profile, const std::string& security,
+               const std::string& args) {
   const std::string exe = dds::executableDir() + "/hexapodctl";
   if (access(exe.c_str(), X_OK) != 0) return -1;
-  const std::string cmd =
-      exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile + "' " + args;
+  const std::string cmd = exe + " --domain " + std::to_string(o.domain) + " --profile '" +
+                          profile + "' " + security + args;
   fmt::print(stderr, "$ hexapodctl {}\n", args.c_str());
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return -1;
@@ -130,6 +132,7 @@ int runMain(int argc, char** argv) {
   }
   std::filesystem::create_directories(o.log_dir);
   dds::setupLogging("hexapod-run", o.log_dir, o.log_level);
+  const RunSecurity sec = prepareSecurity(o);
   const probe::TimerFloor floor = measureFloor();
   const auto problem = probe::rateProblem(floor, kPeriodUs);
   const std::string asked = o.clock;
@@ -141,6 +144,7 @@ int runMain(int argc, char** argv) {
   so.clock = dds::parseClockMode(o.clock);
   so.log_level = o.log_level;
   so.cpu_plan = o.cpu_plan;
+  so.security_dir = sec.dir;
   if (!o.profile.empty()) so.profile_file = std::filesystem::absolute(o.profile).string();
   const std::string profile =
       so.profile_file.empty() ? dds::defaultDeployDir() + "/qos/single_host.xml" : so.profile_file;
@@ -150,7 +154,7 @@ int runMain(int argc, char** argv) {
   dds::startSystem(group, so);
   int rc = 0;
   {
-    dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
+    dds::Node node(monitorNode(o, profile, sec));
     dds::Monitor mon(node);
     Live live(node, mon);
     const auto t_start = std::chrono::steady_clock::now();
@@ -209,7 +213,9 @@ int runMain(int argc, char** argv) {
       }
       if (ack.result() != msg::ACK_COMPLETED) {
         spdlog::error("{}: {} ({})", s.label,
-                      ack.result() == msg::ACK_REJECTED ? "rejected" : "failed",
+                      ack.result() == msg::ACK_REJECTED       ? "rejected"
+                      : ack.result() == msg::ACK_UNAUTHORIZED ? "unauthorized"
+                                                              : "failed",
                       ack.reason().to_string());
         return false;
       }
@@ -239,9 +245,9 @@ int runMain(int argc, char** argv) {
     mon.resetStats();
     if (outcome.mode == RunMode::Hold && ok) {
       spdlog::info(
-          "holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}; "
+          "holding {:.0f} s; command it from another shell: export HEXAPOD_DOMAIN={}{}; "
           "build/bin/hexapodctl status | move x=10mm | move --relative rz=0.05deg | home | --help",
-          o.hold_s, o.domain);
+          o.hold_s, o.domain, sec.dir.empty() ? "" : " HEXAPOD_SECURITY=" + sec.dir);
       const double t0 = elapsed();
       settle("holding, commands from other shells", o.hold_s);
       outcome.held_s = elapsed() - t0;
@@ -256,11 +262,12 @@ int runMain(int argc, char** argv) {
         fmt::print(
             stderr,
             "hexapodctl round trip (the TCS interface; exit codes 0 completed, 1 rejected):\n");
-        ok = hexapodctl(o, profile, "move --relative x=2mm rz=0.02deg") == 0 &&
-             hexapodctl(o, profile, "move x=500mm") ==
+        const std::string ctl_sec = hexapodctlSecurityArgs(sec);
+        ok = hexapodctl(o, profile, ctl_sec, "move --relative x=2mm rz=0.02deg") == 0 &&
+             hexapodctl(o, profile, ctl_sec, "move x=500mm") ==
                  1 &&  // outside the workspace: rejected, nothing moves
-             hexapodctl(o, profile, "home") == 0 &&
-             hexapodctl(o, profile, "status") == 0;
+             hexapodctl(o, profile, ctl_sec, "home") == 0 &&
+             hexapodctl(o, profile, ctl_sec, "status") == 0;
         if (!ok) {
           spdlog::error("hexapodctl round trip failed (see above)");
           outcome.failed_step = "the hexapodctl round trip";
@@ -275,6 +282,7 @@ int runMain(int argc, char** argv) {
     fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock,
                o.log_dir);
     fmt::print("{}\n", outcomeLine(outcome));
+    fmt::print("{}\n", securityLine(sec));
     if (asked == "auto" && problem)
       fmt::print("  clock:               lockstep, because {}\n", *problem);
     if (asked == "realtime" && problem)

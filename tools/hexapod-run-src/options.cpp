@@ -54,6 +54,11 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
   app.add_flag("--no-cpu-plan", no_cpu_plan, "Every service on any CPU, no idle poll");
   app.add_flag("--no-demo", no_demo, "No demo: start every service, enable, report and stop")
       ->excludes(hold);
+  app.add_flag("--secure", o.secure,
+               "DDS-Security: throw-away identities for every service and role made with "
+               "tools/hexapod-pki into <log dir>/pki, signed governance and permissions "
+               "(deploy/security); with --site: a one-host site whose security is plain. Without "
+               "it: plain DDS, with a warning");
   site->excludes("--profile");
   if (auto rc = cli::parse(app, argc, argv)) return rc;
   for (const auto& p : prios) {

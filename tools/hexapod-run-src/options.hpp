@@ -19,6 +19,9 @@ struct Options {
   /// --rt-priority SERVICE=N (site mode): the service's SCHED_FIFO priority instead of its
   /// config's.
   std::vector<std::pair<std::string, int>> rt_priorities;
+  /// --secure: DDS-Security with throw-away identities made for this run (security_run.hpp);
+  /// without it (and without a secure site) plain DDS, with a warning.
+  bool secure = false;
 };
 
 /// nullopt: run with `o`; otherwise the exit code (0 after --help / --version, 2 usage error).

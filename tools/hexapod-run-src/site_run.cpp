@@ -8,6 +8,7 @@
 #include "hexapod/config/site_config.hpp"
 #include "hexapod/config/site_profiles.hpp"
 #include "hexapod/dds/launcher.hpp"
+#include "hexapod/security/security.hpp"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -64,6 +65,34 @@ struct Supervised {
   Backoff backoff;
 };
 
+/// The identity directory of this host: the site's (secure site), throw-away ones (--secure on
+/// a plain one-host site), or none (plain, loudly).
+std::string siteSecurity(const site::SiteDescription& plan, const site::SiteHost& host,
+                         const Options& o) {
+  if (plan.secure) {
+    spdlog::info("DDS-Security: the site's identities in {}", host.pki_dir);
+    return host.pki_dir;
+  }
+  if (o.secure) {
+    if (plan.hosts.size() > 1)
+      throw std::runtime_error(
+          "--secure with a site of several hosts: their identities must come from one CA, give "
+          "the site a security { pki_dir: ... } (tools/hexapod-pki) instead of throw-away ones");
+    const std::string dir = o.log_dir + "/pki";
+    auto names = dds::pkiIdentities();
+    names.push_back("discovery_server");
+    dds::makeThrowawayPki(dir, names);
+    spdlog::info("DDS-Security: throw-away identities in {}", dir);
+    return dir;
+  }
+  const char* line =
+      "PLAIN DDS: the site's security is plain (no authentication, no access control: any "
+      "process on the network can read and move the hexapod)";
+  fmt::print(stderr, "hexapod-run: WARNING: {}\n", line);
+  spdlog::warn("{}", line);
+  return {};
+}
+
 }  // namespace
 
 int runSite(Options& o, const std::atomic<bool>& stop) {
@@ -71,11 +100,20 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   const site::SiteHost& host = plan.host(o.host);
   const std::string deploy = dds::defaultDeployDir();
   const std::string profile = o.log_dir + "/profiles_" + host.name + ".xml";
+  const std::string pki = siteSecurity(plan, host, o);
   {
-    std::ofstream out(profile);
-    out << site::siteProfilesXml(
+    std::string xml = site::siteProfilesXml(
         plan, host.name,
         {readFile(deploy + "/qos/single_host.xml"), readFile(deploy + "/qos/recorder.xml")});
+    // The discovery server authenticates too (identity discovery_server), or no secure client
+    // would talk to it.
+    if (!pki.empty()) {
+      const auto server = security::identityFiles(pki, "discovery_server");
+      security::checkIdentity(server);
+      xml = security::withSecurity(xml, "hexapod.server", server);
+    }
+    std::ofstream out(profile);
+    out << xml;
     if (!out) throw std::runtime_error("cannot write " + profile);
   }
   spdlog::info("site {} ({}), host {} ({}, {} on {}), domain {}, {} clock, profiles {}", plan.name,
@@ -118,6 +156,7 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   so.log_level = o.log_level;
   so.cpu_plan = o.cpu_plan;
   so.profile_file = profile;
+  so.security_dir = pki;
   for (const auto& s : host.services) {
     auto cmd = dds::serviceCommand(so, s);
     if (!fs::exists(cmd[0]))

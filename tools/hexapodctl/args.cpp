@@ -148,6 +148,15 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
   app.add_option("--profile", o.profile,
                  "Fast DDS XML profiles (default deploy/qos/single_host.xml of this build)")
       ->type_name("FILE");
+  app.add_option("--security", o.security,
+                 "DDS-Security: directory of the identity files (tools/hexapod-pki layout; "
+                 "default $HEXAPOD_SECURITY, else plain DDS)")
+      ->type_name("DIR");
+  app.add_option("--identity", o.identity,
+                 "DDS-Security: the identity in that directory, tcs or operator (the ones "
+                 "allowed to command)")
+      ->capture_default_str()
+      ->type_name("NAME");
   CLI::Option* timeout = cli::addQuantity(
       app, "--timeout", o.timeout_s, Dimension::Time,
       "Wait this long for the final acknowledgement (status: for the first sample, default 5s)",

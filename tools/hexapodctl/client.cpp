@@ -29,9 +29,18 @@ std::string defaultProfile() {
   return dds::defaultDeployDir() + "/qos/single_host.xml";
 }
 
-Client::Client(int domain, const std::string& profile_file, std::string sender)
-    : sender_(std::move(sender)),
-      node_(dds::NodeOptions{domain, profile_file, "hexapod.participant", "hexapodctl", 0}) {
+namespace {
+dds::NodeOptions clientNode(int domain, const std::string& profile_file,
+                            std::optional<security::IdentityFiles> security) {
+  dds::NodeOptions n{domain, profile_file, "hexapod.participant", "hexapodctl", 0};
+  n.security = std::move(security);
+  return n;
+}
+}  // namespace
+
+Client::Client(int domain, const std::string& profile_file, std::string sender,
+               std::optional<security::IdentityFiles> security)
+    : sender_(std::move(sender)), node_(clientNode(domain, profile_file, std::move(security))) {
   cmd_out_ = node_.writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
   track_out_ = node_.writer<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand);
   ack_in_ =

@@ -15,7 +15,9 @@ namespace hexapod::ctl {
 class Client {
  public:
   /// Throws dds::DdsError (bad profile file, participant or endpoint not created).
-  Client(int domain, const std::string& profile_file, std::string sender);
+  /// `security`: DDS-Security identity (empty: plain DDS).
+  Client(int domain, const std::string& profile_file, std::string sender,
+         std::optional<security::IdentityFiles> security = std::nullopt);
 
   /// Waits until the planner's command reader and ack writer have matched ours. False on
   /// timeout (no trajectory_planner on this domain).

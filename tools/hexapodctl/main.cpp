@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 
@@ -106,6 +107,10 @@ std::optional<int> report(const msg::CommandAck& a, const char* what, bool stop_
     case msg::ACK_FAILED:
       std::fprintf(stderr, "hexapodctl: %s %llu: FAILED: %s\n", what, id, reason.c_str());
       return kExitFailed;
+    case msg::ACK_UNAUTHORIZED:
+      std::fprintf(stderr, "hexapodctl: %s %llu: UNAUTHORIZED (identity %s): %s\n", what, id,
+                   a.identity().c_str(), reason.c_str());
+      return kExitRejected;
   }
   std::fprintf(stderr, "hexapodctl: %s %llu: unknown acknowledgement %u\n", what, id,
                static_cast<unsigned>(a.result()));
@@ -316,8 +321,12 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<Client> client;
   try {
+    std::optional<security::IdentityFiles> identity;
+    const char* env_security = std::getenv("HEXAPOD_SECURITY");
+    const std::string dir = !o.security.empty() ? o.security : env_security ? env_security : "";
+    if (!dir.empty()) identity = security::identityFiles(dir, o.identity);
     client = std::make_unique<Client>(o.domain, o.profile.empty() ? defaultProfile() : o.profile,
-                                      o.sender);
+                                      o.sender, std::move(identity));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapodctl: DDS setup failed: %s\n", e.what());
     return kExitDds;

@@ -98,6 +98,8 @@ const char* resultName(msg::AckResult r) {
       return "rejected";
     case msg::ACK_FAILED:
       return "failed";
+    case msg::ACK_UNAUTHORIZED:
+      return "unauthorized";
   }
   return "unknown result";
 }

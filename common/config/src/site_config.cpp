@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
@@ -39,6 +40,18 @@ SiteDescription fromMessage(const config::Site& m, const TextProtoLocations& whe
   where.check(m.domain_id() <= 232, "domain_id", "must be 0..232");
   s.domain_id = static_cast<int>(m.domain_id());
   where.check(m.hosts_size() > 0, "hosts", "missing (at least one host)");
+  const std::string mode = !m.has_security()              ? "plain"
+                           : m.security().mode().empty() ? "secure"
+                                                         : m.security().mode();
+  where.check(mode == "secure" || mode == "plain", "security.mode",
+              "must be \"secure\" or \"plain\", got \"" + mode + "\"");
+  s.secure = mode == "secure";
+  const std::filesystem::path base = std::filesystem::absolute(where.path()).parent_path();
+  auto resolved = [&](const std::string& dir) {
+    if (dir.empty()) return dir;
+    const std::filesystem::path p(dir);
+    return (p.is_absolute() ? p : base / p).lexically_normal().string();
+  };
   std::set<std::string> names, addresses, placed;
   std::set<std::uint32_t> ids;
   bool recorder = false;
@@ -68,6 +81,12 @@ SiteDescription fromMessage(const config::Site& m, const TextProtoLocations& whe
     if (h.discovery_port() != 0)
       host.discovery_port = static_cast<std::uint16_t>(h.discovery_port());
     host.server_id = h.has_server_id() ? h.server_id() : static_cast<std::uint32_t>(i);
+    if (s.secure) {
+      host.pki_dir = resolved(!h.pki_dir().empty() ? h.pki_dir() : m.security().pki_dir());
+      where.check(!host.pki_dir.empty(), at + ".pki_dir",
+                  "missing: a secure site names each host's identity directory (here or in "
+                  "security.pki_dir; tools/hexapod-pki layout)");
+    }
     where.check(host.server_id <= 255, at + ".server_id", "must be 0..255");
     where.check(ids.insert(host.server_id).second, at + ".server_id",
                 std::to_string(host.server_id) + " is the discovery server id of two hosts");

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <ranges>
@@ -186,6 +187,9 @@ std::vector<std::string> serviceCommand(const SystemOptions& o, const std::strin
                                "--log-level",
                                o.log_level};
   if (!o.cpu_plan) cmd.insert(cmd.end(), {"--cpus", "any"});
+  if (!o.security_dir.empty()) cmd.insert(cmd.end(), {"--security", o.security_dir});
+  for (const auto& [name, arg] : o.extra_args)
+    if (name == service) cmd.push_back(arg);
   return cmd;
 }
 
@@ -199,6 +203,71 @@ void startSystem(ProcessGroup& group, const SystemOptions& o) {
       throw std::runtime_error(cmd[0] + " not found: build it first (cmake --build build)");
     group.spawn(s, cmd, o.log_dir + "/" + s + ".out");
   }
+}
+
+}  // namespace hexapod::dds
+
+namespace hexapod::dds {
+
+std::string pkiTool() {
+  const fs::path here = fs::path(executableDir()) / "hexapod-pki";
+  if (::access(here.c_str(), X_OK) == 0) return here.string();
+  return (fs::path(HEXAPOD_SOURCE_DIR) / "tools" / "hexapod-pki").string();
+}
+
+const std::vector<std::string>& pkiIdentities() {
+  static const std::vector<std::string> names = {
+      "hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
+      "trajectory_planner", "recorder", "tcs", "operator", "engineering"};
+  return names;
+}
+
+int runTool(const std::vector<std::string>& argv, const std::string& output_file) {
+  if (argv.empty()) return -1;
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    sigset_t set;
+    sigemptyset(&set);
+    sigprocmask(SIG_SETMASK, &set, nullptr);
+    const int fd = open(output_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+void makeThrowawayPki(const std::string& dir, const std::vector<std::string>& names) {
+  fs::create_directories(dir);
+  fs::permissions(dir, fs::perms::owner_all, fs::perm_options::replace);
+  const std::string log = (fs::path(dir) / "hexapod-pki.log").string();
+  const std::string tool = pkiTool();
+  // The deployed governance and permissions templates, wherever this build's deploy/ is.
+  if (!std::getenv("HEXAPOD_SECURITY_TEMPLATES"))
+    ::setenv("HEXAPOD_SECURITY_TEMPLATES", (defaultDeployDir() + "/security").c_str(), 1);
+  auto run = [&](std::vector<std::string> argv) {
+    argv.insert(argv.begin(), tool);
+    const int rc = runTool(argv, log);
+    if (rc != 0)
+      throw std::runtime_error(tool + " " + argv[1] + " failed (exit " + std::to_string(rc) +
+                               "): see " + log);
+  };
+  run({"init", dir});
+  for (const auto& n : names) run({"issue", dir, n});
+  run({"sign", dir});
 }
 
 }  // namespace hexapod::dds

@@ -1,5 +1,7 @@
 #include "hexapod/dds/monitor.hpp"
 
+#include "hexapod/dds/service.hpp"
+
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -48,7 +50,7 @@ struct Monitor::Impl {
   std::unique_ptr<Reader<msg::Setpoint>> r_setpoint;
   std::unique_ptr<Reader<msg::ActuatorCommand>> r_command;
   std::unique_ptr<Reader<msg::SimTruth>> r_truth;
-  std::unique_ptr<Reader<msg::Health>> r_health;
+  std::vector<std::unique_ptr<Reader<msg::Health>>> r_health;
   std::unique_ptr<Reader<msg::CommandAck>> r_ack;
   std::unique_ptr<Writer<msg::HexapodCommand>> w_move;
 
@@ -104,11 +106,11 @@ struct Monitor::Impl {
                                            std::lock_guard<std::mutex> l(m);
                                            truth = t;
                                          });
-    r_health = node.reader<msg::Health>(topic::kHealth, qos::kHealth,
-                                        [this](const msg::Health& h, const fdds::SampleInfo&) {
-                                          std::lock_guard<std::mutex> l(m);
-                                          health[h.service().to_string()] = h;
-                                        });
+    r_health = healthReaders(node, qos::kHealth,
+                             [this](const msg::Health& h, const fdds::SampleInfo&) {
+                               std::lock_guard<std::mutex> l(m);
+                               health[h.service().to_string()] = h;
+                             });
     r_ack = node.reader<msg::CommandAck>(topic::kCommandAck, qos::kCommand,
                                          [this](const msg::CommandAck& a, const fdds::SampleInfo&) {
                                            std::lock_guard<std::mutex> l(m);
@@ -203,7 +205,8 @@ bool Monitor::waitAck(std::uint64_t id, std::initializer_list<msg::AckResult> re
               if (out) *out = a;
               return true;
             }
-          if (a.result() == msg::ACK_REJECTED || a.result() == msg::ACK_FAILED) {
+          if (a.result() == msg::ACK_REJECTED || a.result() == msg::ACK_FAILED ||
+              a.result() == msg::ACK_UNAUTHORIZED) {
             if (out) *out = a;
             return true;  // final, whatever was asked for
           }

@@ -32,6 +32,26 @@ void loadProfiles(const std::string& file) {
                    " (malformed XML or schema error)");
 }
 
+std::string addSecurity(fdds::DomainParticipantQos& pqos, const NodeOptions& options) {
+  if (!options.security) return {};
+  const security::IdentityFiles& f = *options.security;
+  for (const auto& p : pqos.properties().properties())
+    if (p.name().rfind("dds.sec.", 0) == 0)
+      throw DdsError("participant profile '" + options.participant_profile + "' in " +
+                     options.profile_file + " already sets DDS-Security property " + p.name() +
+                     ": give the identity either there or by NodeOptions, not both");
+  // Fast DDS refuses a bad identity only by failing the participant, silently at its default
+  // log level: check first and name the file.
+  try {
+    security::checkIdentity(f);
+    for (const auto& [name, value] : security::participantProperties(f))
+      pqos.properties().properties().emplace_back(name, value);
+    return security::certificateSubject(f.certificate);
+  } catch (const security::SecurityError& e) {
+    throw DdsError(std::string("DDS-Security identity refused: ") + e.what());
+  }
+}
+
 Node::Node(const NodeOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " outside 0..232");
@@ -56,10 +76,21 @@ Node::Node(const NodeOptions& options) : options_(options) {
     throw DdsError("participant profile '" + options_.participant_profile + "' not found in " +
                    options_.profile_file);
   if (!options_.name.empty()) pqos.name(options_.name);
-  participant_ =
-      factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), pqos);
-  if (!participant_)
+  if (options_.security) {
+    subject_ = addSecurity(pqos, options_);
+    peers_ = std::make_unique<PeerIdentities>();
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id),
+                                             pqos, peers_.get(), fdds::StatusMask::none());
+  if (!participant_) {
+    if (options_.security)
+      throw DdsError("cannot create DDS participant on domain " +
+                     std::to_string(options_.domain_id) + " with DDS-Security identity " +
+                     subject_ + " (" + options_.security->certificate +
+                     "): Fast DDS refused it although its files passed the start-up check "
+                     "(plugins missing from this Fast DDS build?)");
     throw DdsError("cannot create DDS participant on domain " + std::to_string(options_.domain_id));
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {

@@ -30,7 +30,9 @@ PeerIdentities::PeerIdentities(fdds::DomainParticipant* participant) : participa
   participant_->set_listener(this, fdds::StatusMask::none());
 }
 
-PeerIdentities::~PeerIdentities() { participant_->set_listener(nullptr); }
+PeerIdentities::~PeerIdentities() {
+  if (participant_) participant_->set_listener(nullptr);
+}
 
 std::string PeerIdentities::subjectOf(const rtps::GUID_t& writer) const {
   std::lock_guard<std::mutex> lock(mutex_);

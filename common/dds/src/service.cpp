@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -56,6 +57,24 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   }
   if (!common.participant_profile().empty())
     ctx.node.participant_profile = common.participant_profile();
+  {
+    const std::string dir = !args.security_dir.empty()
+                                ? std::filesystem::absolute(args.security_dir).string()
+                                : resolvePath(args.config_file, common.security_dir());
+    const std::string identity = !args.identity.empty()     ? args.identity
+                                 : !common.identity().empty() ? common.identity()
+                                                              : name;
+    if (!dir.empty()) {
+      const std::string field = args.security_dir.empty() ? prefix + ".security_dir" : "--security";
+      where.check(std::filesystem::is_directory(dir), field,
+                  "not a directory of identity files: " + dir);
+      try {
+        ctx.node.security = security::identityFiles(dir, identity);
+      } catch (const security::SecurityError& e) {
+        where.fail(args.identity.empty() ? prefix + ".identity" : "--identity", e.what());
+      }
+    }
+  }
   where.check(std::isfinite(common.clock_offset_warn_s()) && common.clock_offset_warn_s() >= 0,
               prefix + ".clock_offset_warn_s", "must be >= 0 s (0: not watched)");
   ctx.clock_offset_warn_s =
@@ -103,7 +122,29 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
   return ctx;
 }
 
+void warnIfPlain(const ServiceContext& ctx) {
+  if (ctx.node.security) {
+    spdlog::info("DDS-Security: identity {} ({})", ctx.node.security->certificate,
+                 ctx.node.security->permissions);
+    return;
+  }
+  const char* line =
+      "PLAIN DDS: no authentication, no access control, no signatures: any process on the "
+      "network can read and command this service (development only; --security DIR or "
+      "common.security_dir for DDS-Security)";
+  spdlog::warn("{}", line);
+  // Also on stderr when the log goes only to a file.
+  if (!ctx.log_dir.empty()) std::fprintf(stderr, "%s: WARNING: %s\n", ctx.name.c_str(), line);
+}
+
 int configChecked(const ServiceContext& ctx) {
+  if (ctx.node.security) {
+    try {
+      security::checkIdentity(*ctx.node.security);
+    } catch (const security::SecurityError& e) {
+      throw ConfigError(ctx.config_file, std::string("DDS-Security identity: ") + e.what());
+    }
+  }
   std::printf("%s: configuration OK: %s\n", ctx.name.c_str(), ctx.config_file.c_str());
   return kExitOk;
 }
@@ -185,6 +226,14 @@ void addShared(Parser& p, ServiceArgs& a) {
           },
           "", "cpus"))
       ->type_name("LIST|any");
+  app.add_option("--security", a.security_dir,
+                 "DDS-Security: directory of the identity files (tools/hexapod-pki layout); "
+                 "default: the config's common.security_dir (empty: plain DDS, with a warning)")
+      ->type_name("DIR");
+  app.add_option("--identity", a.identity,
+                 "DDS-Security: the identity in that directory; default: the config's "
+                 "common.identity, else the service's name")
+      ->type_name("NAME");
   app.add_flag("--check-config", a.check_config,
                "Validate the configuration and the files it names (profiles, geometry), then "
                "exit: 0 valid, 3 not (the error on stderr); starts no DDS");
@@ -265,29 +314,46 @@ int serviceMain(const char* name, int argc, char** argv,
 
 // ---------------------------------------------------------------- ServiceHealth
 
+std::vector<std::unique_ptr<Reader<msg::Health>>> healthReaders(Node& node,
+                                                                const std::string& qos_kind,
+                                                                Reader<msg::Health>::Callback cb,
+                                                                const std::string& skip) {
+  std::vector<std::unique_ptr<Reader<msg::Health>>> readers;
+  for (const char* service : topic::kHealthPublishers) {
+    if (skip == service) continue;
+    try {
+      readers.push_back(node.reader<msg::Health>(
+          topic::healthTopic(service), qos_kind,
+          [cb, service](const msg::Health& h, const fdds::SampleInfo& info) {
+            if (std::strcmp(h.service().c_str(), service) == 0) cb(h, info);
+          }));
+    } catch (const DdsError& e) {
+      spdlog::warn("Health of {} not read: {}", service, e.what());
+    }
+  }
+  return readers;
+}
+
 ServiceHealth::ServiceHealth(Node& node, std::string service, double rate_hz,
                              double clock_offset_warn_s)
     : service_(std::move(service)),
-      writer_(node.writer<msg::Health>(topic::kHealth, qos::kHealth)),
+      writer_(node.writer<msg::Health>(topic::healthTopic(service_), qos::kHealth)),
       period_(std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_hz))),
       last_time_(std::chrono::steady_clock::now()) {
   msg_.service(service_);
   if (clock_offset_warn_s > 0) {
     offsets_ = std::make_unique<ClockOffsets>(clock_offset_warn_s);
-    try {
-      // Only the stamp and the arrival: nothing else of the peers' Health is used here.
-      peers_ = node.reader<msg::Health>(
-          topic::kHealth, qos::kHealth, [this](const msg::Health& h, const fdds::SampleInfo&) {
-            const std::uint64_t now = wallNs();
-            if (h.service() == service_) return;
-            if (h.state() == msg::STATE_STOPPING)
-              offsets_->forget(h.service().to_string());
-            else
-              offsets_->onHeartbeat(h.service().to_string(), h.publish_time_ns(), now);
-          });
-    } catch (const DdsError& e) {
-      spdlog::warn("peers' clock offsets not watched: {}", e.what());
-    }
+    // Only the stamp and the arrival: nothing else of the peers' Health is used here.
+    peers_ = healthReaders(
+        node, qos::kHealth,
+        [this](const msg::Health& h, const fdds::SampleInfo&) {
+          const std::uint64_t now = wallNs();
+          if (h.state() == msg::STATE_STOPPING)
+            offsets_->forget(h.service().to_string());
+          else
+            offsets_->onHeartbeat(h.service().to_string(), h.publish_time_ns(), now);
+        },
+        service_);
   }
   publish();
   thread_ = std::thread([this] { loop(); });

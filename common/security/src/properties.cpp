@@ -69,7 +69,7 @@ std::string fileUri(const std::string& path) {
   return "file://" + path;
 }
 
-std::string propertiesPolicyXml(const IdentityFiles& f) {
+std::vector<std::pair<std::string, std::string>> participantProperties(const IdentityFiles& f) {
   const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
   const std::string access = "dds.sec.access.builtin.Access-Permissions.";
   std::vector<std::pair<std::string, std::string>> props = {
@@ -84,7 +84,11 @@ std::string propertiesPolicyXml(const IdentityFiles& f) {
   props.emplace_back(access + "governance", fileUri(f.governance));
   props.emplace_back(access + "permissions", fileUri(f.permissions));
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  return props;
+}
 
+std::string propertiesPolicyXml(const IdentityFiles& f) {
+  const auto props = participantProperties(f);
   std::string xml = "      <propertiesPolicy>\n        <properties>\n";
   for (const auto& [name, value] : props)
     xml += "          <property><name>" + xmlEscape(name) + "</name><value>" + xmlEscape(value) +

@@ -193,7 +193,7 @@ def python_reader(recdir, expected):
     check(out["type_bytes"].get("rectest::RecSample", 0) > 0, "python reader sees the stored TypeObject of the test type")
     got = sum(n for t, n in topics.items() if t.startswith("rectest/"))
     check(got == expected, "python reader counts %d test samples (got %d)" % (expected, got))
-    check(topics.get("hexapod/Health", 0) > 0, "the recorder's own Health heartbeat is in the recording")
+    check(topics.get("hexapod/Health/recorder", 0) > 0, "the recorder's own Health heartbeat is in the recording")
 
 
 def python(work):

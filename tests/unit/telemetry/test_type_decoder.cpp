@@ -312,14 +312,15 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     msg::CommandAck x;
     f.set("command_id", x.command_id());
     f.set("sender", x.sender());
-    const char* const names[] = {"ACK_ACCEPTED", "ACK_IN_PROGRESS", "ACK_COMPLETED", "ACK_REJECTED",
-                                 "ACK_FAILED"};
+    const char* const names[] = {"ACK_ACCEPTED", "ACK_IN_PROGRESS", "ACK_COMPLETED",
+                                 "ACK_REJECTED", "ACK_FAILED",      "ACK_UNAUTHORIZED"};
     f.pick("result", x.result(), names);
     f.set("reason", x.reason());
     f.set("publish_time_ns", x.publish_time_ns());
     f.set("planned_duration_s", x.planned_duration_s());
     f.set("planned_distance_m", x.planned_distance_m());
     f.set("planned_rotation_rad", x.planned_rotation_rad());
+    f.set("identity", x.identity());
     roundTrip<msg::CommandAckPubSubType>("hexapod::msg::CommandAck", x, f);
   }
   SECTION("TrackTarget") {

@@ -241,7 +241,7 @@ RecordedRefusals FaultSystem::recordedRefusals(std::uint64_t after_wall_ns,
   // The counts are totals since the service started: the largest one recorded in the window.
   const std::regex controller(R"(refused (\d+) setpoints, (\d+) states)");
   const std::regex estimator(R"(refused (\d+) sensor samples)");
-  r.read = lines("hexapod/Health", setup_.dir + "/health.jsonl", [&](const nlohmann::json& j) {
+  r.read = lines("hexapod/Health/*", setup_.dir + "/health.jsonl", [&](const nlohmann::json& j) {
     const std::string text = j.value("text", std::string{});
     std::smatch m;
     if (std::regex_search(text, m, controller)) {
@@ -266,7 +266,7 @@ bool FaultSystem::recorded(std::uint64_t after_wall_ns, std::uint64_t before_wal
     return inRecordedWindow(j, after_wall_ns, before_wall_ns);
   };
   const std::string health = setup_.dir + "/health.jsonl";
-  if (exportTopic("hexapod/Health", health)) {
+  if (exportTopic("hexapod/Health/*", health)) {
     std::ifstream in(health);
     std::string line;
     while (std::getline(in, line)) {

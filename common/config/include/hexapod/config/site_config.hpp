@@ -13,6 +13,9 @@ struct SiteHost {
   std::vector<std::string> services;
   std::uint16_t discovery_port = 11811;
   std::uint32_t server_id = 0;
+  /// DDS-Security identity directory of this host (absolute; its own or the site's); empty on
+  /// a plain site.
+  std::string pki_dir;
 };
 
 struct SiteDescription {
@@ -23,6 +26,8 @@ struct SiteDescription {
   double clock_offset_warn_s = 0.005;
   bool shared_memory = true;
   int domain_id = 0;
+  /// DDS-Security: true when the site says "secure" (every host then has a pki_dir).
+  bool secure = false;
 
   /// The host named `name`; throws std::invalid_argument naming the hosts there are.
   const SiteHost& host(const std::string& name) const;
@@ -36,7 +41,9 @@ const std::vector<std::string>& siteServiceNames();
 /// only host); interface non-empty; services known, each on one host, the loop services
 /// (encoder_io, state_estimator, controller, actuator_io, hexapod_sim) on a tracker host;
 /// server ids unique and <= 255; ports 1..65535; recordings_dir non-empty when a host runs
-/// the recorder; clock_offset_warn_s > 0; domain_id <= 232.
+/// the recorder; clock_offset_warn_s > 0; domain_id <= 232; security.mode "secure" or
+/// "plain", a secure site gives every host a pki_dir (relative ones resolved against the site
+/// file's directory).
 SiteDescription loadSite(const std::string& path);
 /// The same from text (`name` stands for the file in messages).
 SiteDescription parseSite(const std::string& text, const std::string& name);

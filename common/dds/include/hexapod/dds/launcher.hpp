@@ -78,6 +78,12 @@ struct SystemOptions {
   bool cpu_plan = true;
   /// Optional per-service config overrides: {"controller", "/path/to/bad.pbtxt"}.
   std::vector<std::pair<std::string, std::string>> configs;
+  /// DDS-Security: every service gets `--security DIR` (its identity: its own name in DIR,
+  /// tools/hexapod-pki layout). Empty: the configs' common.security_dir (the deployed configs
+  /// leave it empty: plain DDS, each service warns).
+  std::string security_dir;
+  /// Extra arguments per service: {"trajectory_planner", "--commanders"}, {..., "tcs"}.
+  std::vector<std::pair<std::string, std::string>> extra_args;
 };
 
 /// The config file a service gets from these options.
@@ -86,5 +92,18 @@ std::string serviceConfig(const SystemOptions& o, const std::string& service);
 std::vector<std::string> serviceCommand(const SystemOptions& o, const std::string& service);
 /// Starts every service of `o` in `group`.
 void startSystem(ProcessGroup& group, const SystemOptions& o);
+
+/// tools/hexapod-pki: next to this executable (the package's /usr/bin), else the source tree's.
+std::string pkiTool();
+/// Every identity tools/hexapod-pki knows: the services and the roles tcs, operator, engineering.
+const std::vector<std::string>& pkiIdentities();
+/// Throw-away DDS-Security identities for one run: a new site CA pair in `dir` (created mode
+/// 0700; keys 0600 as the tool makes them), one identity per name, the deployed governance and
+/// permissions (<deploy>/security) signed. Output of the tool in dir/hexapod-pki.log. Throws
+/// std::runtime_error naming that log when the tool fails. Takes ~0.3 s per identity.
+void makeThrowawayPki(const std::string& dir, const std::vector<std::string>& names);
+/// Runs argv (argv[0] a path) with stdout+stderr appended to `output_file`; its exit code
+/// (128 + signal when killed, -1 when it cannot start).
+int runTool(const std::vector<std::string>& argv, const std::string& output_file);
 
 }  // namespace hexapod::dds

@@ -3,7 +3,9 @@
 // helpers. QoS comes only from XML profiles (deploy/qos/*.xml), picked by name.
 // Fast DDS-examples style: every entity is checked at creation and a failure throws DdsError.
 #include "hexapod/dds/cpu.hpp"
+#include "hexapod/dds/peer_identity.hpp"
 #include "hexapod/dds/topics.hpp"
+#include "hexapod/security/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -22,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -61,11 +64,23 @@ struct NodeOptions {
   /// One SCHED_IDLE spinning thread per CPU of `cpus` for the Node's lifetime (see
   /// ServiceCommon.idle_poll).
   bool idle_poll = false;
+  /// DDS-Security: this participant's identity files (tools/hexapod-pki layout or filled by
+  /// hand). Set: the files are checked first (hexapod::security::checkIdentity; a bad key,
+  /// certificate or signed document throws DdsError naming the file), then the builtin plugins'
+  /// properties are added to the participant profile's QoS. Unset: plain DDS (no
+  /// authentication, no access control: development only; the services warn).
+  std::optional<security::IdentityFiles> security;
 };
 
 /// Loads an XML profiles file into the participant factory. Throws DdsError when the file is
 /// missing or malformed (Fast DDS would only log and fall back to defaults).
 void loadProfiles(const std::string& file);
+
+/// Adds the DDS-Security properties of `options.security` to a participant's QoS, after
+/// hexapod::security::checkIdentity (a bad file throws DdsError naming it); nothing on plain
+/// DDS. Returns the certificate subject (empty on plain DDS). What Node does, for a process
+/// that creates a second participant of its own (the recorder's data participant).
+std::string addSecurity(fdds::DomainParticipantQos& qos, const NodeOptions& options);
 
 /// Wall clock (CLOCK_REALTIME), ns since the Unix epoch: the clock of every header timestamp.
 std::uint64_t wallNs() noexcept;
@@ -152,6 +167,16 @@ class Node {
   }
   const NodeOptions& options() const { return options_; }
   fdds::DomainParticipant* participant() { return participant_; }
+  /// True when the participant runs DDS-Security (NodeOptions::security).
+  bool secure() const { return peers_ != nullptr; }
+  /// This participant's certificate subject ("CN=controller,O=hexapod"); empty on plain DDS.
+  const std::string& subject() const { return subject_; }
+  /// The authenticated certificate subject of the participant that owns `writer` (a
+  /// SampleInfo's sample_identity.writer_guid()), learnt from discovery since the participant
+  /// was created; empty on plain DDS or when unknown.
+  std::string peerSubject(const eprosima::fastrtps::rtps::GUID_t& writer) const {
+    return peers_ ? peers_->subjectOf(writer) : std::string();
+  }
 
  private:
   template <class T>
@@ -172,6 +197,8 @@ class Node {
 
   NodeOptions options_;
   std::unique_ptr<IdlePoller> idle_poller_;
+  std::unique_ptr<PeerIdentities> peers_;  // the participant's listener: outlives it
+  std::string subject_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

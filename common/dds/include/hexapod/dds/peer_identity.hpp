@@ -20,6 +20,9 @@ class PeerIdentities : public eprosima::fastdds::dds::DomainParticipantListener 
   /// a participant discovered earlier is not known. The participant must outlive nothing: the
   /// destructor removes the listener.
   explicit PeerIdentities(eprosima::fastdds::dds::DomainParticipant* participant);
+  /// Not attached: to be given to create_participant as its listener (mask none), so that no
+  /// participant is discovered before it listens (what dds::Node does).
+  PeerIdentities() = default;
   ~PeerIdentities() override;
   PeerIdentities(const PeerIdentities&) = delete;
   PeerIdentities& operator=(const PeerIdentities&) = delete;
@@ -33,7 +36,7 @@ class PeerIdentities : public eprosima::fastdds::dds::DomainParticipantListener 
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
  private:
-  eprosima::fastdds::dds::DomainParticipant* participant_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> subjects_;
 };

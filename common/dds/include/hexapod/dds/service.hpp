@@ -106,6 +106,8 @@ struct ServiceArgs {
   std::vector<int> cpus;
   std::map<std::string, std::string> options;  ///< the service's own options given: name -> value
   bool check_config = false;  ///< --check-config: validate the config (and what it names), exit
+  std::string security_dir;   ///< --security DIR: DDS-Security identities; empty: from the config
+  std::string identity;       ///< --identity NAME; empty: from the config, else the service name
 };
 
 /// Everything resolved and validated from args + config.
@@ -151,6 +153,10 @@ std::optional<int> parseServiceArgs(const char* name, const std::vector<std::str
                                     const std::string& description, ServiceArgs& a,
                                     std::ostream& out, std::ostream& err);
 
+/// The loud line of a service on plain DDS (no ctx.node.security): a warning in its log and on
+/// stderr, once at start.
+void warnIfPlain(const ServiceContext& ctx);
+
 /// What --check-config prints (stdout: "<service>: configuration OK: <file>") and returns (0).
 int configChecked(const ServiceContext& ctx);
 
@@ -172,6 +178,7 @@ int runService(const char* name, int argc, char** argv, LoadConfig load,
         const auto params = load(args, ctx);
         if (args.check_config) return configChecked(ctx);
         setupLogging(ctx.name, ctx.log_dir, ctx.log_level);
+        warnIfPlain(ctx);
         Node node(ctx.node);
         Service service(node, ctx, params);
         onStopSignal([&] {
@@ -192,7 +199,17 @@ int runService(const char* name, int argc, char** argv, LoadConfig load,
 /// Text of a Health reason code (what Health.text says when the service gives none).
 const char* toString(msg::HealthReason reason) noexcept;
 
-/// Lifecycle state and loop counters, published on the Health topic (keyed by service) at a steady
+/// Readers of the Health topics of every known publisher (topic::kHealthPublishers) but
+/// `skip`, with QoS `qos_kind`, calling `cb` for each sample whose `service` names its topic's
+/// service (one that claims another name is dropped: on plain DDS anybody may write any topic).
+/// A reader that cannot be created (its grant) is left out with a warning.
+std::vector<std::unique_ptr<Reader<msg::Health>>> healthReaders(Node& node,
+                                                                const std::string& qos_kind,
+                                                                Reader<msg::Health>::Callback cb,
+                                                                const std::string& skip = {});
+
+/// Lifecycle state and loop counters, published on the service's Health topic
+/// (topic::healthTopic(service), keyed by service) at a steady
 /// rate and at once on every change. Thread-safe; cycle() is lock-free (callable from the loop).
 class ServiceHealth {
  public:
@@ -228,7 +245,7 @@ class ServiceHealth {
   std::string service_;
   std::unique_ptr<Writer<msg::Health>> writer_;
   std::unique_ptr<ClockOffsets> offsets_;
-  std::unique_ptr<Reader<msg::Health>> peers_;  // last: it calls into offsets_
+  std::vector<std::unique_ptr<Reader<msg::Health>>> peers_;  // last: it calls into offsets_
   bool offset_warning_ = false;
   std::chrono::nanoseconds period_;
   std::atomic<msg::LifecycleState> state_{msg::STATE_STARTING};

@@ -13,6 +13,10 @@
 #include <hexapod/idl/SimPubSubTypes.h>
 #include <hexapod/idl/TrackTargetPubSubTypes.h>
 
+#include <array>
+#include <string>
+#include <string_view>
+
 namespace hexapod::dds {
 
 /// Maps a generated sample type to its PubSubType (type support).
@@ -48,7 +52,11 @@ inline constexpr const char* kPlatformState = "hexapod/PlatformState";
 inline constexpr const char* kSetpoint = "hexapod/Setpoint";
 inline constexpr const char* kActuatorCommand = "hexapod/ActuatorCommand";
 inline constexpr const char* kActuatorFeedback = "hexapod/ActuatorFeedback";
-inline constexpr const char* kHealth = "hexapod/Health";
+/// Health: one topic per publishing service, hexapod/Health/<service> (healthTopic()), so
+/// that the DDS-Security permissions let each service write only its own (a grant names a
+/// topic, not a key). Readers subscribe to the known list (kHealthPublishers); there is no
+/// wildcard subscription in DDS.
+inline constexpr const char* kHealthPrefix = "hexapod/Health/";
 inline constexpr const char* kCommandAck = "hexapod/CommandAck";
 inline constexpr const char* kHexapodCommand =
     "hexapod/HexapodCommand";                                       ///< TCS / engineer commands
@@ -60,6 +68,14 @@ inline constexpr const char* kSimActuatorDrive = "hexapod/sim/ActuatorDrive";
 inline constexpr const char* kSimActuatorStatus = "hexapod/sim/ActuatorStatus";
 inline constexpr const char* kSimTruth = "hexapod/sim/Truth";
 inline constexpr const char* kSimFault = "hexapod/sim/Fault";
+/// The Health topic of `service` ("hexapod/Health/controller").
+inline std::string healthTopic(std::string_view service) {
+  return std::string(kHealthPrefix) + std::string(service);
+}
+/// Every process that publishes Health (each the only writer of its own topic).
+inline constexpr std::array<const char*, 7> kHealthPublishers = {
+    "hexapod_sim", "encoder_io",         "state_estimator", "controller",
+    "actuator_io", "trajectory_planner", "recorder"};
 }  // namespace topic
 
 /// QoS kinds (profile "<kind>.writer" / "<kind>.reader" in the XML file).

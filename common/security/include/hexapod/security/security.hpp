@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hexapod::security {
 
@@ -35,6 +37,11 @@ IdentityFiles identityFiles(const std::string& dir, const std::string& name);
 /// "file:///abs/path" (Fast DDS 2.9 refuses "file:/abs" and relative paths). Throws
 /// SecurityError for a relative or empty path.
 std::string fileUri(const std::string& path);
+
+/// The participant properties (name, value) enabling PKI-DH authentication, Access-Permissions
+/// and AES-GCM-GMAC with these files, in the order Fast DDS documents them (what
+/// propertiesPolicyXml writes and dds::Node adds to a participant's QoS).
+std::vector<std::pair<std::string, std::string>> participantProperties(const IdentityFiles& files);
 
 /// The <propertiesPolicy> element (indented for a participant's <rtps>) enabling PKI-DH
 /// authentication, Access-Permissions and AES-GCM-GMAC with these files. XML-escaped.

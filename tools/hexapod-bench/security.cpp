@@ -363,7 +363,22 @@ int runSecurity(SecurityOptions o) {
   fmt::print(stderr, "security: identities in {} ({:.1f} s)\n", pki.string(),
              std::chrono::duration<double>(std::chrono::steady_clock::now() - t_pki).count());
 
-  const LoopFigures plain = runSystem(o, o.log_dir + "/plain", "", [](auto&, auto&, auto&) {});
+  // The same join on the plain system as engineering's on the secure one (a participant reading
+  // every topic): does a join alone stall the loop on this machine?
+  std::string plain_join_fault;
+  const LoopFigures plain = runSystem(
+      o, o.log_dir + "/plain", "", [&](dds::Node&, dds::Monitor& mon, const std::string& profile) {
+        {
+          dds::Node joiner(nodeOptions(o.domain, profile, "joiner", "", ""));
+          EveryTopic reads(joiner);
+          std::this_thread::sleep_for(std::chrono::duration<double>(o.probe));
+        }
+        std::this_thread::sleep_for(300ms);
+        const auto h = mon.health();
+        const auto planner = h.find("trajectory_planner");
+        if (planner != h.end() && planner->second.state() == msg::STATE_FAULT)
+          plain_join_fault = planner->second.text().to_string();
+      });
   if (g_interrupted) return 1;
 
   std::uint64_t stranger_read = 0, engineering_read = 0;
@@ -553,9 +568,11 @@ int runSecurity(SecurityOptions o) {
              engineering_refused.empty() ? "none" : engineering_refused);
   fmt::print("security: tcs: {} acks accepted/completed, ack identity \"{}\"\n", tcs_accepted,
              tcs_identity);
-  if (!probe_fault.empty())
-    fmt::print("security: the planner was in FAULT after the probes ({}): cleared by tcs\n",
-               probe_fault);
+  fmt::print("security: a participant reading every topic joined the plain system: planner {}\n",
+             plain_join_fault.empty() ? "not in FAULT" : "in FAULT (" + plain_join_fault + ")");
+  fmt::print("security: stranger, insider and engineering joined the secure system: planner {}\n",
+             probe_fault.empty() ? "not in FAULT"
+                                 : "in FAULT (" + probe_fault + "), cleared by tcs");
   fmt::print("security: loop p50 {:.0f} -> {:.0f} us ({:.2f}x), p99 {:.0f} -> {:.0f} us, in time "
              "{:.4f} -> {:.4f} ({} / {} cycles), enabled {} / {}\n",
              plain.stats.latency.p50_us, secure.stats.latency.p50_us, p50_ratio,

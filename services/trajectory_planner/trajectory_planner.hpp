@@ -29,8 +29,8 @@ struct TrajectoryPlannerParams {
   tcs::PlannerConfig planner;
   double rate_hz = 1000;
   double status_rate_hz = 20;
-  double estimate_max_age = 0.1;    // s, since its arrival (steady clock)
-  double controller_timeout = 1.0;  // s, since the last Health arrived (steady clock)
+  double estimate_max_age = 0.1;        // s, since its arrival (steady clock)
+  double controller_timeout = 1.0;      // s, since the last Health arrived (steady clock)
   std::vector<std::string> commanders;  // DDS-Security: CNs that may command (tcs, operator)
 };
 

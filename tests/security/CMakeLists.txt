@@ -9,6 +9,8 @@ foreach(t test_security test_security_dds)
   else()
     hexapod_add_test(NAME ${t} SOURCES test_access.cpp LIBS hexapod::security hexapod::dds
       LABELS security TIMEOUT 60)
+    target_compile_definitions(${t} PRIVATE HEXAPOD_PLANNER_BIN="$<TARGET_FILE:trajectory_planner>")
+    add_dependencies(${t} trajectory_planner)
   endif()
   target_compile_definitions(${t} PRIVATE
     HEXAPOD_PKI_TOOL="${PROJECT_SOURCE_DIR}/tools/hexapod-pki"

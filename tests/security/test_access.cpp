@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/node.hpp"
 #include "hexapod/dds/peer_identity.hpp"
 #include "hexapod/security/security.hpp"
@@ -293,4 +294,74 @@ TEST_CASE("a reader learns the certificate subject of a sample's writer", "[secu
   std::lock_guard<std::mutex> lock(m);
   CHECK(sender == "operator");
   CHECK(subject == "CN=tcs,O=hexapod");
+}
+
+// The planner itself (a process, DDS-Security through NodeOptions::security and --security):
+// its ack names the writer's certificate subject, and an identity whose CN is not among its
+// `commanders` (here tcs only) is refused UNAUTHORIZED. Domain 96. No controller runs: the
+// planner's answers to tcs are whatever its state allows, never UNAUTHORIZED.
+TEST_CASE("the planner acks with the authenticated identity and refuses a non-commander",
+          "[security]") {
+  const auto& p = profiles();
+  const std::string site = sec::test::pkiDir() + "/site";
+  const fs::path src = HEXAPOD_SOURCE_DIR;
+  std::string config = readText(src / "deploy/services/trajectory_planner.pbtxt");
+  for (const std::string rel : {"../qos/", "../geometry/"}) {
+    const std::string abs = (src / "deploy" / rel.substr(3)).string() + "/";
+    for (std::size_t at = config.find(rel); at != std::string::npos; at = config.find(rel, at))
+      config.replace(at, rel.size(), abs);
+  }
+  config += "\ncommanders: \"tcs\"\n";
+  const std::string config_file = (p.dir / "planner_tcs_only.pbtxt").string();
+  std::ofstream(config_file) << config;
+
+  hd::ProcessGroup group;
+  group.spawn("trajectory_planner",
+              {HEXAPOD_PLANNER_BIN, "--config", config_file, "--domain", "96", "--security", site,
+               "--cpus", "any", "--log-dir", p.dir.string()},
+              (p.dir / "planner.out").string());
+  auto secureNode = [&](const std::string& name) {
+    hd::NodeOptions o(96, p.file, "hexapod.participant", name);
+    o.security = sec::identityFiles(site, name);
+    return std::make_unique<hd::Node>(o);
+  };
+  auto tcs = secureNode("tcs");
+  auto op = secureNode("operator");
+  std::mutex m;
+  std::map<std::string, msg::CommandAck> acks;  // by sender
+  auto on_ack = [&](const msg::CommandAck& a, const auto&) {
+    std::lock_guard<std::mutex> l(m);
+    acks[a.sender().to_string()] = a;
+  };
+  auto tcs_acks = tcs->reader<msg::CommandAck>(hd::topic::kCommandAck, hd::qos::kCommand, on_ack);
+  auto tcs_out = tcs->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand);
+  auto op_out = op->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand);
+  msg::HexapodCommand c;
+  c.kind(msg::CMD_HOME);
+  std::uint64_t id = 0;
+  until(
+      [&] {
+        c.command_id(++id);
+        c.sender("claims-tcs");  // what the command says about itself counts for nothing
+        op_out->write(c);
+        c.sender("tcs-client");
+        tcs_out->write(c);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      },
+      [&] {
+        std::lock_guard<std::mutex> l(m);
+        return acks.count("claims-tcs") && acks.count("tcs-client");
+      });
+  group.stopAll();
+  std::lock_guard<std::mutex> l(m);
+  INFO(readText(p.dir / "planner.out"));
+  REQUIRE(acks.count("claims-tcs"));
+  REQUIRE(acks.count("tcs-client"));
+  CHECK(acks["claims-tcs"].result() == msg::ACK_UNAUTHORIZED);
+  CHECK(acks["claims-tcs"].identity().to_string() == "CN=operator,O=hexapod");
+  CHECK_THAT(acks["claims-tcs"].reason().to_string(), Contains("may not command"));
+  CHECK(acks["tcs-client"].result() != msg::ACK_UNAUTHORIZED);
+  CHECK(acks["tcs-client"].identity().to_string() == "CN=tcs,O=hexapod");
+  CHECK_THAT(readText(p.dir / "trajectory_planner.log"),
+             Contains("from CN=tcs,O=hexapod (sender 'tcs-client')"));
 }

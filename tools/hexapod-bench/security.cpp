@@ -25,8 +25,8 @@
 #include "hexapod/dds/signals.hpp"
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <pthread.h>
 #include <sched.h>
@@ -83,7 +83,7 @@ struct LoopFigures {
 struct EveryTopic {
   std::atomic<std::uint64_t> samples{0};
   std::vector<std::shared_ptr<void>> readers;
-  std::vector<std::string> refused;  // topics whose reader the access control refused
+  std::vector<std::string> refused;            // topics whose reader the access control refused
   eprosima::fastrtps::rtps::GuidPrefix_t own;  // this participant's own writes are not counted
 
   template <class T>
@@ -115,8 +115,7 @@ struct EveryTopic {
     add<msg::CommandAck>(n, t::kCommandAck, q::kCommand);
     add<msg::HexapodStatus>(n, t::kHexapodStatus, q::kStatus);
     add<msg::HexapodEvent>(n, t::kHexapodEvent, q::kEvent);
-    for (const char* s : t::kHealthPublishers)
-      add<msg::Health>(n, t::healthTopic(s), q::kHealth);
+    for (const char* s : t::kHealthPublishers) add<msg::Health>(n, t::healthTopic(s), q::kHealth);
   }
 };
 
@@ -148,26 +147,26 @@ struct Observer {
               a.result() == msg::ACK_COMPLETED)
             ++accepted_by_sender[s];
         });
-    setpoints = n.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kMonitor,
-                                        [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) {
-                                          if ((s.header().source_seq() & ~0xFFFFFull) == kMarker)
-                                            ++marked_setpoints;
-                                        });
+    setpoints =
+        n.reader<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kMonitor,
+                                [this](const msg::Setpoint& s, const dds::fdds::SampleInfo&) {
+                                  if ((s.header().source_seq() & ~0xFFFFFull) == kMarker)
+                                    ++marked_setpoints;
+                                });
     commands = n.reader<msg::ActuatorCommand>(
         dds::topic::kActuatorCommand, dds::qos::kMonitor,
         [this](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) {
           if ((c.header().source_seq() & ~0xFFFFFull) == kMarker) ++marked_commands;
         });
-    health = dds::healthReaders(n, dds::qos::kHealth,
-                                [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
-                                  if (std::strstr(h.text().c_str(), kSpoofText)) ++spoofed_health;
-                                  // A planner that took a spoofed controller FAULT says so
-                                  // with its text (the planner's own faults count elsewhere).
-                                  if (std::strcmp(h.service().c_str(), "trajectory_planner") == 0 &&
-                                      h.state() == msg::STATE_FAULT &&
-                                      std::strstr(h.text().c_str(), kSpoofText))
-                                    planner_fault = true;
-                                });
+    health = dds::healthReaders(
+        n, dds::qos::kHealth, [this](const msg::Health& h, const dds::fdds::SampleInfo&) {
+          if (std::strstr(h.text().c_str(), kSpoofText)) ++spoofed_health;
+          // A planner that took a spoofed controller FAULT says so
+          // with its text (the planner's own faults count elsewhere).
+          if (std::strcmp(h.service().c_str(), "trajectory_planner") == 0 &&
+              h.state() == msg::STATE_FAULT && std::strstr(h.text().c_str(), kSpoofText))
+            planner_fault = true;
+        });
   }
   int accepted(const std::string& sender) {
     std::lock_guard<std::mutex> l(m);
@@ -246,21 +245,21 @@ LoopFigures runSystem(const SecurityOptions& o, const std::string& log_dir, cons
     enable.kind(msg::CMD_ENABLE);
     msg::CommandAck ack;
     const auto id = mon.send(enable);
-    f.enabled = mon.waitAck(id, {msg::ACK_COMPLETED}, 5s, &ack) && ack.result() == msg::ACK_COMPLETED;
+    f.enabled =
+        mon.waitAck(id, {msg::ACK_COMPLETED}, 5s, &ack) && ack.result() == msg::ACK_COMPLETED;
     if (!f.enabled) spdlog::warn("enable was not acknowledged: measuring the loop in brake mode");
     std::this_thread::sleep_for(std::chrono::duration<double>(o.warmup));
     mon.resetStats();
     const auto t0 = std::chrono::steady_clock::now();
-    while (!g_interrupted && std::chrono::steady_clock::now() - t0 <
-                                 std::chrono::duration<double>(o.seconds))
+    while (!g_interrupted &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(o.seconds))
       std::this_thread::sleep_for(50ms);
     f.stats = mon.loopStats();
     fmt::print(stderr,
                "security: {} loop: {} cycles, in time {:.4f}, latency p50 {:.0f} us p99 {:.0f} us, "
                "hop p50 {:.0f} us\n",
                pki.empty() ? "plain " : "secure", static_cast<unsigned long long>(f.stats.cycles),
-               f.in_time(), f.stats.latency.p50_us, f.stats.latency.p99_us,
-               f.stats.raw_hop.p50_us);
+               f.in_time(), f.stats.latency.p50_us, f.stats.latency.p99_us, f.stats.raw_hop.p50_us);
     // The probes' participants at normal priority on any CPU (their Fast DDS threads inherit
     // the creating thread's): created from this SCHED_FIFO 20 thread they would starve the
     // planner (SCHED_FIFO 10) while they discover, as no laptop on the network could.
@@ -348,7 +347,8 @@ int runSecurity(SecurityOptions o) {
     std::string p = readText(tampered / "permissions.p7s");
     const std::size_t deny = p.find("<default>DENY</default>");
     if (deny == std::string::npos)
-      throw std::runtime_error("no <default>DENY</default> in " + (pki / "permissions.p7s").string());
+      throw std::runtime_error("no <default>DENY</default> in " +
+                               (pki / "permissions.p7s").string());
     p.replace(deny, 23, "<default>ALLOW</default>");
     std::ofstream(tampered / "permissions.p7s") << p;
   }
@@ -411,8 +411,8 @@ int runSecurity(SecurityOptions o) {
           std::string refused;
           auto w_cmd = tryWriter<msg::HexapodCommand>(stranger, dds::topic::kHexapodCommand,
                                                       dds::qos::kCommand, refused);
-          auto w_sp = tryWriter<msg::Setpoint>(stranger, dds::topic::kSetpoint, dds::qos::kLoop,
-                                               refused);
+          auto w_sp =
+              tryWriter<msg::Setpoint>(stranger, dds::topic::kSetpoint, dds::qos::kLoop, refused);
           auto w_act = tryWriter<msg::ActuatorCommand>(stranger, dds::topic::kActuatorCommand,
                                                        dds::qos::kLoop, refused);
           auto w_hc = tryWriter<msg::Health>(stranger, dds::topic::healthTopic("controller"),
@@ -556,10 +556,11 @@ int runSecurity(SecurityOptions o) {
   const double p50_ratio = plain.stats.latency.p50_us > 0
                                ? secure.stats.latency.p50_us / plain.stats.latency.p50_us
                                : NAN;
-  fmt::print("security: stranger: {} samples of others read, writers refused: {} (plain DDS "
-             "refuses nothing locally)\n",
-             static_cast<unsigned long long>(stranger_read),
-             stranger_refused.empty() ? "none" : stranger_refused);
+  fmt::print(
+      "security: stranger: {} samples of others read, writers refused: {} (plain DDS "
+      "refuses nothing locally)\n",
+      static_cast<unsigned long long>(stranger_read),
+      stranger_refused.empty() ? "none" : stranger_refused);
   fmt::print("security: platform moved {:.1f} um during the stranger's writes\n", moved_um);
   fmt::print("security: insider (encoder_io) writers refused: {}\n",
              insider_refused.empty() ? "none" : insider_refused);
@@ -570,15 +571,16 @@ int runSecurity(SecurityOptions o) {
              tcs_identity);
   fmt::print("security: a participant reading every topic joined the plain system: planner {}\n",
              plain_join_fault.empty() ? "not in FAULT" : "in FAULT (" + plain_join_fault + ")");
-  fmt::print("security: stranger, insider and engineering joined the secure system: planner {}\n",
-             probe_fault.empty() ? "not in FAULT"
-                                 : "in FAULT (" + probe_fault + "), cleared by tcs");
-  fmt::print("security: loop p50 {:.0f} -> {:.0f} us ({:.2f}x), p99 {:.0f} -> {:.0f} us, in time "
-             "{:.4f} -> {:.4f} ({} / {} cycles), enabled {} / {}\n",
-             plain.stats.latency.p50_us, secure.stats.latency.p50_us, p50_ratio,
-             plain.stats.latency.p99_us, secure.stats.latency.p99_us, plain.in_time(),
-             secure.in_time(), static_cast<unsigned long long>(plain.stats.cycles),
-             static_cast<unsigned long long>(secure.stats.cycles), plain.enabled, secure.enabled);
+  fmt::print(
+      "security: stranger, insider and engineering joined the secure system: planner {}\n",
+      probe_fault.empty() ? "not in FAULT" : "in FAULT (" + probe_fault + "), cleared by tcs");
+  fmt::print(
+      "security: loop p50 {:.0f} -> {:.0f} us ({:.2f}x), p99 {:.0f} -> {:.0f} us, in time "
+      "{:.4f} -> {:.4f} ({} / {} cycles), enabled {} / {}\n",
+      plain.stats.latency.p50_us, secure.stats.latency.p50_us, p50_ratio,
+      plain.stats.latency.p99_us, secure.stats.latency.p99_us, plain.in_time(), secure.in_time(),
+      static_cast<unsigned long long>(plain.stats.cycles),
+      static_cast<unsigned long long>(secure.stats.cycles), plain.enabled, secure.enabled);
   printResult({{"stranger_samples_read", stranger_read},
                {"stranger_commands_accepted", stranger_accepted},
                {"stranger_setpoints_applied", setpoints_applied},

@@ -1,6 +1,6 @@
 // hexapod-log export: one topic to CSV or JSON lines with decoded fields.
-#include <fnmatch.h>
 #include <fmt/format.h>
+#include <fnmatch.h>
 #include <unistd.h>
 #include <charconv>
 #include <chrono>
@@ -110,9 +110,8 @@ int exportTopic(const Options& given) {
       [&](const std::string& topic) {
         // A pattern with '*' ("hexapod/Health/*": every service's Health) takes every topic it
         // matches; they must share a type (the first sample's decodes them all).
-        return topic == o.topic ||
-               (o.topic.find('*') != std::string::npos &&
-                ::fnmatch(o.topic.c_str(), topic.c_str(), 0) == 0);
+        return topic == o.topic || (o.topic.find('*') != std::string::npos &&
+                                    ::fnmatch(o.topic.c_str(), topic.c_str(), 0) == 0);
       },
       [&](const pb::Sample& s, double t) {
         if (!have_type) {

@@ -56,8 +56,8 @@ int hexapodctl(const Options& o, const std::string& profile, const std::string& 
                const std::string& args) {
   const std::string exe = dds::executableDir() + "/hexapodctl";
   if (access(exe.c_str(), X_OK) != 0) return -1;
-  const std::string cmd = exe + " --domain " + std::to_string(o.domain) + " --profile '" +
-                          profile + "' " + security + args;
+  const std::string cmd = exe + " --domain " + std::to_string(o.domain) + " --profile '" + profile +
+                          "' " + security + args;
   fmt::print(stderr, "$ hexapodctl {}\n", args.c_str());
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return -1;

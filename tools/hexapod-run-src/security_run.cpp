@@ -32,8 +32,7 @@ RunSecurity prepareSecurity(const Options& o) {
   return sec;
 }
 
-dds::NodeOptions monitorNode(const Options& o, const std::string& profile,
-                             const RunSecurity& sec) {
+dds::NodeOptions monitorNode(const Options& o, const std::string& profile, const RunSecurity& sec) {
   dds::NodeOptions n{o.domain, profile, "hexapod.participant", "hexapod-run", 15};
   if (!sec.dir.empty()) n.security = security::identityFiles(sec.dir, "operator");
   return n;
@@ -44,7 +43,8 @@ std::string hexapodctlSecurityArgs(const RunSecurity& sec) {
 }
 
 std::string securityLine(const RunSecurity& sec) {
-  if (sec.dir.empty()) return "  security:            PLAIN DDS (no authentication, no access control)";
+  if (sec.dir.empty())
+    return "  security:            PLAIN DDS (no authentication, no access control)";
   return fmt::format("  security:            DDS-Security ({} identities in {})",
                      sec.throwaway ? "throw-away" : "the site's", sec.dir);
 }

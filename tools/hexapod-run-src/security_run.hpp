@@ -23,8 +23,7 @@ RunSecurity prepareSecurity(const Options& o);
 
 /// NodeOptions for hexapod-run's own participant (monitor, live line, the demo's commands):
 /// identity `operator` (reads everything, may command) when secure.
-dds::NodeOptions monitorNode(const Options& o, const std::string& profile,
-                             const RunSecurity& sec);
+dds::NodeOptions monitorNode(const Options& o, const std::string& profile, const RunSecurity& sec);
 
 /// The hexapodctl arguments of the demo's round trip: `--security DIR --identity tcs` (the
 /// telescope control system's identity) when secure, else none.

@@ -67,8 +67,8 @@ struct LimitValues {
 struct Options {
   Verb verb = Verb::Status;
   int domain = -1;
-  std::string profile;    ///< empty: deploy/qos/single_host.xml
-  std::string security;   ///< DDS-Security identity directory; empty: $HEXAPOD_SECURITY, else plain
+  std::string profile;   ///< empty: deploy/qos/single_host.xml
+  std::string security;  ///< DDS-Security identity directory; empty: $HEXAPOD_SECURITY, else plain
   std::string identity = "operator";  ///< the identity in it (tcs, operator)
   double timeout_s = 60;  ///< s, for the final acknowledgement (status: the first sample, 5)
   std::string sender;     ///< empty: hexapodctl@host:pid

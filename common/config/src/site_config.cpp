@@ -40,7 +40,7 @@ SiteDescription fromMessage(const config::Site& m, const TextProtoLocations& whe
   where.check(m.domain_id() <= 232, "domain_id", "must be 0..232");
   s.domain_id = static_cast<int>(m.domain_id());
   where.check(m.hosts_size() > 0, "hosts", "missing (at least one host)");
-  const std::string mode = !m.has_security()              ? "plain"
+  const std::string mode = !m.has_security()             ? "plain"
                            : m.security().mode().empty() ? "secure"
                                                          : m.security().mode();
   where.check(mode == "secure" || mode == "plain", "security.mode",

@@ -216,9 +216,10 @@ std::string pkiTool() {
 }
 
 const std::vector<std::string>& pkiIdentities() {
-  static const std::vector<std::string> names = {
-      "hexapod_sim", "encoder_io", "state_estimator", "controller", "actuator_io",
-      "trajectory_planner", "recorder", "tcs", "operator", "engineering"};
+  static const std::vector<std::string> names = {"hexapod_sim", "encoder_io",  "state_estimator",
+                                                 "controller",  "actuator_io", "trajectory_planner",
+                                                 "recorder",    "tcs",         "operator",
+                                                 "engineering"};
   return names;
 }
 

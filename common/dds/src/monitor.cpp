@@ -106,11 +106,11 @@ struct Monitor::Impl {
                                            std::lock_guard<std::mutex> l(m);
                                            truth = t;
                                          });
-    r_health = healthReaders(node, qos::kHealth,
-                             [this](const msg::Health& h, const fdds::SampleInfo&) {
-                               std::lock_guard<std::mutex> l(m);
-                               health[h.service().to_string()] = h;
-                             });
+    r_health =
+        healthReaders(node, qos::kHealth, [this](const msg::Health& h, const fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> l(m);
+          health[h.service().to_string()] = h;
+        });
     r_ack = node.reader<msg::CommandAck>(topic::kCommandAck, qos::kCommand,
                                          [this](const msg::CommandAck& a, const fdds::SampleInfo&) {
                                            std::lock_guard<std::mutex> l(m);

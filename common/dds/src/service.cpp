@@ -61,7 +61,7 @@ ServiceContext resolveContext(const std::string& name, const ServiceArgs& args,
     const std::string dir = !args.security_dir.empty()
                                 ? std::filesystem::absolute(args.security_dir).string()
                                 : resolvePath(args.config_file, common.security_dir());
-    const std::string identity = !args.identity.empty()     ? args.identity
+    const std::string identity = !args.identity.empty()       ? args.identity
                                  : !common.identity().empty() ? common.identity()
                                                               : name;
     if (!dir.empty()) {

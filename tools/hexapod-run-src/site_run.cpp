@@ -8,7 +8,6 @@
 #include "hexapod/config/site_config.hpp"
 #include "hexapod/config/site_profiles.hpp"
 #include "hexapod/dds/launcher.hpp"
-#include "hexapod/security/security.hpp"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -79,9 +78,7 @@ std::string siteSecurity(const site::SiteDescription& plan, const site::SiteHost
           "--secure with a site of several hosts: their identities must come from one CA, give "
           "the site a security { pki_dir: ... } (tools/hexapod-pki) instead of throw-away ones");
     const std::string dir = o.log_dir + "/pki";
-    auto names = dds::pkiIdentities();
-    names.push_back("discovery_server");
-    dds::makeThrowawayPki(dir, names);
+    dds::makeThrowawayPki(dir, dds::pkiIdentities());
     spdlog::info("DDS-Security: throw-away identities in {}", dir);
     return dir;
   }
@@ -96,22 +93,16 @@ std::string siteSecurity(const site::SiteDescription& plan, const site::SiteHost
 }  // namespace
 
 int runSite(Options& o, const std::atomic<bool>& stop) {
-  const site::SiteDescription plan = site::loadSite(o.site);
+  site::SiteDescription plan = site::loadSite(o.site);
   const site::SiteHost& host = plan.host(o.host);
   const std::string deploy = dds::defaultDeployDir();
   const std::string profile = o.log_dir + "/profiles_" + host.name + ".xml";
   const std::string pki = siteSecurity(plan, host, o);
+  plan.secure = !pki.empty();  // the profiles of a secure run (also --secure on a plain site)
   {
-    std::string xml = site::siteProfilesXml(
+    const std::string xml = site::siteProfilesXml(
         plan, host.name,
         {readFile(deploy + "/qos/single_host.xml"), readFile(deploy + "/qos/recorder.xml")});
-    // The discovery server authenticates too (identity discovery_server), or no secure client
-    // would talk to it.
-    if (!pki.empty()) {
-      const auto server = security::identityFiles(pki, "discovery_server");
-      security::checkIdentity(server);
-      xml = security::withSecurity(xml, "hexapod.server", server);
-    }
     std::ofstream out(profile);
     out << xml;
     if (!out) throw std::runtime_error("cannot write " + profile);
@@ -136,18 +127,22 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   std::map<std::string, Supervised> sup;
   std::vector<std::string> order;
   const std::string server_exe = "/usr/bin/fast-discovery-server";
-  if (!fs::exists(server_exe))
+  if (plan.secure) {
+    // A secure site discovers without a server (site_profiles.cpp says why).
+  } else if (!fs::exists(server_exe)) {
     throw std::runtime_error(server_exe + " not found (Debian package fastdds-tools)");
-  sup["discovery_server"].argv = {server_exe,
-                                  "-i",
-                                  std::to_string(host.server_id),
-                                  "-l",
-                                  host.address,
-                                  "-p",
-                                  std::to_string(host.discovery_port),
-                                  "-x",
-                                  "hexapod.server@" + profile};
-  order.push_back("discovery_server");
+  } else {
+    sup["discovery_server"].argv = {server_exe,
+                                    "-i",
+                                    std::to_string(host.server_id),
+                                    "-l",
+                                    host.address,
+                                    "-p",
+                                    std::to_string(host.discovery_port),
+                                    "-x",
+                                    "hexapod.server@" + profile};
+    order.push_back("discovery_server");
+  }
 
   dds::SystemOptions so;
   so.domain_id = o.domain;

@@ -126,10 +126,24 @@ std::string siteProfilesXml(const SiteDescription& site, const std::string& host
   std::vector<std::string> transports;
   if (site.shared_memory) transports.push_back("shm");
   transports.push_back("udp");
-  x += participant("hexapod.participant", "CLIENT", transports, all_servers, {});
-  x += participant("hexapod.participant.shm", "CLIENT", transports, all_servers, {});
-  // UDP only, as deploy/qos/recorder.xml (SHM cost the recorder more CPU on 2 vCPUs).
-  x += participant("recorder.participant", "SUPER_CLIENT", {"recorder_udp"}, all_servers, {});
+  if (site.secure) {
+    // DDS-Security derives a participant's GUID prefix from its certificate, so the server's
+    // configured prefix (serverPrefix) no longer names it and Fast DDS 2.9's clients never find
+    // it: a secure site discovers by the simple protocol, unicast to every host's address
+    // (initial peers; no multicast), and runs no discovery server (docs/security.md).
+    std::string peers;
+    for (const auto& h : site.hosts)
+      peers += "<locator><udpv4><address>" + h.address + "</address></udpv4></locator>";
+    const Extra simple{"", "", "        <initialPeersList>" + peers + "</initialPeersList>\n"};
+    x += participant("hexapod.participant", "SIMPLE", transports, "", simple);
+    x += participant("hexapod.participant.shm", "SIMPLE", transports, "", simple);
+    x += participant("recorder.participant", "SIMPLE", {"recorder_udp"}, "", simple);
+  } else {
+    x += participant("hexapod.participant", "CLIENT", transports, all_servers, {});
+    x += participant("hexapod.participant.shm", "CLIENT", transports, all_servers, {});
+    // UDP only, as deploy/qos/recorder.xml (SHM cost the recorder more CPU on 2 vCPUs).
+    x += participant("recorder.participant", "SUPER_CLIENT", {"recorder_udp"}, all_servers, {});
+  }
   // The server of this host; the others' servers as its own remote servers: the servers
   // exchange their clients, so a client that has lost one server still hears of everybody.
   x += participant(

@@ -159,3 +159,33 @@ TEST_CASE("the generated profiles parse with Fast DDS and follow the site", "[co
   REQUIRE(server.rtps.builtin.metatrafficUnicastLocatorList.size() == 1);
   CHECK(server.rtps.builtin.metatrafficUnicastLocatorList.begin()->port == 12000);
 }
+
+TEST_CASE("a secure site names each host's identities and discovers without a server",
+          "[config][site]") {
+  std::string t = kTwo;
+  auto with = [&](const std::string& extra) { return siteError(t + extra); };
+  CHECK_THAT(with("security { mode: \"secure\" }"),
+             Catch::Contains("hosts[0].pki_dir: missing") && Catch::Contains("hexapod-pki"));
+  CHECK_THAT(with("security { mode: \"safe\" pki_dir: \"/p\" }"),
+             Catch::Contains("security.mode") && Catch::Contains("\"safe\""));
+  CHECK(!parseSite(t, "site.pbtxt").secure);  // no security: plain (hexapod-run warns)
+  t.replace(t.find("discovery_port: 12000"), 21, "discovery_port: 12000 pki_dir: \"/dome/pki\"");
+  const auto site = parseSite(t + "security { pki_dir: \"/etc/hexapod/pki\" }", "site.pbtxt");
+  CHECK(site.secure);  // mode defaults to secure once the block is there
+  CHECK(site.host("t").pki_dir == "/etc/hexapod/pki");
+  CHECK(site.host("d").pki_dir == "/dome/pki");
+
+  // DDS-Security derives the GUID prefix from the certificate: no server prefix to name, so
+  // simple discovery, unicast to both hosts.
+  const std::string x = siteProfilesXml(site, "d", oneHostSources());
+  REQUIRE(xml::XMLProfileManager::loadXMLString(x.c_str(), x.size()) == xml::XMLP_ret::XML_OK);
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  for (const char* name : {"hexapod.participant", "recorder.participant"}) {
+    INFO(name);
+    eprosima::fastrtps::ParticipantAttributes p;
+    REQUIRE(xml::XMLProfileManager::fillParticipantAttributes(name, p) == xml::XMLP_ret::XML_OK);
+    CHECK(p.rtps.builtin.discovery_config.discoveryProtocol == DiscoveryProtocol_t::SIMPLE);
+    CHECK(p.rtps.builtin.discovery_config.m_DiscoveryServers.empty());
+    CHECK(p.rtps.builtin.initialPeersList.size() == 2);
+  }
+}

@@ -16,6 +16,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/ DESTINATION /etc/hexapod
   PATTERN systemd EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/discovery.env DESTINATION /etc/hexapod)
 install(FILES ${HEXAPOD_SYSTEMD_UNITS} DESTINATION /lib/systemd/system)
+# DDS-Security identities (docs/security.md): the tool, next to hexapod-run (its --secure uses
+# it); the templates it signs are /etc/hexapod/security (deploy/security above).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/hexapod-pki DESTINATION bin)
 
 # Every file under /etc is a conffile (dpkg keeps the administrator's edits on upgrade).
 file(GLOB_RECURSE etc_files RELATIVE ${PROJECT_SOURCE_DIR}/deploy ${PROJECT_SOURCE_DIR}/deploy/*)
@@ -55,7 +58,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Not found by shlibdeps: adduser (postinst) and the discovery server's executable.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fastdds-tools")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fastdds-tools, openssl")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${pkg}/postinst ${pkg}/postrm ${stage}/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 set(CPACK_STRIP_FILES TRUE)

@@ -97,11 +97,15 @@ std::string commonName(const std::string& subject) {
   return {};
 }
 
+bool TrajectoryPlanner::mayCommand(const std::string& identity) const {
+  if (!node_.secure()) return true;  // plain DDS: no identity to judge (warned at start)
+  const std::string cn = commonName(identity);
+  return !cn.empty() && std::find(params_.commanders.begin(), params_.commanders.end(), cn) !=
+                            params_.commanders.end();
+}
+
 bool TrajectoryPlanner::refuseUnauthorized(const Identified<msg::HexapodCommand>& c) {
-  if (!node_.secure()) return false;
-  const std::string cn = commonName(c.identity);
-  for (const auto& n : params_.commanders)
-    if (!cn.empty() && cn == n) return false;
+  if (mayCommand(c.identity)) return false;
   msg::CommandAck m;
   m.command_id(c.sample.command_id());
   m.sender(c.sample.sender());
@@ -235,17 +239,12 @@ void TrajectoryPlanner::tick(double t, const msg::SampleHeader& source) {
         toCommand(c.sample, [&](std::uint64_t ns) { return toPlanner(ns, t, wall); }), t);
   }
   for (const auto& [s, identity] : tracks) {
-    if (node_.secure()) {
-      const std::string cn = commonName(identity);
-      if (std::find(params_.commanders.begin(), params_.commanders.end(), cn) ==
-              params_.commanders.end() ||
-          cn.empty()) {
-        if (++refused_samples_ < 20 || refused_samples_ % 1000 == 0)
-          spdlog::warn("track sample {} of stream {} from {} refused ({} so far): UNAUTHORIZED",
-                       s.seq(), s.track_id(), identity.empty() ? "an unknown identity" : identity,
-                       refused_samples_);
-        continue;
-      }
+    if (!mayCommand(identity)) {
+      if (++refused_samples_ < 20 || refused_samples_ % 1000 == 0)
+        spdlog::warn("track sample {} of stream {} from {} refused ({} so far): UNAUTHORIZED",
+                     s.seq(), s.track_id(), identity.empty() ? "an unknown identity" : identity,
+                     refused_samples_);
+      continue;
     }
     const std::string why =
         cycle_.planner().track(toSample(s, toPlanner(s.target_time_ns(), t, wall)), t);

@@ -81,6 +81,9 @@ class TrajectoryPlanner {
   std::deque<Identified<msg::TrackTarget>> tick_tracks_;
   // DDS-Security (issue 15): who wrote each command, by certificate (commandIdentity()).
   dds::Node& node_;
+  /// Secure: the identity's CN is one of params_.commanders; plain DDS: always.
+  bool mayCommand(const std::string& identity) const;
+  /// Acks UNAUTHORIZED (and logs) a command whose writer may not command; true then.
   bool refuseUnauthorized(const Identified<msg::HexapodCommand>& c);
   std::string identityOfAck(const std::string& sender, std::uint64_t id) const;
   std::deque<std::pair<std::pair<std::string, std::uint64_t>, std::string>> identities_;

@@ -366,12 +366,14 @@ int runSecurity(SecurityOptions o) {
   // The same join on the plain system as engineering's on the secure one (a participant reading
   // every topic): does a join alone stall the loop on this machine?
   std::string plain_join_fault;
+  std::uint64_t plain_join_read = 0;  // the control: the same readers on plain DDS do read
   const LoopFigures plain = runSystem(
       o, o.log_dir + "/plain", "", [&](dds::Node&, dds::Monitor& mon, const std::string& profile) {
         {
           dds::Node joiner(nodeOptions(o.domain, profile, "joiner", "", ""));
           EveryTopic reads(joiner);
           std::this_thread::sleep_for(std::chrono::duration<double>(o.probe));
+          plain_join_read = reads.samples.load();
         }
         std::this_thread::sleep_for(300ms);
         const auto h = mon.health();
@@ -569,8 +571,11 @@ int runSecurity(SecurityOptions o) {
              engineering_refused.empty() ? "none" : engineering_refused);
   fmt::print("security: tcs: {} acks accepted/completed, ack identity \"{}\"\n", tcs_accepted,
              tcs_identity);
-  fmt::print("security: a participant reading every topic joined the plain system: planner {}\n",
-             plain_join_fault.empty() ? "not in FAULT" : "in FAULT (" + plain_join_fault + ")");
+  fmt::print(
+      "security: a participant reading every topic joined the plain system: {} samples read "
+      "(the stranger's readers, without security), planner {}\n",
+      static_cast<unsigned long long>(plain_join_read),
+      plain_join_fault.empty() ? "not in FAULT" : "in FAULT (" + plain_join_fault + ")");
   fmt::print(
       "security: stranger, insider and engineering joined the secure system: planner {}\n",
       probe_fault.empty() ? "not in FAULT" : "in FAULT (" + probe_fault + "), cleared by tcs");

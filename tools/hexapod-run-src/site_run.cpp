@@ -64,18 +64,47 @@ struct Supervised {
   Backoff backoff;
 };
 
+/// The identity directory of this host: the site's (secure site), throw-away ones (--secure on
+/// a plain one-host site), or none (plain, loudly).
+std::string siteSecurity(const site::SiteDescription& plan, const site::SiteHost& host,
+                         const Options& o) {
+  if (plan.secure) {
+    spdlog::info("DDS-Security: the site's identities in {}", host.pki_dir);
+    return host.pki_dir;
+  }
+  if (o.secure) {
+    if (plan.hosts.size() > 1)
+      throw std::runtime_error(
+          "--secure with a site of several hosts: their identities must come from one CA, give "
+          "the site a security { pki_dir: ... } (tools/hexapod-pki) instead of throw-away ones");
+    const std::string dir = o.log_dir + "/pki";
+    dds::makeThrowawayPki(dir, dds::pkiIdentities());
+    spdlog::info("DDS-Security: throw-away identities in {}", dir);
+    return dir;
+  }
+  const char* line =
+      "PLAIN DDS: the site's security is plain (no authentication, no access control: any "
+      "process on the network can read and move the hexapod)";
+  fmt::print(stderr, "hexapod-run: WARNING: {}\n", line);
+  spdlog::warn("{}", line);
+  return {};
+}
+
 }  // namespace
 
 int runSite(Options& o, const std::atomic<bool>& stop) {
-  const site::SiteDescription plan = site::loadSite(o.site);
+  site::SiteDescription plan = site::loadSite(o.site);
   const site::SiteHost& host = plan.host(o.host);
   const std::string deploy = dds::defaultDeployDir();
   const std::string profile = o.log_dir + "/profiles_" + host.name + ".xml";
+  const std::string pki = siteSecurity(plan, host, o);
+  plan.secure = !pki.empty();  // the profiles of a secure run (also --secure on a plain site)
   {
-    std::ofstream out(profile);
-    out << site::siteProfilesXml(
+    const std::string xml = site::siteProfilesXml(
         plan, host.name,
         {readFile(deploy + "/qos/single_host.xml"), readFile(deploy + "/qos/recorder.xml")});
+    std::ofstream out(profile);
+    out << xml;
     if (!out) throw std::runtime_error("cannot write " + profile);
   }
   spdlog::info("site {} ({}), host {} ({}, {} on {}), domain {}, {} clock, profiles {}", plan.name,
@@ -98,18 +127,22 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   std::map<std::string, Supervised> sup;
   std::vector<std::string> order;
   const std::string server_exe = "/usr/bin/fast-discovery-server";
-  if (!fs::exists(server_exe))
+  if (plan.secure) {
+    // A secure site discovers without a server (site_profiles.cpp says why).
+  } else if (!fs::exists(server_exe)) {
     throw std::runtime_error(server_exe + " not found (Debian package fastdds-tools)");
-  sup["discovery_server"].argv = {server_exe,
-                                  "-i",
-                                  std::to_string(host.server_id),
-                                  "-l",
-                                  host.address,
-                                  "-p",
-                                  std::to_string(host.discovery_port),
-                                  "-x",
-                                  "hexapod.server@" + profile};
-  order.push_back("discovery_server");
+  } else {
+    sup["discovery_server"].argv = {server_exe,
+                                    "-i",
+                                    std::to_string(host.server_id),
+                                    "-l",
+                                    host.address,
+                                    "-p",
+                                    std::to_string(host.discovery_port),
+                                    "-x",
+                                    "hexapod.server@" + profile};
+    order.push_back("discovery_server");
+  }
 
   dds::SystemOptions so;
   so.domain_id = o.domain;
@@ -118,6 +151,7 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   so.log_level = o.log_level;
   so.cpu_plan = o.cpu_plan;
   so.profile_file = profile;
+  so.security_dir = pki;
   for (const auto& s : host.services) {
     auto cmd = dds::serviceCommand(so, s);
     if (!fs::exists(cmd[0]))

@@ -41,7 +41,7 @@ foreach(dir
     common/kinematics common/design common/control common/trajectory common/tcs common/plant common/io
     common/cli common/config common/telemetry common/security idl common/dds
     services/encoder_io services/state_estimator services/controller services/actuator_io
-    services/trajectory_planner services/hexapod_sim services/recorder
+    services/trajectory_planner services/hexapod_sim services/recorder services/console
     deploy/systemd tools tests)
   hexapod_add_subdirectory(${dir})
 endforeach()

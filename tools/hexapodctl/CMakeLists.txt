@@ -7,6 +7,13 @@ target_compile_features(hexapodctl_cli PUBLIC cxx_std_20)
 target_link_libraries(hexapodctl_cli PUBLIC hexapod::cli hexapod::idl
                                      PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
-add_executable(hexapodctl main.cpp client.cpp)
-target_link_libraries(hexapodctl PRIVATE hexapodctl_cli hexapod::dds)
+# The TCS interface's client side (client.hpp): hexapodctl's and hexapod-console's, so that the
+# console commands through exactly the same code (ids, sender, acks).
+add_library(hexapod_tcs_client STATIC client.cpp)
+add_library(hexapod::tcs_client ALIAS hexapod_tcs_client)
+target_include_directories(hexapod_tcs_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexapod_tcs_client PUBLIC hexapod::dds)
+
+add_executable(hexapodctl main.cpp)
+target_link_libraries(hexapodctl PRIVATE hexapodctl_cli hexapod_tcs_client hexapod::dds)
 hexapod_cli_docs(hexapodctl)

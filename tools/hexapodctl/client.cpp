@@ -31,7 +31,17 @@ std::string defaultProfile() {
 
 Client::Client(int domain, const std::string& profile_file, std::string sender)
     : sender_(std::move(sender)),
-      node_(dds::NodeOptions{domain, profile_file, "hexapod.participant", "hexapodctl", 0}) {
+      owned_node_(std::make_unique<dds::Node>(
+          dds::NodeOptions{domain, profile_file, "hexapod.participant", "hexapodctl", 0})),
+      node_(*owned_node_) {
+  createEndpoints();
+}
+
+Client::Client(dds::Node& node, std::string sender) : sender_(std::move(sender)), node_(node) {
+  createEndpoints();
+}
+
+void Client::createEndpoints() {
   cmd_out_ = node_.writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
   track_out_ = node_.writer<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand);
   ack_in_ =

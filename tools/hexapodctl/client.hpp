@@ -16,6 +16,9 @@ class Client {
  public:
   /// Throws dds::DdsError (bad profile file, participant or endpoint not created).
   Client(int domain, const std::string& profile_file, std::string sender);
+  /// On a participant of the caller's (hexapod-console: one participant for everything); `node`
+  /// must outlive the client.
+  Client(dds::Node& node, std::string sender);
 
   /// Waits until the planner's command reader and ack writer have matched ours. False on
   /// timeout (no trajectory_planner on this domain).
@@ -49,8 +52,11 @@ class Client {
   bool interrupted() const;
 
  private:
+  void createEndpoints();
+
   std::string sender_;
-  dds::Node node_;
+  std::unique_ptr<dds::Node> owned_node_;  // the first constructor's
+  dds::Node& node_;
   mutable std::mutex m_;
   std::condition_variable cv_;
   bool interrupted_ = false;
@@ -62,7 +68,7 @@ class Client {
   std::unique_ptr<dds::Reader<msg::CommandAck>> ack_in_;
   std::unique_ptr<dds::Reader<msg::HexapodStatus>> status_in_;
   std::unique_ptr<dds::Reader<msg::HexapodEvent>> event_in_;
-  // Deleted before node_ (declared after it); the node's participant deletes its publisher.
+  // Deleted before the node (declared after it); the node's participant deletes its publisher.
   dds::fdds::Publisher* fault_pub_ = nullptr;
   std::unique_ptr<dds::Writer<msg::SimFault>> fault_out_;
 };

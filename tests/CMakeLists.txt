@@ -1,7 +1,7 @@
 # Each folder under tests/unit and tests/integration owns its CMakeLists.txt.
 foreach(dir
     unit/support unit/cli unit/kinematics unit/design unit/config unit/control unit/trajectory unit/tcs unit/plant
-    unit/telemetry unit/services unit/io unit/hexapodctl unit/bench unit/run integration integration/recorder
+    unit/telemetry unit/services unit/io unit/hexapodctl unit/bench unit/run unit/console integration integration/console integration/recorder
     faults package security)
   hexapod_add_subdirectory(tests/${dir})
 endforeach()

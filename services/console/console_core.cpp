@@ -472,7 +472,7 @@ msg::HexapodCommand parseCommand(const Json& j, std::uint64_t now_ns, double val
   return c;
 }
 
-msg::HexapodCommand parseCommand(std::string_view text, std::uint64_t now_ns,
+msg::HexapodCommand parseCommandText(std::string_view text, std::uint64_t now_ns,
                                  double valid_for_s) {
   Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded()) throw CommandError("not JSON");

@@ -144,8 +144,8 @@ class CommandError : public std::runtime_error {
 /// all (non-finite, above 10 m or 2 pi rad) are refused here.
 msg::HexapodCommand parseCommand(const Json& j, std::uint64_t now_ns, double valid_for_s);
 /// The same from the message text (throws CommandError for text that is not JSON).
-msg::HexapodCommand parseCommand(std::string_view text, std::uint64_t now_ns,
-                                 double valid_for_s);
+msg::HexapodCommand parseCommandText(std::string_view text, std::uint64_t now_ns,
+                                     double valid_for_s);
 
 /// The console's own answer to a command it did not send (no session, malformed): shown by
 /// the page in the same place as the planner's acks.

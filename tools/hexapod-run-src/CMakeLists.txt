@@ -9,3 +9,5 @@ target_link_libraries(hexapod-run PRIVATE hexapod_run_text hexapod::dds hexapod:
   hexapod::timer_probe hexapod::config fmt::fmt)
 target_link_libraries(hexapod-run PRIVATE hexapod::cli)
 hexapod_cli_docs(hexapod-run)
+# The operator console it starts beside the system (--console-port).
+add_dependencies(hexapod-run hexapod-console)

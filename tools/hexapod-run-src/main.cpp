@@ -33,6 +33,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -101,6 +102,42 @@ std::string chooseClock(const std::string& asked, const std::optional<std::strin
   return "lockstep";
 }
 
+/// Starts hexapod-console (deploy/services/console.pbtxt) on `o.console_port` beside the system;
+/// it writes its URL, with the session token, to <log-dir>/console.url once it serves the page.
+/// A console that cannot start (no executable, the port taken) is a warning: the system runs on.
+void startConsole(dds::ProcessGroup& group, const dds::SystemOptions& so, const Options& o) {
+  const std::string deploy = so.deploy_dir.empty() ? dds::defaultDeployDir() : so.deploy_dir;
+  dds::SystemOptions co = so;
+  co.configs = {{"hexapod-console", deploy + "/services/console.pbtxt"}};
+  auto cmd = dds::serviceCommand(co, "hexapod-console");
+  if (access(cmd[0].c_str(), X_OK) != 0) {
+    spdlog::warn("no {}: no operator console (build it: cmake --build build)", cmd[0]);
+    return;
+  }
+  cmd.insert(cmd.end(), {"--port", std::to_string(o.console_port)});
+  std::error_code ec;
+  std::filesystem::remove(o.log_dir + "/console.url", ec);
+  group.spawn("hexapod-console", cmd, o.log_dir + "/hexapod-console.out");
+}
+
+/// The console's URL once it has written it (within `timeout`), else "".
+std::string consoleUrl(dds::ProcessGroup& group, const Options& o,
+                       std::chrono::milliseconds timeout) {
+  if (o.console_port <= 0) return {};
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until && !g_stop) {
+    std::ifstream in(o.log_dir + "/console.url");
+    std::string url;
+    if (in && std::getline(in, url) && !url.empty()) return url;
+    if (!group.running("hexapod-console")) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  spdlog::warn("the operator console did not start (see {}/hexapod-console.out; --console-port "
+               "picks another port, 0 none)",
+               o.log_dir);
+  return {};
+}
+
 int runMain(int argc, char** argv) {
   Options o;
   if (auto rc = parseOptions(argc, argv, o)) return *rc;
@@ -148,6 +185,7 @@ int runMain(int argc, char** argv) {
 
   dds::ProcessGroup group;
   dds::startSystem(group, so);
+  if (o.console_port > 0) startConsole(group, so, o);
   int rc = 0;
   {
     dds::Node node(dds::NodeOptions{o.domain, profile, "hexapod.participant", "hexapod-run", 15});
@@ -159,6 +197,11 @@ int runMain(int argc, char** argv) {
     };
     auto failed = [&] {
       for (const auto& name : group.poll()) {
+        if (name == "hexapod-console") {  // the console is not the system: it runs on
+          spdlog::warn("hexapod-console exited with code {} (see {}/hexapod-console.out)",
+                       group.exitCode(name), o.log_dir);
+          continue;
+        }
         spdlog::error("{} exited with code {} (see {}/{}.out)", name, group.exitCode(name),
                       o.log_dir, name);
         return true;
@@ -172,6 +215,10 @@ int runMain(int argc, char** argv) {
       return 1;
     }
     spdlog::info("all services up after {:.1f} s", elapsed());
+    const std::string console_url = consoleUrl(group, o, std::chrono::seconds(10));
+    if (!console_url.empty())
+      spdlog::info("operator console: {} (commanding needs the token in it; also in {}/console.url)",
+                   console_url, o.log_dir);
     // Discovery (this participant matching every endpoint) briefly stalls the loop on a small
     // machine: let it finish before closing the loop.
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -275,6 +322,7 @@ int runMain(int argc, char** argv) {
     fmt::print("\nhexapod-run summary (domain {}, {} clock, logs {})\n", o.domain, o.clock,
                o.log_dir);
     fmt::print("{}\n", outcomeLine(outcome));
+    if (!console_url.empty()) fmt::print("  operator console:    {}\n", console_url);
     if (asked == "auto" && problem)
       fmt::print("  clock:               lockstep, because {}\n", *problem);
     if (asked == "realtime" && problem)

@@ -30,6 +30,12 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
                                 "No demo: enable, then hold this long for commands from other "
                                 "shells (hexapodctl), e.g. 10s or 10min",
                                 {0, 0.0, std::numeric_limits<double>::infinity(), "s"});
+  app.add_option("--console-port", o.console_port,
+                 "Port of the operator console (hexapod-console, on 127.0.0.1); 0: no console. "
+                 "Its URL with the session token is printed and written to <log-dir>/console.url")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535))
+      ->type_name("PORT");
   app.add_option("--log-level", o.log_level, "Log level of every service")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "err", "critical", "off"}))

@@ -11,6 +11,9 @@ struct Options {
   int domain = -1;
   std::string log_dir, profile, clock = "auto", log_level = "info";
   double hold_s = 0;
+  /// --console-port: hexapod-console's port (0: no console); its URL, with the session token,
+  /// goes to <log-dir>/console.url.
+  int console_port = 8080;
   bool cpu_plan = true;
   bool demo = true;   ///< false: --no-demo (start, enable, report, stop)
   bool hold = false;  ///< --hold given: no demo, hold hold_s

@@ -1,0 +1,414 @@
+// hexapod console page: one WebSocket to hexapod-console (/ws), frames in, commands out.
+// Units on the page: um and arcsec (the stream's x_um ... rz_arcsec); SI in the 3-D view.
+'use strict';
+
+const AXES = [
+  { id: 'x', key: 'x_um', unit: 'um' }, { id: 'y', key: 'y_um', unit: 'um' },
+  { id: 'z', key: 'z_um', unit: 'um' }, { id: 'rx', key: 'rx_arcsec', unit: 'arcsec' },
+  { id: 'ry', key: 'ry_arcsec', unit: 'arcsec' }, { id: 'rz', key: 'rz_arcsec', unit: 'arcsec' },
+];
+const UM = 1e6;
+const ARCSEC = 180 / Math.PI * 3600;
+const CHART_POINTS = 300;        // 10 s at 30 Hz
+const CHART_PERIOD_MS = 200;     // charts redraw at 5 Hz (the numbers at the stream's rate)
+
+const params = new URLSearchParams(window.location.search);
+const token = params.get('token') || '';
+const $ = (id) => document.getElementById(id);
+
+// What the browser test reads: frames received and the pose's lag behind DDS (ms): the time the
+// page shows a pose minus the sensor sample's source time (same host clock).
+const stats = { frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null };
+window.consoleStats = stats;
+
+let ws = null;
+let canCommand = false;
+let geometry = null;
+let lastAckN = 0;
+let lastFrame = null;
+
+function nowMs() { return performance.timeOrigin + performance.now(); }
+function fmt(v, digits) { return (typeof v === 'number' && isFinite(v)) ? v.toFixed(digits) : '-'; }
+function setText(el, text) { if (el.textContent !== text) el.textContent = text; }
+
+// ---- pose table, target fields, jog sliders -------------------------------------------------
+function buildPoseRows() {
+  const body = $('pose-rows');
+  for (const a of AXES) {
+    const tr = document.createElement('tr');
+    tr.innerHTML =
+      `<td class="name">${a.id} (${a.unit})</td>` +
+      `<td data-testid="pose-${a.id}" id="pose-${a.id}">-</td>` +
+      `<td id="commanded-${a.id}" data-testid="commanded-${a.id}">-</td>` +
+      `<td id="target-now-${a.id}" data-testid="target-now-${a.id}">-</td>` +
+      `<td id="truth-${a.id}" data-testid="truth-${a.id}">-</td>` +
+      `<td><input type="number" step="any" value="0" id="target-${a.id}" data-testid="target-${a.id}"></td>` +
+      `<td><input type="range" id="jog-${a.id}" data-testid="jog-${a.id}" min="-1" max="1" step="any" value="0">` +
+      ` <span class="small" id="limit-${a.id}"></span></td>`;
+    body.appendChild(tr);
+    const slider = tr.querySelector(`#jog-${a.id}`);
+    slider.addEventListener('input', () => { $(`target-${a.id}`).value = Number(slider.value).toFixed(1); });
+  }
+}
+
+function setLimits(status) {
+  if (!status || !status.limits) return;
+  const l = status.limits;
+  const t = l.workspace_translation_m || [0, 0, 0];
+  const r = l.workspace_rotation_rad;
+  AXES.forEach((a, i) => {
+    const lim = i < 3 ? t[i] * UM : r * ARCSEC;
+    if (!isFinite(lim) || lim <= 0) return;
+    const s = $(`jog-${a.id}`);
+    if (Number(s.max) !== lim) {
+      s.min = String(-lim); s.max = String(lim);
+      setText($(`limit-${a.id}`), `\u00b1${fmt(lim, 0)}`);
+    }
+  });
+  setText($('workspace'), `\u00b1${fmt(t[0] * 1e3, 1)} / ${fmt(t[1] * 1e3, 1)} / ${fmt(t[2] * 1e3, 1)} mm, ` +
+    `${fmt(r * 180 / Math.PI, 3)} deg (the planner checks the whole path before it moves)`);
+}
+
+function target() {
+  const t = {};
+  for (const a of AXES) {
+    const v = Number($(`target-${a.id}`).value);
+    t[a.key] = isFinite(v) ? v : NaN;
+  }
+  return t;
+}
+
+// ---- commands ----------------------------------------------------------------------------------
+function send(kind, extra) {
+  if (!ws || ws.readyState !== WebSocket.OPEN) { showAck('NOT SENT', 'not connected'); return; }
+  const m = Object.assign({ type: 'command', kind: kind }, extra || {});
+  ws.send(JSON.stringify(m));
+}
+
+function showAck(result, reason) {
+  setText($('ack'), reason ? `${result}: ${reason}` : result);
+  $('ack').className = /REJECTED|FAILED|REFUSED|NOT SENT/.test(result) ? 'bad' : '';
+}
+
+function wireButtons() {
+  $('move-button').addEventListener('click', () => {
+    const t = target();
+    for (const a of AXES) {
+      if (!isFinite(t[a.key])) { showAck('NOT SENT', `target ${a.id} is not a number`); return; }
+    }
+    send('move', { relative: $('relative').checked, target: t });
+  });
+  $('enable-button').addEventListener('click', () => send('enable'));
+  $('disable-button').addEventListener('click', () => send('disable'));
+  $('home-button').addEventListener('click', () => send('home'));
+  $('stop-button').addEventListener('click', () => send('stop'));
+  $('clear-button').addEventListener('click', () => send('clear_fault'));
+  $('abort-button').addEventListener('click', () => send('abort'));
+  $('copy-button').addEventListener('click', () => {
+    if (!lastFrame || !lastFrame.pose || !lastFrame.pose.user) return;
+    for (const a of AXES) $(`target-${a.id}`).value = lastFrame.pose.user[a.key].toFixed(3);
+  });
+  $('recordings-refresh').addEventListener('click', listRecordings);
+}
+
+function setMode(hello) {
+  canCommand = !!hello.can_command;
+  const mode = $('mode');
+  mode.textContent = canCommand ? `commanding as ${hello.sender}` : hello.read_only_reason;
+  mode.className = canCommand ? 'mode' : 'mode readonly';
+  for (const b of document.querySelectorAll('.controls button, #abort-button')) {
+    if (b.id !== 'copy-button') b.disabled = !canCommand;
+  }
+}
+
+// ---- 3-D view -------------------------------------------------------------------------------
+const view = {
+  mode: 'none', renderer: null, scene: null, camera: null, lines: null, ctx2d: null, fit: 1,
+};
+
+function webglAvailable() {
+  try {
+    const c = document.createElement('canvas');
+    return !!(window.WebGLRenderingContext && (c.getContext('webgl') || c.getContext('experimental-webgl')));
+  } catch (e) {
+    return false;
+  }
+}
+
+function initView(g) {
+  const canvas = $('view');
+  let size = 0;
+  for (const set of [g.actuators, g.sensors]) {
+    for (const p of set.base.concat(set.platform)) size = Math.max(size, Math.hypot(p[0], p[1], p[2]));
+  }
+  const home = g.home.position_m;
+  size = Math.max(size, Math.hypot(home[0], home[1], home[2]), 1e-3);
+  view.fit = size;
+  if (window.THREE && webglAvailable()) {
+    view.mode = 'webgl';
+    view.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true });
+    view.renderer.setSize(canvas.width, canvas.height, false);
+    view.scene = new THREE.Scene();
+    view.camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, size / 100, size * 100);
+    view.camera.up.set(0, 0, 1);
+    view.camera.position.set(size * 2.2, -size * 2.6, size * 1.8 + home[2] / 2);
+    view.camera.lookAt(0, 0, home[2] / 2);
+    const mk = (color, n) => {
+      const geo = new THREE.BufferGeometry();
+      geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(n * 3), 3));
+      const line = new THREE.LineSegments(geo, new THREE.LineBasicMaterial({ color: color }));
+      view.scene.add(line);
+      return line;
+    };
+    view.lines = {
+      base: mk(0x999999, 24), platform: mk(0x33dd55, 24), actuators: mk(0xff9922, 12), sensors: mk(0x44aaff, 12),
+    };
+    const grid = new THREE.GridHelper(size * 3, 12, 0x444444, 0x333333);
+    grid.rotation.x = Math.PI / 2;
+    view.scene.add(grid);
+  } else {
+    view.mode = '2d';
+    view.ctx2d = canvas.getContext('2d');
+  }
+  stats.renderer = view.mode;
+  setText($('renderer'), view.mode === 'webgl' ? '(WebGL, three.js)' : '(2-D canvas: no WebGL here)');
+}
+
+// Quaternion helpers (w, x, y, z).
+function qmul(a, b) {
+  return [a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+    a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+    a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+    a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]];
+}
+function qconj(q) { return [q[0], -q[1], -q[2], -q[3]]; }
+function qrot(q, v) {
+  const r = qmul(qmul(q, [0, v[0], v[1], v[2]]), qconj(q));
+  return [r[1], r[2], r[3]];
+}
+// The pose shown: home + k x (pose - home), the rotation from home's angle scaled by k.
+function exaggerated(pose, home, k) {
+  const p = pose.position_m, h = home.position_m;
+  const pos = [h[0] + k * (p[0] - h[0]), h[1] + k * (p[1] - h[1]), h[2] + k * (p[2] - h[2])];
+  let rel = qmul(pose.quaternion, qconj(home.quaternion));
+  if (rel[0] < 0) rel = rel.map((v) => -v);
+  const s = Math.hypot(rel[1], rel[2], rel[3]);
+  let q = home.quaternion;
+  if (s > 1e-15) {
+    const angle = Math.min(2 * Math.atan2(s, rel[0]) * k, Math.PI / 4);  // at most 45 deg shown
+    const f = Math.sin(angle / 2) / s;
+    q = qmul([Math.cos(angle / 2), rel[1] * f, rel[2] * f, rel[3] * f], home.quaternion);
+  }
+  return { position_m: pos, quaternion: q };
+}
+
+function legPoints(set, pose) {
+  const base = set.base;
+  const plat = set.platform.map((p) => {
+    const r = qrot(pose.quaternion, p);
+    return [r[0] + pose.position_m[0], r[1] + pose.position_m[1], r[2] + pose.position_m[2]];
+  });
+  return { base: base, plat: plat };
+}
+
+function drawView(frame) {
+  if (!geometry || !frame.pose || !frame.pose.base) return;
+  const k = Number($('exaggeration').value) || 1;
+  const pose = exaggerated(frame.pose.base, geometry.home, k);
+  const act = legPoints(geometry.actuators, pose);
+  const sen = legPoints(geometry.sensors, pose);
+  const segs = {
+    base: [], platform: [], actuators: [], sensors: [],
+  };
+  for (let i = 0; i < 6; ++i) {
+    const j = (i + 1) % 6;
+    segs.base.push(act.base[i], act.base[j], sen.base[i], sen.base[j]);
+    segs.platform.push(act.plat[i], act.plat[j], sen.plat[i], sen.plat[j]);
+    segs.actuators.push(act.base[i], act.plat[i]);
+    segs.sensors.push(sen.base[i], sen.plat[i]);
+  }
+  if (view.mode === 'webgl') {
+    for (const name of Object.keys(segs)) {
+      const attr = view.lines[name].geometry.getAttribute('position');
+      segs[name].forEach((p, n) => attr.setXYZ(n, p[0], p[1], p[2]));
+      attr.needsUpdate = true;
+    }
+    view.renderer.render(view.scene, view.camera);
+  } else if (view.mode === '2d') {
+    const c = view.ctx2d, w = c.canvas.width, h = c.canvas.height;
+    c.fillStyle = '#111'; c.fillRect(0, 0, w, h);
+    // An oblique projection: x right, y into the screen, z up.
+    const s = Math.min(w, h) / (3 * view.fit);
+    const px = (p) => [w / 2 + s * (p[0] + 0.45 * p[1]), h * 0.8 - s * (p[2] + 0.3 * p[1])];
+    const colors = { base: '#999', platform: '#3d5', actuators: '#f92', sensors: '#4af' };
+    for (const name of Object.keys(segs)) {
+      c.strokeStyle = colors[name]; c.lineWidth = name === 'actuators' ? 3 : 1.5;
+      c.beginPath();
+      for (let n = 0; n < segs[name].length; n += 2) {
+        const a = px(segs[name][n]), b = px(segs[name][n + 1]);
+        c.moveTo(a[0], a[1]); c.lineTo(b[0], b[1]);
+      }
+      c.stroke();
+    }
+  }
+}
+
+// ---- strip charts ---------------------------------------------------------------------------
+const charts = {};
+const COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628'];
+function makeChart(id, title, labels, yTitle) {
+  if (!window.Chart) return null;
+  const chart = new Chart($(id), {
+    type: 'line',
+    data: {
+      labels: [],
+      datasets: labels.map((l, i) => ({
+        label: l, data: [], borderColor: COLORS[i % COLORS.length], borderWidth: 1, pointRadius: 0,
+      })),
+    },
+    options: {
+      animation: false, responsive: true, maintainAspectRatio: false, normalized: true,
+      plugins: { title: { display: true, text: title }, legend: { labels: { boxWidth: 10 } } },
+      scales: { x: { display: false }, y: { title: { display: true, text: yTitle } } },
+    },
+  });
+  return chart;
+}
+function initCharts() {
+  charts.error = makeChart('chart-error', 'pose error (setpoint vs estimate)', ['um', 'arcsec'], 'um / arcsec');
+  charts.sensors = makeChart('chart-sensors', 'sensor lengths - home (um)', ['1', '2', '3', '4', '5', '6'], 'um');
+  charts.forces = makeChart('chart-forces', 'actuator forces (N)', ['1', '2', '3', '4', '5', '6'], 'N');
+  charts.latency = makeChart('chart-latency', 'loop latency sensor -> command (us)', ['last', 'max'], 'us');
+}
+let homeSensorLengths = null;
+function pushChart(chart, values) {
+  if (!chart) return;
+  chart.data.labels.push('');
+  if (chart.data.labels.length > CHART_POINTS) chart.data.labels.shift();
+  chart.data.datasets.forEach((d, i) => {
+    d.data.push(values[i]);
+    if (d.data.length > CHART_POINTS) d.data.shift();
+  });
+}
+let lastChartDraw = 0;
+function updateCharts(f) {
+  if (f.pose_error) pushChart(charts.error, [f.pose_error.translation_um, f.pose_error.rotation_arcsec]);
+  if (f.sensors) {
+    if (!homeSensorLengths) homeSensorLengths = f.sensors.length_m.slice();
+    pushChart(charts.sensors, f.sensors.length_m.map((v, i) => (v - homeSensorLengths[i]) * UM));
+  }
+  if (f.actuators) pushChart(charts.forces, f.actuators.force_n);
+  if (f.latency_us) pushChart(charts.latency, [f.latency_us.last, f.latency_us.max]);
+  const t = nowMs();
+  if (t - lastChartDraw >= CHART_PERIOD_MS) {
+    lastChartDraw = t;
+    for (const c of Object.values(charts)) if (c) c.update('none');
+  }
+}
+
+// ---- frames ---------------------------------------------------------------------------------
+function showPose(prefix, u) {
+  for (const a of AXES) setText($(`${prefix}-${a.id}`), u ? fmt(u[a.key], 3) : '-');
+}
+
+function onFrame(f) {
+  lastFrame = f;
+  stats.frames += 1;
+  stats.lastSeq = f.seq;
+  if (f.pose && f.pose.user) showPose('pose', f.pose.user);
+  const s = f.status;
+  if (s) {
+    setText($('state'), s.state);
+    setText($('in-position'), s.in_position ? 'yes' : 'no');
+    setText($('faults'), s.fault_count ? `${s.fault_count}: ${s.faults}` : 'none');
+    $('faults').className = s.fault_count ? 'bad' : 'good';
+    showPose('commanded', s.commanded);
+    showPose('target-now', s.target);
+    setLimits(s);
+  }
+  showPose('truth', f.truth ? f.truth.user : null);
+  if (f.pose_error) {
+    setText($('pose-error'), `${fmt(f.pose_error.translation_um, 3)} um, ${fmt(f.pose_error.rotation_arcsec, 3)} arcsec`);
+  }
+  // Acks of this console's commands (the page may have missed frames: each is numbered).
+  for (const a of f.acks || []) {
+    if (a.n <= lastAckN) continue;
+    lastAckN = a.n;
+    showAck(a.result, a.reason);
+    const li = document.createElement('li');
+    li.textContent = `${a.kind} ${a.command_id}: ${a.result}${a.reason ? ': ' + a.reason : ''}` +
+      (a.result === 'ACK_ACCEPTED' ? ` (${fmt(a.planned_duration_s, 2)} s)` : '');
+    $('acks').prepend(li);
+    while ($('acks').children.length > 50) $('acks').lastChild.remove();
+  }
+  const ev = $('events');
+  const evText = (f.events || []).slice().reverse().map((e) => `${e.from} -> ${e.to}: ${e.text}`).join('\n');
+  if (ev.dataset.text !== evText) {
+    ev.dataset.text = evText;
+    ev.innerHTML = '';
+    for (const line of evText ? evText.split('\n') : []) {
+      const li = document.createElement('li'); li.textContent = line; ev.appendChild(li);
+    }
+  }
+  const hb = $('health');
+  const rows = (f.health || []).map((h) =>
+    `<tr class="${h.stale ? 'stale' : ''}"><td class="name">${h.service}</td><td>${h.state}</td>` +
+    `<td class="name">${escapeHtml(h.text)}</td><td>${fmt(h.loop_rate_hz, 0)}</td><td>${fmt(h.age_s, 2)}</td></tr>`).join('');
+  if (hb.dataset.rows !== rows) { hb.dataset.rows = rows; hb.innerHTML = rows; }
+  updateCharts(f);
+  drawView(f);
+  if (f.pose && f.pose.source_time_ns) {
+    const lag = nowMs() - f.pose.source_time_ns / 1e6;
+    stats.lastLagMs = lag;
+    stats.lags.push(lag);
+    if (stats.lags.length > 100000) stats.lags.shift();
+    setText($('lag'), `${fmt(lag, 1)} ms`);
+  }
+}
+
+function escapeHtml(s) {
+  return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+}
+
+function onMessage(ev) {
+  let m;
+  try { m = JSON.parse(ev.data); } catch (e) { return; }
+  if (m.type === 'frame') onFrame(m);
+  else if (m.type === 'hello') {
+    stats.hello = m;
+    geometry = m.geometry;
+    setMode(m);
+    if (view.mode === 'none') initView(geometry);
+  } else if (m.type === 'sent') showAck('SENT', `${m.kind} (command ${m.command_id}), waiting for the planner`);
+  else if (m.type === 'refused') showAck('REFUSED', m.reason);
+}
+
+function connect() {
+  const proto = window.location.protocol === 'https:' ? 'wss:' : 'ws:';
+  ws = new WebSocket(`${proto}//${window.location.host}/ws?token=${encodeURIComponent(token)}`);
+  ws.onopen = () => { setText($('connection'), 'connected'); $('connection').className = 'good'; };
+  ws.onmessage = onMessage;
+  ws.onclose = () => {
+    setText($('connection'), 'disconnected, retrying'); $('connection').className = 'bad';
+    setTimeout(connect, 1000);
+  };
+}
+
+// ---- recordings -----------------------------------------------------------------------------
+function listRecordings() {
+  fetch('/api/recordings').then((r) => (r.ok ? r.json() : { files: [] })).then((j) => {
+    const ul = $('recordings');
+    ul.innerHTML = '';
+    for (const f of j.files || []) {
+      const li = document.createElement('li');
+      li.textContent = `${f.name} (${(f.size_bytes / 1048576).toFixed(2)} MiB)`;
+      ul.appendChild(li);
+    }
+    if (!(j.files || []).length) ul.innerHTML = '<li>no recordings</li>';
+  }).catch(() => {});
+}
+
+buildPoseRows();
+wireButtons();
+initCharts();
+connect();

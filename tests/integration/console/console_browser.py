@@ -1,0 +1,228 @@
+#!/usr/bin/python3
+"""The operator console in a real browser (ctest console_browser, labels console;integration).
+
+Starts the system in simulation with `hexapod-run --hold` (lockstep, its console on a free port),
+reads <log-dir>/console.url, opens the page in headless Chromium (Debian's chromium and
+chromium-driver, through python3-selenium) and checks: the pose updates; a move from the target
+fields (one axis set from its jog slider) is acknowledged and the estimated pose reaches the
+target; a move outside the workspace is refused with the planner's reason and nothing moves; the
+page without the token is read-only and says so; no JavaScript console error. Takes a screenshot
+into --out and prints the page's lag behind DDS (the shown pose's age since its sensor sample:
+p50 and max, ms) as one JSON line (a figure, not asserted). Exit 77 (skipped) without chromium.
+
+  /usr/bin/python3 console_browser.py --bin build/bin --out /tmp/console-test --domain 205
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+SKIP = 77
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def wait_for(what, pred, timeout, poll=0.1):
+    until = time.monotonic() + timeout
+    last = None
+    while time.monotonic() < until:
+        last = pred()
+        if last:
+            return last
+        time.sleep(poll)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last!r})")
+
+
+def percentile(v, p):
+    v = sorted(v)
+    return v[min(len(v) - 1, int(round(p / 100 * (len(v) - 1))))] if v else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--domain", type=int, default=205)
+    ap.add_argument("--hold", default="150s")
+    args = ap.parse_args()
+
+    chromium = shutil.which("chromium") or "/usr/bin/chromium"
+    driver_exe = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+    if not (os.access(chromium, os.X_OK) and os.access(driver_exe, os.X_OK)):
+        print("console_browser: SKIP: no chromium / chromedriver (tools/setup installs them)")
+        return SKIP
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+        from selenium.webdriver.common.by import By
+    except ImportError:
+        print("console_browser: SKIP: no python3-selenium (tools/setup installs it)")
+        return SKIP
+
+    os.makedirs(args.out, exist_ok=True)
+    log_dir = os.path.join(args.out, "run")
+    shutil.rmtree(log_dir, ignore_errors=True)
+    port = free_port()
+    run_out = open(os.path.join(args.out, "hexapod-run.out"), "w")
+    run = subprocess.Popen(
+        [os.path.join(args.bin, "hexapod-run"), "--domain", str(args.domain), "--hold", args.hold,
+         "--log-dir", log_dir, "--console-port", str(port), "--clock", "lockstep",
+         "--no-cpu-plan"], stdout=run_out, stderr=subprocess.STDOUT)
+    driver = None
+    errors = []
+    try:
+        url_file = os.path.join(log_dir, "console.url")
+
+        def url_ready():
+            if run.poll() is not None:
+                raise AssertionError(f"hexapod-run exited with {run.returncode} "
+                                     f"(see {args.out}/hexapod-run.out)")
+            try:
+                with open(url_file) as f:
+                    return f.readline().strip()
+            except OSError:
+                return None
+        url = wait_for("console.url", url_ready, 60)
+        assert "token=" in url, url
+        print(f"console_browser: {url_file}: {url}")
+
+        opts = webdriver.ChromeOptions()
+        for a in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+                  "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                  "--window-size=1500,1100", "--disable-gpu-sandbox"):
+            opts.add_argument(a)
+        opts.binary_location = chromium
+        opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+        driver = webdriver.Chrome(service=Service(driver_exe), options=opts)
+
+        def check_console():
+            for e in driver.get_log("browser"):
+                if e.get("level") == "SEVERE":
+                    errors.append(e.get("message"))
+
+        def text(testid):
+            return driver.find_element(By.CSS_SELECTOR, f'[data-testid="{testid}"]').text
+
+        def number(testid):
+            try:
+                return float(text(testid))
+            except ValueError:
+                return None
+
+        def pose():
+            return [number(f"pose-{a}") for a in ("x", "y", "z", "rx", "ry", "rz")]
+
+        def stats():
+            return driver.execute_script("return window.consoleStats")
+
+        driver.get(url)
+        for tid in ("pose-x", "pose-rz", "state", "target-x", "target-rz", "enable-button",
+                    "move-button", "home-button", "stop-button", "abort-button", "ack", "canvas"):
+            driver.find_element(By.CSS_SELECTOR, f'[data-testid="{tid}"]')
+        # hexapod-run --hold enables the hexapod before it holds.
+        wait_for("HEXAPOD_ENABLED_IDLE", lambda: text("state") == "HEXAPOD_ENABLED_IDLE", 40)
+        wait_for("a numeric pose", lambda: all(v is not None for v in pose()), 10)
+        assert "read-only" not in text("mode"), text("mode")
+        f0 = stats()["frames"]
+        seq0 = stats()["lastSeq"]
+        time.sleep(1.0)
+        s1 = stats()
+        assert s1["frames"] > f0 and s1["lastSeq"] > seq0, f"the pose does not update: {s1}"
+        print(f"console_browser: pose updates: {s1['frames'] - f0} frames in 1 s, "
+              f"renderer {s1['renderer']}")
+
+        # A move from the target fields; rz from its jog slider.
+        target = {"x": 60.0, "y": -40.0, "z": 25.0, "rx": 0.0, "ry": 4.0, "rz": 0.0}
+        for a, v in target.items():
+            el = driver.find_element(By.CSS_SELECTOR, f'[data-testid="target-{a}"]')
+            el.clear()
+            el.send_keys(str(v))
+        driver.execute_script(
+            "const s = document.querySelector('[data-testid=\"jog-rz\"]');"
+            "s.value = '12'; s.dispatchEvent(new Event('input'));")
+        target["rz"] = float(driver.find_element(
+            By.CSS_SELECTOR, '[data-testid="target-rz"]').get_attribute("value"))
+        assert abs(target["rz"] - 12) < 1e-9, target
+        driver.find_element(By.CSS_SELECTOR, '[data-testid="move-button"]').click()
+        ack = wait_for("ACK_COMPLETED", lambda: "ACK_COMPLETED" in text("ack") and text("ack"), 40)
+        acks = text("acks")
+        assert "CMD_MOVE_ABSOLUTE" in acks and "ACK_ACCEPTED" in acks, acks
+        print(f"console_browser: move acks: {acks.splitlines()[:2]}")
+
+        def reached():
+            p = pose()
+            err = [abs(p[i] - v) for i, v in enumerate(target.values())]
+            return max(err) < 2.0 and err  # um / arcsec; in-position tolerance 1 um, 0.2 arcsec
+        err = wait_for("the pose at the target", reached, 10)
+        print(f"console_browser: at the target, |pose - target| max {max(err):.3f} (um / arcsec)")
+
+        # Outside the workspace: refused with the planner's reason, nothing moves.
+        before = pose()
+        el = driver.find_element(By.CSS_SELECTOR, '[data-testid="target-x"]')
+        el.clear()
+        el.send_keys("500000")
+        driver.find_element(By.CSS_SELECTOR, '[data-testid="move-button"]').click()
+        refused = wait_for("ACK_REJECTED", lambda: "ACK_REJECTED" in text("ack") and text("ack"),
+                           20)
+        reason = refused.split("ACK_REJECTED", 1)[1].strip(": ")
+        assert len(reason) > 10, f"no reason in {refused!r}"
+        print(f"console_browser: refused move: {refused}")
+        time.sleep(0.5)
+        after = pose()
+        assert max(abs(a - b) for a, b in zip(before, after)) < 2.0, (before, after)
+        assert text("state") == "HEXAPOD_ENABLED_IDLE", text("state")
+
+        # The lag behind DDS over everything shown so far.
+        s = stats()
+        lags = s["lags"]
+        figures = {"lag_p50_ms": round(percentile(lags, 50), 2),
+                   "lag_p99_ms": round(percentile(lags, 99), 2),
+                   "lag_max_ms": round(max(lags), 2), "frames": s["frames"],
+                   "renderer": s["renderer"]}
+        shot = os.path.join(args.out, "console.png")
+        driver.save_screenshot(shot)
+        print(f"console_browser: screenshot {shot}")
+        check_console()
+
+        # Without the token: read-only, and says so; a command is refused by the console.
+        driver.get(url.split("?")[0])
+        wait_for("read-only", lambda: "read-only" in text("mode"), 10)
+        assert not driver.find_element(By.CSS_SELECTOR,
+                                       '[data-testid="move-button"]').is_enabled()
+        driver.execute_script("send('home')")
+        wait_for("REFUSED", lambda: "REFUSED" in text("ack"), 10)
+        check_console()
+        assert not errors, f"JavaScript console errors: {errors}"
+        print("console_browser: " + json.dumps(figures))
+        print("console_browser: all checks passed")
+        return 0
+    finally:
+        if driver is not None:
+            driver.quit()
+        if run.poll() is None:
+            run.send_signal(signal.SIGINT)
+            try:
+                run.wait(30)
+            except subprocess.TimeoutExpired:
+                run.kill()
+                run.wait()
+        run_out.close()
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except AssertionError as e:
+        print(f"console_browser: FAILED: {e}")
+        sys.exit(1)

@@ -28,6 +28,11 @@ using tcp = net::ip::tcp;
 namespace {
 
 constexpr std::size_t kMaxQueued = 64;        // answers queued for one client
+// Frames a client may have unconfirmed: it sends kSeen after it has shown one. Without this the
+// kernel's socket buffers (megabytes on loopback) would hold seconds of frames for a page that
+// falls behind; with it a slow page gets the newest frame when it is ready, and skips the rest.
+constexpr int kMaxInFlight = 2;
+constexpr std::string_view kSeen = R"({"type":"seen"})";
 constexpr std::size_t kMaxMessage = 64 * 1024;  // a page's command is a few hundred bytes
 
 const char* contentType(const std::string& ext) {
@@ -107,6 +112,11 @@ class Server::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec) return self->closed();
       const std::string text = beast::buffers_to_string(self->buffer_.data());
       self->buffer_.consume(self->buffer_.size());
+      if (text == kSeen) {
+        if (self->in_flight_ > 0) --self->in_flight_;
+        self->write();
+        return self->read();
+      }
       std::string answer;
       try {
         answer = self->srv_->hooks.message(self->can_command_, text);
@@ -123,9 +133,10 @@ class Server::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
     if (!urgent_.empty()) {
       current_ = std::move(urgent_.front());
       urgent_.pop_front();
-    } else if (frame_) {
+    } else if (frame_ && in_flight_ < kMaxInFlight) {
       current_ = std::move(frame_);
       frame_.reset();
+      ++in_flight_;
       ++srv_->frames_sent;
     } else {
       return;
@@ -151,6 +162,7 @@ class Server::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
   std::shared_ptr<Impl> srv_;
   bool can_command_;
   bool registered_ = false, writing_ = false, closed_ = false;
+  int in_flight_ = 0;  // frames sent and not yet confirmed seen
   beast::flat_buffer buffer_;
   std::deque<std::shared_ptr<const std::string>> urgent_;
   std::shared_ptr<const std::string> frame_, current_;

@@ -2,9 +2,10 @@
 // hexapod-console's HTTP + WebSocket server (Boost.Beast, header-only, from Debian's
 // libboost-dev): the page's static files, Debian's browser libraries under /javascript/, and
 // the stream on /ws. One I/O thread; nothing here touches DDS. Each WebSocket client has one
-// slot for the newest frame: a client still sending the previous one has that frame replaced
-// (dropped), so a slow browser costs itself frames and never holds anything else up. Messages
-// that must arrive (hello, the answers to its commands) queue ahead of frames.
+// slot for the newest frame: a client that has not yet confirmed ({"type":"seen"}) the frames
+// sent to it (at most two in flight) has that frame replaced (dropped), so a slow browser costs
+// itself frames, is never more than two frames behind, and never holds anything else up.
+// Messages that must arrive (hello, the answers to its commands) queue ahead of frames.
 #include <atomic>
 #include <cstdint>
 #include <functional>

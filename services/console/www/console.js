@@ -10,7 +10,8 @@ const AXES = [
 const UM = 1e6;
 const ARCSEC = 180 / Math.PI * 3600;
 const CHART_POINTS = 300;        // 10 s at 30 Hz
-const CHART_PERIOD_MS = 200;     // charts redraw at 5 Hz (the numbers at the stream's rate)
+const CHART_PERIOD_MS = 250;     // charts redraw at 4 Hz (the numbers at the stream's rate)
+const VIEW_PERIOD_MS = 66;       // the 3-D view at 15 Hz (a software-rendered WebGL costs)
 
 const params = new URLSearchParams(window.location.search);
 const token = params.get('token') || '';
@@ -18,7 +19,9 @@ const $ = (id) => document.getElementById(id);
 
 // What the browser test reads: frames received and the pose's lag behind DDS (ms): the time the
 // page shows a pose minus the sensor sample's source time (same host clock).
-const stats = { frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null };
+const stats = {
+  frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null, jsMs: [],
+};
 window.consoleStats = stats;
 
 let ws = null;
@@ -26,6 +29,7 @@ let canCommand = false;
 let geometry = null;
 let lastAckN = 0;
 let lastFrame = null;
+const SEEN = '{"type":"seen"}';
 
 function nowMs() { return performance.timeOrigin + performance.now(); }
 function fmt(v, digits) { return (typeof v === 'number' && isFinite(v)) ? v.toFixed(digits) : '-'; }
@@ -146,7 +150,7 @@ function initView(g) {
   view.fit = size;
   if (window.THREE && webglAvailable()) {
     view.mode = 'webgl';
-    view.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true });
+    view.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false });
     view.renderer.setSize(canvas.width, canvas.height, false);
     view.scene = new THREE.Scene();
     view.camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, size / 100, size * 100);
@@ -211,8 +215,12 @@ function legPoints(set, pose) {
   return { base: base, plat: plat };
 }
 
+let lastViewDraw = 0;
 function drawView(frame) {
   if (!geometry || !frame.pose || !frame.pose.base) return;
+  const t = nowMs();
+  if (t - lastViewDraw < VIEW_PERIOD_MS || document.hidden) return;
+  lastViewDraw = t;
   const k = Number($('exaggeration').value) || 1;
   const pose = exaggerated(frame.pose.base, geometry.home, k);
   const act = legPoints(geometry.actuators, pose);
@@ -373,7 +381,13 @@ function escapeHtml(s) {
 function onMessage(ev) {
   let m;
   try { m = JSON.parse(ev.data); } catch (e) { return; }
-  if (m.type === 'frame') onFrame(m);
+  if (m.type === 'frame') {
+    const t0 = performance.now();
+    onFrame(m);
+    stats.jsMs.push(performance.now() - t0);
+    if (stats.jsMs.length > 100000) stats.jsMs.shift();
+    ws.send(SEEN);  // the server sends the next frame once this one is shown (flow control)
+  }
   else if (m.type === 'hello') {
     stats.hello = m;
     geometry = m.geometry;

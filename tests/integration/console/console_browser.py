@@ -25,6 +25,13 @@ import time
 SKIP = 77
 
 
+T0 = time.monotonic()
+
+
+def log(msg):
+    print(f"console_browser: {time.monotonic() - T0:6.1f} s: {msg}", flush=True)
+
+
 def free_port():
     s = socket.socket()
     s.bind(("127.0.0.1", 0))
@@ -55,6 +62,10 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--domain", type=int, default=205)
     ap.add_argument("--hold", default="150s")
+    ap.add_argument("--clock", default="lockstep")
+    ap.add_argument("--webgl", action="store_true",
+                    help="WebGL through SwiftShader (slow on a loaded VM); default: the page's "
+                         "2-D canvas view")
     args = ap.parse_args()
 
     chromium = shutil.which("chromium") or "/usr/bin/chromium"
@@ -77,7 +88,7 @@ def main():
     run_out = open(os.path.join(args.out, "hexapod-run.out"), "w")
     run = subprocess.Popen(
         [os.path.join(args.bin, "hexapod-run"), "--domain", str(args.domain), "--hold", args.hold,
-         "--log-dir", log_dir, "--console-port", str(port), "--clock", "lockstep",
+         "--log-dir", log_dir, "--console-port", str(port), "--clock", args.clock,
          "--no-cpu-plan"], stdout=run_out, stderr=subprocess.STDOUT)
     driver = None
     errors = []
@@ -95,16 +106,20 @@ def main():
                 return None
         url = wait_for("console.url", url_ready, 60)
         assert "token=" in url, url
-        print(f"console_browser: {url_file}: {url}")
+        log(f"{url_file}: {url}")
 
         opts = webdriver.ChromeOptions()
         for a in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
-                  "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                  "--window-size=1500,1100", "--disable-gpu-sandbox"):
+                  "--window-size=1500,1100"):
+            opts.add_argument(a)
+        gl = (("--use-angle=swiftshader", "--enable-unsafe-swiftshader") if args.webgl
+              else ("--disable-3d-apis", "--disable-gpu"))
+        for a in gl:
             opts.add_argument(a)
         opts.binary_location = chromium
         opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
         driver = webdriver.Chrome(service=Service(driver_exe), options=opts)
+        log("chromium started")
 
         def check_console():
             for e in driver.get_log("browser"):
@@ -112,16 +127,27 @@ def main():
                     errors.append(e.get("message"))
 
         def text(testid):
-            return driver.find_element(By.CSS_SELECTOR, f'[data-testid="{testid}"]').text
+            return driver.execute_script(
+                "const e = document.querySelector(`[data-testid=\"${arguments[0]}\"]`);"
+                "return e ? e.innerText : null;", testid)
 
         def number(testid):
             try:
                 return float(text(testid))
-            except ValueError:
+            except (TypeError, ValueError):
                 return None
 
-        def pose():
-            return [number(f"pose-{a}") for a in ("x", "y", "z", "rx", "ry", "rz")]
+        def pose():  # one round trip to the page for the six numbers
+            texts = driver.execute_script(
+                "return ['x','y','z','rx','ry','rz'].map((a) => "
+                "document.querySelector(`[data-testid=\"pose-${a}\"]`).textContent);")
+            out = []
+            for t in texts:
+                try:
+                    out.append(float(t))
+                except ValueError:
+                    out.append(None)
+            return out
 
         def stats():
             return driver.execute_script("return window.consoleStats")
@@ -130,8 +156,10 @@ def main():
         for tid in ("pose-x", "pose-rz", "state", "target-x", "target-rz", "enable-button",
                     "move-button", "home-button", "stop-button", "abort-button", "ack", "canvas"):
             driver.find_element(By.CSS_SELECTOR, f'[data-testid="{tid}"]')
+        log("page loaded")
         # hexapod-run --hold enables the hexapod before it holds.
         wait_for("HEXAPOD_ENABLED_IDLE", lambda: text("state") == "HEXAPOD_ENABLED_IDLE", 40)
+        log("HEXAPOD_ENABLED_IDLE")
         wait_for("a numeric pose", lambda: all(v is not None for v in pose()), 10)
         assert "read-only" not in text("mode"), text("mode")
         f0 = stats()["frames"]
@@ -139,7 +167,7 @@ def main():
         time.sleep(1.0)
         s1 = stats()
         assert s1["frames"] > f0 and s1["lastSeq"] > seq0, f"the pose does not update: {s1}"
-        print(f"console_browser: pose updates: {s1['frames'] - f0} frames in 1 s, "
+        log(f"pose updates: {s1['frames'] - f0} frames in 1 s, "
               f"renderer {s1['renderer']}")
 
         # A move from the target fields; rz from its jog slider.
@@ -158,14 +186,14 @@ def main():
         ack = wait_for("ACK_COMPLETED", lambda: "ACK_COMPLETED" in text("ack") and text("ack"), 40)
         acks = text("acks")
         assert "CMD_MOVE_ABSOLUTE" in acks and "ACK_ACCEPTED" in acks, acks
-        print(f"console_browser: move acks: {acks.splitlines()[:2]}")
+        log(f"move acks: {acks.splitlines()[:2]}")
 
         def reached():
             p = pose()
             err = [abs(p[i] - v) for i, v in enumerate(target.values())]
             return max(err) < 2.0 and err  # um / arcsec; in-position tolerance 1 um, 0.2 arcsec
         err = wait_for("the pose at the target", reached, 10)
-        print(f"console_browser: at the target, |pose - target| max {max(err):.3f} (um / arcsec)")
+        log(f"at the target, |pose - target| max {max(err):.3f} (um / arcsec)")
 
         # Outside the workspace: refused with the planner's reason, nothing moves.
         before = pose()
@@ -177,22 +205,32 @@ def main():
                            20)
         reason = refused.split("ACK_REJECTED", 1)[1].strip(": ")
         assert len(reason) > 10, f"no reason in {refused!r}"
-        print(f"console_browser: refused move: {refused}")
+        log(f"refused move: {refused}")
         time.sleep(0.5)
         after = pose()
         assert max(abs(a - b) for a, b in zip(before, after)) < 2.0, (before, after)
         assert text("state") == "HEXAPOD_ENABLED_IDLE", text("state")
 
-        # The lag behind DDS over everything shown so far.
+        # The lag behind DDS: 5 s of streaming with no other request to the page (every frame
+        # shown in that window), and everything shown so far (requests from this script, e.g.
+        # a screenshot, stall the page's renderer too).
+        n0 = len(stats()["lags"])
+        time.sleep(5)
         s = stats()
+        window = s["lags"][n0:]
         lags = s["lags"]
-        figures = {"lag_p50_ms": round(percentile(lags, 50), 2),
-                   "lag_p99_ms": round(percentile(lags, 99), 2),
-                   "lag_max_ms": round(max(lags), 2), "frames": s["frames"],
-                   "renderer": s["renderer"]}
+        js = s["jsMs"]
+        figures = {"window_frames_per_s": round(len(window) / 5, 1),
+                   "lag_p50_ms": round(percentile(window, 50), 2),
+                   "lag_p99_ms": round(percentile(window, 99), 2),
+                   "lag_max_ms": round(max(window), 2),
+                   "all_frames": len(lags), "all_lag_p50_ms": round(percentile(lags, 50), 2),
+                   "all_lag_max_ms": round(max(lags), 2),
+                   "js_per_frame_p50_ms": round(percentile(js, 50), 2),
+                   "js_per_frame_max_ms": round(max(js), 2), "renderer": s["renderer"]}
         shot = os.path.join(args.out, "console.png")
         driver.save_screenshot(shot)
-        print(f"console_browser: screenshot {shot}")
+        log(f"screenshot {shot}")
         check_console()
 
         # Without the token: read-only, and says so; a command is refused by the console.
@@ -204,8 +242,8 @@ def main():
         wait_for("REFUSED", lambda: "REFUSED" in text("ack"), 10)
         check_console()
         assert not errors, f"JavaScript console errors: {errors}"
-        print("console_browser: " + json.dumps(figures))
-        print("console_browser: all checks passed")
+        log(json.dumps(figures))
+        log("all checks passed")
         return 0
     finally:
         if driver is not None:
@@ -224,5 +262,5 @@ if __name__ == "__main__":
     try:
         sys.exit(main())
     except AssertionError as e:
-        print(f"console_browser: FAILED: {e}")
+        log(f"FAILED: {e}")
         sys.exit(1)

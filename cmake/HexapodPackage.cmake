@@ -6,6 +6,7 @@
 #                             conffiles; the configs' relative paths resolve within it
 #   /lib/systemd/system       the units (deploy/systemd)
 #   /usr/share/doc/hexapod    copyright, changelog, docs/package.md
+#   /usr/share/hexapod/console/www   hexapod-console's page (services/console/www)
 # postinst creates the system user `hexapod` and /var/lib/hexapod (recordings). The project's
 # libraries are static: nothing private to install; dependencies come from dpkg-shlibdeps.
 set(HEXAPOD_MAINTAINER "hexapod maintainers <hexapod@example.org>")
@@ -55,7 +56,8 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Not found by shlibdeps: adduser (postinst) and the discovery server's executable.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fastdds-tools")
+# hexapod-console's page loads Debian's three.js and Chart.js from /usr/share/javascript.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fastdds-tools, libjs-three, libjs-chart.js")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${pkg}/postinst ${pkg}/postrm ${stage}/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 set(CPACK_STRIP_FILES TRUE)

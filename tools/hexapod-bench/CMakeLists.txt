@@ -37,3 +37,4 @@ hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/sc
 hexapod_bench_subcommand(two_hosts.cpp HEXAPOD_BENCH_TWO_HOSTS)
 target_compile_definitions(hexapod-bench PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEXAPOD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(hexapod-bench hexapod-console)  # realtime --console

@@ -1,6 +1,6 @@
 // hexapod-bench realtime [--seconds TIME] [--domain N] [--log-dir DIR] [--warmup TIME] [--dump
 // FILE]
-//                        [--no-timer-probe] [--no-cpu-plan]
+//                        [--no-timer-probe] [--no-cpu-plan] [--console CLIENTS]
 // Starts the whole system (real-time clock, 1 kHz) as separate processes on a private domain,
 // enables the loop, holds for N seconds and measures, from a participant of its own:
 //   cycles            sensor samples (SensorLengths) in the window
@@ -31,6 +31,12 @@
 //   --no-cpu-plan     every service on any CPU, no idle poll (deploy's common.cpus / idle_poll
 //                     ignored; key cpu_plan false); by default this participant runs on
 //                     actuator_io's CPUs, whose receive of the command it stands in for
+//   --console CLIENTS also runs hexapod-console (any free port) with CLIENTS WebSocket clients on
+//                     its stream through the window (tools/console-load, /usr/bin/python3,
+//                     python3-websocket): console_frames_per_s_min / _median against
+//                     console_rate_hz, console_lag_ms_p50 / _max (frame arrival at a client
+//                     minus the estimate's source time). Run it with and without in one session
+//                     to see what the console costs the loop (docs/console.md).
 // Last line: one JSON object.
 #include "bench.hpp"
 #include "hexapod/cli/app.hpp"
@@ -51,6 +57,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -68,7 +75,46 @@ struct RealtimeOptions {
   int domain = 100 + static_cast<int>(getpid() % 50) + 50;  // 150..199
   std::string log_dir, dump;
   bool no_timer_probe = false, no_cpu_plan = false;
+  int console_clients = 0;  ///< > 0: hexapod-console and this many stream clients in the window
 };
+
+/// Starts hexapod-console beside the system (port 0: any free one) and returns its URL.
+std::string startConsole(dds::ProcessGroup& group, const dds::SystemOptions& so) {
+  dds::SystemOptions co = so;
+  co.configs = {{"hexapod-console", dds::defaultDeployDir() + "/services/console.pbtxt"}};
+  auto cmd = dds::serviceCommand(co, "hexapod-console");
+  cmd.insert(cmd.end(), {"--port", "0"});
+  const std::string url_file = so.log_dir + "/console.url";
+  std::error_code ec;
+  std::filesystem::remove(url_file, ec);
+  group.spawn("hexapod-console", cmd, so.log_dir + "/hexapod-console.out");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  while (std::chrono::steady_clock::now() < until) {
+    std::ifstream in(url_file);
+    std::string url;
+    if (in && std::getline(in, url) && !url.empty()) return url;
+    if (!group.running("hexapod-console")) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  throw std::runtime_error("hexapod-console did not start (see " + so.log_dir +
+                           "/hexapod-console.out)");
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : 0.0;
+}
+
+/// The load script's JSON line (its last line of output), or an object with "error".
+nlohmann::json loadResult(const std::string& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  auto j = nlohmann::json::parse(last, nullptr, false);
+  if (j.is_discarded() || !j.is_object())
+    return nlohmann::json{{"error", "no result from tools/console-load (see " + file + ")"}};
+  return j;
+}
 
 int runRealtime(RealtimeOptions o) {
   const double seconds = o.seconds, warmup = o.warmup;
@@ -94,6 +140,9 @@ int runRealtime(RealtimeOptions o) {
   const std::string profile = dds::defaultDeployDir() + "/qos/single_host.xml";
   dds::ProcessGroup group;
   dds::startSystem(group, so);
+  std::string console_url;
+  if (o.console_clients > 0) console_url = startConsole(group, so);
+  nlohmann::json console_load;
 
   dds::LoopStats stats;
   bool enabled = false;
@@ -131,6 +180,15 @@ int runRealtime(RealtimeOptions o) {
     if (timer_probe)
       probe = std::make_unique<TimerProbe>(std::chrono::milliseconds(1), 90, seconds + warmup,
                                            machine_cpus);
+    if (!console_url.empty()) {
+      // The clients connect during the warm-up and count frames over the window.
+      const std::string script = std::string(HEXAPOD_SOURCE_DIR) + "/tools/console-load";
+      group.spawn("console-load",
+                  {"/usr/bin/python3", script, "--url", console_url, "--clients",
+                   std::to_string(o.console_clients), "--seconds", fmt::format("{}", seconds),
+                   "--warmup", fmt::format("{}", warmup)},
+                  log_dir + "/console-load.out");
+    }
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
     mon.resetStats();
     if (probe) probe->reset();
@@ -152,6 +210,10 @@ int runRealtime(RealtimeOptions o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     stats = mon.loopStats();
+    if (!console_url.empty()) {
+      group.wait("console-load", std::chrono::seconds(30));
+      console_load = loadResult(log_dir + "/console-load.out");
+    }
     if (probe) {
       timer_floor = probe->finish();
       if (!timer_floor.realtime)
@@ -221,7 +283,15 @@ int runRealtime(RealtimeOptions o) {
        {"timer_threads", timer_floor.threads},
        {"timer_realtime", timer_floor.realtime},
        {"cpu_plan", cpu_plan},
-       {"timer_late_fraction_by_cpu", std::move(by_cpu)}});
+       {"timer_late_fraction_by_cpu", std::move(by_cpu)},
+       {"console_clients", o.console_clients},
+       {"console_rate_hz", number(console_load, "rate_hz")},
+       {"console_frames_per_s_min", number(console_load, "frames_per_s_min")},
+       {"console_frames_per_s_median", number(console_load, "frames_per_s_median")},
+       {"console_lag_ms_p50", number(console_load, "lag_ms_p50")},
+       {"console_lag_ms_max", number(console_load, "lag_ms_max")}});
+  if (console_load.contains("error"))
+    spdlog::error("console: {}", console_load["error"].get<std::string>());
   return (enabled && !g_interrupted) ? 0 : 1;
 }
 
@@ -247,6 +317,11 @@ Run addRealtime(CLI::App& bench) {
   sub->add_flag("--no-timer-probe", o->no_timer_probe,
                 "No timer probe beside the loop (its floor figures are then absent)");
   sub->add_flag("--no-cpu-plan", o->no_cpu_plan, "Every service on any CPU, no idle poll");
+  sub->add_option("--console", o->console_clients,
+                  "Also run hexapod-console with this many WebSocket clients on its stream "
+                  "(tools/console-load) through the window")
+      ->check(CLI::Range(1, 64))
+      ->type_name("CLIENTS");
   return [o] { return runRealtime(*o); };
 }
 

@@ -65,11 +65,11 @@ Console::Console(dds::Node& node, const dds::ServiceContext& ctx, const ConsoleS
         std::lock_guard<std::mutex> l(m_);
         latest_.sensors = s;
       });
-  r_setpoint_ = node.reader<msg::Setpoint>(
-      t::kSetpoint, q::kMonitor, [this](const msg::Setpoint& s, const SampleInfo&) {
-        std::lock_guard<std::mutex> l(m_);
-        latest_.setpoint = s;
-      });
+  r_setpoint_ = node.reader<msg::Setpoint>(t::kSetpoint, q::kMonitor,
+                                           [this](const msg::Setpoint& s, const SampleInfo&) {
+                                             std::lock_guard<std::mutex> l(m_);
+                                             latest_.setpoint = s;
+                                           });
   r_command_ = node.reader<msg::ActuatorCommand>(
       t::kActuatorCommand, q::kMonitor,
       [this, now](const msg::ActuatorCommand& c, const SampleInfo&) {
@@ -95,11 +95,11 @@ Console::Console(dds::Node& node, const dds::ServiceContext& ctx, const ConsoleS
         latest_.status = s;
         latest_.status_recv_ns = t_ns;
       });
-  r_event_ = node.reader<msg::HexapodEvent>(
-      t::kHexapodEvent, q::kEvent, [this](const msg::HexapodEvent& e, const SampleInfo&) {
-        std::lock_guard<std::mutex> l(m_);
-        latest_.addEvent(e);
-      });
+  r_event_ = node.reader<msg::HexapodEvent>(t::kHexapodEvent, q::kEvent,
+                                            [this](const msg::HexapodEvent& e, const SampleInfo&) {
+                                              std::lock_guard<std::mutex> l(m_);
+                                              latest_.addEvent(e);
+                                            });
   r_ack_ = node.reader<msg::CommandAck>(
       t::kCommandAck, q::kCommand, [this, now](const msg::CommandAck& a, const SampleInfo&) {
         if (a.sender().to_string() != client_.sender()) return;  // someone else's
@@ -209,8 +209,8 @@ void Console::writeUrlFile(const std::string& url) const {
     }
   }
   // The token is a secret: only this user reads it. Renamed in, so a reader never sees half.
-  std::filesystem::permissions(tmp, std::filesystem::perms::owner_read |
-                                        std::filesystem::perms::owner_write);
+  std::filesystem::permissions(
+      tmp, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   std::filesystem::rename(tmp, path);
 }
 
@@ -219,8 +219,8 @@ void Console::run() {
   const std::string host = settings_.bind_address == "0.0.0.0" || settings_.bind_address == "::"
                                ? "127.0.0.1"
                                : settings_.bind_address;
-  const std::string url = consoleUrl(
-      host.find(':') != std::string::npos ? "[" + host + "]" : host, server_->port(), token_);
+  const std::string url = consoleUrl(host.find(':') != std::string::npos ? "[" + host + "]" : host,
+                                     server_->port(), token_);
   spdlog::info("console: {} (the token in it allows commanding; without it the page is read-only)",
                url);
   std::printf("hexapod-console: %s\n", url.c_str());
@@ -242,6 +242,10 @@ void Console::run() {
     }
     health_.alive();
     health_.cycle();
+    // The TCS client queues status and events for hexapodctl's waits; the console has its own
+    // readers for both: empty its queues.
+    client_.latestStatus(std::chrono::steady_clock::now());
+    client_.takeEvents();
     if (server_->stats().clients == 0) continue;  // nobody to send to
     Latest copy;
     {

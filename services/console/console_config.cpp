@@ -34,8 +34,10 @@ const std::vector<dds::ServiceOption>& consoleOptions() {
                    "TCP port of the page, 0-65535 (0: any free port); default: the config's"),
       Option::text("--bind", "ADDRESS",
                    "Listen on ADDRESS (an IP address); default: the config's (127.0.0.1)"),
-      Option::text("--www", "DIR", "Serve the page from DIR; default: the config's, else the "
-                   "installed one", Option::Kind::Path),
+      Option::text("--www", "DIR",
+                   "Serve the page from DIR; default: the config's, else the "
+                   "installed one",
+                   Option::Kind::Path),
   };
   return options;
 }
@@ -85,8 +87,9 @@ ConsoleSettings loadConsoleConfig(const dds::ServiceArgs& args, dds::ServiceCont
     s.javascript_dir = dds::resolvePath(args.config_file, m.javascript_dir());
   std::error_code ec;
   w.check(fs::is_directory(s.javascript_dir, ec), "javascript_dir",
-          s.javascript_dir + " is not a directory (Debian's libjs-three and libjs-chart.js "
-          "install to /usr/share/javascript)");
+          s.javascript_dir +
+              " is not a directory (Debian's libjs-three and libjs-chart.js "
+              "install to /usr/share/javascript)");
 
   // Command-line overrides.
   if (auto it = args.options.find("--port"); it != args.options.end()) {

@@ -181,8 +181,8 @@ Pose toPose(const msg::PlatformPose& p) {
 }
 
 Json userPoseJson(const trajectory::UserPose& u) {
-  return Json{{"x_um", kUm * u.translation.x()},        {"y_um", kUm * u.translation.y()},
-              {"z_um", kUm * u.translation.z()},        {"rx_arcsec", kArcsec * u.rotation.x()},
+  return Json{{"x_um", kUm * u.translation.x()},       {"y_um", kUm * u.translation.y()},
+              {"z_um", kUm * u.translation.z()},       {"rx_arcsec", kArcsec * u.rotation.x()},
               {"ry_arcsec", kArcsec * u.rotation.y()}, {"rz_arcsec", kArcsec * u.rotation.z()}};
 }
 
@@ -205,14 +205,14 @@ Json geometryJson(const HexapodGeometry& g) {
   };
   return Json{
       {"name", g.name},
-      {"actuators", {{"base", points(g.actuators.base)}, {"platform", points(g.actuators.platform)}}},
+      {"actuators",
+       {{"base", points(g.actuators.base)}, {"platform", points(g.actuators.platform)}}},
       {"sensors",
        {{"base", points(g.sensors.legs.base)}, {"platform", points(g.sensors.legs.platform)}}},
       {"home",
        {{"position_m", vec(g.home.position)},
-        {"quaternion",
-         Json::array({g.home.rotation.w(), g.home.rotation.x(), g.home.rotation.y(),
-                      g.home.rotation.z()})}}},
+        {"quaternion", Json::array({g.home.rotation.w(), g.home.rotation.x(), g.home.rotation.y(),
+                                    g.home.rotation.z()})}}},
       {"pivot_m", vec(g.pivot)},
       {"workspace",
        {{"translation_half_range_m", vec(g.workspace.translation_half_range)},
@@ -420,8 +420,7 @@ std::string consoleUrl(const std::string& host, int port, const std::string& tok
 msg::HexapodCommand parseCommand(const Json& j, std::uint64_t now_ns, double valid_for_s) {
   if (!j.is_object()) throw CommandError("a command must be a JSON object");
   if (!j.contains("kind") || !j.at("kind").is_string())
-    throw CommandError(
-        "kind: missing (enable, disable, move, home, stop, abort or clear_fault)");
+    throw CommandError("kind: missing (enable, disable, move, home, stop, abort or clear_fault)");
   const std::string kind = j.at("kind").get<std::string>();
   msg::HexapodCommand c;
   if (kind == "enable") {
@@ -455,7 +454,7 @@ msg::HexapodCommand parseCommand(const Json& j, std::uint64_t now_ns, double val
                            ": unknown axis (x_um, y_um, z_um, rx_arcsec, ry_arcsec, rz_arcsec)");
       (void)value;
     }
-    constexpr double kMaxUm = 10 * kUm;              // 10 m
+    constexpr double kMaxUm = 10 * kUm;                // 10 m
     constexpr double kMaxArcsec = 2 * M_PI * kArcsec;  // a full turn
     c.target().translation_m({number(t, "x_um", kMaxUm, "um") / kUm,
                               number(t, "y_um", kMaxUm, "um") / kUm,
@@ -473,7 +472,7 @@ msg::HexapodCommand parseCommand(const Json& j, std::uint64_t now_ns, double val
 }
 
 msg::HexapodCommand parseCommandText(std::string_view text, std::uint64_t now_ns,
-                                 double valid_for_s) {
+                                     double valid_for_s) {
   Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded()) throw CommandError("not JSON");
   return parseCommand(j, now_ns, valid_for_s);

@@ -32,12 +32,12 @@ namespace hexapod::console {
 
 using Json = nlohmann::ordered_json;
 
-inline constexpr double kUm = 1e6;                           ///< um per m
+inline constexpr double kUm = 1e6;                                          ///< um per m
 inline constexpr double kArcsec = 180.0 / 3.14159265358979323846 * 3600.0;  ///< arcsec per rad
 
-const char* stateName(msg::HexapodState s);  ///< "HEXAPOD_ENABLED_IDLE" (the IDL's names)
-const char* resultName(msg::AckResult r);    ///< "ACK_COMPLETED"
-const char* kindName(msg::CommandKind k);    ///< "CMD_MOVE_ABSOLUTE"
+const char* stateName(msg::HexapodState s);        ///< "HEXAPOD_ENABLED_IDLE" (the IDL's names)
+const char* resultName(msg::AckResult r);          ///< "ACK_COMPLETED"
+const char* kindName(msg::CommandKind k);          ///< "CMD_MOVE_ABSOLUTE"
 const char* lifecycleName(msg::LifecycleState s);  ///< "STATE_ENABLED"
 
 /// One acknowledgement of a command this console sent, numbered in arrival order (`n` from 1)
@@ -70,7 +70,7 @@ struct Latest {
   /// and the largest since the last frame (reset by the frame builder's caller).
   double latency_us = 0, latency_max_us = 0;
   std::map<std::string, HealthEntry> health;
-  std::deque<AckEntry> acks;  ///< the newest kMaxAcks
+  std::deque<AckEntry> acks;             ///< the newest kMaxAcks
   std::deque<msg::HexapodEvent> events;  ///< the newest kMaxEvents
   std::uint64_t next_ack_n = 1;
   static constexpr std::size_t kMaxAcks = 16, kMaxEvents = 16;

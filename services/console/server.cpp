@@ -2,12 +2,12 @@
 
 #include "console_core.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <spdlog/spdlog.h>
 
 #include <deque>
 #include <filesystem>
@@ -27,7 +27,7 @@ using tcp = net::ip::tcp;
 
 namespace {
 
-constexpr std::size_t kMaxQueued = 64;        // answers queued for one client
+constexpr std::size_t kMaxQueued = 64;  // answers queued for one client
 // Frames a client may have unconfirmed: it sends kSeen after it has shown one. Without this the
 // kernel's socket buffers (megabytes on loopback) would hold seconds of frames for a page that
 // falls behind; with it a slow page gets the newest frame when it is ready, and skips the rest.
@@ -198,8 +198,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const auto ep = stream_.socket().remote_endpoint(ec);
     if (ec) return false;
     const auto a = ep.address();
-    if (a.is_v6() && a.to_v6().is_v4_mapped())
-      return a.to_v6().to_v4().is_loopback();
+    if (a.is_v6() && a.to_v6().is_v4_mapped()) return a.to_v6().to_v4().is_loopback();
     return a.is_loopback();
   }
 
@@ -283,10 +282,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
 void Server::Impl::accept() {
   acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket s) {
-                          if (ec == net::error::operation_aborted) return;
-                          if (!ec) std::make_shared<HttpSession>(std::move(s), self)->run();
-                          self->accept();
-                        });
+    if (ec == net::error::operation_aborted) return;
+    if (!ec) std::make_shared<HttpSession>(std::move(s), self)->run();
+    self->accept();
+  });
 }
 
 void Server::Impl::broadcast(std::shared_ptr<const std::string> frame) {

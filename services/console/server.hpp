@@ -32,16 +32,15 @@ struct ServerHooks {
   /// A message from a client; the answer to send back to that client only ("" for none).
   std::function<std::string(bool can_command, const std::string& text)> message;
   /// GET /api/<name>?query: a JSON body, or nullopt for 404.
-  std::function<std::optional<std::string>(const std::string& name, const std::string& target)>
-      api;
+  std::function<std::optional<std::string>(const std::string& name, const std::string& target)> api;
 };
 
 struct ServerStats {
-  std::uint64_t clients = 0;          ///< WebSocket clients now
-  std::uint64_t frames_sent = 0;      ///< frames written, all clients
-  std::uint64_t frames_dropped = 0;   ///< frames replaced before they could be written
+  std::uint64_t clients = 0;         ///< WebSocket clients now
+  std::uint64_t frames_sent = 0;     ///< frames written, all clients
+  std::uint64_t frames_dropped = 0;  ///< frames replaced before they could be written
   std::uint64_t http_requests = 0;
-  std::uint64_t refused = 0;          ///< connections refused (access, too many clients)
+  std::uint64_t refused = 0;  ///< connections refused (access, too many clients)
 };
 
 class Server {

@@ -132,9 +132,10 @@ std::string consoleUrl(dds::ProcessGroup& group, const Options& o,
     if (!group.running("hexapod-console")) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  spdlog::warn("the operator console did not start (see {}/hexapod-console.out; --console-port "
-               "picks another port, 0 none)",
-               o.log_dir);
+  spdlog::warn(
+      "the operator console did not start (see {}/hexapod-console.out; --console-port "
+      "picks another port, 0 none)",
+      o.log_dir);
   return {};
 }
 
@@ -217,8 +218,9 @@ int runMain(int argc, char** argv) {
     spdlog::info("all services up after {:.1f} s", elapsed());
     const std::string console_url = consoleUrl(group, o, std::chrono::seconds(10));
     if (!console_url.empty())
-      spdlog::info("operator console: {} (commanding needs the token in it; also in {}/console.url)",
-                   console_url, o.log_dir);
+      spdlog::info(
+          "operator console: {} (commanding needs the token in it; also in {}/console.url)",
+          console_url, o.log_dir);
     // Discovery (this participant matching every endpoint) briefly stalls the loop on a small
     // machine: let it finish before closing the loop.
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));

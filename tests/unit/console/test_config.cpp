@@ -22,7 +22,8 @@ std::string variant(const std::string& from, const std::string& to) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string s = ss.str();
-  for (std::size_t p; (p = s.find("\"../")) != std::string::npos;) s.replace(p, 4, "\"" + kDeploy + "/");
+  for (std::size_t p; (p = s.find("\"../")) != std::string::npos;)
+    s.replace(p, 4, "\"" + kDeploy + "/");
   if (!from.empty()) {
     const auto at = s.find(from);
     REQUIRE(at != std::string::npos);

@@ -224,7 +224,8 @@ TEST_CASE("page commands become HexapodCommand fields in SI", "[console][command
   CHECK(c.valid_until_ns() == kNow + 5000000000ull);
   CHECK(c.command_id() == 0);  // the TCS client's to fill
 
-  const auto r = parseCommandText(R"({"kind":"move","relative":true,"target":{"z_um":-3}})", kNow, 5);
+  const auto r =
+      parseCommandText(R"({"kind":"move","relative":true,"target":{"z_um":-3}})", kNow, 5);
   CHECK(r.kind() == msg::CMD_MOVE_RELATIVE);
   CHECK(r.target().translation_m()[0] == 0);
   CHECK(r.target().translation_m()[2] == Approx(-3e-6));

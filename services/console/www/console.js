@@ -9,8 +9,9 @@ const AXES = [
 ];
 const UM = 1e6;
 const ARCSEC = 180 / Math.PI * 3600;
-const CHART_POINTS = 300;        // 10 s at 30 Hz
-const CHART_PERIOD_MS = 250;     // charts redraw at 4 Hz (the numbers at the stream's rate)
+const CHART_POINTS = 150;        // 10 s at 15 Hz (every second frame)
+const CHART_PERIOD_MS = 500;     // charts redraw at 2 Hz (the numbers at the stream's rate):
+                                 // a redraw of the four costs the page's thread tens of ms
 const VIEW_PERIOD_MS = 66;       // the 3-D view at 15 Hz (a software-rendered WebGL costs)
 
 const params = new URLSearchParams(window.location.search);
@@ -20,7 +21,7 @@ const $ = (id) => document.getElementById(id);
 // What the browser test reads: frames received and the pose's lag behind DDS (ms): the time the
 // page shows a pose minus the sensor sample's source time (same host clock).
 const stats = {
-  frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null, jsMs: [],
+  frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null, jsMs: [], chartMs: [],
 };
 window.consoleStats = stats;
 
@@ -299,7 +300,9 @@ function pushChart(chart, values) {
   });
 }
 let lastChartDraw = 0;
+let chartFrame = 0;
 function updateCharts(f) {
+  if (++chartFrame % 2) return;
   if (f.pose_error) pushChart(charts.error, [f.pose_error.translation_um, f.pose_error.rotation_arcsec]);
   if (f.sensors) {
     if (!homeSensorLengths) homeSensorLengths = f.sensors.length_m.slice();
@@ -310,7 +313,12 @@ function updateCharts(f) {
   const t = nowMs();
   if (t - lastChartDraw >= CHART_PERIOD_MS) {
     lastChartDraw = t;
-    for (const c of Object.values(charts)) if (c) c.update('none');
+    // After this frame's numbers are shown, outside the message's handling.
+    setTimeout(() => {
+      const t0 = performance.now();
+      for (const c of Object.values(charts)) if (c) c.update('none');
+      stats.chartMs.push(performance.now() - t0);
+    }, 0);
   }
 }
 
@@ -366,7 +374,8 @@ function onFrame(f) {
   updateCharts(f);
   drawView(f);
   if (f.pose && f.pose.source_time_ns) {
-    const lag = nowMs() - f.pose.source_time_ns / 1e6;
+    // Date.now(): the wall clock itself (performance.timeOrigin + now() drifts from it).
+    const lag = Date.now() - f.pose.source_time_ns / 1e6;
     stats.lastLagMs = lag;
     stats.lags.push(lag);
     if (stats.lags.length > 100000) stats.lags.shift();

@@ -227,7 +227,9 @@ def main():
                    "all_frames": len(lags), "all_lag_p50_ms": round(percentile(lags, 50), 2),
                    "all_lag_max_ms": round(max(lags), 2),
                    "js_per_frame_p50_ms": round(percentile(js, 50), 2),
-                   "js_per_frame_max_ms": round(max(js), 2), "renderer": s["renderer"]}
+                   "js_per_frame_max_ms": round(max(js), 2),
+                   "chart_redraw_p50_ms": round(percentile(s["chartMs"], 50), 2),
+                   "renderer": s["renderer"]}
         shot = os.path.join(args.out, "console.png")
         driver.save_screenshot(shot)
         log(f"screenshot {shot}")

@@ -39,3 +39,4 @@ hexapod_bench_subcommand(two_hosts.cpp HEXAPOD_BENCH_TWO_HOSTS)
 hexapod_bench_subcommand(security.cpp HEXAPOD_BENCH_SECURITY LIBS hexapod::dds hexapod::config)
 target_compile_definitions(hexapod-bench PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEXAPOD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(hexapod-bench hexapod-console)  # realtime --console

@@ -40,7 +40,18 @@ dds::NodeOptions clientNode(int domain, const std::string& profile_file,
 
 Client::Client(int domain, const std::string& profile_file, std::string sender,
                std::optional<security::IdentityFiles> security)
-    : sender_(std::move(sender)), node_(clientNode(domain, profile_file, std::move(security))) {
+    : sender_(std::move(sender)),
+      owned_node_(
+          std::make_unique<dds::Node>(clientNode(domain, profile_file, std::move(security)))),
+      node_(*owned_node_) {
+  createEndpoints();
+}
+
+Client::Client(dds::Node& node, std::string sender) : sender_(std::move(sender)), node_(node) {
+  createEndpoints();
+}
+
+void Client::createEndpoints() {
   cmd_out_ = node_.writer<msg::HexapodCommand>(dds::topic::kHexapodCommand, dds::qos::kCommand);
   track_out_ = node_.writer<msg::TrackTarget>(dds::topic::kTrackTarget, dds::qos::kCommand);
   ack_in_ =

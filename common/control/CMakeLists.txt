@@ -11,6 +11,7 @@ add_library(hexapod_control
   src/estimator.cpp
   src/loop_checks.cpp
   src/sensor_cross_check.cpp
+  src/telescope_follower.cpp
 )
 add_library(hexapod::control ALIAS hexapod_control)
 target_include_directories(hexapod_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

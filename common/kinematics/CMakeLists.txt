@@ -10,6 +10,7 @@ add_library(hexapod_kinematics
   src/validate.cpp
   src/wrench.cpp
   src/statics.cpp
+  src/environment.cpp
 )
 add_library(hexapod::kinematics ALIAS hexapod_kinematics)
 target_include_directories(hexapod_kinematics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,6 +4,7 @@ add_library(hexapod_plant
   src/plant.cpp
   src/example.cpp
   src/brake_bound.cpp
+  src/wind.cpp
 )
 add_library(hexapod::plant ALIAS hexapod_plant)
 target_include_directories(hexapod_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

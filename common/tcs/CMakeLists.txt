@@ -10,6 +10,7 @@ add_library(hexapod_tcs
   src/planner_config.cpp
   src/command_log.cpp
   src/planner_cycle.cpp
+  src/compensation.cpp
 )
 add_library(hexapod::tcs ALIAS hexapod_tcs)
 target_include_directories(hexapod_tcs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -28,6 +28,9 @@ hexapod_bench_subcommand(trajectory.cpp HEXAPOD_BENCH_TRAJECTORY PIECES trajecto
   hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::config)
 hexapod_bench_subcommand(recorder.cpp HEXAPOD_BENCH_RECORDER PIECES recorder_burst.cpp process.cpp
   LIBS hexapod::telemetry hexapod::idl fastrtps)
+# Issue 17: slew, thermal ramp, wind, compensation, Cramer-Rao bound (docs/precision.md).
+hexapod_bench_subcommand(precision.cpp HEXAPOD_BENCH_PRECISION LIBS
+  hexapod::kinematics hexapod::control hexapod::plant hexapod::tcs hexapod::trajectory hexapod::config)
 hexapod_cli_docs(hexapod-bench)
 # Issue 13's fault matrix on the running system (faults/: runner, observer, measurement, fuzzer).
 hexapod_bench_subcommand(faults/faults.cpp HEXAPOD_BENCH_FAULTS PIECES faults/scenarios.cpp

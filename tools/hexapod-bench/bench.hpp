@@ -27,5 +27,6 @@ Run addTrajectory(CLI::App& bench);  // trajectory.cpp
 Run addRecorder(CLI::App& bench);    // recorder.cpp
 Run addFaults(CLI::App& bench);      // faults/faults.cpp
 Run addTwoHosts(CLI::App& bench);    // two_hosts.cpp
+Run addPrecision(CLI::App& bench);   // precision.cpp
 
 }  // namespace hexapod::bench

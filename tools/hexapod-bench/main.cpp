@@ -51,6 +51,9 @@ const std::vector<Add>& subcommands() {
 #ifdef HEXAPOD_BENCH_TWO_HOSTS
       &hexapod::bench::addTwoHosts,
 #endif
+#ifdef HEXAPOD_BENCH_PRECISION
+      &hexapod::bench::addPrecision,
+#endif
   };
   return table;
 }

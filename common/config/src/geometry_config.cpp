@@ -278,6 +278,48 @@ HexapodGeometry geometryFromMessage(const pbc::HexapodGeometry& m,
   c.require(m.has_sensor_noise_m(), "sensor_noise_m");
   g.sensor_noise = c.finite(m.sensor_noise_m(), "sensor_noise_m");
   c.check(g.sensor_noise >= 0, "sensor_noise_m", "must be >= 0, got " + num(g.sensor_noise));
+
+  if (m.has_thermal()) {
+    const auto& t = m.thermal();
+    c.require(t.has_reference_temperature_k(), "thermal.reference_temperature_k");
+    g.thermal.reference_temperature =
+        c.positive(t.reference_temperature_k(), "thermal.reference_temperature_k");
+    auto coefficient = [&](double a, const std::string& f) {
+      c.finite(a, "thermal." + f);
+      c.check(std::abs(a) < 1e-3, "thermal." + f, "must be within +-1e-3 1/K, got " + num(a));
+      return a;
+    };
+    g.thermal.actuator_expansion =
+        coefficient(t.actuator_expansion_per_k(), "actuator_expansion_per_k");
+    g.thermal.structure_expansion =
+        coefficient(t.structure_expansion_per_k(), "structure_expansion_per_k");
+    g.thermal.sensor_mount_expansion =
+        coefficient(t.sensor_mount_expansion_per_k(), "sensor_mount_expansion_per_k");
+    g.thermal.sensor_bar_expansion =
+        coefficient(t.sensor_bar_expansion_per_k(), "sensor_bar_expansion_per_k");
+    g.thermal.temperature_error = c.finite(t.temperature_error_k(), "thermal.temperature_error_k");
+    c.check(g.thermal.temperature_error >= 0, "thermal.temperature_error_k",
+            "must be >= 0, got " + num(g.thermal.temperature_error));
+  }
+  if (m.has_wind()) {
+    const auto& w = m.wind();
+    const Eigen::Vector3d f = c.vec(w.force_rms_n(), "wind.force_rms_n");
+    const Eigen::Vector3d q = c.vec(w.torque_rms_n_m(), "wind.torque_rms_n_m");
+    c.check((f.array() >= 0).all(), "wind.force_rms_n", "each component must be >= 0");
+    c.check((q.array() >= 0).all(), "wind.torque_rms_n_m", "each component must be >= 0");
+    g.wind.force_rms = f;
+    g.wind.torque_rms = q;
+    if (w.has_mean_speed_m_per_s())
+      g.wind.mean_speed = c.positive(w.mean_speed_m_per_s(), "wind.mean_speed_m_per_s");
+    if (w.has_length_scale_m())
+      g.wind.length_scale = c.positive(w.length_scale_m(), "wind.length_scale_m");
+    if (w.has_min_frequency_hz())
+      g.wind.min_frequency = c.positive(w.min_frequency_hz(), "wind.min_frequency_hz");
+    if (w.has_max_frequency_hz())
+      g.wind.max_frequency = c.positive(w.max_frequency_hz(), "wind.max_frequency_hz");
+    c.check(g.wind.max_frequency > g.wind.min_frequency, "wind.max_frequency_hz",
+            "must be > min_frequency_hz (" + num(g.wind.min_frequency) + " Hz)");
+  }
   return g;
 }
 

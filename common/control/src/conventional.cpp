@@ -19,6 +19,12 @@ void validate(const ConventionalParams& p) {
   detail::requirePositive(p.setpoint_timeout, "ConventionalParams.setpoint_timeout (s)");
   detail::requirePositive(p.max_following_error, "ConventionalParams.max_following_error (m)");
   detail::requirePositive(p.nominal_dt, "ConventionalParams.nominal_dt (s)");
+  if (p.compliance.enabled) {
+    detail::requirePositive(p.compliance.nominal_stiffness,
+                            "ConventionalParams.compliance.nominal_stiffness (N/m)");
+    if (!p.compliance.zero_load.allFinite())
+      throw std::invalid_argument("ConventionalParams.compliance.zero_load (N) must be finite");
+  }
 }
 
 ConventionalController::ConventionalController(const ConventionalParams& params)
@@ -46,7 +52,15 @@ FaultCode ConventionalController::check(const ConventionalInput& in) const noexc
 
 const ActuatorCommand& ConventionalController::update(const ConventionalInput& in) noexcept {
   const FaultCode f = check(in);
-  if (f == FaultCode::None) desired_ = legLengths(params_.actuators, in.desired_pose);
+  if (f == FaultCode::None) {
+    desired_ = legLengths(params_.actuators, in.desired_pose);
+    if (params_.compliance.enabled) {
+      Vector6d load;
+      if (detail::gravityFeedForward(true, params_.actuators, in.desired_pose, params_.payload,
+                                     params_.gravity, load))
+        desired_ += (load - params_.compliance.zero_load) / params_.compliance.nominal_stiffness;
+    }
+  }
   if (life_.state() != ControllerState::Enabled) {
     if (f == FaultCode::None) {
       Vector6d ff;

@@ -21,6 +21,11 @@ void validate(const EstimatorParams& p) {
     throw std::invalid_argument("EstimatorParams.max_position_uncertainty (m) must be >= 0");
   if (!(p.sensor_noise >= 0) || !std::isfinite(p.sensor_noise))
     throw std::invalid_argument("EstimatorParams.sensor_noise (m) must be >= 0");
+  try {
+    validate(p.thermal);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("EstimatorParams.thermal: ") + e.what());
+  }
 }
 
 namespace {
@@ -73,7 +78,13 @@ void PoseEstimator::setReason(EstimateReason code, int channel, int status, FkEr
   }
 }
 
-const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths,
+void PoseEstimator::setTemperatures(const Vector6d& bars, double structure) noexcept {
+  have_temperatures_ = bars.allFinite() && std::isfinite(structure);
+  bar_temperatures_ = bars;
+  structure_temperature_ = structure;
+}
+
+const PoseEstimate& PoseEstimator::estimate(const Vector6d& measured,
                                             const std::array<int, 6>& status) {
   PoseEstimate& o = out_;
   o.valid = false;
@@ -87,10 +98,16 @@ const PoseEstimate& PoseEstimator::estimate(const Vector6d& lengths,
       return o;  // keep the prior: a dropped channel does not make the last pose wrong
     }
   }
-  if (!lengths.allFinite()) {
+  if (!measured.allFinite()) {
     setReason(EstimateReason::LengthsNotFinite);
     return o;
   }
+  corrected_ = measured;
+  if (have_temperatures_)
+    correctSensorLengths(params_.thermal, params_.sensors.legs,
+                         prior_ ? *prior_ : params_.workspace.home, bar_temperatures_,
+                         structure_temperature_, corrected_);
+  const Vector6d& lengths = corrected_;
   const bool tracked = prior_.has_value();
   const FkResult r = fk_.solve(lengths, prior_);
   if (!r.ok()) {

@@ -67,13 +67,23 @@ void validate(const PlantParams& p) {
         std::to_string(p.substep * omega) + " > 1");
   if (!p.initial_pose.position.allFinite() || !p.initial_pose.rotation.coeffs().allFinite())
     throw std::invalid_argument("PlantParams.initial_pose not finite");
+  try {
+    validate(p.thermal);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("PlantParams.thermal: ") + e.what());
+  }
 }
 
 Plant::Plant(const PlantParams& params)
     : params_(params),
       gravity_(gravityAtElevation(params.elevation, params.g0)),
+      elevation_(params.elevation),
+      temperatures_(Temperatures::uniform(params.thermal.reference_temperature)),
+      act_(params.actuators),
+      sen_(params.sensors),
       rng_(params.sensor.seed) {
   validate(params_);
+  home_lengths_ = legLengths(params_.actuators, params_.initial_pose);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n = 0; n < 6; ++n) systematic_(n) = params_.sensor.systematic_half_range * u(rng_);
   reset(params_.initial_pose);
@@ -91,7 +101,7 @@ Vector6d Plant::holdingForces(const Pose& pose) const {
   Vector6d w;  // gravity wrench [force; moment about the platform origin]
   w.head<3>() = m.mass * gravity_;
   w.tail<3>() = (pose.rotation * m.com_platform).cross(m.mass * gravity_);
-  const Matrix6d J = lengthJacobian(params_.actuators, pose);
+  const Matrix6d J = lengthJacobian(act_, pose);
   return J.transpose().partialPivLu().solve(-w);
 }
 
@@ -101,8 +111,8 @@ void Plant::reset(const Pose& pose) {
   x_.segment<3>(kC) = p.toBase(params_.payload.com_platform);
   x_.segment<4>(kQ) << p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z();
   const Vector6d f = holdingForces(p);
-  const Vector6d L = legLengths(params_.actuators, p);
-  x_.segment<6>(kXm) = L + f / params_.actuator.stiffness;
+  const Vector6d L = legLengths(act_, p);
+  x_.segment<6>(kXm) = L + f / params_.actuator.stiffness - growth_;
   x_.segment<6>(kFm) = f;
 }
 
@@ -110,8 +120,8 @@ void Plant::legState(const State& x, Vector6d& length, Vector6d& rate) const {
   const Pose p = poseOf(x);
   const Eigen::Vector3d c = x.segment<3>(kC), v = x.segment<3>(kV), w = x.segment<3>(kW);
   for (int n = 0; n < 6; ++n) {
-    const Eigen::Vector3d r = p.toBase(params_.actuators.platform[n]);
-    const Eigen::Vector3d lv = r - params_.actuators.base[n];
+    const Eigen::Vector3d r = p.toBase(act_.platform[n]);
+    const Eigen::Vector3d lv = r - act_.base[n];
     length(n) = lv.norm();
     rate(n) = lv.dot(v + w.cross(r - c)) / length(n);
   }
@@ -124,16 +134,16 @@ Plant::State Plant::derivative(const State& x, const Vector6d& command) const {
   const Eigen::Matrix3d R = p.R();
   const Eigen::Vector3d c = x.segment<3>(kC), v = x.segment<3>(kV), w = x.segment<3>(kW);
   State dx = State::Zero();
-  Eigen::Vector3d force = m.mass * gravity_;
-  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // about the COM
+  Eigen::Vector3d force = m.mass * gravity_ + disturbance_.head<3>();
+  Eigen::Vector3d torque = disturbance_.tail<3>();  // about the COM
   for (int n = 0; n < 6; ++n) {
-    const Eigen::Vector3d r = R * params_.actuators.platform[n] + p.position;
-    const Eigen::Vector3d lv = r - params_.actuators.base[n];
+    const Eigen::Vector3d r = R * act_.platform[n] + p.position;
+    const Eigen::Vector3d lv = r - act_.base[n];
     const double L = lv.norm();
     const Eigen::Vector3d u = lv / L;
     const double Ldot = u.dot(v + w.cross(r - c));
     const double xm = x(kXm + n), vm = x(kVm + n), fm = x(kFm + n);
-    const double f_leg = a.stiffness * (xm - L) + a.damping * (vm - Ldot);
+    const double f_leg = a.stiffness * (xm + growth_(n) - L) + a.damping * (vm - Ldot);
     force += f_leg * u;
     torque += (r - c).cross(f_leg * u);
     // Servo: first-order lag towards the saturated command.
@@ -175,6 +185,32 @@ void Plant::step(const Vector6d& force_command, double dt) {
   time_ += dt;
 }
 
+void Plant::setElevation(double elevation) {
+  if (!std::isfinite(elevation)) return;
+  elevation_ = elevation;
+  gravity_ = gravityAtElevation(elevation, params_.g0);
+}
+
+void Plant::setTemperatures(const Temperatures& t) {
+  if (!t.actuators.allFinite() || !t.sensor_bars.allFinite() || !std::isfinite(t.structure))
+    return;
+  temperatures_ = t;
+  const ThermalModel& m = params_.thermal;
+  const double ds = t.structure - m.reference_temperature;
+  const double s = 1.0 + m.structure_expansion * ds;
+  act_ = scaleJointRadii(params_.actuators, s, s);
+  const double ms = 1.0 + m.sensor_mount_expansion * ds;
+  sen_ = scaleJointRadii(params_.sensors, ms, ms);
+  for (int n = 0; n < 6; ++n) {
+    growth_(n) = m.actuator_expansion * home_lengths_(n) * (t.actuators(n) - m.reference_temperature);
+    bar_scale_(n) = 1.0 - m.sensor_bar_expansion * (t.sensor_bars(n) - m.reference_temperature);
+  }
+}
+
+void Plant::setDisturbance(const Vector6d& wrench) {
+  disturbance_ = wrench.allFinite() ? wrench : Vector6d::Zero();
+}
+
 void Plant::setBrake(bool engaged) {
   brake_ = engaged;
   if (engaged) x_.segment<6>(kVm).setZero();
@@ -191,9 +227,9 @@ Vector6d Plant::trueTwist() const {
   return t;
 }
 
-Vector6d Plant::actuatorLengths() const { return legLengths(params_.actuators, truePose()); }
+Vector6d Plant::actuatorLengths() const { return legLengths(act_, truePose()); }
 
-Vector6d Plant::trueSensorLengths() const { return legLengths(params_.sensors, truePose()); }
+Vector6d Plant::trueSensorLengths() const { return legLengths(sen_, truePose()); }
 
 Vector6d Plant::motorPositions() const {
   Vector6d m;
@@ -205,7 +241,8 @@ Vector6d Plant::legForces() const {
   Vector6d L, Ldot;
   legState(x_, L, Ldot);
   const ActuatorParams& a = params_.actuator;
-  return a.stiffness * (x_.segment<6>(kXm) - L) + a.damping * (x_.segment<6>(kVm) - Ldot);
+  return a.stiffness * (x_.segment<6>(kXm) + growth_ - L) +
+         a.damping * (x_.segment<6>(kVm) - Ldot);
 }
 
 Vector6d Plant::driveForces() const {
@@ -235,9 +272,9 @@ double Plant::energy() const {
   const Eigen::Vector3d v = x_.segment<3>(kV), w = x_.segment<3>(kW);
   double e = 0.5 * m.mass * v.squaredNorm() + 0.5 * w.dot(R * m.inertia_com * R.transpose() * w);
   e -= m.mass * gravity_.dot(x_.segment<3>(kC));
-  const Vector6d L = legLengths(params_.actuators, p);
+  const Vector6d L = legLengths(act_, p);
   for (int n = 0; n < 6; ++n) {
-    const double s = x_(kXm + n) - L(n);
+    const double s = x_(kXm + n) + growth_(n) - L(n);
     e += 0.5 * params_.actuator.stiffness * s * s;
     e += 0.5 * params_.actuator.reflected_mass * x_(kVm + n) * x_(kVm + n);
   }
@@ -251,7 +288,7 @@ SensorReading Plant::readSensors() {
   const Vector6d truth = trueSensorLengths();
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int n = 0; n < 6; ++n) {
-    double v = truth(n) + systematic_(n);
+    double v = truth(n) * bar_scale_(n) + systematic_(n);
     if (params_.sensor.noise_sigma > 0) v += params_.sensor.noise_sigma * noise(rng_);
     v = quantise(v + jump_(n), params_.sensor.resolution);
     r.status[n] = kStatusOk;
@@ -285,7 +322,7 @@ void Plant::injectSensorFault(int channel, SensorFault fault, double value) {
   if (fault == SensorFault::Stuck) {
     const Vector6d truth = trueSensorLengths();
     stuck_value_(channel) =
-        quantise(truth(channel) + systematic_(channel) + jump_(channel), params_.sensor.resolution);
+        quantise(truth(channel) * bar_scale_(channel) + systematic_(channel) + jump_(channel), params_.sensor.resolution);
   }
   jump_(channel) = fault == SensorFault::Jump ? value : 0.0;
   noise_(channel) = fault == SensorFault::Noise ? value : 0.0;

@@ -11,6 +11,17 @@
 
 namespace hexapod::control {
 
+/// The standard compliance correction of a conventional hexapod: each actuator's length
+/// target gets (f - zero_load) / nominal_stiffness added, f the modelled gravity load of the
+/// leg at the desired pose (the feed-forward), so the motor position that leaves the leg at
+/// its IK length under load is commanded. zero_load: the leg forces when the encoder zeros
+/// were calibrated (under load); nominal_stiffness is the model's k, known to some percent.
+struct ComplianceCorrection {
+  bool enabled = false;
+  double nominal_stiffness = 2e8;           ///< N/m
+  Vector6d zero_load = Vector6d::Zero();    ///< N, leg forces at the zero calibration
+};
+
 struct ConventionalParams {
   LegSet actuators;
   Payload payload;
@@ -23,6 +34,7 @@ struct ConventionalParams {
   double setpoint_timeout = 20e-3;                 ///< s
   double max_following_error = 2e-3;               ///< m
   double nominal_dt = 1e-3;                        ///< s
+  ComplianceCorrection compliance;                 ///< off by default (the plain baseline)
 };
 
 void validate(const ConventionalParams& p);
@@ -48,6 +60,10 @@ class ConventionalController : public LawLifecycle<ConventionalController> {
   const Vector6d& lengthError() const noexcept { return error_; }
   const Vector6d& feedForward() const noexcept { return feed_forward_; }
   const ConventionalParams& params() const noexcept { return params_; }
+  /// As DecoupledController::setGravity (the feed-forward and the compliance correction).
+  void setGravity(const Eigen::Vector3d& g) noexcept {
+    if (g.allFinite()) params_.gravity = g;
+  }
 
  private:
   FaultCode check(const ConventionalInput& in) const noexcept;

@@ -87,6 +87,11 @@ class DecoupledController : public LawLifecycle<DecoupledController> {
   const Vector6d& lengthError() const noexcept { return error_; }      ///< m
   std::uint8_t forceLimitedMask() const noexcept { return limited_; }  ///< bit n: clamped
   const DecoupledParams& params() const noexcept { return params_; }
+  /// The gravity of the feed-forward from now on (m/s^2, base frame; e.g. from the live
+  /// elevation through TelescopeFollower). A non-finite vector is ignored. Allocation-free.
+  void setGravity(const Eigen::Vector3d& g) noexcept {
+    if (g.allFinite()) params_.gravity = g;
+  }
 
  private:
   friend class LawLifecycle<DecoupledController>;

@@ -5,6 +5,7 @@
 // and the pose uncertainty (sensor noise x ||J^-1||) meets the required accuracy. So with the
 // paper's `similar` layout at home (singular) it refuses to report a trustworthy pose, and the
 // controller, which faults on an invalid pose, cannot enable there.
+#include "hexapod/kinematics/environment.hpp"
 #include "hexapod/kinematics/forward.hpp"
 
 #include <optional>
@@ -18,6 +19,9 @@ struct EstimatorParams {
   double max_residual = 1e-6;           ///< m, max_n |L_n(pose) - measured_n|
   double max_condition = 100;           ///< cond(sensor length Jacobian)
   double max_position_uncertainty = 0;  ///< m; 0: no check
+  /// Expansion coefficients of the sensor bars and mounts (geometry file `thermal`): used
+  /// once measured temperatures are given (setTemperatures).
+  ThermalModel thermal;
 };
 /// Throws std::invalid_argument naming the field.
 void validate(const EstimatorParams& p);
@@ -65,6 +69,15 @@ class PoseEstimator {
   /// after a failure) a global solve.
   const PoseEstimate& estimate(const Vector6d& lengths, const std::array<int, 6>& channel_status);
   bool hasPrior() const noexcept { return prior_.has_value(); }
+  /// Measured temperatures (K) of the six sensor bars and of the structure (the sensor
+  /// mounts): from now on each reading is corrected for them before FK
+  /// (hexapod::correctSensorLengths). Non-finite values: the correction stops.
+  void setTemperatures(const Vector6d& bars, double structure) noexcept;
+  void clearTemperatures() noexcept { have_temperatures_ = false; }
+  bool correcting() const noexcept { return have_temperatures_; }
+  /// The last sample's lengths as FK used them (thermally corrected when correcting()): what
+  /// the nominal geometry shows; the decoupled law closes its loop on these.
+  const Vector6d& correctedLengths() const noexcept { return corrected_; }
   const PoseEstimate& last() const noexcept { return out_; }
 
  private:
@@ -74,6 +87,10 @@ class PoseEstimator {
   ForwardKinematics fk_;
   std::optional<Pose> prior_;
   PoseEstimate out_;
+  bool have_temperatures_ = false;
+  Vector6d corrected_ = Vector6d::Zero();
+  Vector6d bar_temperatures_ = Vector6d::Zero();
+  double structure_temperature_ = 0;
 };
 
 }  // namespace hexapod::control

@@ -3,6 +3,7 @@
 // workspace, stiffness, sensor noise. Plain structs (Eigen only) so that every math library
 // can take one; common/config fills it from the geometry file (geometry.proto) and validates
 // it there, with file:line:field errors.
+#include "hexapod/kinematics/environment.hpp"
 #include "hexapod/kinematics/forward.hpp"
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
@@ -50,6 +51,8 @@ struct HexapodGeometry {
   double actuator_axial_stiffness = 0;  ///< N/m per leg
   double sensor_axial_stiffness = 0;    ///< N/m per leg (0: not given)
   double sensor_noise = 0;              ///< m, 1 sigma per sensor reading
+  ThermalModel thermal;                 ///< expansion coefficients (all 0 when not given)
+  WindSpectrum wind;                    ///< wind on the payload (off when not given)
 };
 
 }  // namespace hexapod

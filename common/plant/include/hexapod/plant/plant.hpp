@@ -4,8 +4,12 @@
 // screw (reflected mass, viscous + smoothed Coulomb friction, optional brake) -> series
 // compliance (spring + damper) -> leg. The motor encoder reads the motor side of the spring,
 // so under load it differs from the actuator (joint-to-joint) length by F/k. Sensors:
-// quantisation, white noise, per-channel systematic error, fault injection.
+// quantisation, white noise, per-channel systematic error, fault injection. The telescope
+// around it: a time-varying elevation (gravity direction), thermal growth of actuators,
+// structure, sensor mounts and bars (hexapod::ThermalModel), and an external wrench on the
+// payload (wind, plant/wind.hpp); docs/precision.md.
 // Integrated by fixed-step RK4 substeps inside each step(). See docs/control.md.
+#include "hexapod/kinematics/environment.hpp"
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/kinematics/statics.hpp"
@@ -46,6 +50,9 @@ struct PlantParams {
   SensorParams sensor;
   double substep = 5e-5;  ///< s, internal RK4 step (20 kHz)
   Pose initial_pose;      ///< the plant starts at rest here, legs loaded statically
+  /// Expansion coefficients (all 0: no growth). The plant starts with every part at
+  /// thermal.reference_temperature; setTemperatures() changes them.
+  ThermalModel thermal;
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -96,6 +103,24 @@ class Plant {
   /// at most params.substep. Non-finite commands are treated as zero.
   void step(const Vector6d& force_command, double dt);
 
+  /// Telescope elevation (rad): turns gravity in the base frame (gravityAtElevation). The
+  /// telescope's own rotation rate is neglected (docs/precision.md).
+  void setElevation(double elevation);
+  double elevation() const { return elevation_; }
+  /// Temperatures of the parts (K): actuator natural lengths, actuator-joint radii, sensor
+  /// mount radii and bar readings follow (params().thermal). Non-finite values are ignored.
+  void setTemperatures(const Temperatures& t);
+  const Temperatures& temperatures() const { return temperatures_; }
+  /// External wrench on the payload, base frame: [force on the COM (N); torque about the COM
+  /// (N m)], held until changed (zero-order hold over step()).
+  void setDisturbance(const Vector6d& wrench);
+  const Vector6d& disturbance() const { return disturbance_; }
+  /// m, the thermal growth of each actuator's natural length (the encoders do not see it).
+  const Vector6d& actuatorGrowth() const { return growth_; }
+  /// The leg sets as they are now (thermally deformed joints).
+  const LegSet& actuatorLegs() const { return act_; }
+  const LegSet& sensorLegs() const { return sen_; }
+
   /// Brake on: the motors are locked (motor velocity zero, position held); the command is
   /// ignored while engaged.
   void setBrake(bool engaged);
@@ -107,7 +132,7 @@ class Plant {
   Vector6d motorPositions() const;
   /// True joint-to-joint actuator lengths.
   Vector6d actuatorLengths() const;
-  /// True sensor lengths (no quantisation, noise or error).
+  /// True sensor lengths, joint to joint (no bar growth, quantisation, noise or error).
   Vector6d trueSensorLengths() const;
   /// Leg forces through the series springs (N, + compression).
   Vector6d legForces() const;
@@ -146,6 +171,13 @@ class Plant {
 
   PlantParams params_;
   Eigen::Vector3d gravity_;
+  double elevation_ = 0;
+  Temperatures temperatures_;
+  LegSet act_, sen_;                       // the joints now (thermal growth)
+  Vector6d home_lengths_ = Vector6d::Zero();  // actuators at home, nominal (for the growth)
+  Vector6d growth_ = Vector6d::Zero();        // m, natural-length growth of each actuator
+  Vector6d bar_scale_ = Vector6d::Ones();     // reading / length of each sensor bar
+  Vector6d disturbance_ = Vector6d::Zero();
   State x_;
   double time_ = 0;
   bool brake_ = false;

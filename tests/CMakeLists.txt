@@ -2,7 +2,7 @@
 foreach(dir
     unit/support unit/cli unit/kinematics unit/design unit/config unit/control unit/trajectory unit/tcs unit/plant
     unit/telemetry unit/services unit/io unit/hexapodctl unit/bench unit/run integration integration/recorder
-    faults package security)
+    faults package security precision)
   hexapod_add_subdirectory(tests/${dir})
 endforeach()
 

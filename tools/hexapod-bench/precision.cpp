@@ -168,6 +168,11 @@ struct Result {
 };
 
 struct Bench {
+  // The laws' gains (the tuning sweep sets them, tune()): decoupled inertia-weighted PID
+  // (crossover, PI zeros, rad/s); conventional PID on motor-encoder lengths (kd N s/m, PI
+  // zeros rad/s). Start: closed-loop's values.
+  double dec_bandwidth = 100.0, dec_zero = 20.0;
+  double conv_kd = 1e5, conv_zero = 4.0;
   HexapodGeometry g;
   trajectory::UserFrame frame;
   tcs::CompensationParams compensation;
@@ -191,13 +196,6 @@ tcs::CompensationParams exampleCompensation(double reference_temperature) {
   c.axes[3].elevation = {20e-6, -12e-6, 0, 0, 0};
   return c;
 }
-
-// --- The laws' tuning (the same for every profile) ----------------------------------------
-// Decoupled: inertia-weighted PID, crossover 100 rad/s, PI zeros 20 rad/s (closed-loop's).
-// Conventional (both): PID on motor-encoder lengths, kd 1e5 N s/m, zeros 4 rad/s
-// (closed-loop's; above ~1.5e5 N s/m it goes unstable at 1 kHz). `--tune` sweeps both.
-double g_dec_bandwidth = 100.0, g_dec_zero = 20.0;
-double g_conv_kd = 1e5, g_conv_zero = 4.0;
 
 Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace = true) {
   const HexapodGeometry& g = b.g;
@@ -240,7 +238,7 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
   dp.payload = g.payload;
   dp.gravity = sim.gravity();
   dp.inertia_weighting = true;
-  dp.pid = control::pidFromBandwidth(g_dec_bandwidth, g_dec_zero, 10.0);
+  dp.pid = control::pidFromBandwidth(b.dec_bandwidth, b.dec_zero, 10.0);
   dp.force_limit.setConstant(pp.actuator.force_limit);
   dp.max_following_error = 2e-3;
   dp.sensor_timeout = dp.setpoint_timeout = (v.delay + 2) * kDt;
@@ -250,7 +248,7 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
   cp.actuators = g.actuators;
   cp.payload = g.payload;
   cp.gravity = sim.gravity();
-  cp.pid = control::pidFromBandwidth(g_conv_kd, g_conv_zero, 2e4);
+  cp.pid = control::pidFromBandwidth(b.conv_kd, b.conv_zero, 2e4);
   cp.force_limit.setConstant(pp.actuator.force_limit);
   cp.max_following_error = 2e-3;
   // Zero calibrated under load: at home, at the zenith, at the reference temperature, the
@@ -600,6 +598,57 @@ std::string plotScript() {
   return {};
 }
 
+// --- Tuning: the same sweep for both laws -----------------------------------------------
+// Each law gets the same grid (0.5-2 x its starting gain x PI zeros 4-40 rad/s) on the wind
+// profile at 45 deg; a point counts only if neither it nor the same point with one more cycle
+// of delay faults and the two rms are within a factor 2 (a delay margin: a loop near its
+// limit changes a lot with one cycle); the lower worse-of-the-two rms wins.
+struct TunePoint {
+  double gain, zero, rms_um, rms_delayed_um;
+  bool ok;
+};
+
+std::vector<TunePoint> tune(Bench& b, Law law, bool short_profile) {
+  Profile p;
+  p.name = "tune";
+  p.duration = short_profile ? 3.0 : 10.0;
+  p.settle = short_profile ? 2.0 : 3.0;
+  p.elevation = [](double) { return 45 * kDeg; };
+  p.wind = true;
+  // 0.5, 1, 1.5 and 2 x each law's starting gain (--short: 1 and 2 x; zeros 10-40).
+  const double start = law == Law::Decoupled ? 100.0 : 1e5;
+  const std::vector<double> scales = short_profile ? std::vector<double>{1, 2}
+                                                   : std::vector<double>{0.5, 1, 1.5, 2};
+  const std::vector<double> zeros =
+      short_profile ? std::vector<double>{10, 20, 40} : std::vector<double>{4, 10, 20, 40};
+  std::vector<double> gains;
+  for (double sc : scales) gains.push_back(sc * start);
+  std::vector<TunePoint> out;
+  const TunePoint* best = nullptr;
+  for (double gn : gains)
+    for (double z : zeros) {
+      if (law == Law::Decoupled && z >= 0.5 * gn) continue;
+      Bench t = b;
+      (law == Law::Decoupled ? t.dec_bandwidth : t.conv_kd) = gn;
+      (law == Law::Decoupled ? t.dec_zero : t.conv_zero) = z;
+      const Variant v0{law, true, 1, 0, 0, "tune"}, v1{law, true, 1, 0, 1, "tune"};
+      const Result r0 = run(t, p, v0, false), r1 = run(t, p, v1, false);
+      const double a = r0.pos_fluct_rms_um, c = r1.pos_fluct_rms_um;
+      const bool ok = !r0.faulted && !r1.faulted && std::isfinite(a) && std::isfinite(c) &&
+                      std::max(a, c) <= 2 * std::min(a, c);
+      out.push_back({gn, z, a, c, ok});
+    }
+  // Score: the worse of the two runs.
+  auto score = [](const TunePoint& q) { return std::max(q.rms_um, q.rms_delayed_um); };
+  for (const TunePoint& q : out)
+    if (q.ok && (!best || score(q) < score(*best))) best = &q;
+  if (best) {
+    (law == Law::Decoupled ? b.dec_bandwidth : b.conv_kd) = best->gain;
+    (law == Law::Decoupled ? b.dec_zero : b.conv_zero) = best->zero;
+  }
+  return out;
+}
+
 /// Pose displacement (um, origin) that leg-length errors dl of the actuators cause at `pose`.
 double actuatorErrorUm(const HexapodGeometry& g, const Pose& pose, const Vector6d& dl) {
   const Matrix6d J = lengthJacobian(g.actuators, pose);
@@ -637,6 +686,25 @@ int runPrecision(const Options& o) {
   b.compensation = exampleCompensation(b.g.thermal.reference_temperature);
   const HexapodGeometry& g = b.g;
 
+  if (!o.quiet)
+    fmt::print("hexapod-bench precision: {} ({} kg), lockstep 1 kHz, TelescopeState 20 Hz{}\n",
+               g.source, g.payload.mass, o.short_profile ? ", SHORT profiles" : "");
+  const std::vector<TunePoint> tune_dec = tune(b, Law::Decoupled, o.short_profile);
+  const std::vector<TunePoint> tune_conv = tune(b, Law::Conventional, o.short_profile);
+  if (!o.quiet) {
+    fmt::print("  tuning (the same sweep for both: wind at 45 deg, {} s; ok = no fault and one "
+               "more cycle of delay changes the rms by at most 2x):\n",
+               o.short_profile ? 3 : 10);
+    for (const auto* set : {&tune_dec, &tune_conv}) {
+      const bool d = set == &tune_dec;
+      for (const TunePoint& q : *set)
+        fmt::print("    {:<13} {} {:>8.3g} {}  zeros {:>4} rad/s  wind rms {:>10.5f} um  "
+                   "+1 cycle {:>10.5f} um  {}\n",
+                   d ? "decoupled" : "conventional", d ? "crossover" : "kd", q.gain,
+                   d ? "rad/s" : "N s/m", q.zero, q.rms_um, q.rms_delayed_um,
+                   q.ok ? "ok" : "rejected");
+    }
+  }
   const Variant dec{Law::Decoupled, true, 1, 0, 0, "decoupled"};
   const Variant dec_unc{Law::Decoupled, false, 1, 0, 0, "decoupled_uncorrected"};
   const Variant conv{Law::Conventional, true, 1, 0, 0, "conventional"};
@@ -718,11 +786,9 @@ int runPrecision(const Options& o) {
   const double cc_wind = std::max(w_cl.pos_fluct_rms_um, w_ch.pos_fluct_rms_um);
 
   if (!o.quiet) {
-    fmt::print("hexapod-bench precision: {} ({} kg), lockstep 1 kHz, TelescopeState 20 Hz{}\n",
-               g.source, g.payload.mass, o.short_profile ? ", SHORT profiles" : "");
-    fmt::print("  laws: decoupled PID bandwidth {} rad/s zeros {} rad/s; conventional kd {:.3g} "
+    fmt::print("  laws as tuned: decoupled PID bandwidth {} rad/s zeros {} rad/s; conventional kd {:.3g} "
                "N s/m zeros {} rad/s; corrected conventional: k_nominal = (1 +- {}) k\n",
-               g_dec_bandwidth, g_dec_zero, g_conv_kd, g_conv_zero, o.stiffness_error);
+               b.dec_bandwidth, b.dec_zero, b.conv_kd, b.conv_zero, o.stiffness_error);
     fmt::print("\n  {:<13} {:<28} {:>11} {:>12} {:>11} {:>12} {:>10}  {}\n", "profile", "variant",
                "pos max um", "rot max urad", "pos rms um", "rot rms urad", "moving um", "state");
     for (const auto& r : all)

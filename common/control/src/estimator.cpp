@@ -109,7 +109,15 @@ const PoseEstimate& PoseEstimator::estimate(const Vector6d& measured,
                          structure_temperature_, corrected_);
   const Vector6d& lengths = corrected_;
   const bool tracked = prior_.has_value();
-  const FkResult r = fk_.solve(lengths, prior_);
+  FkResult r = fk_.solve(lengths, prior_);
+  if (have_temperatures_ && !tracked && r.ok()) {
+    // Global solve: the mounts' term was linearised about home; once more about the pose.
+    const Pose first = r.solutions[static_cast<std::size_t>(r.selected)].pose;
+    corrected_ = measured;
+    correctSensorLengths(params_.thermal, params_.sensors.legs, first, bar_temperatures_,
+                         structure_temperature_, corrected_);
+    r = fk_.solve(lengths, first);
+  }
   if (!r.ok()) {
     setReason(EstimateReason::ForwardKinematics, 0, 0, r.error);
     prior_.reset();

@@ -11,3 +11,8 @@ hexapod_add_test(NAME test_control_friction_ff SOURCES test_friction_feed_forwar
 # The no-trip case runs 222k plant samples: ~30 s here, several minutes under ASan (tools/test).
 hexapod_add_test(NAME test_control_cross_check SOURCES test_sensor_cross_check.cpp
   LIBS hexapod::control hexapod::plant hexapod::trajectory TIMEOUT 900)
+# Issue 17's control math (live elevation, thermal correction, corrected conventional law),
+# allocation-counted.
+hexapod_add_test(NAME test_control_precision SOURCES test_precision_control.cpp
+  LIBS hexapod::control hexapod::plant hexapod::tcs hexapod::test_allocation_counter
+  LABELS unit precision)

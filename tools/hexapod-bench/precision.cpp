@@ -128,9 +128,9 @@ struct Variant {
 /// What happens around the hexapod over one run (t from 0 at the start of the profile).
 struct Profile {
   std::string name;
-  double duration = 0;     // s, measured
-  double settle = 2.0;     // s, before t = 0 (not measured)
-  double measure_from = 0;  // s, errors counted from here
+  double duration = 0;                        // s, measured
+  double settle = 2.0;                        // s, before t = 0 (not measured)
+  double measure_from = 0;                    // s, errors counted from here
   std::function<double(double)> elevation;    // rad
   std::function<double(double)> temperature;  // K offset from the reference (all parts)
   bool wind = false;
@@ -139,7 +139,7 @@ struct Profile {
   /// they are ideal, as the other sensors.
   bool probe_errors = false;
   std::function<bool(double)> exposing;
-  std::function<int(double)> switch_at;  // compensation: +1 switch on, -1 off, 0 nothing
+  std::function<int(double)> switch_at;   // compensation: +1 switch on, -1 off, 0 nothing
   std::function<bool(double)> demand_at;  // compensation: a new TCS demand this cycle
 };
 
@@ -159,10 +159,10 @@ struct Result {
   bool faulted = false;
   std::string fault;
   // compensation figures
-  double comp_error_um_max = 0;   // applied vs the model at the true elevation / temperature
-  int exposure_steps = 0;         // cycles whose applied offset changed while exposing
-  double switch_step_um = 0;      // setpoint change in the cycle of a switch
-  double comp_tracking_um = 0;    // true pose vs demand + model (settled, not frozen)
+  double comp_error_um_max = 0;  // applied vs the model at the true elevation / temperature
+  int exposure_steps = 0;        // cycles whose applied offset changed while exposing
+  double switch_step_um = 0;     // setpoint change in the cycle of a switch
+  double comp_tracking_um = 0;   // true pose vs demand + model (settled, not frozen)
   double max_setpoint_step_um = 0;
   std::vector<Sample> trace;  // 10 Hz
 };
@@ -450,7 +450,8 @@ Profile compensationProfile(bool short_profile) {
   Profile p;
   p.name = "compensation";
   const double rate = 2 * kDeg, accel = 1 * kDeg;
-  const double e1 = short_profile ? 70 * kDeg : 20 * kDeg, e2 = short_profile ? 80 * kDeg : 50 * kDeg;
+  const double e1 = short_profile ? 70 * kDeg : 20 * kDeg,
+               e2 = short_profile ? 80 * kDeg : 50 * kDeg;
   const double t1 = 1.0 + slewDuration(90 * kDeg, e1, rate, accel) + 1.0;  // exposure start
   const double exp_len = short_profile ? 5.0 : 30.0;
   const double t_off = t1 + exp_len + 4.0, t_dem1 = t_off + 2.0, t_on = t_dem1 + 4.0,
@@ -563,11 +564,12 @@ void writeTraces(const std::string& dir, const std::vector<const Result*>& rs) {
        "applied_y_um,applied_z_um,model_x_um,model_y_um,model_z_um,exposing\n";
   for (const Result* r : rs)
     for (const Sample& s : r->trace)
-      f << fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
-                       "{:.6g},{}\n",
-                       r->profile, r->variant, s.t, s.elevation_deg, s.dtemp_k, s.pos_um,
-                       s.rot_urad, s.applied_um[0], s.applied_um[1], s.applied_um[2],
-                       s.model_um[0], s.model_um[1], s.model_um[2], s.exposing ? 1 : 0);
+      f << fmt::format(
+          "{},{},{:.3f},{:.5f},{:.5f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+          "{:.6g},{}\n",
+          r->profile, r->variant, s.t, s.elevation_deg, s.dtemp_k, s.pos_um, s.rot_urad,
+          s.applied_um[0], s.applied_um[1], s.applied_um[2], s.model_um[0], s.model_um[1],
+          s.model_um[2], s.exposing ? 1 : 0);
   if (!f) throw std::runtime_error("precision: cannot write " + dir + "/precision_traces.csv");
 }
 
@@ -592,8 +594,8 @@ std::string plotScript() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   const fs::path rel = "tools/hexapod-bench/precision_plot.py";
-  for (const fs::path& p : {fs::path(HEXAPOD_SOURCE_DIR) / rel, exe.parent_path() / ".." / ".." / rel,
-                            fs::path(rel)})
+  for (const fs::path& p :
+       {fs::path(HEXAPOD_SOURCE_DIR) / rel, exe.parent_path() / ".." / ".." / rel, fs::path(rel)})
     if (fs::exists(p)) return p.lexically_normal().string();
   return {};
 }
@@ -617,8 +619,8 @@ std::vector<TunePoint> tune(Bench& b, Law law, bool short_profile) {
   p.wind = true;
   // 0.5, 1, 1.5 and 2 x each law's starting gain (--short: 1 and 2 x; zeros 10-40).
   const double start = law == Law::Decoupled ? 100.0 : 1e5;
-  const std::vector<double> scales = short_profile ? std::vector<double>{1, 2}
-                                                   : std::vector<double>{0.5, 1, 1.5, 2};
+  const std::vector<double> scales =
+      short_profile ? std::vector<double>{1, 2} : std::vector<double>{0.5, 1, 1.5, 2};
   const std::vector<double> zeros =
       short_profile ? std::vector<double>{10, 20, 40} : std::vector<double>{4, 10, 20, 40};
   std::vector<double> gains;
@@ -692,17 +694,18 @@ int runPrecision(const Options& o) {
   const std::vector<TunePoint> tune_dec = tune(b, Law::Decoupled, o.short_profile);
   const std::vector<TunePoint> tune_conv = tune(b, Law::Conventional, o.short_profile);
   if (!o.quiet) {
-    fmt::print("  tuning (the same sweep for both: wind at 45 deg, {} s; ok = no fault and one "
-               "more cycle of delay changes the rms by at most 2x):\n",
-               o.short_profile ? 3 : 10);
+    fmt::print(
+        "  tuning (the same sweep for both: wind at 45 deg, {} s; ok = no fault and one "
+        "more cycle of delay changes the rms by at most 2x):\n",
+        o.short_profile ? 3 : 10);
     for (const auto* set : {&tune_dec, &tune_conv}) {
       const bool d = set == &tune_dec;
       for (const TunePoint& q : *set)
-        fmt::print("    {:<13} {} {:>8.3g} {}  zeros {:>4} rad/s  wind rms {:>10.5f} um  "
-                   "+1 cycle {:>10.5f} um  {}\n",
-                   d ? "decoupled" : "conventional", d ? "crossover" : "kd", q.gain,
-                   d ? "rad/s" : "N s/m", q.zero, q.rms_um, q.rms_delayed_um,
-                   q.ok ? "ok" : "rejected");
+        fmt::print(
+            "    {:<13} {} {:>8.3g} {}  zeros {:>4} rad/s  wind rms {:>10.5f} um  "
+            "+1 cycle {:>10.5f} um  {}\n",
+            d ? "decoupled" : "conventional", d ? "crossover" : "kd", q.gain, d ? "rad/s" : "N s/m",
+            q.zero, q.rms_um, q.rms_delayed_um, q.ok ? "ok" : "rejected");
     }
   }
   const Variant dec{Law::Decoupled, true, 1, 0, 0, "decoupled"};
@@ -745,8 +748,8 @@ int runPrecision(const Options& o) {
   // The models' own figures, for the goals.
   double deflection_um = 0;  // the plain baseline's: the static F/k over the slew
   for (double e = 90; e >= (o.short_profile ? 70.0 : 20.0) - 1e-9; e -= 1) {
-    const Vector6d f = legForcesHoldingPayload(g.actuators, g.home, g.payload,
-                                               gravityAtElevation(e * kDeg));
+    const Vector6d f =
+        legForcesHoldingPayload(g.actuators, g.home, g.payload, gravityAtElevation(e * kDeg));
     deflection_um =
         std::max(deflection_um, actuatorErrorUm(g, g.home, -f / g.actuator_axial_stiffness));
   }
@@ -754,8 +757,8 @@ int runPrecision(const Options& o) {
   Vector6d growth = g.thermal.actuator_expansion * legLengths(g.actuators, g.home) * -dT_end;
   const double growth_um = actuatorErrorUm(g, g.home, growth);
   const double bar_len = legLengths(g.sensors.legs, g.home).maxCoeff();
-  const double bar_growth_um = 1e6 * g.thermal.sensor_bar_expansion * bar_len *
-                               std::max(g.thermal.temperature_error, 1e-3);
+  const double bar_growth_um =
+      1e6 * g.thermal.sensor_bar_expansion * bar_len * std::max(g.thermal.temperature_error, 1e-3);
   // The same probe errors carried to the pose: worst case over their signs of the position
   // error J_s^-1 dl, dl_n = alpha_bar L_n dT_n (each bar) + the mounts' term (one probe).
   double bar_limit_um = 0;
@@ -786,27 +789,31 @@ int runPrecision(const Options& o) {
   const double cc_wind = std::max(w_cl.pos_fluct_rms_um, w_ch.pos_fluct_rms_um);
 
   if (!o.quiet) {
-    fmt::print("  laws as tuned: decoupled PID bandwidth {} rad/s zeros {} rad/s; conventional kd {:.3g} "
-               "N s/m zeros {} rad/s; corrected conventional: k_nominal = (1 +- {}) k\n",
-               b.dec_bandwidth, b.dec_zero, b.conv_kd, b.conv_zero, o.stiffness_error);
+    fmt::print(
+        "  laws as tuned: decoupled PID bandwidth {} rad/s zeros {} rad/s; conventional kd {:.3g} "
+        "N s/m zeros {} rad/s; corrected conventional: k_nominal = (1 +- {}) k\n",
+        b.dec_bandwidth, b.dec_zero, b.conv_kd, b.conv_zero, o.stiffness_error);
     fmt::print("\n  {:<13} {:<28} {:>11} {:>12} {:>11} {:>12} {:>10}  {}\n", "profile", "variant",
                "pos max um", "rot max urad", "pos rms um", "rot rms urad", "moving um", "state");
     for (const auto& r : all)
       fmt::print("  {:<13} {:<28} {:>11.4f} {:>12.4f} {:>11.5f} {:>12.5f} {:>10.5f}  {}\n",
                  r->profile, r->variant, r->pos_max_um, r->rot_max_urad, r->pos_rms_um,
-                 r->rot_rms_urad, r->pos_fluct_rms_um,
-                 r->faulted ? r->fault : "ok");
-    fmt::print("\n  compensation: applied vs model max {:.6f} um (settled, not frozen), "
-               "{} changes while exposing, setpoint step at a switch {:.6f} um, largest setpoint "
-               "step {:.4f} um/ms, platform vs demand+model {:.4f} um\n",
-               c_dec.comp_error_um_max, c_dec.exposure_steps, c_dec.switch_step_um,
-               c_dec.max_setpoint_step_um, c_dec.comp_tracking_um);
-    fmt::print("  estimator vs Cramer-Rao bound ({} poses over the workspace, sigma {} nm): "
-               "worst axis ratio {:.4f}\n",
-               crbs.size(), 1e9 * g.sensor_noise, crb_ratio);
-    fmt::print("  models: static deflection over the slew {:.3f} um; actuator growth at {} K "
-               "{:.3f} um; bar growth over the probe error {:.4f} um (one bar), {:.4f} um (all probes' worst case, at the pose)\n",
-               deflection_um, dT_end, growth_um, bar_growth_um, bar_limit_um);
+                 r->rot_rms_urad, r->pos_fluct_rms_um, r->faulted ? r->fault : "ok");
+    fmt::print(
+        "\n  compensation: applied vs model max {:.6f} um (settled, not frozen), "
+        "{} changes while exposing, setpoint step at a switch {:.6f} um, largest setpoint "
+        "step {:.4f} um/ms, platform vs demand+model {:.4f} um\n",
+        c_dec.comp_error_um_max, c_dec.exposure_steps, c_dec.switch_step_um,
+        c_dec.max_setpoint_step_um, c_dec.comp_tracking_um);
+    fmt::print(
+        "  estimator vs Cramer-Rao bound ({} poses over the workspace, sigma {} nm): "
+        "worst axis ratio {:.4f}\n",
+        crbs.size(), 1e9 * g.sensor_noise, crb_ratio);
+    fmt::print(
+        "  models: static deflection over the slew {:.3f} um; actuator growth at {} K "
+        "{:.3f} um; bar growth over the probe error {:.4f} um (one bar), {:.4f} um (all probes' "
+        "worst case, at the pose)\n",
+        deflection_um, dT_end, growth_um, bar_growth_um, bar_limit_um);
   }
   const std::vector<Goal> goals = {
       {"decoupled slew um <= 0.1", s_dec.pos_max_um, 0.1, true},
@@ -833,12 +840,13 @@ int runPrecision(const Options& o) {
   if (!o.quiet) {
     fmt::print("\n  goals (issue 17):\n");
     for (const Goal& q : goals)
-      fmt::print("    {:<4} {:<52} {:>12.5g} {} {:.5g}\n", q.ok() ? "ok" : "FAIL", q.what,
-                 q.value, q.at_most ? "<=" : ">=", q.limit);
-    fmt::print("  noisy figures beside the ideal ones: slew max {:.4f} um rms {:.5f} um; thermal "
-               "max {:.4f} um; wind rms {:.5f} um; corrected conventional wind rms {:.4f} um\n",
-               s_noisy.pos_max_um, s_noisy.pos_rms_um, t_noisy.pos_max_um, w_noisy.pos_fluct_rms_um,
-               cc_wind);
+      fmt::print("    {:<4} {:<52} {:>12.5g} {} {:.5g}\n", q.ok() ? "ok" : "FAIL", q.what, q.value,
+                 q.at_most ? "<=" : ">=", q.limit);
+    fmt::print(
+        "  noisy figures beside the ideal ones: slew max {:.4f} um rms {:.5f} um; thermal "
+        "max {:.4f} um; wind rms {:.5f} um; corrected conventional wind rms {:.4f} um\n",
+        s_noisy.pos_max_um, s_noisy.pos_rms_um, t_noisy.pos_max_um, w_noisy.pos_fluct_rms_um,
+        cc_wind);
   }
   if (!o.plot_dir.empty()) {
     std::filesystem::create_directories(o.plot_dir);

@@ -89,7 +89,7 @@ def compensation_figure(rows, out):
         ax = axes[1 + k]
         _, a = series(rows, "compensation", "decoupled", f"applied_{axis}_um")
         _, m = series(rows, "compensation", "decoupled", f"model_{axis}_um")
-        ax.plot(t, m, color="grey", ls="--", label="model (TelescopeState now)")
+        ax.plot(t, m, color="grey", ls="--", label="target: the model at the TelescopeState now (0 while switched off)")
         ax.plot(t, a, color="#1f77b4", label="applied to the demand")
         ax.set_ylabel(f"{axis} offset (um)")
         ax.legend(fontsize=8)

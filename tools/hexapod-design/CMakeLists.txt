@@ -2,7 +2,7 @@
 # Everything but main() is a library so that the tests reach the plot styles and captions.
 add_library(hexapod_design_tool STATIC
   report.cpp analysis_support.cpp analyses_legs.cpp analyses_statics.cpp analysis_workspace.cpp
-  analysis_conditioning.cpp workspace_output.cpp plot_style.cpp command_line.cpp)
+  analysis_conditioning.cpp analysis_crb.cpp workspace_output.cpp plot_style.cpp command_line.cpp)
 target_include_directories(hexapod_design_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexapod_design_tool PUBLIC hexapod::design hexapod::config
   hexapod::trajectory hexapod::cli PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
@@ -10,7 +10,7 @@ target_link_libraries(hexapod_design_tool PUBLIC hexapod::design hexapod::config
 # table rows are built from initializer lists (GCC bug 105562 family); the code is fine.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(analyses_legs.cpp analyses_statics.cpp analysis_workspace.cpp
-    analysis_conditioning.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+    analysis_conditioning.cpp analysis_crb.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 add_executable(hexapod-design main.cpp)

@@ -47,6 +47,8 @@ std::vector<Section> analyseLoads(const Context& c);
 std::vector<Section> analyseStiffness(const Context& c);
 std::vector<Section> analyseWorkspace(const Context& c);
 std::vector<Section> analyseConditioning(const Context& c);
+/// The Cramer-Rao bound of the pose (writes <out_dir>/crb_xz.csv and crb_xz.png).
+std::vector<Section> analyseCrb(const Context& c);
 
 /// Workspace slice files: <dir>/workspace_<plane>.csv and a PNG + SVG plot (gnuplot, else
 /// /usr/bin/python3 with matplotlib). Returns the files written and a note on the plotter.

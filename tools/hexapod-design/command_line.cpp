@@ -126,6 +126,7 @@ const std::vector<std::pair<std::string, std::string>>& analysisNames() {
       {"loads", "actuator forces holding the payload at telescope elevations"},
       {"stiffness", "6x6 Cartesian stiffness, per-axis stiffness, sag under the payload"},
       {"conditioning", "sensor/actuator conditioning and pose noise for the configured noise"},
+      {"crb", "Cramer-Rao bound of the pose over the workspace: table, CSV and PNG slice"},
       {"workspace", "envelope slices (X-Z at Y=0, X-Y at a Z): CSV, gnuplot script, PNG/SVG plots"},
   };
   return names;
@@ -159,6 +160,10 @@ void defineCommandLine(CLI::App& app, Invocation& in) {
     if (name == "stiffness") addAt(*s, in, "stiffness");
     if (name == "conditioning") addAt(*s, in, "conditioning: an extra pose");
     if (name == "workspace") addWorkspace(*s, in);
+    if (name == "crb")
+      s->add_option("--out-dir", in.options.out_dir,
+                    "crb: folder for crb_xz.csv and its plot; default ./hexapod-design-out/crb")
+          ->type_name("DIR");
   }
   CLI::App* all = app.add_subcommand("all", "every analysis above; both workspace slices");
   geometry(*all);

@@ -22,6 +22,7 @@ Analysis analysisFunction(const std::string& name) {
       {"loads", analyseLoads},
       {"stiffness", analyseStiffness},
       {"conditioning", analyseConditioning},
+      {"crb", analyseCrb},
       {"workspace", analyseWorkspace},
   };
   for (const auto& [n, fn] : a)

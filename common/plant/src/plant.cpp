@@ -192,8 +192,7 @@ void Plant::setElevation(double elevation) {
 }
 
 void Plant::setTemperatures(const Temperatures& t) {
-  if (!t.actuators.allFinite() || !t.sensor_bars.allFinite() || !std::isfinite(t.structure))
-    return;
+  if (!t.actuators.allFinite() || !t.sensor_bars.allFinite() || !std::isfinite(t.structure)) return;
   temperatures_ = t;
   const ThermalModel& m = params_.thermal;
   const double ds = t.structure - m.reference_temperature;
@@ -202,7 +201,8 @@ void Plant::setTemperatures(const Temperatures& t) {
   const double ms = 1.0 + m.sensor_mount_expansion * ds;
   sen_ = scaleJointRadii(params_.sensors, ms, ms);
   for (int n = 0; n < 6; ++n) {
-    growth_(n) = m.actuator_expansion * home_lengths_(n) * (t.actuators(n) - m.reference_temperature);
+    growth_(n) =
+        m.actuator_expansion * home_lengths_(n) * (t.actuators(n) - m.reference_temperature);
     bar_scale_(n) = 1.0 - m.sensor_bar_expansion * (t.sensor_bars(n) - m.reference_temperature);
   }
 }
@@ -241,8 +241,7 @@ Vector6d Plant::legForces() const {
   Vector6d L, Ldot;
   legState(x_, L, Ldot);
   const ActuatorParams& a = params_.actuator;
-  return a.stiffness * (x_.segment<6>(kXm) + growth_ - L) +
-         a.damping * (x_.segment<6>(kVm) - Ldot);
+  return a.stiffness * (x_.segment<6>(kXm) + growth_ - L) + a.damping * (x_.segment<6>(kVm) - Ldot);
 }
 
 Vector6d Plant::driveForces() const {
@@ -322,7 +321,8 @@ void Plant::injectSensorFault(int channel, SensorFault fault, double value) {
   if (fault == SensorFault::Stuck) {
     const Vector6d truth = trueSensorLengths();
     stuck_value_(channel) =
-        quantise(truth(channel) * bar_scale_(channel) + systematic_(channel) + jump_(channel), params_.sensor.resolution);
+        quantise(truth(channel) * bar_scale_(channel) + systematic_(channel) + jump_(channel),
+                 params_.sensor.resolution);
   }
   jump_(channel) = fault == SensorFault::Jump ? value : 0.0;
   noise_(channel) = fault == SensorFault::Noise ? value : 0.0;

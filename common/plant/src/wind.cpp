@@ -45,8 +45,7 @@ Vector6d WindGenerator::rms() const {
 Vector6d WindGenerator::wrench(double t) const noexcept {
   Vector6d w = Vector6d::Zero();
   for (std::size_t k = 0; k < omega_.size(); ++k)
-    for (int a = 0; a < 6; ++a)
-      w(a) += amplitude_[k](a) * std::cos(omega_[k] * t + phase_[k](a));
+    for (int a = 0; a < 6; ++a) w(a) += amplitude_[k](a) * std::cos(omega_[k] * t + phase_[k](a));
   return w;
 }
 

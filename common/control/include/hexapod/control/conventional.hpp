@@ -18,8 +18,8 @@ namespace hexapod::control {
 /// were calibrated (under load); nominal_stiffness is the model's k, known to some percent.
 struct ComplianceCorrection {
   bool enabled = false;
-  double nominal_stiffness = 2e8;           ///< N/m
-  Vector6d zero_load = Vector6d::Zero();    ///< N, leg forces at the zero calibration
+  double nominal_stiffness = 2e8;         ///< N/m
+  Vector6d zero_load = Vector6d::Zero();  ///< N, leg forces at the zero calibration
 };
 
 struct ConventionalParams {

@@ -73,13 +73,11 @@ Vector6d thermalSensorReadings(const ThermalModel& m, const LegSet& nominal_sens
 struct WindSpectrum {
   Eigen::Vector3d force_rms = Eigen::Vector3d::Zero();   ///< N, base axes, on the COM
   Eigen::Vector3d torque_rms = Eigen::Vector3d::Zero();  ///< N m, base axes, about the COM
-  double mean_speed = 5;        ///< m/s, U
-  double length_scale = 20;     ///< m, L (turbulence integral scale)
-  double min_frequency = 0.01;  ///< Hz
-  double max_frequency = 20;    ///< Hz
-  bool enabled() const {
-    return force_rms.squaredNorm() > 0 || torque_rms.squaredNorm() > 0;
-  }
+  double mean_speed = 5;                                 ///< m/s, U
+  double length_scale = 20;                              ///< m, L (turbulence integral scale)
+  double min_frequency = 0.01;                           ///< Hz
+  double max_frequency = 20;                             ///< Hz
+  bool enabled() const { return force_rms.squaredNorm() > 0 || torque_rms.squaredNorm() > 0; }
 };
 
 /// Throws std::invalid_argument naming the field.

@@ -173,7 +173,7 @@ class Plant {
   Eigen::Vector3d gravity_;
   double elevation_ = 0;
   Temperatures temperatures_;
-  LegSet act_, sen_;                       // the joints now (thermal growth)
+  LegSet act_, sen_;                          // the joints now (thermal growth)
   Vector6d home_lengths_ = Vector6d::Zero();  // actuators at home, nominal (for the growth)
   Vector6d growth_ = Vector6d::Zero();        // m, natural-length growth of each actuator
   Vector6d bar_scale_ = Vector6d::Ones();     // reading / length of each sensor bar

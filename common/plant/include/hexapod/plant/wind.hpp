@@ -27,7 +27,7 @@ class WindGenerator {
 
  private:
   WindSpectrum spectrum_;
-  std::vector<double> omega_;                  // rad/s, shared by the axes
+  std::vector<double> omega_;                                   // rad/s, shared by the axes
   std::vector<Eigen::Matrix<double, 6, 1>> amplitude_, phase_;  // per component
 };
 

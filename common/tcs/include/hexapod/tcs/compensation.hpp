@@ -40,8 +40,7 @@ class Compensation {
   Vector6d model(double elevation, double temperature) const noexcept;
 
   /// One planner cycle: the offset to add to the demand now. `exposing`: hold it.
-  const Vector6d& update(double now, double elevation, double temperature,
-                         bool exposing) noexcept;
+  const Vector6d& update(double now, double elevation, double temperature, bool exposing) noexcept;
   /// Switch on / off: takes effect (as a blend) at the next demand(), not before.
   void setEnabled(bool on) noexcept;
   /// A new TCS demand arrived: a pending switch starts blending.

@@ -23,7 +23,7 @@ COLOURS = {
     "corrected_conventional_k+": "#bcbd22",
 }
 LABELS = {
-    "decoupled": "decoupled (ideal sensors)",
+    "decoupled": "decoupled (ideal length sensors)",
     "decoupled_noise_delay": "decoupled, 5 nm rms noise + 1 cycle delay",
     "decoupled_uncorrected": "decoupled, no sensor-temperature correction",
     "conventional": "conventional (motor encoders)",

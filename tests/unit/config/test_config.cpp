@@ -237,3 +237,41 @@ TEST_CASE("every bundled geometry loads", "[config]") {
   const Vector6d l = legLengths(p.actuators, p.home);
   for (int n = 0; n < 6; ++n) CHECK(l(n) == Approx(0.100).epsilon(1e-6));  // "nominally 100 mm"
 }
+
+TEST_CASE("the example's thermal and wind blocks load; bad values name their field",
+          "[config][precision]") {
+  const HexapodGeometry g = loadGeometry(kRoot + "/deploy/geometry/example.pbtxt");
+  CHECK(g.thermal.reference_temperature == Approx(293.15));
+  CHECK(g.thermal.actuator_expansion == Approx(1.2e-5));
+  CHECK(g.thermal.sensor_bar_expansion == Approx(1.2e-6));
+  CHECK(g.thermal.temperature_error == Approx(0.1));
+  CHECK(g.wind.enabled());
+  CHECK(g.wind.force_rms.x() == Approx(15));
+  CHECK(g.wind.length_scale == Approx(20));
+  std::ifstream in(kRoot + "/deploy/geometry/example.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string example = ss.str();
+  auto errorOf = [&](const std::string& from, const std::string& to) {
+    std::string text = example;
+    REQUIRE(text.find(from) != std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+    config::HexapodGeometry msg;
+    auto where = parseTextProto(text, "t.pbtxt", msg);
+    try {
+      geometryFromMessage(msg, where);
+    } catch (const ConfigError& e) {
+      CHECK(e.line() > 0);
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  CHECK(errorOf("sensor_bar_expansion_per_k: 1.2e-6", "sensor_bar_expansion_per_k: 0.01") ==
+        "thermal.sensor_bar_expansion_per_k");
+  CHECK(errorOf("reference_temperature_k: 293.15", "reference_temperature_k: -3") ==
+        "thermal.reference_temperature_k");
+  CHECK(errorOf("temperature_error_k: 0.1", "temperature_error_k: -0.1") ==
+        "thermal.temperature_error_k");
+  CHECK(errorOf("max_frequency_hz: 20", "max_frequency_hz: 0.001") == "wind.max_frequency_hz");
+  CHECK(errorOf("force_rms_n { x: 15", "force_rms_n { x: -15") == "wind.force_rms_n");
+}

@@ -14,5 +14,4 @@ hexapod_add_test(NAME test_control_cross_check SOURCES test_sensor_cross_check.c
 # Issue 17's control math (live elevation, thermal correction, corrected conventional law),
 # allocation-counted.
 hexapod_add_test(NAME test_control_precision SOURCES test_precision_control.cpp
-  LIBS hexapod::control hexapod::plant hexapod::tcs hexapod::test_allocation_counter
-  LABELS unit precision)
+  LIBS hexapod::control hexapod::plant hexapod::tcs hexapod::test_allocation_counter)

@@ -7,5 +7,4 @@ target_compile_definitions(test_tcs PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE
 hexapod_add_test(NAME test_tcs_cycle SOURCES test_planner_cycle.cpp
   LIBS hexapod::tcs hexapod::config hexapod::test_allocation_counter)
 target_compile_definitions(test_tcs_cycle PRIVATE HEXAPOD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-hexapod_add_test(NAME test_tcs_compensation SOURCES test_compensation.cpp LIBS hexapod::tcs
-  LABELS unit precision)
+hexapod_add_test(NAME test_tcs_compensation SOURCES test_compensation.cpp LIBS hexapod::tcs)

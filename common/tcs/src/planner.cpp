@@ -24,6 +24,7 @@ Planner::Impl::Impl(const PlannerConfig& c)
       limits(c.initial_limits) {
   tracking.stream = TrackInterpolator(c.tracking);
   holdAt(c.geometry.home);
+  if (c.compensation) comp.emplace(*c.compensation);  // validates (std::invalid_argument)
 }
 
 // ---------------------------------------------------------------- states and transitions
@@ -139,6 +140,10 @@ Planner::Planner(const PlannerConfig& config)
 
 void Planner::command(const Command& c, double now) {
   impl_->command(c, now);
+  // A new demand: a pending compensation switch starts its blend.
+  if (impl_->comp && (c.kind == CommandKind::MoveAbsolute || c.kind == CommandKind::MoveRelative ||
+                      c.kind == CommandKind::Home || c.kind == CommandKind::Track))
+    impl_->comp->demand();
   state_ = impl_->state;
 }
 
@@ -146,6 +151,20 @@ std::string Planner::track(const TrackSample& s, double now) {
   std::string r = impl_->track(s, now);
   state_ = impl_->state;
   return r;
+}
+
+void Planner::setCompensationEnabled(bool on) {
+  if (impl_->comp) impl_->comp->setEnabled(on);
+}
+
+Pose Planner::Impl::compensate(const Pose& p, double sign) const {
+  if (!comp) return p;
+  const Vector6d& a = comp->applied();
+  if (a.isZero(0)) return p;
+  UserPose u = frame.fromBase(p);
+  u.translation += sign * a.head<3>();
+  u.rotation += sign * a.tail<3>();
+  return frame.toBase(u);
 }
 
 SetpointOut Planner::step(const PlannerInputs& in) {

@@ -174,6 +174,11 @@ struct Planner::Impl {
   TrackState tracking;
   Observed seen;  // inputs of the last step
   std::vector<std::string> faults;
+  // The look-up compensation (PlannerConfig::compensation): the last TelescopeState.
+  std::optional<Compensation> comp;
+  std::optional<TelescopeInput> telescope;
+  /// Demand space <-> platform space: the user-frame offset added / taken off.
+  Pose compensate(const Pose& p, double sign) const;
 };
 
 }  // namespace hexapod::tcs

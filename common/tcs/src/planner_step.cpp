@@ -20,10 +20,17 @@ bool validPose(const Pose& p) {
 
 SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   if (std::isfinite(in.time)) now = std::max(now, in.time);  // the clock never runs backwards
+  if (comp) {
+    if (in.telescope) telescope = in.telescope;
+    if (telescope)
+      comp->update(now, telescope->elevation, telescope->temperature, telescope->exposing);
+  }
   seen.estimate.reset();
   if (in.estimate && validPose(*in.estimate)) {
     seen.estimate = *in.estimate;
     seen.estimate->rotation.normalize();
+    // The planner works in demand space: the platform, less the compensation applied.
+    if (comp) seen.estimate = compensate(*seen.estimate, -1.0);
     seen.last_estimate_time = now;
   }
   seen.controller_fault = in.controller_fault;
@@ -99,6 +106,7 @@ SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   SetpointOut out;
   out.enable = enabled();
   out.sample = sp.current;
+  if (comp) out.sample.pose = compensate(sp.current.pose, +1.0);
   out.in_motion = moving() && !(state == PlannerState::Tracking &&
                                 tracking.phase == TrackState::Phase::Waiting);
   out.command_id = owed.active.id;
@@ -126,6 +134,12 @@ Status Planner::Impl::status() const {
   s.active_command_id = owed.active.id;
   s.active_sender = owed.active.sender;
   s.faults = faults;
+  if (comp) {
+    s.compensation_configured = true;
+    s.compensation_enabled = comp->enabled();
+    s.compensation_frozen = comp->frozen();
+    s.compensation = comp->applied();
+  }
   if (!enabled() && seen.controller_fault && state != PlannerState::Fault)
     s.faults.push_back("controller: " + seen.controller_text + " (cleared by the next ENABLE)");
   return s;

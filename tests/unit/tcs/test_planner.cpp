@@ -114,9 +114,10 @@ TEST_CASE("planner: every command kind in every state", "[tcs][planner]") {
         if (kind == CommandKind::Abort)
           CHECK(r.planner.state() == (s == S::Fault ? S::Fault : S::Disabled));
         if (kind == CommandKind::Abort)
-          CHECK_FALSE(
-              r.planner.step(PlannerInputs{r.t, r.estimate, false, "", std::nullopt, std::nullopt})
-                  .enable);
+          CHECK_FALSE(r.planner
+                          .step(PlannerInputs{r.t, r.estimate, false, "", std::nullopt,
+                                              std::nullopt, std::nullopt})
+                          .enable);
         // Whatever was accepted ends: every command gets a final ack within 30 s.
         r.runUntil([&] { return r.finalAck(acks.front().command_id); }, 30);
         CHECK(r.finalAck(acks.front().command_id));
@@ -186,7 +187,7 @@ TEST_CASE("planner: enable needs an estimate and starts where the platform is", 
   r.step();
   REQUIRE(r.sendResult(r.cmd(CommandKind::Enable)) == A::Completed);
   const SetpointOut sp =
-      r.planner.step(PlannerInputs{r.t, away, false, "", std::nullopt, std::nullopt});
+      r.planner.step(PlannerInputs{r.t, away, false, "", std::nullopt, std::nullopt, std::nullopt});
   CHECK(sp.enable);
   CHECK((sp.sample.pose.position - away.position).norm() < 1e-12);
   CHECK(r.planner.status().target.translation.x() == Approx(0.003));

@@ -57,6 +57,7 @@ struct Rig {
   std::optional<double> estimate_age;  // s since the PlatformState arrived (nullopt: lockstep)
   bool controller_fault = false;
   std::optional<double> controller_report_time;  // nullopt: current
+  std::optional<TelescopeInput> telescope;       // the TelescopeState of each step
   std::uint64_t next_id = 1;
   std::vector<Ack> acks;
   std::vector<Event> events;
@@ -97,6 +98,7 @@ struct Rig {
     in.controller_fault = controller_fault;
     in.controller_text = controller_fault ? "following error" : "";
     in.controller_report_time = controller_report_time;
+    in.telescope = telescope;
     const SetpointOut out = planner.step(in);
     if (record) setpoints.push_back(out);
     estimate = out.sample.pose;  // ideal platform: where it was told to be

@@ -261,8 +261,8 @@ TEST_CASE("planner: fuzzed commands never throw, and a rejected one moves nothin
     REQUIRE_NOTHROW(r.planner.track(TrackSample{rng() % 3, rng(), r.t + wild(), c.target}, r.t));
     const int n = static_cast<int>(rng() % 50);
     for (int k = 0; k < n; ++k) REQUIRE_NOTHROW(r.step());
-    const SetpointOut sp =
-        r.planner.step(PlannerInputs{r.t, r.estimate, false, "", std::nullopt, std::nullopt});
+    const SetpointOut sp = r.planner.step(
+        PlannerInputs{r.t, r.estimate, false, "", std::nullopt, std::nullopt, std::nullopt});
     REQUIRE(sp.sample.pose.position.allFinite());
     REQUIRE(sp.sample.velocity.allFinite());
     if (r.planner.state() == S::Disabled && rng() % 3 == 0) r.send(r.cmd(CommandKind::Enable));

@@ -15,6 +15,7 @@
 // A lost estimate or a controller fault while enabled: FAULT (enable false) until CLEAR_FAULT.
 // A stream ends under control when no sample arrives within the extrapolation bound: the stop
 // starts from the extrapolated motion, so the setpoint never halts abruptly.
+#include "hexapod/tcs/compensation.hpp"
 #include "hexapod/trajectory/motion.hpp"
 #include "hexapod/trajectory/path_check.hpp"
 #include "hexapod/trajectory/tracker.hpp"
@@ -99,6 +100,13 @@ struct Event {
 };
 
 /// What the planner knows of the rest of the system at a step.
+/// What the TCS says about the telescope (TelescopeState), for the compensation.
+struct TelescopeInput {
+  double elevation = 1.5707963267948966;  ///< rad
+  double temperature = 293.15;            ///< K, the compensation's temperature
+  bool exposing = false;                  ///< the camera exposes: hold the compensation
+};
+
 struct PlannerInputs {
   double time = 0;                ///< s, planner clock
   std::optional<Pose> estimate;   ///< valid, fresh estimated platform pose; nullopt otherwise
@@ -113,6 +121,8 @@ struct PlannerInputs {
   /// none yet); nullopt: not judged (lockstep, where the sample clock paces the planner).
   /// Read by the lost-tracker rule (PlannerConfig::lost_tracker_age).
   std::optional<double> estimate_age;
+  /// The latest TelescopeState (nullopt: none this period; the last one received is kept).
+  std::optional<TelescopeInput> telescope;
 };
 
 struct SetpointOut {
@@ -134,6 +144,13 @@ struct Status {
   std::uint64_t active_command_id = 0;
   std::string active_sender;
   std::vector<std::string> faults;
+  /// The look-up compensation: configured, switched on, held this period (exposing or a
+  /// switch waiting for a command), and the offset applied ([x y z m; rx ry rz rad], user
+  /// frame). target / commanded / estimated above are of the demand, without it; the setpoint
+  /// sent is commanded + compensation.
+  bool compensation_configured = false, compensation_enabled = false;
+  bool compensation_frozen = false;
+  Vector6d compensation = Vector6d::Zero();
 };
 
 enum class OnNewMove { Blend, Reject };
@@ -165,6 +182,11 @@ struct PlannerConfig {
   /// s after ENABLE during which a controller fault is not yet believed: the controller
   /// clears its latched fault on the enable edge, which it sees a few periods later.
   double controller_grace = 0.05;
+  /// Look-up compensation (docs/precision.md): when set, the planner works in demand space
+  /// and adds the applied offset (user frame) to every setpoint, subtracting it from the
+  /// estimate it reads, so holds, moves, in-position and tracking are all of the demand.
+  /// Updated from PlannerInputs::telescope (nothing is applied before the first one).
+  std::optional<CompensationParams> compensation;
 };
 
 class Planner {
@@ -182,6 +204,10 @@ class Planner {
   /// A sample of a tracking stream; ignored unless it belongs to the active track (returns
   /// "" or why it was refused).
   std::string track(const TrackSample& s, double now);
+  /// Switches the compensation on / off; it takes effect at the next move or track command
+  /// (until then the applied offset is held: switching does not move the hexapod). No-op
+  /// without PlannerConfig::compensation.
+  void setCompensationEnabled(bool on);
   /// One control period: advances the active motion, checks faults, completes commands.
   SetpointOut step(const PlannerInputs& in);
 

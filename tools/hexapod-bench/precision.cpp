@@ -4,7 +4,8 @@
 //   thermal       actuators, structure, sensor mounts and bars 10 K colder over 10 minutes,
 //                 sensor temperatures measured to the configured error (0.1 K)
 //   wind          the configured wind wrench on the payload at 45 deg elevation
-//   compensation  the planner's look-up compensation (tcs::Compensation) through a slew,
+//   compensation  the planner's look-up compensation (tcs::Planner with
+//                 PlannerConfig::compensation, commanded as the TCS would) through a slew,
 //                 exposures and an off/on switch
 //   crb           the estimator's measured pose covariance against the Cramer-Rao bound
 // for the decoupled law, the conventional baseline (motor encoders) and the corrected
@@ -26,6 +27,7 @@
 #include "hexapod/plant/plant.hpp"
 #include "hexapod/plant/wind.hpp"
 #include "hexapod/tcs/compensation.hpp"
+#include "hexapod/tcs/planner.hpp"
 #include "hexapod/trajectory/user_frame.hpp"
 
 #include "hexapod/cli/app.hpp"
@@ -267,8 +269,36 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
 
   std::unique_ptr<plant::WindGenerator> wind;
   if (pr.wind && g.wind.enabled()) wind = std::make_unique<plant::WindGenerator>(g.wind, 5);
-  std::unique_ptr<tcs::Compensation> comp;
-  if (pr.compensation) comp = std::make_unique<tcs::Compensation>(b.compensation);
+  // The compensation profile runs the planner (the TCS's demands, in lockstep) with the
+  // look-up table; `model` evaluates the same table independently.
+  std::unique_ptr<tcs::Planner> planner;
+  std::unique_ptr<tcs::Compensation> model_of;
+  if (pr.compensation) {
+    tcs::PlannerConfig pc;
+    pc.geometry = g;
+    pc.hard_limits.motion.translation = {0.02, 0.05, 0.5};
+    pc.hard_limits.motion.rotation = {5e-3, 1.25e-2, 0.125};
+    pc.hard_limits.workspace.translation_half_range = g.workspace.translation_half_range;
+    pc.hard_limits.workspace.max_rotation = g.workspace.max_rotation;
+    pc.initial_limits = pc.hard_limits;
+    pc.compensation = b.compensation;
+    planner = std::make_unique<tcs::Planner>(pc);
+    model_of = std::make_unique<tcs::Compensation>(b.compensation);
+  }
+  std::uint64_t next_command = 1;
+  auto send = [&](tcs::CommandKind k, double now) {
+    tcs::Command c;
+    c.id = next_command++;
+    c.sender = "hexapod-bench precision";
+    c.kind = k;
+    planner->command(c, now);
+    for (const tcs::Ack& a : planner->takeAcks())
+      if (a.result == tcs::AckResult::Rejected || a.result == tcs::AckResult::Failed)
+        fmt::print(stderr, "precision: planner refused {} at {:.3f} s: {}\n", tcs::toString(k), now,
+                   a.reason);
+    planner->takeEvents();
+  };
+  std::optional<Pose> last_estimate;
 
   Result r;
   r.profile = pr.name;
@@ -300,29 +330,46 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
     dec.setGravity(follower.gravity());
     conv.setGravity(follower.gravity());
 
-    // The demand plus the compensation (user frame).
+    // The demand (plus the compensation, through the planner).
     trajectory::UserPose up = demand;
     Vector6d applied = Vector6d::Zero(), model = Vector6d::Zero();
-    if (comp) {
+    bool comp_settled = false;
+    const double temp_meas = Tref + dT + structure_error;
+    if (planner) {
       if (pr.switch_at) {
         const int s = pr.switch_at(t);
-        if (s != 0) comp->setEnabled(s > 0);
+        if (s != 0) planner->setCompensationEnabled(s > 0);
       }
-      if (pr.demand_at && pr.demand_at(t)) comp->demand();
-      const double temp_meas = Tref + dT + structure_error;
-      applied = comp->update(t, el_used, temp_meas, exposing);
+      const double pt = t + pr.settle;  // the planner's clock starts at 0
+      if (i == 2) send(tcs::CommandKind::Enable, pt);
+      if (i == 3) send(tcs::CommandKind::Home, pt);  // the demand: home, compensated
+      if (pr.demand_at && pr.demand_at(t)) send(tcs::CommandKind::Home, pt);
+      tcs::PlannerInputs pin;
+      pin.time = pt;
+      pin.estimate = last_estimate;
+      pin.telescope = tcs::TelescopeInput{el_used, temp_meas, exposing};
+      const tcs::SetpointOut so = planner->step(pin);
+      planner->takeAcks();
+      planner->takeEvents();
+      const tcs::Status st = planner->status();
+      applied = st.compensation;
+      comp_settled = !st.compensation_frozen && !st.compensation_catching_up;
       // The model at what the TelescopeState says now (the true elevation, the probe's
       // temperature): the applied offset must equal it once settled.
-      model = comp->enabled() ? comp->model(el, temp_meas) : Vector6d::Zero();
-      up.translation += applied.head<3>();
-      up.rotation += applied.tail<3>();
+      model = st.compensation_enabled ? model_of->model(el, temp_meas) : Vector6d::Zero();
+      target = so.sample.pose;
+    } else {
+      target = b.frame.toBase(up);
     }
-    target = b.frame.toBase(up);
 
     const plant::SensorReading reading = sim.readSensors();
     std::array<int, 6> status{};
     for (int n = 0; n < 6; ++n) status[static_cast<std::size_t>(n)] = reading.status[n];
     const control::PoseEstimate& est = estimator.estimate(reading.lengths, status);
+    if (est.valid)
+      last_estimate = est.pose;
+    else
+      last_estimate.reset();
 
     control::ActuatorCommand cmd;
     if (v.law == Law::Decoupled) {
@@ -367,7 +414,7 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
     trajectory::UserPose want = demand;
     want.translation += model.head<3>();
     want.rotation += model.tail<3>();
-    const Pose wanted = comp ? b.frame.toBase(want) : target;
+    const Pose wanted = planner ? b.frame.toBase(want) : target;
     const Vector6d d = difference(sim.truePose(), wanted);
     const double pos = 1e6 * d.head<3>().norm(), rot = 1e6 * d.tail<3>().norm();
     r.pos_max_um = std::max(r.pos_max_um, pos);
@@ -376,7 +423,7 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
     r.d_sum += 1e6 * d;
     r.rot_sum2 += rot * rot;
     ++r.n;
-    if (comp) {
+    if (planner) {
       const double step_um = 1e6 * (target.position - last_target.position).norm();
       r.max_setpoint_step_um = std::max(r.max_setpoint_step_um, step_um);
       if (pr.switch_at && pr.switch_at(t) != 0)
@@ -384,7 +431,7 @@ Result run(const Bench& b, const Profile& pr, const Variant& v, bool keep_trace 
       if (exposing && !(target.position == last_target.position &&
                         target.rotation.coeffs() == last_target.rotation.coeffs()))
         ++r.exposure_steps;
-      if (!comp->frozen() && !comp->catchingUp()) {
+      if (comp_settled) {
         r.comp_error_um_max =
             std::max(r.comp_error_um_max, 1e6 * (applied - model).head<3>().norm());
         r.comp_tracking_um = std::max(r.comp_tracking_um, pos);
@@ -449,6 +496,7 @@ Profile windProfile(bool short_profile) {
 Profile compensationProfile(bool short_profile) {
   Profile p;
   p.name = "compensation";
+  p.settle = 3.0;  // enable, then the first demand (home) settles before t = 0
   const double rate = 2 * kDeg, accel = 1 * kDeg;
   const double e1 = short_profile ? 70 * kDeg : 20 * kDeg,
                e2 = short_profile ? 80 * kDeg : 50 * kDeg;

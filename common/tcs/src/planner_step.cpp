@@ -138,6 +138,7 @@ Status Planner::Impl::status() const {
     s.compensation_configured = true;
     s.compensation_enabled = comp->enabled();
     s.compensation_frozen = comp->frozen();
+    s.compensation_catching_up = comp->catchingUp();
     s.compensation = comp->applied();
   }
   if (!enabled() && seen.controller_fault && state != PlannerState::Fault)

@@ -150,6 +150,7 @@ struct Status {
   /// sent is commanded + compensation.
   bool compensation_configured = false, compensation_enabled = false;
   bool compensation_frozen = false;
+  bool compensation_catching_up = false;  ///< blending from a held value to the model
   Vector6d compensation = Vector6d::Zero();
 };
 

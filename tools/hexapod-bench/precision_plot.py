@@ -146,7 +146,8 @@ def main():
     error_figure(rows, "thermal", "Actuators, structure and sensor bars 10 K colder (probes 0.1 K)",
                  "temperature change (K)", "dtemp_k", 1.0,
                  os.path.join(d, "precision_thermal.png"))
-    error_figure(rows, "wind", "Wind on the payload (von Karman spectrum, 45 deg elevation)",
+    error_figure(rows, "wind", "Wind on the payload (von Karman, 45 deg): total error; the keys "
+                 "are the rms about the mean (the baselines carry a static offset)",
                  "elevation (deg)", "elevation_deg", 1.0, os.path.join(d, "precision_wind.png"))
     compensation_figure(rows, os.path.join(d, "precision_compensation.png"))
     crb_figure(load(os.path.join(d, "precision_crb.csv")), os.path.join(d, "precision_crb.png"))

@@ -108,8 +108,8 @@ Console::Console(dds::Node& node, const dds::ServiceContext& ctx, const ConsoleS
         const auto it = kinds_.find(a.command_id());
         latest_.addAck(a, it == kinds_.end() ? msg::CMD_ENABLE : it->second, t_ns);
       });
-  r_health_ = dds::healthReaders(
-      node, q::kHealth, [this, now](const msg::Health& h, const SampleInfo&) {
+  r_health_ =
+      dds::healthReaders(node, q::kHealth, [this, now](const msg::Health& h, const SampleInfo&) {
         const auto t_ns = now();
         std::lock_guard<std::mutex> l(m_);
         latest_.health[h.service().to_string()] = HealthEntry{h, t_ns};

@@ -28,5 +28,6 @@ Run addRecorder(CLI::App& bench);    // recorder.cpp
 Run addFaults(CLI::App& bench);      // faults/faults.cpp
 Run addTwoHosts(CLI::App& bench);    // two_hosts.cpp
 Run addSecurity(CLI::App& bench);    // security.cpp
+Run addPrecision(CLI::App& bench);   // precision.cpp
 
 }  // namespace hexapod::bench

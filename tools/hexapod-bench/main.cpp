@@ -54,6 +54,9 @@ const std::vector<Add>& subcommands() {
 #ifdef HEXAPOD_BENCH_SECURITY
       &hexapod::bench::addSecurity,
 #endif
+#ifdef HEXAPOD_BENCH_PRECISION
+      &hexapod::bench::addPrecision,
+#endif
   };
   return table;
 }

@@ -4,6 +4,7 @@
 #include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
 
+#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
@@ -155,10 +156,21 @@ std::vector<int> configuredCpus(const std::string& config_file) {
   std::stringstream text;
   text << in.rdbuf();
   config::ServiceCommonOnly m;
+  // The service's own fields are unknown here: skipped, each without a warning on stderr.
+  struct Collector : google::protobuf::io::ErrorCollector {
+    std::string first;
+    void AddError(int line, google::protobuf::io::ColumnNumber col,
+                  const std::string& message) override {
+      if (first.empty())
+        first = std::to_string(line + 1) + ":" + std::to_string(col + 1) + ": " + message;
+    }
+    void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  } errors;
   google::protobuf::TextFormat::Parser parser;
-  parser.AllowUnknownField(true);  // the service's own fields
+  parser.AllowUnknownField(true);
+  parser.RecordErrorsTo(&errors);
   if (!parser.ParseFromString(text.str(), &m))
-    throw std::runtime_error("cannot parse " + config_file);
+    throw std::runtime_error("cannot parse " + config_file + ": " + errors.first);
   return {m.common().cpus().begin(), m.common().cpus().end()};
 }
 

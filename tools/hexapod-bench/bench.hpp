@@ -4,6 +4,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <functional>
+#include <string>
 
 namespace CLI {
 class App;
@@ -17,6 +18,11 @@ using Run = std::function<int()>;
 /// Prints a subcommand's figures as its last line: one JSON object, keys in the order given
 /// (nlohmann-json writes it; NaN and inf become null).
 void printResult(const nlohmann::ordered_json& figures);
+
+/// A file of the source tree by its path from the repository root (e.g.
+/// "deploy/geometry/example.pbtxt"): from the working directory, else beside the executable's
+/// build tree (build/bin/../..). Empty when neither has it.
+std::string findRepoFile(const std::string& rel);
 
 // Each adds its subcommand and options to the bench's App (hexapod::cli: every option
 // described, quantities in the unit grammar) and returns what runs when it is chosen.

@@ -66,17 +66,7 @@ struct Setup {
 };
 
 std::string findGeometry(const std::string& given) {
-  namespace fs = std::filesystem;
-  if (!given.empty()) return given;
-  const fs::path rel = "deploy/geometry/example.pbtxt";
-  if (fs::exists(rel)) return rel.string();
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path p = exe.parent_path() / ".." / ".." / rel;
-    if (fs::exists(p)) return p.lexically_normal().string();
-  }
-  return {};
+  return given.empty() ? findRepoFile("deploy/geometry/example.pbtxt") : given;
 }
 
 Setup loadSetup(const Options& o) {

@@ -37,19 +37,11 @@ namespace hexapod::bench {
 namespace {
 
 std::string findGeometry(const std::string& name) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> tries = {fs::path("deploy/geometry") / name};
-  char exe[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    exe[n] = 0;
-    tries.push_back(fs::path(exe).parent_path() / "../../deploy/geometry" / name);
-  }
-  for (const auto& p : tries) {
-    if (fs::exists(p)) return p.string();
-  }
-  throw std::runtime_error("cannot find deploy/geometry/" + name +
-                           " (run from the repository root or pass --geometry)");
+  const std::string found = findRepoFile("deploy/geometry/" + name);
+  if (found.empty())
+    throw std::runtime_error("cannot find deploy/geometry/" + name +
+                             " (run from the repository root or pass --geometry)");
+  return found;
 }
 
 double median(std::vector<double> v) {

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <utility>
 #include <vector>
 
@@ -20,6 +21,16 @@ void printResult(const nlohmann::ordered_json& figures) {
                  .c_str(),
              stdout);
   std::fflush(stdout);
+}
+
+std::string findRepoFile(const std::string& rel) {
+  namespace fs = std::filesystem;
+  if (fs::exists(rel)) return rel;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const fs::path p = exe.parent_path() / ".." / ".." / rel;
+  return fs::exists(p) ? p.lexically_normal().string() : std::string();
 }
 }  // namespace hexapod::bench
 

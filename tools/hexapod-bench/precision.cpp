@@ -65,17 +65,11 @@ struct Options {
 };
 
 std::string findGeometry(const std::string& given) {
-  namespace fs = std::filesystem;
   if (!given.empty()) return given;
-  const fs::path rel = "deploy/geometry/example.pbtxt";
-  if (fs::exists(rel)) return rel.string();
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path p = exe.parent_path() / ".." / ".." / rel;
-    if (fs::exists(p)) return p.lexically_normal().string();
-  }
-  throw std::runtime_error("precision: deploy/geometry/example.pbtxt not found (use --geometry)");
+  const std::string found = findRepoFile("deploy/geometry/example.pbtxt");
+  if (found.empty())
+    throw std::runtime_error("precision: deploy/geometry/example.pbtxt not found (use --geometry)");
+  return found;
 }
 
 double smoothstep(double s) {
@@ -638,14 +632,10 @@ void writeCrb(const std::string& dir, const std::vector<CrbPoint>& c) {
 }
 
 std::string plotScript() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path rel = "tools/hexapod-bench/precision_plot.py";
-  for (const fs::path& p :
-       {fs::path(HEXAPOD_SOURCE_DIR) / rel, exe.parent_path() / ".." / ".." / rel, fs::path(rel)})
-    if (fs::exists(p)) return p.lexically_normal().string();
-  return {};
+  const std::string rel = "tools/hexapod-bench/precision_plot.py";
+  const std::filesystem::path in_source = std::filesystem::path(HEXAPOD_SOURCE_DIR) / rel;
+  if (std::filesystem::exists(in_source)) return in_source.lexically_normal().string();
+  return findRepoFile(rel);
 }
 
 // --- Tuning: the same sweep for both laws -----------------------------------------------

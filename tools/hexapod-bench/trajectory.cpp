@@ -73,16 +73,12 @@ struct Options {
 };
 
 std::string findGeometry(const std::string& given) {
-  namespace fs = std::filesystem;
   if (!given.empty()) return given;
-  const fs::path rel = "deploy/geometry/example.pbtxt";
-  if (fs::exists(rel)) return rel.string();
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::exists(exe.parent_path() / ".." / ".." / rel))
-    return (exe.parent_path() / ".." / ".." / rel).lexically_normal().string();
-  throw std::runtime_error(
-      "trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
+  const std::string found = findRepoFile("deploy/geometry/example.pbtxt");
+  if (found.empty())
+    throw std::runtime_error(
+        "trajectory: deploy/geometry/example.pbtxt not found (give --geometry FILE)");
+  return found;
 }
 
 // "V,A,J": velocity, acceleration and jerk, each with its unit ("10mm/s,20mm/s^2,100mm/s^3").

@@ -4,7 +4,7 @@
 # role (which services run on which computer: the list below); the discovery server's unit.
 # Written to build/systemd/; installed to /lib/systemd/system (cmake/HexapodPackage.cmake).
 add_executable(hexapod-gen-unit gen_units.cpp)
-target_link_libraries(hexapod-gen-unit PRIVATE hexapod::dds)  # service_common.pb.h
+target_link_libraries(hexapod-gen-unit PRIVATE hexapod::dds hexapod::config)  # service_common.pb.h, loadTextProtoPart
 
 set(HEXAPOD_TRACKER_SERVICES hexapod_sim encoder_io state_estimator controller actuator_io)
 set(HEXAPOD_DOME_SERVICES trajectory_planner recorder)

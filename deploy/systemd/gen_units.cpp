@@ -4,10 +4,8 @@
 // realtime_priority and CPUAffinity from cpus.
 //   hexapod-gen-unit --template IN --config PBTXT --service NAME --role ROLE --out FILE
 //                    [--set KEY=VALUE]...   (further @KEY@ substitutions)
+#include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
-
-#include <google/protobuf/stubs/logging.h>
-#include <google/protobuf/text_format.h>
 
 #include <cstdio>
 #include <fstream>
@@ -49,12 +47,8 @@ int main(int argc, char** argv) try {
       return 2;
     }
 
-  google::protobuf::SetLogHandler(nullptr);  // each skipped field of the service's would warn
   hexapod::config::ServiceCommonOnly m;
-  google::protobuf::TextFormat::Parser parser;
-  parser.AllowUnknownField(true);
-  if (!parser.ParseFromString(readFile(opt["config"]), &m))
-    throw std::runtime_error("cannot parse " + opt["config"]);
+  hexapod::loadTextProtoPart(opt["config"], m);  // the service's own fields are skipped
   const auto& c = m.common();
   subst["SERVICE"] = opt["service"];
   subst["ROLE"] = opt["role"];

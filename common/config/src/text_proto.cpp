@@ -252,14 +252,18 @@ void TextProtoLocations::fail(const std::string& field_path, const std::string& 
   throw ConfigError(path_, p.line, p.column, field_path, what);
 }
 
-TextProtoLocations parseTextProto(const std::string& text, const std::string& name,
-                                  pb::Message& msg) {
+namespace {
+// `allow_unknown`: skip fields the schema does not know (the collector keeps the parser's
+// warning for each from stderr).
+TextProtoLocations parse(const std::string& text, const std::string& name, pb::Message& msg,
+                         bool allow_unknown) {
   msg.Clear();
   TextProtoLocations where(name, msg.GetDescriptor());
   FirstErrorCollector errors;
   pb::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(where.tree());
+  parser.AllowUnknownField(allow_unknown);
   if (!parser.ParseFromString(text, &msg)) {
     if (!errors.has_error) throw ConfigError(name, "cannot be parsed as " + msg.GetTypeName());
     const std::string field = fieldPathAt(text, msg.GetDescriptor(), errors.line, errors.column);
@@ -270,7 +274,7 @@ TextProtoLocations parseTextProto(const std::string& text, const std::string& na
   return where;
 }
 
-TextProtoLocations loadTextProto(const std::string& path, pb::Message& msg) {
+std::string readConfigFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ConfigError(path, "is a directory, not a configuration file");
@@ -282,7 +286,21 @@ TextProtoLocations loadTextProto(const std::string& path, pb::Message& msg) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ConfigError(path, "read error");
-  return parseTextProto(text.str(), path, msg);
+  return text.str();
+}
+}  // namespace
+
+TextProtoLocations parseTextProto(const std::string& text, const std::string& name,
+                                  pb::Message& msg) {
+  return parse(text, name, msg, false);
+}
+
+TextProtoLocations loadTextProto(const std::string& path, pb::Message& msg) {
+  return parseTextProto(readConfigFile(path), path, msg);
+}
+
+void loadTextProtoPart(const std::string& path, pb::Message& msg) {
+  parse(readConfigFile(path), path, msg, true);
 }
 
 }  // namespace hexapod

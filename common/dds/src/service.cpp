@@ -4,8 +4,6 @@
 #include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
 
-#include <google/protobuf/io/tokenizer.h>
-#include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -16,10 +14,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 namespace hexapod::dds {
 
@@ -151,26 +147,8 @@ int configChecked(const ServiceContext& ctx) {
 }
 
 std::vector<int> configuredCpus(const std::string& config_file) {
-  std::ifstream in(config_file);
-  if (!in) throw std::runtime_error("cannot read " + config_file);
-  std::stringstream text;
-  text << in.rdbuf();
   config::ServiceCommonOnly m;
-  // The service's own fields are unknown here: skipped, each without a warning on stderr.
-  struct Collector : google::protobuf::io::ErrorCollector {
-    std::string first;
-    void AddError(int line, google::protobuf::io::ColumnNumber col,
-                  const std::string& message) override {
-      if (first.empty())
-        first = std::to_string(line + 1) + ":" + std::to_string(col + 1) + ": " + message;
-    }
-    void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
-  } errors;
-  google::protobuf::TextFormat::Parser parser;
-  parser.AllowUnknownField(true);
-  parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text.str(), &m))
-    throw std::runtime_error("cannot parse " + config_file + ": " + errors.first);
+  loadTextProtoPart(config_file, m);  // the service's own fields are skipped
   return {m.common().cpus().begin(), m.common().cpus().end()};
 }
 

@@ -275,3 +275,27 @@ TEST_CASE("the example's thermal and wind blocks load; bad values name their fie
   CHECK(errorOf("max_frequency_hz: 20", "max_frequency_hz: 0.001") == "wind.max_frequency_hz");
   CHECK(errorOf("force_rms_n { x: 15", "force_rms_n { x: -15") == "wind.force_rms_n");
 }
+
+TEST_CASE("loadTextProtoPart reads the fields its schema knows and skips the rest", "[config]") {
+  // The `common` block of any service's config is read this way (dds::configuredCpus,
+  // hexapod-gen-unit): the unknown fields are skipped, errors still name the file and line.
+  {
+    config::HexapodGeometry msg;
+    loadTextProtoPart(fixture("unknown_field.pbtxt"), msg);
+    CHECK_FALSE(msg.name().empty());
+    CHECK_THROWS_AS(loadTextProto(fixture("unknown_field.pbtxt"), msg), ConfigError);
+  }
+  {
+    const std::string path = fixture("syntax_error.pbtxt");
+    config::HexapodGeometry msg;
+    try {
+      loadTextProtoPart(path, msg);
+      FAIL("a syntax error was accepted");
+    } catch (const ConfigError& e) {
+      INFO(e.what());
+      CHECK(e.line() == lineOf(path, "<- broken"));
+    }
+  }
+  config::HexapodGeometry msg;
+  CHECK_THROWS_AS(loadTextProtoPart("/nonexistent/service.pbtxt", msg), ConfigError);
+}

@@ -81,6 +81,11 @@ TextProtoLocations loadTextProto(const std::string& path, google::protobuf::Mess
 TextProtoLocations parseTextProto(const std::string& text, const std::string& name,
                                   google::protobuf::Message& msg);
 
+/// Reads the part of `path` that `msg`'s schema knows (e.g. the `common` block of any service's
+/// config): fields it does not know are skipped without a word; syntax errors and an
+/// unreadable file throw ConfigError as loadTextProto does.
+void loadTextProtoPart(const std::string& path, google::protobuf::Message& msg);
+
 /// A parsed file: the message and where its fields were written.
 template <class Msg>
 struct TextProtoFile {

@@ -169,13 +169,12 @@ int Recorder::run() {
   // The readers are deleted later (destructor): Fast DDS 2.9.1 was seen to lock up for good in
   // delete_datareader while writers left (its event thread and a receive thread waiting for
   // each other's mutex), and the recording must be complete and closed before that can happen.
-  for (auto& [key, r] : readers_) {
-    if (r->reader) r->reader->set_listener(nullptr);
-  }
   // What DDS has accepted (and acknowledged to reliable writers) but the listener had not taken
   // yet is recorded too: on a loaded machine the receive thread runs hundreds of samples behind.
   for (auto& [key, r] : readers_) {
-    if (r->reader) r->takeAll(r->reader);
+    if (!r->reader) continue;
+    r->reader->set_listener(nullptr);
+    r->takeAll(r->reader);
   }
   writer_stop_ = true;
   q_cv_.notify_all();

@@ -7,6 +7,8 @@
 
 namespace hexapod::console {
 
+using dds::toPose;
+
 namespace {
 
 // nlohmann writes NaN / inf as null: a broken sample does not break the page's parser.
@@ -172,14 +174,6 @@ void Latest::addLatency(const msg::ActuatorCommand& c, std::uint64_t recv_ns) {
   if (src == 0 || recv_ns < src) return;
   latency_us = 1e-3 * static_cast<double>(recv_ns - src);
   latency_max_us = std::max(latency_max_us, latency_us);
-}
-
-Pose toPose(const msg::PlatformPose& p) {
-  Pose o;
-  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                  p.quaternion()[3]);
-  return o;
 }
 
 Json userPoseJson(const trajectory::UserPose& u) {

@@ -4,6 +4,7 @@
 // decimation of the stream, the session token, and the page's commands parsed into
 // HexapodCommand fields. Units: SI inside; the page's numbers are um and arcsec (named so in
 // every JSON key: x_um, rx_arcsec).
+#include "hexapod/dds/pose_msg.hpp"
 #include "hexapod/kinematics/hexapod_geometry.hpp"
 #include "hexapod/trajectory/user_frame.hpp"
 
@@ -90,7 +91,6 @@ Json userPoseJson(const trajectory::UserPose& u);
 Json userPoseJson(const msg::UserPose& u);
 /// {position_m: [3], quaternion: [w, x, y, z]}.
 Json basePoseJson(const msg::PlatformPose& p);
-Pose toPose(const msg::PlatformPose& p);
 
 /// One frame of the stream: the newest of everything in `l` at wall time `now_ns`. The
 /// estimated pose is the newest PlatformState (1 kHz) in the user frame of `geometry`'s home and

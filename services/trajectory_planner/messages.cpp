@@ -36,14 +36,6 @@ msg::HexapodState toMsg(tcs::PlannerState s) {
 
 }  // namespace
 
-Pose poseOf(const msg::PlatformPose& p) {
-  Pose out;
-  out.position = vec(p.position_m());
-  out.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                    p.quaternion()[3]);
-  return out;
-}
-
 void toMsg(const Pose& p, msg::PlatformPose& out) {
   const Pose c = p.canonical();
   out.position_m(arr(c.position));

@@ -10,7 +10,6 @@
 
 namespace hexapod::services {
 
-Pose poseOf(const msg::PlatformPose& p);
 void toMsg(const Pose& p, msg::PlatformPose& out);
 /// wall_to_planner maps a wall-clock ns timestamp to the planner clock (s).
 tcs::Command toCommand(const msg::HexapodCommand& c,

@@ -2,6 +2,8 @@
 
 #include "messages.hpp"
 
+#include "hexapod/dds/pose_msg.hpp"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -145,7 +147,7 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
   if (have_state) {
     last_state_header_ = s.header();
     if (s.valid() && std::chrono::duration<double>(age).count() <= params_.estimate_max_age)
-      in.estimate = poseOf(s.pose());
+      in.estimate = dds::toPose(s.pose());
   }
   // The lost-tracker rule in real time only: in lockstep the sensor samples pace this loop.
   if (clock_ != dds::ClockMode::Lockstep)

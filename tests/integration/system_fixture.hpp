@@ -3,6 +3,7 @@
 // tree; stops only what it started when the test ends.
 #include "hexapod/dds/launcher.hpp"
 #include "hexapod/dds/monitor.hpp"
+#include "hexapod/dds/pose_msg.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
 #include <algorithm>
@@ -127,12 +128,6 @@ struct System {
   }
 };
 
-inline Pose toPose(const msg::PlatformPose& p) {
-  Pose o;
-  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                  p.quaternion()[3]);
-  return o;
-}
+using dds::toPose;
 
 }  // namespace hexapod::test

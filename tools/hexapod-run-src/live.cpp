@@ -1,5 +1,6 @@
 #include "live.hpp"
 
+#include "hexapod/dds/pose_msg.hpp"
 #include "hexapod/kinematics/pose.hpp"
 
 #include <fmt/format.h>
@@ -16,13 +17,7 @@ namespace hexapod::run {
 
 namespace {
 
-Pose toPose(const msg::PlatformPose& p) {
-  Pose o;
-  o.position = Eigen::Vector3d(p.position_m()[0], p.position_m()[1], p.position_m()[2]);
-  o.rotation = Eigen::Quaterniond(p.quaternion()[0], p.quaternion()[1], p.quaternion()[2],
-                                  p.quaternion()[3]);
-  return o;
-}
+using dds::toPose;
 
 ServiceState serviceState(msg::LifecycleState s) {
   switch (s) {

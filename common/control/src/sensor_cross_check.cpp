@@ -15,10 +15,6 @@
 namespace hexapod::control {
 
 namespace {
-// s, the mean the spring forces under the brake come from: longer than the loop's transients,
-// shorter than a move's change of load.
-constexpr double kBrakeForceTime = 0.05;
-
 void positive(double v, const char* name) {
   if (!(v > 0) || !std::isfinite(v))
     throw std::invalid_argument(std::string("CrossCheckParams.") + name +
@@ -218,10 +214,21 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
   have_last_ = true;
   was_braked_ = fb.brake;
 
+  // Actuator-space difference, mapped to sensor space: r_s = J_s J_a^-1 d_a.
+  const Matrix6d Ja = lengthJacobian(p_.actuators, pose_prev);
+  const Matrix6d Js = lengthJacobian(p_.sensors, pose_prev);
+  const Eigen::PartialPivLU<Matrix6d> lu(Ja);
+  const Matrix6d Ja_inv = lu.inverse();
+  const Matrix6d M = Js * Ja_inv;
+
   // Spring force: the drive force less the modelled friction and motor inertia. Under the
-  // brake the drive force acts on nothing: the springs carry the static load, the mean force
-  // before the brake (the payload's ring-down on the springs is not modelled: under the brake
-  // nothing new trips, a tripped channel may only agree again).
+  // brake the drive force acts on nothing and the payload settles on the springs to its static
+  // load, which is not the force of the last samples before the brake: those carry the
+  // payload's inertia (a brake while a move accelerates: ~100 N a leg, ~1 um in sensor space,
+  // which kept a cleared channel from ever agreeing again). The static load is the baseline
+  // wrench (learned at rest, followed while healthy) carried to the pose: J_a^T f is the wrench
+  // about the platform origin, which gravity's does not change with a translation (a rotation
+  // delta turns the centre of mass: an error of about delta times the payload's moment).
   Vector6d spring;
   if (!fb.brake) {
     for (int n = 0; n < 6; ++n) {
@@ -231,31 +238,20 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
                   p_.coulomb_friction * std::tanh(v / p_.coulomb_velocity) -
                   p_.reflected_mass * am(n);
     }
-    // Under the brake the payload settles on the springs to its static load: the forces of the
-    // last samples without their dynamic part (a mean over brake_force_time).
-    const double a = have_spring_ ? std::min(1.0, p_.sample_period / kBrakeForceTime) : 1.0;
-    spring_at_brake_ += a * (spring - spring_at_brake_);
-    have_spring_ = true;
     if (released) {
       resetWindows();
       setState(CrossCheckState::Settling);
     }
   } else {
-    if (!have_spring_ || !learned_) {
+    if (!learned_) {
       setState(CrossCheckState::Waiting);
       return;
     }
-    spring = spring_at_brake_;
+    spring = Ja_inv.transpose() * static_wrench_;
     setState(CrossCheckState::Armed);
   }
-
-  // Actuator-space difference, mapped to sensor space: r_s = J_s J_a^-1 d_a.
   const Vector6d predicted = (aligned ? xprev : fb.motor_position) - spring / k;
   const Vector6d expected = legLengths(p_.actuators, pose_prev);
-  const Matrix6d Ja = lengthJacobian(p_.actuators, pose_prev);
-  const Matrix6d Js = lengthJacobian(p_.sensors, pose_prev);
-  const Eigen::PartialPivLU<Matrix6d> lu(Ja);
-  const Matrix6d M = Js * lu.inverse();
   const Vector6d r = M * (predicted - expected);
   if (!r.allFinite()) return;
 
@@ -268,12 +264,15 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
     if (phase_count_ == 0) {
       sum_.setZero();
       force_baseline_.setZero();
+      static_wrench_.setZero();
     }
     sum_ += r;
     force_baseline_ += spring;
+    static_wrench_ += Ja.transpose() * spring;
     if (++phase_count_ < p_.learn_samples) return;
     out_.baseline = sum_ / p_.learn_samples;
     force_baseline_ /= p_.learn_samples;
+    static_wrench_ /= p_.learn_samples;
     learned_ = true;
     int worst = 0;
     out_.baseline.cwiseAbs().maxCoeff(&worst);
@@ -403,6 +402,7 @@ void SensorCrossCheck::check(const Pose& pose, const DriveSample& fb) {
       const double a = p_.sample_period / p_.baseline_time;
       out_.baseline += a * d;
       force_baseline_ += a * (spring - force_baseline_);
+      static_wrench_ += a * (Ja.transpose() * spring - static_wrench_);
     }
   } else {
     quiet_ = 0;

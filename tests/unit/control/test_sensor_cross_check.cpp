@@ -225,3 +225,62 @@ TEST_CASE(
     CHECK(loop.tripChannel() == channel + 1);
   }
 }
+
+TEST_CASE(
+    "Cross-check: a channel braked for a jump agrees again once cleared, whatever the move was "
+    "doing at the brake",
+    "[control][cross-check]") {
+  // Under the brake the payload settles on the springs to its static load. A brake while a move
+  // accelerates used to take the last forces before it (with the payload's inertia in them) for
+  // that load: ~1 um left in sensor space for good, the cleared channel never agreed again
+  // (docs/faults.md, "Found on 2026-12-24"). Each case: a 5 um jump in a move, braked, the
+  // channel cleared 0.2 s later; it must agree again within 4 s, and the residual settle well
+  // inside the thresholds.
+  struct Case {
+    const char* what;
+    Vector6d move;  // [x y z rx ry rz] from home, m and rad
+    int at;         // cycles into the move
+    int channel;    // 0-5
+  };
+  const auto v = [](double x, double y, double z, double rx, double ry, double rz) {
+    return (Vector6d() << x, y, z, rx, ry, rz).finished();
+  };
+  const Case cases[] = {
+      {"5 mm x, accelerating", v(5e-3, 0, 0, 0, 0, 0), 100, 2},
+      {"5 mm x, at the peak of speed", v(5e-3, 0, 0, 0, 0, 0), 300, 2},
+      {"5 mm x, decelerating", v(5e-3, 0, 0, 0, 0, 0), 600, 0},
+      {"20 mm x, at constant speed", v(20e-3, 0, 0, 0, 0, 0), 800, 4},
+      {"20 mm z, accelerating", v(0, 0, 20e-3, 0, 0, 0), 300, 2},
+      {"3 mrad about x", v(0, 0, 0, 3e-3, 0, 0), 300, 5},
+      {"3 mrad about y", v(0, 0, 0, 0, 3e-3, 0), 500, 1},
+      {"a move in all six axes", v(10e-3, -5e-3, 4e-3, 2e-3, -1e-3, 1e-3), 300, 3},
+  };
+  for (const Case& c : cases) {
+    CrossCheckLoop loop;
+    loop.run(kArmedBy);
+    loop.moveTo(retract(plant::example::home(), c.move));
+    loop.run(c.at);
+    REQUIRE(loop.moving());
+    loop.plant().injectSensorFault(c.channel, plant::SensorFault::Jump, 5e-6);
+    loop.run(200);
+    INFO(c.what << ", sensor " << c.channel + 1);
+    REQUIRE(loop.firstBrake() >= 0);
+    REQUIRE(loop.tripChannel() == c.channel + 1);
+    REQUIRE(loop.check().result().tripped);
+    loop.plant().clearFaults(c.channel);
+    int agreed = -1;
+    double tail = 0;
+    for (int i = 0; i < 5000; ++i) {
+      loop.step();
+      const CrossCheckResult& r = loop.check().result();
+      if (agreed < 0 && !r.tripped) agreed = i;
+      if (i >= 4000) tail = std::max(tail, r.residual.cwiseAbs().maxCoeff());
+    }
+    std::printf("cross-check: %s, sensor %d: agrees again %d ms after the clear, residual %.3f um\n",
+                c.what, c.channel + 1, agreed, tail * 1e6);
+    CHECK(agreed >= 0);
+    CHECK(agreed <= 4000);
+    CHECK(tail < 0.2e-6);
+    CHECK(loop.check().result().state == CrossCheckState::Armed);
+  }
+}

@@ -134,8 +134,8 @@ class SensorCrossCheck {
   int window_fill_ = 0, window_next_ = 0;
   Vector6d sum_ = Vector6d::Zero();  // learning
   Vector6d force_baseline_ = Vector6d::Zero();
-  Vector6d spring_at_brake_ = Vector6d::Zero();  // mean modelled spring force before the brake
-  bool have_spring_ = false;
+  // N, N m: J_a^T of the spring forces at rest (the static load about the platform origin)
+  Vector6d static_wrench_ = Vector6d::Zero();
   std::uint64_t last_seq_ = 0;
   Vector6d last_xm_ = Vector6d::Zero(), last_vm_ = Vector6d::Zero();
   Vector6d last_force_ = Vector6d::Zero();

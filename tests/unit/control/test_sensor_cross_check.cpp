@@ -276,8 +276,9 @@ TEST_CASE(
       if (agreed < 0 && !r.tripped) agreed = i;
       if (i >= 4000) tail = std::max(tail, r.residual.cwiseAbs().maxCoeff());
     }
-    std::printf("cross-check: %s, sensor %d: agrees again %d ms after the clear, residual %.3f um\n",
-                c.what, c.channel + 1, agreed, tail * 1e6);
+    std::printf(
+        "cross-check: %s, sensor %d: agrees again %d ms after the clear, residual %.3f um\n",
+        c.what, c.channel + 1, agreed, tail * 1e6);
     CHECK(agreed >= 0);
     CHECK(agreed <= 4000);
     CHECK(tail < 0.2e-6);

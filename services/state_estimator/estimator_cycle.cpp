@@ -88,6 +88,11 @@ msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in,
     if (feedback) check_->onFeedback(toDriveSample(*feedback));
     check_->tick();
     const control::CrossCheckResult& c = check_->result();
+    const bool armed = c.state == control::CrossCheckState::Armed;
+    for (int n = 0; n < 6; ++n) {
+      out_.check_residual_m()[static_cast<std::size_t>(n)] = armed ? c.residual(n) : 0.0;
+      out_.check_threshold_m()[static_cast<std::size_t>(n)] = armed ? c.instant(n) : 0.0;
+    }
     if (c.tripped) {
       check_channel = c.channel;
       // A pose the estimator trusts, but a channel disagrees with the actuators: refused. An

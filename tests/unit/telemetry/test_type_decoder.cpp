@@ -225,6 +225,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("condition", x.condition());
     f.set("sensor_lengths_m", x.sensor_lengths_m());
     f.set("reason", x.reason());
+    f.set("check_residual_m", x.check_residual_m());
+    f.set("check_threshold_m", x.check_threshold_m());
     roundTrip<msg::PlatformStatePubSubType>("hexapod::msg::PlatformState", x, f);
   }
   SECTION("Setpoint") {

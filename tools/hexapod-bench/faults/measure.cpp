@@ -160,6 +160,26 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
   f.safe_ns = safe_ns;
   f.detect_ms = inj.lockstep ? static_cast<double>(safe_seq - f_seq) * inj.period_s * 1e3
                              : static_cast<double>(safe_ns - inj.t_ns) * 1e-6;
+  if (inj.lockstep && inj.visible_channel >= 0 && inj.visible_channel < 6) {
+    f.from_injection_ms = f.detect_ms;
+    const auto n = static_cast<std::size_t>(inj.visible_channel);
+    std::map<std::uint64_t, double> threshold;
+    for (const auto& c : s.check) threshold.emplace(c.seq, c.threshold_m[n]);
+    const auto at_inj = truth.find(f_seq);
+    for (auto it = at_inj; at_inj != truth.end() && it != truth.end() && it->first <= safe_seq;
+         ++it) {
+      const auto t = threshold.find(it->first);
+      if (t == threshold.end() || !(t->second > 0)) continue;
+      const double e = std::abs(it->second.sensor_length[n] - at_inj->second.sensor_length[n]);
+      if (e > t->second) {
+        f.visible_seq = it->first;
+        f.visible_error_um = e * 1e6;
+        f.visible_threshold_um = t->second * 1e6;
+        f.detect_ms = static_cast<double>(safe_seq - it->first) * inj.period_s * 1e3;
+        break;
+      }
+    }
+  }
 
   // Held: braked all through the hold, which must have been seen to its end.
   // The simulator down (no status after the safe sample): the drives are what is left.

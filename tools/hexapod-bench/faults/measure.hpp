@@ -11,6 +11,12 @@
 //              a drive for another step, so only its status says what the amplifiers did).
 //   detect_ms  lockstep: (safe step - injection step) x period, simulated time; real time:
 //              arrival here of the safe sample - injection, wall time (one DDS hop included).
+//              A fault invisible while the channel stands still (a stuck sensor: its reading
+//              is right until the length moves away from it) counts from the first step in
+//              which it can be seen: its error (the true length's change since the injection)
+//              passes the cross-check's instantaneous threshold on that channel (PlatformState
+//              check_threshold_m), the smallest disagreement the actuators' side can tell from
+//              its own error bounds (docs/faults.md). The time from the injection is kept too.
 //   excursion  the largest distance of the true pose (SimTruth) from the reference, from the
 //              injection to the end of the 1 s hold: the reference is the planned pose
 //              (Setpoint.pose of the same step) before the safe sample and the true pose at
@@ -33,6 +39,7 @@ struct Injection {
   std::uint32_t sensor_mask = 0, actuator_mask = 0;  // lockstep: the channels injected
   std::uint64_t t_ns = 0;                            // real time: steady ns of the signal
   double period_s = 1e-3;
+  int visible_channel = -1;  ///< lockstep, >= 0: count from the first step the fault shows in
 };
 
 struct Figures {
@@ -42,6 +49,10 @@ struct Figures {
   double excursion_um = 0, excursion_urad = 0;
   bool held = false;
   std::uint64_t inject_seq = 0, safe_seq = 0, safe_ns = 0;
+  // visible_channel: the first step the fault shows in (0: none before the safe one), its
+  // error and threshold there, and the time from the injection to the safe step.
+  std::uint64_t visible_seq = 0;
+  double visible_error_um = 0, visible_threshold_um = 0, from_injection_ms = -1;
   std::string why;  // what fell short, for the note
 };
 

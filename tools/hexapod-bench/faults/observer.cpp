@@ -32,6 +32,7 @@ struct Observer::Impl {
   bool in_motion = false;
   std::unique_ptr<dds::Reader<msg::SimTruth>> r_truth;
   std::unique_ptr<dds::Reader<msg::Setpoint>> r_setpoint;
+  std::unique_ptr<dds::Reader<msg::PlatformState>> r_state;
   std::unique_ptr<dds::Reader<msg::SimActuatorStatus>> r_status;
   std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> r_drive;
   std::unique_ptr<dds::Reader<msg::ActuatorCommand>> r_command;
@@ -44,6 +45,7 @@ struct Observer::Impl {
         node.reader<msg::SimTruth>(topic::kSimTruth, qos::kMonitor,
                                    [this](const msg::SimTruth& t, const dds::fdds::SampleInfo&) {
                                      PoseRec r = poseRec(t.header().source_seq(), t.pose());
+                                     r.sensor_length = t.sensor_lengths_m();
                                      for (unsigned n = 0; n < 6; ++n) {
                                        if (t.sensor_fault()[n] != 0) r.sensor_fault |= 1u << n;
                                        if (t.actuator_fault()[n] != 0) r.actuator_fault |= 1u << n;
@@ -63,6 +65,13 @@ struct Observer::Impl {
                                      last_setpoint = std::max(last_setpoint, r.seq);
                                      in_motion = r.in_motion;
                                    });
+    r_state = node.reader<msg::PlatformState>(
+        topic::kPlatformState, qos::kMonitor,
+        [this](const msg::PlatformState& p, const dds::fdds::SampleInfo&) {
+          const CheckRec r{p.header().source_seq(), p.check_threshold_m()};
+          std::lock_guard<std::mutex> l(m);
+          s.check.push_back(r);
+        });
     r_status = node.reader<msg::SimActuatorStatus>(
         topic::kSimActuatorStatus, qos::kMonitor,
         [this](const msg::SimActuatorStatus& a, const dds::fdds::SampleInfo&) {

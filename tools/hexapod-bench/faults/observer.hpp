@@ -25,6 +25,7 @@ struct PoseRec {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   std::uint32_t sensor_fault = 0, actuator_fault = 0;  // truth: bit n = channel n has a fault
+  std::array<double, 6> sensor_length{};               // truth: m, the true sensor lengths
   bool enable = false, in_motion = false;              // setpoint
 };
 
@@ -40,9 +41,17 @@ struct CommandRec {
   std::uint32_t state = 0, fault_code = 0;
 };
 
+/// The sensor cross-check of one PlatformState: per channel its instantaneous threshold (m, 0
+/// while not armed).
+struct CheckRec {
+  std::uint64_t seq = 0;
+  std::array<double, 6> threshold_m{};
+};
+
 /// What the observer kept since the last clear().
 struct Series {
   std::vector<PoseRec> truth, setpoint;
+  std::vector<CheckRec> check;
   std::vector<BrakeRec> status, drive;  // status: brake_engaged (amplifiers); drive: brake asked
   std::vector<CommandRec> command;
 };

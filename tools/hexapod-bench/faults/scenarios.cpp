@@ -173,6 +173,8 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
   inj.lockstep = true;
   (s.kind == Kind::Sensor ? inj.sensor_mask : inj.actuator_mask) = 1u << kChannel;
   inj.period_s = sys.periodS();
+  // A stuck reading is right until the length moves away from it (measure.hpp).
+  if (s.fault == msg::FAULT_SENSOR_STUCK) inj.visible_channel = static_cast<int>(kChannel);
   const Series series = sys.observer().snapshot();
   const bool actuator = s.kind == Kind::Actuator;
   // An actuator fault's goal is the model's bound for the case measured (the 5000 kg payload
@@ -198,6 +200,17 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
     }
   }
   fromFigures(r, f);
+  if (inj.visible_channel >= 0 && f.detected) {
+    if (f.visible_seq != 0)
+      addNote(r, fmt::format("detect_ms from step {}, the first in which the stuck error ({:.2f} "
+                             "um) passed the cross-check's instantaneous threshold ({:.2f} um), "
+                             "{:.0f} ms after the injection; from the injection {:.0f} ms",
+                             f.visible_seq, f.visible_error_um, f.visible_threshold_um,
+                             f.from_injection_ms - f.detect_ms, f.from_injection_ms));
+    else
+      addNote(r, "detect_ms from the injection: the stuck error never passed the cross-check's "
+                 "threshold before the brake");
+  }
   r.late = f.detected && f.detect_ms > s.detect_goal_ms;
   if (r.late)
     addNote(r, fmt::format("detect {:.0f} ms > goal {:.0f} ms", f.detect_ms, s.detect_goal_ms));

@@ -208,8 +208,9 @@ void runLockstepFault(const Scenario& s, const RunOptions& o, FaultSystem& sys, 
                              f.visible_seq, f.visible_error_um, f.visible_threshold_um,
                              f.from_injection_ms - f.detect_ms, f.from_injection_ms));
     else
-      addNote(r, "detect_ms from the injection: the stuck error never passed the cross-check's "
-                 "threshold before the brake");
+      addNote(r,
+              "detect_ms from the injection: the stuck error never passed the cross-check's "
+              "threshold before the brake");
   }
   r.late = f.detected && f.detect_ms > s.detect_goal_ms;
   if (r.late)

@@ -24,4 +24,13 @@ Pose home() {
 
 Eigen::Vector3d pivot() { return examples::pivot(); }
 
+PlantParams params() {
+  PlantParams p;
+  p.actuators = actuators();
+  p.sensors = sensors();
+  p.payload = payload();
+  p.initial_pose = home();
+  return p;
+}
+
 }  // namespace hexapod::plant::example

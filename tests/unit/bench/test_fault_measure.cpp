@@ -115,11 +115,7 @@ TEST_CASE("fault measurement: real time, the drive's brake when the simulator is
 }
 
 TEST_CASE("fault measurement: an actuator fault against the model's bound", "[bench]") {
-  plant::PlantParams p;
-  p.actuators = plant::example::actuators();
-  p.sensors = plant::example::sensors();
-  p.payload = plant::example::payload();
-  p.initial_pose = plant::example::home();
+  plant::PlantParams p = plant::example::params();
   // The platform at home moving 1 um per step along x, the drive of channel 3 (index 2) at
   // 9600 N until the fault at step 1000, braked from step 1001; the plan 2 um ahead.
   Series s = series(1000, 1001);

@@ -129,11 +129,7 @@ class CrossCheckLoop {
 
  private:
   static plant::PlantParams plantParams(const LoopOptions& o) {
-    plant::PlantParams pp;
-    pp.actuators = plant::example::actuators();
-    pp.sensors = plant::example::sensors();
-    pp.payload = plant::example::payload();
-    pp.initial_pose = plant::example::home();
+    plant::PlantParams pp = plant::example::params();
     pp.elevation = o.elevation;
     pp.sensor.noise_sigma = o.sensor_noise;
     pp.sensor.systematic_half_range = o.systematic_half_range;

@@ -251,11 +251,7 @@ TEST_CASE(
     "[control][closed-loop]") {
   for (double k : {2e8, 2e7}) {
     for (int delay : {0, 1}) {
-      plant::PlantParams pp;
-      pp.actuators = plant::example::actuators();
-      pp.sensors = plant::example::sensors();
-      pp.payload = plant::example::payload();
-      pp.initial_pose = plant::example::home();
+      plant::PlantParams pp = plant::example::params();
       pp.actuator.stiffness = k;
       plant::Plant sim(pp);
       DecoupledController c(decoupledParams());
@@ -286,11 +282,7 @@ TEST_CASE(
 TEST_CASE("Closed loop: a dead estimator or a dropped sensor channel brakes within the timeout",
           "[control][closed-loop][fault]") {
   for (int scenario : {0, 1}) {
-    plant::PlantParams pp;
-    pp.actuators = plant::example::actuators();
-    pp.sensors = plant::example::sensors();
-    pp.payload = plant::example::payload();
-    pp.initial_pose = plant::example::home();
+    plant::PlantParams pp = plant::example::params();
     plant::Plant sim(pp);
     DecoupledParams dp = decoupledParams();
     dp.sensor_timeout = 5e-3;

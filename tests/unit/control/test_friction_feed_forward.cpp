@@ -148,11 +148,7 @@ TEST_CASE("Friction feed-forward: closed loop on a moving setpoint, exact and 30
           "[control][friction][closed-loop]") {
   // The setpoint sweeps kTwist's direction with a smooth rest-to-rest profile over 0.6 s.
   auto worst = [](double scale) {
-    plant::PlantParams pp;
-    pp.actuators = plant::example::actuators();
-    pp.sensors = plant::example::sensors();
-    pp.payload = plant::example::payload();
-    pp.initial_pose = plant::example::home();
+    plant::PlantParams pp = plant::example::params();
     plant::Plant sim(pp);
     DecoupledController c(lawParams(scale));
     REQUIRE(c.enable());

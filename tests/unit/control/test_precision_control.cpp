@@ -79,11 +79,7 @@ TEST_CASE("TelescopeFollower: ramps between 20 Hz samples, holds and reports a l
 
 TEST_CASE("the laws' gravity feed-forward follows setGravity", "[control][precision]") {
   control::DecoupledController law(test::exampleWeightedLaw());
-  plant::PlantParams pp;
-  pp.actuators = plant::example::actuators();
-  pp.sensors = plant::example::sensors();
-  pp.payload = plant::example::payload();
-  pp.initial_pose = plant::example::home();
+  plant::PlantParams pp = plant::example::params();
   plant::Plant sim(pp);
   control::DecoupledInput in = test::inputFrom(sim.readSensors(), sim.truePose());
   in.desired_lengths = in.measured_lengths;

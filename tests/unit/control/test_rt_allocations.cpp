@@ -153,11 +153,7 @@ TEST_CASE("1 kHz path: actuator limiting, the plant step and setpoint sampling a
   } driver;
   io::ActuatorOutput out(driver, io::ActuatorLimits{});
 
-  plant::PlantParams pp;
-  pp.actuators = plant::example::actuators();
-  pp.sensors = plant::example::sensors();
-  pp.payload = plant::example::payload();
-  pp.initial_pose = plant::example::home();
+  plant::PlantParams pp = plant::example::params();
   plant::Plant sim(pp);
   const Vector6d hold = sim.holdingForces(pp.initial_pose);
   sim.setBrake(false);

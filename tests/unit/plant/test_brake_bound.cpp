@@ -15,14 +15,7 @@ using namespace hexapod::plant;
 
 namespace {
 
-PlantParams exampleParams() {
-  PlantParams p;
-  p.actuators = example::actuators();
-  p.sensors = example::sensors();
-  p.payload = example::payload();
-  p.initial_pose = example::home();
-  return p;
-}
+PlantParams exampleParams() { return example::params(); }
 
 }  // namespace
 

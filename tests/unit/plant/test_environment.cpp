@@ -28,11 +28,7 @@ ThermalModel steelInvar() {
 }
 
 plant::PlantParams params() {
-  plant::PlantParams p;
-  p.actuators = plant::example::actuators();
-  p.sensors = plant::example::sensors();
-  p.payload = plant::example::payload();
-  p.initial_pose = plant::example::home();
+  plant::PlantParams p = plant::example::params();
   p.sensor.resolution = 0;  // exact readings for the model checks
   p.thermal = steelInvar();
   return p;

@@ -65,11 +65,7 @@ struct Loop {
   dds::HealthStatus encoder_health, estimator_health, controller_health, actuator_health;
 
   static plant::PlantParams plantParams(double elevation) {
-    plant::PlantParams p;
-    p.actuators = plant::example::actuators();
-    p.sensors = plant::example::sensors();
-    p.payload = plant::example::payload();
-    p.initial_pose = plant::example::home();
+    plant::PlantParams p = plant::example::params();
     p.elevation = elevation;
     return p;
   }

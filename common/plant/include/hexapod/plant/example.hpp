@@ -6,6 +6,7 @@
 #include "hexapod/kinematics/geometry.hpp"
 #include "hexapod/kinematics/pose.hpp"
 #include "hexapod/kinematics/statics.hpp"
+#include "hexapod/plant/plant.hpp"
 
 namespace hexapod::plant::example {
 
@@ -14,5 +15,8 @@ LegSet sensors();         ///< crossed 6-6 `general` layout, base r 1.05 m, plat
 Payload payload();        ///< 5000 kg, COM (0,0,0.5) m, inertia diag(1667,1667,2500) kg m^2
 Pose home();              ///< platform origin at (0, 0, 1.0) m, R = I
 Eigen::Vector3d pivot();  ///< (0, 0, 0.5) m, platform frame
+/// The example plant at home: these actuators, sensors and payload; every other field is
+/// PlantParams' default.
+PlantParams params();
 
 }  // namespace hexapod::plant::example

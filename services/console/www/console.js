@@ -22,6 +22,11 @@ const $ = (id) => document.getElementById(id);
 // page shows a pose minus the sensor sample's source time (same host clock).
 const stats = {
   frames: 0, lags: [], lastLagMs: NaN, lastSeq: 0, renderer: 'none', hello: null, jsMs: [], chartMs: [],
+  // Where the lag goes, per frame (wall-clock ms): src (the pose's sensor sample), recv (the
+  // console read it), built (the console built the frame), arrived (the page's message handler
+  // starts), handled (the numbers are in the page), shown (the page's next rendering update,
+  // requestAnimationFrame: the numbers are painted in it).
+  parts: [],
 };
 window.consoleStats = stats;
 
@@ -387,7 +392,15 @@ function escapeHtml(s) {
   return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 }
 
+let pendingShown = [];
+function onShown() {
+  const t = Date.now();
+  for (const p of pendingShown) p.shown = t;
+  pendingShown = [];
+}
+
 function onMessage(ev) {
+  const arrived = Date.now();
   let m;
   try { m = JSON.parse(ev.data); } catch (e) { return; }
   if (m.type === 'frame') {
@@ -396,6 +409,16 @@ function onMessage(ev) {
     stats.jsMs.push(performance.now() - t0);
     if (stats.jsMs.length > 100000) stats.jsMs.shift();
     ws.send(SEEN);  // the server sends the next frame once this one is shown (flow control)
+    if (m.pose && m.pose.source_time_ns) {
+      const p = {
+        src: m.pose.source_time_ns / 1e6, recv: m.pose.recv_time_ns / 1e6, built: m.time_ns / 1e6,
+        arrived: arrived, handled: Date.now(), shown: NaN,
+      };
+      stats.parts.push(p);
+      if (stats.parts.length > 20000) stats.parts.shift();
+      if (!pendingShown.length) requestAnimationFrame(onShown);
+      pendingShown.push(p);
+    }
   }
   else if (m.type === 'hello') {
     stats.hello = m;

@@ -15,6 +15,7 @@ p50 and max, ms) as one JSON line (a figure, not asserted). Exit 77 (skipped) wi
 import argparse
 import json
 import os
+import re
 import shutil
 import signal
 import socket
@@ -56,6 +57,26 @@ def percentile(v, p):
     return v[min(len(v) - 1, int(round(p / 100 * (len(v) - 1))))] if v else float("nan")
 
 
+def lag_parts(parts):
+    """Where the lag goes (ms, p50 and p99 of each hop), from the page's per-frame times: the
+    sensor sample to the console's reader (dds), held until the console's tick (hold), the
+    console's frame to the page's handler (wire: the server's send, the socket, the browser's
+    network process and the page's task queue), the page's handling (js) and on to the next
+    rendering update that paints it (paint); shown: the sensor sample to that update."""
+    hops = {"dds": ("src", "recv"), "hold": ("recv", "built"), "wire": ("built", "arrived"),
+            "js": ("arrived", "handled"), "paint": ("handled", "shown"), "shown": ("src", "shown")}
+    out = {}
+    for name, (a, b) in hops.items():
+        v = [p[b] - p[a] for p in parts if p.get(a) and p.get(b)]
+        if not v:
+            continue
+        out[f"{name}_p50_ms"] = round(percentile(v, 50), 2)
+        out[f"{name}_p99_ms"] = round(percentile(v, 99), 2)
+    if parts:
+        out["shown_max_ms"] = round(max(p["shown"] - p["src"] for p in parts), 2)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -92,6 +113,7 @@ def main():
          "--no-cpu-plan"], stdout=run_out, stderr=subprocess.STDOUT)
     driver = None
     errors = []
+    figures = {}
     try:
         url_file = os.path.join(log_dir, "console.url")
 
@@ -215,21 +237,23 @@ def main():
         # shown in that window), and everything shown so far (requests from this script, e.g.
         # a screenshot, stall the page's renderer too).
         n0 = len(stats()["lags"])
+        p0 = stats()["parts"][-1]["arrived"]
         time.sleep(5)
         s = stats()
         window = s["lags"][n0:]
         lags = s["lags"]
         js = s["jsMs"]
-        figures = {"window_frames_per_s": round(len(window) / 5, 1),
+        figures.update({"window_frames_per_s": round(len(window) / 5, 1),
                    "lag_p50_ms": round(percentile(window, 50), 2),
                    "lag_p99_ms": round(percentile(window, 99), 2),
                    "lag_max_ms": round(max(window), 2),
+                   **lag_parts([p for p in s["parts"] if p["arrived"] > p0 and p["shown"]]),
                    "all_frames": len(lags), "all_lag_p50_ms": round(percentile(lags, 50), 2),
                    "all_lag_max_ms": round(max(lags), 2),
                    "js_per_frame_p50_ms": round(percentile(js, 50), 2),
                    "js_per_frame_max_ms": round(max(js), 2),
                    "chart_redraw_p50_ms": round(percentile(s["chartMs"], 50), 2),
-                   "renderer": s["renderer"]}
+                   "renderer": s["renderer"]})
         shot = os.path.join(args.out, "console.png")
         driver.save_screenshot(shot)
         log(f"screenshot {shot}")
@@ -244,7 +268,6 @@ def main():
         wait_for("REFUSED", lambda: "REFUSED" in text("ack"), 10)
         check_console()
         assert not errors, f"JavaScript console errors: {errors}"
-        log(json.dumps(figures))
         log("all checks passed")
         return 0
     finally:
@@ -258,6 +281,18 @@ def main():
                 run.kill()
                 run.wait()
         run_out.close()
+        if figures:
+            # The machine's floor next to the figures: hexapod-run's timer probe (1 ms periods,
+            # normal priority, the second before the start), from its summary.
+            with open(os.path.join(args.out, "hexapod-run.out")) as f:
+                m = re.search(r"machine floor: +([0-9.]+) % of 1 ms timer periods missed, wake "
+                              r"p50 ([0-9.]+) us, p99 ([0-9.]+) us, max ([0-9.]+) us", f.read())
+            if m:
+                figures.update({"floor_missed_percent": float(m.group(1)),
+                                "floor_wake_p50_us": float(m.group(2)),
+                                "floor_wake_p99_us": float(m.group(3)),
+                                "floor_wake_max_us": float(m.group(4))})
+            log(json.dumps(figures))
 
 
 if __name__ == "__main__":

@@ -38,6 +38,10 @@ const std::vector<dds::ServiceOption>& consoleOptions() {
                    "Serve the page from DIR; default: the config's, else the "
                    "installed one",
                    Option::Kind::Path),
+      Option::text("--recordings", "DIR",
+                   "The recorder's output directory, for the page's recording browser; "
+                   "default: the config's recordings_dir",
+                   Option::Kind::Path),
   };
   return options;
 }
@@ -114,6 +118,8 @@ ConsoleSettings loadConsoleConfig(const dds::ServiceArgs& args, dds::ServiceCont
     if (!hasPage(it->second)) throw dds::UsageError("--www " + it->second + ": no index.html");
     s.www_dir = it->second;
   }
+  if (auto it = args.options.find("--recordings"); it != args.options.end())
+    s.recordings_dir = it->second;
   if (s.www_dir.empty()) s.www_dir = defaultWwwDir();
   if (!hasPage(s.www_dir))
     throw ConfigError(args.config_file, "no page to serve: no index.html in " + s.www_dir +

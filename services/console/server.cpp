@@ -82,6 +82,10 @@ class Server::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
       : ws_(std::move(s)), srv_(std::move(srv)), can_command_(can_command) {}
 
   void run(http::request<http::string_body> req) {
+    // Each frame goes out when written: no Nagle wait for the peer's ACK of the one before (a
+    // client's delayed ACK could hold a frame that follows another closely by up to 40 ms).
+    beast::error_code nd;
+    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), nd);
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kMaxMessage);
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {

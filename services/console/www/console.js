@@ -10,8 +10,7 @@ const AXES = [
 const UM = 1e6;
 const ARCSEC = 180 / Math.PI * 3600;
 const CHART_POINTS = 150;        // 10 s at 15 Hz (every second frame)
-const CHART_PERIOD_MS = 500;     // charts redraw at 2 Hz (the numbers at the stream's rate):
-                                 // a redraw of the four costs the page's thread tens of ms
+const CHART_PERIOD_MS = 500;     // each chart redraws at 2 Hz (the numbers at the stream's rate)
 const VIEW_PERIOD_MS = 66;       // the 3-D view at 15 Hz (a software-rendered WebGL costs)
 
 const params = new URLSearchParams(window.location.search);
@@ -268,63 +267,119 @@ function drawView(frame) {
 }
 
 // ---- strip charts ---------------------------------------------------------------------------
-const charts = {};
+// Drawn by hand on a 2-D canvas, not with Chart.js: four Chart.js charts took the page's one
+// thread 50-90 ms per redraw on a loaded 2-CPU machine (the frames arriving meanwhile waited:
+// the page's lag p99 went past 100 ms), these take a few ms. Each chart redraws at 2 Hz in its
+// own task, the four spread over the half second, so a frame never waits behind more than one.
 const COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628'];
-function makeChart(id, title, labels, yTitle) {
-  if (!window.Chart) return null;
-  const chart = new Chart($(id), {
-    type: 'line',
-    data: {
-      labels: [],
-      datasets: labels.map((l, i) => ({
-        label: l, data: [], borderColor: COLORS[i % COLORS.length], borderWidth: 1, pointRadius: 0,
-      })),
-    },
-    options: {
-      animation: false, responsive: true, maintainAspectRatio: false, normalized: true,
-      plugins: { title: { display: true, text: title }, legend: { labels: { boxWidth: 10 } } },
-      scales: { x: { display: false }, y: { title: { display: true, text: yTitle } } },
-    },
-  });
-  return chart;
+class StripChart {
+  constructor(canvas, title, labels, yTitle) {
+    this.canvas = canvas;
+    this.title = title;
+    this.labels = labels;
+    this.yTitle = yTitle;
+    this.data = labels.map(() => new Float64Array(CHART_POINTS).fill(NaN));
+    this.n = 0;  // points pushed so far (the ring's write position is n % CHART_POINTS)
+  }
+
+  push(values) {
+    const i = this.n % CHART_POINTS;
+    this.data.forEach((d, k) => { const v = values[k]; d[i] = (typeof v === 'number') ? v : NaN; });
+    this.n += 1;
+  }
+
+  draw() {
+    const c = this.canvas;
+    const w = c.clientWidth, h = c.clientHeight;
+    if (!w || !h) return;
+    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+    const g = c.getContext('2d');
+    g.fillStyle = '#fff'; g.fillRect(0, 0, w, h);
+    const count = Math.min(this.n, CHART_POINTS);
+    let lo = Infinity, hi = -Infinity;
+    for (const d of this.data) {
+      for (let k = 0; k < count; ++k) {
+        const v = d[k];
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+      }
+    }
+    if (!(hi >= lo)) { lo = -1; hi = 1; }
+    if (hi - lo < 1e-9) { lo -= 0.5; hi += 0.5; }
+    const pad = (hi - lo) * 0.05;
+    lo -= pad; hi += pad;
+    const left = 58, right = 6, top = 18, bottom = 6;
+    const pw = w - left - right, ph = h - top - bottom;
+    const y = (v) => top + ph * (hi - v) / (hi - lo);
+    g.font = '11px sans-serif';
+    g.fillStyle = '#222'; g.textBaseline = 'top'; g.textAlign = 'left';
+    g.fillText(`${this.title} [${this.yTitle}]`, left, 2);
+    let x = w - right;
+    for (let k = this.labels.length - 1; k >= 0; --k) {  // the legend, right-aligned
+      const t = this.labels[k];
+      x -= g.measureText(t).width + 16;
+      g.fillStyle = COLORS[k % COLORS.length]; g.fillRect(x, 5, 10, 3);
+      g.fillStyle = '#222'; g.fillText(t, x + 12, 2);
+    }
+    g.strokeStyle = '#ddd'; g.lineWidth = 1; g.textAlign = 'right'; g.textBaseline = 'middle';
+    for (let k = 0; k <= 4; ++k) {
+      const v = lo + (hi - lo) * k / 4;
+      const yy = Math.round(y(v)) + 0.5;
+      g.beginPath(); g.moveTo(left, yy); g.lineTo(w - right, yy); g.stroke();
+      g.fillStyle = '#666'; g.fillText(fmtAxis(v, hi - lo), left - 4, yy);
+    }
+    const first = this.n - count;  // the oldest point shown, at the left edge of a full chart
+    const dx = pw / (CHART_POINTS - 1);
+    this.data.forEach((d, k) => {
+      g.strokeStyle = COLORS[k % COLORS.length]; g.lineWidth = 1;
+      g.beginPath();
+      let pen = false;
+      for (let j = 0; j < count; ++j) {
+        const v = d[(first + j) % CHART_POINTS];
+        if (!isFinite(v)) { pen = false; continue; }
+        const xx = left + (CHART_POINTS - count + j) * dx, yy = y(v);
+        if (pen) g.lineTo(xx, yy); else g.moveTo(xx, yy);
+        pen = true;
+      }
+      g.stroke();
+    });
+  }
 }
+function fmtAxis(v, span) {
+  const digits = span >= 100 ? 0 : span >= 1 ? 1 : span >= 0.01 ? 3 : 5;
+  if (Math.abs(v) < span * 1e-6) v = 0;  // no "-0.0"
+  return Math.abs(v) >= 1e5 ? v.toExponential(2) : v.toFixed(digits);
+}
+
+const charts = {};
 function initCharts() {
-  charts.error = makeChart('chart-error', 'pose error (setpoint vs estimate)', ['um', 'arcsec'], 'um / arcsec');
-  charts.sensors = makeChart('chart-sensors', 'sensor lengths - home (um)', ['1', '2', '3', '4', '5', '6'], 'um');
-  charts.forces = makeChart('chart-forces', 'actuator forces (N)', ['1', '2', '3', '4', '5', '6'], 'N');
-  charts.latency = makeChart('chart-latency', 'loop latency sensor -> command (us)', ['last', 'max'], 'us');
+  const mk = (id, title, labels, yTitle) => new StripChart($(id), title, labels, yTitle);
+  charts.error = mk('chart-error', 'pose error (setpoint vs estimate)', ['um', 'arcsec'], 'um / arcsec');
+  charts.sensors = mk('chart-sensors', 'sensor lengths - first shown', ['1', '2', '3', '4', '5', '6'], 'um');
+  charts.forces = mk('chart-forces', 'actuator forces', ['1', '2', '3', '4', '5', '6'], 'N');
+  charts.latency = mk('chart-latency', 'loop latency sensor -> command', ['last', 'max'], 'us');
+  // Each chart in its own slot of the half second.
+  Object.values(charts).forEach((c, k, all) => {
+    setTimeout(() => setInterval(() => {
+      if (document.hidden) return;
+      const t0 = performance.now();
+      c.draw();
+      stats.chartMs.push(performance.now() - t0);
+      if (stats.chartMs.length > 10000) stats.chartMs.shift();
+    }, CHART_PERIOD_MS), (CHART_PERIOD_MS * k) / all.length);
+  });
 }
 let homeSensorLengths = null;
-function pushChart(chart, values) {
-  if (!chart) return;
-  chart.data.labels.push('');
-  if (chart.data.labels.length > CHART_POINTS) chart.data.labels.shift();
-  chart.data.datasets.forEach((d, i) => {
-    d.data.push(values[i]);
-    if (d.data.length > CHART_POINTS) d.data.shift();
-  });
-}
-let lastChartDraw = 0;
 let chartFrame = 0;
 function updateCharts(f) {
   if (++chartFrame % 2) return;
-  if (f.pose_error) pushChart(charts.error, [f.pose_error.translation_um, f.pose_error.rotation_arcsec]);
+  if (f.pose_error) charts.error.push([f.pose_error.translation_um, f.pose_error.rotation_arcsec]);
   if (f.sensors) {
     if (!homeSensorLengths) homeSensorLengths = f.sensors.length_m.slice();
-    pushChart(charts.sensors, f.sensors.length_m.map((v, i) => (v - homeSensorLengths[i]) * UM));
+    charts.sensors.push(f.sensors.length_m.map((v, i) => (v - homeSensorLengths[i]) * UM));
   }
-  if (f.actuators) pushChart(charts.forces, f.actuators.force_n);
-  if (f.latency_us) pushChart(charts.latency, [f.latency_us.last, f.latency_us.max]);
-  const t = nowMs();
-  if (t - lastChartDraw >= CHART_PERIOD_MS) {
-    lastChartDraw = t;
-    // After this frame's numbers are shown, outside the message's handling.
-    setTimeout(() => {
-      const t0 = performance.now();
-      for (const c of Object.values(charts)) if (c) c.update('none');
-      stats.chartMs.push(performance.now() - t0);
-    }, 0);
-  }
+  if (f.actuators) charts.forces.push(f.actuators.force_n);
+  if (f.latency_us) charts.latency.push([f.latency_us.last, f.latency_us.max]);
 }
 
 // ---- frames ---------------------------------------------------------------------------------
@@ -371,11 +426,7 @@ function onFrame(f) {
       const li = document.createElement('li'); li.textContent = line; ev.appendChild(li);
     }
   }
-  const hb = $('health');
-  const rows = (f.health || []).map((h) =>
-    `<tr class="${h.stale ? 'stale' : ''}"><td class="name">${h.service}</td><td>${h.state}</td>` +
-    `<td class="name">${escapeHtml(h.text)}</td><td>${fmt(h.loop_rate_hz, 0)}</td><td>${fmt(h.age_s, 2)}</td></tr>`).join('');
-  if (hb.dataset.rows !== rows) { hb.dataset.rows = rows; hb.innerHTML = rows; }
+  showHealth(f.health || []);
   updateCharts(f);
   drawView(f);
   if (f.pose && f.pose.source_time_ns) {
@@ -386,6 +437,28 @@ function onFrame(f) {
     if (stats.lags.length > 100000) stats.lags.shift();
     setText($('lag'), `${fmt(lag, 1)} ms`);
   }
+}
+
+// Each service's Health: the rows are made when the set of services changes, otherwise only the
+// cells whose text changed are written (a new table per frame cost a layout of it each time).
+let healthNames = '';
+function showHealth(list) {
+  const hb = $('health');
+  const names = list.map((h) => h.service).join('\n');
+  if (names !== healthNames) {
+    healthNames = names;
+    hb.innerHTML = list.map((h) => `<tr><td class="name">${escapeHtml(h.service)}</td><td></td>` +
+      '<td class="name"></td><td></td><td></td></tr>').join('');
+  }
+  list.forEach((h, i) => {
+    const tr = hb.rows[i];
+    const cls = h.stale ? 'stale' : '';
+    if (tr.className !== cls) tr.className = cls;
+    setText(tr.cells[1], h.state);
+    setText(tr.cells[2], h.text);
+    setText(tr.cells[3], fmt(h.loop_rate_hz, 0));
+    setText(tr.cells[4], fmt(h.age_s, 2));
+  });
 }
 
 function escapeHtml(s) {

@@ -14,9 +14,11 @@ target_link_libraries(hexapod_console_core PUBLIC hexapod::dds hexapod::config h
 target_compile_definitions(hexapod_console_core PRIVATE
   HEXAPOD_CONSOLE_SOURCE_WWW="${CMAKE_CURRENT_SOURCE_DIR}/www")
 
-add_executable(hexapod-console main.cpp console.cpp server.cpp)
+add_executable(hexapod-console main.cpp console.cpp server.cpp recordings.cpp)
+# hexapod_log_recording: hexapod-log's recording reader (tools/hexapod-log-src), for the page's
+# recording browser.
 target_link_libraries(hexapod-console PRIVATE hexapod::console_core hexapod_tcs_client
-  hexapod::dds Boost::headers Threads::Threads spdlog::spdlog)
+  hexapod_log_recording hexapod::dds Boost::headers Threads::Threads spdlog::spdlog)
 hexapod_cli_docs(hexapod-console)
 # The page, with the package (docs/package.md): /usr/share/hexapod/console/www.
 install(DIRECTORY www/ DESTINATION share/hexapod/console/www)

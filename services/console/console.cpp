@@ -1,8 +1,11 @@
 #include "console.hpp"
 
+#include "recordings.hpp"
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -181,19 +184,26 @@ std::string Console::onMessage(bool can_command, const std::string& text) {
       .dump();
 }
 
-std::optional<std::string> Console::api(const std::string& name, const std::string&) const {
-  if (name != "recordings" || settings_.recordings_dir.empty()) return std::nullopt;
-  namespace fs = std::filesystem;
-  Json files = Json::array();
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(settings_.recordings_dir, ec), end; !ec && it != end;
-       it.increment(ec)) {
-    if (!it->is_regular_file(ec)) continue;
-    const auto rel = fs::relative(it->path(), settings_.recordings_dir, ec).string();
-    files.push_back(Json{{"name", rel}, {"size_bytes", it->file_size(ec)}});
-    if (files.size() >= 1000) break;
+std::optional<std::string> Console::api(const std::string& name, const std::string& target) const {
+  const auto param = [&](const char* key) { return queryParam(target, key).value_or(""); };
+  const std::string& dir = settings_.recordings_dir;
+  if (dir.empty()) return std::nullopt;
+  if (name == "recordings") return listRecordings(dir).dump();
+  if (name == "recording/topics") return recordingTopics(dir, param("file")).dump();
+  if (name == "recording/fields") return recordingFields(dir, param("file"), param("topic")).dump();
+  if (name == "recording/series") {
+    std::size_t max_points = 2000;
+    if (const auto m = queryParam(target, "max_points")) {
+      try {
+        max_points = std::clamp<std::size_t>(std::stoul(*m), 10, 100000);
+      } catch (const std::exception&) {
+        throw RecordingRequestError("max_points '" + *m + "' is not a number");
+      }
+    }
+    return recordingSeries(dir, param("file"), param("topic"), param("field"), max_points)
+        .dump(-1, ' ', false, Json::error_handler_t::replace);
   }
-  return Json{{"dir", settings_.recordings_dir}, {"files", std::move(files)}}.dump();
+  return std::nullopt;
 }
 
 void Console::writeUrlFile(const std::string& url) const {

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
@@ -64,6 +65,7 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   ServerOptions options;
   ServerHooks hooks;
   net::io_context ioc{1};
+  net::thread_pool worker{1};  // GET /api/ (the recording browser): off the I/O thread
   tcp::acceptor acceptor{ioc};
   std::thread thread;
   std::atomic<std::uint64_t> clients{0}, frames_sent{0}, frames_dropped{0}, http_requests{0},
@@ -256,10 +258,30 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return text(http::status::method_not_allowed, "GET only\n");
     if (path.rfind("/api/", 0) == 0) {
       if (!can_view) return text(http::status::forbidden, "needs the session token\n");
-      std::optional<std::string> body;
-      if (srv_->hooks.api) body = srv_->hooks.api(path.substr(5), target);
-      if (!body) return text(http::status::not_found, "no such API\n");
-      return text(http::status::ok, *body, "application/json");
+      if (!srv_->hooks.api) return text(http::status::not_found, "no such API\n");
+      // On the worker thread (reading a recording takes seconds; the I/O thread keeps
+      // streaming), the answer written back on the I/O thread.
+      net::post(srv_->worker, [self = shared_from_this(), name = path.substr(5), target] {
+        auto st = http::status::ok;
+        std::string body;
+        try {
+          if (auto b = self->srv_->hooks.api(name, target))
+            body = std::move(*b);
+          else
+            st = http::status::not_found;
+        } catch (const std::invalid_argument& e) {
+          st = http::status::bad_request;
+          body = nlohmann::json{{"error", e.what()}}.dump();
+        } catch (const std::exception& e) {
+          st = http::status::internal_server_error;
+          body = nlohmann::json{{"error", e.what()}}.dump();
+        }
+        net::post(self->srv_->ioc, [self, st, body = std::move(body)] {
+          if (st == http::status::not_found) return self->text(st, "no such API\n");
+          self->text(st, body, "application/json");
+        });
+      });
+      return;
     }
     std::optional<std::filesystem::path> file;
     if (path == "/" || path == "/index.html")
@@ -341,6 +363,8 @@ void Server::start() {
 
 void Server::stop() {
   if (!impl_) return;
+  impl_->worker.stop();
+  impl_->worker.join();
   impl_->ioc.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
 }

@@ -25,13 +25,14 @@ struct ServerOptions {
   std::string token;         ///< the session token: commanding needs it
 };
 
-/// What the server asks of the console (called on the I/O thread).
+/// What the server asks of the console (on the I/O thread, except api).
 struct ServerHooks {
   /// The first message to a new WebSocket client (JSON text).
   std::function<std::string(bool can_command)> hello;
   /// A message from a client; the answer to send back to that client only ("" for none).
   std::function<std::string(bool can_command, const std::string& text)> message;
-  /// GET /api/<name>?query: a JSON body, or nullopt for 404.
+  /// GET /api/<name>?query: a JSON body, or nullopt for 404; std::invalid_argument: 400 with
+  /// its text (JSON {"error"}). Called on the server's worker thread, not the I/O thread.
   std::function<std::optional<std::string>(const std::string& name, const std::string& target)> api;
 };
 

@@ -514,20 +514,94 @@ function connect() {
 }
 
 // ---- recordings -----------------------------------------------------------------------------
+// The recorder's files (GET /api/recordings); a file's topics, a topic's numeric fields and one
+// field against time (GET /api/recording/{topics,fields,series}), plotted with Debian's Chart.js
+// (drawn once per request: off the live path).
+function api(path, params) {
+  const q = new URLSearchParams(params || {}).toString();
+  return fetch(`/api/${path}${q ? '?' + q : ''}`).then((r) => r.json().catch(() => ({})).then((j) => {
+    if (!r.ok) throw new Error(j.error || `${r.status} ${r.statusText}`);
+    return j;
+  }));
+}
+function recordingStatus(text, bad) {
+  setText($('recording-status'), text);
+  $('recording-status').className = bad ? 'small bad' : 'small';
+}
+function fillSelect(sel, items) {
+  sel.innerHTML = '';
+  for (const it of items) {
+    const o = document.createElement('option');
+    o.value = it.value; o.textContent = it.text;
+    sel.appendChild(o);
+  }
+}
 function listRecordings() {
-  fetch('/api/recordings').then((r) => (r.ok ? r.json() : { files: [] })).then((j) => {
+  return api('recordings').then((j) => {
     const ul = $('recordings');
     ul.innerHTML = '';
+    const files = (j.files || []).filter((f) => /\.hxr$/.test(f.name));
     for (const f of j.files || []) {
       const li = document.createElement('li');
       li.textContent = `${f.name} (${(f.size_bytes / 1048576).toFixed(2)} MiB)`;
       ul.appendChild(li);
     }
     if (!(j.files || []).length) ul.innerHTML = '<li>no recordings</li>';
-  }).catch(() => {});
+    fillSelect($('recording-file'), files.map((f) => ({ value: f.name, text: f.name })));
+    if (files.length) return loadTopics();
+    return null;
+  }).catch((e) => recordingStatus(`recordings: ${e.message}`, true));
+}
+function loadTopics() {
+  const file = $('recording-file').value;
+  recordingStatus(`reading ${file} ...`);
+  return api('recording/topics', { file: file }).then((j) => {
+    fillSelect($('recording-topic'), j.topics.map((t) => ({ value: t.name, text: `${t.name} (${t.samples})` })));
+    recordingStatus(`${file}: ${j.topics.length} topics`);
+    if (j.topics.length) return loadFields();
+    return null;
+  }).catch((e) => recordingStatus(`${file}: ${e.message}`, true));
+}
+function loadFields() {
+  const file = $('recording-file').value, topic = $('recording-topic').value;
+  return api('recording/fields', { file: file, topic: topic }).then((j) => {
+    fillSelect($('recording-field'), j.fields.map((f) => ({ value: f.path, text: f.unit ? `${f.path} (${f.unit})` : f.path })));
+  }).catch((e) => recordingStatus(`${topic}: ${e.message}`, true));
+}
+let recordingChart = null;
+function plotRecording() {
+  const file = $('recording-file').value, topic = $('recording-topic').value, field = $('recording-field').value;
+  if (!file || !topic || !field) { recordingStatus('pick a file, a topic and a field', true); return null; }
+  recordingStatus(`reading ${topic} ${field} ...`);
+  return api('recording/series', { file: file, topic: topic, field: field }).then((j) => {
+    const points = j.t_s.map((t, i) => ({ x: t, y: j.v[i] }));
+    const label = j.unit ? `${field} (${j.unit})` : field;
+    if (recordingChart) recordingChart.destroy();
+    recordingChart = window.Chart ? new Chart($('recording-plot'), {
+      type: 'line',
+      data: { datasets: [{ label: label, data: points, borderColor: COLORS[1], borderWidth: 1, pointRadius: 0 }] },
+      options: {
+        animation: false, responsive: true, maintainAspectRatio: false, parsing: true,
+        plugins: { title: { display: true, text: `${file}: ${topic}` } },
+        scales: { x: { type: 'linear', title: { display: true, text: 'time since the recording\'s first sample (s)' } },
+          y: { title: { display: true, text: label } } },
+      },
+    }) : null;
+    const finite = j.v.filter((v) => typeof v === 'number');
+    const lo = Math.min(...finite), hi = Math.max(...finite);
+    recordingStatus(`${points.length} points of ${j.samples} samples (every ${j.every}): ${topic} ${label}, ` +
+      `${fmt(lo, 9)} .. ${fmt(hi, 9)}`);
+    stats.recordingPlot = { points: points.length, samples: j.samples, min: lo, max: hi, unit: j.unit };
+  }).catch((e) => recordingStatus(`${topic} ${field}: ${e.message}`, true));
+}
+function wireRecordings() {
+  $('recording-file').addEventListener('change', loadTopics);
+  $('recording-topic').addEventListener('change', loadFields);
+  $('recording-plot-button').addEventListener('click', plotRecording);
 }
 
 buildPoseRows();
 wireButtons();
+wireRecordings();
 initCharts();
 connect();

@@ -6,9 +6,13 @@ reads <log-dir>/console.url, opens the page in headless Chromium (Debian's chrom
 chromium-driver, through python3-selenium) and checks: the pose updates; a move from the target
 fields (one axis set from its jog slider) is acknowledged and the estimated pose reaches the
 target; a move outside the workspace is refused with the planner's reason and nothing moves; the
-page without the token is read-only and says so; no JavaScript console error. Takes a screenshot
-into --out and prints the page's lag behind DDS (the shown pose's age since its sensor sample:
-p50 and max, ms) as one JSON line (a figure, not asserted). Exit 77 (skipped) without chromium.
+recording browser plots the estimate's x from a recorder run through the move (the recorder
+started by this script into the console's recordings_dir) and refuses a file that is not there
+with 400; the page without the token is read-only and says so; no JavaScript console error.
+Takes screenshots into --out and prints the page's lag behind DDS as one JSON line (figures, not
+asserted): the pose's age since its sensor sample when the page has handled the frame (lag_*)
+and at the rendering update that paints it (shown_*), each hop's p50/p99 (lag_parts) and
+hexapod-run's timer floor (floor_*). Exit 77 (skipped) without chromium.
 
   /usr/bin/python3 console_browser.py --bin build/bin --out /tmp/console-test --domain 205
 """
@@ -22,6 +26,8 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.error
+import urllib.request
 
 SKIP = 77
 
@@ -88,6 +94,9 @@ def main():
                     help="WebGL through SwiftShader (slow on a loaded VM); default: the page's "
                          "2-D canvas view")
     args = ap.parse_args()
+    args.bin = os.path.abspath(args.bin)
+    args.out = os.path.abspath(args.out)
+    repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
     chromium = shutil.which("chromium") or "/usr/bin/chromium"
     driver_exe = shutil.which("chromedriver") or "/usr/bin/chromedriver"
@@ -110,7 +119,9 @@ def main():
     run = subprocess.Popen(
         [os.path.join(args.bin, "hexapod-run"), "--domain", str(args.domain), "--hold", args.hold,
          "--log-dir", log_dir, "--console-port", str(port), "--clock", args.clock,
-         "--no-cpu-plan"], stdout=run_out, stderr=subprocess.STDOUT)
+         "--no-cpu-plan"], stdout=run_out, stderr=subprocess.STDOUT, cwd=args.out)
+    rec = None
+    rec_dir = os.path.join(log_dir, "recordings")  # the console's recordings_dir, from out
     driver = None
     errors = []
     figures = {}
@@ -184,6 +195,20 @@ def main():
         log("HEXAPOD_ENABLED_IDLE")
         wait_for("a numeric pose", lambda: all(v is not None for v in pose()), 10)
         assert "read-only" not in text("mode"), text("mode")
+        # The recorder through the move, for the recording browser below.
+        rec = subprocess.Popen(
+            [os.path.join(args.bin, "recorder"), "--config",
+             os.path.join(repo, "deploy", "services", "recorder.pbtxt"), "--domain",
+             str(args.domain), "--output", rec_dir, "--clock", args.clock, "--cpus", "any",
+             "--log-dir", log_dir],
+            stdout=open(os.path.join(args.out, "recorder.out"), "w"), stderr=subprocess.STDOUT)
+
+        def recording():
+            if rec.poll() is not None:
+                raise AssertionError(f"recorder exited with {rec.returncode}")
+            return any(n.endswith(".hxr") for _, _, fs in os.walk(rec_dir) for n in fs)
+        wait_for("the recorder's first segment", recording, 20)
+        time.sleep(1.0)  # its readers matched (the recorder discovers the topics)
         f0 = stats()["frames"]
         seq0 = stats()["lastSeq"]
         time.sleep(1.0)
@@ -216,6 +241,9 @@ def main():
             return max(err) < 2.0 and err  # um / arcsec; in-position tolerance 1 um, 0.2 arcsec
         err = wait_for("the pose at the target", reached, 10)
         log(f"at the target, |pose - target| max {max(err):.3f} (um / arcsec)")
+        time.sleep(0.5)
+        rec.send_signal(signal.SIGINT)  # the segment closed before the page reads it
+        assert rec.wait(20) == 0, f"recorder exit {rec.returncode} (see {args.out}/recorder.out)"
 
         # Outside the workspace: refused with the planner's reason, nothing moves.
         before = pose()
@@ -259,6 +287,46 @@ def main():
         log(f"screenshot {shot}")
         check_console()
 
+        # The recording browser: the recorder's file, the estimate's x over time, drawn. The
+        # move took the pivot's x from 0 to 60 um (the platform origin's, plotted, ~50 um: the
+        # move's 4 and 12 arcsec turn about the pivot): the plotted values span 30 um at least.
+        driver.find_element(By.CSS_SELECTOR, '[data-testid="recordings-refresh"]').click()
+        wait_for("the recording's topics", lambda: driver.execute_script(
+            "return [...document.querySelector('[data-testid=\"recording-topic\"]').options]"
+            ".some((o) => o.value === 'hexapod/PlatformState')"), 20)
+        driver.execute_script(
+            "const t = document.querySelector('[data-testid=\"recording-topic\"]');"
+            "t.value = 'hexapod/PlatformState'; t.dispatchEvent(new Event('change'));")
+        field = wait_for("PlatformState's fields", lambda: driver.execute_script(
+            "const o = [...document.querySelector('[data-testid=\"recording-field\"]').options]"
+            ".find((o) => /position_m\\[0\\]$/.test(o.value)); return o ? o.value : null;"), 20)
+        driver.execute_script(
+            "document.querySelector('[data-testid=\"recording-field\"]').value = arguments[0];",
+            field)
+        driver.find_element(By.CSS_SELECTOR, '[data-testid="recording-plot-button"]').click()
+        plot = wait_for("the plot", lambda: stats().get("recordingPlot"), 30)
+        status = text("recording-status")
+        log(f"recording browser: {field}: {status}")
+        assert plot["points"] >= 100 and plot["unit"] == "m", plot
+        assert plot["max"] - plot["min"] > 30e-6, f"x does not show the move: {plot}"
+        assert driver.execute_script(
+            "return !!(window.Chart && Chart.getChart(document.querySelector("
+            "'[data-testid=\"recording-plot\"]')))"), "no chart on the recording canvas"
+        driver.execute_script("document.querySelector('[data-testid=\"recording-plot\"]')"
+                              ".scrollIntoView()")
+        driver.save_screenshot(os.path.join(args.out, "recording.png"))
+        # A file that is not there, or outside the folder: 400 with the reason (from here: the
+        # page would log the failed request as an error).
+        for q, why in (("file=nope.hxr&topic=x&field=y", "no recording"),
+                       ("file=..%2Fconsole.url&topic=x&field=y", "not a name under")):
+            try:
+                urllib.request.urlopen(f"{url.split('?')[0]}api/recording/series?{q}", timeout=10)
+                raise AssertionError(f"{q}: answered 200")
+            except urllib.error.HTTPError as e:
+                body = e.read().decode()
+                assert e.code == 400 and why in body, (q, e.code, body)
+        check_console()
+
         # Without the token: read-only, and says so; a command is refused by the console.
         driver.get(url.split("?")[0])
         wait_for("read-only", lambda: "read-only" in text("mode"), 10)
@@ -273,6 +341,13 @@ def main():
     finally:
         if driver is not None:
             driver.quit()
+        if rec is not None and rec.poll() is None:
+            rec.send_signal(signal.SIGINT)
+            try:
+                rec.wait(20)
+            except subprocess.TimeoutExpired:
+                rec.kill()
+                rec.wait()
         if run.poll() is None:
             run.send_signal(signal.SIGINT)
             try:

@@ -7,7 +7,7 @@ add_executable(hexapod-gen-unit gen_units.cpp)
 target_link_libraries(hexapod-gen-unit PRIVATE hexapod::dds hexapod::config)  # service_common.pb.h, loadTextProtoPart
 
 set(HEXAPOD_TRACKER_SERVICES hexapod_sim encoder_io state_estimator controller actuator_io)
-set(HEXAPOD_DOME_SERVICES trajectory_planner recorder)
+set(HEXAPOD_DOME_SERVICES trajectory_planner recorder console)
 set(HEXAPOD_LIBEXECDIR /usr/libexec/hexapod)
 set(HEXAPOD_SYSCONFDIR /etc/hexapod)
 set(dir ${PROJECT_BINARY_DIR}/systemd)
@@ -20,10 +20,16 @@ foreach(role tracker dome)
   foreach(svc IN LISTS HEXAPOD_${ROLE_UPPER}_SERVICES)
     set(extra_args "")
     set(lines "")
+    set(executable ${svc})
     if(svc STREQUAL "recorder")
       # Recordings under the package's state directory; its config's nice -10 needs the limit.
       set(extra_args " --output /var/lib/hexapod/recordings")
       set(lines "\\nLimitNICE=-10")
+    elseif(svc STREQUAL "console")
+      # hexapod-console: its page lists the recorder's files; the URL with the session token
+      # goes to the journal and to /var/lib/hexapod/console.url (mode 0600, the hexapod user's).
+      set(executable hexapod-console)
+      set(extra_args " --log-dir /var/lib/hexapod --recordings /var/lib/hexapod/recordings")
     endif()
     set(out ${dir}/hexapod-${svc}.service)
     set(config ${PROJECT_SOURCE_DIR}/deploy/services/${svc}.pbtxt)
@@ -32,6 +38,7 @@ foreach(role tracker dome)
               --config ${config} --service ${svc} --role ${role} --out ${out}
               --set LIBEXECDIR=${HEXAPOD_LIBEXECDIR} --set SYSCONFDIR=${HEXAPOD_SYSCONFDIR}
               --set "EXTRA_ARGS=${extra_args}" --set "SERVICE_LINES=${lines}"
+              --set EXECUTABLE=${executable}
       DEPENDS hexapod-gen-unit ${CMAKE_CURRENT_SOURCE_DIR}/hexapod-service.service.in ${config}
       COMMENT "systemd unit hexapod-${svc}.service"
       VERBATIM)

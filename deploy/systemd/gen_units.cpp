@@ -3,7 +3,8 @@
 // block (read with the real schema, the service's own fields skipped), LimitRTPRIO from
 // realtime_priority and CPUAffinity from cpus.
 //   hexapod-gen-unit --template IN --config PBTXT --service NAME --role ROLE --out FILE
-//                    [--set KEY=VALUE]...   (further @KEY@ substitutions)
+//                    [--set KEY=VALUE]...   (further @KEY@ substitutions; EXECUTABLE and UNIT
+//                    default to NAME)
 #include "hexapod/config/text_proto.hpp"
 #include "service_common.pb.h"
 
@@ -51,6 +52,10 @@ int main(int argc, char** argv) try {
   hexapod::loadTextProtoPart(opt["config"], m);  // the service's own fields are skipped
   const auto& c = m.common();
   subst["SERVICE"] = opt["service"];
+  // The executable and the unit's name are the service's unless --set says otherwise (the
+  // console: config console.pbtxt, executable hexapod-console, unit hexapod-console.service).
+  subst.emplace("EXECUTABLE", opt["service"]);
+  subst.emplace("UNIT", opt["service"]);
   subst["ROLE"] = opt["role"];
   subst["RTPRIO"] = std::to_string(c.realtime_priority());
   std::string cpus;

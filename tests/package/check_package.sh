@@ -26,8 +26,22 @@ install)
       fail "$s --check-config on the installed config: $out"
     echo "$out"
   done
+  # The operator console: executable hexapod-console, config console.pbtxt, its unit, its page.
+  [ -x "$fs/usr/libexec/hexapod/hexapod-console" ] || fail "hexapod-console not in /usr/libexec/hexapod"
+  [ -f "$fs/lib/systemd/system/hexapod-console.service" ] || fail "no unit hexapod-console.service"
+  grep -q "^ExecStart=/usr/libexec/hexapod/hexapod-console --config /etc/hexapod/services/console.pbtxt" \
+    "$fs/lib/systemd/system/hexapod-console.service" || fail "hexapod-console.service: ExecStart"
+  grep -q "hexapod-console.service" "$fs/lib/systemd/system/hexapod-dome.target" ||
+    fail "hexapod-dome.target does not want hexapod-console.service"
+  grep -qx "/etc/hexapod/services/console.pbtxt" "$root/control/conffiles" ||
+    fail "/etc/hexapod/services/console.pbtxt is not a conffile"
+  [ -f "$fs/usr/share/hexapod/console/www/index.html" ] || fail "no console page in /usr/share/hexapod/console/www"
+  out=$("$fs/usr/libexec/hexapod/hexapod-console" --check-config \
+    --config "$fs/etc/hexapod/services/console.pbtxt" 2>&1) ||
+    fail "hexapod-console --check-config on the installed config: $out"
+  echo "$out"
   # Under systemd no --domain is given: every service must be on the config's one domain.
-  domains=$(cd "$fs/etc/hexapod/services" && grep -h '^ *domain_id:' $(printf '%s.pbtxt ' $services) |
+  domains=$(cd "$fs/etc/hexapod/services" && grep -h '^ *domain_id:' $(printf '%s.pbtxt ' $services console) |
     awk '{print $2}' | sort -u)
   [ "$(wc -w <<<"$domains")" -eq 1 ] || fail "the installed configs' domain ids differ: $domains"
   for t in $tools; do

@@ -152,13 +152,27 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   so.cpu_plan = o.cpu_plan;
   so.profile_file = profile;
   so.security_dir = pki;
+  const std::string console_url_file = o.log_dir + "/console.url";
   for (const auto& s : host.services) {
-    auto cmd = dds::serviceCommand(so, s);
+    dds::SystemOptions sso = so;
+    if (s == "hexapod-console") sso.configs = {{s, deploy + "/services/console.pbtxt"}};
+    auto cmd = dds::serviceCommand(sso, s);
     if (!fs::exists(cmd[0]))
       throw std::runtime_error(cmd[0] + " not found: build it first (cmake --build build)");
     cmd.insert(cmd.end(), {"--clock-offset-warn", fmt::format("{}s", plan.clock_offset_warn_s)});
     if (s == "recorder")
       cmd.insert(cmd.end(), {"--output", fs::absolute(plan.recordings_dir).string()});
+    if (s == "hexapod-console") {
+      // The operator console on this host's site address (loopback on a one-host site, the
+      // dome network's otherwise), listing the site's recordings. Its URL: console.url.
+      if (o.console_port <= 0) continue;
+      cmd.insert(cmd.end(), {"--bind", host.address, "--port", std::to_string(o.console_port),
+                             "--recordings", fs::absolute(plan.recordings_dir).string()});
+      // Secure: it commands for the operator on the page (docs/security.md: who commands).
+      if (!pki.empty()) cmd.insert(cmd.end(), {"--identity", "operator"});
+      std::error_code ec;
+      fs::remove(console_url_file, ec);
+    }
     for (const auto& [name, prio] : o.rt_priorities)
       if (name == s) cmd.insert(cmd.end(), {"--rt-priority", std::to_string(prio)});
     sup[s].argv = cmd;
@@ -184,7 +198,17 @@ int runSite(Options& o, const std::atomic<bool>& stop) {
   const auto t_end = o.hold ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                  std::chrono::duration<double>(o.hold_s))
                             : Clock::time_point::max();
+  bool console_url_shown = !sup.count("hexapod-console");
   while (!stop && Clock::now() < t_end) {
+    if (!console_url_shown) {
+      std::ifstream in(console_url_file);
+      std::string url;
+      if (in && std::getline(in, url) && !url.empty()) {
+        fmt::print("operator console: {} (also in {})\n", url, console_url_file);
+        std::fflush(stdout);
+        console_url_shown = true;
+      }
+    }
     for (const auto& name : group.poll()) {
       Supervised& s = sup[name];
       const double up = std::chrono::duration<double>(Clock::now() - s.started).count();

@@ -114,7 +114,7 @@ SiteDescription fromMessage(const config::Site& m, const TextProtoLocations& whe
 const std::vector<std::string>& siteServiceNames() {
   static const std::vector<std::string> names = {
       "hexapod_sim", "actuator_io",        "controller", "state_estimator",
-      "encoder_io",  "trajectory_planner", "recorder"};
+      "encoder_io",  "trajectory_planner", "recorder",   "hexapod-console"};
   return names;
 }
 

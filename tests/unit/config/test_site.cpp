@@ -67,7 +67,8 @@ TEST_CASE("the bundled sites load", "[config][site]") {
   const auto one = loadSite(kRoot + "/deploy/site/one_host.pbtxt");
   REQUIRE(one.hosts.size() == 1);
   CHECK(one.hosts[0].address == "127.0.0.1");
-  CHECK(one.hosts[0].services.size() == 7);
+  CHECK(one.hosts[0].services.size() == 8);  // the loop, planner, recorder and the console
+  CHECK(one.hosts[0].services.back() == "hexapod-console");
 }
 
 TEST_CASE("a broken site names the field", "[config][site]") {

@@ -5,7 +5,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(hexapod_idl_names
   Header Pose SensorLengths PlatformState Setpoint ActuatorCommand ActuatorFeedback Health
-  HexapodCommand CommandAck TrackTarget HexapodStatus Sim)
+  HexapodCommand CommandAck TrackTarget HexapodStatus Sim TelescopeState)
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/include/hexapod/idl)
 set(idl_files)
@@ -33,9 +33,9 @@ add_library(hexapod::idl ALIAS hexapod_idl)
 target_include_directories(hexapod_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(hexapod_idl PUBLIC fastcdr fastrtps)
 target_compile_options(hexapod_idl PRIVATE -Wno-unused-parameter -Wno-pedantic)
-# One translation unit per 13 generated files instead of one each: the generated sources all
+# One translation unit per 14 generated files instead of one each: the generated sources all
 # parse the same Fast DDS headers (~5 s each); 26 TUs cost ~95 s of CPU, 2 unity TUs ~10 s.
-set_target_properties(hexapod_idl PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 13)
+set_target_properties(hexapod_idl PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 14)
 
 # hexapod::idl_types: the TypeObjects of the same types (fastddsgen -typeobject) and
 # hexapod::idl::registerAllTypes(), for the programs that describe types at run time (the

@@ -206,4 +206,22 @@
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
   </data_reader>
+  <!-- telescope: TelescopeState from the TCS (10-20 Hz). Only the newest state matters, and a
+       late joiner (a restarted controller) must get it at once: reliable, transient local,
+       keep last 1 on both sides. -->
+  <data_writer profile_name="telescope.writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+  <data_reader profile_name="telescope.reader">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos><data_sharing><kind>OFF</kind></data_sharing>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+  </data_reader>
 </profiles>

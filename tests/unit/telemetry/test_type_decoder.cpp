@@ -24,6 +24,7 @@
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <hexapod/idl/SetpointPubSubTypes.h>
 #include <hexapod/idl/SimPubSubTypes.h>
+#include <hexapod/idl/TelescopeStatePubSubTypes.h>
 #include <hexapod/idl/TrackTargetPubSubTypes.h>
 #include <hexapod/idl/register_types.hpp>
 
@@ -212,6 +213,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
         "CHANNEL_DEVICE_ERROR", "CHANNEL_STALE",        "CHANNEL_NOT_FINITE"};
     for (int k = 0; k < 6; ++k) f.pick("status[" + std::to_string(k) + "]", x.status()[k], names);
     f.set("all_ok", x.all_ok());
+    f.set("temperatures_measured", x.temperatures_measured());
+    f.set("bar_temperature_k", x.bar_temperature_k());
+    f.set("structure_temperature_k", x.structure_temperature_k());
     roundTrip<msg::SensorLengthsPubSubType>("hexapod::msg::SensorLengths", x, f);
   }
   SECTION("PlatformState") {
@@ -306,6 +310,8 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("pivot_m", x.pivot_m());
     fill(f, "limits", x.limits());
     f.set("track_id", x.track_id());
+    const char* const switches[] = {"COMPENSATION_KEEP", "COMPENSATION_ON", "COMPENSATION_OFF"};
+    f.pick("compensation", x.compensation(), switches);
     roundTrip<msg::HexapodCommandPubSubType>("hexapod::msg::HexapodCommand", x, f);
   }
   SECTION("CommandAck") {
@@ -352,6 +358,15 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("active_sender", x.active_sender());
     f.set("fault_count", x.fault_count());
     f.set("faults", x.faults());
+    f.set("compensation_configured", x.compensation_configured());
+    f.set("compensation_enabled", x.compensation_enabled());
+    f.set("compensation_frozen", x.compensation_frozen());
+    f.set("compensation_catching_up", x.compensation_catching_up());
+    fill(f, "compensation", x.compensation());
+    f.set("telescope_received", x.telescope_received());
+    f.set("telescope_stale", x.telescope_stale());
+    f.set("telescope_elevation_rad", x.telescope_elevation_rad());
+    f.set("exposing", x.exposing());
     roundTrip<msg::HexapodStatusPubSubType>("hexapod::msg::HexapodStatus", x, f);
   }
   SECTION("HexapodEvent") {
@@ -371,6 +386,9 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("length_m", x.length_m());
     f.set("status_bits", x.status_bits());
     f.set("lockstep", x.lockstep());
+    f.set("temperatures_measured", x.temperatures_measured());
+    f.set("bar_temperature_k", x.bar_temperature_k());
+    f.set("structure_temperature_k", x.structure_temperature_k());
     roundTrip<msg::SimSensorReadingsPubSubType>("hexapod::msg::SimSensorReadings", x, f);
   }
   SECTION("SimActuatorDrive") {
@@ -398,7 +416,23 @@ TEST_CASE("every project type round-trips through its stored TypeObject", "[tele
     f.set("actuator_lengths_m", x.actuator_lengths_m());
     f.set("sensor_fault", x.sensor_fault());
     f.set("actuator_fault", x.actuator_fault());
+    f.set("elevation_rad", x.elevation_rad());
+    f.set("structure_temperature_k", x.structure_temperature_k());
+    f.set("disturbance_wrench", x.disturbance_wrench());
     roundTrip<msg::SimTruthPubSubType>("hexapod::msg::SimTruth", x, f);
+  }
+  SECTION("TelescopeState") {
+    msg::TelescopeState x;
+    fill(f, "header", x.header());
+    f.set("elevation_rad", x.elevation_rad());
+    f.set("azimuth_rad", x.azimuth_rad());
+    f.set("ambient_temperature_k", x.ambient_temperature_k());
+    f.set("structure_temperature_k", x.structure_temperature_k());
+    f.set("has_part_temperatures", x.has_part_temperatures());
+    f.set("actuator_temperature_k", x.actuator_temperature_k());
+    f.set("sensor_bar_temperature_k", x.sensor_bar_temperature_k());
+    f.set("exposing", x.exposing());
+    roundTrip<msg::TelescopeStatePubSubType>("hexapod::msg::TelescopeState", x, f);
   }
   SECTION("SimFault") {
     msg::SimFault x;

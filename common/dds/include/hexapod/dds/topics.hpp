@@ -11,6 +11,7 @@
 #include <hexapod/idl/SensorLengthsPubSubTypes.h>
 #include <hexapod/idl/SetpointPubSubTypes.h>
 #include <hexapod/idl/SimPubSubTypes.h>
+#include <hexapod/idl/TelescopeStatePubSubTypes.h>
 #include <hexapod/idl/TrackTargetPubSubTypes.h>
 
 #include <array>
@@ -44,6 +45,7 @@ HEXAPOD_DDS_TYPE(SimActuatorDrive)
 HEXAPOD_DDS_TYPE(SimActuatorStatus)
 HEXAPOD_DDS_TYPE(SimTruth)
 HEXAPOD_DDS_TYPE(SimFault)
+HEXAPOD_DDS_TYPE(TelescopeState)
 #undef HEXAPOD_DDS_TYPE
 
 namespace topic {
@@ -63,6 +65,8 @@ inline constexpr const char* kHexapodCommand =
 inline constexpr const char* kTrackTarget = "hexapod/TrackTarget";  ///< time-tagged tracking poses
 inline constexpr const char* kHexapodStatus = "hexapod/HexapodStatus";  ///< 20 Hz status, durable
 inline constexpr const char* kHexapodEvent = "hexapod/HexapodEvent";    ///< state changes, durable
+/// The TCS's view of the telescope (elevation, temperatures, exposing), 10-20 Hz, durable.
+inline constexpr const char* kTelescopeState = "hexapod/TelescopeState";
 inline constexpr const char* kSimSensorReadings = "hexapod/sim/SensorReadings";
 inline constexpr const char* kSimActuatorDrive = "hexapod/sim/ActuatorDrive";
 inline constexpr const char* kSimActuatorStatus = "hexapod/sim/ActuatorStatus";
@@ -89,6 +93,8 @@ inline constexpr const char* kStatus =
     "status";  ///< HexapodStatus: reliable, transient local, keep last 1
 inline constexpr const char* kEvent =
     "event";  ///< HexapodEvent: reliable, transient local, keep last 16
+inline constexpr const char* kTelescope =
+    "telescope";  ///< TelescopeState: reliable, transient local, keep last 1
 inline constexpr const char* kMonitor =
     "monitor";  ///< tools watching loop topics: best effort, deeper history
 }  // namespace qos

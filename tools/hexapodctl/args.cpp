@@ -39,6 +39,12 @@ constexpr VerbInfo kVerbs[] = {
     {"fault", Verb::Fault,
      "Simulation only: inject a fault into hexapod_sim (hexapod/sim/Fault), e.g. fault sensor "
      "jump 3 5um, fault actuator partial 2 50%, fault clear 3"},
+    {"telescope", Verb::Telescope,
+     "A TCS simulator: telescope play FILE publishes hexapod/TelescopeState from a CSV of "
+     "keyframes (elevation, temperatures, exposing; docs/telescope.md)"},
+    {"compensation", Verb::Compensation,
+     "Switch the planner's look-up compensation on or off (takes effect, as a smooth blend, "
+     "at the next demand; never moves a holding hexapod)"},
 };
 
 constexpr const char* kDescription =
@@ -54,7 +60,7 @@ The domain comes from --domain or $HEXAPOD_DOMAIN.
 exit codes:
   0    completed (with --no-wait: accepted)
   1    rejected (the reason is printed)
-  2    usage error (arguments, track file)
+  2    usage error (arguments, track or telescope file)
   3    timed out (no planner on the domain, no acknowledgement, no status)
   4    DDS / QoS profile setup error; fault: nobody reads hexapod/sim/Fault
   5    failed (stopped, aborted, fault)
@@ -230,6 +236,25 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
         cli::addQuantity(*sub, "--lead", o.lead_s, Dimension::Time,
                          "Send each sample this long before its time", {0, 0, 10, "s"});
         break;
+      case Verb::Telescope: {
+        sub->require_subcommand(1, 1);
+        CLI::App* play = sub->add_subcommand(
+            "play", "Play a telescope file as hexapod/TelescopeState at --rate, interpolating");
+        play->fallthrough();
+        play->add_option("file", o.telescope_file,
+                         "CSV: header t_s (or _min, ...), el_deg (or _rad, ...), and any of "
+                         "az_deg, structure_K (or _degC), ambient_K, exposing (0/1)")
+            ->type_name("FILE")
+            ->required();
+        cli::addQuantity(*play, "--rate", o.telescope_rate_hz, Dimension::Frequency,
+                         "TelescopeState samples per second", {0, 1, 100, "Hz"});
+        play->add_flag("--hold", o.telescope_hold,
+                       "After the last keyframe go on publishing it until Ctrl-C (default: exit)");
+        break;
+      }
+      case Verb::Compensation:
+        sub->add_option("state", pos, "on or off")->type_name("on|off");
+        break;
       default:
         break;
     }
@@ -266,6 +291,11 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
         break;
       case Verb::Fault:
         o.fault = parseFault(pos);
+        break;
+      case Verb::Compensation:
+        if (pos.size() != 1 || (pos[0] != "on" && pos[0] != "off"))
+          throw UsageError("compensation: expected on or off, e.g. hexapodctl compensation on");
+        o.compensation_on = pos[0] == "on";
         break;
       case Verb::Pivot:
         if (pos.size() != 3)

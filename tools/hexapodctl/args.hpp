@@ -43,7 +43,9 @@ enum class Verb {
   Stop,
   Abort,
   Clear,
-  Fault
+  Fault,
+  Telescope,    ///< telescope play FILE: publish TelescopeState (a TCS simulator)
+  Compensation  ///< compensation on|off
 };
 const char* toString(Verb v);
 
@@ -88,6 +90,12 @@ struct Options {
   double lead_s = 0.2;  ///< s, each sample is sent this long before its time
   // fault
   FaultSpec fault;
+  // telescope play
+  std::string telescope_file;
+  double telescope_rate_hz = 20;  ///< Hz, TelescopeState samples
+  bool telescope_hold = false;    ///< after the last keyframe, go on publishing it until Ctrl-C
+  // compensation
+  bool compensation_on = false;
 };
 
 /// Parses the words after `fault` (`sensor jump 3 5um`, `clear all`); throws UsageError naming

@@ -145,6 +145,20 @@ Client::FaultResult Client::sendFault(msg::SimFault& f,
              : FaultResult::NotAcknowledged;
 }
 
+void Client::sendTelescope(msg::TelescopeState& s) {
+  if (!telescope_out_)
+    telescope_out_ =
+        node_.writer<msg::TelescopeState>(dds::topic::kTelescopeState, dds::qos::kTelescope);
+  if (!telescope_out_->write(s)) throw dds::DdsError("TelescopeState write failed");
+}
+
+std::size_t Client::telescopeReaders() {
+  if (!telescope_out_)
+    telescope_out_ =
+        node_.writer<msg::TelescopeState>(dds::topic::kTelescopeState, dds::qos::kTelescope);
+  return static_cast<std::size_t>(telescope_out_->matched());
+}
+
 void Client::sendTrack(msg::TrackTarget& t) {
   t.sender(sender_);
   if (!track_out_->write(t)) throw dds::DdsError("TrackTarget write failed");

@@ -38,6 +38,10 @@ class Client {
   /// Fills command_id (unique: wall-clock ns), sender and send_time_ns; writes it; returns the id.
   std::uint64_t send(msg::HexapodCommand& c);
   void sendTrack(msg::TrackTarget& t);
+  /// `hexapodctl telescope play`: writes a TelescopeState (the writer is created at the first
+  /// call, telescope QoS). telescopeReaders(): how many readers it has matched (0 before).
+  void sendTelescope(msg::TelescopeState& s);
+  std::size_t telescopeReaders();
   const std::string& sender() const { return sender_; }
 
   /// The next acknowledgement of command `id` (in arrival order), or nullopt at `deadline`.
@@ -73,6 +77,7 @@ class Client {
   // Deleted before the node (declared after it); the node's participant deletes its publisher.
   dds::fdds::Publisher* fault_pub_ = nullptr;
   std::unique_ptr<dds::Writer<msg::SimFault>> fault_out_;
+  std::unique_ptr<dds::Writer<msg::TelescopeState>> telescope_out_;
 };
 
 /// deploy/qos/single_host.xml next to the build tree the executable runs from, else the

@@ -4,13 +4,16 @@
 #include "args.hpp"
 #include "client.hpp"
 #include "print.hpp"
+#include "telescope_file.hpp"
 #include "track_csv.hpp"
 
 #include "hexapod/dds/signals.hpp"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -72,6 +75,12 @@ msg::HexapodCommand commandFor(const Options& o) {
       break;
     case Verb::Clear:
       c.kind(msg::CMD_CLEAR_FAULT);
+      break;
+    case Verb::Compensation:
+      // The field makes it a compensation switch whatever the kind; SET_LIMITS with every
+      // limit 0 changes nothing on a planner that predates the field.
+      c.kind(msg::CMD_SET_LIMITS);
+      c.compensation(o.compensation_on ? msg::COMPENSATION_ON : msg::COMPENSATION_OFF);
       break;
     default:
       break;
@@ -263,6 +272,61 @@ int runTrack(Client& c, const Options& o, const std::vector<TrackRow>& rows) {
   return waitFinal(c, id, "track", after(o.timeout_s), false, o.timeout_s);
 }
 
+/// `telescope play`: the keyframes interpolated at the rate on this process's steady clock from
+/// the start, each sample stamped with the wall clock (header.source_time_ns) and a sequence.
+int runTelescope(Client& c, const Options& o, const std::vector<TelescopeKeyframe>& frames) {
+  const auto wait_until = after(std::min(o.timeout_s, 5.0));
+  while (c.telescopeReaders() == 0 && Clock::now() < wait_until && !g_interrupted)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (c.telescopeReaders() == 0 && !g_interrupted)
+    std::fprintf(stderr,
+                 "hexapodctl: telescope: nobody reads %s on DDS domain %d yet; playing anyway "
+                 "(the last state stays available to late joiners while this runs)\n",
+                 dds::topic::kTelescopeState, o.domain);
+  const double period = 1.0 / o.telescope_rate_hz;
+  const double end = frames.back().t;
+  std::printf("hexapodctl: telescope: playing %zu keyframes over %.1f s at %g Hz%s\n",
+              frames.size(), end, o.telescope_rate_hz, o.telescope_hold ? ", then holding" : "");
+  std::fflush(stdout);
+  constexpr double kDeg = 180.0 / M_PI;
+  const auto start = Clock::now();
+  std::uint64_t seq = 0;
+  bool exposing = frames.front().exposing;
+  for (std::uint64_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * period;
+    if (t > end + 1e-9 && !o.telescope_hold) break;
+    std::this_thread::sleep_until(
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
+    if (g_interrupted) {
+      std::fprintf(stderr, "hexapodctl: telescope: interrupted at %.2f s after %llu samples\n", t,
+                   static_cast<unsigned long long>(seq));
+      return kExitInterrupted;
+    }
+    const TelescopeKeyframe f = telescopeAt(frames, t);
+    msg::TelescopeState s;
+    s.header().source_time_ns(dds::wallNs());
+    s.header().source_seq(++seq);
+    s.elevation_rad(f.elevation);
+    s.azimuth_rad(f.azimuth);
+    s.ambient_temperature_k(f.ambient_temperature);
+    s.structure_temperature_k(f.structure_temperature);
+    s.has_part_temperatures(false);
+    s.exposing(f.exposing);
+    c.sendTelescope(s);
+    if (f.exposing != exposing ||
+        k % static_cast<std::uint64_t>(std::max(1.0, std::round(10 * o.telescope_rate_hz))) == 0) {
+      exposing = f.exposing;
+      std::printf("hexapodctl: telescope: t %.1f s elevation %.3f deg structure %.3f K%s\n", t,
+                  f.elevation * kDeg, f.structure_temperature, f.exposing ? " EXPOSING" : "");
+      std::fflush(stdout);
+    }
+  }
+  std::printf("hexapodctl: telescope: %llu samples sent over %.2f s\n",
+              static_cast<unsigned long long>(seq), end);
+  std::fflush(stdout);
+  return kExitCompleted;
+}
+
 int runFault(Client& c, const Options& o) {
   msg::SimFault f;
   f.command_id(dds::wallNs());
@@ -301,10 +365,15 @@ int run(int argc, char** argv) {
                                 std::getenv("HEXAPOD_DOMAIN"), o))
     return *rc;
   std::vector<TrackRow> rows;
+  std::vector<TelescopeKeyframe> frames;
   try {
     // A bad file is found before anything is sent.
     if (o.verb == Verb::Track) rows = readTrackCsv(o.track_file);
+    if (o.verb == Verb::Telescope) frames = readTelescopeCsv(o.telescope_file);
   } catch (const TrackFileError& e) {
+    std::fprintf(stderr, "hexapodctl: %s\n", e.what());
+    return kExitUsage;
+  } catch (const TelescopeFileError& e) {
     std::fprintf(stderr, "hexapodctl: %s\n", e.what());
     return kExitUsage;
   }
@@ -341,6 +410,8 @@ int run(int argc, char** argv) {
       rc = runTrack(*client, o, rows);
     } else if (o.verb == Verb::Fault) {
       rc = runFault(*client, o);
+    } else if (o.verb == Verb::Telescope) {
+      rc = runTelescope(*client, o, frames);
     } else if (!connect(*client, o)) {
       rc = g_interrupted ? kExitInterrupted : kExitTimedOut;
     } else {

@@ -142,6 +142,19 @@ std::string formatStatus(const msg::HexapodStatus& s, std::uint64_t now_ns) {
   o += s.fault_count()
            ? fmt::format("faults      {}: {}\n", s.fault_count(), s.faults().to_string())
            : std::string("faults      none\n");
+  if (s.compensation_configured())
+    o += "compensation " + std::string(s.compensation_enabled() ? "on" : "off") +
+         (s.compensation_frozen()        ? " (held)"
+          : s.compensation_catching_up() ? " (catching up)"
+                                         : "") +
+         ", applied " + userPose(s.compensation()) + "\n";
+  else
+    o += "compensation not configured\n";
+  o += s.telescope_received()
+           ? fmt::format("telescope   elevation {:.3f} deg{}{}\n",
+                         kDeg * s.telescope_elevation_rad(), s.exposing() ? ", EXPOSING" : "",
+                         s.telescope_stale() ? " (stale)" : "")
+           : std::string("telescope   no TelescopeState received\n");
   return o;
 }
 
@@ -179,6 +192,17 @@ std::string statusJson(const msg::HexapodStatus& s) {
       {"active_sender", s.active_sender().to_string()},
       {"fault_count", s.fault_count()},
       {"faults", s.faults().to_string()},
+      {"compensation",
+       {{"configured", s.compensation_configured()},
+        {"enabled", s.compensation_enabled()},
+        {"frozen", s.compensation_frozen()},
+        {"catching_up", s.compensation_catching_up()},
+        {"applied", poseJson(s.compensation())}}},
+      {"telescope",
+       {{"received", s.telescope_received()},
+        {"stale", s.telescope_stale()},
+        {"elevation_rad", s.telescope_elevation_rad()},
+        {"exposing", s.exposing()}}},
   };
   // replace: a sender or fault text that is not UTF-8 is written with U+FFFD, not thrown.
   return o.dump(-1, ' ', false, Json::error_handler_t::replace);

@@ -232,3 +232,27 @@ TEST_CASE("fault: a bad word, channel or value exits 2 naming it", "[hexapodctl]
   CHECK_THAT(usageError({"fault", "clear"}), Contains("'all'"));
   CHECK_THAT(usageError({"fault", "clear", "every"}), Contains("channel 'every'"));
 }
+
+TEST_CASE("telescope play and compensation on|off", "[hexapodctl][telescope]") {
+  auto o = parse({"telescope", "play", "slew.csv", "--rate", "10Hz", "--hold", "--domain", "3"});
+  CHECK(o.verb == Verb::Telescope);
+  CHECK(o.telescope_file == "slew.csv");
+  CHECK(o.telescope_rate_hz == Approx(10));
+  CHECK(o.telescope_hold);
+  CHECK(o.domain == 3);
+  o = parse({"telescope", "play", "slew.csv"});
+  CHECK(o.telescope_rate_hz == Approx(20));  // the default
+  CHECK_FALSE(o.telescope_hold);
+  CHECK_THAT(usageError({"telescope"}), Contains("play"));
+  CHECK_THAT(usageError({"telescope", "play"}), Contains("file"));
+  CHECK_THAT(usageError({"telescope", "play", "f.csv", "--rate", "20"}), Contains("--rate"));
+  CHECK_THAT(usageError({"telescope", "play", "f.csv", "--rate", "500Hz"}), Contains("--rate"));
+
+  o = parse({"compensation", "on"});
+  CHECK(o.verb == Verb::Compensation);
+  CHECK(o.compensation_on);
+  o = parse({"compensation", "off"});
+  CHECK_FALSE(o.compensation_on);
+  CHECK_THAT(usageError({"compensation"}), Contains("on or off"));
+  CHECK_THAT(usageError({"compensation", "maybe"}), Contains("on or off"));
+}

@@ -12,6 +12,9 @@ msg::SensorLengths& EncoderCycle::onSample(bool is_new, const io::EncoderSample&
   out_.length_m(s.length_m);
   for (int n = 0; n < 6; ++n) out_.status()[n] = static_cast<msg::ChannelStatus>(rep.status[n]);
   out_.all_ok(rep.all_ok);
+  out_.temperatures_measured(s.temperatures_measured);
+  out_.bar_temperature_k(s.bar_temperature_k);
+  out_.structure_temperature_k(s.structure_temperature_k);
   if (rep.all_ok) {
     health_ = {msg::STATE_ENABLED, msg::REASON_NONE, 0, {}};
     return out_;

@@ -15,6 +15,9 @@ bool SimEncoderDriver::read(io::EncoderSample& out, std::chrono::nanoseconds tim
   out.sequence = last_.header().source_seq();
   out.length_m = last_.length_m();
   out.status = last_.status_bits();
+  out.temperatures_measured = last_.temperatures_measured();
+  out.bar_temperature_k = last_.bar_temperature_k();
+  out.structure_temperature_k = last_.structure_temperature_k();
   return true;
 }
 

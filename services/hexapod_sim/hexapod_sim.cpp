@@ -37,7 +37,7 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
                        const HexapodSimParams& params)
     : params_(params),
       clock_(ctx.clock),
-      cycle_(params.plant, 1.0 / params.rate_hz),
+      cycle_(params.plant, 1.0 / params.rate_hz, params.environment),
       health_(node, ctx.name, ctx.heartbeat_hz, ctx.clock_offset_warn_s),
       drive_in_(node.reader<msg::SimActuatorDrive>(
           dds::topic::kSimActuatorDrive, dds::qos::kLoop,
@@ -55,6 +55,11 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
                                        std::lock_guard<std::mutex> l(fault_mutex_);
                                        faults_.push_back(f);
                                      })),
+      telescope_in_(node.reader<msg::TelescopeState>(
+          dds::topic::kTelescopeState, dds::qos::kTelescope,
+          [this](const msg::TelescopeState& s, const dds::fdds::SampleInfo&) {
+            telescope_box_.put(s);
+          })),
       readings_out_(
           node.writer<msg::SimSensorReadings>(dds::topic::kSimSensorReadings, dds::qos::kLoop)),
       status_out_(
@@ -66,6 +71,12 @@ HexapodSim::HexapodSim(dds::Node& node, const dds::ServiceContext& ctx,
       "{:.3g} N/m",
       dds::toString(clock_), params.rate_hz, params.plant.payload.mass, params.plant.elevation,
       params.plant.actuator.stiffness);
+  if (params.environment.wind)
+    spdlog::info("hexapod_sim: wind on the payload, force rms {:.3g} {:.3g} {:.3g} N",
+                 params.environment.wind->force_rms.x(), params.environment.wind->force_rms.y(),
+                 params.environment.wind->force_rms.z());
+  if (!params.environment.follow_telescope)
+    spdlog::info("hexapod_sim: ignoring hexapod/TelescopeState (telescope.ignore_telescope_state)");
   health_.set(msg::STATE_ENABLED, msg::REASON_NONE, 0, dds::toString(clock_));
 }
 
@@ -135,6 +146,11 @@ void HexapodSim::publishOutputs() {
 
 void HexapodSim::stepWith(const msg::SimActuatorDrive& d) {
   applyFaults();
+  if (telescope_box_.count() != telescope_seen_) {
+    msg::TelescopeState s;
+    if (telescope_box_.waitNewer(telescope_seen_, s, std::chrono::steady_clock::time_point{}))
+      cycle_.onTelescope(s);
+  }
   cycle_.step(d);
   expected_step_ = cycle_.steps();
   health_.cycle();

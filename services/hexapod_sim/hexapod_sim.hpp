@@ -1,7 +1,8 @@
 #pragma once
 // hexapod_sim: the simulated hardware (hexapod::plant::Plant) behind encoder_io and
 // actuator_io, over the hardware topics.
-//   reads:   hexapod/sim/ActuatorDrive (force demands + brake), hexapod/sim/Fault (injection)
+//   reads:   hexapod/sim/ActuatorDrive (force demands + brake), hexapod/sim/Fault (injection),
+//            hexapod/TelescopeState (elevation, temperatures; applied at the next step)
 //   writes:  hexapod/sim/SensorReadings, hexapod/sim/ActuatorStatus, hexapod/sim/Truth, Health
 // Clocks: real time steps at rate_hz on the wall clock with the newest drive (no drive for
 // drive_timeout_ms -> brake); lockstep steps as soon as the drive answering the current
@@ -43,10 +44,13 @@ class HexapodSim {
   std::atomic<std::uint64_t> expected_step_{0};  // lockstep: the step whose drive is awaited
   dds::ServiceHealth health_;
   dds::Mailbox<msg::SimActuatorDrive> drive_box_;
+  dds::Mailbox<msg::TelescopeState> telescope_box_;
+  std::uint64_t telescope_seen_ = 0;
   std::mutex fault_mutex_;
   std::vector<msg::SimFault> faults_;
   std::unique_ptr<dds::Reader<msg::SimActuatorDrive>> drive_in_;       // input
   std::unique_ptr<dds::Reader<msg::SimFault>> fault_in_;               // input
+  std::unique_ptr<dds::Reader<msg::TelescopeState>> telescope_in_;     // input
   std::unique_ptr<dds::Writer<msg::SimSensorReadings>> readings_out_;  // output
   std::unique_ptr<dds::Writer<msg::SimActuatorStatus>> status_out_;    // output
   std::unique_ptr<dds::Writer<msg::SimTruth>> truth_out_;              // output

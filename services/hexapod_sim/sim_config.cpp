@@ -24,6 +24,21 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   w.check(m.elevation_rad() >= 0 && m.elevation_rad() <= M_PI / 2 + 1e-9, "elevation_rad",
           "must be within 0..pi/2");
   pp.elevation = m.elevation_rad();
+  // The geometry's expansion coefficients: the parts grow once a TelescopeState gives
+  // temperatures (at the reference temperature nothing changes).
+  pp.thermal = g.thermal;
+  auto& env = p.environment;
+  env.follow_telescope = !m.telescope().ignore_telescope_state();
+  const double slew = m.telescope().max_slew_rate_rad_per_s();
+  w.check(std::isfinite(slew) && slew >= 0, "telescope.max_slew_rate_rad_per_s",
+          "must be >= 0 (0: 0.2 rad/s)");
+  if (slew > 0) env.max_slew_rate = slew;
+  if (m.wind().enabled()) {
+    w.check(g.wind.enabled(), "wind.enabled",
+            "the geometry file has no `wind` spectrum (or every rms is 0)");
+    env.wind = g.wind;
+  }
+  env.wind_seed = m.wind().seed() != 0 ? m.wind().seed() : 1;
   const auto& a = m.actuator();
   const double k = a.stiffness_n_per_m() > 0 ? a.stiffness_n_per_m() : g.actuator_axial_stiffness;
   w.check(k > 0, "actuator.stiffness_n_per_m", "missing here and in the geometry file");
@@ -43,6 +58,7 @@ HexapodSimParams loadHexapodSimConfig(const dds::ServiceArgs& args, dds::Service
   pp.sensor.noise_sigma = s.noise_sigma_m();
   pp.sensor.systematic_half_range = s.systematic_half_range_m();
   if (s.seed() != 0) pp.sensor.seed = s.seed();
+  env.probe_seed = pp.sensor.seed + 7;
   p.rate_hz = m.rate_hz() == 0 ? 1000 : m.rate_hz();
   w.check(p.rate_hz >= 10 && p.rate_hz <= 20000, "rate_hz", "must be within 10..20000 Hz");
   p.lockstep_resend_ms = m.lockstep_resend_ms() == 0 ? 50 : m.lockstep_resend_ms();

@@ -4,6 +4,7 @@
 // the very plant the simulator runs.
 #include "hexapod/dds/service.hpp"
 #include "hexapod/plant/plant.hpp"
+#include "sim_cycle.hpp"
 
 #include <string>
 
@@ -15,6 +16,7 @@ struct HexapodSimParams {
   double lockstep_resend_ms = 50;
   double drive_timeout_ms = 5;
   double lockstep_max_speed = 0;  ///< simulated s per wall s in lockstep; 0: unpaced
+  SimEnvironment environment;     ///< telescope following, wind, probes
 };
 
 /// Loads and validates the file; throws ConfigError "<file>:<line>: <field>: <what>".

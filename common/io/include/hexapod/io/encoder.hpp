@@ -15,6 +15,11 @@ struct EncoderSample {
   std::uint64_t sequence = 0;             ///< the device's sample counter
   std::array<double, 6> length_m{};       ///< m, joint-to-joint length as reported
   std::array<std::uint32_t, 6> status{};  ///< device status word per channel, 0 = ok
+  /// The temperature probes read with the sample (sensor bars, sensor mounts), K; passed on
+  /// unjudged for the estimator's thermal correction. false: no probes on this bus.
+  bool temperatures_measured = false;
+  std::array<double, 6> bar_temperature_k{};
+  double structure_temperature_k = 0;
 };
 
 /// What a sensor bus implements. read() blocks until the next cycle's sample is latched.

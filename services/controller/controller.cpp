@@ -68,6 +68,21 @@ ControllerParams loadControllerConfig(const dds::ServiceArgs& args, dds::Service
               m.elevation_rad() <= M_PI / 2 + 1e-9,
           "elevation_rad", "must be within 0..pi/2");
   d.gravity = gravityAtElevation(m.elevation_rad());
+  p.elevation = m.elevation_rad();
+  if (!m.telescope().ignore_telescope_state()) {
+    const auto& t = m.telescope();
+    control::TelescopeFollowerParams fp;
+    fp.initial_elevation = m.elevation_rad();
+    for (const auto& [v, name] :
+         {std::pair{t.stale_after_s(), "telescope.stale_after_s"},
+          std::pair{t.max_extrapolation_s(), "telescope.max_extrapolation_s"},
+          std::pair{t.max_rate_rad_per_s(), "telescope.max_rate_rad_per_s"}})
+      w.check(std::isfinite(v) && v >= 0, name, "must be finite and > 0 (0: the default)");
+    if (t.stale_after_s() > 0) fp.stale_after = t.stale_after_s();
+    if (t.max_extrapolation_s() > 0) fp.max_extrapolation = t.max_extrapolation_s();
+    if (t.max_rate_rad_per_s() > 0) fp.max_rate = t.max_rate_rad_per_s();
+    p.telescope = fp;
+  }
   d.gravity_feed_forward = m.gravity_feed_forward();
   // One gain block per law; the unused one must be absent so that a file never carries gains
   // that silently do nothing.
@@ -188,6 +203,16 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
         ff.viscous, ff.coulomb, ff.coulomb_velocity);
   else
     spdlog::info("controller: friction feed-forward off");
+  if (params.telescope)
+    spdlog::info(
+        "controller: gravity feed-forward follows hexapod/TelescopeState (from {:.2f} deg, at "
+        "most {:.3g} rad/s; held after {:.2f} s without a sample)",
+        params.telescope->initial_elevation * 180 / M_PI, params.telescope->max_rate,
+        params.telescope->stale_after);
+  else
+    spdlog::info(
+        "controller: gravity feed-forward at the fixed elevation_rad (telescope state "
+        "ignored)");
   spdlog::info(
       "controller: state timeout {:.1f} ms, setpoint timeout {:.1f} ms, check every {:.2f} ms",
       1e3 * params.law.sensor_timeout, 1e3 * params.law.setpoint_timeout, params.check_period_ms);
@@ -215,6 +240,13 @@ Controller::Controller(dds::Node& node, const dds::ServiceContext& ctx,
       [this](const msg::ActuatorFeedback& f, const dds::fdds::SampleInfo&) {
         gate_.run([&] { core_.onFeedback(f); });
       });
+  if (params.telescope)
+    telescope_in_ = node.reader<msg::TelescopeState>(
+        dds::topic::kTelescopeState, dds::qos::kTelescope,
+        [this](const msg::TelescopeState& s, const dds::fdds::SampleInfo&) {
+          const std::int64_t arrival = dds::steadyNs();
+          gate_.run([&] { core_.onTelescope(s, arrival); });
+        });
   state_in_ = node.reader<msg::PlatformState>(
       dds::topic::kPlatformState, dds::qos::kLoop,
       [this](const msg::PlatformState& s, const dds::fdds::SampleInfo& info) {

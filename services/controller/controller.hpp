@@ -6,7 +6,9 @@
 //            last accepted); each sample is checked and stamped with its arrival on this
 //            process's steady clock on the listener thread (ControllerCycle), a bad one refused
 //            and counted (Health text, a log line a second); hexapod/ActuatorFeedback
-//            (latest: the latched actuator fault)
+//            (latest: the latched actuator fault); hexapod/TelescopeState (the elevation for
+//            the gravity feed-forward, control::TelescopeFollower: ramped, held and reported in
+//            Health when the stream stops)
 //   writes:  hexapod/ActuatorCommand (one per platform state, plus on its own timer when the
 //            inputs go stale), hexapod/Health
 // Safe state (mode BRAKE): no accepted platform state for state_timeout_ms or setpoint for
@@ -44,6 +46,7 @@ class Controller {
   std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;        // input (trigger)
   std::unique_ptr<dds::Reader<msg::Setpoint>> setpoint_in_;          // input (latest)
   std::unique_ptr<dds::Reader<msg::ActuatorFeedback>> feedback_in_;  // input (latest)
+  std::unique_ptr<dds::Reader<msg::TelescopeState>> telescope_in_;   // input (elevation)
   std::unique_ptr<dds::Writer<msg::ActuatorCommand>> out_;           // output
   dds::StopFlag stop_;
   // Lockstep: an applied state waiting for the setpoint of its sample (ControllerCycle::

@@ -18,7 +18,64 @@ ControllerCycle::ControllerCycle(const ControllerParams& params, bool lockstep)
       supervisor_(params.supervisor),
       setpoint_checker_(params.law.sensors, params.setpoint_checks),
       state_checker_(params.law.sensors, params.state_checks),
-      lockstep_(lockstep) {}
+      lockstep_(lockstep) {
+  if (params.telescope) {
+    follower_.emplace(*params.telescope);  // validates (std::invalid_argument)
+    law_.setGravity(follower_->gravity());
+  }
+  reportTelescope(0);
+}
+
+void ControllerCycle::onTelescope(const msg::TelescopeState& s, std::int64_t arrival_ns) noexcept {
+  if (follower_) follower_->onSample(s.elevation_rad(), static_cast<double>(arrival_ns) * 1e-9);
+}
+
+void ControllerCycle::reportTelescope(std::int64_t now_ns) {
+  constexpr double kDeg = 180.0 / M_PI;
+  if (!follower_) {
+    if (telescope_reported_) return;
+    telescope_reported_ = true;
+    const auto r =
+        fmt::format_to_n(telescope_text_, sizeof telescope_text_ - 1,
+                         "elevation {:.2f} deg (fixed by configuration)", params_.elevation * kDeg);
+    *r.out = '\0';
+  } else {
+    const control::TelescopeFollower& f = *follower_;
+    const bool stale = f.stale(), received = f.received();
+    const double el = f.elevation();
+    const bool moved = std::abs(el - telescope_reported_elevation_) * kDeg >= 0.005;
+    const bool due = now_ns - telescope_report_ns_ >= 1'000'000'000;
+    if (telescope_reported_ && stale == telescope_stale_reported_ &&
+        received == telescope_received_reported_ && !(moved && due))
+      return;
+    telescope_reported_ = true;
+    telescope_stale_reported_ = stale;
+    telescope_received_reported_ = received;
+    telescope_reported_elevation_ = el;
+    telescope_report_ns_ = now_ns;
+    const auto r =
+        !received ? fmt::format_to_n(telescope_text_, sizeof telescope_text_ - 1,
+                                     "elevation {:.2f} deg (configured; no TelescopeState yet)",
+                                     el * kDeg)
+        : stale   ? fmt::format_to_n(telescope_text_, sizeof telescope_text_ - 1,
+                                     "elevation {:.2f} deg held (TelescopeState stale {:.1f} s)",
+                                     el * kDeg, f.age())
+                  : fmt::format_to_n(telescope_text_, sizeof telescope_text_ - 1,
+                                     "elevation {:.2f} deg live (TelescopeState)", el * kDeg);
+    *r.out = '\0';
+  }
+  rebuildHealthText();
+}
+
+void ControllerCycle::rebuildHealthText() noexcept {
+  const std::string_view refusals = refusalText();
+  const auto r = refusals.empty()
+                     ? fmt::format_to_n(health_text_, sizeof health_text_ - 1, "{}",
+                                        std::string_view(telescope_text_))
+                     : fmt::format_to_n(health_text_, sizeof health_text_ - 1, "{}; {}", refusals,
+                                        std::string_view(telescope_text_));
+  *r.out = '\0';
+}
 
 control::StateUse ControllerCycle::onState(const msg::PlatformState& s, std::int64_t arrival_ns,
                                            std::uint64_t writer) {
@@ -123,6 +180,10 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
   } else if (decision.action == control::InputAction::Latch) {
     law_.enterSafeState(decision.reason);
   } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
+    if (follower_) {  // the live elevation: ramped, held when the stream stops
+      follower_->update(static_cast<double>(now_ns) * 1e-9);
+      law_.setGravity(follower_->gravity());
+    }
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
     // jitter of arrival times, and identical in real time and lockstep. Staleness is judged
     // above on the arrivals, so the law's own timeout checks see age 0.
@@ -155,6 +216,9 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
     }
     law_.update(in);
   }
+  if (follower_ && !(decision.action == control::InputAction::Run && fresh_state && haveState()))
+    follower_->update(static_cast<double>(now_ns) * 1e-9);  // stale or braked: still ages
+  reportTelescope(now_ns);
   const control::ActuatorCommand& c = law_.command();
   const auto after = law_.state();
   step.faulted = after == control::ControllerState::Fault && before != after;
@@ -190,14 +254,16 @@ void ControllerCycle::reportRefusals(std::int64_t now_ns, ControllerStep& step) 
                                   setpoint_last ? "setpoint" : "state", last);
   *r.out = '\0';
   step.refusal_log = refusal_text_;
+  rebuildHealthText();
 }
 
 dds::HealthStatus ControllerCycle::health() const noexcept {
   switch (law_.state()) {
     case control::ControllerState::Enabled:
-      return {msg::STATE_ENABLED, msg::REASON_NONE, 0, refusalText()};
+      return {msg::STATE_ENABLED, msg::REASON_NONE, 0, std::string_view(health_text_)};
     case control::ControllerState::Disabled:
-      if (haveState()) return {msg::STATE_DISABLED, msg::REASON_NONE, 0, refusalText()};
+      if (haveState())
+        return {msg::STATE_DISABLED, msg::REASON_NONE, 0, std::string_view(health_text_)};
       return {msg::STATE_DISABLED, msg::REASON_WAITING_FOR_INPUT, 0, "no platform state"};
     case control::ControllerState::Fault:
       break;

@@ -9,15 +9,18 @@
 #include "hexapod/control/decoupled.hpp"
 #include "hexapod/control/loop_checks.hpp"
 #include "hexapod/control/supervisor.hpp"
+#include "hexapod/control/telescope_follower.hpp"
 #include "hexapod/dds/health_status.hpp"
 
 #include <hexapod/idl/ActuatorCommand.h>
 #include <hexapod/idl/ActuatorFeedback.h>
 #include <hexapod/idl/PlatformState.h>
 #include <hexapod/idl/Setpoint.h>
+#include <hexapod/idl/TelescopeState.h>
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace hexapod::services {
@@ -32,6 +35,10 @@ struct ControllerParams {
   control::StateLimits state_checks;
   double check_period_ms = 0.5;
   double period_s = 1e-3;
+  /// Set: the gravity feed-forward follows TelescopeState (law.gravity is its start value);
+  /// unset: law.gravity, fixed.
+  std::optional<control::TelescopeFollowerParams> telescope;
+  double elevation = 1.5707963267948966;  ///< rad, the configured (start-up) elevation
 };
 
 /// What one wake did.
@@ -61,6 +68,13 @@ class ControllerCycle {
   /// The latest ActuatorFeedback: a latched actuator fault (fault_code != 0) answering a
   /// command sent since the last enable puts the law in its safe state at the next cycle.
   void onFeedback(const msg::ActuatorFeedback& f) noexcept;
+  /// A TelescopeState arrived at `arrival_ns` (steady clock): its elevation, stamped with the
+  /// arrival, feeds the follower (ignored without ControllerParams::telescope).
+  void onTelescope(const msg::TelescopeState& s, std::int64_t arrival_ns) noexcept;
+  /// The follower (null: the elevation is fixed by configuration).
+  const control::TelescopeFollower* telescope() const noexcept {
+    return follower_ ? &*follower_ : nullptr;
+  }
   /// How long the timer may sleep before an input can turn stale or a keep-alive is due
   /// (at least `check`; exactly `check` while an input is missing or stale).
   std::chrono::nanoseconds nextCheck(std::chrono::nanoseconds check, std::int64_t now_ns) const;
@@ -121,6 +135,17 @@ class ControllerCycle {
   bool last_refused_setpoint_ = false;  // which checker refused last
   bool refusal_pending_ = false;
   char refusal_text_[160] = {};
+  // The live elevation (TelescopeState) and its Health text, rewritten at a change of the
+  // stale flag or, while it moves, at most once a second.
+  std::optional<control::TelescopeFollower> follower_;
+  void reportTelescope(std::int64_t now_ns);
+  void rebuildHealthText() noexcept;
+  char telescope_text_[80] = {};
+  char health_text_[160] = {};  // the refusals (if any), then the elevation
+  bool telescope_reported_ = false, telescope_stale_reported_ = false;
+  bool telescope_received_reported_ = false;
+  double telescope_reported_elevation_ = 0;
+  std::int64_t telescope_report_ns_ = 0;
   bool last_cycle_ran_ = false;    // the last wake found every input fresh
   std::int64_t last_wake_ns_ = 0;  // the previous cycle() (real time: the own-stall check)
 };

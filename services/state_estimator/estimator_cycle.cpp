@@ -78,8 +78,19 @@ msg::PlatformState& EstimatorCycle::onSample(const msg::SensorLengths& in,
     L(n) = in.length_m()[n];
     status[static_cast<std::size_t>(n)] = static_cast<int>(in.status()[n]);
   }
+  if (thermal_correction_ && in.temperatures_measured()) {
+    Vector6d bars;
+    for (int n = 0; n < 6; ++n) bars(n) = in.bar_temperature_k()[n];
+    estimator_.setTemperatures(bars, in.structure_temperature_k());
+  } else if (estimator_.correcting()) {
+    estimator_.clearTemperatures();
+  }
   const control::PoseEstimate& e = estimator_.estimate(L, status);
   toPlatformState(in, e, out_);
+  if (estimator_.correcting()) {  // the lengths FK used: what the controller closes on
+    const Vector6d& c = estimator_.correctedLengths();
+    for (int n = 0; n < 6; ++n) out_.sensor_lengths_m()[n] = c(n);
+  }
   bool refused = false;
   int check_channel = 0;
   if (check_) {

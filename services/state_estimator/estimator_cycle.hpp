@@ -48,6 +48,14 @@ class EstimatorCycle {
   msg::PlatformState& onSample(const msg::SensorLengths& in,
                                const msg::ActuatorFeedback* feedback = nullptr);
   const control::PoseEstimate& estimate() const noexcept { return estimator_.last(); }
+  /// Off: the samples' temperatures are ignored (no thermal correction). On (default): each
+  /// sample with temperatures_measured is corrected for its bar and mount temperatures
+  /// (control::PoseEstimator::setTemperatures, coefficients from EstimatorParams::thermal)
+  /// before FK, and the PlatformState carries the corrected lengths; a sample without them
+  /// is solved uncorrected.
+  void setThermalCorrection(bool on) noexcept { thermal_correction_ = on; }
+  /// The last sample was thermally corrected.
+  bool correcting() const noexcept { return estimator_.correcting(); }
   /// Null when the cross-check is off by configuration.
   const control::CrossCheckResult* crossCheck() const noexcept {
     return check_ ? &check_->result() : nullptr;
@@ -67,6 +75,7 @@ class EstimatorCycle {
   int last_check_channel_ = 0;
   bool refused_ = false;  // the last sample: valid by the estimator, refused by the check
   bool reason_changed_ = false;
+  bool thermal_correction_ = true;
   char refusal_text_[160] = {};
 };
 

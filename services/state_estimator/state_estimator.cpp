@@ -99,6 +99,10 @@ StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
   e.max_position_uncertainty = m.max_position_uncertainty_m();
   f.where.check(e.max_position_uncertainty >= 0 && std::isfinite(e.max_position_uncertainty),
                 "max_position_uncertainty_m", "must be >= 0");
+  // The sensor bars' and mounts' expansion (geometry file `thermal`): corrected from the
+  // temperatures measured with each sample unless switched off.
+  e.thermal = g.thermal;
+  p.thermal_correction = !m.ignore_temperatures();
   p.checks.min_length = g.limits.sensors.min_length;
   p.checks.max_length = g.limits.sensors.max_length;
   if (m.has_cross_check() && m.cross_check().enabled())
@@ -113,6 +117,12 @@ StateEstimator::StateEstimator(dds::Node& node, const dds::ServiceContext& ctx,
       out_(node.writer<msg::PlatformState>(dds::topic::kPlatformState, dds::qos::kLoop)) {
   spdlog::info("state_estimator: geometry {} ({} sensors)", params.geometry_name,
                params.estimator.sensors.layout == SensorLayout::Similar ? "similar" : "general");
+  cycle_.setThermalCorrection(params.thermal_correction);
+  spdlog::info(
+      "state_estimator: thermal correction {} (bar expansion {:.3g} 1/K, mounts {:.3g} 1/K)",
+      params.thermal_correction ? "from the measured temperatures" : "off",
+      params.estimator.thermal.sensor_bar_expansion,
+      params.estimator.thermal.sensor_mount_expansion);
   if (params.cross_check)
     spdlog::info("state_estimator: sensor cross-check on (actuator stiffness {:.3g} N/m)",
                  params.cross_check->stiffness);
@@ -164,6 +174,11 @@ void StateEstimator::solve(const msg::SensorLengths& in) {
   const dds::HealthStatus h = cycle_.health();
   health_.set(h.state, h.reason, h.error_code, h.text);
   if (cycle_.reasonChanged()) spdlog::warn("invalid estimate: {}", cycle_.reason());
+  if (cycle_.correcting() != correcting_) {
+    correcting_ = cycle_.correcting();
+    spdlog::info("state_estimator: thermal correction of the sensor readings {}",
+                 correcting_ ? "started (temperatures measured)" : "stopped (no temperatures)");
+  }
 }
 
 void StateEstimator::run() {

@@ -1,7 +1,8 @@
 #pragma once
 // state_estimator: forward kinematics on every SensorLengths sample.
 //   reads:   hexapod/SensorLengths (loop QoS; each sample is solved on the DDS listener thread:
-//            a hand-over to another thread costs a wake per sample), hexapod/ActuatorFeedback
+//            a hand-over to another thread costs a wake per sample; its measured bar and mount
+//            temperatures correct the readings before FK), hexapod/ActuatorFeedback
 //            (the latest, for the sensor cross-check)
 //   writes:  hexapod/PlatformState (one per accepted sensor sample, valid or not), hexapod/Health
 // Every sample is checked first (EstimatorCycle::accept: in sequence, one writer, channels with
@@ -30,6 +31,7 @@ struct StateEstimatorParams {
   control::EstimatorParams estimator;                    ///< FK + trust limits (common/control)
   control::LengthLimits checks;                          ///< what every SensorLengths must pass
   std::optional<control::CrossCheckParams> cross_check;  ///< none: off
+  bool thermal_correction = true;  ///< correct from the samples' measured temperatures
 };
 
 StateEstimatorParams loadStateEstimatorConfig(const dds::ServiceArgs& args,
@@ -52,6 +54,7 @@ class StateEstimator {
   dds::ListenerGate gate_;  // onSensors between construction and stop()
   std::atomic<std::uint64_t> samples_{0};
   std::uint64_t reported_refusals_ = 0;  // inside gate_
+  bool correcting_ = false;              // inside gate_: the last sample was corrected
   std::chrono::steady_clock::time_point last_refusal_log_{};
   dds::Mailbox<msg::ActuatorFeedback> feedback_box_;
   msg::ActuatorFeedback feedback_;  // the latest, copied out of the box per sample

@@ -7,6 +7,7 @@ target_compile_definitions(test_services_recorder PRIVATE HEXAPOD_SOURCE_DIR="${
 # The services' per-cycle logic (no DDS), run as one lockstep loop: allocation-free; the
 # controller's setpoint carried to the state's sample.
 hexapod_add_test(NAME test_services_cycles SOURCES test_cycle_allocations.cpp test_setpoint_alignment.cpp
+  test_telescope_loop.cpp
   LIBS hexapod::encoder_io_cycle hexapod::state_estimator_cycle hexapod::controller_cycle
        hexapod::actuator_io_cycle hexapod::sim_cycle hexapod::test_allocation_counter)
 # actuator_io's checks and fault latch with the plant and the controller in that loop.

@@ -46,6 +46,15 @@ struct PlantDriver final : io::ActuatorDriver {
   std::string name() const override { return "plant"; }
 };
 
+/// What a Loop runs besides its defaults: the telescope (TelescopeState followed by the plant and
+/// the controller's feed-forward) and the parts' thermal expansion (estimator corrects).
+struct LoopOptions {
+  double elevation = M_PI / 2;  ///< rad, at start
+  bool cross_check = false;
+  ThermalModel thermal;  ///< the plant's and the estimator's coefficients
+  std::optional<control::TelescopeFollowerParams> telescope;  ///< the controller follows it
+};
+
 /// hexapod_sim -> encoder_io -> state_estimator -> controller -> actuator_io -> hexapod_sim,
 /// in lockstep at 1 kHz on a synthetic clock (ns), as the services run it without DDS.
 struct Loop {
@@ -121,15 +130,34 @@ struct Loop {
     return l;
   }
 
+  static plant::PlantParams plantParams(const LoopOptions& o) {
+    plant::PlantParams p = plantParams(o.elevation);
+    p.thermal = o.thermal;
+    return p;
+  }
+  static control::EstimatorParams estimatorParams(const LoopOptions& o) {
+    control::EstimatorParams e = estimatorParams();
+    e.thermal = o.thermal;
+    return e;
+  }
+  static ControllerParams controllerParams(const LoopOptions& o) {
+    ControllerParams c = controllerParams(o.elevation);
+    c.elevation = o.elevation;
+    c.telescope = o.telescope;
+    return c;
+  }
+
   /// `elevation`: rad, the telescope's (pi/2: zenith), for the plant and the law's gravity;
   /// `cross_check`: the estimator's sensor cross-check on.
   explicit Loop(double elevation = M_PI / 2, bool cross_check = false)
-      : pp(plantParams(elevation)),
+      : Loop(LoopOptions{elevation, cross_check, {}, std::nullopt}) {}
+  explicit Loop(const LoopOptions& o)
+      : pp(plantParams(o)),
         sim(pp, 1e-3),
         validator(encoderLimits()),
-        estimator(estimatorParams(), nullptr,
-                  cross_check ? std::optional(crossCheckParams()) : std::nullopt),
-        controller(controllerParams(elevation), true),
+        estimator(estimatorParams(o), nullptr,
+                  o.cross_check ? std::optional(crossCheckParams()) : std::nullopt),
+        controller(controllerParams(o), true),
         actuator(driver, actuatorLimits()) {
     driver.sim = &sim;
     hold(pp.initial_pose);
@@ -165,6 +193,9 @@ struct Loop {
       s.length_m[static_cast<std::size_t>(n)] = r.length_m()[n];
       s.status[static_cast<std::size_t>(n)] = n == channel_fault ? 1u : r.status_bits()[n];
     }
+    s.temperatures_measured = r.temperatures_measured();
+    s.bar_temperature_k = r.bar_temperature_k();
+    s.structure_temperature_k = r.structure_temperature_k();
     const msg::SensorLengths& lengths = encoder.onSample(true, s, validator.check(s), now_ns);
     encoder_health = encoder.health();
     // The feedback of the step before: in the services' order it arrives after this step's
@@ -192,6 +223,11 @@ struct Loop {
     drive.force_n(driver.demand.force_n);
     sim.step(drive);
     sim.fillOutputs(now_ns, true);
+  }
+  /// A TelescopeState sample now, to the simulator and the controller (as their readers do).
+  void telescope(const msg::TelescopeState& s) {
+    sim.onTelescope(s);
+    controller.onTelescope(s, static_cast<std::int64_t>(now_ns));
   }
   msg::ActuatorFeedback feedback;
   bool feedback_brake = true;

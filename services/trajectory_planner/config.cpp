@@ -117,6 +117,41 @@ TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args
   for (const auto& n : p.commanders)
     w.check(!n.empty() && n.find_first_of(",=/") == std::string::npos, "commanders",
             "\"" + n + "\": must be a certificate common name (no ',', '=' or '/')");
+  p.telescope_timeout = orDefault(m.telescope_timeout_s(), 1.0, w, "telescope_timeout_s");
+  if (m.has_compensation()) {
+    const auto& mc = m.compensation();
+    tcs::CompensationParams cp;
+    cp.enabled = mc.enabled();
+    cp.reference_temperature =
+        orDefault(mc.reference_temperature_k(), 293.15, w, "compensation.reference_temperature_k");
+    cp.catch_up_time = orDefault(mc.catch_up_time_s(), 2.0, w, "compensation.catch_up_time_s");
+    const config::CompensationAxis* axes[6] = {&mc.x(),  &mc.y(),  &mc.z(),
+                                               &mc.rx(), &mc.ry(), &mc.rz()};
+    static const char* names[6] = {"x", "y", "z", "rx", "ry", "rz"};
+    for (int a = 0; a < 6; ++a) {
+      const auto& ax = *axes[a];
+      const std::string f = std::string("compensation.") + names[a];
+      w.check(ax.elevation_size() <= tcs::kCompensationTerms, f + ".elevation",
+              "at most 5 terms (degree 4)");
+      w.check(ax.temperature_size() <= tcs::kCompensationTerms - 1, f + ".temperature",
+              "at most 4 terms (degree 4)");
+      auto& out = cp.axes[static_cast<std::size_t>(a)];
+      for (int i = 0; i < ax.elevation_size(); ++i) {
+        w.check(std::isfinite(ax.elevation(i)), f + ".elevation", "not finite");
+        out.elevation[static_cast<std::size_t>(i)] = ax.elevation(i);
+      }
+      for (int i = 0; i < ax.temperature_size(); ++i) {
+        w.check(std::isfinite(ax.temperature(i)), f + ".temperature", "not finite");
+        out.temperature[static_cast<std::size_t>(i) + 1] = ax.temperature(i);
+      }
+    }
+    try {
+      tcs::validate(cp);
+    } catch (const std::invalid_argument& e) {
+      w.fail("compensation", e.what());
+    }
+    c.compensation = cp;
+  }
   try {
     tcs::Planner check(c);  // its own checks (and the path checker's) as a config error
   } catch (const std::invalid_argument& e) {

@@ -64,6 +64,11 @@ tcs::Command toCommand(const msg::HexapodCommand& c,
   out.limits.workspace.translation_half_range = vec(l.workspace_translation_m());
   out.limits.workspace.max_rotation = l.workspace_rotation_rad();
   out.track_id = c.track_id();
+  // A compensation switch whatever the kind (HexapodCommand.idl, CompensationSwitch).
+  if (c.compensation() == msg::COMPENSATION_ON || c.compensation() == msg::COMPENSATION_OFF) {
+    out.kind = tcs::CommandKind::SetCompensation;
+    out.compensation_on = c.compensation() == msg::COMPENSATION_ON;
+  }
   return out;
 }
 
@@ -121,6 +126,12 @@ void toMsg(const tcs::Status& s, msg::HexapodStatus& out) {
   std::string f;
   for (const auto& x : s.faults) f += (f.empty() ? "" : "; ") + x;
   out.faults(bounded(f, 255));
+  out.compensation_configured(s.compensation_configured);
+  out.compensation_enabled(s.compensation_enabled);
+  out.compensation_frozen(s.compensation_frozen);
+  out.compensation_catching_up(s.compensation_catching_up);
+  out.compensation().translation_m({s.compensation(0), s.compensation(1), s.compensation(2)});
+  out.compensation().rotation_rad({s.compensation(3), s.compensation(4), s.compensation(5)});
 }
 
 }  // namespace hexapod::services

@@ -63,6 +63,11 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
                                      if (std::strcmp(h.service().c_str(), "controller") == 0)
                                        controller_box_.put(h);
                                    })),
+      telescope_in_(node.reader<msg::TelescopeState>(
+          dds::topic::kTelescopeState, dds::qos::kTelescope,
+          [this](const msg::TelescopeState& s, const dds::fdds::SampleInfo&) {
+            telescope_box_.put(s);
+          })),
       setpoint_out_(node.writer<msg::Setpoint>(dds::topic::kSetpoint, dds::qos::kLoop)),
       ack_out_(node.writer<msg::CommandAck>(dds::topic::kCommandAck, dds::qos::kCommand)),
       status_out_(node.writer<msg::HexapodStatus>(dds::topic::kHexapodStatus, dds::qos::kStatus)),
@@ -74,6 +79,14 @@ TrajectoryPlanner::TrajectoryPlanner(dds::Node& node, const dds::ServiceContext&
       dds::toString(clock_), params.rate_hz, params.status_rate_hz, l.translation.velocity,
       l.translation.acceleration, l.translation.jerk, l.rotation.velocity,
       params.planner.on_new_move == tcs::OnNewMove::Blend ? "BLEND" : "REJECT");
+  if (params.planner.compensation)
+    spdlog::info(
+        "trajectory_planner: look-up compensation configured, {} at start-up (catch-up {} s), "
+        "from hexapod/TelescopeState",
+        params.planner.compensation->enabled ? "on" : "off",
+        params.planner.compensation->catch_up_time);
+  else
+    spdlog::info("trajectory_planner: no look-up compensation configured");
   if (node.secure()) {
     std::string list;
     for (const auto& n : params.commanders) list += (list.empty() ? "" : ", ") + n;
@@ -152,6 +165,26 @@ tcs::PlannerInputs TrajectoryPlanner::inputs(double t) {
   // The lost-tracker rule in real time only: in lockstep the sensor samples pace this loop.
   if (clock_ != dds::ClockMode::Lockstep)
     in.estimate_age = have_state ? std::chrono::duration<double>(age).count() : INFINITY;
+  // The telescope: a new sample goes to the compensation; the last one is kept otherwise.
+  if (telescope_box_.count() != telescope_seen_ &&
+      telescope_box_.waitNewer(telescope_seen_, telescope_,
+                               std::chrono::steady_clock::time_point{}))
+    in.telescope = tcs::TelescopeInput{telescope_.elevation_rad(),
+                                       telescope_.structure_temperature_k(), telescope_.exposing()};
+  {
+    msg::TelescopeState last;
+    std::chrono::steady_clock::duration t_age{};
+    const bool stale = telescope_box_.latest(last, &t_age) &&
+                       std::chrono::duration<double>(t_age).count() > params_.telescope_timeout;
+    if (stale != telescope_stale_) {
+      telescope_stale_ = stale;
+      if (stale)
+        spdlog::warn("no TelescopeState for {:.1f} s: the compensation keeps the last one",
+                     params_.telescope_timeout);
+      else
+        spdlog::info("TelescopeState again");
+    }
+  }
   msg::Health h;
   if (!controller_box_.latest(h, &age)) {
     in.controller_fault = true;
@@ -214,6 +247,10 @@ void TrajectoryPlanner::publishEvents() {
 
 void TrajectoryPlanner::publishStatus() {
   toMsg(cycle_.planner().status(), status_);
+  status_.telescope_received(telescope_seen_ > 0);
+  status_.telescope_stale(telescope_stale_);
+  status_.telescope_elevation_rad(telescope_.elevation_rad());
+  status_.exposing(telescope_.exposing());
   status_.header().source_seq(last_state_header_.source_seq());
   status_.header().source_time_ns(last_state_header_.source_time_ns());
   status_.seq(++status_seq_);

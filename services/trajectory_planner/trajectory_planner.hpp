@@ -4,7 +4,9 @@
 //   reads:   hexapod/HexapodCommand, hexapod/TrackTarget (command QoS, queued to the loop),
 //            hexapod/PlatformState (latest: the estimate, stale after estimate_max_age_ms),
 //            hexapod/SensorLengths (lockstep clock only), hexapod/Health of the controller
-//            (FAULT, or none for controller_timeout_ms: a controller fault)
+//            (FAULT, or none for controller_timeout_ms: a controller fault),
+//            hexapod/TelescopeState (latest: elevation, structure temperature and exposing for
+//            the look-up compensation; stale after telescope_timeout_s: the last is kept)
 //   writes:  hexapod/Setpoint (loop QoS, every period: pose, sensor lengths and rates),
 //            hexapod/CommandAck (command QoS), hexapod/HexapodStatus (status QoS, durable;
 //            status_rate_hz and at once on a state change), hexapod/HexapodEvent (event QoS,
@@ -32,6 +34,7 @@ struct TrajectoryPlannerParams {
   double estimate_max_age = 0.1;        // s, since its arrival (steady clock)
   double controller_timeout = 1.0;      // s, since the last Health arrived (steady clock)
   std::vector<std::string> commanders;  // DDS-Security: CNs that may command (tcs, operator)
+  double telescope_timeout = 1.0;       // s, TelescopeState older than this: stale (status)
 };
 
 TrajectoryPlannerParams loadTrajectoryPlannerConfig(const dds::ServiceArgs& args,
@@ -71,6 +74,10 @@ class TrajectoryPlanner {
   dds::Mailbox<msg::PlatformState> state_box_;
   dds::Mailbox<msg::SensorLengths> sensor_box_;
   dds::Mailbox<msg::Health> controller_box_;
+  dds::Mailbox<msg::TelescopeState> telescope_box_;
+  std::uint64_t telescope_seen_ = 0;
+  msg::TelescopeState telescope_;  // the last one taken (run() thread)
+  bool telescope_stale_ = false;
   std::mutex in_mutex_;  // guards commands_, tracks_ (filled by DDS callbacks)
   // Each command with the authenticated identity of its writer (Identified).
   std::deque<Identified<msg::HexapodCommand>> commands_;
@@ -87,15 +94,16 @@ class TrajectoryPlanner {
   bool refuseUnauthorized(const Identified<msg::HexapodCommand>& c);
   std::string identityOfAck(const std::string& sender, std::uint64_t id) const;
   std::deque<std::pair<std::pair<std::string, std::uint64_t>, std::string>> identities_;
-  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;     // input
-  std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;      // input
-  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;    // input (latest)
-  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;   // input (lockstep clock)
-  std::unique_ptr<dds::Reader<msg::Health>> health_in_;          // input (controller state)
-  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;     // output
-  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;        // output
-  std::unique_ptr<dds::Writer<msg::HexapodStatus>> status_out_;  // output
-  std::unique_ptr<dds::Writer<msg::HexapodEvent>> event_out_;    // output
+  std::unique_ptr<dds::Reader<msg::HexapodCommand>> cmd_in_;        // input
+  std::unique_ptr<dds::Reader<msg::TrackTarget>> track_in_;         // input
+  std::unique_ptr<dds::Reader<msg::PlatformState>> state_in_;       // input (latest)
+  std::unique_ptr<dds::Reader<msg::SensorLengths>> sensor_in_;      // input (lockstep clock)
+  std::unique_ptr<dds::Reader<msg::Health>> health_in_;             // input (controller state)
+  std::unique_ptr<dds::Reader<msg::TelescopeState>> telescope_in_;  // input (latest)
+  std::unique_ptr<dds::Writer<msg::Setpoint>> setpoint_out_;        // output
+  std::unique_ptr<dds::Writer<msg::CommandAck>> ack_out_;           // output
+  std::unique_ptr<dds::Writer<msg::HexapodStatus>> status_out_;     // output
+  std::unique_ptr<dds::Writer<msg::HexapodEvent>> event_out_;       // output
   dds::StopFlag stop_;
 
   msg::Setpoint sp_;

@@ -149,6 +149,7 @@ void Planner::command(const Command& c, double now) {
 
 std::string Planner::track(const TrackSample& s, double now) {
   std::string r = impl_->track(s, now);
+  if (r.empty() && impl_->comp) impl_->comp->demand();  // a sample of the stream: a demand
   state_ = impl_->state;
   return r;
 }

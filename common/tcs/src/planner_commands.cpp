@@ -39,6 +39,11 @@ void Planner::Impl::command(const Command& c, double t) {
       return setLimits(c);
     case CommandKind::Track:
       return startTrack(c);
+    case CommandKind::SetCompensation:
+      if (!comp)
+        return reject(c, "no look-up compensation configured (trajectory_planner `compensation`)");
+      comp->setEnabled(c.compensation_on);
+      return ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Completed);
   }
   ack(CommandRef{c.id, c.sender, c.kind}, AckResult::Rejected,
       fmt::format("unknown command kind {}", static_cast<int>(c.kind)));

@@ -48,6 +48,8 @@ const char* toString(CommandKind k) {
       return "SET_LIMITS";
     case CommandKind::Track:
       return "TRACK";
+    case CommandKind::SetCompensation:
+      return "SET_COMPENSATION";
   }
   return "UNKNOWN";
 }

@@ -21,7 +21,11 @@ bool validPose(const Pose& p) {
 SetpointOut Planner::Impl::step(const PlannerInputs& in) {
   if (std::isfinite(in.time)) now = std::max(now, in.time);  // the clock never runs backwards
   if (comp) {
-    if (in.telescope) telescope = in.telescope;
+    if (in.telescope) {
+      // The first telescope state under a holding hexapod: no step, wait for a demand.
+      if (!telescope && enabled()) comp->startHeld();
+      telescope = in.telescope;
+    }
     if (telescope)
       comp->update(now, telescope->elevation, telescope->temperature, telescope->exposing);
   }

@@ -112,3 +112,50 @@ TEST_CASE("planner without compensation: unchanged, status says not configured",
   bad.compensation->catch_up_time = -1;
   CHECK_THROWS_WITH(Planner(bad), Catch::Contains("catch_up_time"));
 }
+
+TEST_CASE("planner compensation: the SET_COMPENSATION command switches it without moving",
+          "[tcs][precision]") {
+  Rig r(compensatedConfig());
+  r.telescope = TelescopeInput{0.5, 293.15, false};
+  r.enable();
+  r.moveTo(user(0, 0, 0));
+  const Pose before = r.setpoints.back().sample.pose;
+  Command off = r.cmd(CommandKind::SetCompensation);
+  off.compensation_on = false;
+  CHECK(r.sendResult(off) == AckResult::Completed);
+  CHECK(!r.planner.status().compensation_enabled);
+  r.run(0.5);
+  CHECK((r.setpoints.back().sample.pose.position - before.position).norm() == 0);
+  Command on = r.cmd(CommandKind::SetCompensation);
+  on.compensation_on = true;
+  CHECK(r.sendResult(on) == AckResult::Completed);
+  r.run(0.5);
+  CHECK((r.setpoints.back().sample.pose.position - before.position).norm() == 0);
+  CHECK(r.planner.status().compensation_enabled);
+  // Without a table it is refused and changes nothing.
+  Rig plain;
+  plain.enable();
+  Command c = plain.cmd(CommandKind::SetCompensation);
+  c.compensation_on = true;
+  CHECK(plain.sendResult(c) == AckResult::Rejected);
+  CHECK_THAT(plain.last(c.id)->reason, Catch::Contains("no look-up compensation"));
+  CHECK(std::string(toString(CommandKind::SetCompensation)) == "SET_COMPENSATION");
+}
+
+TEST_CASE("planner compensation: a first TelescopeState under a holding hexapod moves nothing",
+          "[tcs][precision]") {
+  Rig r(compensatedConfig());
+  r.enable();  // no telescope yet: nothing applied
+  r.moveTo(user(0, 0, 0));
+  const Pose before = r.setpoints.back().sample.pose;
+  r.telescope = TelescopeInput{0.5, 293.15, false};
+  r.run(1.0);
+  CHECK((r.setpoints.back().sample.pose.position - before.position).norm() == 0);
+  CHECK(r.planner.status().compensation_frozen);
+  CHECK(r.planner.status().compensation.norm() == 0);
+  // The next demand blends it in, with no step larger than a smooth blend's.
+  r.moveTo(user(0, 0, 0));
+  r.run(1.5);
+  const UserPose u = sent(r, r.setpoints.back());
+  CHECK(u.translation.y() == Approx(modelY(0.5)).margin(1e-10));
+}

@@ -45,6 +45,13 @@ class Compensation {
   void setEnabled(bool on) noexcept;
   /// A new TCS demand arrived: a pending switch starts blending.
   void demand() noexcept { switch_pending_ = false; }
+  /// Before the first update(): start from a zero offset held until the next demand() (then
+  /// blend), instead of applying the model at once. No-op once started.
+  void startHeld() noexcept {
+    if (started_) return;
+    started_ = true;
+    switch_pending_ = true;
+  }
 
   const Vector6d& applied() const noexcept { return applied_; }
   bool enabled() const noexcept { return enabled_; }

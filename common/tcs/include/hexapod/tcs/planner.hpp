@@ -49,7 +49,12 @@ enum class CommandKind {
   ClearFault,
   SetPivot,
   SetLimits,
-  Track
+  Track,
+  /// Switch the look-up compensation on / off (Command::compensation_on): moves nothing,
+  /// COMPLETED at once (REJECTED without PlannerConfig::compensation); the switch takes effect
+  /// at the next demand. Not one of the IDL's kinds (a HexapodCommand with its
+  /// `compensation` field set), hence a value of its own.
+  SetCompensation = 100
 };
 const char* toString(CommandKind k);
 
@@ -62,7 +67,8 @@ struct Command {
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  ///< SetPivot, platform frame
   /// SetLimits: a field <= 0 (or a zero vector component) keeps the active value.
   ActiveLimits limits{trajectory::MoveLimits{{0, 0, 0}, {0, 0, 0}}, trajectory::WorkspaceLimits{}};
-  std::uint64_t track_id = 0;  ///< Track
+  std::uint64_t track_id = 0;    ///< Track
+  bool compensation_on = false;  ///< SetCompensation
 };
 
 enum class AckResult { Accepted, InProgress, Completed, Rejected, Failed };
@@ -205,9 +211,11 @@ class Planner {
   /// A sample of a tracking stream; ignored unless it belongs to the active track (returns
   /// "" or why it was refused).
   std::string track(const TrackSample& s, double now);
-  /// Switches the compensation on / off; it takes effect at the next move or track command
-  /// (until then the applied offset is held: switching does not move the hexapod). No-op
-  /// without PlannerConfig::compensation.
+  /// Switches the compensation on / off; it takes effect at the next demand: a move or track
+  /// command, or a sample of the active track stream (until then the applied offset is held:
+  /// switching does not move the hexapod). No-op without PlannerConfig::compensation. A
+  /// compensation whose first TelescopeState arrives while the planner is enabled starts held
+  /// at zero the same way (no step under a holding hexapod).
   void setCompensationEnabled(bool on);
   /// One control period: advances the active motion, checks faults, completes commands.
   SetpointOut step(const PlannerInputs& in);

@@ -26,8 +26,17 @@ ControllerCycle::ControllerCycle(const ControllerParams& params, bool lockstep)
   reportTelescope(0);
 }
 
+double ControllerCycle::telescopeClock(std::int64_t now_ns) const noexcept {
+  // Lockstep: the simulated time of the newest applied state (the simulator stamps the same
+  // samples on the same clock, so plant and feed-forward follow one elevation whatever the
+  // host's speed); real time: this process's steady clock.
+  if (lockstep_)
+    return haveState() ? static_cast<double>(state_.header().source_seq()) * params_.period_s : 0.0;
+  return static_cast<double>(now_ns) * 1e-9;
+}
+
 void ControllerCycle::onTelescope(const msg::TelescopeState& s, std::int64_t arrival_ns) noexcept {
-  if (follower_) follower_->onSample(s.elevation_rad(), static_cast<double>(arrival_ns) * 1e-9);
+  if (follower_) follower_->onSample(s.elevation_rad(), telescopeClock(arrival_ns));
 }
 
 void ControllerCycle::reportTelescope(std::int64_t now_ns) {
@@ -181,7 +190,7 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
     law_.enterSafeState(decision.reason);
   } else if (decision.action == control::InputAction::Run && fresh_state && haveState()) {
     if (follower_) {  // the live elevation: ramped, held when the stream stops
-      follower_->update(static_cast<double>(now_ns) * 1e-9);
+      follower_->update(telescopeClock(now_ns));
       law_.setGravity(follower_->gravity());
     }
     // The law runs on the sample clock (sequence x period): dt is the sampling period, not the
@@ -217,7 +226,7 @@ ControllerStep ControllerCycle::cycle(std::int64_t now_ns, bool fresh_state) {
     law_.update(in);
   }
   if (follower_ && !(decision.action == control::InputAction::Run && fresh_state && haveState()))
-    follower_->update(static_cast<double>(now_ns) * 1e-9);  // stale or braked: still ages
+    follower_->update(telescopeClock(now_ns));  // stale or braked: still ages
   reportTelescope(now_ns);
   const control::ActuatorCommand& c = law_.command();
   const auto after = law_.state();

@@ -69,7 +69,9 @@ class ControllerCycle {
   /// command sent since the last enable puts the law in its safe state at the next cycle.
   void onFeedback(const msg::ActuatorFeedback& f) noexcept;
   /// A TelescopeState arrived at `arrival_ns` (steady clock): its elevation, stamped with the
-  /// arrival, feeds the follower (ignored without ControllerParams::telescope).
+  /// arrival, feeds the follower (ignored without ControllerParams::telescope). The follower's
+  /// clock: real time, the steady clock; lockstep, the simulated time of the newest applied
+  /// platform state (sequence x period), the clock hexapod_sim stamps the same samples on.
   void onTelescope(const msg::TelescopeState& s, std::int64_t arrival_ns) noexcept;
   /// The follower (null: the elevation is fixed by configuration).
   const control::TelescopeFollower* telescope() const noexcept {
@@ -139,6 +141,7 @@ class ControllerCycle {
   // stale flag or, while it moves, at most once a second.
   std::optional<control::TelescopeFollower> follower_;
   void reportTelescope(std::int64_t now_ns);
+  double telescopeClock(std::int64_t now_ns) const noexcept;  ///< s, the follower's clock
   void rebuildHealthText() noexcept;
   char telescope_text_[80] = {};
   char health_text_[160] = {};  // the refusals (if any), then the elevation

@@ -190,6 +190,7 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
 
   std::vector<std::string> pos;
   int count = 0;
+  std::string telescope_clock = "wall";
   for (const auto& info : kVerbs) {
     CLI::App* sub = app.add_subcommand(info.name, info.description);
     sub->fallthrough();
@@ -250,6 +251,12 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
                          "TelescopeState samples per second", {0, 1, 100, "Hz"});
         play->add_flag("--hold", o.telescope_hold,
                        "After the last keyframe go on publishing it until Ctrl-C (default: exit)");
+        play->add_option("--clock", telescope_clock,
+                         "wall: keyframe times on this computer's clock from the start; sim: on "
+                         "the simulator's clock (hexapod/sim/SensorReadings), for lockstep runs")
+            ->check(CLI::IsMember({"wall", "sim"}))
+            ->capture_default_str()
+            ->type_name("wall|sim");
         break;
       }
       case Verb::Compensation:
@@ -282,6 +289,7 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
       if (!o.watch) throw UsageError("--count needs --watch");
       o.count = count;
     }
+    o.telescope_sim_clock = telescope_clock == "sim";
     switch (o.verb) {
       case Verb::Move:
         parseMove(pos, o);

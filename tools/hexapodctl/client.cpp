@@ -159,6 +159,22 @@ std::size_t Client::telescopeReaders() {
   return static_cast<std::size_t>(telescope_out_->matched());
 }
 
+std::optional<double> Client::simTime() {
+  if (!sim_in_)
+    sim_in_ = node_.reader<msg::SimSensorReadings>(
+        dds::topic::kSimSensorReadings, dds::qos::kLoop,
+        [this](const msg::SimSensorReadings& r, const dds::fdds::SampleInfo&) {
+          const auto t = static_cast<std::int64_t>(r.sim_time_ns());
+          // Newest only: a re-sent or reordered reading never moves the clock back.
+          std::int64_t seen = sim_time_ns_.load();
+          while (t > seen && !sim_time_ns_.compare_exchange_weak(seen, t)) {
+          }
+        });
+  const std::int64_t t = sim_time_ns_.load();
+  if (t < 0) return std::nullopt;
+  return static_cast<double>(t) * 1e-9;
+}
+
 void Client::sendTrack(msg::TrackTarget& t) {
   t.sender(sender_);
   if (!track_out_->write(t)) throw dds::DdsError("TrackTarget write failed");

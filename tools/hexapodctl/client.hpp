@@ -3,6 +3,7 @@
 // writer, readers for this sender's CommandAcks, HexapodStatus and HexapodEvent.
 #include "hexapod/dds/node.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -42,6 +43,10 @@ class Client {
   /// call, telescope QoS). telescopeReaders(): how many readers it has matched (0 before).
   void sendTelescope(msg::TelescopeState& s);
   std::size_t telescopeReaders();
+  /// `telescope play --clock sim`: the simulator's time (hexapod/sim/SensorReadings
+  /// sim_time_ns), s; nullopt before the first reading (the reader is created at the first
+  /// call).
+  std::optional<double> simTime();
   const std::string& sender() const { return sender_; }
 
   /// The next acknowledgement of command `id` (in arrival order), or nullopt at `deadline`.
@@ -78,6 +83,8 @@ class Client {
   dds::fdds::Publisher* fault_pub_ = nullptr;
   std::unique_ptr<dds::Writer<msg::SimFault>> fault_out_;
   std::unique_ptr<dds::Writer<msg::TelescopeState>> telescope_out_;
+  std::atomic<std::int64_t> sim_time_ns_{-1};
+  std::unique_ptr<dds::Reader<msg::SimSensorReadings>> sim_in_;
 };
 
 /// deploy/qos/single_host.xml next to the build tree the executable runs from, else the

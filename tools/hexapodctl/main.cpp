@@ -285,19 +285,75 @@ int runTelescope(Client& c, const Options& o, const std::vector<TelescopeKeyfram
                  dds::topic::kTelescopeState, o.domain);
   const double period = 1.0 / o.telescope_rate_hz;
   const double end = frames.back().t;
-  std::printf("hexapodctl: telescope: playing %zu keyframes over %.1f s at %g Hz%s\n",
-              frames.size(), end, o.telescope_rate_hz, o.telescope_hold ? ", then holding" : "");
+  // --clock sim: the keyframes on the simulator's clock from its time now.
+  double sim_start = 0;
+  if (o.telescope_sim_clock) {
+    const auto deadline = after(std::min(o.timeout_s, 10.0));
+    std::optional<double> t;
+    while (!(t = c.simTime()) && Clock::now() < deadline && !g_interrupted)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!t) {
+      if (g_interrupted) return kExitInterrupted;
+      std::fprintf(stderr,
+                   "hexapodctl: telescope: --clock sim: no %s on DDS domain %d (is hexapod_sim "
+                   "running there?)\n",
+                   dds::topic::kSimSensorReadings, o.domain);
+      return kExitTimedOut;
+    }
+    sim_start = *t;
+  }
+  std::printf(
+      "hexapodctl: telescope: playing %zu keyframes over %.1f s at %g Hz on the %s clock%s\n",
+      frames.size(), end, o.telescope_rate_hz, o.telescope_sim_clock ? "simulator's" : "wall",
+      o.telescope_hold ? ", then holding" : "");
   std::fflush(stdout);
   constexpr double kDeg = 180.0 / M_PI;
   const auto start = Clock::now();
+  // Waits until the play's clock reaches t (s from the start); false: interrupted, or the
+  // simulator's clock stood still for the --timeout.
+  auto waitFor = [&](double t) {
+    if (!o.telescope_sim_clock) {
+      std::this_thread::sleep_until(
+          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
+      return !g_interrupted.load();
+    }
+    double last = -1;
+    auto moved = Clock::now();
+    while (!g_interrupted) {
+      const double now = c.simTime().value_or(sim_start) - sim_start;
+      if (now >= t - 1e-9) return true;
+      if (now > last) {
+        last = now;
+        moved = Clock::now();
+      } else if (Clock::now() - moved > std::chrono::duration<double>(o.timeout_s)) {
+        std::fprintf(stderr, "hexapodctl: telescope: the simulator's clock stopped at %.3f s\n",
+                     now);
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    return false;
+  };
   std::uint64_t seq = 0;
   bool exposing = frames.front().exposing;
+  // The play's clock now (s from the start): a sample overdue by more than a period (this
+  // process starved) is skipped, not sent late in a burst.
+  auto clockNow = [&] {
+    return o.telescope_sim_clock ? c.simTime().value_or(sim_start) - sim_start
+                                 : std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  bool sent_end = false;
   for (std::uint64_t k = 0;; ++k) {
-    const double t = static_cast<double>(k) * period;
-    if (t > end + 1e-9 && !o.telescope_hold) break;
-    std::this_thread::sleep_until(
-        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t)));
-    if (g_interrupted) {
+    if (const double behind = clockNow() - static_cast<double>(k) * period; behind > period)
+      k += static_cast<std::uint64_t>(std::floor(behind / period));
+    double t = static_cast<double>(k) * period;
+    if (t > end + 1e-9 && !o.telescope_hold) {
+      if (sent_end) break;
+      t = end;  // skipped past the end: the last keyframe still goes out
+    }
+    sent_end = t >= end - 1e-9;
+    if (!waitFor(t)) {
+      if (!g_interrupted) return kExitTimedOut;
       std::fprintf(stderr, "hexapodctl: telescope: interrupted at %.2f s after %llu samples\n", t,
                    static_cast<unsigned long long>(seq));
       return kExitInterrupted;

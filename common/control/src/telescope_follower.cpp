@@ -30,6 +30,10 @@ TelescopeFollower::TelescopeFollower(const TelescopeFollowerParams& p)
 
 void TelescopeFollower::onSample(double elevation, double stamp) noexcept {
   if (!std::isfinite(elevation) || !std::isfinite(stamp)) return;
+  if (samples_ > 0 && stamp == stamp1_) {
+    value1_ = elevation;  // two in one tick of the clock: the newer value counts
+    return;
+  }
   if (samples_ > 0 && !(stamp > stamp1_)) return;
   value0_ = value1_;
   stamp0_ = stamp1_;

@@ -73,6 +73,10 @@ TEST_CASE("TelescopeFollower: ramps between 20 Hz samples, holds and reports a l
   f.onSample(NAN, 13);
   f.onSample(0.3, 5);
   CHECK(f.lastSample() == last);
+  // A second sample with the last one's stamp (two in one tick of a coarse clock): the newer.
+  f.onSample(1.25, 14);
+  f.onSample(1.5, 14);
+  CHECK(f.lastSample() == 1.5);
   p.max_rate = 0;
   CHECK_THROWS_WITH(control::TelescopeFollower(p), Catch::Contains("max_rate"));
 }

@@ -243,6 +243,9 @@ TEST_CASE("telescope play and compensation on|off", "[hexapodctl][telescope]") {
   o = parse({"telescope", "play", "slew.csv"});
   CHECK(o.telescope_rate_hz == Approx(20));  // the default
   CHECK_FALSE(o.telescope_hold);
+  CHECK_FALSE(o.telescope_sim_clock);
+  CHECK(parse({"telescope", "play", "--clock", "sim", "slew.csv"}).telescope_sim_clock);
+  CHECK_THAT(usageError({"telescope", "play", "--clock", "gps", "slew.csv"}), Contains("--clock"));
   CHECK_THAT(usageError({"telescope"}), Contains("play"));
   CHECK_THAT(usageError({"telescope", "play"}), Contains("file"));
   CHECK_THAT(usageError({"telescope", "play", "f.csv", "--rate", "20"}), Contains("--rate"));

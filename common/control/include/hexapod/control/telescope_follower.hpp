@@ -24,7 +24,9 @@ class TelescopeFollower {
   explicit TelescopeFollower(const TelescopeFollowerParams& p);
 
   /// One TelescopeState sample: elevation (rad) at its source time `stamp` (s, the clock of
-  /// update()). Non-finite values and stamps not newer than the last are ignored.
+  /// update()). Non-finite values and stamps older than the last are ignored; a second sample
+  /// with the last one's stamp replaces its value (two arrivals in one tick of a coarse clock,
+  /// e.g. the simulated one: the newer counts, as a latest-value mailbox would have it).
   void onSample(double elevation, double stamp) noexcept;
   /// The elevation to use at `now` (s, non-decreasing); returns it.
   double update(double now) noexcept;

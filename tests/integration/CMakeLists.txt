@@ -86,3 +86,16 @@ target_compile_definitions(test_integration_inject PRIVATE
   HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(test_integration_inject hexapodctl
   hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+
+# The telescope (issue 17): hexapodctl telescope play, the simulator's gravity, the controller's
+# live feed-forward, the planner's compensation and an exposure, in lockstep; domain 210.
+hexapod_add_test(NAME test_integration_telescope
+  SOURCES test_telescope.cpp
+  LIBS hexapod::dds hexapod::kinematics fmt::fmt
+  LABELS integration
+  TIMEOUT 180)
+target_compile_definitions(test_integration_telescope PRIVATE
+  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(test_integration_telescope hexapodctl
+  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)

@@ -102,9 +102,9 @@ TEST_CASE("a broken site names the field", "[config][site]") {
 
 TEST_CASE("endpoint profiles are copied, not written twice", "[config][site]") {
   const auto e = endpointProfiles(readFile(kRoot + "/deploy/qos/single_host.xml"));
-  REQUIRE(e.size() == 12);
+  REQUIRE(e.size() == 14);
   CHECK(profileName(e.front()) == "loop.writer");
-  CHECK(profileName(e.back()) == "event.reader");
+  CHECK(profileName(e.back()) == "telescope.reader");
   CHECK_THROWS(endpointProfiles("<data_writer profile_name=\"x\"><topic/>"));
   CHECK(serverPrefix(1) == "44.53.01.5f.45.50.52.4f.53.49.4d.41");
 }

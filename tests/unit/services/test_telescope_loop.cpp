@@ -174,3 +174,34 @@ TEST_CASE("services loop: 10 K colder, the estimator corrects each bar from its 
   CHECK(uncorrected.last_state.sensor_lengths_m()[0] ==
         Approx(uncorrected.sim.readings().length_m()[0]).margin(2e-8));
 }
+
+TEST_CASE("services loop: hexapod_sim's wind wrench, faded in, off without a spectrum",
+          "[services][telescope]") {
+  services::SimEnvironment env;
+  WindSpectrum w;
+  w.force_rms = Eigen::Vector3d(15, 15, 5);
+  w.torque_rms = Eigen::Vector3d(5, 5, 2);
+  env.wind = w;
+  const plant::PlantParams pp = Loop::plantParams(M_PI / 2);
+  services::SimCycle windy(pp, 1e-3, env), calm(pp, 1e-3);
+  msg::SimActuatorDrive brake;
+  brake.brake(true);
+  double early = 0, sum2 = 0;
+  int n = 0;
+  for (int k = 0; k < 20000; ++k) {
+    windy.step(brake);
+    calm.step(brake);
+    const double f = windy.plant().disturbance().head<3>().norm();
+    if (k < 100) early = std::max(early, f);
+    if (k >= 2000) {
+      sum2 += windy.plant().disturbance()(0) * windy.plant().disturbance()(0);
+      ++n;
+    }
+    REQUIRE(calm.plant().disturbance().norm() == 0);
+  }
+  windy.fillOutputs(0, true);
+  CHECK(windy.truth().disturbance_wrench()[0] == windy.plant().disturbance()(0));
+  CHECK(early < 0.5);  // the first 0.1 s: faded in, no step
+  // x force rms over 18 s of a 0.01-20 Hz spectrum: near the configured 15 N.
+  CHECK(std::sqrt(sum2 / n) == Approx(15).epsilon(0.5));
+}

@@ -92,8 +92,8 @@ struct Options {
   FaultSpec fault;
   // telescope play
   std::string telescope_file;
-  double telescope_rate_hz = 20;  ///< Hz, TelescopeState samples
-  bool telescope_hold = false;    ///< after the last keyframe, go on publishing it until Ctrl-C
+  double telescope_rate_hz = 20;     ///< Hz, TelescopeState samples
+  bool telescope_hold = false;       ///< after the last keyframe, go on publishing it until Ctrl-C
   bool telescope_sim_clock = false;  ///< --clock sim: keyframe times are the simulator's
   // compensation
   bool compensation_on = false;

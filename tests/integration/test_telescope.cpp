@@ -135,7 +135,7 @@ TEST_CASE("telescope: a slew file played, gravity and feed-forward follow, compe
     // (hexapod-bench precision; tests/unit/services/test_telescope_loop.cpp: ~3 nm). Here the
     // simulator and the controller stamp each sample at its arrival in two processes, a step
     // or two apart: at 2 deg/s one step is 35 urad of elevation, a few N of
-    // feed-forward, ~0.1 um of transient (measured 103-112 nm; docs/telescope.md).
+    // feed-forward, ~0.1 um of transient (measured 103-113 nm; docs/telescope.md).
     CHECK(worst_m < 3e-7);
     CHECK(worst_rad < 1e-7);
   }

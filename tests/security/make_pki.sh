@@ -9,7 +9,7 @@ pki=$1 dir=$2
 rm -rf "$dir"
 mkdir -p "$dir"
 "$pki" init "$dir/site" >/dev/null
-for n in trajectory_planner controller operator tcs engineering recorder encoder_io actuator_io; do
+for n in trajectory_planner controller operator tcs engineering injector recorder encoder_io actuator_io; do
   "$pki" issue "$dir/site" "$n" >/dev/null
 done
 "$pki" issue "$dir/site" hexapod_sim --start 20200101000000Z --days 1 >/dev/null

@@ -86,7 +86,7 @@ struct Profiles {
       extra += "  " + sec::withSecurity(profile, "sec." + name, f) + "\n";
     };
     for (const char* n : {"trajectory_planner", "controller", "operator", "tcs", "engineering",
-                          "recorder", "encoder_io"})
+                          "injector", "recorder", "encoder_io"})
       add(n, sec::identityFiles(site, n));
     for (const auto& [name, f] : broken) add(name, f);
     xml.insert(xml.rfind("</profiles>"), extra);
@@ -228,6 +228,22 @@ TEST_CASE("engineering and the recorder read everything, engineering writes noth
       [&] { return eng_read >= 5 && rec_read >= 5; });
   CHECK(eng_read >= 5);
   CHECK(rec_read >= 5);
+}
+
+TEST_CASE("the fault injectors' identity writes simulated faults and nothing that commands",
+          "[security]") {
+  auto inj = node(93, "sec.injector");
+  auto op = node(93, "sec.operator");
+  CHECK_NOTHROW(inj->writer<msg::SimFault>(hd::topic::kSimFault, hd::qos::kCommand));
+  CHECK_NOTHROW(inj->reader<msg::ActuatorCommand>(hd::topic::kActuatorCommand, hd::qos::kMonitor,
+                                                  [](const auto&, const auto&) {}));
+  CHECK_THROWS_AS(inj->writer<msg::HexapodCommand>(hd::topic::kHexapodCommand, hd::qos::kCommand),
+                  hd::DdsError);
+  CHECK_THROWS_AS(inj->writer<msg::Setpoint>(hd::topic::kSetpoint, hd::qos::kLoop), hd::DdsError);
+  CHECK_THROWS_AS(inj->writer<msg::Health>(hd::topic::healthTopic("hexapod_sim"), hd::qos::kHealth),
+                  hd::DdsError);
+  // Nobody else may: the operator (who may command) cannot inject a fault.
+  CHECK_THROWS_AS(op->writer<msg::SimFault>(hd::topic::kSimFault, hd::qos::kCommand), hd::DdsError);
 }
 
 TEST_CASE("Health: a service may write its own Health topic only", "[security]") {

@@ -154,8 +154,8 @@ std::optional<int> parseArgs(const std::vector<std::string>& args, const char* e
       ->type_name("DIR");
   app.add_option("--identity", o.identity,
                  "DDS-Security: the identity in that directory, tcs or operator (the ones "
-                 "allowed to command)")
-      ->capture_default_str()
+                 "allowed to command; default operator), injector for `fault` (the only one "
+                 "allowed to write simulated faults; its default there)")
       ->type_name("NAME");
   CLI::Option* timeout = cli::addQuantity(
       app, "--timeout", o.timeout_s, Dimension::Time,

@@ -69,7 +69,9 @@ struct Options {
   int domain = -1;
   std::string profile;   ///< empty: deploy/qos/single_host.xml
   std::string security;  ///< DDS-Security identity directory; empty: $HEXAPOD_SECURITY, else plain
-  std::string identity = "operator";  ///< the identity in it (tcs, operator)
+  /// The identity in it (tcs, operator; injector for `fault`); empty: operator, or injector for
+  /// `fault` (defaultIdentity).
+  std::string identity;
   double timeout_s = 60;  ///< s, for the final acknowledgement (status: the first sample, 5)
   std::string sender;     ///< empty: hexapodctl@host:pid
   bool no_wait = false;   ///< return after the first acknowledgement

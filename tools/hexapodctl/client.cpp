@@ -39,12 +39,12 @@ dds::NodeOptions clientNode(int domain, const std::string& profile_file,
 }  // namespace
 
 Client::Client(int domain, const std::string& profile_file, std::string sender,
-               std::optional<security::IdentityFiles> security)
+               std::optional<security::IdentityFiles> security, Endpoints endpoints)
     : sender_(std::move(sender)),
       owned_node_(
           std::make_unique<dds::Node>(clientNode(domain, profile_file, std::move(security)))),
       node_(*owned_node_) {
-  createEndpoints();
+  if (endpoints == Endpoints::Tcs) createEndpoints();
 }
 
 Client::Client(dds::Node& node, std::string sender) : sender_(std::move(sender)), node_(node) {

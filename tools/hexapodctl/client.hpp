@@ -14,10 +14,15 @@ namespace hexapod::ctl {
 
 class Client {
  public:
+  /// What the client creates up front: the TCS interface's endpoints (commands, tracks, their
+  /// acks, status, events), or nothing (`hexapodctl fault`: sendFault() makes its own writer, so
+  /// the fault injectors' identity, which may not command, can run it).
+  enum class Endpoints { Tcs, FaultOnly };
   /// Throws dds::DdsError (bad profile file, participant or endpoint not created).
   /// `security`: DDS-Security identity (empty: plain DDS).
   Client(int domain, const std::string& profile_file, std::string sender,
-         std::optional<security::IdentityFiles> security = std::nullopt);
+         std::optional<security::IdentityFiles> security = std::nullopt,
+         Endpoints endpoints = Endpoints::Tcs);
   /// On a participant of the caller's (hexapod-console: one participant for everything); `node`
   /// must outlive the client.
   Client(dds::Node& node, std::string sender);

@@ -324,9 +324,14 @@ int run(int argc, char** argv) {
     std::optional<security::IdentityFiles> identity;
     const char* env_security = std::getenv("HEXAPOD_SECURITY");
     const std::string dir = !o.security.empty() ? o.security : env_security ? env_security : "";
-    if (!dir.empty()) identity = security::identityFiles(dir, o.identity);
-    client = std::make_unique<Client>(o.domain, o.profile.empty() ? defaultProfile() : o.profile,
-                                      o.sender, std::move(identity));
+    const bool fault = o.verb == Verb::Fault;
+    if (!dir.empty())
+      identity = security::identityFiles(dir, !o.identity.empty() ? o.identity
+                                              : fault             ? "injector"
+                                                                  : "operator");
+    client = std::make_unique<Client>(
+        o.domain, o.profile.empty() ? defaultProfile() : o.profile, o.sender, std::move(identity),
+        fault ? Client::Endpoints::FaultOnly : Client::Endpoints::Tcs);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapodctl: DDS setup failed: %s\n", e.what());
     return kExitDds;

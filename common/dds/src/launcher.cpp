@@ -219,7 +219,7 @@ const std::vector<std::string>& pkiIdentities() {
   static const std::vector<std::string> names = {"hexapod_sim", "encoder_io",  "state_estimator",
                                                  "controller",  "actuator_io", "trajectory_planner",
                                                  "recorder",    "tcs",         "operator",
-                                                 "engineering"};
+                                                 "engineering", "injector"};
   return names;
 }
 

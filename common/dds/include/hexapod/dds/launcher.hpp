@@ -95,7 +95,8 @@ void startSystem(ProcessGroup& group, const SystemOptions& o);
 
 /// tools/hexapod-pki: next to this executable (the package's /usr/bin), else the source tree's.
 std::string pkiTool();
-/// Every identity tools/hexapod-pki knows: the services and the roles tcs, operator, engineering.
+/// Every identity tools/hexapod-pki knows: the services, the roles tcs, operator, engineering and
+/// the fault injectors' injector.
 const std::vector<std::string>& pkiIdentities();
 /// Throw-away DDS-Security identities for one run: a new site CA pair in `dir` (created mode
 /// 0700; keys 0600 as the tool makes them), one identity per name, the deployed governance and

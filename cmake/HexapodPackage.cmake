@@ -2,7 +2,8 @@
 # `cmake --build build --target package` writes build/hexapod_<version>_amd64.deb.
 #   /usr/bin                  the tools (hexapod_cli_docs: hexapodctl, hexapod-kin, ...)
 #   /usr/libexec/hexapod      the services (hexapod-run and the units start them from there)
-#   /etc/hexapod              deploy/ (services/, qos/, geometry/, ...) and discovery.env:
+#   /etc/hexapod              deploy/ (services/, qos/, geometry/, ...), discovery.env and
+#                             security.env (the units' DDS-Security arguments):
 #                             conffiles; the configs' relative paths resolve within it
 #   /lib/systemd/system       the units (deploy/systemd)
 #   /usr/share/doc/hexapod    copyright, changelog, docs/package.md
@@ -15,7 +16,8 @@ set(stage ${PROJECT_BINARY_DIR}/packaging)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/ DESTINATION /etc/hexapod
   PATTERN systemd EXCLUDE)
-install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/discovery.env DESTINATION /etc/hexapod)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/discovery.env
+              ${PROJECT_SOURCE_DIR}/deploy/systemd/security.env DESTINATION /etc/hexapod)
 install(FILES ${HEXAPOD_SYSTEMD_UNITS} DESTINATION /lib/systemd/system)
 # DDS-Security identities (docs/security.md): the tool, next to hexapod-run (its --secure uses
 # it); the templates it signs are /etc/hexapod/security (deploy/security above).
@@ -24,7 +26,7 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/hexapod-pki DESTINATION bin)
 # Every file under /etc is a conffile (dpkg keeps the administrator's edits on upgrade).
 file(GLOB_RECURSE etc_files RELATIVE ${PROJECT_SOURCE_DIR}/deploy ${PROJECT_SOURCE_DIR}/deploy/*)
 list(FILTER etc_files EXCLUDE REGEX "^systemd/")
-list(APPEND etc_files discovery.env)
+list(APPEND etc_files discovery.env security.env)
 list(SORT etc_files)
 list(TRANSFORM etc_files PREPEND /etc/hexapod/)
 list(JOIN etc_files "\n" conffiles)

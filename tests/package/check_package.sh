@@ -38,6 +38,16 @@ install)
     [ -f "$fs/lib/systemd/system/$f" ] || fail "no unit $f"
   done
   grep -qx /etc/hexapod/discovery.env "$root/control/conffiles" || fail "discovery.env not a conffile"
+  grep -qx /etc/hexapod/security.env "$root/control/conffiles" || fail "security.env not a conffile"
+  # Secure is the deployed default: every service's unit passes security.env's arguments, and
+  # the shipped file names the identity directory.
+  grep -qx 'HEXAPOD_SECURITY_ARGS="--security /etc/hexapod/pki"' "$fs/etc/hexapod/security.env" ||
+    fail "security.env does not make the services secure"
+  for s in $services; do
+    u="$fs/lib/systemd/system/hexapod-$s.service"
+    grep -q '^EnvironmentFile=/etc/hexapod/security.env$' "$u" && grep -q '^ExecStart=.* \$HEXAPOD_SECURITY_ARGS$' "$u" ||
+      fail "hexapod-$s.service does not pass the DDS-Security arguments"
+  done
   [ -f "$fs/usr/share/doc/hexapod/copyright" ] || fail "no copyright file"
   # Nothing of the project's is linked dynamically (static libraries): no library to find.
   if ldd "$fs/usr/libexec/hexapod/controller" | grep -q "not found"; then

@@ -47,7 +47,7 @@ add_dependencies(test_integration_tcs hexapodctl
 #   bash tests/integration/two_hosts_site.sh build/bin deploy/site/example.pbtxt build/tests/two_hosts_check 101
 # hexapod-bench two-hosts runs the same script in real time and prints the checker's figures.
 add_executable(two_hosts_check two_hosts_check.cpp)
-target_link_libraries(two_hosts_check PRIVATE hexapod::dds hexapod::kinematics fmt::fmt
+target_link_libraries(two_hosts_check PRIVATE hexapod::dds hexapod::kinematics hexapod::timer_probe fmt::fmt
   nlohmann_json::nlohmann_json)
 set_target_properties(two_hosts_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 target_compile_definitions(two_hosts_check PRIVATE

@@ -19,6 +19,9 @@
 // prints it as its own).
 #include "system_fixture.hpp"
 
+#include "hexapod/dds/cpu.hpp"
+#include "hexapod/probe/timer_probe.hpp"
+
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +32,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 
@@ -45,9 +49,17 @@ void check(bool ok, const std::string& what) {
 struct Args {
   int domain = -1;
   std::string profile, tracker_ns, tracker_run, tracker_profile, hexapodctl, probe_out;
+  std::string security;  ///< a secure site's identity directory: this check as operator
   double seconds = 5;
   bool probe = false;
 };
+
+/// This check's participants: plain, or on a secure site as `operator` (reads every topic).
+dds::NodeOptions nodeOptions(const Args& a, const std::string& name) {
+  dds::NodeOptions n{a.domain, a.profile, "hexapod.participant", name, 20};
+  if (!a.security.empty()) n.security = security::identityFiles(a.security, "operator");
+  return n;
+}
 
 int sh(const std::string& cmd) {
   fmt::print(stderr, "$ {}\n", cmd);
@@ -93,16 +105,27 @@ bool forceWithin(const dds::Monitor& m, std::chrono::milliseconds t) {
       t);
 }
 
-/// The probe (--probe, in the tracker namespace): the Setpoint hop from the planner, arrival
-/// minus publish time, over `seconds` from the first setpoint; p50 and p99 (us) to `out`.
-int probe(const Args& a) {
-  dds::Node node(
-      dds::NodeOptions{a.domain, a.profile, "hexapod.participant", "two-hosts-probe", 20});
-  // The loop's own timing seen on its host (the dome's figures add the link to every sample).
+/// The probe (--probe, in the tracker namespace): the loop seen on its own host, as hexapod-bench
+/// realtime sees the one-host loop (a SCHED_FIFO 20 participant), the Setpoint hop from the
+/// planner (arrival minus publish time), and the machine's timer floor in the same window (a
+/// 1 kHz SCHED_FIFO 90 thread per CPU, tools/timer-probe: both namespaces share the CPUs). Each
+/// sensor sample of the window (by source_seq, the simulator's step) that was not answered by an
+/// ActuatorCommand within one period is put down to the first stage of its path that was late
+/// (its SensorLengths, its PlatformState, or the command itself: arrival here more than one
+/// period after the sample was read), or to a simulator step that never came (skipped: the
+/// simulator woke too late for it). JSON to `out`.
+int runProbe(const Args& a) {
+  const std::vector<int> cpus = dds::allowedCpus();
+  dds::Node node(nodeOptions(a, "two-hosts-probe"));
   dds::Monitor mon(node);
+  struct Arrivals {
+    std::uint64_t source = 0, sensor = 0, state = 0, command = 0;
+  };
   std::mutex m;
   std::vector<double> us;
   us.reserve(100000);
+  std::map<std::uint64_t, Arrivals> by_seq;
+  bool window = false;
   auto r = node.reader<msg::Setpoint>(
       dds::topic::kSetpoint, dds::qos::kMonitor,
       [&](const msg::Setpoint& s, const dds::fdds::SampleInfo&) {
@@ -110,6 +133,34 @@ int probe(const Args& a) {
                                     dds::wallNs() - s.header().publish_time_ns()));
         std::lock_guard<std::mutex> l(m);
         us.push_back(d);
+      });
+  auto r_sensor = node.reader<msg::SensorLengths>(
+      dds::topic::kSensorLengths, dds::qos::kMonitor,
+      [&](const msg::SensorLengths& s, const dds::fdds::SampleInfo&) {
+        const auto now = dds::wallNs();
+        std::lock_guard<std::mutex> l(m);
+        if (!window) return;
+        auto& e = by_seq[s.header().source_seq()];
+        e.source = s.header().source_time_ns();
+        if (!e.sensor) e.sensor = now;
+      });
+  auto r_state = node.reader<msg::PlatformState>(
+      dds::topic::kPlatformState, dds::qos::kMonitor,
+      [&](const msg::PlatformState& s, const dds::fdds::SampleInfo&) {
+        const auto now = dds::wallNs();
+        std::lock_guard<std::mutex> l(m);
+        if (!window) return;
+        auto& e = by_seq[s.header().source_seq()];
+        if (!e.state) e.state = now;
+      });
+  auto r_command = node.reader<msg::ActuatorCommand>(
+      dds::topic::kActuatorCommand, dds::qos::kMonitor,
+      [&](const msg::ActuatorCommand& c, const dds::fdds::SampleInfo&) {
+        const auto now = dds::wallNs();
+        std::lock_guard<std::mutex> l(m);
+        if (!window) return;
+        auto& e = by_seq[c.header().source_seq()];
+        if (!e.command) e.command = now;
       });
   const auto until0 = std::chrono::steady_clock::now() + 20s;
   while (std::chrono::steady_clock::now() < until0) {
@@ -122,26 +173,84 @@ int probe(const Args& a) {
     }
     std::this_thread::sleep_for(10ms);
   }
+  probe::TimerProbe timer(1ms, 90, a.seconds + 1, cpus);
+  std::this_thread::sleep_for(100ms);  // the timer threads started
   mon.resetStats();
+  timer.reset();
+  {
+    std::lock_guard<std::mutex> l(m);
+    us.clear();
+    window = true;
+  }
   std::this_thread::sleep_for(std::chrono::duration<double>(a.seconds));
   const auto st = mon.loopStats();
   std::vector<double> v;
+  std::map<std::uint64_t, Arrivals> seqs;
   {
     std::lock_guard<std::mutex> l(m);
+    window = false;
     v = us;
+    seqs = by_seq;
   }
+  const auto floor = timer.finish();
   const auto s = dds::summarize(v);
   const double in_time =
       st.latency.count ? static_cast<double>(st.in_time) / static_cast<double>(st.latency.count)
                        : 0;
-  std::ofstream(a.probe_out) << s.count << " " << s.p50_us << " " << s.p99_us << " " << st.cycles
-                             << " " << in_time << "\n";
+  // By sensor sample: the samples between the first and the last one read here (samples seen
+  // only by a late command of the window's start are left out).
+  constexpr std::uint64_t kPeriodNs = 1'000'000;
+  std::uint64_t first = 0, last = 0, answered = 0, skipped = 0, late_sensor = 0, late_state = 0,
+                late_command = 0;
+  for (const auto& [seq, e] : seqs)
+    if (e.sensor) {
+      if (!first) first = seq;
+      last = seq;
+    }
+  auto late = [](std::uint64_t t, std::uint64_t src) {
+    return !t || t < src || t - src > kPeriodNs;
+  };
+  for (std::uint64_t q = first; first && q <= last; ++q) {
+    const auto it = seqs.find(q);
+    if (it == seqs.end() || !it->second.sensor) {
+      ++skipped;  // no SensorLengths of this step arrived: the simulator skipped it (or lost)
+      continue;
+    }
+    const auto& e = it->second;
+    if (!late(e.command, e.source))
+      ++answered;
+    else if (late(e.sensor, e.source))
+      ++late_sensor;
+    else if (late(e.state, e.source))
+      ++late_state;
+    else
+      ++late_command;
+  }
+  const std::uint64_t steps = first ? last - first + 1 : 0;
+  nlohmann::ordered_json j;
+  j["setpoint_hops"] = s.count;
+  j["setpoint_latency_us_p50"] = s.p50_us;
+  j["setpoint_latency_us_p99"] = s.p99_us;
+  j["cycles"] = st.cycles;
+  j["in_time_fraction"] = in_time;
+  j["latency_us_p50"] = st.latency.p50_us;
+  j["latency_us_p99"] = st.latency.p99_us;
+  j["steps"] = steps;
+  j["in_time_fraction_by_seq"] =
+      steps > skipped ? static_cast<double>(answered) / static_cast<double>(steps - skipped) : 0.0;
+  j["skipped_steps"] = skipped;
+  j["late_at_sensor"] = late_sensor;    // encoder_io's SensorLengths arrived late
+  j["late_at_state"] = late_state;      // state_estimator's PlatformState arrived late
+  j["late_at_command"] = late_command;  // the controller's ActuatorCommand late (or none)
+  j["timer_late_fraction"] = floor.late_fraction;
+  j["timer_wake_us_p99"] = floor.wake.p99_us;
+  j["timer_realtime"] = floor.realtime;
+  std::ofstream(a.probe_out) << j.dump() << "\n";
   return s.count > 0 ? 0 : 1;
 }
 
 int run(const Args& a) {
-  dds::Node node(
-      dds::NodeOptions{a.domain, a.profile, "hexapod.participant", "two-hosts-check", 20});
+  dds::Node node(nodeOptions(a, "two-hosts-check"));
   dds::Monitor mon(node);
   nlohmann::ordered_json j;
   const std::vector<std::string> all = {"hexapod_sim", "encoder_io",  "state_estimator",
@@ -165,8 +274,10 @@ int run(const Args& a) {
       },
       20s);
   std::this_thread::sleep_for(2s);  // this participant's discovery settles (a loaded machine)
+  const std::string sec_args =
+      a.security.empty() ? std::string() : " --security " + a.security + " --identity tcs";
   const std::string ctl = a.hexapodctl + " --domain " + std::to_string(a.domain) + " --profile " +
-                          a.profile + " --timeout 60s ";
+                          a.profile + sec_args + " --timeout 60s ";
 
   // 2. hexapodctl on the dome: enable and a move sequence; a stall of this loaded 2-core VM
   // may trip a safe state (rightly): clear and try again, up to 3 times.
@@ -186,8 +297,9 @@ int run(const Args& a) {
   // 3. The steady window, with the setpoint probe in the tracker namespace.
   const std::string probe_cmd = fmt::format(
       "ip netns exec {} /proc/{}/exe --probe --domain {} --profile {} --seconds {} "
-      "--out {}/setpoint_hop.txt",
-      a.tracker_ns, getpid(), a.domain, a.tracker_profile, a.seconds, a.tracker_run);
+      "--out {}/setpoint_hop.json{}",
+      a.tracker_ns, getpid(), a.domain, a.tracker_profile, a.seconds, a.tracker_run,
+      a.security.empty() ? std::string() : " --security " + a.security);
   std::thread prober([&] { sh(probe_cmd); });
   std::this_thread::sleep_for(2s);  // its discovery
   auto rec = [&] {
@@ -202,23 +314,34 @@ int run(const Args& a) {
   const auto [rec1, gaps1] = rec();
   const auto st = mon.loopStats();
   prober.join();
-  std::uint64_t hop_n = 0, tracker_cycles = 0;
-  double hop50 = -1, hop99 = -1, tracker_in_time = -1;
-  std::ifstream(a.tracker_run + "/setpoint_hop.txt") >> hop_n >> hop50 >> hop99 >> tracker_cycles >>
-      tracker_in_time;
+  nlohmann::json tracker;
+  {
+    std::ifstream in(a.tracker_run + "/setpoint_hop.json");
+    std::string line;
+    if (std::getline(in, line)) tracker = nlohmann::json::parse(line, nullptr, false);
+    if (!tracker.is_object()) tracker = nlohmann::json::object();
+  }
+  auto num = [&](const char* k) {
+    return tracker.contains(k) && tracker[k].is_number() ? tracker[k].get<double>() : -1.0;
+  };
+  const auto hop_n = static_cast<std::uint64_t>(std::max(0.0, num("setpoint_hops")));
+  const double hop50 = num("setpoint_latency_us_p50"), hop99 = num("setpoint_latency_us_p99");
   const double in_time =
       st.latency.count ? static_cast<double>(st.in_time) / static_cast<double>(st.latency.count)
                        : 0;
   // cycles / in_time_fraction: the loop on its host (the probe), as hexapod-bench realtime
   // measures the one-host loop; the dome's view adds the link hop to every sample.
-  j["cycles"] = tracker_cycles;
-  j["in_time_fraction"] = std::round(tracker_in_time * 1e4) / 1e4;
+  j["cycles"] = static_cast<std::uint64_t>(std::max(0.0, num("cycles")));
+  j["in_time_fraction"] = std::round(num("in_time_fraction") * 1e4) / 1e4;
   j["dome_cycles"] = st.cycles;
   j["dome_in_time_fraction"] = std::round(in_time * 1e4) / 1e4;
   j["setpoint_latency_us_p50"] = std::round(hop50);
   j["setpoint_latency_us_p99"] = std::round(hop99);
   j["recorded_samples"] = rec1 - rec0;
   j["recorder_gaps"] = gaps1 - gaps0;
+  // The tracker's loop in detail (which stage the late samples were late at) and the machine's
+  // timer floor of the same window: what hexapod-bench two-hosts prints before its JSON.
+  j["tracker"] = tracker;
   check(st.cycles > 0, fmt::format("loop samples on the dome: {}", st.cycles));
   check(hop_n > 0, fmt::format("setpoint hop measured on the tracker: {} samples", hop_n));
   // The dome's own topics are ~1 kHz (Setpoint): more means the tracker's are recorded.
@@ -280,15 +403,19 @@ int run(const Args& a) {
 
   // 5. The tracker's discovery server dead to the network: a new participant in the tracker
   // namespace finds the dome's planner through the dome's server.
+  // A secure site runs no server (simple discovery, unicast to every host): the new participant
+  // must still find the dome's planner, with nothing to stop.
   const std::string server = readPid(a.tracker_run, "discovery_server");
-  sh("kill -STOP " + server);
+  if (!server.empty()) sh("kill -STOP " + server);
   const bool failover =
-      sh(fmt::format("ip netns exec {} {} --domain {} --profile {} --timeout 20s status",
-                     a.tracker_ns, a.hexapodctl, a.domain, a.tracker_profile)) == 0;
-  sh("kill -CONT " + server);
-  check(failover,
-        "with the tracker's discovery server stopped, a new tracker participant found "
-        "the dome's planner");
+      sh(fmt::format("ip netns exec {} {} --domain {} --profile {}{} --timeout 20s status",
+                     a.tracker_ns, a.hexapodctl, a.domain, a.tracker_profile, sec_args)) == 0;
+  if (!server.empty()) sh("kill -CONT " + server);
+  check(failover, server.empty()
+                      ? "a new tracker participant found the dome's planner (secure site: no "
+                        "discovery server to stop)"
+                      : "with the tracker's discovery server stopped, a new tracker participant "
+                        "found the dome's planner");
   j["discovery_failover_ok"] = failover;
 
   // 6. A 2 s partition and its healing.
@@ -371,18 +498,21 @@ int main(int argc, char** argv) {
       a.seconds = std::atof(next().c_str());
     else if (k == "--out")
       a.probe_out = next();
+    else if (k == "--security")
+      a.security = next();
   }
   if (a.domain < 0 || a.profile.empty() || a.seconds <= 0 ||
       (a.probe ? a.probe_out.empty()
                : (a.tracker_ns.empty() || a.tracker_run.empty() || a.hexapodctl.empty()))) {
     std::fprintf(stderr,
                  "usage: two_hosts_check --domain N --profile FILE --tracker-ns NS --tracker-run "
-                 "DIR --tracker-profile FILE --hexapodctl EXE [--seconds S]\n"
-                 "       two_hosts_check --probe --domain N --profile FILE --seconds S --out F\n");
+                 "DIR --tracker-profile FILE --hexapodctl EXE [--seconds S] [--security DIR]\n"
+                 "       two_hosts_check --probe --domain N --profile FILE --seconds S --out F "
+                 "[--security DIR]\n");
     return 2;
   }
   try {
-    return a.probe ? hexapod::probe(a) : hexapod::run(a);
+    return a.probe ? hexapod::runProbe(a) : hexapod::run(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "FAIL: %s\n", e.what());
     return 1;

@@ -10,9 +10,14 @@
 # Usage: two_hosts_site.sh BIN_DIR SITE CHECK_EXE DOMAIN [SECONDS]
 # Lockstep by default (TWO_HOSTS_CLOCK=realtime for the real-time loop, as hexapod-bench
 # two-hosts runs it): what the test asserts must not depend on how busy the machine is.
+# TWO_HOSTS_SECURE=1 (hexapod-bench two-hosts --secure): the same site made secure, identities
+# from tools/hexapod-pki in the log directory, a copy of the site with `security { mode:
+# "secure" pki_dir: ... }` (no discovery server runs: docs/deployment.md), the check as operator
+# and its hexapodctl as tcs.
 set -u
 BIN=$(realpath "$1") SITE=$(realpath "$2") CHECK=$(realpath "$3") DOMAIN=$4 SECONDS_=${5:-3}
 CLOCK=${TWO_HOSTS_CLOCK:-lockstep}
+SECURE=${TWO_HOSTS_SECURE:-0}
 SKIP=77
 T=hxs-t-$$ D=hxs-d-$$
 LOG=${TWO_HOSTS_LOG:-${TMPDIR:-/tmp}/hexapod-it-two-hosts-site-$$}
@@ -39,6 +44,22 @@ T_IP=$(host_field tracker address) T_IF=$(host_field tracker interface)
 D_IP=$(host_field dome address) D_IF=$(host_field dome interface)
 [ -n "$T_IP" ] && [ -n "$T_IF" ] && [ -n "$D_IP" ] && [ -n "$D_IF" ] ||
   { echo "FAIL: cannot read the hosts tracker and dome from $SITE"; exit 1; }
+
+SECURITY_ARGS=()
+if [ "$SECURE" = 1 ]; then
+  PKI_TOOL=$(realpath "$(dirname "$0")/../../tools/hexapod-pki")
+  PKI=$LOG/pki
+  rm -rf "$PKI"
+  { "$PKI_TOOL" init "$PKI" &&
+    for n in hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner \
+             recorder tcs operator; do "$PKI_TOOL" issue "$PKI" "$n" || exit 1; done &&
+    "$PKI_TOOL" sign "$PKI"; } >"$LOG/pki.out" 2>&1 || { echo "FAIL: hexapod-pki (see $LOG/pki.out)"; exit 1; }
+  # Both "computers" read the one directory (on a real site each holds its own part).
+  cp "$SITE" "$LOG/site_secure.pbtxt"
+  printf '\nsecurity { mode: "secure" pki_dir: "%s" }\n' "$PKI" >>"$LOG/site_secure.pbtxt"
+  SITE=$LOG/site_secure.pbtxt
+  SECURITY_ARGS=(--security "$PKI")
+fi
 
 pids=()
 cleanup() {
@@ -82,11 +103,14 @@ host() {  # host NS NAME [EXTRA]: hexapod-run --site for that host, run dir $LOG
   pids+=($!)
 }
 host "$T" tracker
-# The planner above the loop services and below the controller, as in the old two-host test
-# (its setpoints went stale at normal priority while it shared the 2 cores with the loop).
-host "$D" dome --rt-priority trajectory_planner=25
+# The planner above the loop services and below the controller (SCHED_FIFO 25): on a site it
+# has the dome's computer to itself; here both "hosts" share 2 cores, and at its deployed 10
+# (below the loop's 20) the setpoint hop's p99 was 580-660 us against 180-380 us at 25, with
+# no difference in the loop's in-time fraction (docs/benchmarks.md, "Two hosts").
+# TWO_HOSTS_PLANNER_RT=N overrides it.
+host "$D" dome --rt-priority "trajectory_planner=${TWO_HOSTS_PLANNER_RT:-25}"
 
-echo "two-host site: tracker $T ($T_IP $T_IF), dome $D ($D_IP $D_IF), domain $DOMAIN, $CLOCK clock, logs $LOG"
+echo "two-host site: tracker $T ($T_IP $T_IF), dome $D ($D_IP $D_IF), domain $DOMAIN, $CLOCK clock, $([ "$SECURE" = 1 ] && echo "DDS-Security" || echo "plain DDS"), logs $LOG"
 for _ in $(seq 100); do
   [ -s "$LOG/tracker/profiles_tracker.xml" ] && [ -s "$LOG/dome/profiles_dome.xml" ] && break
   sleep 0.1
@@ -94,7 +118,7 @@ done
 ip netns exec "$D" timeout --kill-after=5 150 "$CHECK" --domain "$DOMAIN" \
   --profile "$LOG/dome/profiles_dome.xml" --tracker-ns "$T" --tracker-run "$LOG/tracker" \
   --tracker-profile "$LOG/tracker/profiles_tracker.xml" --hexapodctl "$BIN/hexapodctl" \
-  --seconds "$SECONDS_" &
+  --seconds "$SECONDS_" "${SECURITY_ARGS[@]}" &
 check=$!
 pids+=($check)
 wait $check

@@ -24,6 +24,7 @@ struct TwoHostsOptions {
   double seconds = 10;
   int domain = 102;
   std::string clock = "realtime";
+  bool secure = false;
 };
 
 int runTwoHosts(const TwoHostsOptions& o) {
@@ -44,8 +45,9 @@ int runTwoHosts(const TwoHostsOptions& o) {
                check);
     return 1;
   }
-  const std::string cmd = fmt::format("TWO_HOSTS_CLOCK={} bash '{}' '{}' '{}' '{}' {} {} 2>&1",
-                                      o.clock, script, bin, site, check, o.domain, o.seconds);
+  const std::string cmd =
+      fmt::format("TWO_HOSTS_CLOCK={} TWO_HOSTS_SECURE={} bash '{}' '{}' '{}' '{}' {} {} 2>&1",
+                  o.clock, o.secure ? 1 : 0, script, bin, site, check, o.domain, o.seconds);
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return 1;
   std::string last_json;
@@ -61,6 +63,22 @@ int runTwoHosts(const TwoHostsOptions& o) {
     return rc == 77 ? 77 : 1;
   }
   const auto j = nlohmann::json::parse(last_json, nullptr, false);
+  if (j.is_object() && j.contains("tracker") && j["tracker"].is_object()) {
+    // The loop on the tracker in detail, and the machine's floor in the same window.
+    const auto& t = j["tracker"];
+    auto n = [&](const char* k) {
+      return t.contains(k) && t[k].is_number() ? t[k].get<double>() : -1.0;
+    };
+    fmt::print(stderr,
+               "two-hosts: tracker loop: {:.0f} steps, {:.0f} skipped by the simulator, in time by "
+               "sample {:.4f}; late at SensorLengths {:.0f}, PlatformState {:.0f}, "
+               "ActuatorCommand {:.0f}; latency p50 {:.0f} us, p99 {:.0f} us; timer floor: late "
+               "{:.5f}, wake p99 {:.0f} us\n",
+               n("steps"), n("skipped_steps"), n("in_time_fraction_by_seq"), n("late_at_sensor"),
+               n("late_at_state"), n("late_at_command"), n("latency_us_p50"), n("latency_us_p99"),
+               n("timer_late_fraction"), n("timer_wake_us_p99"));
+    fmt::print(stderr, "two-hosts: tracker {}\n", t.dump());
+  }
   nlohmann::ordered_json out;
   for (const char* k : {"cycles", "in_time_fraction", "pose_error_um", "setpoint_latency_us_p50",
                         "setpoint_latency_us_p99", "recorded_samples", "recorder_gaps",
@@ -84,6 +102,9 @@ Run addTwoHosts(CLI::App& bench) {
   sub->add_option("--clock", o->clock, "realtime or lockstep")
       ->capture_default_str()
       ->check(CLI::IsMember({"realtime", "lockstep"}));
+  sub->add_flag("--secure", o->secure,
+                "The site made secure (DDS-Security, throw-away identities, no discovery server: "
+                "docs/deployment.md)");
   return [o] { return runTwoHosts(*o); };
 }
 

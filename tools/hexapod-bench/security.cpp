@@ -1,5 +1,5 @@
 // hexapod-bench security [--seconds TIME] [--probe TIME] [--domain N] [--log-dir DIR]
-//                        [--no-cpu-plan]
+//                        [--no-cpu-plan] [--joins N]
 // Issue 15's check: the whole system in real time on a private domain, first on plain DDS and
 // then with DDS-Security (throw-away identities made with tools/hexapod-pki, the deployed
 // governance and permissions), the same loop measured the same way in both (the realtime
@@ -14,6 +14,10 @@
 //   tcs          the telescope control system's identity commands (a small move, then home)
 // and the start-ups that must be refused: encoder_io with tampered permissions (a DENY turned
 // ALLOW in the signed text) and with an expired certificate (exit code 4 and the reason).
+// --joins N: then N more joins of an engineering participant reading every topic (1 s each),
+// each followed by a look at the planner's and the controller's Health: does a secure join stall
+// the loop? A faulted loop is cleared (CLEAR_FAULT, DISABLE, ENABLE) before the next.
+// Each system's window also runs the machine's timer floor (tools/timer-probe, as realtime).
 // Last line: one JSON object with exactly issue 15's keys; the figures behind them on the lines
 // before.
 #include "bench.hpp"
@@ -23,6 +27,7 @@
 #include "hexapod/dds/monitor.hpp"
 #include "hexapod/dds/service.hpp"
 #include "hexapod/dds/signals.hpp"
+#include "hexapod/probe/timer_probe.hpp"
 
 #include <fmt/core.h>
 #include <spdlog/spdlog.h>
@@ -66,10 +71,12 @@ struct SecurityOptions {
   int domain = 150 + static_cast<int>(getpid() % 50);
   std::string log_dir;
   bool no_cpu_plan = false;
+  int joins = 0;  ///< repeated engineering joins of the secure system after the probes
 };
 
 struct LoopFigures {
   dds::LoopStats stats;
+  probe::TimerFloor floor;  ///< the machine's timer floor over the same window
   bool enabled = false;
   double in_time() const {
     return stats.cycles ? std::min(1.0, static_cast<double>(stats.in_time) /
@@ -210,6 +217,7 @@ dds::NodeOptions nodeOptions(int domain, const std::string& profile, const std::
 template <class Probes>
 LoopFigures runSystem(const SecurityOptions& o, const std::string& log_dir, const std::string& pki,
                       Probes&& probes) {
+  const std::vector<int> machine_cpus = dds::allowedCpus();  // before this thread is pinned
   dds::SystemOptions so;
   so.domain_id = o.domain;
   so.log_dir = log_dir;
@@ -248,18 +256,25 @@ LoopFigures runSystem(const SecurityOptions& o, const std::string& log_dir, cons
     f.enabled =
         mon.waitAck(id, {msg::ACK_COMPLETED}, 5s, &ack) && ack.result() == msg::ACK_COMPLETED;
     if (!f.enabled) spdlog::warn("enable was not acknowledged: measuring the loop in brake mode");
+    // Above the loop, every CPU (as realtime's): what the machine allowed in this window.
+    auto timer = std::make_unique<probe::TimerProbe>(std::chrono::milliseconds(1), 90,
+                                                     o.seconds + o.warmup, machine_cpus);
     std::this_thread::sleep_for(std::chrono::duration<double>(o.warmup));
     mon.resetStats();
+    timer->reset();
     const auto t0 = std::chrono::steady_clock::now();
     while (!g_interrupted &&
            std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(o.seconds))
       std::this_thread::sleep_for(50ms);
     f.stats = mon.loopStats();
+    f.floor = timer->finish();
+    timer.reset();
     fmt::print(stderr,
                "security: {} loop: {} cycles, in time {:.4f}, latency p50 {:.0f} us p99 {:.0f} us, "
-               "hop p50 {:.0f} us\n",
+               "hop p50 {:.0f} us; timer floor: late {:.5f}, wake p50 {:.0f} us p99 {:.0f} us\n",
                pki.empty() ? "plain " : "secure", static_cast<unsigned long long>(f.stats.cycles),
-               f.in_time(), f.stats.latency.p50_us, f.stats.latency.p99_us, f.stats.raw_hop.p50_us);
+               f.in_time(), f.stats.latency.p50_us, f.stats.latency.p99_us, f.stats.raw_hop.p50_us,
+               f.floor.late_fraction, f.floor.wake.p50_us, f.floor.wake.p99_us);
     // The probes' participants at normal priority on any CPU (their Fast DDS threads inherit
     // the creating thread's): created from this SCHED_FIFO 20 thread they would starve the
     // planner (SCHED_FIFO 10) while they discover, as no laptop on the network could.
@@ -387,6 +402,7 @@ int runSecurity(SecurityOptions o) {
   int stranger_accepted = 0, engineering_accepted = 0, tcs_accepted = 0;
   std::uint64_t setpoints_applied = 0, commands_applied = 0, health_accepted = 0;
   std::string probe_fault;
+  int joins_faulted = 0;
   std::string tcs_identity, stranger_refused, insider_refused, engineering_refused;
   double moved_um = 0;
   const auto probe_for = std::chrono::duration<double>(o.probe);
@@ -547,6 +563,33 @@ int runSecurity(SecurityOptions o) {
           tcs_accepted = obs.accepted("tcs");
           tcs_identity = obs.identity("tcs");
         }
+        // --- repeated joins (--joins): engineering reading every topic, 1 s each.
+        for (int k = 0; k < o.joins && !g_interrupted; ++k) {
+          {
+            dds::Node eng(
+                nodeOptions(o.domain, profile, "engineering", pki.string(), "engineering"));
+            EveryTopic reads(eng);
+            std::this_thread::sleep_for(1s);
+          }
+          std::this_thread::sleep_for(500ms);
+          std::string fault;
+          for (const auto& [name, h] : mon.health())
+            if ((name == "trajectory_planner" || name == "controller") &&
+                h.state() == msg::STATE_FAULT)
+              fault += (fault.empty() ? "" : "; ") + name + ": " + h.text().to_string();
+          joins_faulted += fault.empty() ? 0 : 1;
+          fmt::print(stderr, "security: join {} of {}: {}\n", k + 1, o.joins,
+                     fault.empty() ? "the loop held" : "FAULT (" + fault + ")");
+          if (!fault.empty()) {
+            msg::CommandAck a;
+            for (auto kind : {msg::CMD_CLEAR_FAULT, msg::CMD_DISABLE, msg::CMD_ENABLE}) {
+              msg::HexapodCommand c;
+              c.kind(kind);
+              mon.waitAck(mon.send(c), {msg::ACK_COMPLETED, msg::ACK_REJECTED, msg::ACK_FAILED},
+                          10s, &a);
+            }
+          }
+        }
       });
   if (g_interrupted) return 1;
 
@@ -579,6 +622,16 @@ int runSecurity(SecurityOptions o) {
   fmt::print(
       "security: stranger, insider and engineering joined the secure system: planner {}\n",
       probe_fault.empty() ? "not in FAULT" : "in FAULT (" + probe_fault + "), cleared by tcs");
+  if (o.joins > 0)
+    fmt::print(
+        "security: {} repeated joins (engineering, every topic, 1 s each): {} faulted the "
+        "loop\n",
+        o.joins, joins_faulted);
+  fmt::print(
+      "security: timer floor late {:.5f} -> {:.5f}, wake p99 {:.0f} -> {:.0f} us (plain -> "
+      "secure window)\n",
+      plain.floor.late_fraction, secure.floor.late_fraction, plain.floor.wake.p99_us,
+      secure.floor.wake.p99_us);
   fmt::print(
       "security: loop p50 {:.0f} -> {:.0f} us ({:.2f}x), p99 {:.0f} -> {:.0f} us, in time "
       "{:.4f} -> {:.4f} ({} / {} cycles), enabled {} / {}\n",
@@ -627,6 +680,11 @@ Run addSecurity(CLI::App& bench) {
                   "/tmp/hexapod-bench-security-<pid>")
       ->type_name("DIR");
   sub->add_flag("--no-cpu-plan", o->no_cpu_plan, "Every service on any CPU, no idle poll");
+  sub->add_option("--joins", o->joins,
+                  "After the probes, this many more joins of an engineering participant reading "
+                  "every topic (1 s each), each checked for a loop fault")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   return [o] { return runSecurity(*o); };
 }
 

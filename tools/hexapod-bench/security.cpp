@@ -14,7 +14,8 @@
 //   tcs          the telescope control system's identity commands (a small move, then home)
 // and the start-ups that must be refused: encoder_io with tampered permissions (a DENY turned
 // ALLOW in the signed text) and with an expired certificate (exit code 4 and the reason).
-// --joins N: then N more joins of an engineering participant reading every topic (1 s each),
+// --joins N [--join-as NAME]: then N more joins of a participant reading every topic (1 s each;
+// engineering, or a stranger without certificate),
 // each followed by a look at the planner's and the controller's Health: does a secure join stall
 // the loop? A faulted loop is cleared (CLEAR_FAULT, DISABLE, ENABLE) before the next.
 // Each system's window also runs the machine's timer floor (tools/timer-probe, as realtime).
@@ -71,7 +72,8 @@ struct SecurityOptions {
   int domain = 150 + static_cast<int>(getpid() % 50);
   std::string log_dir;
   bool no_cpu_plan = false;
-  int joins = 0;  ///< repeated engineering joins of the secure system after the probes
+  int joins = 0;                        ///< repeated joins of the secure system after the probes
+  std::string join_as = "engineering";  ///< their identity; "stranger": no certificate
 };
 
 struct LoopFigures {
@@ -563,12 +565,13 @@ int runSecurity(SecurityOptions o) {
           tcs_accepted = obs.accepted("tcs");
           tcs_identity = obs.identity("tcs");
         }
-        // --- repeated joins (--joins): engineering reading every topic, 1 s each.
+        // --- repeated joins (--joins): a participant reading every topic, 1 s each.
         for (int k = 0; k < o.joins && !g_interrupted; ++k) {
           {
-            dds::Node eng(
-                nodeOptions(o.domain, profile, "engineering", pki.string(), "engineering"));
-            EveryTopic reads(eng);
+            const bool stranger = o.join_as == "stranger";
+            dds::Node joiner(nodeOptions(o.domain, profile, "joiner", stranger ? "" : pki.string(),
+                                         stranger ? "" : o.join_as));
+            EveryTopic reads(joiner);
             std::this_thread::sleep_for(1s);
           }
           std::this_thread::sleep_for(500ms);
@@ -623,10 +626,8 @@ int runSecurity(SecurityOptions o) {
       "security: stranger, insider and engineering joined the secure system: planner {}\n",
       probe_fault.empty() ? "not in FAULT" : "in FAULT (" + probe_fault + "), cleared by tcs");
   if (o.joins > 0)
-    fmt::print(
-        "security: {} repeated joins (engineering, every topic, 1 s each): {} faulted the "
-        "loop\n",
-        o.joins, joins_faulted);
+    fmt::print("security: {} repeated joins ({}, every topic, 1 s each): {} faulted the loop\n",
+               o.joins, o.join_as, joins_faulted);
   fmt::print(
       "security: timer floor late {:.5f} -> {:.5f}, wake p99 {:.0f} -> {:.0f} us (plain -> "
       "secure window)\n",
@@ -684,6 +685,11 @@ Run addSecurity(CLI::App& bench) {
                   "After the probes, this many more joins of an engineering participant reading "
                   "every topic (1 s each), each checked for a loop fault")
       ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  sub->add_option("--join-as", o->join_as,
+                  "The identity of those joins: engineering, tcs, operator, recorder, or "
+                  "stranger (no certificate)")
+      ->check(CLI::IsMember({"engineering", "tcs", "operator", "recorder", "stranger"}))
       ->capture_default_str();
   return [o] { return runSecurity(*o); };
 }

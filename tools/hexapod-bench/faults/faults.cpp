@@ -54,7 +54,7 @@ using faults::Scenario;
 struct FaultsOptions {
   std::string only, dir, log_level = "warn";
   int domain = -1;
-  bool no_timer_probe = false, keep = false;
+  bool no_timer_probe = false, keep = false, secure = false;
   double speed = 0.5e-3, move = 1e-3;
 };
 
@@ -118,6 +118,7 @@ int runFaults(const FaultsOptions& o) {
     ro.log_level = o.log_level;
     ro.speed_mps = o.speed;
     ro.move_m = o.move;
+    ro.secure = o.secure;
     fmt::print(stderr, "faults: {} (domain {}) ...\n", s.name, ro.domain);
     std::filesystem::remove_all(ro.dir);  // this scenario's folder: a run's files only
     results.push_back(faults::runScenario(s, ro));
@@ -200,6 +201,9 @@ Run addFaults(CLI::App& bench) {
   cli::addQuantity(*sub, "--move", o->move, cli::Dimension::Length,
                    "The move along x the fault interrupts", {0, 0.1e-3, 20e-3, "mm"});
   sub->add_flag("--no-timer-probe", o->no_timer_probe, "Leave the machine's timer floor out");
+  sub->add_flag("--secure", o->secure,
+                "DDS-Security: throw-away identities, commands as operator, faults as injector "
+                "(the fuzz scenario's loop-topic writers are then refused)");
   sub->add_flag("--keep", o->keep,
                 "Keep every scenario's logs and recording (default: only those that fell short)");
   return [o] { return runFaults(*o); };

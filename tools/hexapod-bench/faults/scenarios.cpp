@@ -352,6 +352,7 @@ Result runScenario(const Scenario& s, const RunOptions& o) {
       setup.domain = o.domain;
       setup.dir = o.dir;
       setup.log_level = o.log_level;
+      setup.secure = o.secure;
       setup.clock = (s.kind == Kind::Kill || s.kind == Kind::Stop) ? dds::ClockMode::RealTime
                                                                    : dds::ClockMode::Lockstep;
       FaultSystem sys(setup);

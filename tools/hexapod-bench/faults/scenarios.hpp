@@ -44,6 +44,7 @@ struct RunOptions {
   std::string log_level = "warn";
   double speed_mps = 0.5e-3;  // the move's velocity limit when the fault comes
   double move_m = 1e-3;       // the move's length (along x)
+  bool secure = false;        // DDS-Security (SystemSetup::secure)
 };
 
 /// Runs one scenario with the real processes; never throws (a failure is in the result).

@@ -43,6 +43,7 @@ FaultSystem::FaultSystem(SystemSetup setup) : setup_(std::move(setup)) {
 
 FaultSystem::~FaultSystem() {
   observer_.reset();
+  inject_node_.reset();
   monitor_.reset();
   node_.reset();
   for (const auto& c : group_.children())
@@ -53,18 +54,36 @@ FaultSystem::~FaultSystem() {
 void FaultSystem::start() {
   fs::create_directories(options_.log_dir);
   const std::string bin = dds::executableDir(), deploy = dds::defaultDeployDir();
-  group_.spawn("recorder",
-               {bin + "/recorder", "--config", deploy + "/services/recorder.pbtxt", "--domain",
-                std::to_string(options_.domain_id), "--output", setup_.dir + "/rec", "--log-dir",
-                options_.log_dir, "--cpus", "any"},
-               options_.log_dir + "/recorder.out");
+  std::vector<std::string> recorder = {bin + "/recorder",
+                                       "--config",
+                                       deploy + "/services/recorder.pbtxt",
+                                       "--domain",
+                                       std::to_string(options_.domain_id),
+                                       "--output",
+                                       setup_.dir + "/rec",
+                                       "--log-dir",
+                                       options_.log_dir,
+                                       "--cpus",
+                                       "any"};
+  if (setup_.secure) {
+    options_.security_dir = setup_.dir + "/pki";
+    dds::makeThrowawayPki(options_.security_dir, dds::pkiIdentities());
+    recorder.insert(recorder.end(), {"--security", options_.security_dir});
+  }
+  group_.spawn("recorder", recorder, options_.log_dir + "/recorder.out");
   std::this_thread::sleep_for(1000ms);
   dds::startSystem(group_, options_);
-  node_ = std::make_unique<dds::Node>(dds::NodeOptions{options_.domain_id,
-                                                       deploy + "/qos/single_host.xml",
-                                                       "hexapod.participant", "hexapod-bench", 20});
+  auto nodeAs = [&](const std::string& name, const std::string& identity) {
+    dds::NodeOptions n{options_.domain_id, deploy + "/qos/single_host.xml", "hexapod.participant",
+                       name, 20};
+    if (setup_.secure) n.security = security::identityFiles(options_.security_dir, identity);
+    return n;
+  };
+  node_ = std::make_unique<dds::Node>(nodeAs("hexapod-bench", "operator"));
   monitor_ = std::make_unique<dds::Monitor>(*node_);
-  observer_ = std::make_unique<Observer>(*node_);
+  if (setup_.secure)
+    inject_node_ = std::make_unique<dds::Node>(nodeAs("hexapod-bench-injector", "injector"));
+  observer_ = std::make_unique<Observer>(inject_node_ ? *inject_node_ : *node_);
   if (!monitor_->waitReady(kLoop, 30s))
     throw std::runtime_error("the system did not come up within 30 s (logs in " + options_.log_dir +
                              ")");

@@ -20,6 +20,10 @@ struct SystemSetup {
   dds::ClockMode clock = dds::ClockMode::Lockstep;
   std::string dir;  ///< the scenario's folder: logs/, rec/
   std::string log_level = "info";
+  /// DDS-Security: throw-away identities in dir/pki, every service secure, the TCS commands as
+  /// `operator` and the faults from a second participant as `injector` (the one identity
+  /// allowed to write hexapod/sim/Fault). The fuzz scenario's writers are then refused.
+  bool secure = false;
 };
 
 /// The services' refusal counters as recorded (their Health text and ActuatorFeedback.refused).
@@ -82,6 +86,7 @@ class FaultSystem {
   dds::SystemOptions options_;
   dds::ProcessGroup group_;
   std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<dds::Node> inject_node_;  ///< secure: the Observer's, as injector
   std::unique_ptr<dds::Monitor> monitor_;
   std::unique_ptr<Observer> observer_;
   int restarts_ = 0;

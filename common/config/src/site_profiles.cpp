@@ -124,7 +124,11 @@ std::string siteProfilesXml(const SiteDescription& site, const std::string& host
       "  </transport_descriptors>\n",
       site.file, host.name, host.role, host.address, host.interface, whitelist, whitelist);
   std::vector<std::string> transports;
-  if (site.shared_memory) transports.push_back("shm");
+  // No shared memory on a secure site: with DDS-Security over Fast DDS 2.9's shared-memory
+  // transport the tracker's own readers lost 8.6 % and then all of the origin-authenticated
+  // ActuatorCommands (and the moves failed with FollowingError), over UDP none
+  // (docs/deployment.md, "A secure two-host site, run").
+  if (site.shared_memory && !site.secure) transports.push_back("shm");
   transports.push_back("udp");
   if (site.secure) {
     // DDS-Security derives a participant's GUID prefix from its certificate, so the server's

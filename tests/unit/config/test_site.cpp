@@ -187,5 +187,10 @@ TEST_CASE("a secure site names each host's identities and discovers without a se
     CHECK(p.rtps.builtin.discovery_config.discoveryProtocol == DiscoveryProtocol_t::SIMPLE);
     CHECK(p.rtps.builtin.discovery_config.m_DiscoveryServers.empty());
     CHECK(p.rtps.builtin.initialPeersList.size() == 2);
+    // UDP only: no shared memory under DDS-Security (site_profiles.cpp says why).
+    for (const auto& t : p.rtps.userTransports)
+      CHECK(std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) ==
+            nullptr);
+    CHECK(!p.rtps.userTransports.empty());
   }
 }

@@ -5,8 +5,8 @@
 //                                             discovers, so it must hear of every writer)
 //   hexapod.server                            this host's discovery server, the others' servers
 //                                             listed so that the servers exchange what they know
-// Transports: shared memory (site.shared_memory) within the host, UDPv4 on the host's address
-// only (interfaceWhiteList). The endpoint profiles (loop.writer, health.reader,
+// Transports: shared memory (site.shared_memory; never on a secure site) within the host, UDPv4 on
+// the host's address only (interfaceWhiteList). The endpoint profiles (loop.writer, health.reader,
 // recorder.reader...) are copied from the one-host files (deploy/qos/single_host.xml,
 // recorder.xml), never written twice.
 #include "hexapod/config/site_config.hpp"

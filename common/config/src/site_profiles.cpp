@@ -125,9 +125,9 @@ std::string siteProfilesXml(const SiteDescription& site, const std::string& host
       site.file, host.name, host.role, host.address, host.interface, whitelist, whitelist);
   std::vector<std::string> transports;
   // No shared memory on a secure site: with DDS-Security over Fast DDS 2.9's shared-memory
-  // transport the tracker's own readers lost 8.6 % and then all of the origin-authenticated
-  // ActuatorCommands (and the moves failed with FollowingError), over UDP none
-  // (docs/deployment.md, "A secure two-host site, run").
+  // transport one run lost every origin-authenticated ActuatorCommand on the tracker (the
+  // moves failed with FollowingError), which no run over UDP did (docs/deployment.md, "A
+  // secure two-host site, run": few runs, the cause not known).
   if (site.shared_memory && !site.secure) transports.push_back("shm");
   transports.push_back("udp");
   if (site.secure) {

@@ -30,6 +30,7 @@ struct LoopOptions {
   /// The Setpoint topic carries no acceleration: the controller service has no inertia
   /// feed-forward (services/controller/controller_cycle.cpp).
   bool acceleration_feed_forward = false;
+  ThermalModel thermal;  ///< the plant's (none by default)
 };
 
 /// The planner's hard limits (deploy/services/trajectory_planner.pbtxt).
@@ -131,6 +132,7 @@ class CrossCheckLoop {
   static plant::PlantParams plantParams(const LoopOptions& o) {
     plant::PlantParams pp = plant::example::params();
     pp.elevation = o.elevation;
+    pp.thermal = o.thermal;
     pp.sensor.noise_sigma = o.sensor_noise;
     pp.sensor.systematic_half_range = o.systematic_half_range;
     pp.sensor.seed = o.seed;

@@ -285,3 +285,30 @@ TEST_CASE(
     CHECK(loop.check().result().state == CrossCheckState::Armed);
   }
 }
+
+TEST_CASE(
+    "Cross-check: steel actuators and structure cooling 10 K in an hour trip nothing (the check "
+    "does not model their growth; its baseline follows)",
+    "[control][cross-check]") {
+  // The motor encoders do not see an actuator's thermal growth (alpha L0 dT: 156 um for steel,
+  // 1.3 m and 10 K), so the check's prediction drifts with it; the baseline follows slow
+  // changes while every channel is well inside its thresholds (baseline_time 10 s). A night's
+  // 10 K over 8 h is far inside; 10 K in an hour (deploy/telescope/night_cooling.csv) still
+  // is; 10 K in 10 minutes trips the bias test within 5 s (docs/faults.md).
+  test::LoopOptions o;
+  o.thermal.actuator_expansion = 1.2e-5;
+  o.thermal.structure_expansion = 1.2e-5;
+  CrossCheckLoop loop(o);
+  loop.run(kArmedBy);
+  REQUIRE(loop.check().result().state == CrossCheckState::Armed);
+  const double rate = -10.0 / 3600;  // K/s
+  for (int i = 0; i < 60000; ++i) {
+    loop.plant().setTemperatures(Temperatures::uniform(293.15 + rate * i * 1e-3));
+    loop.step();
+  }
+  std::printf("cross-check: steel cooling 10 K/h over 60 s: worst ratio %.2f instant, %.2f bias\n",
+              loop.worstRatio()[0], loop.worstRatio()[2]);
+  CHECK(loop.firstTrip() < 0);
+  CHECK(loop.worstRatio()[2] < 0.7);
+  CHECK(loop.check().result().state == CrossCheckState::Armed);
+}

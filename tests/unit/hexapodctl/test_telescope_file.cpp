@@ -101,7 +101,7 @@ TEST_CASE("telescope CSV: the shipped examples parse", "[hexapodctl][telescope]"
   // 2 deg/s through the slew.
   CHECK((telescopeAt(slew, 10).elevation - telescopeAt(slew, 11).elevation) == Approx(2 * kDeg));
   const auto night = readTelescopeCsv(dir + "night_cooling.csv");
-  CHECK(night.back().t == Approx(600));
+  CHECK(night.back().t == Approx(3600));
   CHECK(night.front().structure_temperature - night.back().structure_temperature ==
         Approx(10).margin(1e-3));
   const auto exp = readTelescopeCsv(dir + "exposures.csv");

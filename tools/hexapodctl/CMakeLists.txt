@@ -1,7 +1,8 @@
 # hexapodctl: the command-line client of the TCS interface. Argument and track-file parsing
 # and the output formatting are a library without DDS participants so tests/unit/hexapodctl
 # tests them directly (the formatting reads the IDL types only).
-add_library(hexapodctl_cli STATIC args.cpp fault_args.cpp track_csv.cpp telescope_file.cpp print.cpp)
+add_library(hexapodctl_cli STATIC args.cpp fault_args.cpp csv_lines.cpp track_csv.cpp telescope_file.cpp
+  print.cpp)
 target_include_directories(hexapodctl_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(hexapodctl_cli PUBLIC cxx_std_20)
 target_link_libraries(hexapodctl_cli PUBLIC hexapod::cli hexapod::idl

@@ -1,5 +1,6 @@
 #include "telescope_file.hpp"
 
+#include "csv_lines.hpp"
 #include "hexapod/cli/quantity.hpp"
 
 #include <algorithm>
@@ -12,26 +13,7 @@ namespace {
 
 using cli::Dimension;
 
-struct Field {
-  std::string text;
-  std::size_t column;  // 1-based character column of the field's first non-blank character
-};
-
-std::vector<Field> split(const std::string& line) {
-  std::vector<Field> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = line.find(',', start);
-    std::string f = line.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    const std::size_t b = f.find_first_not_of(" \t\r");
-    const std::size_t e = f.find_last_not_of(" \t\r");
-    const std::size_t col = start + (b == std::string::npos ? 0 : b) + 1;
-    out.push_back({b == std::string::npos ? std::string() : f.substr(b, e - b + 1), col});
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+using Field = CsvField;
 
 enum Slot { kTime, kElevation, kAzimuth, kStructure, kAmbient, kExposing, kSlots };
 const char* const kNames[kSlots] = {"t", "el", "az", "structure", "ambient", "exposing"};
@@ -86,16 +68,10 @@ std::vector<TelescopeKeyframe> parseTelescopeCsv(std::istream& in, const std::st
   std::vector<std::string> column_names;
   std::vector<TelescopeKeyframe> rows;
   bool seen[kSlots] = {};
-  std::string line;
-  std::size_t line_no = 0;
-  auto at = [&](std::size_t col) {
-    return name + ":" + std::to_string(line_no) + ":" + std::to_string(col) + ": ";
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const auto fields = split(line);
+  CsvLines lines(in, name);
+  auto at = [&](std::size_t col) { return lines.at(col); };
+  std::vector<Field> fields;
+  while (lines.next(fields)) {
     if (columns.empty()) {
       for (const auto& f : fields) {
         const Column c = headerColumn(f, at(f.column));
@@ -111,11 +87,8 @@ std::vector<TelescopeKeyframe> parseTelescopeCsv(std::istream& in, const std::st
         throw TelescopeFileError(at(1) + "the header has no elevation column (el_deg, el_rad)");
       continue;
     }
-    if (fields.size() != columns.size())
-      throw TelescopeFileError(
-          at(fields.size() > columns.size() ? fields[columns.size()].column : line.size() + 1) +
-          std::to_string(fields.size()) + " fields, the header has " +
-          std::to_string(columns.size()));
+    if (const std::string e = lines.countError(fields, columns.size()); !e.empty())
+      throw TelescopeFileError(e);
     TelescopeKeyframe r;
     bool ambient = false;
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -167,7 +140,7 @@ std::vector<TelescopeKeyframe> parseTelescopeCsv(std::istream& in, const std::st
   }
   if (columns.empty()) throw TelescopeFileError(name + ":1:1: empty file: no header line");
   if (rows.empty())
-    throw TelescopeFileError(name + ":" + std::to_string(line_no) + ":1: no keyframe");
+    throw TelescopeFileError(name + ":" + std::to_string(lines.lineNumber()) + ":1: no keyframe");
   return rows;
 }
 

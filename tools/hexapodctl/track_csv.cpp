@@ -1,5 +1,6 @@
 #include "track_csv.hpp"
 
+#include "csv_lines.hpp"
 #include "hexapod/cli/quantity.hpp"
 
 #include <fstream>
@@ -11,26 +12,7 @@ namespace {
 
 using cli::Dimension;
 
-struct Field {
-  std::string text;
-  std::size_t column;  // 1-based character column of the field's first non-blank character
-};
-
-std::vector<Field> split(const std::string& line) {
-  std::vector<Field> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = line.find(',', start);
-    std::string f = line.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    std::size_t b = f.find_first_not_of(" \t\r");
-    std::size_t e = f.find_last_not_of(" \t\r");
-    const std::size_t col = start + (b == std::string::npos ? 0 : b) + 1;
-    out.push_back({b == std::string::npos ? std::string() : f.substr(b, e - b + 1), col});
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+using Field = CsvField;
 
 // What a header column feeds: index 0 = time, 1..3 = x y z, 4..6 = rx ry rz; and its factor.
 struct Column {
@@ -67,16 +49,10 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
   std::vector<Column> columns;
   std::vector<std::string> column_names;
   std::vector<TrackRow> rows;
-  std::string line;
-  std::size_t line_no = 0;
-  auto at = [&](std::size_t col) {
-    return name + ":" + std::to_string(line_no) + ":" + std::to_string(col) + ": ";
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const auto fields = split(line);
+  CsvLines lines(in, name);
+  auto at = [&](std::size_t col) { return lines.at(col); };
+  std::vector<Field> fields;
+  while (lines.next(fields)) {
     if (columns.empty()) {
       bool seen[7] = {};
       for (const auto& f : fields) {
@@ -90,11 +66,8 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
       if (!seen[0]) throw TrackFileError(at(1) + "the header has no time column (t_s or t_ms)");
       continue;
     }
-    if (fields.size() != columns.size())
-      throw TrackFileError(
-          at(fields.size() > columns.size() ? fields[columns.size()].column : line.size() + 1) +
-          std::to_string(fields.size()) + " fields, the header has " +
-          std::to_string(columns.size()));
+    if (const std::string e = lines.countError(fields, columns.size()); !e.empty())
+      throw TrackFileError(e);
     TrackRow r;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double v = 0;
@@ -123,7 +96,7 @@ std::vector<TrackRow> parseTrackCsv(std::istream& in, const std::string& name) {
   }
   if (columns.empty()) throw TrackFileError(name + ":1:1: empty file: no header line");
   if (rows.size() < 2)
-    throw TrackFileError(name + ":" + std::to_string(line_no) +
+    throw TrackFileError(name + ":" + std::to_string(lines.lineNumber()) +
                          ":1: a track needs at least two samples");
   return rows;
 }

@@ -24,6 +24,17 @@ Pose home() {
 
 Eigen::Vector3d pivot() { return examples::pivot(); }
 
+ThermalModel thermal() {
+  ThermalModel m;
+  m.reference_temperature = 293.15;
+  m.actuator_expansion = 1.2e-5;
+  m.structure_expansion = 1.2e-5;
+  m.sensor_mount_expansion = 1.2e-6;
+  m.sensor_bar_expansion = 1.2e-6;
+  m.temperature_error = 0.1;
+  return m;
+}
+
 PlantParams params() {
   PlantParams p;
   p.actuators = actuators();

@@ -16,16 +16,7 @@ using namespace hexapod;
 
 namespace {
 
-ThermalModel steelInvar() {
-  ThermalModel m;
-  m.reference_temperature = 293.15;
-  m.actuator_expansion = 1.2e-5;
-  m.structure_expansion = 1.2e-5;
-  m.sensor_mount_expansion = 1.2e-6;
-  m.sensor_bar_expansion = 1.2e-6;
-  m.temperature_error = 0.1;
-  return m;
-}
+ThermalModel steelInvar() { return plant::example::thermal(); }
 
 plant::PlantParams params() {
   plant::PlantParams p = plant::example::params();

@@ -65,15 +65,7 @@ double slew(double t) {
   return (90 - d) * kDeg;
 }
 
-ThermalModel invarBars() {
-  ThermalModel m;
-  m.actuator_expansion = 1.2e-5;
-  m.structure_expansion = 1.2e-5;
-  m.sensor_mount_expansion = 1.2e-6;
-  m.sensor_bar_expansion = 1.2e-6;
-  m.temperature_error = 0.1;
-  return m;
-}
+ThermalModel invarBars() { return plant::example::thermal(); }
 
 }  // namespace
 

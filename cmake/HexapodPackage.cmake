@@ -22,6 +22,13 @@ install(FILES ${HEXAPOD_SYSTEMD_UNITS} DESTINATION /lib/systemd/system)
 # DDS-Security identities (docs/security.md): the tool, next to hexapod-run (its --secure uses
 # it); the templates it signs are /etc/hexapod/security (deploy/security above).
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/hexapod-pki DESTINATION bin)
+# Its man page is written by hand (a script: no hexapod::cli to generate one).
+add_custom_command(OUTPUT ${stage}/hexapod-pki.1.gz
+  COMMAND gzip -9nc ${pkg}/hexapod-pki.1 > ${stage}/hexapod-pki.1.gz
+  DEPENDS ${pkg}/hexapod-pki.1)
+add_custom_target(hexapod-pki-man ALL DEPENDS ${stage}/hexapod-pki.1.gz)
+install(FILES ${stage}/hexapod-pki.1.gz DESTINATION share/man/man1)
+install(FILES ${pkg}/lintian-overrides DESTINATION share/lintian/overrides RENAME hexapod)
 
 # Every file under /etc is a conffile (dpkg keeps the administrator's edits on upgrade).
 file(GLOB_RECURSE etc_files RELATIVE ${PROJECT_SOURCE_DIR}/deploy ${PROJECT_SOURCE_DIR}/deploy/*)

@@ -4,7 +4,7 @@
 #   package_install  the layout, the conffiles, every service's --check-config on its installed
 #                    config (relative paths resolved within /etc/hexapod), a broken config
 #                    refused with exit 3, and hexapod-kin from /usr/bin
-#   package_lintian  lintian: no error (warnings are printed)
+#   package_lintian  lintian: no error and no warning
 #   package_units    systemd-analyze verify on every unit, clean (no output), ExecStart
 #                    pointing into the scratch root
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh)

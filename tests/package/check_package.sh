@@ -89,6 +89,9 @@ lintian)
   out=$(lintian --tag-display-limit 0 "$deb" 2>&1) || rc=$?
   echo "${out:-lintian: no tags}"
   if grep -q '^E: ' <<<"$out"; then fail "lintian errors"; fi
+  # Clean: no warning either (the role targets' WantedBy is overridden, with the reason, in
+  # packaging/debian/lintian-overrides).
+  if grep -q '^W: ' <<<"$out"; then fail "lintian warnings"; fi
   # lintian exits 1 on errors only (warnings give 0 with its default --fail-on error).
   [ "$rc" -eq 0 ] || fail "lintian exit $rc"
   ;;

@@ -83,6 +83,18 @@ def lag_parts(parts):
     return out
 
 
+
+def interrupt(proc, timeout_s):
+    """SIGINT to a process we started that still runs; SIGKILL after timeout_s."""
+    if proc.poll() is not None:
+        return
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
@@ -341,20 +353,9 @@ def main():
     finally:
         if driver is not None:
             driver.quit()
-        if rec is not None and rec.poll() is None:
-            rec.send_signal(signal.SIGINT)
-            try:
-                rec.wait(20)
-            except subprocess.TimeoutExpired:
-                rec.kill()
-                rec.wait()
-        if run.poll() is None:
-            run.send_signal(signal.SIGINT)
-            try:
-                run.wait(30)
-            except subprocess.TimeoutExpired:
-                run.kill()
-                run.wait()
+        if rec is not None:
+            interrupt(rec, 20)
+        interrupt(run, 30)
         run_out.close()
         if figures:
             # The machine's floor next to the figures: hexapod-run's timer probe (1 ms periods,

@@ -165,9 +165,8 @@ Figures measure(const Series& s, const Injection& inj, double hold_s, double bou
     const auto n = static_cast<std::size_t>(inj.visible_channel);
     std::map<std::uint64_t, double> threshold;
     for (const auto& c : s.check) threshold.emplace(c.seq, c.threshold_m[n]);
-    const auto at_inj = truth.find(f_seq);
-    for (auto it = at_inj; at_inj != truth.end() && it != truth.end() && it->first <= safe_seq;
-         ++it) {
+    const auto at_inj = truth.find(f_seq);  // present: the injection was found in truth
+    for (auto it = at_inj; it != truth.end() && it->first <= safe_seq; ++it) {
       const auto t = threshold.find(it->first);
       if (t == threshold.end() || !(t->second > 0)) continue;
       const double e = std::abs(it->second.sensor_length[n] - at_inj->second.sensor_length[n]);

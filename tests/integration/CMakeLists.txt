@@ -1,42 +1,38 @@
 # Integration tests: the real service processes with real DDS on loopback, each test on its
 # own private domain id (160..169). Label `integration`. test_fuzz_loop.cpp (domain 168):
 # garbage loop samples from a second writer (issue 13).
-hexapod_add_test(NAME test_integration_loop
+
+# A test that starts the system's six service processes (and TOOLS, e.g. hexapodctl): label
+# integration, the bin and deploy folders compiled in, built after what it starts.
+function(hexapod_system_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;TOOLS" ${ARGN})
+  hexapod_add_test(NAME ${T_NAME} SOURCES ${T_SOURCES} LIBS ${T_LIBS} LABELS integration
+    TIMEOUT ${T_TIMEOUT})
+  target_compile_definitions(${T_NAME} PRIVATE
+    HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+    HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
+  add_dependencies(${T_NAME} ${T_TOOLS}
+    hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+endfunction()
+
+hexapod_system_test(NAME test_integration_loop
   SOURCES test_loop.cpp test_config_errors.cpp test_safe_state.cpp test_fuzz_loop.cpp
     test_actuator_fault.cpp
   LIBS hexapod::dds hexapod::kinematics
-  LABELS integration
   TIMEOUT 180)
-target_compile_definitions(test_integration_loop PRIVATE
-  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
-  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(test_integration_loop
-  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
 # The sensor cross-check over the real topics (issue 13): a SimFault jump on sensor 3 in
 # lockstep; domain 100.
-hexapod_add_test(NAME test_integration_cross_check
+hexapod_system_test(NAME test_integration_cross_check
   SOURCES test_cross_check.cpp
   LIBS hexapod::dds hexapod::kinematics
-  LABELS integration
   TIMEOUT 180)
-target_compile_definitions(test_integration_cross_check PRIVATE
-  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
-  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(test_integration_cross_check
-  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
 
 # The TCS interface (issue 4) driven by hexapodctl processes and a fuzzer; domains 190..199.
-hexapod_add_test(NAME test_integration_tcs
+hexapod_system_test(NAME test_integration_tcs
   SOURCES test_tcs_hexapodctl.cpp test_tcs_track.cpp test_tcs_fuzz.cpp
   LIBS hexapod::dds hexapod::kinematics fmt::fmt
-  LABELS integration
-  TIMEOUT 300)
-target_compile_definitions(test_integration_tcs PRIVATE
-  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
-  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(test_integration_tcs hexapodctl
-  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+  TIMEOUT 300 TOOLS hexapodctl)
 
 # Two hosts (ctest label two_hosts): the site deploy/site/example.pbtxt in two network
 # namespaces joined by a veth pair, each host started by `hexapod-run --site ... --host NAME`
@@ -76,26 +72,14 @@ add_dependencies(test_integration_cli hexapod-run hexapod-bench recorder
 
 # `hexapodctl fault` end to end: the command's SimFault reaches hexapod_sim, checked on its
 # SensorReadings/Truth (lockstep, domains 172-173).
-hexapod_add_test(NAME test_integration_inject
+hexapod_system_test(NAME test_integration_inject
   SOURCES test_fault_inject.cpp
   LIBS hexapod::dds hexapod::kinematics fmt::fmt
-  LABELS integration
-  TIMEOUT 120)
-target_compile_definitions(test_integration_inject PRIVATE
-  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
-  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(test_integration_inject hexapodctl
-  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+  TIMEOUT 120 TOOLS hexapodctl)
 
 # The telescope (issue 17): hexapodctl telescope play, the simulator's gravity, the controller's
 # live feed-forward, the planner's compensation and an exposure, in lockstep; domain 210.
-hexapod_add_test(NAME test_integration_telescope
+hexapod_system_test(NAME test_integration_telescope
   SOURCES test_telescope.cpp
   LIBS hexapod::dds hexapod::kinematics fmt::fmt
-  LABELS integration
-  TIMEOUT 180)
-target_compile_definitions(test_integration_telescope PRIVATE
-  HEXAPOD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
-  HEXAPOD_DEPLOY_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/deploy")
-add_dependencies(test_integration_telescope hexapodctl
-  hexapod_sim encoder_io state_estimator controller actuator_io trajectory_planner)
+  TIMEOUT 180 TOOLS hexapodctl)
